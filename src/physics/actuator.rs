@@ -1,0 +1,118 @@
+//! Friction (paper eq. 37) and the built-in disturbance profiles.
+
+use super::params::{FrictionModel, FrictionParams};
+use nalgebra::Vector3;
+
+impl FrictionParams {
+    /// Joint-side friction torque `Fv qd + Fc sgn~(qd)`, with the sign
+    /// function regularised by the chosen model over the scale `v_eps`.
+    pub fn torque(&self, qd: &Vector3<f64>) -> Vector3<f64> {
+        Vector3::from_fn(|i, _| {
+            let x = qd[i] / self.v_eps;
+            let sgn = match self.model {
+                FrictionModel::Tanh => x.tanh(),
+                FrictionModel::Saturated => x.clamp(-1.0, 1.0),
+            };
+            self.fv[i] * qd[i] + self.fc[i] * sgn
+        })
+    }
+}
+
+/// Built-in external disturbance profiles, each with unit peak; the plant
+/// scales them by `dist_fraction` times the actuator limit (u_max in voltage
+/// mode, tau_max in torque mode). The paper's Figure 4 did not survive, so
+/// both are reconstructions (design brief, section 5).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DisturbanceProfile {
+    /// No built-in disturbance.
+    None,
+    /// The default: raised-cosine pulses, 1 s wide, on one joint at a time;
+    /// joint i peaks at t = 3 + (i - 1) + 4 k s with sign (-1)^k, so each
+    /// joint sees a pulse of each sign every 8 s and two joints are never
+    /// hit at once. C1-smooth.
+    SmoothPulses,
+    /// The harder one: a 0.5 Hz sinusoid on every joint, phases 120 degrees
+    /// apart, active all the time.
+    Sinusoid,
+}
+
+impl DisturbanceProfile {
+    /// FMI Integer code (`dist_profile` parameter).
+    pub fn code(self) -> i32 {
+        match self {
+            DisturbanceProfile::None => 0,
+            DisturbanceProfile::SmoothPulses => 1,
+            DisturbanceProfile::Sinusoid => 2,
+        }
+    }
+
+    pub fn from_code(code: i32) -> Option<Self> {
+        match code {
+            0 => Some(DisturbanceProfile::None),
+            1 => Some(DisturbanceProfile::SmoothPulses),
+            2 => Some(DisturbanceProfile::Sinusoid),
+            _ => None,
+        }
+    }
+
+    /// The unit-peak profile at time t, per joint.
+    pub fn shape(self, t: f64) -> Vector3<f64> {
+        use std::f64::consts::PI;
+        match self {
+            DisturbanceProfile::None => Vector3::zeros(),
+            DisturbanceProfile::SmoothPulses => Vector3::from_fn(|i, _| {
+                let first = 3.0 + i as f64;
+                if t < first - 0.5 {
+                    return 0.0;
+                }
+                let k = ((t - first) / 4.0).round();
+                let tau = t - (first + 4.0 * k);
+                if tau.abs() >= 0.5 {
+                    return 0.0;
+                }
+                let sign = if (k as i64) % 2 == 0 { 1.0 } else { -1.0 };
+                sign * 0.5 * (1.0 + (2.0 * PI * tau).cos())
+            }),
+            DisturbanceProfile::Sinusoid => {
+                Vector3::from_fn(|i, _| (PI * t + 2.0 * PI * i as f64 / 3.0).sin())
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pulses_peak_once_per_joint_and_alternate() {
+        let p = DisturbanceProfile::SmoothPulses;
+        assert_eq!(p.shape(0.0), Vector3::zeros());
+        assert!((p.shape(3.0)[0] - 1.0).abs() < 1e-15);
+        assert!((p.shape(4.0)[1] - 1.0).abs() < 1e-15);
+        assert!((p.shape(7.0)[0] + 1.0).abs() < 1e-15);
+        // One joint at a time.
+        for k in 0..2000 {
+            let s = p.shape(k as f64 * 0.01);
+            assert!(s.iter().filter(|v| v.abs() > 0.0).count() <= 1);
+            assert!(s.amax() <= 1.0);
+        }
+        assert!(p.shape(3.5).amax() < 1e-15);
+    }
+
+    #[test]
+    fn friction_models_agree_far_from_rest() {
+        let mut f = FrictionParams {
+            fv: Vector3::new(2.0, 4.0, 4.0),
+            fc: Vector3::new(8.0, 16.0, 8.0),
+            model: FrictionModel::Tanh,
+            v_eps: 1e-3,
+        };
+        let qd = Vector3::new(0.5, -0.5, 1.0);
+        let a = f.torque(&qd);
+        f.model = FrictionModel::Saturated;
+        let b = f.torque(&qd);
+        assert!((a - b).amax() < 1e-12);
+        assert!((b - Vector3::new(9.0, -18.0, 12.0)).amax() < 1e-12);
+    }
+}

@@ -1,0 +1,136 @@
+//! Rigid-body dynamics of the arm in closed form (paper eq. 1):
+//! `D(q) qdd + C(q, qd) qd + G(q) = tau`.
+//!
+//! Derived from the kinetic and potential energy with the inertia convention
+//! of the design brief (centre of mass `lc_i` from joint i along the link;
+//! diagonal inertia about it in DH frame i). Link 1 rotates about its own
+//! axis, so only `Iyy_1` enters and `m_1` does no work; the angular velocity
+//! of link k (k = 2, 3) in its frame is `(sin(phi_k) qd1, cos(phi_k) qd1,
+//! dphi_k)` with `phi_2 = q2`, `phi_3 = q2 + q3`, so `D` has no 1-2 or 1-3
+//! coupling. `C` is the Christoffel form, so `Ddot - 2 C` is skew-symmetric.
+
+use super::params::LinkParams;
+use nalgebra::{Matrix3, Vector3};
+
+/// The terms of the equation of motion at one state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RigidBodyTerms {
+    pub mass: Matrix3<f64>,
+    pub coriolis: Matrix3<f64>,
+    pub gravity: Vector3<f64>,
+}
+
+impl LinkParams {
+    /// D(q), C(q, qd) and G(q) in one pass over the shared trigonometry.
+    pub fn rigid_body_terms(&self, q: &Vector3<f64>, qd: &Vector3<f64>, g: f64) -> RigidBodyTerms {
+        let (a2, lc2, lc3) = (self.a2, self.lc[1], self.lc[2]);
+        let (m2, m3) = (self.m[1], self.m[2]);
+        let (s2, c2) = q[1].sin_cos();
+        let (s3, c3) = q[2].sin_cos();
+        let (s23, c23) = (q[1] + q[2]).sin_cos();
+
+        // Horizontal distance of the centre of mass of link 3 from the base
+        // axis, and its derivative with respect to q2.
+        let rho3 = a2 * c2 + lc3 * c23;
+        let drho3_dq2 = -a2 * s2 - lc3 * s23;
+
+        let d11 = self.iyy[0]
+            + self.ixx[1] * s2 * s2
+            + (self.iyy[1] + m2 * lc2 * lc2) * c2 * c2
+            + self.ixx[2] * s23 * s23
+            + self.iyy[2] * c23 * c23
+            + m3 * rho3 * rho3;
+        let d33 = self.izz[2] + m3 * lc3 * lc3;
+        let d23 = d33 + m3 * a2 * lc3 * c3;
+        let d22 = self.izz[1] + m2 * lc2 * lc2 + m3 * a2 * a2 + 2.0 * d23 - d33;
+
+        // Half the partial derivatives of D11 with respect to q2, q3, and
+        // h = d D23 / d q3 = (1/2) d D22 / d q3.
+        let (sin2q2, sin2q23) = (2.0 * s2 * c2, 2.0 * s23 * c23);
+        let b3 = 0.5 * (self.ixx[2] - self.iyy[2]) * sin2q23 - m3 * rho3 * lc3 * s23;
+        let b2 = 0.5 * (self.ixx[1] - self.iyy[1] - m2 * lc2 * lc2) * sin2q2
+            + 0.5 * (self.ixx[2] - self.iyy[2]) * sin2q23
+            + m3 * rho3 * drho3_dq2;
+        let h = -m3 * a2 * lc3 * s3;
+
+        let (w1, w2, w3) = (qd[0], qd[1], qd[2]);
+        let coriolis = Matrix3::new(
+            b2 * w2 + b3 * w3,
+            b2 * w1,
+            b3 * w1,
+            -b2 * w1,
+            h * w3,
+            h * (w2 + w3),
+            -b3 * w1,
+            -h * w2,
+            0.0,
+        );
+        let mass = Matrix3::new(d11, 0.0, 0.0, 0.0, d22, d23, 0.0, d23, d33);
+        let g3 = m3 * g * lc3 * c23;
+        let gravity = Vector3::new(0.0, m2 * g * lc2 * c2 + m3 * g * a2 * c2 + g3, g3);
+        RigidBodyTerms {
+            mass,
+            coriolis,
+            gravity,
+        }
+    }
+
+    /// Kinetic energy `qd^T D qd / 2` and potential energy of the links,
+    /// zero potential at the base (for the energy-balance checks).
+    pub fn energies(&self, q: &Vector3<f64>, qd: &Vector3<f64>, g: f64) -> (f64, f64) {
+        let t = self.rigid_body_terms(q, qd, g);
+        let kinetic = 0.5 * qd.dot(&(t.mass * qd));
+        let (s2, s23) = (q[1].sin(), (q[1] + q[2]).sin());
+        let potential = g
+            * (self.m[0] * self.lc[0]
+                + self.m[1] * (self.d1 + self.lc[1] * s2)
+                + self.m[2] * (self.d1 + self.a2 * s2 + self.lc[2] * s23));
+        (kinetic, potential)
+    }
+
+    /// Inverse dynamics `D qdd + C qd + G`.
+    pub fn inverse_dynamics(
+        &self,
+        q: &Vector3<f64>,
+        qd: &Vector3<f64>,
+        qdd: &Vector3<f64>,
+        g: f64,
+    ) -> Vector3<f64> {
+        let t = self.rigid_body_terms(q, qd, g);
+        t.mass * qdd + t.coriolis * qd + t.gravity
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::physics::params::ArmParams;
+    use nalgebra::Vector3;
+
+    #[test]
+    fn ddot_minus_two_c_is_skew_symmetric() {
+        let l = ArmParams::paper_default().links;
+        let q = Vector3::new(0.3, -0.7, 1.1);
+        let qd = Vector3::new(0.9, -1.3, 0.4);
+        let h = 1e-6;
+        let dp = l.rigid_body_terms(&(q + qd * h), &qd, 9.81).mass;
+        let dm = l.rigid_body_terms(&(q - qd * h), &qd, 9.81).mass;
+        let ddot = (dp - dm) / (2.0 * h);
+        let n = ddot - 2.0 * l.rigid_body_terms(&q, &qd, 9.81).coriolis;
+        assert!((n + n.transpose()).amax() < 1e-8, "{n}");
+    }
+
+    #[test]
+    fn gravity_is_gradient_of_potential() {
+        let l = ArmParams::paper_default().links;
+        let q = Vector3::new(-0.4, 0.8, -1.9);
+        let g = l.rigid_body_terms(&q, &Vector3::zeros(), 9.81).gravity;
+        for k in 0..3 {
+            let mut e = Vector3::zeros();
+            e[k] = 1e-6;
+            let num = (l.energies(&(q + e), &Vector3::zeros(), 9.81).1
+                - l.energies(&(q - e), &Vector3::zeros(), 9.81).1)
+                / 2e-6;
+            assert!((num - g[k]).abs() < 1e-8);
+        }
+    }
+}

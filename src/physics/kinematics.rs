@@ -1,0 +1,354 @@
+//! Kinematics of the 3-DOF articulated (anthropomorphic) arm, standard DH:
+//!
+//! | joint | a  | d  | alpha |
+//! |-------|----|----|-------|
+//! | 1     | 0  | d1 | pi/2  |
+//! | 2     | a2 | 0  | 0     |
+//! | 3     | a3 | 0  | 0     |
+//!
+//! `rho = a2 c2 + a3 c23` is the horizontal reach; `X = (c1 rho, s1 rho,
+//! d1 + a2 s2 + a3 s23)`. Singular where `sin q3 = 0` (arm stretched or
+//! folded) or `rho = 0` (wrist on the base axis).
+
+use nalgebra::{Matrix3, Vector3};
+use std::fmt;
+
+/// The arm's lengths, the only data kinematics needs. Controllers carry
+/// their own (nominal) copy.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Geometry {
+    pub d1: f64,
+    pub a2: f64,
+    pub a3: f64,
+}
+
+/// Elbow branch of the inverse kinematics. `Up` has `q3 < 0` (the elbow
+/// above the line from shoulder to wrist for `q1` facing the target).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Elbow {
+    Up,
+    Down,
+}
+
+impl Elbow {
+    /// The FMI Integer code (`elbow` parameter): 1 = up, 2 = down.
+    pub fn code(self) -> i32 {
+        match self {
+            Elbow::Up => 1,
+            Elbow::Down => 2,
+        }
+    }
+    pub fn from_code(code: i32) -> Option<Self> {
+        match code {
+            1 => Some(Elbow::Up),
+            2 => Some(Elbow::Down),
+            _ => None,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum KinematicsError {
+    /// The point is farther from (or nearer to) the shoulder than the links
+    /// can reach.
+    Unreachable {
+        distance: f64,
+        min_reach: f64,
+        max_reach: f64,
+    },
+    /// The configuration is within `tol` of a singularity, where the
+    /// Jacobian has no inverse (or the IK branch is undefined).
+    Singular { what: &'static str, measure: f64 },
+    /// A coordinate is NaN or infinite.
+    NotFinite,
+}
+
+impl fmt::Display for KinematicsError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            KinematicsError::Unreachable {
+                distance,
+                min_reach,
+                max_reach,
+            } => write!(
+                f,
+                "point out of reach: {distance:.6} m from the shoulder, reach is [{min_reach:.6}, {max_reach:.6}] m"
+            ),
+            KinematicsError::Singular { what, measure } => {
+                write!(f, "singular configuration: {what} ({measure:.3e})")
+            }
+            KinematicsError::NotFinite => write!(f, "non-finite coordinate"),
+        }
+    }
+}
+
+impl std::error::Error for KinematicsError {}
+
+/// Distance from a singularity (|sin q3|, or rho relative to the reach) below
+/// which the Jacobian is refused: only the exact singularity and its rounding
+/// neighbourhood. Controllers that need a margin check their own.
+pub const SINGULAR_TOL: f64 = 1e-9;
+
+impl Geometry {
+    /// End-effector position X = F(q).
+    pub fn forward(&self, q: &Vector3<f64>) -> Vector3<f64> {
+        let (s1, c1) = q[0].sin_cos();
+        let (s2, c2) = q[1].sin_cos();
+        let (s23, c23) = (q[1] + q[2]).sin_cos();
+        let rho = self.a2 * c2 + self.a3 * c23;
+        Vector3::new(c1 * rho, s1 * rho, self.d1 + self.a2 * s2 + self.a3 * s23)
+    }
+
+    /// Jacobian J = dF/dq.
+    pub fn jacobian(&self, q: &Vector3<f64>) -> Matrix3<f64> {
+        let (s1, c1) = q[0].sin_cos();
+        let (s2, c2) = q[1].sin_cos();
+        let (s23, c23) = (q[1] + q[2]).sin_cos();
+        let (a2, a3) = (self.a2, self.a3);
+        let rho = a2 * c2 + a3 * c23;
+        let sig2 = -a2 * s2 - a3 * s23; // d rho / d q2
+        let sig3 = -a3 * s23; // d rho / d q3
+        Matrix3::new(
+            -s1 * rho,
+            c1 * sig2,
+            c1 * sig3,
+            c1 * rho,
+            s1 * sig2,
+            s1 * sig3,
+            0.0,
+            rho,
+            a3 * c23,
+        )
+    }
+
+    /// Time derivative of the Jacobian along the motion, dJ/dt (q, qd).
+    pub fn jacobian_dot(&self, q: &Vector3<f64>, qd: &Vector3<f64>) -> Matrix3<f64> {
+        let (s1, c1) = q[0].sin_cos();
+        let (s2, c2) = q[1].sin_cos();
+        let (s23, c23) = (q[1] + q[2]).sin_cos();
+        let (a2, a3) = (self.a2, self.a3);
+        let (w1, w2, w23) = (qd[0], qd[1], qd[1] + qd[2]);
+        let rho = a2 * c2 + a3 * c23;
+        let sig2 = -a2 * s2 - a3 * s23;
+        let sig3 = -a3 * s23;
+        // Time derivatives of rho, sig2, sig3 and of the z column entries.
+        let rho_dot = -a2 * s2 * w2 - a3 * s23 * w23;
+        let sig2_dot = -a2 * c2 * w2 - a3 * c23 * w23;
+        let sig3_dot = -a3 * c23 * w23;
+        Matrix3::new(
+            -c1 * w1 * rho - s1 * rho_dot,
+            -s1 * w1 * sig2 + c1 * sig2_dot,
+            -s1 * w1 * sig3 + c1 * sig3_dot,
+            -s1 * w1 * rho + c1 * rho_dot,
+            c1 * w1 * sig2 + s1 * sig2_dot,
+            c1 * w1 * sig3 + s1 * sig3_dot,
+            0.0,
+            rho_dot,
+            -a3 * s23 * w23,
+        )
+    }
+
+    /// Determinant of J in closed form, `-a2 a3 sin(q3) rho`; its sign tells
+    /// the elbow branch. Zero exactly at the singularities.
+    pub fn jacobian_det(&self, q: &Vector3<f64>) -> f64 {
+        let rho = self.a2 * q[1].cos() + self.a3 * (q[1] + q[2]).cos();
+        -self.a2 * self.a3 * q[2].sin() * rho
+    }
+
+    /// Solves `J(q) v = w`, refusing configurations within `SINGULAR_TOL`
+    /// (relative to the link lengths) of a singularity.
+    pub fn solve_jacobian(
+        &self,
+        q: &Vector3<f64>,
+        w: &Vector3<f64>,
+    ) -> Result<Vector3<f64>, KinematicsError> {
+        self.check_regular(q)?;
+        let j = self.jacobian(q);
+        j.lu().solve(w).ok_or(KinematicsError::Singular {
+            what: "Jacobian not invertible",
+            measure: 0.0,
+        })
+    }
+
+    /// The inverse of J(q), refusing near-singular configurations.
+    pub fn jacobian_inverse(&self, q: &Vector3<f64>) -> Result<Matrix3<f64>, KinematicsError> {
+        self.check_regular(q)?;
+        self.jacobian(q)
+            .try_inverse()
+            .ok_or(KinematicsError::Singular {
+                what: "Jacobian not invertible",
+                measure: 0.0,
+            })
+    }
+
+    fn check_regular(&self, q: &Vector3<f64>) -> Result<(), KinematicsError> {
+        if !q.iter().all(|x| x.is_finite()) {
+            return Err(KinematicsError::NotFinite);
+        }
+        let s3 = q[2].sin();
+        if s3.abs() < SINGULAR_TOL {
+            return Err(KinematicsError::Singular {
+                what: "elbow stretched or folded, sin(q3) = 0",
+                measure: s3,
+            });
+        }
+        let rho = self.a2 * q[1].cos() + self.a3 * (q[1] + q[2]).cos();
+        if rho.abs() < SINGULAR_TOL * (self.a2 + self.a3) {
+            return Err(KinematicsError::Singular {
+                what: "wrist on the base axis, rho = 0",
+                measure: rho,
+            });
+        }
+        Ok(())
+    }
+
+    /// Inverse kinematics on the branch facing the target (`q1 =
+    /// atan2(y, x)`, `rho > 0`) with the chosen elbow.
+    pub fn inverse(&self, x: &Vector3<f64>, elbow: Elbow) -> Result<Vector3<f64>, KinematicsError> {
+        if !x.iter().all(|v| v.is_finite()) {
+            return Err(KinematicsError::NotFinite);
+        }
+        let (a2, a3) = (self.a2, self.a3);
+        let rho = x[0].hypot(x[1]);
+        if rho < SINGULAR_TOL * (a2 + a3) {
+            return Err(KinematicsError::Singular {
+                what: "target on the base axis, q1 undefined",
+                measure: rho,
+            });
+        }
+        let h = x[2] - self.d1;
+        let dist2 = rho * rho + h * h;
+        let cos3 = (dist2 - a2 * a2 - a3 * a3) / (2.0 * a2 * a3);
+        if !(-1.0..=1.0).contains(&cos3) {
+            return Err(KinematicsError::Unreachable {
+                distance: dist2.sqrt(),
+                min_reach: (a2 - a3).abs(),
+                max_reach: a2 + a3,
+            });
+        }
+        let sin3_abs = (1.0 - cos3 * cos3).sqrt();
+        if sin3_abs < SINGULAR_TOL {
+            return Err(KinematicsError::Singular {
+                what: "target on the boundary of the reach, elbow branch undefined",
+                measure: sin3_abs,
+            });
+        }
+        let s3 = match elbow {
+            Elbow::Up => -sin3_abs,
+            Elbow::Down => sin3_abs,
+        };
+        let q3 = s3.atan2(cos3);
+        let q2 = h.atan2(rho) - (a3 * s3).atan2(a2 + a3 * cos3);
+        let q1 = x[1].atan2(x[0]);
+        Ok(Vector3::new(q1, q2, q3))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const G: Geometry = Geometry {
+        d1: 0.5,
+        a2: 0.5,
+        a3: 0.5,
+    };
+
+    /// A small deterministic generator so tests need no extra crate.
+    fn lcg(seed: &mut u64) -> f64 {
+        *seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((*seed >> 11) as f64) / ((1u64 << 53) as f64)
+    }
+
+    fn random_q(seed: &mut u64) -> Vector3<f64> {
+        Vector3::from_fn(|_, _| (lcg(seed) - 0.5) * 2.0 * std::f64::consts::PI)
+    }
+
+    #[test]
+    fn brief_initial_configuration() {
+        let x0 = Vector3::new(0.7, 0.0, 0.3);
+        let q = G.inverse(&x0, Elbow::Up).unwrap();
+        assert!(
+            (q - Vector3::new(0.0, 0.4771, -1.5108)).amax() < 1e-4,
+            "{q}"
+        );
+        assert!((G.forward(&q) - x0).amax() < 1e-14);
+    }
+
+    #[test]
+    fn jacobian_matches_central_differences() {
+        let mut seed = 1;
+        for _ in 0..200 {
+            let q = random_q(&mut seed);
+            let j = G.jacobian(&q);
+            let h = 1e-6;
+            for k in 0..3 {
+                let mut qp = q;
+                let mut qm = q;
+                qp[k] += h;
+                qm[k] -= h;
+                let col = (G.forward(&qp) - G.forward(&qm)) / (2.0 * h);
+                assert!((col - j.column(k)).amax() < 1e-9, "column {k} at {q}");
+            }
+            assert!((j.determinant() - G.jacobian_det(&q)).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn jacobian_dot_matches_differences_along_motion() {
+        let mut seed = 7;
+        for _ in 0..200 {
+            let q = random_q(&mut seed);
+            let qd = random_q(&mut seed);
+            let h = 1e-6;
+            let num = (G.jacobian(&(q + qd * h)) - G.jacobian(&(q - qd * h))) / (2.0 * h);
+            assert!((num - G.jacobian_dot(&q, &qd)).amax() < 1e-8);
+        }
+    }
+
+    #[test]
+    fn inverse_round_trips_on_both_branches() {
+        let mut seed = 3;
+        let mut checked = 0;
+        while checked < 500 {
+            let q = random_q(&mut seed);
+            let x = G.forward(&q);
+            let rho = x[0].hypot(x[1]);
+            if q[2].sin().abs() < 1e-3 || rho < 1e-3 {
+                continue;
+            }
+            for elbow in [Elbow::Up, Elbow::Down] {
+                let qi = G.inverse(&x, elbow).unwrap();
+                assert!((G.forward(&qi) - x).amax() < 1e-12, "{elbow:?} at {x}");
+                assert_eq!(qi[2] < 0.0, elbow == Elbow::Up);
+            }
+            checked += 1;
+        }
+    }
+
+    #[test]
+    fn unreachable_and_singular_are_reported() {
+        let far = G.inverse(&Vector3::new(2.0, 0.0, 0.5), Elbow::Up);
+        assert!(
+            matches!(far, Err(KinematicsError::Unreachable { .. })),
+            "{far:?}"
+        );
+        let axis = G.inverse(&Vector3::new(0.0, 0.0, 1.0), Elbow::Up);
+        assert!(matches!(axis, Err(KinematicsError::Singular { .. })));
+        let stretched = Vector3::new(0.3, 0.2, 0.0);
+        assert!(matches!(
+            G.jacobian_inverse(&stretched),
+            Err(KinematicsError::Singular { .. })
+        ));
+        assert!(matches!(
+            G.inverse(&Vector3::new(f64::NAN, 0.0, 0.0), Elbow::Up),
+            Err(KinematicsError::NotFinite)
+        ));
+        let ok = Vector3::new(0.1, 0.4, -1.2);
+        let w = Vector3::new(0.1, -0.2, 0.3);
+        let v = G.solve_jacobian(&ok, &w).unwrap();
+        assert!((G.jacobian(&ok) * v - w).amax() < 1e-12);
+    }
+}

@@ -1,0 +1,16 @@
+//! The electrically driven 3-DOF arm: kinematics, rigid-body dynamics,
+//! motors and gears, friction, disturbances and the state-space plant.
+//! Plain Rust: nothing here knows of FMI.
+
+pub mod actuator;
+pub mod dynamics;
+pub mod integrator;
+pub mod kinematics;
+pub mod params;
+pub mod plant;
+
+pub use actuator::DisturbanceProfile;
+pub use integrator::{IntegrationError, IntegratorSettings, Method, StepStats};
+pub use kinematics::{Elbow, Geometry, KinematicsError};
+pub use params::{ArmParams, FrictionModel, FrictionParams, LinkParams, MotorParams, ParamError};
+pub use plant::{Actuation, JointState, Plant, PlantConfig, PlantInputs, PlantSnapshot};

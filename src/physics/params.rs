@@ -1,0 +1,320 @@
+//! Physical parameters of the arm, its motors and gears, with validation.
+//!
+//! Every per-joint quantity is a `Vector3` indexed by joint (0-based here,
+//! 1-based in the FMI names: `R[1]` is `motors.resistance[0]`). Validation
+//! error messages use the FMI names, so that a master's user sees the name
+//! they set.
+
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// Geometry and mass properties of the three links (DH table of section 2 of
+/// the design brief).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LinkParams {
+    /// Height of joint 2 above the base (DH d of joint 1), m.
+    pub d1: f64,
+    /// Length of link 2 (DH a of joint 2), m.
+    pub a2: f64,
+    /// Length of link 3 (DH a of joint 3), m.
+    pub a3: f64,
+    /// Link masses, kg.
+    pub m: Vector3<f64>,
+    /// Distance of each centre of mass from its proximal joint along the
+    /// link (link 1: along z0), m.
+    pub lc: Vector3<f64>,
+    /// Principal inertias about the centre of mass, in DH frame i, kg m^2.
+    pub ixx: Vector3<f64>,
+    pub iyy: Vector3<f64>,
+    pub izz: Vector3<f64>,
+}
+
+/// Permanent-magnet DC motors and gears, one per joint (paper eqs. 2-5).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MotorParams {
+    /// Armature resistance R, ohm.
+    pub resistance: Vector3<f64>,
+    /// Armature inductance L, H.
+    pub inductance: Vector3<f64>,
+    /// Back-EMF constant Kb, V s/rad (motor side).
+    pub kb: Vector3<f64>,
+    /// Torque constant Km, N m/A (motor side). Equal to Kb in SI units for an
+    /// ideal machine; kept separate so that the two can be studied apart.
+    pub km: Vector3<f64>,
+    /// Rotor inertia Jm, kg m^2 (motor side).
+    pub jm: Vector3<f64>,
+    /// Rotor viscous damping Bm, N m s/rad (motor side).
+    pub bm: Vector3<f64>,
+    /// Gear ratio r < 1, with joint speed = r * motor speed.
+    pub gear: Vector3<f64>,
+}
+
+/// How the sign function of the Coulomb friction is handled.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum FrictionModel {
+    /// `Fc * tanh(qd / v_eps)`: smooth, so that an error-controlled
+    /// integrator stays efficient; its slope at rest is `Fc / v_eps`.
+    Tanh,
+    /// `Fc * clamp(qd / v_eps, -1, 1)`: exact Coulomb outside the band,
+    /// linear (viscous) inside it.
+    Saturated,
+}
+
+impl FrictionModel {
+    /// The FMI Integer code of the model (`friction_model` parameter).
+    pub fn code(self) -> i32 {
+        match self {
+            FrictionModel::Tanh => 1,
+            FrictionModel::Saturated => 2,
+        }
+    }
+    pub fn from_code(code: i32) -> Option<Self> {
+        match code {
+            1 => Some(FrictionModel::Tanh),
+            2 => Some(FrictionModel::Saturated),
+            _ => None,
+        }
+    }
+}
+
+/// Joint-side friction of paper eq. 37: `Fv qd + Fc sgn(qd)`, regularised.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FrictionParams {
+    /// Viscous coefficient, N m s/rad.
+    pub fv: Vector3<f64>,
+    /// Coulomb level, N m.
+    pub fc: Vector3<f64>,
+    pub model: FrictionModel,
+    /// Velocity scale of the regularisation, rad/s.
+    pub v_eps: f64,
+}
+
+/// Everything that defines the arm as a physical object.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ArmParams {
+    pub links: LinkParams,
+    pub motors: MotorParams,
+    pub friction: FrictionParams,
+    /// Gravitational acceleration along -z0, m/s^2.
+    pub g: f64,
+    /// Supply limit: the plant applies `sat(u, u_max)`, V.
+    pub u_max: f64,
+}
+
+/// A parameter set that cannot describe a physical arm. `name` is the FMI
+/// variable name of the offending parameter.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParamError {
+    pub name: String,
+    pub message: String,
+}
+
+impl fmt::Display for ParamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "parameter {}: {}", self.name, self.message)
+    }
+}
+
+impl std::error::Error for ParamError {}
+
+/// Small helpers so that every rule reads as one line below.
+fn err(name: impl Into<String>, message: impl Into<String>) -> ParamError {
+    ParamError {
+        name: name.into(),
+        message: message.into(),
+    }
+}
+
+pub(crate) fn positive(name: &str, v: f64) -> Result<(), ParamError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(err(name, format!("must be finite and > 0, got {v}")))
+    }
+}
+
+pub(crate) fn non_negative(name: &str, v: f64) -> Result<(), ParamError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(err(name, format!("must be finite and >= 0, got {v}")))
+    }
+}
+
+pub(crate) fn finite(name: &str, v: f64) -> Result<(), ParamError> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(err(name, format!("must be finite, got {v}")))
+    }
+}
+
+/// Applies `rule` to each joint's value, naming it `base[i]` (1-based).
+pub(crate) fn each(
+    base: &str,
+    v: &Vector3<f64>,
+    rule: fn(&str, f64) -> Result<(), ParamError>,
+) -> Result<(), ParamError> {
+    for (i, x) in v.iter().enumerate() {
+        rule(&format!("{base}[{}]", i + 1), *x)?;
+    }
+    Ok(())
+}
+
+impl ArmParams {
+    /// The default arm of the design brief (section 2): the paper's motors
+    /// (Table 2 read in SI units, Km = Kb) and friction (eq. 37), and chosen
+    /// links: 0.5 m, (3, 3, 2) kg solid cylinders of radius 0.05 m.
+    pub fn paper_default() -> Self {
+        let j = |v: f64| Vector3::repeat(v);
+        ArmParams {
+            links: LinkParams {
+                d1: 0.5,
+                a2: 0.5,
+                a3: 0.5,
+                m: Vector3::new(3.0, 3.0, 2.0),
+                lc: Vector3::new(0.25, 0.25, 0.25),
+                ixx: Vector3::new(0.064375, 0.00375, 0.0025),
+                iyy: Vector3::new(0.00375, 0.064375, 0.0429167),
+                izz: Vector3::new(0.064375, 0.064375, 0.0429167),
+            },
+            motors: MotorParams {
+                resistance: j(2.03),
+                inductance: j(0.003),
+                kb: j(0.35),
+                km: j(0.35),
+                jm: j(6e-5),
+                bm: j(0.002),
+                gear: j(0.05),
+            },
+            friction: FrictionParams {
+                fv: Vector3::new(2.0, 4.0, 4.0),
+                fc: Vector3::new(8.0, 16.0, 8.0),
+                model: FrictionModel::Tanh,
+                v_eps: 1e-2,
+            },
+            g: 9.81,
+            u_max: 40.0,
+        }
+    }
+
+    /// Refuses a set that no physical arm has, naming the first offending
+    /// parameter.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let l = &self.links;
+        positive("d1", l.d1)?;
+        positive("a2", l.a2)?;
+        positive("a3", l.a3)?;
+        each("m", &l.m, positive)?;
+        each("lc", &l.lc, finite)?;
+        each("Ixx", &l.ixx, non_negative)?;
+        each("Iyy", &l.iyy, non_negative)?;
+        each("Izz", &l.izz, non_negative)?;
+        for i in 0..3 {
+            let (a, b, c) = (l.ixx[i], l.iyy[i], l.izz[i]);
+            // Principal moments of a real body satisfy the triangle
+            // inequality (each is a sum of two second moments of mass).
+            let slack = 1e-12 * (a + b + c);
+            if a + b < c - slack || b + c < a - slack || a + c < b - slack {
+                return Err(err(
+                    format!("Ixx[{0}], Iyy[{0}], Izz[{0}]", i + 1),
+                    format!(
+                        "principal inertias ({a}, {b}, {c}) break the triangle inequality \
+                         (each must be at most the sum of the other two)"
+                    ),
+                ));
+            }
+        }
+        let m = &self.motors;
+        each("R", &m.resistance, positive)?;
+        each("L", &m.inductance, positive)?;
+        each("Kb", &m.kb, positive)?;
+        each("Km", &m.km, positive)?;
+        each("Jm", &m.jm, non_negative)?;
+        each("Bm", &m.bm, non_negative)?;
+        each("r", &m.gear, positive)?;
+        let f = &self.friction;
+        each("Fv", &f.fv, non_negative)?;
+        each("Fc", &f.fc, non_negative)?;
+        positive("v_eps", f.v_eps)?;
+        non_negative("g", self.g)?;
+        positive("u_max", self.u_max)?;
+        Ok(())
+    }
+
+    /// Joint-side reflected rotor inertia `Jm / r^2`.
+    pub fn reflected_inertia(&self) -> Vector3<f64> {
+        self.motors
+            .jm
+            .component_div(&self.motors.gear.component_mul(&self.motors.gear))
+    }
+
+    /// Joint-side reflected rotor damping `Bm / r^2`.
+    pub fn reflected_damping(&self) -> Vector3<f64> {
+        self.motors
+            .bm
+            .component_div(&self.motors.gear.component_mul(&self.motors.gear))
+    }
+
+    /// Joint torque per ampere, `Km / r`.
+    pub fn torque_per_amp(&self) -> Vector3<f64> {
+        self.motors.km.component_div(&self.motors.gear)
+    }
+
+    /// Joint-side back-EMF per rad/s of joint speed, `Kb / r`.
+    pub fn emf_per_joint_speed(&self) -> Vector3<f64> {
+        self.motors.kb.component_div(&self.motors.gear)
+    }
+
+    /// Torque limit of the ideal current-controlled drive of torque mode:
+    /// the stall torque at the supply limit, `(Km / r) u_max / R`.
+    pub fn tau_max(&self) -> Vector3<f64> {
+        self.torque_per_amp()
+            .component_div(&self.motors.resistance)
+            .scale(self.u_max)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_is_valid_and_tau_max_matches_brief() {
+        let p = ArmParams::paper_default();
+        p.validate().unwrap();
+        // Brief: about 138 N m.
+        assert!((p.tau_max()[0] - 0.35 / 0.05 * 40.0 / 2.03).abs() < 1e-12);
+        assert!((p.tau_max()[0] - 137.93).abs() < 0.01);
+    }
+
+    #[test]
+    fn impossible_sets_are_refused_by_name() {
+        let cases: Vec<(&str, Box<dyn Fn(&mut ArmParams)>)> = vec![
+            ("m[2]", Box::new(|p| p.links.m[1] = 0.0)),
+            ("R[3]", Box::new(|p| p.motors.resistance[2] = -1.0)),
+            ("L[1]", Box::new(|p| p.motors.inductance[0] = 0.0)),
+            ("r[2]", Box::new(|p| p.motors.gear[1] = 0.0)),
+            ("Ixx[1]", Box::new(|p| p.links.ixx[0] = -1e-3)),
+            ("Jm[3]", Box::new(|p| p.motors.jm[2] = f64::NAN)),
+            (
+                "Ixx[2], Iyy[2], Izz[2]",
+                Box::new(|p| {
+                    p.links.ixx[1] = 1.0;
+                    p.links.iyy[1] = 0.1;
+                    p.links.izz[1] = 0.1;
+                }),
+            ),
+            ("a3", Box::new(|p| p.links.a3 = f64::INFINITY)),
+            ("u_max", Box::new(|p| p.u_max = 0.0)),
+        ];
+        for (name, mutate) in cases {
+            let mut p = ArmParams::paper_default();
+            mutate(&mut p);
+            let e = p.validate().unwrap_err();
+            assert_eq!(e.name, name, "{e}");
+            assert!(e.to_string().contains(name));
+        }
+    }
+}

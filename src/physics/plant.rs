@@ -1,0 +1,463 @@
+//! The electrically driven arm as a state-space model (paper eqs. 6-7) and
+//! its advance over a communication step with the inputs held.
+//!
+//! State `z = (q, qd, I)`. Voltage mode, per joint (gear ratio r, motor side
+//! quantities Jm, Bm, Km, Kb):
+//! ```text
+//! (D(q) + Jm/r^2) qdd = (Km/r) I - C qd - G - F(qd) - (Bm/r^2) qd
+//! L dI/dt = sat(u, u_max) + d_u + d_builtin(t) - R I - (Kb/r) qd
+//! ```
+//! Torque mode (an ideal current-controlled drive, for the baseline): the
+//! applied torque `sat(tau, tau_max) + d_tau + d_builtin(t)` replaces
+//! `(Km/r) I`, the electrical equation is not integrated, and the reported
+//! current is `I = r sat(tau) / Km`.
+
+use super::actuator::DisturbanceProfile;
+use super::integrator::{self, IntegrationError, IntegratorSettings, Method, StepStats};
+use super::kinematics::Geometry;
+use super::params::{self, ArmParams, ParamError};
+use nalgebra::{SVector, Vector3};
+
+/// How the controller drives the joints.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Actuation {
+    /// Motor voltages (the paper).
+    Voltage,
+    /// Joint torques through an ideal current drive (the baseline).
+    Torque,
+}
+
+impl Actuation {
+    /// FMI Integer code (`actuation` parameter): voltage = 1, torque = 2.
+    pub fn code(self) -> i32 {
+        match self {
+            Actuation::Voltage => 1,
+            Actuation::Torque => 2,
+        }
+    }
+    pub fn from_code(code: i32) -> Option<Self> {
+        match code {
+            1 => Some(Actuation::Voltage),
+            2 => Some(Actuation::Torque),
+            _ => None,
+        }
+    }
+}
+
+/// The 9-vector the integrator advances: (q, qd, I).
+pub type StateVector = SVector<f64, 9>;
+
+/// Joint positions, velocities and motor currents.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JointState {
+    pub q: Vector3<f64>,
+    pub qd: Vector3<f64>,
+    pub i: Vector3<f64>,
+}
+
+impl JointState {
+    pub fn to_vector(&self) -> StateVector {
+        let mut z = StateVector::zeros();
+        z.fixed_rows_mut::<3>(0).copy_from(&self.q);
+        z.fixed_rows_mut::<3>(3).copy_from(&self.qd);
+        z.fixed_rows_mut::<3>(6).copy_from(&self.i);
+        z
+    }
+    pub fn from_vector(z: &StateVector) -> Self {
+        JointState {
+            q: z.fixed_rows::<3>(0).into(),
+            qd: z.fixed_rows::<3>(3).into(),
+            i: z.fixed_rows::<3>(6).into(),
+        }
+    }
+}
+
+/// Everything that configures a plant. `Default` is the design brief's
+/// default arm at rest at q = 0; experiments set `initial`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlantConfig {
+    pub arm: ArmParams,
+    pub actuation: Actuation,
+    pub disturbance: DisturbanceProfile,
+    /// Peak of the built-in disturbance as a fraction of u_max (voltage
+    /// mode) or tau_max (torque mode).
+    pub dist_fraction: f64,
+    pub integrator: IntegratorSettings,
+    pub initial: JointState,
+}
+
+impl Default for PlantConfig {
+    fn default() -> Self {
+        PlantConfig {
+            arm: ArmParams::paper_default(),
+            actuation: Actuation::Voltage,
+            disturbance: DisturbanceProfile::SmoothPulses,
+            dist_fraction: 0.25,
+            integrator: IntegratorSettings {
+                method: Method::Dopri45 {
+                    rtol: 1e-8,
+                    atol: 1e-8,
+                },
+                h_max: 1e-3,
+                max_steps: 100_000,
+            },
+            initial: JointState {
+                q: Vector3::zeros(),
+                qd: Vector3::zeros(),
+                i: Vector3::zeros(),
+            },
+        }
+    }
+}
+
+impl PlantConfig {
+    /// Refuses an impossible configuration, naming the parameter.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        self.arm.validate()?;
+        params::non_negative("dist_fraction", self.dist_fraction)?;
+        match self.integrator.method {
+            Method::Rk4 { substeps } => {
+                if substeps == 0 {
+                    return Err(ParamError {
+                        name: "rk4_substeps".into(),
+                        message: "must be at least 1".into(),
+                    });
+                }
+            }
+            Method::Dopri45 { rtol, atol } => {
+                params::positive("rtol", rtol)?;
+                params::positive("atol", atol)?;
+            }
+        }
+        params::positive("h_max", self.integrator.h_max)?;
+        if self.integrator.max_steps == 0 {
+            return Err(ParamError {
+                name: "max_steps".into(),
+                message: "must be at least 1".into(),
+            });
+        }
+        params::each("q0", &self.initial.q, params::finite)?;
+        params::each("qd0", &self.initial.qd, params::finite)?;
+        params::each("I0", &self.initial.i, params::finite)?;
+        Ok(())
+    }
+
+    pub fn geometry(&self) -> Geometry {
+        let l = &self.arm.links;
+        Geometry {
+            d1: l.d1,
+            a2: l.a2,
+            a3: l.a3,
+        }
+    }
+
+    /// Peak of the built-in disturbance in the active actuator channel.
+    pub fn disturbance_peak(&self) -> Vector3<f64> {
+        match self.actuation {
+            Actuation::Voltage => Vector3::repeat(self.dist_fraction * self.arm.u_max),
+            Actuation::Torque => self.arm.tau_max() * self.dist_fraction,
+        }
+    }
+
+    /// The built-in disturbance at time t, in V (voltage mode) or N m.
+    pub fn builtin_disturbance(&self, t: f64) -> Vector3<f64> {
+        self.disturbance
+            .shape(t)
+            .component_mul(&self.disturbance_peak())
+    }
+}
+
+/// The plant's inputs, held over a communication step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PlantInputs {
+    /// Motor voltage commands, V (voltage mode).
+    pub u: Vector3<f64>,
+    /// Joint torque commands, N m (torque mode).
+    pub tau: Vector3<f64>,
+    /// External voltage disturbance, V (voltage mode).
+    pub d_u: Vector3<f64>,
+    /// External torque disturbance, N m (torque mode).
+    pub d_tau: Vector3<f64>,
+}
+
+/// The derived constants of a validated configuration, computed once so
+/// that the right-hand side does no division it need not.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Derived {
+    reflected_inertia: Vector3<f64>,
+    reflected_damping: Vector3<f64>,
+    torque_per_amp: Vector3<f64>,
+    emf_per_speed: Vector3<f64>,
+    inv_inductance: Vector3<f64>,
+    tau_max: Vector3<f64>,
+}
+
+/// The power flows of the voltage-mode model at one instant, W. Stored
+/// energy changes at `electrical_in - resistive - rotor_damping - friction`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PowerFlows {
+    /// `u_applied . I`, the power the supply and disturbance deliver.
+    pub electrical_in: f64,
+    pub resistive: f64,
+    pub rotor_damping: f64,
+    pub friction: f64,
+}
+
+/// The plant: a validated configuration, its time and state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plant {
+    config: PlantConfig,
+    derived: Derived,
+    time: f64,
+    state: JointState,
+    /// The adaptive integrator's next step proposal (0 = none yet).
+    h_next: f64,
+}
+
+/// A snapshot of everything that evolves in a [`Plant`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlantSnapshot {
+    pub time: f64,
+    pub state: JointState,
+    pub h_next: f64,
+}
+
+impl Plant {
+    pub fn new(config: PlantConfig) -> Result<Self, ParamError> {
+        config.validate()?;
+        let a = &config.arm;
+        let derived = Derived {
+            reflected_inertia: a.reflected_inertia(),
+            reflected_damping: a.reflected_damping(),
+            torque_per_amp: a.torque_per_amp(),
+            emf_per_speed: a.emf_per_joint_speed(),
+            inv_inductance: a.motors.inductance.map(|l| 1.0 / l),
+            tau_max: a.tau_max(),
+        };
+        let state = config.initial;
+        Ok(Plant {
+            config,
+            derived,
+            time: 0.0,
+            state,
+            h_next: 0.0,
+        })
+    }
+
+    pub fn config(&self) -> &PlantConfig {
+        &self.config
+    }
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+    pub fn state(&self) -> &JointState {
+        &self.state
+    }
+
+    /// End-effector position of the current state.
+    pub fn position(&self) -> Vector3<f64> {
+        self.config.geometry().forward(&self.state.q)
+    }
+
+    pub fn snapshot(&self) -> PlantSnapshot {
+        PlantSnapshot {
+            time: self.time,
+            state: self.state,
+            h_next: self.h_next,
+        }
+    }
+
+    pub fn restore(&mut self, s: &PlantSnapshot) {
+        self.time = s.time;
+        self.state = s.state;
+        self.h_next = s.h_next;
+    }
+
+    /// Restarts at time `t0` from the configured initial state.
+    pub fn reset(&mut self, t0: f64) {
+        self.time = t0;
+        self.state = self.config.initial;
+        self.h_next = 0.0;
+    }
+
+    /// The applied actuator signal after saturation, with the disturbances:
+    /// volts in voltage mode, N m in torque mode.
+    pub fn applied_input(&self, t: f64, inputs: &PlantInputs) -> Vector3<f64> {
+        let builtin = self.config.builtin_disturbance(t);
+        match self.config.actuation {
+            Actuation::Voltage => {
+                let u_max = self.config.arm.u_max;
+                inputs.u.map(|v| v.clamp(-u_max, u_max)) + inputs.d_u + builtin
+            }
+            Actuation::Torque => self.saturated_torque(&inputs.tau) + inputs.d_tau + builtin,
+        }
+    }
+
+    fn saturated_torque(&self, tau: &Vector3<f64>) -> Vector3<f64> {
+        Vector3::from_fn(|i, _| tau[i].clamp(-self.derived.tau_max[i], self.derived.tau_max[i]))
+    }
+
+    /// The right-hand side dz/dt at time t, inputs held.
+    pub fn derivative(&self, t: f64, z: &StateVector, inputs: &PlantInputs) -> StateVector {
+        let s = JointState::from_vector(z);
+        let arm = &self.config.arm;
+        let d = &self.derived;
+        let terms = arm.links.rigid_body_terms(&s.q, &s.qd, arm.g);
+        let applied = self.applied_input(t, inputs);
+        let drive = match self.config.actuation {
+            Actuation::Voltage => d.torque_per_amp.component_mul(&s.i),
+            Actuation::Torque => applied,
+        };
+        let rhs = drive
+            - terms.coriolis * s.qd
+            - terms.gravity
+            - arm.friction.torque(&s.qd)
+            - d.reflected_damping.component_mul(&s.qd);
+        let mut m = terms.mass;
+        for k in 0..3 {
+            m[(k, k)] += d.reflected_inertia[k];
+        }
+        // D + Jm/r^2 is symmetric positive definite for a validated set.
+        let qdd = m
+            .cholesky()
+            .map_or(Vector3::repeat(f64::NAN), |c| c.solve(&rhs));
+        let di = match self.config.actuation {
+            Actuation::Voltage => (applied
+                - arm.motors.resistance.component_mul(&s.i)
+                - d.emf_per_speed.component_mul(&s.qd))
+            .component_mul(&d.inv_inductance),
+            Actuation::Torque => Vector3::zeros(),
+        };
+        let mut dz = StateVector::zeros();
+        dz.fixed_rows_mut::<3>(0).copy_from(&s.qd);
+        dz.fixed_rows_mut::<3>(3).copy_from(&qdd);
+        dz.fixed_rows_mut::<3>(6).copy_from(&di);
+        dz
+    }
+
+    /// Advances the plant by `h` with the inputs held. On error the state
+    /// and time are unchanged.
+    pub fn step(&mut self, inputs: &PlantInputs, h: f64) -> Result<StepStats, IntegrationError> {
+        let mut z = self.state.to_vector();
+        let mut h_next = self.h_next;
+        let stats = integrator::advance(
+            &self.config.integrator,
+            |t, z| self.derivative(t, z, inputs),
+            self.time,
+            h,
+            &mut z,
+            &mut h_next,
+        )?;
+        let mut state = JointState::from_vector(&z);
+        if self.config.actuation == Actuation::Torque {
+            // The ideal drive's current follows the saturated command.
+            state.i = self
+                .saturated_torque(&inputs.tau)
+                .component_div(&self.derived.torque_per_amp);
+        }
+        self.state = state;
+        self.h_next = h_next;
+        self.time += h;
+        Ok(stats)
+    }
+
+    /// Kinetic (links and reflected rotors), potential and magnetic energy
+    /// of the current state, J.
+    pub fn stored_energy(&self) -> f64 {
+        let arm = &self.config.arm;
+        let s = &self.state;
+        let (kinetic, potential) = arm.links.energies(&s.q, &s.qd, arm.g);
+        let rotors = 0.5
+            * self
+                .derived
+                .reflected_inertia
+                .component_mul(&s.qd.component_mul(&s.qd))
+                .sum();
+        let magnetic = 0.5
+            * arm
+                .motors
+                .inductance
+                .component_mul(&s.i.component_mul(&s.i))
+                .sum();
+        kinetic + potential + rotors + magnetic
+    }
+
+    /// Power flows of the voltage-mode model at the current state.
+    pub fn power_flows(&self, inputs: &PlantInputs) -> PowerFlows {
+        let arm = &self.config.arm;
+        let s = &self.state;
+        let applied = self.applied_input(self.time, inputs);
+        PowerFlows {
+            electrical_in: applied.dot(&s.i),
+            resistive: arm.motors.resistance.component_mul(&s.i).dot(&s.i),
+            rotor_damping: self
+                .derived
+                .reflected_damping
+                .component_mul(&s.qd)
+                .dot(&s.qd),
+            friction: arm.friction.torque(&s.qd).dot(&s.qd),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn at_rest_without_input_gravity_pulls_the_arm_down() {
+        let mut p = Plant::new(PlantConfig {
+            disturbance: DisturbanceProfile::None,
+            ..Default::default()
+        })
+        .unwrap();
+        for _ in 0..100 {
+            p.step(&PlantInputs::default(), 1e-3).unwrap();
+        }
+        // Joint 2 falls (q2 decreases); the motors short-circuited brake it.
+        assert!(p.state().q[1] < -1e-3, "{:?}", p.state());
+        assert!(p.state().q.iter().all(|v| v.is_finite()));
+        assert!((p.time() - 0.1).abs() < 1e-12);
+    }
+
+    #[test]
+    fn torque_mode_reports_the_drive_current() {
+        let mut p = Plant::new(PlantConfig {
+            actuation: Actuation::Torque,
+            disturbance: DisturbanceProfile::None,
+            ..Default::default()
+        })
+        .unwrap();
+        let inputs = PlantInputs {
+            tau: Vector3::new(1.0, 1000.0, -2.0),
+            ..Default::default()
+        };
+        p.step(&inputs, 1e-3).unwrap();
+        let tau_max = p.config().arm.tau_max();
+        let expected = Vector3::new(1.0, tau_max[1], -2.0) * (0.05 / 0.35);
+        assert!((p.state().i - expected).amax() < 1e-12);
+    }
+
+    #[test]
+    fn snapshot_restores_bit_identically() {
+        let mut p = Plant::new(PlantConfig::default()).unwrap();
+        let inputs = PlantInputs {
+            u: Vector3::new(5.0, 12.0, -3.0),
+            ..Default::default()
+        };
+        for _ in 0..50 {
+            p.step(&inputs, 1e-3).unwrap();
+        }
+        let snap = p.snapshot();
+        let mut a = p.clone();
+        for _ in 0..50 {
+            a.step(&inputs, 1e-3).unwrap();
+        }
+        p.reset(0.0);
+        p.restore(&snap);
+        for _ in 0..50 {
+            p.step(&inputs, 1e-3).unwrap();
+        }
+        assert_eq!(a.state(), p.state());
+    }
+}
