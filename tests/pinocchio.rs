@@ -1,0 +1,151 @@
+//! The closed-form rigid-body terms and kinematics of `afsmc::physics`
+//! against Pinocchio (the reference implementation of rigid-body dynamics):
+//! D (crba), C (computeCoriolisMatrix), G (computeGeneralizedGravity),
+//! inverse dynamics (rnea), end-effector position and translational
+//! Jacobian, on random states and several link parameter sets.
+//!
+//! Tolerance: |ours - pinocchio| <= 1e-12 * max(1, max |pinocchio entry|)
+//! per quantity. Both sides evaluate the same smooth expressions in double
+//! precision (different algorithms: closed form against recursive spatial
+//! algebra), so they may differ by rounding only, a few tens of ulps of the
+//! largest term (about 1e-14 measured); JSON carries floats exactly
+//! (shortest round-trip forms on both sides). Any modelling error (a wrong
+//! inertia axis, centre-of-mass offset or Coriolis factorisation) shows as
+//! an error of order of the term itself, many orders above this bound.
+
+mod common;
+
+use afsmc::physics::{ArmParams, Geometry, LinkParams};
+use common::{links_json, mat3, run_python, vec3, Lcg};
+use nalgebra::{Matrix3, Vector3};
+use serde_json::json;
+
+const STATES_PER_SET: usize = 60;
+const TOL: f64 = 1e-12;
+
+struct State {
+    q: Vector3<f64>,
+    qd: Vector3<f64>,
+    qdd: Vector3<f64>,
+}
+
+fn parameter_sets() -> Vec<(LinkParams, f64)> {
+    let mut rng = Lcg(20250601);
+    let mut sets = vec![(ArmParams::paper_default().links, 9.81)];
+    for _ in 0..4 {
+        sets.push((common::random_links(&mut rng), 9.81));
+    }
+    // Another gravity, so that g is not silently fixed somewhere.
+    sets.push((common::random_links(&mut rng), 3.7));
+    for (l, _) in &sets[1..] {
+        let mut p = ArmParams::paper_default();
+        p.links = l.clone();
+        p.validate().expect("random link set must be valid");
+        // The random sets must exercise lc != a/2 and unequal links.
+        assert!((l.lc[1] - l.a2 / 2.0).abs() > 1e-3 || (l.lc[2] - l.a3 / 2.0).abs() > 1e-3);
+    }
+    sets
+}
+
+fn states(rng: &mut Lcg) -> Vec<State> {
+    let pi = std::f64::consts::PI;
+    (0..STATES_PER_SET)
+        .map(|_| State {
+            q: rng.vec3(-pi, pi),
+            qd: rng.vec3(-3.0, 3.0),
+            qdd: rng.vec3(-10.0, 10.0),
+        })
+        .collect()
+}
+
+/// Largest error relative to the bound's scale; <= 1 passes.
+fn check(name: &str, set: usize, k: usize, ours: &[f64], theirs: &[f64], worst: &mut f64) {
+    let scale = theirs.iter().fold(1.0f64, |a, b| a.max(b.abs()));
+    let err = ours
+        .iter()
+        .zip(theirs)
+        .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+    *worst = worst.max(err / scale);
+    assert!(
+        err <= TOL * scale,
+        "{name}: set {set}, state {k}: error {err:e} > {TOL:e} * {scale}\n ours   {ours:?}\n pinocchio {theirs:?}"
+    );
+}
+
+#[test]
+fn rigid_body_terms_and_kinematics_match_pinocchio() {
+    let sets = parameter_sets();
+    let mut rng = Lcg(7);
+    let all_states: Vec<Vec<State>> = sets.iter().map(|_| states(&mut rng)).collect();
+    let request = json!({
+        "cases": sets.iter().zip(&all_states).map(|((l, g), st)| json!({
+            "links": links_json(l),
+            "g": g,
+            "states": st.iter().map(|s| json!({
+                "q": s.q.as_slice(), "qd": s.qd.as_slice(), "qdd": s.qdd.as_slice()
+            })).collect::<Vec<_>>(),
+        })).collect::<Vec<_>>(),
+    });
+    let answer = run_python("pin_reference.py", &request);
+    let mut worst = [0.0f64; 6];
+    for (set, ((links, g), st)) in sets.iter().zip(&all_states).enumerate() {
+        let geo = Geometry {
+            d1: links.d1,
+            a2: links.a2,
+            a3: links.a3,
+        };
+        for (k, s) in st.iter().enumerate() {
+            let r = &answer["cases"][set][k];
+            let t = links.rigid_body_terms(&s.q, &s.qd, *g);
+            let flat = |m: &Matrix3<f64>| m.transpose().as_slice().to_vec();
+            check(
+                "D",
+                set,
+                k,
+                &flat(&t.mass),
+                &flat(&mat3(&r["M"])),
+                &mut worst[0],
+            );
+            check(
+                "C",
+                set,
+                k,
+                &flat(&t.coriolis),
+                &flat(&mat3(&r["C"])),
+                &mut worst[1],
+            );
+            check(
+                "G",
+                set,
+                k,
+                t.gravity.as_slice(),
+                vec3(&r["G"]).as_slice(),
+                &mut worst[2],
+            );
+            let tau = links.inverse_dynamics(&s.q, &s.qd, &s.qdd, *g);
+            check(
+                "tau",
+                set,
+                k,
+                tau.as_slice(),
+                vec3(&r["tau"]).as_slice(),
+                &mut worst[3],
+            );
+            let x = geo.forward(&s.q);
+            check(
+                "FK",
+                set,
+                k,
+                x.as_slice(),
+                vec3(&r["x"]).as_slice(),
+                &mut worst[4],
+            );
+            let j = geo.jacobian(&s.q);
+            check("J", set, k, &flat(&j), &flat(&mat3(&r["J"])), &mut worst[5]);
+        }
+    }
+    eprintln!(
+        "pinocchio {}: worst relative errors D {:.1e} C {:.1e} G {:.1e} tau {:.1e} FK {:.1e} J {:.1e}",
+        answer["pinocchio"], worst[0], worst[1], worst[2], worst[3], worst[4], worst[5]
+    );
+}
