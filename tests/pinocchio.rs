@@ -86,7 +86,7 @@ fn rigid_body_terms_and_kinematics_match_pinocchio() {
             })).collect::<Vec<_>>(),
         })).collect::<Vec<_>>(),
     });
-    let answer = run_python("pin_reference.py", &request);
+    let answer = run_python("pin_reference.py", "dynamics", &request);
     let mut worst = [0.0f64; 6];
     for (set, ((links, g), st)) in sets.iter().zip(&all_states).enumerate() {
         let geo = Geometry {

@@ -1,0 +1,103 @@
+//! Open-loop runs of the Rust plant against a stiff reference solution of
+//! the same equations (tests/python/radau_reference.py: scipy Radau,
+//! Pinocchio for the mechanics) under voltage steps, staircase sinusoids
+//! with the built-in sinusoidal disturbance, a saturating chirp, the
+//! built-in pulses, and in torque mode. Same friction model and v_eps on
+//! both sides, so the differences are integration error.
+//!
+//! CI runs each case over its `ci_duration` window with the reference at
+//! rtol 1e-9, atol 1e-10 (the reference costs ~0.1 ms per evaluation in
+//! Python); examples/integrator_study.rs runs the full durations at rtol
+//! 1e-11 and shows that the reference changes by ~1e-13 rad between rtol
+//! 1e-10 and 1e-11.
+//!
+//! Bounds: at tight settings (DOPRI45 rtol = atol = 1e-12) the Rust run
+//! must agree within 1e-8 rad and 1e-7 A: both solvers are far below that,
+//! so only a difference in the equations can exceed it (a 1 % change of any
+//! one parameter shows as >= 1e-5). At the default settings q must meet
+//! issue 6's accuracy target, 1e-6 rad.
+
+mod common;
+
+use afsmc::physics::{IntegratorSettings, Method, PlantConfig};
+use common::{max_errors, open_loop_cases, run_python, OpenLoop};
+
+fn tight() -> IntegratorSettings {
+    IntegratorSettings {
+        method: Method::Dopri45 {
+            rtol: 1e-12,
+            atol: 1e-12,
+        },
+        h_max: 1e-3,
+        max_steps: 100_000,
+    }
+}
+
+fn ci_window(case: OpenLoop) -> OpenLoop {
+    OpenLoop {
+        duration: case.ci_duration,
+        ..case
+    }
+}
+
+#[test]
+fn open_loop_runs_match_the_radau_reference() {
+    let default = PlantConfig::default().integrator;
+    let cases: Vec<OpenLoop> = open_loop_cases().into_iter().map(ci_window).collect();
+    // The reference runs are independent processes: run them side by side.
+    let references: Vec<serde_json::Value> = std::thread::scope(|s| {
+        let handles: Vec<_> = cases
+            .iter()
+            .map(|c| {
+                s.spawn(move || {
+                    run_python(
+                        "radau_reference.py",
+                        &c.name.replace(' ', "_"),
+                        &c.reference_request(1e-9, 1e-10),
+                    )
+                })
+            })
+            .collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    let mut failures = Vec::new();
+    for (case, reference) in cases.iter().zip(&references) {
+        assert_eq!(reference["q"].as_array().unwrap().len(), case.segments());
+        let (run_default, ev_default) = case.run_plant(default, None);
+        let (run_tight, ev_tight) = case.run_plant(tight(), None);
+        let (qd, id) = max_errors(&run_default, reference);
+        let (qt, it) = max_errors(&run_tight, reference);
+        eprintln!(
+            "{:34} {:.1} s  default: |q| {qd:.2e} rad |I| {id:.2e} A ({ev_default} RHS) | tight: |q| {qt:.2e} |I| {it:.2e} ({ev_tight} RHS) | Radau nfev {}",
+            case.name, case.duration, reference["nfev"]
+        );
+        // NaN compares false: `!(x <= b)` also catches a diverged run.
+        if !(qt <= 1e-8 && it <= 1e-7) {
+            failures.push(format!("{}: tight q {qt:e}, I {it:e}", case.name));
+        }
+        if !(qd <= 1e-6) {
+            failures.push(format!("{}: default q {qd:e}", case.name));
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// The comparison must be able to fail: the same reference with one motor
+/// parameter changed by 1 % is far outside the tight bound.
+#[test]
+fn radau_comparison_detects_a_one_percent_parameter_change() {
+    let case = ci_window(open_loop_cases().remove(0));
+    let mut changed = OpenLoop {
+        config: case.config.clone(),
+        ..case
+    };
+    changed.config.arm.motors.kb[1] *= 1.01;
+    let reference = run_python(
+        "radau_reference.py",
+        "kb_changed",
+        &changed.reference_request(1e-9, 1e-10),
+    );
+    let (run, _) = case.run_plant(tight(), None);
+    let (q, i) = max_errors(&run, &reference);
+    assert!(q > 1e-5 && i > 1e-4, "q {q:e}, I {i:e}");
+}
