@@ -52,6 +52,8 @@ pub struct StepStats {
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum IntegrationError {
+    /// The communication step is not a finite positive number.
+    InvalidStepSize { t: f64, h: f64 },
     /// The adaptive method needed more than `max_steps` internal steps.
     TooManySteps { t: f64, max_steps: u32 },
     /// The step size fell below what the floating-point time can resolve.
@@ -63,6 +65,9 @@ pub enum IntegrationError {
 impl fmt::Display for IntegrationError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
+            IntegrationError::InvalidStepSize { t, h } => {
+                write!(f, "step size {h} s at t = {t} s must be finite and > 0")
+            }
             IntegrationError::TooManySteps { t, max_steps } => write!(
                 f,
                 "integrator needed more than {max_steps} internal steps at t = {t} s (stiff or diverging state)"
@@ -81,7 +86,9 @@ impl std::error::Error for IntegrationError {}
 
 /// Advances `x` from `t0` to `t0 + h` under `f(t, x)`. `h_next` is the
 /// adaptive method's proposal for its first internal step; it is updated for
-/// the next call. On error `x` is left unchanged.
+/// the next call. On error `x` is left unchanged; a step that
+/// is not finite and positive is refused (RK4 would integrate backwards and
+/// DOPRI45 would do nothing and report success).
 pub fn advance<const N: usize>(
     settings: &IntegratorSettings,
     f: impl Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
@@ -90,6 +97,9 @@ pub fn advance<const N: usize>(
     x: &mut SVector<f64, N>,
     h_next: &mut f64,
 ) -> Result<StepStats, IntegrationError> {
+    if !(h > 0.0 && h.is_finite()) {
+        return Err(IntegrationError::InvalidStepSize { t: t0, h });
+    }
     let result = match settings.method {
         Method::Rk4 { substeps } => rk4(&f, t0, h, *x, substeps.max(1)),
         Method::Dopri45 { rtol, atol } => dopri45(&f, settings, rtol, atol, t0, h, *x, h_next),

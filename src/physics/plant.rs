@@ -439,6 +439,32 @@ mod tests {
     }
 
     #[test]
+    fn non_positive_or_non_finite_step_is_refused_and_state_kept() {
+        for method in [
+            Method::Rk4 { substeps: 2 },
+            PlantConfig::default().integrator.method,
+        ] {
+            let mut config = PlantConfig::default();
+            config.integrator.method = method;
+            let mut p = Plant::new(config).unwrap();
+            let inputs = PlantInputs {
+                u: Vector3::new(5.0, 12.0, -3.0),
+                ..Default::default()
+            };
+            p.step(&inputs, 1e-3).unwrap();
+            let before = p.snapshot();
+            for h in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
+                let r = p.step(&inputs, h);
+                assert!(
+                    matches!(r, Err(IntegrationError::InvalidStepSize { .. })),
+                    "{method:?}, h = {h}: {r:?}"
+                );
+                assert_eq!(p.snapshot(), before, "{method:?}, h = {h}");
+            }
+        }
+    }
+
+    #[test]
     fn snapshot_restores_bit_identically() {
         let mut p = Plant::new(PlantConfig::default()).unwrap();
         let inputs = PlantInputs {
