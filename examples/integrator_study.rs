@@ -7,7 +7,9 @@
 //! each row measures integration error only).
 //!
 //! Run: `AFSMC_PYTHON=.venv/bin/python cargo run --release --example integrator_study`
-//! (add `-- quick` for the default friction only). References are cached in
+//! (add `-- quick` for the default friction only, `-- stiffness` for the
+//! stiffness table only, `-- sensitivity` for the model change of the
+//! friction regularisation only). References are cached in
 //! target/integrator_study/ keyed by the full request, so a rerun with the
 //! same cases costs only the Rust runs.
 
@@ -96,8 +98,121 @@ fn measure(
     (first, best)
 }
 
+/// Stiffness at rest: the largest |eigenvalue| of the RHS Jacobian (central
+/// differences) at qd = 0 over a grid of arm configurations, per v_eps; RK4
+/// is stable for h |lambda| < 2.78 on the negative real axis.
+fn stiffness_table(vs: &[f64]) {
+    use afsmc::physics::{JointState, Plant, PlantInputs};
+    use nalgebra::{SMatrix, Vector3};
+    println!(
+        "| v_eps (rad/s) | max abs eigenvalue at rest (1/s) | where (q) | RK4 stable h (ms) |"
+    );
+    println!("| --- | --- | --- | --- |");
+    for &v in vs {
+        let mut c = PlantConfig::default();
+        c.arm.friction.v_eps = v;
+        c.disturbance = afsmc::physics::DisturbanceProfile::None;
+        let plant = Plant::new(c).unwrap();
+        let inputs = PlantInputs::default();
+        let (mut worst, mut at) = (0.0f64, Vector3::zeros());
+        for a in 0..12 {
+            for b in 0..12 {
+                let q = Vector3::new(
+                    0.0,
+                    -1.5 + 3.0 * a as f64 / 11.0,
+                    -3.0 + 6.0 * b as f64 / 11.0,
+                );
+                let z = JointState {
+                    q,
+                    qd: Vector3::zeros(),
+                    i: Vector3::zeros(),
+                }
+                .to_vector();
+                let mut jac = SMatrix::<f64, 9, 9>::zeros();
+                for k in 0..9 {
+                    let e = 1e-7 * (1.0 + z[k].abs());
+                    let mut zp = z;
+                    let mut zm = z;
+                    zp[k] += e;
+                    zm[k] -= e;
+                    let col = (plant.derivative(0.0, &zp, &inputs)
+                        - plant.derivative(0.0, &zm, &inputs))
+                        / (2.0 * e);
+                    jac.set_column(k, &col);
+                }
+                let lam = jac
+                    .complex_eigenvalues()
+                    .iter()
+                    .fold(0.0f64, |m, l| m.max(l.norm()));
+                if lam > worst {
+                    worst = lam;
+                    at = q;
+                }
+            }
+        }
+        println!(
+            "| {v:.0e} | {worst:.3e} | ({:.2}, {:.2}, {:.2}) | {:.3} |",
+            at[0],
+            at[1],
+            at[2],
+            2.78 / worst * 1e3
+        );
+    }
+    println!();
+}
+
+/// What the regularisation does to the physics: the trajectories of the
+/// open-loop cases for each friction variant against the sharpest one
+/// (tanh, v_eps = 1e-3 rad/s), all at DOPRI45 tol 1e-10 (integration error
+/// ~1e-10 rad, see the main table), so the differences are model changes.
+fn sensitivity_table(variants: &[(FrictionModel, f64)]) {
+    let tight = settings(Method::Dopri45 {
+        rtol: 1e-10,
+        atol: 1e-10,
+    });
+    let cases = open_loop_cases();
+    let sharp: Vec<_> = cases
+        .iter()
+        .map(|c| c.run_plant(tight, Some((FrictionModel::Tanh, 1e-3))).0)
+        .collect();
+    println!(
+        "| friction | max abs q change vs tanh 1e-3 (rad) | max abs I change (A) | worst case |"
+    );
+    println!("| --- | --- | --- | --- |");
+    for &f in variants {
+        let (mut eq, mut ei, mut worst) = (0.0f64, 0.0f64, "");
+        for (c, s) in cases.iter().zip(&sharp) {
+            let run = c.run_plant(tight, Some(f)).0;
+            for (a, b) in run.iter().zip(s) {
+                let dq = (a.q - b.q).amax();
+                if dq > eq {
+                    eq = dq;
+                    worst = c.name;
+                }
+                ei = ei.max((a.i - b.i).amax());
+            }
+        }
+        println!("| {:?} {:.0e} | {eq:.2e} | {ei:.2e} | {worst} |", f.0, f.1);
+    }
+    println!();
+}
+
 fn main() {
     let quick = std::env::args().any(|a| a == "quick");
+    if std::env::args().any(|a| a == "sensitivity") {
+        let mut v: Vec<_> = [3e-3, 1e-2, 3e-2, 1e-1, 3e-1]
+            .iter()
+            .map(|&v| (FrictionModel::Tanh, v))
+            .collect();
+        v.push((FrictionModel::Saturated, 1e-2));
+        v.push((FrictionModel::Saturated, 1e-3));
+        sensitivity_table(&v);
+        return;
+    }
+    if std::env::args().any(|a| a == "stiffness") {
+        stiffness_table(&[1e-3, 3e-3, 1e-2, 3e-2, 1e-1, 3e-1]);
+        return;
+    }
     let methods = [
         Method::Rk4 { substeps: 1 },
         Method::Rk4 { substeps: 2 },
