@@ -71,11 +71,12 @@ fn open_loop_runs_match_the_radau_reference() {
             "{:34} {:.1} s  default: |q| {qd:.2e} rad |I| {id:.2e} A ({ev_default} RHS) | tight: |q| {qt:.2e} |I| {it:.2e} ({ev_tight} RHS) | Radau nfev {}",
             case.name, case.duration, reference["nfev"]
         );
-        // NaN compares false: `!(x <= b)` also catches a diverged run.
-        if !(qt <= 1e-8 && it <= 1e-7) {
+        // A diverged run gives NaN, which must fail too.
+        let within = |x: f64, b: f64| x.is_finite() && x <= b;
+        if !(within(qt, 1e-8) && within(it, 1e-7)) {
             failures.push(format!("{}: tight q {qt:e}, I {it:e}", case.name));
         }
-        if !(qd <= 1e-6) {
+        if !within(qd, 1e-6) {
             failures.push(format!("{}: default q {qd:e}", case.name));
         }
     }

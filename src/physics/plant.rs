@@ -192,8 +192,11 @@ struct Derived {
     tau_max: Vector3<f64>,
 }
 
-/// The power flows of the voltage-mode model at one instant, W. Stored
-/// energy changes at `electrical_in - resistive - rotor_damping - friction`.
+/// The power flows of the voltage-mode model at one instant, W. With
+/// Km = Kb (an ideal machine, the default) stored energy changes at
+/// `electrical_in - resistive - rotor_damping - friction`; with Km != Kb the
+/// motor model itself creates or destroys `(Km - Kb)/r I . qd`
+/// (tests/energy.rs checks both).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PowerFlows {
     /// `u_applied . I`, the power the supply and disturbance deliver.

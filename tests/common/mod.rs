@@ -214,10 +214,15 @@ impl OpenLoop {
     }
 }
 
-/// Largest |q| and |I| differences between a Rust run and a reference.
+/// Largest |q| and |I| differences between a Rust run and a reference
+/// (infinite if the run stopped being finite).
 pub fn max_errors(run: &[afsmc::physics::JointState], reference: &serde_json::Value) -> (f64, f64) {
     let (mut eq, mut ei) = (0.0f64, 0.0f64);
     for (k, s) in run.iter().enumerate() {
+        // f64::max and amax skip NaN: a diverged run must count as infinite.
+        if !s.to_vector().iter().all(|v| v.is_finite()) {
+            return (f64::INFINITY, f64::INFINITY);
+        }
         eq = eq.max((s.q - vec3(&reference["q"][k])).amax());
         ei = ei.max((s.i - vec3(&reference["i"][k])).amax());
     }
