@@ -1,8 +1,8 @@
 //! The closed-form rigid-body terms and kinematics of `afsmc::physics`
 //! against Pinocchio (the reference implementation of rigid-body dynamics):
 //! D (crba), C (computeCoriolisMatrix), G (computeGeneralizedGravity),
-//! inverse dynamics (rnea), end-effector position and translational
-//! Jacobian, on random states and several link parameter sets.
+//! inverse dynamics (rnea), end-effector position, translational Jacobian
+//! and end-effector acceleration `J qdd + Jdot qd` (checks `jacobian_dot`), on random states and several link parameter sets.
 //!
 //! Tolerance: |ours - pinocchio| <= 1e-12 * max(1, max |pinocchio entry|)
 //! per quantity. Both sides evaluate the same smooth expressions in double
@@ -87,7 +87,7 @@ fn rigid_body_terms_and_kinematics_match_pinocchio() {
         })).collect::<Vec<_>>(),
     });
     let answer = run_python("pin_reference.py", "dynamics", &request);
-    let mut worst = [0.0f64; 6];
+    let mut worst = [0.0f64; 7];
     for (set, ((links, g), st)) in sets.iter().zip(&all_states).enumerate() {
         let geo = Geometry {
             d1: links.d1,
@@ -142,10 +142,19 @@ fn rigid_body_terms_and_kinematics_match_pinocchio() {
             );
             let j = geo.jacobian(&s.q);
             check("J", set, k, &flat(&j), &flat(&mat3(&r["J"])), &mut worst[5]);
+            let xdd = j * s.qdd + geo.jacobian_dot(&s.q, &s.qd) * s.qd;
+            check(
+                "J qdd + Jdot qd",
+                set,
+                k,
+                xdd.as_slice(),
+                vec3(&r["xdd"]).as_slice(),
+                &mut worst[6],
+            );
         }
     }
     eprintln!(
-        "pinocchio {}: worst relative errors D {:.1e} C {:.1e} G {:.1e} tau {:.1e} FK {:.1e} J {:.1e}",
-        answer["pinocchio"], worst[0], worst[1], worst[2], worst[3], worst[4], worst[5]
+        "pinocchio {}: worst relative errors D {:.1e} C {:.1e} G {:.1e} tau {:.1e} FK {:.1e} J {:.1e} Xdd {:.1e}",
+        answer["pinocchio"], worst[0], worst[1], worst[2], worst[3], worst[4], worst[5], worst[6]
     );
 }

@@ -4,7 +4,8 @@ Reads JSON on stdin: {"cases": [{"links": {...}, "g": g, "states": [{"q", "qd",
 "qdd"}, ...]}, ...]} and writes JSON on stdout with, per state, M (crba,
 symmetrised), C (computeCoriolisMatrix), G (computeGeneralizedGravity), tau
 (rnea), the end-effector position and its translational Jacobian in the base
-frame (LOCAL_WORLD_ALIGNED). Matrices are lists of rows.
+frame (LOCAL_WORLD_ALIGNED) and its classical acceleration J qdd + Jdot qd.
+Matrices are lists of rows.
 """
 
 import json
@@ -35,6 +36,10 @@ def main():
             x = data.oMf[ee].translation.copy()
             pin.computeJointJacobians(model, data, q)
             jac = pin.getFrameJacobian(model, data, ee, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:3, :]
+            # Classical (LOCAL_WORLD_ALIGNED) acceleration of the end
+            # effector: J qdd + Jdot qd.
+            pin.forwardKinematics(model, data, q, qd, qdd)
+            xdd = pin.getFrameClassicalAcceleration(model, data, ee, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED).linear.copy()
             results.append(
                 {
                     "M": m.tolist(),
@@ -43,6 +48,7 @@ def main():
                     "tau": tau.tolist(),
                     "x": x.tolist(),
                     "J": jac.tolist(),
+                    "xdd": xdd.tolist(),
                 }
             )
         out.append(results)
