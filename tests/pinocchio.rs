@@ -2,7 +2,8 @@
 //! against Pinocchio (the reference implementation of rigid-body dynamics):
 //! D (crba), C (computeCoriolisMatrix), G (computeGeneralizedGravity),
 //! inverse dynamics (rnea), end-effector position, translational Jacobian
-//! and end-effector acceleration `J qdd + Jdot qd` (checks `jacobian_dot`), on random states and several link parameter sets.
+//! and end-effector acceleration `J qdd + Jdot qd` (checks `jacobian_dot`),
+//! on random states and several link parameter sets.
 //!
 //! Tolerance: |ours - pinocchio| <= 1e-12 * max(1, max |pinocchio entry|)
 //! per quantity. Both sides evaluate the same smooth expressions in double
