@@ -192,6 +192,29 @@ struct Derived {
     tau_max: Vector3<f64>,
 }
 
+/// Solves `(D + diag(j)) qdd = rhs`. D of this arm has no 1-2 or 1-3
+/// coupling (the base joint's axis is the link-1 axis; see dynamics.rs and
+/// the Pinocchio test), so the system splits into a scalar and a 2x2 block,
+/// about three times cheaper than a generic Cholesky. Both pivots are
+/// positive for a validated set; otherwise the result is NaN, which the
+/// integrator reports as `NotFinite`.
+fn solve_mass(mass: &nalgebra::Matrix3<f64>, j: &Vector3<f64>, rhs: &Vector3<f64>) -> Vector3<f64> {
+    let m11 = mass[(0, 0)] + j[0];
+    let m22 = mass[(1, 1)] + j[1];
+    let m33 = mass[(2, 2)] + j[2];
+    let m23 = mass[(1, 2)];
+    let det = m22 * m33 - m23 * m23;
+    if !(m11 > 0.0 && m22 > 0.0 && det > 0.0) {
+        return Vector3::repeat(f64::NAN);
+    }
+    let inv_det = 1.0 / det;
+    Vector3::new(
+        rhs[0] / m11,
+        (m33 * rhs[1] - m23 * rhs[2]) * inv_det,
+        (m22 * rhs[2] - m23 * rhs[1]) * inv_det,
+    )
+}
+
 /// The power flows of the voltage-mode model at one instant, W. With
 /// Km = Kb (an ideal machine, the default) stored energy changes at
 /// `electrical_in - resistive - rotor_damping - friction`; with Km != Kb the
@@ -316,14 +339,7 @@ impl Plant {
             - terms.gravity
             - arm.friction.torque(&s.qd)
             - d.reflected_damping.component_mul(&s.qd);
-        let mut m = terms.mass;
-        for k in 0..3 {
-            m[(k, k)] += d.reflected_inertia[k];
-        }
-        // D + Jm/r^2 is symmetric positive definite for a validated set.
-        let qdd = m
-            .cholesky()
-            .map_or(Vector3::repeat(f64::NAN), |c| c.solve(&rhs));
+        let qdd = solve_mass(&terms.mass, &d.reflected_inertia, &rhs);
         let di = match self.config.actuation {
             Actuation::Voltage => (applied
                 - arm.motors.resistance.component_mul(&s.i)
@@ -465,6 +481,34 @@ mod tests {
                 assert_eq!(p.snapshot(), before, "{method:?}, h = {h}");
             }
         }
+    }
+
+    #[test]
+    fn block_mass_solve_equals_a_full_solve() {
+        let arm = ArmParams::paper_default();
+        let j = arm.reflected_inertia();
+        let mut x = 0.37f64;
+        for _ in 0..200 {
+            // A cheap deterministic sweep of states and right-hand sides.
+            let mut next = || {
+                x = (x * 997.0 + 0.123).fract();
+                (x - 0.5) * 8.0
+            };
+            let q = Vector3::new(next(), next(), next());
+            let rhs = Vector3::new(next(), next(), next()) * 10.0;
+            let mut m = arm.links.rigid_body_terms(&q, &q, arm.g).mass;
+            let ours = solve_mass(&m, &j, &rhs);
+            for k in 0..3 {
+                m[(k, k)] += j[k];
+            }
+            let full = m.lu().solve(&rhs).unwrap();
+            assert!(
+                (ours - full).amax() <= 1e-12 * full.amax().max(1.0),
+                "{ours} vs {full}"
+            );
+        }
+        let singular = nalgebra::Matrix3::zeros();
+        assert!(solve_mass(&singular, &Vector3::zeros(), &Vector3::repeat(1.0))[0].is_nan());
     }
 
     #[test]
