@@ -197,6 +197,35 @@ fn sensitivity_table(variants: &[(FrictionModel, f64)]) {
     println!();
 }
 
+/// The open-loop comparison per case over the full durations: the default
+/// integrator and a tight one (DOPRI45 tol 1e-12) against Radau at rtol
+/// 1e-11.
+fn per_case_table(cases: &[OpenLoop], friction: (FrictionModel, f64)) {
+    let default = PlantConfig::default().integrator;
+    let tight = settings(Method::Dopri45 {
+        rtol: 1e-12,
+        atol: 1e-12,
+    });
+    println!("| case | duration (s) | default: q err (rad) | default: I err (A) | default RHS / step | tight: q err (rad) | tight: I err (A) | tight RHS / step |");
+    println!("| --- | --- | --- | --- | --- | --- | --- | --- |");
+    for c in cases {
+        let r = reference(c, friction, 1e-11, 1e-12);
+        let steps = (c.duration / common::COMM_STEP).round();
+        let (a, ea) = c.run_plant(default, Some(friction));
+        let (b, eb) = c.run_plant(tight, Some(friction));
+        let (qa, ia) = max_errors(&a, &r);
+        let (qb, ib) = max_errors(&b, &r);
+        println!(
+            "| {} | {} | {qa:.1e} | {ia:.1e} | {:.1} | {qb:.1e} | {ib:.1e} | {:.1} |",
+            c.name,
+            c.duration,
+            ea as f64 / steps,
+            eb as f64 / steps
+        );
+    }
+    println!();
+}
+
 fn main() {
     let quick = std::env::args().any(|a| a == "quick");
     if std::env::args().any(|a| a == "sensitivity") {
@@ -255,8 +284,9 @@ fn main() {
         frictions.push((FrictionModel::Saturated, 1e-2));
     }
     let cases = open_loop_cases();
-    println!("| friction | method | RHS / step | ns / step | max abs q err (rad) | max abs I err (A) | worst case (q) |");
-    println!("| --- | --- | --- | --- | --- | --- | --- |");
+    per_case_table(&cases, default_friction);
+    println!("| friction | method | RHS / step | ns / step | max abs q err (rad) | max abs I err (A) | q err, voltage cases | worst case (q) |");
+    println!("| --- | --- | --- | --- | --- | --- | --- | --- |");
     for &friction in &frictions {
         let refs: Vec<_> = cases
             .iter()
@@ -284,12 +314,13 @@ fn main() {
                 }
             }
             println!(
-                "| {:?} {:.0e} | Radau rtol 1e-10 vs 1e-11 | | | {eq:.1e} | {ei:.1e} | |",
+                "| {:?} {:.0e} | Radau rtol 1e-10 vs 1e-11 | | | {eq:.1e} | {ei:.1e} | | |",
                 friction.0, friction.1
             );
         }
         for m in &methods {
             let (mut eq, mut ei, mut worst) = (0.0f64, 0.0f64, "");
+            let mut eq_voltage = 0.0f64;
             let (mut evals, mut steps, mut ns_total) = (0u64, 0.0, 0.0);
             let mut failed = false;
             for (c, r) in cases.iter().zip(&refs) {
@@ -307,6 +338,9 @@ fn main() {
                 if q > eq {
                     worst = c.name;
                 }
+                if c.config.actuation == afsmc::physics::Actuation::Voltage {
+                    eq_voltage = eq_voltage.max(q);
+                }
                 eq = eq.max(q);
                 ei = ei.max(i);
                 evals += ev;
@@ -315,7 +349,7 @@ fn main() {
             }
             if failed {
                 println!(
-                    "| {:?} {:.0e} | {} | | | failed (diverged or step limit) | | |",
+                    "| {:?} {:.0e} | {} | | | failed (diverged or step limit) | | | |",
                     friction.0,
                     friction.1,
                     label(m)
@@ -323,7 +357,7 @@ fn main() {
                 continue;
             }
             println!(
-                "| {:?} {:.0e} | {} | {:.1} | {:.0} | {eq:.1e} | {ei:.1e} | {worst} |",
+                "| {:?} {:.0e} | {} | {:.1} | {:.0} | {eq:.1e} | {ei:.1e} | {eq_voltage:.1e} | {worst} |",
                 friction.0,
                 friction.1,
                 label(m),
