@@ -132,7 +132,9 @@ pub struct OpenLoop {
     /// The shorter window the CI test runs (the Python reference costs
     /// about 0.1 ms per RHS evaluation; the study runs `duration`).
     pub ci_duration: f64,
-    /// Input hold interval; a multiple of the 1 ms communication step.
+    /// Input hold interval; a multiple of the 1 ms communication step. The
+    /// runs are compared at the end of every hold interval, so it is short
+    /// (<= 20 ms) even where the input changes rarely.
     pub hold: f64,
     /// (command, external disturbance) at the start of each hold segment.
     pub input: fn(f64) -> (Vector3<f64>, Vector3<f64>),
@@ -258,7 +260,7 @@ pub fn open_loop_cases() -> Vec<OpenLoop> {
             t0: 0.0,
             duration: 2.0,
             ci_duration: 1.0,
-            hold: 0.25,
+            hold: 0.02,
             input: |t| {
                 let u = match (t / 0.5) as usize {
                     0 => Vector3::new(10.0, 25.0, -12.0),
@@ -306,7 +308,7 @@ pub fn open_loop_cases() -> Vec<OpenLoop> {
             t0: 2.4,
             duration: 1.8,
             ci_duration: 1.2,
-            hold: 0.1,
+            hold: 0.02,
             input: |t| {
                 (
                     Vector3::new(0.0, 12.0 + 4.0 * (t * 5.0).floor().rem_euclid(2.0), 4.0),
