@@ -7,6 +7,8 @@ export AFSMC_PYTHON="$PWD/.venv/bin/python"
 
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets --release -- -D warnings
+# The conformance tests load build/*.fmu.
+scripts/package.sh
 cargo nextest run --workspace --release --no-fail-fast
 
 if compgen -G "tests/python/test_*.py" >/dev/null; then

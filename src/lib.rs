@@ -3,5 +3,11 @@
 //! co-simulation components.
 //!
 //! - [`physics`]: the arm, its motors, friction and disturbances (no FMI).
+//! - [`fmi`]: the FMI 2.0 co-simulation export layer (knows nothing of arms).
+//! - [`fmus`]: the adapters between the two, one variable table per FMU.
+//! - [`package`]: builds the FMU archives (`afsmc package`).
 
+pub mod fmi;
+pub mod fmus;
+pub mod package;
 pub mod physics;

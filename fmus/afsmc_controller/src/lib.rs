@@ -1,0 +1,2 @@
+//! Placeholder until the controller adapter lands.
+#![allow(non_snake_case)]

@@ -1,0 +1,29 @@
+//! The FMI 2.0 Co-Simulation export layer. It knows nothing of arms: a model
+//! implements [`FmuModel`] (its variable table, initialization, step and
+//! state vector) and a cdylib invokes [`export_fmu!`](crate::export_fmu)
+//! once to export every `fmi2*` function of the common and co-simulation
+//! API for it. Design and choices: `docs/fmi.md`.
+//!
+//! - [`variables`], [`units`]: the variable table, one per FMU, that drives
+//!   get/set, the XML and the GUID;
+//! - [`state`]: the standard's table of allowed calls per state;
+//! - [`instance`]: the safe implementation of every call;
+//! - [`ffi`], [`export`]: the C boundary (all `unsafe` lives there);
+//! - [`logging`], [`snapshot`], [`uri`], [`xml`]: logger callback, FMU
+//!   state byte format, resource URI parsing, modelDescription.xml and GUID.
+
+pub mod ctypes;
+pub mod export;
+pub mod ffi;
+pub mod instance;
+pub mod logging;
+pub mod model;
+pub mod snapshot;
+pub mod state;
+pub mod units;
+pub mod uri;
+pub mod variables;
+pub mod xml;
+
+pub use model::{FmuModel, ModelError, ModelInfo};
+pub use variables::{indexed, Table, Values, Variable};

@@ -1,0 +1,88 @@
+//! The safe trait a model implements to become an FMU.
+
+use super::variables::{Table, Values};
+
+/// What the XML says about the FMU besides its variables.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelInfo {
+    pub model_identifier: &'static str,
+    pub model_name: &'static str,
+    pub description: &'static str,
+    pub author: &'static str,
+    pub version: &'static str,
+    /// DefaultExperiment: start, stop, step size.
+    pub default_experiment: (f64, f64, f64),
+    /// Text of documentation/index.html inside the archive (the packager
+    /// adds the interface table generated from the variables).
+    pub documentation: &'static str,
+}
+
+/// A refusal by the model, naming the variable it concerns when there is one.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelError {
+    pub variable: Option<String>,
+    pub message: String,
+}
+
+impl ModelError {
+    pub fn new(message: impl Into<String>) -> Self {
+        ModelError {
+            variable: None,
+            message: message.into(),
+        }
+    }
+    pub fn on(variable: impl Into<String>, message: impl Into<String>) -> Self {
+        ModelError {
+            variable: Some(variable.into()),
+            message: message.into(),
+        }
+    }
+}
+
+impl std::fmt::Display for ModelError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match &self.variable {
+            Some(v) => write!(f, "{v}: {}", self.message),
+            None => f.write_str(&self.message),
+        }
+    }
+}
+
+impl From<crate::physics::ParamError> for ModelError {
+    fn from(e: crate::physics::ParamError) -> Self {
+        ModelError::on(e.name, e.message)
+    }
+}
+
+/// A co-simulation model: its variable table, how it starts, steps and
+/// saves its state. The FMI layer owns the variable values ([`Values`],
+/// indexed by value reference), checks every call against the standard and
+/// calls these methods only in states where they make sense.
+pub trait FmuModel: Sized + Send + 'static {
+    /// Length of the vector `save`/`load` use.
+    const STATE_LEN: usize;
+
+    fn info() -> ModelInfo;
+    /// The variables, in ScalarVariable order, with start values.
+    fn table() -> Table;
+
+    /// Initialization Mode: writes the outputs and calculated parameters
+    /// that follow from the current values at `t0`. Called before any get
+    /// after a set.
+    fn initial_outputs(values: &mut Values, t0: f64) -> Result<(), ModelError>;
+
+    /// End of initialization: validates the parameters as a whole and builds
+    /// the running model at `t0`, writing its outputs.
+    fn start(values: &mut Values, t0: f64) -> Result<Self, ModelError>;
+
+    /// One communication step [t, t + h] with the inputs in `values` held;
+    /// writes the outputs. Must not allocate. On error nothing need be
+    /// consistent: the instance goes to the error state.
+    fn do_step(&mut self, values: &mut Values, t: f64, h: f64) -> Result<(), ModelError>;
+
+    /// The model's evolving state, `STATE_LEN` values.
+    fn save(&self, out: &mut [f64]);
+    /// Restores a state written by `save` into a model built by `start`
+    /// from the same values.
+    fn load(&mut self, state: &[f64]) -> Result<(), ModelError>;
+}

@@ -1,0 +1,474 @@
+//! The variable table: one list per FMU that drives runtime get/set, the
+//! generated `modelDescription.xml` and the GUID.
+//!
+//! Value references are per base type and equal the variable's position
+//! among the variables of that type (Real vr k is `Values::real[k]`), so a
+//! lookup is an index check and nothing else.
+
+use super::units::Unit;
+
+/// FMI 2.0 `causality` (the subset these FMUs use).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    Input,
+    Output,
+    Local,
+}
+
+/// FMI 2.0 `variability`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Variability {
+    Constant,
+    Fixed,
+    Tunable,
+    Discrete,
+    Continuous,
+}
+
+/// FMI 2.0 `initial`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Initial {
+    Exact,
+    Approx,
+    Calculated,
+}
+
+/// Base type of a variable. Booleans and strings are not needed by these
+/// FMUs; their get/set functions answer "unknown value reference".
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    Real,
+    Integer,
+}
+
+impl Causality {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Causality::Parameter => "parameter",
+            Causality::CalculatedParameter => "calculatedParameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+            Causality::Local => "local",
+        }
+    }
+}
+
+impl Variability {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Variability::Constant => "constant",
+            Variability::Fixed => "fixed",
+            Variability::Tunable => "tunable",
+            Variability::Discrete => "discrete",
+            Variability::Continuous => "continuous",
+        }
+    }
+}
+
+impl Initial {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Initial::Exact => "exact",
+            Initial::Approx => "approx",
+            Initial::Calculated => "calculated",
+        }
+    }
+}
+
+/// One scalar variable. Integers keep their start/min/max in f64 too (every
+/// i32 is exact in an f64), which keeps one code path for both kinds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Variable {
+    pub name: String,
+    pub description: String,
+    pub kind: Kind,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub initial: Option<Initial>,
+    pub start: Option<f64>,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    pub nominal: Option<f64>,
+    pub unit: Option<&'static Unit>,
+    /// Index into `unit.display` of the display unit shown by tools.
+    pub display_unit: Option<&'static str>,
+    /// Names of the knowns an InitialUnknown depends on (`None`: the
+    /// variable is not an InitialUnknown).
+    pub initial_dependencies: Option<Vec<String>>,
+    /// Names of the knowns (inputs) an output depends on at communication
+    /// points; empty for every output here (no direct feed-through).
+    pub output_dependencies: Vec<String>,
+}
+
+impl Variable {
+    fn new(kind: Kind, name: impl Into<String>, description: impl Into<String>) -> Self {
+        Variable {
+            name: name.into(),
+            description: description.into(),
+            kind,
+            causality: Causality::Local,
+            variability: Variability::Continuous,
+            initial: None,
+            start: None,
+            min: None,
+            max: None,
+            nominal: None,
+            unit: None,
+            display_unit: None,
+            initial_dependencies: None,
+            output_dependencies: Vec::new(),
+        }
+    }
+
+    pub fn real(name: impl Into<String>, description: impl Into<String>) -> Self {
+        Self::new(Kind::Real, name, description)
+    }
+    pub fn integer(name: impl Into<String>, description: impl Into<String>) -> Self {
+        Self::new(Kind::Integer, name, description).discrete()
+    }
+
+    /// A fixed parameter with a start value (initial="exact").
+    pub fn parameter(mut self, start: f64) -> Self {
+        self.causality = Causality::Parameter;
+        if self.variability == Variability::Continuous || self.variability == Variability::Discrete
+        {
+            self.variability = Variability::Fixed;
+        }
+        self.initial = Some(Initial::Exact);
+        self.start = Some(start);
+        self
+    }
+    /// A calculated parameter (initial="calculated", no start), computed
+    /// from `deps` at the end of initialization.
+    pub fn calculated_parameter<S: Into<String>>(
+        mut self,
+        deps: impl IntoIterator<Item = S>,
+    ) -> Self {
+        self.causality = Causality::CalculatedParameter;
+        self.variability = Variability::Fixed;
+        self.initial = Some(Initial::Calculated);
+        self.start = None;
+        self.initial_dependencies = Some(deps.into_iter().map(Into::into).collect());
+        self
+    }
+    /// An input with a start value; inputs carry no `initial` (2_2).
+    pub fn input(mut self, start: f64) -> Self {
+        self.causality = Causality::Input;
+        self.initial = None;
+        self.start = Some(start);
+        self
+    }
+    /// An output, calculated in Initialization Mode from `init_deps`, with
+    /// no direct feed-through at communication points (DESIGN section 7).
+    pub fn output<S: Into<String>>(mut self, init_deps: impl IntoIterator<Item = S>) -> Self {
+        self.causality = Causality::Output;
+        self.initial = Some(Initial::Calculated);
+        self.start = None;
+        self.initial_dependencies = Some(init_deps.into_iter().map(Into::into).collect());
+        self
+    }
+    pub fn discrete(mut self) -> Self {
+        self.variability = Variability::Discrete;
+        self
+    }
+    pub fn tunable(mut self) -> Self {
+        self.variability = Variability::Tunable;
+        self
+    }
+    pub fn unit(mut self, unit: &'static Unit) -> Self {
+        self.unit = Some(unit);
+        self.display_unit = unit.display.first().map(|d| d.name);
+        self
+    }
+    pub fn min(mut self, v: f64) -> Self {
+        self.min = Some(v);
+        self
+    }
+    pub fn max(mut self, v: f64) -> Self {
+        self.max = Some(v);
+        self
+    }
+    pub fn nominal(mut self, v: f64) -> Self {
+        self.nominal = Some(v);
+        self
+    }
+    /// Whether `v` is a value this variable may hold: finite and inside
+    /// [min, max]. Returns the reason otherwise.
+    pub fn check(&self, v: f64) -> Result<(), String> {
+        if !v.is_finite() {
+            return Err(format!("{} = {v} is not finite", self.name));
+        }
+        if let Some(min) = self.min {
+            if v < min {
+                return Err(format!("{} = {v} is below its min {min}", self.name));
+            }
+        }
+        if let Some(max) = self.max {
+            if v > max {
+                return Err(format!("{} = {v} is above its max {max}", self.name));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The values of every variable of one instance, indexed by value reference.
+/// Allocated once at instantiation; nothing in a step resizes it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Values {
+    pub real: Vec<f64>,
+    pub int: Vec<i32>,
+}
+
+impl Values {
+    /// A fixed-size 3-vector out of three consecutive Reals.
+    pub fn vec3(&self, first: usize) -> nalgebra::Vector3<f64> {
+        nalgebra::Vector3::new(self.real[first], self.real[first + 1], self.real[first + 2])
+    }
+    pub fn set_vec3(&mut self, first: usize, v: &nalgebra::Vector3<f64>) {
+        self.real[first..first + 3].copy_from_slice(v.as_slice());
+    }
+}
+
+/// All variables of an FMU in ScalarVariable order (the XML's index order,
+/// 1-based there), with each variable's value reference.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Table {
+    pub variables: Vec<Variable>,
+    /// Position in `variables` of Real vr k.
+    pub reals: Vec<usize>,
+    /// Position in `variables` of Integer vr k.
+    pub ints: Vec<usize>,
+}
+
+impl Table {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Appends a variable and returns its value reference.
+    pub fn push(&mut self, v: Variable) -> usize {
+        let list = match v.kind {
+            Kind::Real => &mut self.reals,
+            Kind::Integer => &mut self.ints,
+        };
+        list.push(self.variables.len());
+        self.variables.push(v);
+        list.len() - 1
+    }
+
+    /// Appends a variable whose value reference the adapter fixed as a
+    /// constant; panics (at table construction, covered by unit tests) when
+    /// the constant and the table disagree.
+    pub fn push_at(&mut self, vr: usize, v: Variable) {
+        let name = v.name.clone();
+        let got = self.push(v);
+        assert_eq!(
+            got, vr,
+            "variable {name}: table order and value-reference constant disagree"
+        );
+    }
+
+    /// Three variables `base[1..3]` with value references `vr..vr+3`.
+    pub fn push3(&mut self, vr: usize, make: impl Fn(usize) -> Variable) {
+        for i in 0..3 {
+            self.push_at(vr + i, make(i));
+        }
+    }
+
+    pub fn real(&self, vr: usize) -> Option<&Variable> {
+        self.reals.get(vr).map(|&i| &self.variables[i])
+    }
+    pub fn int(&self, vr: usize) -> Option<&Variable> {
+        self.ints.get(vr).map(|&i| &self.variables[i])
+    }
+    pub fn by_name(&self, name: &str) -> Option<(usize, &Variable)> {
+        self.variables
+            .iter()
+            .enumerate()
+            .find(|(_, v)| v.name == name)
+    }
+
+    /// The start values (0 where a variable has none, such as calculated
+    /// outputs before initialization).
+    pub fn start_values(&self) -> Values {
+        Values {
+            real: self
+                .reals
+                .iter()
+                .map(|&i| self.variables[i].start.unwrap_or(0.0))
+                .collect(),
+            int: self
+                .ints
+                .iter()
+                .map(|&i| self.variables[i].start.unwrap_or(0.0) as i32)
+                .collect(),
+        }
+    }
+
+    /// Value references of the Real outputs, for the finite-output guard.
+    pub fn real_outputs(&self) -> Vec<usize> {
+        (0..self.reals.len())
+            .filter(|&vr| self.variables[self.reals[vr]].causality == Causality::Output)
+            .collect()
+    }
+
+    /// Checks the table against the rules of 2_2 that a table can break:
+    /// unique names, legal causality/variability/initial combinations,
+    /// start values where required and within min/max, dependencies that
+    /// name existing knowns. Returns every problem found.
+    pub fn lint(&self) -> Vec<String> {
+        let mut problems = Vec::new();
+        for (i, v) in self.variables.iter().enumerate() {
+            if self.variables[..i].iter().any(|w| w.name == v.name) {
+                problems.push(format!("{}: duplicate name", v.name));
+            }
+            use Causality as C;
+            use Variability as V;
+            // The legal combinations of 2_2 (causality x variability x
+            // initial) that these FMUs can use.
+            let legal = matches!(
+                (v.causality, v.variability, v.initial),
+                (C::Parameter, V::Fixed | V::Tunable, Some(Initial::Exact))
+                    | (
+                        C::CalculatedParameter,
+                        V::Fixed | V::Tunable,
+                        Some(Initial::Calculated | Initial::Approx)
+                    )
+                    | (C::Input, V::Continuous | V::Discrete, None)
+                    | (C::Output, V::Continuous | V::Discrete, Some(_))
+                    | (C::Output, V::Constant, Some(Initial::Exact))
+                    | (C::Local, _, Some(_))
+            );
+            if !legal {
+                problems.push(format!(
+                    "{}: illegal combination causality={} variability={} initial={:?}",
+                    v.name,
+                    v.causality.as_str(),
+                    v.variability.as_str(),
+                    v.initial.map(Initial::as_str)
+                ));
+            }
+            let needs_start = matches!(v.causality, C::Parameter | C::Input)
+                || matches!(v.initial, Some(Initial::Exact | Initial::Approx));
+            let forbids_start = v.initial == Some(Initial::Calculated);
+            if needs_start && v.start.is_none() {
+                problems.push(format!("{}: needs a start value", v.name));
+            }
+            if forbids_start && v.start.is_some() {
+                problems.push(format!(
+                    "{}: calculated variable must not have a start value",
+                    v.name
+                ));
+            }
+            if let Some(s) = v.start {
+                if let Err(e) = v.check(s) {
+                    problems.push(format!("start value: {e}"));
+                }
+            }
+            if v.kind == Kind::Real && v.unit.is_none() && !v.description.contains("dimensionless")
+            {
+                problems.push(format!(
+                    "{}: Real without unit must say it is dimensionless",
+                    v.name
+                ));
+            }
+            let deps = v
+                .initial_dependencies
+                .iter()
+                .flatten()
+                .chain(v.output_dependencies.iter());
+            for d in deps {
+                match self.by_name(d) {
+                    None => problems.push(format!("{}: dependency {d} does not exist", v.name)),
+                    Some((_, k)) => {
+                        let known = k.causality == C::Input || k.initial == Some(Initial::Exact);
+                        if !known {
+                            problems.push(format!("{}: dependency {d} is not a known", v.name));
+                        }
+                    }
+                }
+            }
+            for d in &v.output_dependencies {
+                if self.by_name(d).map(|(_, k)| k.causality) != Some(C::Input) {
+                    problems.push(format!("{}: output dependency {d} is not an input", v.name));
+                }
+            }
+        }
+        problems
+    }
+}
+
+/// `base[i]` with the 1-based index of FMI's structured naming.
+pub fn indexed(base: &str, i: usize) -> String {
+    format!("{base}[{}]", i + 1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fmi::units;
+
+    #[test]
+    fn value_references_are_positions_per_type() {
+        let mut t = Table::new();
+        t.push_at(0, Variable::real("a", "dimensionless").parameter(1.0));
+        t.push_at(
+            0,
+            Variable::integer("n", "mode")
+                .parameter(2.0)
+                .min(1.0)
+                .max(2.0),
+        );
+        t.push3(1, |i| {
+            Variable::real(indexed("u", i), "voltage")
+                .unit(&units::VOLT)
+                .input(0.0)
+        });
+        assert_eq!(t.real(2).unwrap().name, "u[2]");
+        assert_eq!(t.int(0).unwrap().name, "n");
+        assert!(t.real(4).is_none());
+        assert_eq!(t.start_values().real, vec![1.0, 0.0, 0.0, 0.0]);
+        assert_eq!(t.start_values().int, vec![2]);
+        assert!(t.lint().is_empty(), "{:?}", t.lint());
+    }
+
+    #[test]
+    #[should_panic(expected = "disagree")]
+    fn a_wrong_vr_constant_is_caught() {
+        let mut t = Table::new();
+        t.push_at(1, Variable::real("a", "dimensionless").parameter(1.0));
+    }
+
+    #[test]
+    fn lint_finds_illegal_tables() {
+        let mut t = Table::new();
+        let mut v = Variable::real("x", "dimensionless").input(0.0);
+        v.initial = Some(Initial::Exact);
+        t.push(v);
+        t.push(Variable::real("x", "dimensionless").parameter(5.0).max(1.0));
+        t.push(Variable::real("y", "no unit").output(["nope"]));
+        let p = t.lint();
+        assert!(p.iter().any(|s| s.contains("illegal combination")), "{p:?}");
+        assert!(p.iter().any(|s| s.contains("duplicate")), "{p:?}");
+        assert!(p.iter().any(|s| s.contains("above its max")), "{p:?}");
+        assert!(p.iter().any(|s| s.contains("does not exist")), "{p:?}");
+        assert!(p.iter().any(|s| s.contains("dimensionless")), "{p:?}");
+    }
+
+    #[test]
+    fn check_refuses_nan_inf_and_range() {
+        let v = Variable::real("m[1]", "mass")
+            .unit(&units::KG)
+            .parameter(1.0)
+            .min(0.0)
+            .max(10.0);
+        assert!(v.check(5.0).is_ok());
+        for bad in [f64::NAN, f64::INFINITY, -1.0, 11.0] {
+            let e = v.check(bad).unwrap_err();
+            assert!(e.contains("m[1]"), "{e}");
+        }
+    }
+}

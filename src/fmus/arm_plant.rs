@@ -1,0 +1,638 @@
+//! ArmPlant: the adapter between the FMI layer and [`crate::physics`].
+//! The variable table below is the FMU's public interface (DESIGN section 6)
+//! and drives runtime get/set, modelDescription.xml and the GUID.
+//!
+//! Semantics: the plant integrates its ODE over [t, t + h] with the inputs
+//! held (zero-order hold). Its outputs are functions of the state only, so
+//! under `<Outputs>` they depend on no input (`dependencies=""`); in
+//! Initialization Mode they follow from the initial state and geometry
+//! parameters. In torque mode the current output is the ideal drive's
+//! `r sat(tau) / Km` after the first step and `I0` before it.
+
+use crate::fmi::units::*;
+use crate::fmi::{indexed, FmuModel, ModelError, ModelInfo, Table, Values, Variable};
+use crate::physics::{
+    Actuation, ArmParams, DisturbanceProfile, Elbow, FrictionModel, IntegratorSettings, JointState,
+    Method, Plant, PlantConfig, PlantInputs, PlantSnapshot,
+};
+use nalgebra::Vector3;
+
+// Real value references (the order of the table below).
+pub const U: usize = 0;
+pub const TAU: usize = 3;
+pub const D_U: usize = 6;
+pub const D_TAU: usize = 9;
+pub const X: usize = 12;
+pub const Q: usize = 15;
+pub const QD: usize = 18;
+pub const I: usize = 21;
+pub const D1: usize = 24;
+pub const A2: usize = 25;
+pub const A3: usize = 26;
+pub const M: usize = 27;
+pub const LC: usize = 30;
+pub const IXX: usize = 33;
+pub const IYY: usize = 36;
+pub const IZZ: usize = 39;
+pub const R: usize = 42;
+pub const L: usize = 45;
+pub const KB: usize = 48;
+pub const KM: usize = 51;
+pub const JM: usize = 54;
+pub const BM: usize = 57;
+pub const GEAR: usize = 60;
+pub const FV: usize = 63;
+pub const FC: usize = 66;
+pub const V_EPS: usize = 69;
+pub const G: usize = 70;
+pub const U_MAX: usize = 71;
+pub const Q0: usize = 72;
+pub const QD0: usize = 75;
+pub const I0: usize = 78;
+pub const DIST_FRACTION: usize = 81;
+pub const RTOL: usize = 82;
+pub const ATOL: usize = 83;
+pub const H_MAX: usize = 84;
+pub const TAU_MAX: usize = 85;
+pub const N_REAL: usize = 88;
+// Integer value references.
+pub const ACTUATION: usize = 0;
+pub const DIST_PROFILE: usize = 1;
+pub const FRICTION_MODEL: usize = 2;
+pub const INTEGRATOR: usize = 3;
+pub const RK4_SUBSTEPS: usize = 4;
+pub const MAX_STEPS: usize = 5;
+
+/// The design brief's default initial state: elbow-up inverse kinematics of
+/// the reference path's start Xd(0) = (0.7, 0, 0.3) m, plus
+/// (0.05, -0.05, 0.05) rad, so that the initial transient shows.
+pub fn default_q0() -> Vector3<f64> {
+    let arm = ArmParams::paper_default();
+    let geo = crate::physics::Geometry {
+        d1: arm.links.d1,
+        a2: arm.links.a2,
+        a3: arm.links.a3,
+    };
+    let q = geo
+        .inverse(&Vector3::new(0.7, 0.0, 0.3), Elbow::Up)
+        .expect("Xd(0) is inside the default arm's reach");
+    q + Vector3::new(0.05, -0.05, 0.05)
+}
+
+/// The running plant.
+pub struct ArmPlant {
+    plant: Plant,
+}
+
+fn real3(
+    t: &mut Table,
+    vr: usize,
+    base: &str,
+    desc: &str,
+    make: impl Fn(Variable, usize) -> Variable,
+) {
+    t.push3(vr, |i| {
+        make(
+            Variable::real(indexed(base, i), format!("{desc} {}", i + 1)),
+            i,
+        )
+    });
+}
+
+fn config_from(v: &Values) -> Result<PlantConfig, ModelError> {
+    let ints = &v.int;
+    let actuation = Actuation::from_code(ints[ACTUATION])
+        .ok_or_else(|| ModelError::on("actuation", "unknown code"))?;
+    let disturbance = DisturbanceProfile::from_code(ints[DIST_PROFILE])
+        .ok_or_else(|| ModelError::on("dist_profile", "unknown code"))?;
+    let friction_model = FrictionModel::from_code(ints[FRICTION_MODEL])
+        .ok_or_else(|| ModelError::on("friction_model", "unknown code"))?;
+    let method = match ints[INTEGRATOR] {
+        1 => Method::Rk4 {
+            substeps: u32::try_from(ints[RK4_SUBSTEPS]).unwrap_or(0),
+        },
+        2 => Method::Dopri45 {
+            rtol: v.real[RTOL],
+            atol: v.real[ATOL],
+        },
+        _ => return Err(ModelError::on("integrator", "unknown code")),
+    };
+    let mut arm = ArmParams::paper_default();
+    arm.links.d1 = v.real[D1];
+    arm.links.a2 = v.real[A2];
+    arm.links.a3 = v.real[A3];
+    arm.links.m = v.vec3(M);
+    arm.links.lc = v.vec3(LC);
+    arm.links.ixx = v.vec3(IXX);
+    arm.links.iyy = v.vec3(IYY);
+    arm.links.izz = v.vec3(IZZ);
+    arm.motors.resistance = v.vec3(R);
+    arm.motors.inductance = v.vec3(L);
+    arm.motors.kb = v.vec3(KB);
+    arm.motors.km = v.vec3(KM);
+    arm.motors.jm = v.vec3(JM);
+    arm.motors.bm = v.vec3(BM);
+    arm.motors.gear = v.vec3(GEAR);
+    arm.friction.fv = v.vec3(FV);
+    arm.friction.fc = v.vec3(FC);
+    arm.friction.model = friction_model;
+    arm.friction.v_eps = v.real[V_EPS];
+    arm.g = v.real[G];
+    arm.u_max = v.real[U_MAX];
+    Ok(PlantConfig {
+        arm,
+        actuation,
+        disturbance,
+        dist_fraction: v.real[DIST_FRACTION],
+        integrator: IntegratorSettings {
+            method,
+            h_max: v.real[H_MAX],
+            max_steps: u32::try_from(ints[MAX_STEPS]).unwrap_or(0),
+        },
+        initial: JointState {
+            q: v.vec3(Q0),
+            qd: v.vec3(QD0),
+            i: v.vec3(I0),
+        },
+    })
+}
+
+fn write_state(v: &mut Values, x: &Vector3<f64>, s: &JointState) {
+    v.set_vec3(X, x);
+    v.set_vec3(Q, &s.q);
+    v.set_vec3(QD, &s.qd);
+    v.set_vec3(I, &s.i);
+}
+
+impl FmuModel for ArmPlant {
+    const STATE_LEN: usize = 11;
+
+    fn info() -> ModelInfo {
+        ModelInfo {
+            model_identifier: "ArmPlant",
+            model_name: "ArmPlant",
+            description: "3-DOF articulated arm driven by three PMDC motors through gears, with friction and \
+                          external disturbance; voltage-driven (actuation = 1) or torque-driven (actuation = 2)",
+            author: "afsmc project",
+            version: env!("CARGO_PKG_VERSION"),
+            default_experiment: (0.0, 10.0, 1e-3),
+            documentation: "The plant of Wang (2025): rigid-body dynamics of a 3-DOF elbow arm (standard DH), \
+                            three permanent-magnet DC motors with gears, viscous and regularised Coulomb friction, \
+                            a built-in disturbance profile and external disturbance inputs.",
+        }
+    }
+
+    fn table() -> Table {
+        let d = ArmParams::paper_default();
+        let (l, mo, f) = (&d.links, &d.motors, &d.friction);
+        let q0 = default_q0();
+        let mut t = Table::new();
+        real3(
+            &mut t,
+            U,
+            "u",
+            "Motor voltage command (voltage mode; saturated at u_max by the plant), joint",
+            |v, _| v.unit(&VOLT).nominal(10.0).input(0.0),
+        );
+        real3(
+            &mut t,
+            TAU,
+            "tau",
+            "Joint torque command (torque mode; saturated at tau_max), joint",
+            |v, _| v.unit(&NEWTON_METRE).nominal(10.0).input(0.0),
+        );
+        real3(
+            &mut t,
+            D_U,
+            "d_u",
+            "External voltage disturbance added after saturation (voltage mode), motor",
+            |v, _| v.unit(&VOLT).input(0.0),
+        );
+        real3(
+            &mut t,
+            D_TAU,
+            "d_tau",
+            "External torque disturbance added after saturation (torque mode), joint",
+            |v, _| v.unit(&NEWTON_METRE).input(0.0),
+        );
+        let geo_deps = |i: usize| {
+            let mut v: Vec<String> = vec!["d1".into(), "a2".into(), "a3".into()];
+            v.extend((0..3).map(|k| indexed("q0", k)));
+            let _ = i;
+            v
+        };
+        real3(
+            &mut t,
+            X,
+            "X",
+            "End-effector position in the base frame, axis",
+            |v, i| v.unit(&METRE).nominal(0.5).output(geo_deps(i)),
+        );
+        real3(&mut t, Q, "q", "Joint position, joint", |v, i| {
+            v.unit(&RAD).output([indexed("q0", i)])
+        });
+        real3(&mut t, QD, "qd", "Joint velocity, joint", |v, i| {
+            v.unit(&RAD_PER_SECOND).output([indexed("qd0", i)])
+        });
+        real3(&mut t, I, "I", "Motor current, motor", |v, i| {
+            v.unit(&AMPERE).output([indexed("I0", i)])
+        });
+        t.push_at(
+            D1,
+            Variable::real("d1", "Link 1 offset along z0 (DH d1)")
+                .unit(&METRE)
+                .min(0.0)
+                .parameter(l.d1),
+        );
+        t.push_at(
+            A2,
+            Variable::real("a2", "Link 2 length (DH a2)")
+                .unit(&METRE)
+                .min(0.0)
+                .parameter(l.a2),
+        );
+        t.push_at(
+            A3,
+            Variable::real("a3", "Link 3 length (DH a3)")
+                .unit(&METRE)
+                .min(0.0)
+                .parameter(l.a3),
+        );
+        real3(&mut t, M, "m", "Mass of link", |v, i| {
+            v.unit(&KG).min(0.0).parameter(l.m[i])
+        });
+        real3(
+            &mut t,
+            LC,
+            "lc",
+            "Centre of mass distance from joint along the link, link",
+            |v, i| v.unit(&METRE).min(0.0).parameter(l.lc[i]),
+        );
+        real3(
+            &mut t,
+            IXX,
+            "Ixx",
+            "Principal inertia about x of DH frame at the centre of mass, link",
+            |v, i| v.unit(&KG_M2).min(0.0).parameter(l.ixx[i]),
+        );
+        real3(
+            &mut t,
+            IYY,
+            "Iyy",
+            "Principal inertia about y of DH frame at the centre of mass, link",
+            |v, i| v.unit(&KG_M2).min(0.0).parameter(l.iyy[i]),
+        );
+        real3(
+            &mut t,
+            IZZ,
+            "Izz",
+            "Principal inertia about z of DH frame at the centre of mass, link",
+            |v, i| v.unit(&KG_M2).min(0.0).parameter(l.izz[i]),
+        );
+        real3(&mut t, R, "R", "Armature resistance, motor", |v, i| {
+            v.unit(&OHM).min(0.0).parameter(mo.resistance[i])
+        });
+        real3(&mut t, L, "L", "Armature inductance, motor", |v, i| {
+            v.unit(&HENRY).min(0.0).parameter(mo.inductance[i])
+        });
+        real3(
+            &mut t,
+            KB,
+            "Kb",
+            "Back-EMF constant (motor side), motor",
+            |v, i| v.unit(&V_S_PER_RAD).min(0.0).parameter(mo.kb[i]),
+        );
+        real3(
+            &mut t,
+            KM,
+            "Km",
+            "Torque constant (motor side), motor",
+            |v, i| v.unit(&NM_PER_A).min(0.0).parameter(mo.km[i]),
+        );
+        real3(
+            &mut t,
+            JM,
+            "Jm",
+            "Rotor inertia (motor side), motor",
+            |v, i| v.unit(&KG_M2).min(0.0).parameter(mo.jm[i]),
+        );
+        real3(
+            &mut t,
+            BM,
+            "Bm",
+            "Rotor viscous damping (motor side), motor",
+            |v, i| v.unit(&NM_S_PER_RAD).min(0.0).parameter(mo.bm[i]),
+        );
+        real3(
+            &mut t,
+            GEAR,
+            "r",
+            "Gear ratio qd / thetad_m (dimensionless, 0 < r <= 1), joint",
+            |v, i| v.min(0.0).max(1.0).parameter(mo.gear[i]),
+        );
+        real3(
+            &mut t,
+            FV,
+            "Fv",
+            "Viscous friction coefficient (joint side), joint",
+            |v, i| v.unit(&NM_S_PER_RAD).min(0.0).parameter(f.fv[i]),
+        );
+        real3(
+            &mut t,
+            FC,
+            "Fc",
+            "Coulomb friction level (joint side), joint",
+            |v, i| v.unit(&NEWTON_METRE).min(0.0).parameter(f.fc[i]),
+        );
+        t.push_at(
+            V_EPS,
+            Variable::real(
+                "v_eps",
+                "Velocity scale of the regularised Coulomb sign function",
+            )
+            .unit(&RAD_PER_SECOND)
+            .min(0.0)
+            .parameter(f.v_eps),
+        );
+        t.push_at(
+            G,
+            Variable::real("g", "Gravity along -z0")
+                .unit(&METRE_PER_SECOND2)
+                .min(0.0)
+                .parameter(d.g),
+        );
+        t.push_at(
+            U_MAX,
+            Variable::real("u_max", "Supply limit: the plant applies sat(u, u_max)")
+                .unit(&VOLT)
+                .min(0.0)
+                .parameter(d.u_max),
+        );
+        real3(&mut t, Q0, "q0", "Initial joint position, joint", |v, i| {
+            v.unit(&RAD).parameter(q0[i])
+        });
+        real3(
+            &mut t,
+            QD0,
+            "qd0",
+            "Initial joint velocity, joint",
+            |v, _| v.unit(&RAD_PER_SECOND).parameter(0.0),
+        );
+        real3(&mut t, I0, "I0", "Initial motor current, motor", |v, _| {
+            v.unit(&AMPERE).parameter(0.0)
+        });
+        t.push_at(
+            DIST_FRACTION,
+            Variable::real(
+                "dist_fraction",
+                "Peak of the built-in disturbance as a fraction of u_max (voltage mode) or tau_max (torque mode), dimensionless",
+            )
+            .min(0.0)
+            .parameter(0.25),
+        );
+        t.push_at(
+            RTOL,
+            Variable::real("rtol", "Relative error tolerance of the Dormand-Prince integrator (integrator = 2), dimensionless")
+                .min(0.0)
+                .parameter(1e-8),
+        );
+        t.push_at(
+            ATOL,
+            Variable::real(
+                "atol",
+                "Absolute error tolerance of the Dormand-Prince integrator, in the units of each state (dimensionless number)",
+            )
+            .min(0.0)
+            .parameter(1e-8),
+        );
+        t.push_at(
+            H_MAX,
+            Variable::real("h_max", "Largest internal step of the adaptive integrator")
+                .unit(&SECOND)
+                .min(0.0)
+                .parameter(1e-3),
+        );
+        real3(
+            &mut t,
+            TAU_MAX,
+            "tau_max",
+            "Torque limit of the ideal drive of torque mode, (Km/r) u_max / R, joint",
+            |v, i| {
+                v.unit(&NEWTON_METRE).calculated_parameter([
+                    indexed("Km", i),
+                    indexed("r", i),
+                    indexed("R", i),
+                    "u_max".into(),
+                ])
+            },
+        );
+        t.push_at(
+            ACTUATION,
+            Variable::integer("actuation", "Actuation mode: 1 = motor voltages u (the paper), 2 = joint torques tau (baseline)")
+                .min(1.0)
+                .max(2.0)
+                .parameter(1.0),
+        );
+        t.push_at(
+            DIST_PROFILE,
+            Variable::integer(
+                "dist_profile",
+                "Built-in disturbance: 0 = none, 1 = smooth pulses (one joint at a time, from t = 2.5 s), 2 = 0.5 Hz sinusoid on every joint",
+            )
+            .min(0.0)
+            .max(2.0)
+            .parameter(1.0),
+        );
+        t.push_at(
+            FRICTION_MODEL,
+            Variable::integer(
+                "friction_model",
+                "Coulomb sign regularisation: 1 = Fc tanh(qd / v_eps), 2 = Fc clamp(qd / v_eps, -1, 1)",
+            )
+            .min(1.0)
+            .max(2.0)
+            .parameter(f.model.code() as f64),
+        );
+        t.push_at(
+            INTEGRATOR,
+            Variable::integer("integrator", "Integrator: 1 = RK4 with rk4_substeps fixed sub-steps, 2 = Dormand-Prince 5(4) with rtol, atol, h_max")
+                .min(1.0)
+                .max(2.0)
+                .parameter(2.0),
+        );
+        t.push_at(
+            RK4_SUBSTEPS,
+            Variable::integer(
+                "rk4_substeps",
+                "RK4 sub-steps per communication step (integrator = 1)",
+            )
+            .min(1.0)
+            .max(1e6)
+            .parameter(4.0),
+        );
+        t.push_at(
+            MAX_STEPS,
+            Variable::integer(
+                "max_steps",
+                "Most internal steps of the adaptive integrator per communication step",
+            )
+            .min(1.0)
+            .max(1e9)
+            .parameter(100_000.0),
+        );
+        t
+    }
+
+    fn initial_outputs(v: &mut Values, _t0: f64) -> Result<(), ModelError> {
+        let geo = crate::physics::Geometry {
+            d1: v.real[D1],
+            a2: v.real[A2],
+            a3: v.real[A3],
+        };
+        let s = JointState {
+            q: v.vec3(Q0),
+            qd: v.vec3(QD0),
+            i: v.vec3(I0),
+        };
+        write_state(v, &geo.forward(&s.q), &s);
+        let tau_max = Vector3::from_fn(|i, _| {
+            v.real[KM + i] / v.real[GEAR + i] * v.real[U_MAX] / v.real[R + i]
+        });
+        if let Some(i) = tau_max.iter().position(|x| !x.is_finite()) {
+            return Err(ModelError::on(
+                indexed("tau_max", i),
+                "is not finite: R and r must be > 0",
+            ));
+        }
+        v.set_vec3(TAU_MAX, &tau_max);
+        Ok(())
+    }
+
+    fn start(v: &mut Values, t0: f64) -> Result<Self, ModelError> {
+        let cfg = config_from(v)?;
+        let mut plant = Plant::new(cfg)?;
+        plant.reset(t0);
+        v.set_vec3(TAU_MAX, &plant.config().arm.tau_max());
+        write_state(v, &plant.position(), plant.state());
+        Ok(ArmPlant { plant })
+    }
+
+    fn do_step(&mut self, v: &mut Values, _t: f64, h: f64) -> Result<(), ModelError> {
+        let inputs = PlantInputs {
+            u: v.vec3(U),
+            tau: v.vec3(TAU),
+            d_u: v.vec3(D_U),
+            d_tau: v.vec3(D_TAU),
+        };
+        self.plant
+            .step(&inputs, h)
+            .map_err(|e| ModelError::new(e.to_string()))?;
+        let x = self.plant.position();
+        if !x.iter().all(|c| c.is_finite()) {
+            return Err(ModelError::on(
+                "X",
+                "end-effector position became non-finite",
+            ));
+        }
+        write_state(v, &x, self.plant.state());
+        Ok(())
+    }
+
+    fn save(&self, out: &mut [f64]) {
+        let s = self.plant.snapshot();
+        out[0] = s.time;
+        out[1..4].copy_from_slice(s.state.q.as_slice());
+        out[4..7].copy_from_slice(s.state.qd.as_slice());
+        out[7..10].copy_from_slice(s.state.i.as_slice());
+        out[10] = s.h_next;
+    }
+
+    fn load(&mut self, s: &[f64]) -> Result<(), ModelError> {
+        if s.len() != Self::STATE_LEN || !s.iter().all(|x| x.is_finite()) {
+            return Err(ModelError::new(
+                "plant state vector has the wrong length or is not finite",
+            ));
+        }
+        let v3 = |k: usize| Vector3::new(s[k], s[k + 1], s[k + 2]);
+        self.plant.restore(&PlantSnapshot {
+            time: s[0],
+            state: JointState {
+                q: v3(1),
+                qd: v3(4),
+                i: v3(7),
+            },
+            h_next: s[10],
+        });
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn table_is_legal_and_matches_the_constants() {
+        let t = ArmPlant::table();
+        assert!(t.lint().is_empty(), "{:#?}", t.lint());
+        assert_eq!(t.reals.len(), N_REAL);
+        assert_eq!(t.ints.len(), MAX_STEPS + 1);
+        for (vr, name) in [
+            (U, "u[1]"),
+            (X + 2, "X[3]"),
+            (I0 + 1, "I0[2]"),
+            (TAU_MAX, "tau_max[1]"),
+            (H_MAX, "h_max"),
+        ] {
+            assert_eq!(t.real(vr).unwrap().name, name);
+        }
+    }
+
+    #[test]
+    fn start_values_build_the_default_plant() {
+        let t = ArmPlant::table();
+        let mut v = t.start_values();
+        let cfg = config_from(&v).unwrap();
+        let mut want = PlantConfig::default();
+        want.initial.q = default_q0();
+        want.disturbance = DisturbanceProfile::SmoothPulses;
+        assert_eq!(cfg, want);
+        let m = ArmPlant::start(&mut v, 0.0).unwrap();
+        assert_eq!(v.vec3(Q), default_q0());
+        assert_eq!(v.vec3(X), m.plant.position());
+        assert!((v.real[TAU_MAX] - 137.93).abs() < 0.01);
+    }
+
+    #[test]
+    fn impossible_parameter_set_is_refused_by_name() {
+        let t = ArmPlant::table();
+        let mut v = t.start_values();
+        v.real[M + 1] = 0.0;
+        let e = ArmPlant::start(&mut v, 0.0).err().unwrap();
+        assert_eq!(e.variable.as_deref(), Some("m[2]"));
+    }
+
+    #[test]
+    fn step_matches_the_physics_directly() {
+        let t = ArmPlant::table();
+        let mut v = t.start_values();
+        let mut fmu = ArmPlant::start(&mut v, 0.0).unwrap();
+        let mut direct = Plant::new(config_from(&v).unwrap()).unwrap();
+        v.set_vec3(U, &Vector3::new(3.0, 10.0, -4.0));
+        let inputs = PlantInputs {
+            u: Vector3::new(3.0, 10.0, -4.0),
+            ..Default::default()
+        };
+        for k in 0..20 {
+            fmu.do_step(&mut v, k as f64 * 1e-3, 1e-3).unwrap();
+            direct.step(&inputs, 1e-3).unwrap();
+        }
+        assert_eq!(v.vec3(Q), direct.state().q);
+        assert_eq!(v.vec3(I), direct.state().i);
+        let mut s = vec![0.0; ArmPlant::STATE_LEN];
+        fmu.save(&mut s);
+        let mut other = ArmPlant::start(&mut t.start_values(), 0.0).unwrap();
+        other.load(&s).unwrap();
+        assert_eq!(other.plant.snapshot(), fmu.plant.snapshot());
+    }
+}
