@@ -291,7 +291,8 @@ mod tests {
 
     #[test]
     fn impossible_sets_are_refused_by_name() {
-        let cases: Vec<(&str, Box<dyn Fn(&mut ArmParams)>)> = vec![
+        type Mutation = Box<dyn Fn(&mut ArmParams)>;
+        let cases: Vec<(&str, Mutation)> = vec![
             ("m[2]", Box::new(|p| p.links.m[1] = 0.0)),
             ("R[3]", Box::new(|p| p.motors.resistance[2] = -1.0)),
             ("L[1]", Box::new(|p| p.motors.inductance[0] = 0.0)),

@@ -1,0 +1,652 @@
+//! The paper's controller: voltage-based, workspace, decentralised adaptive
+//! fuzzy sliding-mode control (design brief section 3; paper eqs. 11-29 with
+//! the signs re-derived there).
+//!
+//! Nominal task-space model `Xdot = G1 u - F1 + d`, `G1 = J^(q) r^ Kb^-1`,
+//! `F1 = G1 R^ I`. With `e = X - Xd` and the integral sliding surface
+//! `S = e + alpha .* int(e)` (eq. 23):
+//! ```text
+//! NominalFeedForward: u = R^ I + Kb^ r^-1 J^(q)^-1 (Xd_dot - alpha e - (P + mu) tanh(gamma S) - fhat)
+//!                     Sdot = (d - fhat) - (P + mu) tanh(gamma S),  theta_i' = +gamma1 S_i xi_i
+//! ModelFree (eq. 25): u =        Kb^ r^-1 J^(q)^-1 (Xd_dot - alpha e - (P + mu) tanh(gamma S) + fhat)
+//!                     Sdot = (fhat - F1 + d) - ...,                theta_i' = -gamma1 S_i xi_i
+//! ```
+//! `fhat_i = theta_i . xi(e_i, S_i)` per workspace axis i, with the fuzzy
+//! system of [`super::fuzzy`] (5 Gaussian sets on each of e_i and S_i, 25
+//! rules). In the model-free variant the fuzzy term has to stand in for
+//! `F1 = G1 R^ I`, which depends on I and q that (e_i, S_i) do not carry:
+//! there it is an adaptive bias scheduled on (e_i, S_i), and that is what it
+//! is called in the docs.
+//!
+//! The switching bound adapts as `P_i' = gamma2 |S_i|` ([`BoundLaw::Abs`],
+//! the paper) or `gamma2 S_i tanh(gamma S_i)` ([`BoundLaw::STanh`], which
+//! stops adapting inside the boundary layer). Because tanh never lets S
+//! reach zero, the adaptation is bounded ([`AdaptationBounding`]): always by
+//! the box `|theta| <= theta_max`, `0 <= P <= P_max`, plus a dead zone on
+//! |S_i| or sigma-modification if chosen. The command is clamped
+//! componentwise to `u_max` (as the plant's supply does); while any
+//! component is clamped, and `anti_windup` is on, the integral of e, theta
+//! and P are frozen (conditional integration): during saturation the loop
+//! is open and every integrator would only wind up.
+//!
+//! The inputs are the measured X, q, I (no velocity sensor); X is used for
+//! the error, q only for the Jacobian.
+
+use super::fuzzy::{FuzzyApproximator, FuzzySets};
+use super::trajectory::{RefSample, ReferenceParams};
+use super::{check_finite, check_step, ControlError};
+use crate::physics::params::{each, finite, non_negative, positive};
+use crate::physics::{Geometry, ParamError};
+use nalgebra::{SMatrix, SVector, Vector3};
+
+/// Fuzzy sets per input of each axis' approximator.
+pub const FUZZY_SETS: usize = 5;
+/// Rules per axis: `FUZZY_SETS^2` on the grid over (e_i, S_i).
+pub const FUZZY_RULES: usize = FUZZY_SETS * FUZZY_SETS;
+/// One axis' approximator.
+pub type AxisFuzzy = FuzzyApproximator<2, FUZZY_SETS, FUZZY_RULES>;
+/// The consequents of the three axes, column i for axis i.
+pub type Theta = SMatrix<f64, FUZZY_RULES, 3>;
+
+/// Where the fuzzy term enters (FMI Integer `variant`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Variant {
+    /// 1: current feed-forward through the nominal R^, fuzzy term for the
+    /// lumped uncertainty d (eqs. 19-24). The default.
+    NominalFeedForward,
+    /// 2: no R^ I feed-forward; the fuzzy term (an adaptive bias) replaces
+    /// F1 (eq. 25), with the adaptive law's sign flipped.
+    ModelFree,
+}
+
+impl Variant {
+    pub fn code(self) -> i32 {
+        match self {
+            Variant::NominalFeedForward => 1,
+            Variant::ModelFree => 2,
+        }
+    }
+    pub fn from_code(code: i32) -> Option<Self> {
+        match code {
+            1 => Some(Variant::NominalFeedForward),
+            2 => Some(Variant::ModelFree),
+            _ => None,
+        }
+    }
+}
+
+/// How adaptation is kept bounded (FMI Integer `adaptation`). The box
+/// (theta_max, P_max) applies in every mode.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AdaptationBounding {
+    /// 1: projection onto the box only.
+    Projection,
+    /// 2: no adaptation of axis i while `|S_i| < dead_zone`.
+    DeadZone,
+    /// 3: sigma-modification, `theta' = ... - sigma theta`,
+    /// `P' = ... - sigma (P - P0)`.
+    SigmaModification,
+}
+
+impl AdaptationBounding {
+    pub fn code(self) -> i32 {
+        match self {
+            AdaptationBounding::Projection => 1,
+            AdaptationBounding::DeadZone => 2,
+            AdaptationBounding::SigmaModification => 3,
+        }
+    }
+    pub fn from_code(code: i32) -> Option<Self> {
+        match code {
+            1 => Some(AdaptationBounding::Projection),
+            2 => Some(AdaptationBounding::DeadZone),
+            3 => Some(AdaptationBounding::SigmaModification),
+            _ => None,
+        }
+    }
+}
+
+/// Adaptive law of the switching bound P (FMI Integer `p_law`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BoundLaw {
+    /// 1: `P' = gamma2 |S|` (the paper's law).
+    Abs,
+    /// 2: `P' = gamma2 S tanh(gamma S)` (suits the tanh switching term).
+    STanh,
+}
+
+impl BoundLaw {
+    pub fn code(self) -> i32 {
+        match self {
+            BoundLaw::Abs => 1,
+            BoundLaw::STanh => 2,
+        }
+    }
+    pub fn from_code(code: i32) -> Option<Self> {
+        match code {
+            1 => Some(BoundLaw::Abs),
+            2 => Some(BoundLaw::STanh),
+            _ => None,
+        }
+    }
+}
+
+/// Parameters of the voltage AFSMC. Field docs give the FMI name. Index i
+/// is the workspace axis for alpha, mu, P0, P_max and the joint for the
+/// nominal motor values.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AfsmcParams {
+    /// `alpha[i]`, 1/s: integral weight of the sliding surface and the
+    /// proportional error gain.
+    pub alpha: Vector3<f64>,
+    /// `mu[i]`, m/s: fixed part of the switching gain.
+    pub mu: Vector3<f64>,
+    /// `gamma`, 1/m: slope of tanh(gamma S).
+    pub gamma: f64,
+    /// `gamma1`: fuzzy adaptation rate.
+    pub gamma1: f64,
+    /// `gamma2`, 1/s: switching-bound adaptation rate.
+    pub gamma2: f64,
+    /// `R_hat[i]`, ohm: nominal resistance of the current feed-forward.
+    pub r_hat: Vector3<f64>,
+    /// `Kb_hat[i]`, V s/rad: nominal back-EMF constant (motor side).
+    pub kb_hat: Vector3<f64>,
+    /// `r_hat[i]`: nominal gear ratio.
+    pub gear_hat: Vector3<f64>,
+    /// `d1_hat`, `a2_hat`, `a3_hat`, m: nominal geometry of the Jacobian.
+    pub d1_hat: f64,
+    pub a2_hat: f64,
+    pub a3_hat: f64,
+    /// `u_max`, V: command limit.
+    pub u_max: f64,
+    /// `P0[i]`, m/s: initial switching bound.
+    pub p0: Vector3<f64>,
+    /// `P_max[i]`, m/s: upper bound of P.
+    pub p_max: Vector3<f64>,
+    /// `theta_max`, m/s: bound of every fuzzy consequent.
+    pub theta_max: f64,
+    /// `variant`.
+    pub variant: Variant,
+    /// `adaptation`.
+    pub adaptation: AdaptationBounding,
+    /// `dead_zone`, m: the dead zone on |S_i| (mode DeadZone).
+    pub dead_zone: f64,
+    /// `sigma`, 1/s: leakage rate (mode SigmaModification).
+    pub sigma: f64,
+    /// `p_law`.
+    pub p_law: BoundLaw,
+    /// `fuzzy_span_e`, m: outermost centre of the sets on e_i.
+    pub fuzzy_span_e: f64,
+    /// `fuzzy_span_S`, m: outermost centre of the sets on S_i.
+    pub fuzzy_span_s: f64,
+    /// `anti_windup`: freeze the integrators while the command saturates.
+    pub anti_windup: bool,
+    /// `reference` and the trajectories' parameters.
+    pub reference: ReferenceParams,
+}
+
+impl Default for AfsmcParams {
+    /// The project default, chosen from the study in docs/control.md.
+    fn default() -> Self {
+        AfsmcParams {
+            alpha: Vector3::repeat(10.0),
+            mu: Vector3::repeat(0.1),
+            gamma: 100.0,
+            gamma1: 20.0,
+            gamma2: 1.0,
+            r_hat: Vector3::repeat(0.5 * 2.03),
+            kb_hat: Vector3::repeat(0.35),
+            gear_hat: Vector3::repeat(0.05),
+            d1_hat: 0.5,
+            a2_hat: 0.5,
+            a3_hat: 0.5,
+            u_max: 40.0,
+            p0: Vector3::zeros(),
+            p_max: Vector3::repeat(0.2),
+            theta_max: 2.0,
+            variant: Variant::NominalFeedForward,
+            adaptation: AdaptationBounding::Projection,
+            dead_zone: 1e-4,
+            sigma: 0.1,
+            p_law: BoundLaw::STanh,
+            fuzzy_span_e: 0.01,
+            fuzzy_span_s: 0.02,
+            anti_windup: true,
+            reference: ReferenceParams::default(),
+        }
+    }
+}
+
+impl AfsmcParams {
+    /// Refuses an unusable set, naming the first offending parameter.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        each("alpha", &self.alpha, non_negative)?;
+        each("mu", &self.mu, non_negative)?;
+        positive("gamma", self.gamma)?;
+        non_negative("gamma1", self.gamma1)?;
+        non_negative("gamma2", self.gamma2)?;
+        // R_hat = 0 is allowed: no current feed-forward.
+        each("R_hat", &self.r_hat, non_negative)?;
+        each("Kb_hat", &self.kb_hat, positive)?;
+        each("r_hat", &self.gear_hat, positive)?;
+        positive("d1_hat", self.d1_hat)?;
+        positive("a2_hat", self.a2_hat)?;
+        positive("a3_hat", self.a3_hat)?;
+        positive("u_max", self.u_max)?;
+        each("P_max", &self.p_max, non_negative)?;
+        each("P0", &self.p0, non_negative)?;
+        for i in 0..3 {
+            if self.p0[i] > self.p_max[i] {
+                return Err(ParamError {
+                    name: format!("P0[{}]", i + 1),
+                    message: format!(
+                        "must not exceed P_max[{}] = {}, got {}",
+                        i + 1,
+                        self.p_max[i],
+                        self.p0[i]
+                    ),
+                });
+            }
+        }
+        non_negative("theta_max", self.theta_max)?;
+        non_negative("dead_zone", self.dead_zone)?;
+        non_negative("sigma", self.sigma)?;
+        positive("fuzzy_span_e", self.fuzzy_span_e)?;
+        positive("fuzzy_span_S", self.fuzzy_span_s)?;
+        finite("u_max", self.u_max)?;
+        self.reference.validate()
+    }
+
+    pub fn geometry(&self) -> Geometry {
+        Geometry {
+            d1: self.d1_hat,
+            a2: self.a2_hat,
+            a3: self.a3_hat,
+        }
+    }
+
+    pub fn fuzzy_sets(&self) -> FuzzySets<2, FUZZY_SETS> {
+        FuzzySets::uniform([self.fuzzy_span_e, self.fuzzy_span_s])
+    }
+}
+
+/// Measured signals and the external reference, held at t.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct AfsmcInputs {
+    /// `X[i]`, m: measured end-effector position.
+    pub x: Vector3<f64>,
+    /// `q[i]`, rad: measured joint positions (for the Jacobian).
+    pub q: Vector3<f64>,
+    /// `I[i]`, A: measured motor currents.
+    pub i: Vector3<f64>,
+    /// `Xd_in[i]`, m (external reference only).
+    pub xd_in: Vector3<f64>,
+    /// `Xd_dot_in[i]`, m/s (external reference only).
+    pub xd_dot_in: Vector3<f64>,
+}
+
+/// The command for [t, t + h] and diagnostics.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct AfsmcOutputs {
+    /// `u[i]`, V: clamped motor voltages.
+    pub u: Vector3<f64>,
+    /// `Xd[i]`, m: the reference position at t.
+    pub xd: Vector3<f64>,
+    /// `e[i]`, m: X - Xd.
+    pub e: Vector3<f64>,
+    /// `S[i]`, m: sliding variable.
+    pub s: Vector3<f64>,
+    /// `P[i]`, m/s: current switching bound.
+    pub p: Vector3<f64>,
+    /// The fuzzy term fhat, m/s.
+    pub fhat: Vector3<f64>,
+    /// Whether any component of u was clamped to u_max.
+    pub saturated: bool,
+}
+
+/// Everything that evolves in an [`Afsmc`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AfsmcSnapshot {
+    /// Integral of e, m s.
+    pub int_e: Vector3<f64>,
+    /// Fuzzy consequents, column i for axis i, m/s.
+    pub theta: Theta,
+    /// Switching bounds, m/s.
+    pub p: Vector3<f64>,
+}
+
+/// The voltage AFSMC.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Afsmc {
+    params: AfsmcParams,
+    geometry: Geometry,
+    fuzzy: AxisFuzzy,
+    /// `Kb^ / r^`, V per joint rad/s.
+    emf_hat: Vector3<f64>,
+    state: AfsmcSnapshot,
+}
+
+/// What the command computation leaves for the integrator update.
+struct Evaluated {
+    out: AfsmcOutputs,
+    xi: Theta,
+}
+
+impl Afsmc {
+    pub fn new(params: AfsmcParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        let fuzzy = AxisFuzzy::new(params.fuzzy_sets()).map_err(|e| ParamError {
+            name: "fuzzy_span_e".into(),
+            message: e.to_string(),
+        })?;
+        Ok(Afsmc {
+            geometry: params.geometry(),
+            fuzzy,
+            emf_hat: params.kb_hat.component_div(&params.gear_hat),
+            state: AfsmcSnapshot {
+                int_e: Vector3::zeros(),
+                theta: Theta::zeros(),
+                p: params.p0,
+            },
+            params,
+        })
+    }
+
+    pub fn params(&self) -> &AfsmcParams {
+        &self.params
+    }
+
+    /// Back to the initial state (zero integral and consequents, P = P0).
+    pub fn reset(&mut self) {
+        self.state = AfsmcSnapshot {
+            int_e: Vector3::zeros(),
+            theta: Theta::zeros(),
+            p: self.params.p0,
+        };
+    }
+
+    pub fn snapshot(&self) -> AfsmcSnapshot {
+        self.state
+    }
+
+    pub fn restore(&mut self, s: &AfsmcSnapshot) {
+        self.state = *s;
+    }
+
+    /// The command for [t, t + h] from the inputs held at t, without
+    /// advancing the state.
+    pub fn output(&self, t: f64, inputs: &AfsmcInputs) -> Result<AfsmcOutputs, ControlError> {
+        if !t.is_finite() {
+            return Err(ControlError::BadTime { t, h: f64::NAN });
+        }
+        self.evaluate(t, inputs).map(|ev| ev.out)
+    }
+
+    /// Computes the command for [t, t + h], then advances the integral of
+    /// e, theta and P over h (explicit Euler). On error nothing changes.
+    pub fn step(
+        &mut self,
+        t: f64,
+        h: f64,
+        inputs: &AfsmcInputs,
+    ) -> Result<AfsmcOutputs, ControlError> {
+        check_step(t, h)?;
+        let ev = self.evaluate(t, inputs)?;
+        let out = ev.out;
+        if out.saturated && self.params.anti_windup {
+            return Ok(out);
+        }
+        let p = &self.params;
+        let st = &mut self.state;
+        st.int_e += out.e * h;
+        // Nominal: fhat estimates d, theta' = +gamma1 S xi. Model-free: fhat
+        // estimates F1 - d, so the sign flips.
+        let sign = match p.variant {
+            Variant::NominalFeedForward => 1.0,
+            Variant::ModelFree => -1.0,
+        };
+        for i in 0..3 {
+            let s = out.s[i];
+            if p.adaptation == AdaptationBounding::DeadZone && s.abs() < p.dead_zone {
+                continue;
+            }
+            let leak = if p.adaptation == AdaptationBounding::SigmaModification {
+                p.sigma
+            } else {
+                0.0
+            };
+            let mut col = st.theta.column_mut(i);
+            for r in 0..FUZZY_RULES {
+                let dtheta = sign * p.gamma1 * s * ev.xi[(r, i)] - leak * col[r];
+                col[r] = (col[r] + h * dtheta).clamp(-p.theta_max, p.theta_max);
+            }
+            let drive = match p.p_law {
+                BoundLaw::Abs => s.abs(),
+                BoundLaw::STanh => s * (p.gamma * s).tanh(),
+            };
+            let dp = p.gamma2 * drive - leak * (st.p[i] - p.p0[i]);
+            st.p[i] = (st.p[i] + h * dp).clamp(0.0, p.p_max[i]);
+        }
+        Ok(out)
+    }
+
+    fn evaluate(&self, t: f64, inputs: &AfsmcInputs) -> Result<Evaluated, ControlError> {
+        check_finite("X", &inputs.x)?;
+        check_finite("q", &inputs.q)?;
+        check_finite("I", &inputs.i)?;
+        let p = &self.params;
+        let external = RefSample {
+            x: inputs.xd_in,
+            v: inputs.xd_dot_in,
+            a: Vector3::zeros(),
+        };
+        if p.reference.kind == super::ReferenceKind::External {
+            check_finite("Xd_in", &inputs.xd_in)?;
+            check_finite("Xd_dot_in", &inputs.xd_dot_in)?;
+        }
+        let r = p.reference.sample(t, &external);
+        let st = &self.state;
+        let e = inputs.x - r.x;
+        let s = e + p.alpha.component_mul(&st.int_e);
+        let mut xi = Theta::zeros();
+        let mut fhat = Vector3::zeros();
+        for i in 0..3 {
+            let b: SVector<f64, FUZZY_RULES> = self.fuzzy.basis(&[e[i], s[i]]);
+            fhat[i] = st.theta.column(i).dot(&b);
+            xi.set_column(i, &b);
+        }
+        let switching = (st.p + p.mu).component_mul(&s.map(|v| (p.gamma * v).tanh()));
+        let mut v = r.v - p.alpha.component_mul(&e) - switching;
+        let feed_forward = match p.variant {
+            Variant::NominalFeedForward => {
+                v -= fhat;
+                p.r_hat.component_mul(&inputs.i)
+            }
+            Variant::ModelFree => {
+                v += fhat;
+                Vector3::zeros()
+            }
+        };
+        // Joint-velocity demand J^-1 v, then volts through Kb^/r^.
+        let w = self
+            .geometry
+            .solve_jacobian(&inputs.q, &v)
+            .map_err(ControlError::Singular)?;
+        let u_raw = feed_forward + self.emf_hat.component_mul(&w);
+        if !u_raw.iter().all(|x| x.is_finite()) {
+            return Err(ControlError::NonFiniteCommand);
+        }
+        let saturated = u_raw.iter().any(|x| x.abs() > p.u_max);
+        let u = u_raw.map(|x| x.clamp(-p.u_max, p.u_max));
+        Ok(Evaluated {
+            out: AfsmcOutputs {
+                u,
+                xd: r.x,
+                e,
+                s,
+                p: st.p,
+                fhat,
+                saturated,
+            },
+            xi,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::{Elbow, Geometry};
+
+    fn inputs_at(q: Vector3<f64>) -> AfsmcInputs {
+        let g = AfsmcParams::default().geometry();
+        AfsmcInputs {
+            x: g.forward(&q),
+            q,
+            i: Vector3::new(0.5, -1.0, 2.0),
+            ..Default::default()
+        }
+    }
+
+    fn q0() -> Vector3<f64> {
+        let g = Geometry {
+            d1: 0.5,
+            a2: 0.5,
+            a3: 0.5,
+        };
+        g.inverse(&Vector3::new(0.7, 0.0, 0.3), Elbow::Up).unwrap()
+    }
+
+    #[test]
+    fn on_the_reference_at_rest_the_command_is_feed_forward_plus_velocity() {
+        // At X = Xd(0), with zero state: e = 0, S = 0, fhat = 0, so
+        // u = R^ I + Kb^/r^ J^-1 Xd_dot exactly.
+        let c = Afsmc::new(AfsmcParams::default()).unwrap();
+        let inp = inputs_at(q0());
+        let out = c.output(0.0, &inp).unwrap();
+        assert!(out.e.amax() < 1e-12 && out.s.amax() < 1e-12);
+        let p = c.params();
+        let w = p
+            .geometry()
+            .solve_jacobian(&inp.q, &p.reference.path.sample(0.0).v)
+            .unwrap();
+        let expected = p.r_hat.component_mul(&inp.i) + w * (0.35 / 0.05);
+        assert!(
+            (out.u - expected).amax() < 1e-9,
+            "{} vs {}",
+            out.u,
+            expected
+        );
+    }
+
+    #[test]
+    fn error_drives_the_command_to_reduce_it() {
+        // X above the reference in z: the demanded workspace velocity has a
+        // negative z component, i.e. J (u - R^ I) r^/Kb^ points down.
+        let c = Afsmc::new(AfsmcParams::default()).unwrap();
+        let mut inp = inputs_at(q0());
+        inp.x[2] += 0.01;
+        let out = c.output(0.0, &inp).unwrap();
+        let p = c.params();
+        let w = (out.u - p.r_hat.component_mul(&inp.i)) * (0.05 / 0.35);
+        let xdot = p.geometry().jacobian(&inp.q) * w;
+        let xd_dot = p.reference.path.sample(0.0).v;
+        assert!(xdot[2] - xd_dot[2] < -0.1, "{xdot}");
+    }
+
+    #[test]
+    fn step_matches_output_then_advances_and_snapshot_restores() {
+        let mut c = Afsmc::new(AfsmcParams::default()).unwrap();
+        let mut inp = inputs_at(q0());
+        inp.x += Vector3::new(0.002, -0.001, 0.003);
+        let before = c.output(0.0, &inp).unwrap();
+        let stepped = c.step(0.0, 1e-3, &inp).unwrap();
+        assert_eq!(before, stepped);
+        assert!((c.snapshot().int_e - before.e * 1e-3).amax() < 1e-18);
+        let snap = c.snapshot();
+        let mut a = c;
+        let outs_a: Vec<_> = (1..50)
+            .map(|k| a.step(k as f64 * 1e-3, 1e-3, &inp).unwrap())
+            .collect();
+        c.reset();
+        assert_eq!(c.snapshot().int_e, Vector3::zeros());
+        c.restore(&snap);
+        let outs_c: Vec<_> = (1..50)
+            .map(|k| c.step(k as f64 * 1e-3, 1e-3, &inp).unwrap())
+            .collect();
+        assert_eq!(outs_a, outs_c);
+        assert_eq!(a.snapshot(), c.snapshot());
+    }
+
+    #[test]
+    fn adaptation_stays_in_its_box_and_saturation_freezes_it() {
+        let mut p = AfsmcParams {
+            gamma1: 1e6,
+            gamma2: 1e6,
+            ..Default::default()
+        };
+        p.u_max = 1e6;
+        let mut c = Afsmc::new(p).unwrap();
+        let mut inp = inputs_at(q0());
+        inp.x[0] += 0.05;
+        for k in 0..100 {
+            c.step(k as f64 * 1e-3, 1e-3, &inp).unwrap();
+        }
+        let s = c.snapshot();
+        assert!(s.theta.amax() <= p.theta_max);
+        assert!((s.p - p.p_max).amax() < 1e-15);
+        // With a small u_max the same error saturates and nothing moves.
+        let mut c = Afsmc::new(AfsmcParams::default()).unwrap();
+        inp.x[0] += 1.0;
+        let out = c.step(0.0, 1e-3, &inp).unwrap();
+        assert!(out.saturated && out.u.amax() <= 40.0);
+        assert_eq!(c.snapshot().int_e, Vector3::zeros());
+    }
+
+    #[test]
+    fn bad_inputs_and_parameters_are_named() {
+        let mut c = Afsmc::new(AfsmcParams::default()).unwrap();
+        let mut inp = inputs_at(q0());
+        inp.i[1] = f64::NAN;
+        let e = c.step(0.0, 1e-3, &inp).unwrap_err();
+        assert_eq!(e.to_string(), "input I[2] is not finite");
+        let mut inp = inputs_at(Vector3::new(0.0, 0.3, 0.0));
+        inp.x = Vector3::new(1.0, 0.0, 0.5);
+        assert!(matches!(
+            c.step(0.0, 1e-3, &inp),
+            Err(ControlError::Singular(_))
+        ));
+        assert!(c.step(0.0, 0.0, &inputs_at(q0())).is_err());
+        type Mutation = fn(&mut AfsmcParams);
+        let cases: [(&str, Mutation); 5] = [
+            ("alpha[2]", |p| p.alpha[1] = -1.0),
+            ("gamma1", |p| p.gamma1 = f64::NAN),
+            ("R_hat[3]", |p| p.r_hat[2] = -0.1),
+            ("P0[1]", |p| p.p0[0] = 1.0),
+            ("path_period", |p| p.reference.path.period = 0.0),
+        ];
+        for (name, f) in cases {
+            let mut p = AfsmcParams::default();
+            f(&mut p);
+            assert_eq!(Afsmc::new(p).unwrap_err().name, name);
+        }
+    }
+
+    #[test]
+    fn mode_codes_round_trip() {
+        for v in [Variant::NominalFeedForward, Variant::ModelFree] {
+            assert_eq!(Variant::from_code(v.code()), Some(v));
+        }
+        for b in [
+            AdaptationBounding::Projection,
+            AdaptationBounding::DeadZone,
+            AdaptationBounding::SigmaModification,
+        ] {
+            assert_eq!(AdaptationBounding::from_code(b.code()), Some(b));
+        }
+        for l in [BoundLaw::Abs, BoundLaw::STanh] {
+            assert_eq!(BoundLaw::from_code(l.code()), Some(l));
+        }
+        assert_eq!(Variant::from_code(3), None);
+    }
+}

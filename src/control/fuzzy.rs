@@ -1,0 +1,258 @@
+//! Singleton-consequent fuzzy approximator (paper eq. 24).
+//!
+//! `NI` inputs, `NS` Gaussian sets per input, `NR = NS^NI` rules on the full
+//! grid. Product inference and centre-average defuzzification give
+//! `f(z) = theta . xi(z)` with the normalised firing strengths
+//! `xi_r(z) = prod_k mu_{k, r_k}(z_k) / sum_r prod_k mu_{k, r_k}(z_k)`,
+//! `mu(z) = exp(-((z - c) / sigma)^2 / 2)`.
+//!
+//! Rust's stable const generics cannot compute `NS^NI`, so `NR` is a third
+//! parameter that [`FuzzyApproximator::new`] checks. The memberships are
+//! evaluated in log space relative to each input's best set, so `xi` stays
+//! well defined (never 0/0) for inputs far outside the centres: the nearest
+//! set then wins, as the limit of the exact formula does.
+
+use nalgebra::SVector;
+use std::fmt;
+
+/// Centres and widths (standard deviations) of the Gaussian sets, per input.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FuzzySets<const NI: usize, const NS: usize> {
+    pub centres: [[f64; NS]; NI],
+    pub widths: [[f64; NS]; NI],
+}
+
+impl<const NI: usize, const NS: usize> FuzzySets<NI, NS> {
+    /// `NS` sets spread evenly over `[-span_k, span_k]` for each input k,
+    /// each as wide (sigma) as the spacing of the centres, so that
+    /// neighbouring sets cross at `exp(-1/8)` and the surface is smooth.
+    pub fn uniform(span: [f64; NI]) -> Self {
+        let mut centres = [[0.0; NS]; NI];
+        let mut widths = [[0.0; NS]; NI];
+        for k in 0..NI {
+            let spacing = if NS > 1 {
+                2.0 * span[k] / (NS - 1) as f64
+            } else {
+                span[k]
+            };
+            for j in 0..NS {
+                centres[k][j] = if NS > 1 {
+                    -span[k] + spacing * j as f64
+                } else {
+                    0.0
+                };
+                widths[k][j] = spacing;
+            }
+        }
+        FuzzySets { centres, widths }
+    }
+}
+
+/// A fuzzy system that cannot be built.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FuzzyError {
+    /// `NR` is not `NS^NI`.
+    RuleCount { expected: usize, got: usize },
+    /// A centre is not finite or a width not finite and positive.
+    BadSet {
+        input: usize,
+        set: usize,
+        centre: f64,
+        width: f64,
+    },
+}
+
+impl fmt::Display for FuzzyError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            FuzzyError::RuleCount { expected, got } => {
+                write!(f, "fuzzy system needs {expected} rules, got {got}")
+            }
+            FuzzyError::BadSet {
+                input,
+                set,
+                centre,
+                width,
+            } => write!(
+                f,
+                "fuzzy set {set} of input {input}: centre {centre} must be finite, width {width} finite and > 0"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for FuzzyError {}
+
+/// The approximator's structure (the sets); the consequents `theta` are
+/// kept by the caller because they are adaptive state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FuzzyApproximator<const NI: usize, const NS: usize, const NR: usize> {
+    sets: FuzzySets<NI, NS>,
+    /// `1 / sigma^2`, precomputed.
+    inv_var: [[f64; NS]; NI],
+    /// Per input, the range outside which an input is clamped (1e3 widths
+    /// beyond the outermost centres): there the nearest set already takes
+    /// all the weight, and the clamp keeps `(z - c)^2` from overflowing.
+    z_range: [(f64, f64); NI],
+}
+
+impl<const NI: usize, const NS: usize, const NR: usize> FuzzyApproximator<NI, NS, NR> {
+    pub fn new(sets: FuzzySets<NI, NS>) -> Result<Self, FuzzyError> {
+        let expected = NS.checked_pow(NI as u32).unwrap_or(usize::MAX);
+        if expected != NR {
+            return Err(FuzzyError::RuleCount { expected, got: NR });
+        }
+        let mut inv_var = [[0.0; NS]; NI];
+        let mut z_range = [(f64::INFINITY, f64::NEG_INFINITY); NI];
+        for (k, (iv, range)) in inv_var.iter_mut().zip(z_range.iter_mut()).enumerate() {
+            for (j, ivj) in iv.iter_mut().enumerate() {
+                let (c, w) = (sets.centres[k][j], sets.widths[k][j]);
+                if !(c.is_finite() && w.is_finite() && w > 0.0) {
+                    return Err(FuzzyError::BadSet {
+                        input: k,
+                        set: j,
+                        centre: c,
+                        width: w,
+                    });
+                }
+                *ivj = 1.0 / (w * w);
+                range.0 = range.0.min(c - 1e3 * w);
+                range.1 = range.1.max(c + 1e3 * w);
+            }
+        }
+        Ok(FuzzyApproximator {
+            sets,
+            inv_var,
+            z_range,
+        })
+    }
+
+    pub fn sets(&self) -> &FuzzySets<NI, NS> {
+        &self.sets
+    }
+
+    /// Membership grades of input `k`, scaled so that the largest is 1 (the
+    /// common factor cancels in the normalisation). A NaN input gives NaN.
+    fn memberships(&self, k: usize, z: f64) -> [f64; NS] {
+        let z = z.clamp(self.z_range[k].0, self.z_range[k].1);
+        let mut log_mu = [0.0; NS];
+        let mut best = f64::NEG_INFINITY;
+        for (j, l) in log_mu.iter_mut().enumerate() {
+            let d = z - self.sets.centres[k][j];
+            *l = -0.5 * d * d * self.inv_var[k][j];
+            best = best.max(*l);
+        }
+        let mut mu = [0.0; NS];
+        for j in 0..NS {
+            mu[j] = (log_mu[j] - best).exp();
+        }
+        mu
+    }
+
+    /// The basis vector xi(z): normalised firing strengths of the `NR`
+    /// rules. Rule r uses set `(r / NS^k) % NS` of input k. Its entries are
+    /// in [0, 1] and sum to 1 for finite z.
+    pub fn basis(&self, z: &[f64; NI]) -> SVector<f64, NR> {
+        let mut mu = [[0.0; NS]; NI];
+        for k in 0..NI {
+            mu[k] = self.memberships(k, z[k]);
+        }
+        let mut xi = SVector::<f64, NR>::zeros();
+        let mut sum = 0.0;
+        for r in 0..NR {
+            let mut w = 1.0;
+            let mut idx = r;
+            for mu_k in mu.iter() {
+                w *= mu_k[idx % NS];
+                idx /= NS;
+            }
+            xi[r] = w;
+            sum += w;
+        }
+        // sum >= 1 for finite z: the rule made of each input's best set
+        // fires with strength 1.
+        xi / sum
+    }
+
+    /// `f(z) = theta . xi(z)`.
+    pub fn evaluate(&self, theta: &SVector<f64, NR>, z: &[f64; NI]) -> f64 {
+        theta.dot(&self.basis(z))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    type F2 = FuzzyApproximator<2, 5, 25>;
+
+    #[test]
+    fn rule_count_is_checked() {
+        let sets = FuzzySets::<2, 5>::uniform([1.0, 1.0]);
+        assert!(matches!(
+            FuzzyApproximator::<2, 5, 24>::new(sets),
+            Err(FuzzyError::RuleCount {
+                expected: 25,
+                got: 24
+            })
+        ));
+        let mut bad = sets;
+        bad.widths[1][3] = 0.0;
+        assert!(matches!(
+            F2::new(bad),
+            Err(FuzzyError::BadSet {
+                input: 1,
+                set: 3,
+                ..
+            })
+        ));
+    }
+
+    #[test]
+    fn basis_is_a_partition_of_unity_even_far_outside() {
+        let f = F2::new(FuzzySets::uniform([0.01, 0.1])).unwrap();
+        for z in [[0.0, 0.0], [0.003, -0.07], [5.0, -1e3], [-1e200, 1e200]] {
+            let xi = f.basis(&z);
+            assert!((xi.sum() - 1.0).abs() < 1e-12, "{z:?}");
+            assert!(xi.iter().all(|v| (0.0..=1.0).contains(v)));
+        }
+        // Far outside, the corner rule (last set of input 0, first of
+        // input 1) takes everything: index 4 + 0 * 5.
+        let xi = f.basis(&[5.0, -1e3]);
+        assert!((xi[4] - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn matches_the_direct_formula() {
+        let sets = FuzzySets::<2, 3> {
+            centres: [[-1.0, 0.0, 2.0], [0.5, 1.0, 1.5]],
+            widths: [[0.7, 1.1, 0.9], [0.2, 0.4, 0.3]],
+        };
+        let f = FuzzyApproximator::<2, 3, 9>::new(sets).unwrap();
+        let z = [0.3, 0.8];
+        let mu = |k: usize, j: usize| {
+            let d = (z[k] - sets.centres[k][j]) / sets.widths[k][j];
+            (-0.5 * d * d).exp()
+        };
+        let mut w = [0.0; 9];
+        for a in 0..3 {
+            for b in 0..3 {
+                w[a + 3 * b] = mu(0, a) * mu(1, b);
+            }
+        }
+        let total: f64 = w.iter().sum();
+        let xi = f.basis(&z);
+        for r in 0..9 {
+            assert!((xi[r] - w[r] / total).abs() < 1e-14, "rule {r}");
+        }
+        let theta = SVector::<f64, 9>::from_fn(|r, _| r as f64 - 4.0);
+        let direct: f64 = (0..9).map(|r| theta[r] * w[r] / total).sum();
+        assert!((f.evaluate(&theta, &z) - direct).abs() < 1e-14);
+    }
+
+    #[test]
+    fn nan_input_propagates() {
+        let f = F2::new(FuzzySets::uniform([1.0, 1.0])).unwrap();
+        assert!(f.basis(&[f64::NAN, 0.0]).iter().any(|v| v.is_nan()));
+    }
+}

@@ -1,0 +1,599 @@
+//! The paper's experiment (its section 5, reconstructed in the design brief
+//! section 5) as code: scenario definitions shared by everything that runs
+//! it (this module's closed-loop runner on the Rust plant, and later the FMU
+//! master), the runner, and the metrics.
+//!
+//! The runner is a Gauss-Seidel sampled-data loop (brief section 7): at each
+//! t_k the controller reads the plant's outputs at t_k, computes the command
+//! held over [t_k, t_k + h] and advances its integrators, then the plant
+//! integrates over the same interval. Optional perturbations (measurement
+//! noise, a one-step measurement delay) model what a real loop adds.
+
+use crate::control::{
+    Afsmc, AfsmcInputs, AfsmcParams, ReferenceParams, TorqueAfsmc, TorqueAfsmcInputs,
+    TorqueAfsmcParams,
+};
+use crate::physics::{
+    Actuation, ArmParams, DisturbanceProfile, Elbow, Geometry, IntegratorSettings, JointState,
+    KinematicsError, Method, Plant, PlantConfig, PlantInputs,
+};
+use nalgebra::Vector3;
+
+/// One run of the experiment: what the arm should do and what hits it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Scenario {
+    pub name: &'static str,
+    pub reference: ReferenceParams,
+    pub disturbance: DisturbanceProfile,
+    /// Peak of the built-in disturbance as a fraction of u_max (voltage) or
+    /// tau_max (torque). The paper: 25 %.
+    pub dist_fraction: f64,
+    /// Joint offset added to the IK solution of Xd(0), rad: the initial
+    /// transient of the paper's Figure 5.
+    pub initial_offset: Vector3<f64>,
+    /// IK branch of the initial configuration (and of the baseline's IK).
+    pub elbow: Elbow,
+    /// Simulated time, s.
+    pub duration: f64,
+    /// Control and communication period h, s.
+    pub control_period: f64,
+    /// Metrics are taken over t >= transient, s.
+    pub transient: f64,
+}
+
+impl Scenario {
+    /// The default experiment: the brief's path, raised-cosine pulses of
+    /// 25 % of the actuator limit, offset (0.05, -0.05, 0.05) rad, 10 s at
+    /// 1 ms, metrics after 2 s.
+    pub fn paper_default() -> Self {
+        Scenario {
+            name: "default (pulses)",
+            reference: ReferenceParams::default(),
+            disturbance: DisturbanceProfile::SmoothPulses,
+            dist_fraction: 0.25,
+            initial_offset: Vector3::new(0.05, -0.05, 0.05),
+            elbow: Elbow::Up,
+            duration: 10.0,
+            control_period: 1e-3,
+            transient: 2.0,
+        }
+    }
+
+    /// The harder disturbance: a 0.5 Hz sinusoid of 25 % on every joint.
+    pub fn harder() -> Self {
+        Scenario {
+            name: "harder (sinusoid)",
+            disturbance: DisturbanceProfile::Sinusoid,
+            ..Self::paper_default()
+        }
+    }
+
+    /// No disturbance: what the law does on the model's own uncertainty.
+    pub fn undisturbed() -> Self {
+        Scenario {
+            name: "undisturbed",
+            disturbance: DisturbanceProfile::None,
+            ..Self::paper_default()
+        }
+    }
+
+    /// The plant's initial state: at rest at IK(Xd(0)) plus the offset.
+    pub fn initial_state(&self, geometry: &Geometry) -> Result<JointState, KinematicsError> {
+        let x0 = self.reference.sample(0.0, &Default::default()).x;
+        let q = geometry.inverse(&x0, self.elbow)? + self.initial_offset;
+        Ok(JointState {
+            q,
+            qd: Vector3::zeros(),
+            i: Vector3::zeros(),
+        })
+    }
+
+    /// The plant configuration of this scenario on `arm`.
+    pub fn plant_config(
+        &self,
+        arm: &ArmParams,
+        actuation: Actuation,
+        integrator: IntegratorSettings,
+    ) -> Result<PlantConfig, KinematicsError> {
+        let geometry = Geometry {
+            d1: arm.links.d1,
+            a2: arm.links.a2,
+            a3: arm.links.a3,
+        };
+        Ok(PlantConfig {
+            arm: arm.clone(),
+            actuation,
+            disturbance: self.disturbance,
+            dist_fraction: self.dist_fraction,
+            integrator,
+            initial: self.initial_state(&geometry)?,
+        })
+    }
+
+    pub fn steps(&self) -> usize {
+        (self.duration / self.control_period).round() as usize
+    }
+}
+
+/// The plant integrator the experiments use, independent of the plant's
+/// default: Dormand-Prince with tight tolerances, so that the results are
+/// not integrator artefacts (docs/control.md shows that tightening further
+/// changes the errors by less than 1 %).
+pub fn accurate_integrator() -> IntegratorSettings {
+    IntegratorSettings {
+        method: Method::Dopri45 {
+            rtol: 1e-9,
+            atol: 1e-9,
+        },
+        h_max: 1e-3,
+        max_steps: 100_000,
+    }
+}
+
+/// The arm with a point payload of `mass` kg at the end effector, folded
+/// into link 3 (centre of mass and inertia by the parallel-axis theorem).
+pub fn with_payload(arm: &ArmParams, mass: f64) -> ArmParams {
+    let mut a = arm.clone();
+    let l = &mut a.links;
+    let (m3, lc3, a3) = (l.m[2], l.lc[2], l.a3);
+    let m = m3 + mass;
+    let lc = (m3 * lc3 + mass * a3) / m;
+    // Axes across the link (y, z of frame 3) get both masses' offsets.
+    let shift = m3 * (lc - lc3).powi(2) + mass * (a3 - lc).powi(2);
+    l.m[2] = m;
+    l.lc[2] = lc;
+    l.iyy[2] += shift;
+    l.izz[2] += shift;
+    a
+}
+
+/// What a real loop adds to the ideal one.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Perturbations {
+    /// Standard deviation of white noise on the measured X, m.
+    pub noise_x: f64,
+    /// Standard deviation of white noise on the measured I, A.
+    pub noise_i: f64,
+    /// Standard deviation on measured q (rad) and qd (rad/s), baseline and
+    /// the AFSMC's Jacobian.
+    pub noise_q: f64,
+    pub noise_qd: f64,
+    /// The controller sees the measurement of the previous sample.
+    pub one_step_delay: bool,
+    /// Seed of the noise generator (deterministic runs).
+    pub seed: u64,
+}
+
+/// Run settings besides the scenario.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RunOptions {
+    pub integrator: IntegratorSettings,
+    pub perturbations: Perturbations,
+    /// Record one trace sample every this many steps (0: no trace).
+    pub record_every: usize,
+    /// Stop as failed when |X - Xd| exceeds this, m.
+    pub divergence_limit: f64,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        RunOptions {
+            integrator: accurate_integrator(),
+            perturbations: Perturbations::default(),
+            record_every: 0,
+            divergence_limit: 0.5,
+        }
+    }
+}
+
+/// Tracking metrics over the window t >= transient.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Metrics {
+    /// max |X_i - Xd_i|, m.
+    pub max_abs_error: Vector3<f64>,
+    /// RMS of X_i - Xd_i, m.
+    pub rms_error: Vector3<f64>,
+    /// Peak-to-peak of Xd_i over the window, m.
+    pub ref_peak_to_peak: Vector3<f64>,
+    /// max_abs_error / ref_peak_to_peak.
+    pub ratio: Vector3<f64>,
+    /// Largest |command| over the whole run (V or N m).
+    pub max_command: f64,
+    /// Fraction of steps (whole run) with a clamped command.
+    pub saturated_fraction: f64,
+    /// Largest |theta| and P seen (whole run).
+    pub max_theta: f64,
+    pub max_p: f64,
+    /// Samples in the window.
+    pub samples: usize,
+}
+
+/// One recorded instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TraceSample {
+    pub t: f64,
+    pub x: Vector3<f64>,
+    pub xd: Vector3<f64>,
+    pub command: Vector3<f64>,
+    pub s: Vector3<f64>,
+    pub p: Vector3<f64>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunOutcome {
+    pub metrics: Metrics,
+    /// Why the run stopped early, if it did (the metrics then cover what ran
+    /// and the errors are set to infinity).
+    pub failure: Option<String>,
+    pub trace: Vec<TraceSample>,
+    /// Simulated time reached, s.
+    pub t_end: f64,
+}
+
+/// A small deterministic normal generator (SplitMix64 + Box-Muller), so
+/// runs are repeatable without an extra crate.
+#[derive(Clone, Copy, Debug)]
+struct Noise {
+    state: u64,
+}
+
+impl Noise {
+    fn uniform(&mut self) -> f64 {
+        self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        ((z >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    }
+    fn normal(&mut self) -> f64 {
+        let (u1, u2) = (self.uniform(), self.uniform());
+        (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+    }
+    fn vector(&mut self, sd: f64) -> Vector3<f64> {
+        if sd == 0.0 {
+            return Vector3::zeros();
+        }
+        Vector3::from_fn(|_, _| sd * self.normal())
+    }
+}
+
+/// The plant's outputs at one instant, as measured.
+#[derive(Clone, Copy, Debug)]
+struct Measurement {
+    x: Vector3<f64>,
+    q: Vector3<f64>,
+    qd: Vector3<f64>,
+    i: Vector3<f64>,
+}
+
+/// Accumulates the metrics.
+struct Tally {
+    window_start: f64,
+    max_err: Vector3<f64>,
+    sum_sq: Vector3<f64>,
+    ref_min: Vector3<f64>,
+    ref_max: Vector3<f64>,
+    n: usize,
+    max_command: f64,
+    saturated: usize,
+    steps: usize,
+    max_theta: f64,
+    max_p: f64,
+}
+
+impl Tally {
+    fn new(window_start: f64) -> Self {
+        Tally {
+            window_start,
+            max_err: Vector3::zeros(),
+            sum_sq: Vector3::zeros(),
+            ref_min: Vector3::repeat(f64::INFINITY),
+            ref_max: Vector3::repeat(f64::NEG_INFINITY),
+            n: 0,
+            max_command: 0.0,
+            saturated: 0,
+            steps: 0,
+            max_theta: 0.0,
+            max_p: 0.0,
+        }
+    }
+
+    fn add(&mut self, t: f64, x: &Vector3<f64>, xd: &Vector3<f64>) {
+        if t + 1e-12 < self.window_start {
+            return;
+        }
+        let e = x - xd;
+        self.max_err = self.max_err.sup(&e.abs());
+        self.sum_sq += e.component_mul(&e);
+        self.ref_min = self.ref_min.inf(xd);
+        self.ref_max = self.ref_max.sup(xd);
+        self.n += 1;
+    }
+
+    fn finish(self, failed: bool) -> Metrics {
+        let ptp = if self.n > 0 {
+            self.ref_max - self.ref_min
+        } else {
+            Vector3::zeros()
+        };
+        let max_abs_error = if failed {
+            Vector3::repeat(f64::INFINITY)
+        } else {
+            self.max_err
+        };
+        let rms_error = if failed || self.n == 0 {
+            Vector3::repeat(f64::INFINITY)
+        } else {
+            (self.sum_sq / self.n as f64).map(f64::sqrt)
+        };
+        Metrics {
+            max_abs_error,
+            rms_error,
+            ref_peak_to_peak: ptp,
+            ratio: max_abs_error.component_div(&ptp),
+            max_command: self.max_command,
+            saturated_fraction: self.saturated as f64 / self.steps.max(1) as f64,
+            max_theta: self.max_theta,
+            max_p: self.max_p,
+            samples: self.n,
+        }
+    }
+}
+
+fn geometry_of(arm: &ArmParams) -> Geometry {
+    Geometry {
+        d1: arm.links.d1,
+        a2: arm.links.a2,
+        a3: arm.links.a3,
+    }
+}
+
+/// The generic loop: `control(t, h, measured) -> (command, xd, s, p,
+/// saturated, max|theta|)`.
+fn run_loop(
+    scenario: &Scenario,
+    arm: &ArmParams,
+    actuation: Actuation,
+    opts: &RunOptions,
+    mut control: impl FnMut(
+        f64,
+        f64,
+        &Measurement,
+    ) -> Result<
+        (
+            Vector3<f64>,
+            Vector3<f64>,
+            Vector3<f64>,
+            Vector3<f64>,
+            bool,
+            f64,
+        ),
+        String,
+    >,
+) -> RunOutcome {
+    let geometry = geometry_of(arm);
+    let mut tally = Tally::new(scenario.transient);
+    let mut trace = Vec::new();
+    let config = match scenario.plant_config(arm, actuation, opts.integrator) {
+        Ok(c) => c,
+        Err(e) => {
+            return RunOutcome {
+                metrics: tally.finish(true),
+                failure: Some(format!("initial state: {e}")),
+                trace,
+                t_end: 0.0,
+            }
+        }
+    };
+    let mut plant = match Plant::new(config) {
+        Ok(p) => p,
+        Err(e) => {
+            return RunOutcome {
+                metrics: tally.finish(true),
+                failure: Some(e.to_string()),
+                trace,
+                t_end: 0.0,
+            }
+        }
+    };
+    let pert = opts.perturbations;
+    let mut noise = Noise { state: pert.seed };
+    let h = scenario.control_period;
+    let measure = |plant: &Plant, noise: &mut Noise| {
+        let s = plant.state();
+        Measurement {
+            x: geometry.forward(&s.q) + noise.vector(pert.noise_x),
+            q: s.q + noise.vector(pert.noise_q),
+            qd: s.qd + noise.vector(pert.noise_qd),
+            i: s.i + noise.vector(pert.noise_i),
+        }
+    };
+    let mut previous = measure(&plant, &mut noise);
+    let mut failure = None;
+    let mut t_end = 0.0;
+    for k in 0..scenario.steps() {
+        let t = k as f64 * h;
+        t_end = t;
+        let now = measure(&plant, &mut noise);
+        let seen = if pert.one_step_delay { previous } else { now };
+        previous = now;
+        let (command, xd, s, p, saturated, theta) = match control(t, h, &seen) {
+            Ok(v) => v,
+            Err(e) => {
+                failure = Some(format!("controller at t = {t:.4} s: {e}"));
+                break;
+            }
+        };
+        let x_true = plant.position();
+        let err = (x_true - xd).amax();
+        if err.is_nan() || err > opts.divergence_limit {
+            failure = Some(format!("diverged at t = {t:.4} s: |e| = {err:.3e} m"));
+            break;
+        }
+        tally.add(t, &x_true, &xd);
+        tally.steps += 1;
+        tally.saturated += saturated as usize;
+        tally.max_command = tally.max_command.max(command.amax());
+        tally.max_theta = tally.max_theta.max(theta);
+        tally.max_p = tally.max_p.max(p.amax());
+        if opts.record_every > 0 && k % opts.record_every == 0 {
+            trace.push(TraceSample {
+                t,
+                x: x_true,
+                xd,
+                command,
+                s,
+                p,
+            });
+        }
+        let inputs = match actuation {
+            Actuation::Voltage => PlantInputs {
+                u: command,
+                ..Default::default()
+            },
+            Actuation::Torque => PlantInputs {
+                tau: command,
+                ..Default::default()
+            },
+        };
+        if let Err(e) = plant.step(&inputs, h) {
+            failure = Some(format!("plant at t = {t:.4} s: {e}"));
+            break;
+        }
+        t_end = t + h;
+    }
+    RunOutcome {
+        metrics: tally.finish(failure.is_some()),
+        failure,
+        trace,
+        t_end,
+    }
+}
+
+/// The voltage AFSMC on the voltage-driven plant `arm`. The scenario's
+/// reference replaces `params.reference`.
+pub fn run_voltage(
+    scenario: &Scenario,
+    arm: &ArmParams,
+    params: AfsmcParams,
+    opts: &RunOptions,
+) -> RunOutcome {
+    let params = AfsmcParams {
+        reference: scenario.reference,
+        ..params
+    };
+    let mut ctrl = match Afsmc::new(params) {
+        Ok(c) => c,
+        Err(e) => return failed_outcome(e.to_string()),
+    };
+    run_loop(scenario, arm, Actuation::Voltage, opts, |t, h, m| {
+        let out = ctrl
+            .step(
+                t,
+                h,
+                &AfsmcInputs {
+                    x: m.x,
+                    q: m.q,
+                    i: m.i,
+                    ..Default::default()
+                },
+            )
+            .map_err(|e| e.to_string())?;
+        let theta = ctrl.snapshot().theta.amax();
+        Ok((out.u, out.xd, out.s, out.p, out.saturated, theta))
+    })
+}
+
+/// The torque baseline on the torque-driven plant `arm`. The scenario's
+/// reference and elbow replace the params'.
+pub fn run_torque(
+    scenario: &Scenario,
+    arm: &ArmParams,
+    params: TorqueAfsmcParams,
+    opts: &RunOptions,
+) -> RunOutcome {
+    let params = TorqueAfsmcParams {
+        reference: scenario.reference,
+        elbow: scenario.elbow,
+        ..params
+    };
+    let mut ctrl = match TorqueAfsmc::new(params) {
+        Ok(c) => c,
+        Err(e) => return failed_outcome(e.to_string()),
+    };
+    run_loop(scenario, arm, Actuation::Torque, opts, |t, h, m| {
+        let out = ctrl
+            .step(
+                t,
+                h,
+                &TorqueAfsmcInputs {
+                    q: m.q,
+                    qd: m.qd,
+                    ..Default::default()
+                },
+            )
+            .map_err(|e| e.to_string())?;
+        let theta = ctrl.snapshot().theta.amax();
+        Ok((
+            out.tau,
+            out.xd,
+            out.s,
+            Vector3::zeros(),
+            out.saturated,
+            theta,
+        ))
+    })
+}
+
+fn failed_outcome(msg: String) -> RunOutcome {
+    RunOutcome {
+        metrics: Tally::new(0.0).finish(true),
+        failure: Some(msg),
+        trace: Vec::new(),
+        t_end: 0.0,
+    }
+}
+
+/// The paper's reported figures (design brief section 5): max error (m) and
+/// ratio per workspace axis, voltage AFSMC and torque baseline.
+pub const PAPER_VOLTAGE: ([f64; 3], [f64; 3]) = ([0.82e-3, 1.4e-3, 2.1e-3], [0.013, 0.0054, 0.012]);
+pub const PAPER_TORQUE: ([f64; 3], [f64; 3]) = ([0.058, 0.045, 0.049], [0.14, 0.15, 0.02]);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn initial_state_is_the_brief_one() {
+        let s = Scenario::paper_default();
+        let arm = ArmParams::paper_default();
+        let z = s.initial_state(&geometry_of(&arm)).unwrap();
+        let expected = Vector3::new(0.0, 0.4771, -1.5108) + s.initial_offset;
+        assert!((z.q - expected).amax() < 1e-4, "{}", z.q);
+        assert_eq!(s.steps(), 10_000);
+    }
+
+    #[test]
+    fn payload_moves_the_centre_of_mass_out() {
+        let arm = ArmParams::paper_default();
+        let p = with_payload(&arm, 1.0);
+        assert!((p.links.m[2] - 3.0).abs() < 1e-15);
+        // (2 * 0.25 + 1 * 0.5) / 3
+        assert!((p.links.lc[2] - 1.0 / 3.0).abs() < 1e-15);
+        assert!(p.validate().is_ok());
+        assert_eq!(with_payload(&arm, 0.0), arm);
+    }
+
+    #[test]
+    fn noise_is_standard_normal() {
+        let mut n = Noise { state: 7 };
+        let v: Vec<f64> = (0..20000).map(|_| n.normal()).collect();
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        let var = v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / v.len() as f64;
+        assert!(
+            mean.abs() < 0.03 && (var - 1.0).abs() < 0.05,
+            "{mean} {var}"
+        );
+    }
+}
