@@ -204,6 +204,10 @@ pub struct Metrics {
     /// Largest |theta| and P seen (whole run).
     pub max_theta: f64,
     pub max_p: f64,
+    /// RMS of the command's change from one step to the next over the
+    /// window (V or N m): near zero for a smooth loop, of the order of the
+    /// limit when it chatters.
+    pub command_roughness: f64,
     /// Samples in the window.
     pub samples: usize,
 }
@@ -280,6 +284,9 @@ struct Tally {
     steps: usize,
     max_theta: f64,
     max_p: f64,
+    last_command: Option<Vector3<f64>>,
+    du_sq: f64,
+    du_n: usize,
 }
 
 impl Tally {
@@ -296,7 +303,20 @@ impl Tally {
             steps: 0,
             max_theta: 0.0,
             max_p: 0.0,
+            last_command: None,
+            du_sq: 0.0,
+            du_n: 0,
         }
+    }
+
+    fn add_command(&mut self, t: f64, command: &Vector3<f64>) {
+        if t + 1e-12 >= self.window_start {
+            if let Some(last) = self.last_command {
+                self.du_sq += (command - last).norm_squared() / 3.0;
+                self.du_n += 1;
+            }
+        }
+        self.last_command = Some(*command);
     }
 
     fn add(&mut self, t: f64, x: &Vector3<f64>, xd: &Vector3<f64>) {
@@ -336,6 +356,11 @@ impl Tally {
             saturated_fraction: self.saturated as f64 / self.steps.max(1) as f64,
             max_theta: self.max_theta,
             max_p: self.max_p,
+            command_roughness: if self.du_n > 0 {
+                (self.du_sq / self.du_n as f64).sqrt()
+            } else {
+                0.0
+            },
             samples: self.n,
         }
     }
@@ -432,6 +457,7 @@ fn run_loop(
             break;
         }
         tally.add(t, &x_true, &xd);
+        tally.add_command(t, &command);
         tally.steps += 1;
         tally.saturated += saturated as usize;
         tally.max_command = tally.max_command.max(command.amax());

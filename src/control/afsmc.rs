@@ -189,12 +189,13 @@ impl Default for AfsmcParams {
     /// The project default, chosen from the study in docs/control.md.
     fn default() -> Self {
         AfsmcParams {
-            alpha: Vector3::repeat(10.0),
-            mu: Vector3::repeat(0.1),
-            gamma: 100.0,
-            gamma1: 20.0,
+            alpha: Vector3::repeat(20.0),
+            mu: Vector3::repeat(0.2),
+            gamma: 300.0,
+            gamma1: 3000.0,
             gamma2: 1.0,
-            r_hat: Vector3::repeat(0.5 * 2.03),
+            // A quarter of the true 2.03 ohm: docs/control.md, "Default tuning".
+            r_hat: Vector3::repeat(0.25 * 2.03),
             kb_hat: Vector3::repeat(0.35),
             gear_hat: Vector3::repeat(0.05),
             d1_hat: 0.5,
@@ -203,7 +204,7 @@ impl Default for AfsmcParams {
             u_max: 40.0,
             p0: Vector3::zeros(),
             p_max: Vector3::repeat(0.2),
-            theta_max: 2.0,
+            theta_max: 10.0,
             variant: Variant::NominalFeedForward,
             adaptation: AdaptationBounding::Projection,
             dead_zone: 1e-4,

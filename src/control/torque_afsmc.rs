@@ -68,11 +68,11 @@ impl Default for TorqueAfsmcParams {
     /// The project default (docs/control.md).
     fn default() -> Self {
         TorqueAfsmcParams {
-            lambda: Vector3::repeat(10.0),
-            k_d: Vector3::repeat(50.0),
+            lambda: Vector3::repeat(20.0),
+            k_d: Vector3::repeat(100.0),
             w: Vector3::repeat(5.0),
             phi: Vector3::repeat(0.05),
-            gamma_theta: Vector3::repeat(500.0),
+            gamma_theta: Vector3::repeat(2000.0),
             tau_max: Vector3::repeat(0.35 / 0.05 * 40.0 / 2.03),
             d1_hat: 0.5,
             a2_hat: 0.5,
@@ -328,9 +328,9 @@ mod tests {
         assert!(out.s.amax() < 1e-12 && out.tau.amax() < 1e-9, "{out:?}");
         inp.q[1] += 0.01;
         let out = c.output(0.0, &inp).unwrap();
-        // e2 > 0: s2 = 2 Lambda e2 = 0.2, tau2 = -K_D 0.2 - W sat(4) = -15.
-        assert!((out.s[1] - 0.2).abs() < 1e-9);
-        assert!((out.tau[1] + 15.0).abs() < 1e-6, "{}", out.tau);
+        // e2 > 0: s2 = 2 Lambda e2 = 0.4, tau2 = -K_D 0.4 - W sat(8) = -45.
+        assert!((out.s[1] - 0.4).abs() < 1e-9);
+        assert!((out.tau[1] + 45.0).abs() < 1e-6, "{}", out.tau);
     }
 
     #[test]

@@ -1,0 +1,59 @@
+//! The experiment's table (design brief section 5): both controllers on the
+//! Rust plant, undisturbed, default (pulses) and harder (sinusoid)
+//! disturbance, max |e| per workspace axis for t >= 2 s and its ratio to the
+//! reference's peak-to-peak, beside the paper's figures.
+//!
+//! `cargo run --release --example closed_loop_table`
+
+use afsmc::control::{AfsmcParams, TorqueAfsmcParams};
+use afsmc::experiment::{
+    run_torque, run_voltage, RunOptions, RunOutcome, Scenario, PAPER_TORQUE, PAPER_VOLTAGE,
+};
+use afsmc::physics::ArmParams;
+use std::time::Instant;
+
+fn row(label: &str, sc: &Scenario, o: &RunOutcome, secs: f64) {
+    let m = &o.metrics;
+    println!(
+        "| {label} | {} | {:.3} | {:.3} | {:.3} | {:.2} % | {:.2} % | {:.2} % | {:.1} | {:.1} % | {} | {secs:.1} s |",
+        sc.name,
+        m.max_abs_error[0] * 1e3,
+        m.max_abs_error[1] * 1e3,
+        m.max_abs_error[2] * 1e3,
+        m.ratio[0] * 100.0,
+        m.ratio[1] * 100.0,
+        m.ratio[2] * 100.0,
+        m.max_command,
+        m.saturated_fraction * 100.0,
+        o.failure.as_deref().unwrap_or("ok"),
+    );
+}
+
+fn main() {
+    let arm = ArmParams::paper_default();
+    let opts = RunOptions::default();
+    println!("| controller | scenario | max e_x (mm) | max e_y (mm) | max e_z (mm) | ratio x | ratio y | ratio z | max cmd | sat | status | wall |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
+    for sc in [
+        Scenario::undisturbed(),
+        Scenario::paper_default(),
+        Scenario::harder(),
+    ] {
+        let t0 = Instant::now();
+        let o = run_voltage(&sc, &arm, AfsmcParams::default(), &opts);
+        row("voltage AFSMC", &sc, &o, t0.elapsed().as_secs_f64());
+        let t0 = Instant::now();
+        let o = run_torque(&sc, &arm, TorqueAfsmcParams::default(), &opts);
+        row("torque baseline", &sc, &o, t0.elapsed().as_secs_f64());
+    }
+    let (e, r) = PAPER_VOLTAGE;
+    println!(
+        "| paper voltage | its disturbance | {:.3} | {:.3} | {:.3} | {:.2} % | {:.2} % | {:.2} % | | | | |",
+        e[0] * 1e3, e[1] * 1e3, e[2] * 1e3, r[0] * 100.0, r[1] * 100.0, r[2] * 100.0
+    );
+    let (e, r) = PAPER_TORQUE;
+    println!(
+        "| paper torque | its disturbance | {:.3} | {:.3} | {:.3} | {:.2} % | {:.2} % | {:.2} % | | | | |",
+        e[0] * 1e3, e[1] * 1e3, e[2] * 1e3, r[0] * 100.0, r[1] * 100.0, r[2] * 100.0
+    );
+}
