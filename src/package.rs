@@ -39,10 +39,14 @@ impl Fmu {
 
 /// Every FMU, in packaging order.
 pub fn all() -> Vec<Fmu> {
-    vec![Fmu::of::<crate::fmus::ArmPlant>(
-        "ArmPlant",
-        "fmu-arm-plant",
-    )]
+    vec![
+        Fmu::of::<crate::fmus::ArmPlant>("ArmPlant", "fmu-arm-plant"),
+        Fmu::of::<crate::fmus::AfsmcController>("AfsmcController", "fmu-afsmc-controller"),
+        Fmu::of::<crate::fmus::TorqueAfsmcController>(
+            "TorqueAfsmcController",
+            "fmu-torque-afsmc-controller",
+        ),
+    ]
 }
 
 /// Path of the committed XML of `id` under the repository root.

@@ -9,6 +9,15 @@
 mod plant {
     afsmc::export_fmu!(afsmc::fmus::ArmPlant, check_against = fmi_sys::fmi2);
 }
+mod controller {
+    afsmc::export_fmu!(afsmc::fmus::AfsmcController, check_against = fmi_sys::fmi2);
+}
+mod baseline {
+    afsmc::export_fmu!(
+        afsmc::fmus::TorqueAfsmcController,
+        check_against = fmi_sys::fmi2
+    );
+}
 
 use afsmc::fmi::ctypes as ours;
 use fmi_sys::fmi2 as std_h;

@@ -46,6 +46,13 @@ pub static RAD: Unit = unit("rad", [0, 0, 0, 0, 0, 0, 0, 1], &[du("deg", DEG)]);
 pub static RAD_PER_SECOND: Unit = unit("rad/s", [0, 0, -1, 0, 0, 0, 0, 1], &[du("deg/s", DEG)]);
 pub static PER_SECOND: Unit = unit("1/s", [0, 0, -1, 0, 0, 0, 0, 0], &[du("1/ms", 1e-3)]);
 pub static PER_SECOND2: Unit = unit("1/s2", [0, 0, -2, 0, 0, 0, 0, 0], &[du("1/ms2", 1e-6)]);
+pub static PER_METRE: Unit = unit("1/m", [0, -1, 0, 0, 0, 0, 0, 0], &[du("1/mm", 1e-3)]);
+/// Torque per joint angle (an adaptation rate of the torque baseline).
+pub static NM_PER_RAD: Unit = unit(
+    "N.m/rad",
+    [1, 2, -2, 0, 0, 0, 0, -1],
+    &[du("N.mm/rad", 1e3)],
+);
 pub static SECOND: Unit = unit("s", [0, 0, 1, 0, 0, 0, 0, 0], &[du("ms", 1e3)]);
 pub static KG: Unit = unit("kg", [1, 0, 0, 0, 0, 0, 0, 0], &[du("g", 1e3)]);
 pub static KG_M2: Unit = unit("kg.m2", [1, 2, 0, 0, 0, 0, 0, 0], &[du("g.cm2", 1e7)]);
@@ -78,6 +85,8 @@ pub static ALL: &[&Unit] = &[
     &RAD_PER_SECOND,
     &PER_SECOND,
     &PER_SECOND2,
+    &PER_METRE,
+    &NM_PER_RAD,
     &SECOND,
     &KG,
     &KG_M2,

@@ -5,3 +5,10 @@
 pub mod arm_plant;
 
 pub use arm_plant::ArmPlant;
+pub mod afsmc_controller;
+pub mod common;
+
+pub use afsmc_controller::AfsmcController;
+pub mod torque_afsmc_controller;
+
+pub use torque_afsmc_controller::TorqueAfsmcController;
