@@ -25,5 +25,8 @@ pub mod uri;
 pub mod variables;
 pub mod xml;
 
+#[cfg(test)]
+mod tests;
+
 pub use model::{FmuModel, ModelError, ModelInfo};
 pub use variables::{indexed, Table, Values, Variable};
