@@ -1,0 +1,124 @@
+//! A doStep through the layer's C entry point allocates nothing on the heap,
+//! for each of the three models (their step and the layer's checks). Counts
+//! allocations made by the current thread only, so parallel tests do not
+//! disturb it.
+
+use afsmc::fmi::ctypes as c;
+use afsmc::fmi::{ffi, xml, FmuModel};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::ffi::CString;
+
+struct Counting;
+thread_local! {
+    static ALLOCS: Cell<usize> = const { Cell::new(0) };
+}
+// SAFETY: forwards to the system allocator; only counts.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        let _ = ALLOCS.try_with(|n| n.set(n.get() + 1));
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc(l) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        // SAFETY: same contract as the caller's.
+        unsafe { System.dealloc(p, l) }
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
+        let _ = ALLOCS.try_with(|n| n.set(n.get() + 1));
+        // SAFETY: same contract as the caller's.
+        unsafe { System.realloc(p, l, n) }
+    }
+}
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[link(name = "afsmc_capture_logger", kind = "static")]
+extern "C" {
+    fn afsmc_capture_logger(
+        env: c::fmi2ComponentEnvironment,
+        instance: c::fmi2String,
+        status: c::fmi2Status,
+        category: c::fmi2String,
+        message: c::fmi2String,
+        ...
+    );
+}
+
+fn steps_allocate_nothing<M: FmuModel>(inputs: &[(u32, f64)]) {
+    let mut record = vec![0u8; 8192];
+    let cb = c::fmi2CallbackFunctions {
+        logger: Some(afsmc_capture_logger),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: record.as_mut_ptr().cast(),
+    };
+    let guid = CString::new(xml::guid(&M::info(), &M::table())).unwrap();
+    // SAFETY: valid strings and callbacks; the instance is used by this
+    // thread only and freed at the end.
+    unsafe {
+        let comp = ffi::instantiate::<M>(
+            c"a".as_ptr(),
+            c::fmi2CoSimulation,
+            guid.as_ptr(),
+            std::ptr::null(),
+            &cb,
+            0,
+            0,
+        );
+        assert!(!comp.is_null());
+        assert_eq!(
+            ffi::setup_experiment::<M>(comp, 0, 0.0, 0.0, 0, 0.0),
+            c::fmi2OK
+        );
+        assert_eq!(
+            ffi::simple::<M>(comp, afsmc::fmi::state::Func::EnterInitializationMode),
+            c::fmi2OK
+        );
+        assert_eq!(
+            ffi::simple::<M>(comp, afsmc::fmi::state::Func::ExitInitializationMode),
+            c::fmi2OK
+        );
+        let vr: Vec<u32> = inputs.iter().map(|p| p.0).collect();
+        let val: Vec<f64> = inputs.iter().map(|p| p.1).collect();
+        let mut out = [0.0; 3];
+        let outs = [vr[0], vr[0] + 1, vr[0] + 2];
+        // Warm up (lazy one-time initialisations of std, if any).
+        assert_eq!(ffi::do_step::<M>(comp, 0.0, 1e-3, 0), c::fmi2OK);
+        let before = ALLOCS.with(Cell::get);
+        for k in 1..200 {
+            assert_eq!(
+                ffi::set_real::<M>(comp, vr.as_ptr(), vr.len(), val.as_ptr()),
+                c::fmi2OK
+            );
+            assert_eq!(ffi::do_step::<M>(comp, k as f64 * 1e-3, 1e-3, 0), c::fmi2OK);
+            assert_eq!(
+                ffi::get_real::<M>(comp, outs.as_ptr(), 3, out.as_mut_ptr()),
+                c::fmi2OK
+            );
+        }
+        let after = ALLOCS.with(Cell::get);
+        ffi::free_instance::<M>(comp);
+        assert_eq!(
+            after - before,
+            0,
+            "heap allocations in 199 set/doStep/get cycles"
+        );
+    }
+}
+
+#[test]
+fn plant_step_allocates_nothing() {
+    steps_allocate_nothing::<afsmc::fmus::ArmPlant>(&[(0, 5.0), (1, 12.0), (2, -3.0)]);
+}
+
+#[test]
+fn afsmc_controller_step_allocates_nothing() {
+    steps_allocate_nothing::<afsmc::fmus::AfsmcController>(&[(0, 0.7), (1, 0.03), (2, 0.28)]);
+}
+
+#[test]
+fn torque_controller_step_allocates_nothing() {
+    steps_allocate_nothing::<afsmc::fmus::TorqueAfsmcController>(&[(3, 0.01), (4, 0.0), (5, 0.0)]);
+}
