@@ -50,6 +50,9 @@ pub struct Instance<M: FmuModel> {
     last_successful_time: f64,
     /// A set happened in Initialization Mode since outputs were computed.
     init_dirty: bool,
+    /// A set happened in stepComplete since the last doStep: 4_2 forbids a
+    /// get then.
+    set_since_step: bool,
     /// Real value references of the outputs, and their values before the
     /// step under way (restored if the step fails: never NaN outputs).
     outputs: Vec<usize>,
@@ -114,6 +117,7 @@ impl<M: FmuModel> Instance<M> {
             time: 0.0,
             last_successful_time: 0.0,
             init_dirty: true,
+            set_since_step: false,
             outputs,
             outputs_before,
         }))
@@ -241,6 +245,7 @@ impl<M: FmuModel> Instance<M> {
             });
         }
         self.state = State::StepComplete;
+        self.set_since_step = false;
         self.time = self.start_time;
         self.last_successful_time = self.start_time;
         self.event(|| format!("initialized at t = {}", self.start_time));
@@ -252,6 +257,7 @@ impl<M: FmuModel> Instance<M> {
             return s;
         }
         self.state = State::Terminated;
+        self.set_since_step = false;
         self.event(|| format!("terminated at t = {}", self.time));
         c::fmi2OK
     }
@@ -269,6 +275,7 @@ impl<M: FmuModel> Instance<M> {
         self.time = 0.0;
         self.last_successful_time = 0.0;
         self.init_dirty = true;
+        self.set_since_step = false;
         self.event(|| "reset to the start values".into());
         c::fmi2OK
     }
@@ -289,8 +296,18 @@ impl<M: FmuModel> Instance<M> {
         })
     }
 
-    /// Brings outputs up to date before a get in Initialization Mode.
+    /// Brings outputs up to date before a get in Initialization Mode, and
+    /// refuses a get after a set without a doStep in between (4_2: "not
+    /// allowed" in slaveInitialized).
     fn refresh_initial(&mut self, f: Func) -> Result<(), Status> {
+        if self.state == State::StepComplete && self.set_since_step {
+            return Err(self.fail(c::fmi2Error, || {
+                format!(
+                    "{}: a get after fmi2SetXXX without fmi2DoStep in between is not allowed (4_2)",
+                    f.c_name()
+                )
+            }));
+        }
         if self.state == State::InitializationMode && self.init_dirty {
             if let Err(e) = M::initial_outputs(&mut self.values, self.start_time) {
                 return Err(self.fail(c::fmi2Error, || {
@@ -411,6 +428,7 @@ impl<M: FmuModel> Instance<M> {
         }
         if !vrs.is_empty() {
             self.init_dirty = true;
+            self.set_since_step = self.state == State::StepComplete;
         }
         c::fmi2OK
     }
@@ -497,6 +515,7 @@ impl<M: FmuModel> Instance<M> {
         }
         self.time = end;
         self.last_successful_time = end;
+        self.set_since_step = false;
         c::fmi2OK
     }
 
@@ -671,6 +690,7 @@ impl<M: FmuModel> Instance<M> {
         self.time = s.time;
         self.last_successful_time = s.last_successful_time;
         self.init_dirty = true;
+        self.set_since_step = false;
         self.event(|| format!("FMU state restored at t = {} ({})", s.time, s.state.name()));
         c::fmi2OK
     }

@@ -840,3 +840,33 @@ fn debug_logging_categories() {
     assert_eq!(f.cap.category(), "logStatusDiscard");
     assert_eq!(f.cap.instance(), "inst");
 }
+
+#[test]
+fn get_after_set_without_do_step_is_refused_only_in_step_complete() {
+    let f = Fmu::<Demo>::new();
+    f.setup(None);
+    f.simple(Func::EnterInitializationMode);
+    assert_eq!(f.set(&[0], &[1.0]), c::fmi2OK);
+    assert_eq!(
+        f.get(&[1]).0,
+        c::fmi2OK,
+        "set and get interleave in Initialization Mode"
+    );
+    assert_eq!(f.set(&[0], &[2.0]), c::fmi2OK);
+    assert_eq!(f.simple(Func::ExitInitializationMode), c::fmi2OK);
+    assert_eq!(
+        f.get(&[1]).0,
+        c::fmi2OK,
+        "a set in Initialization Mode does not count"
+    );
+    assert_eq!(f.set(&[0], &[3.0]), c::fmi2OK);
+    assert_eq!(f.step(0.0, 0.1), c::fmi2OK);
+    assert_eq!(f.get(&[1]).0, c::fmi2OK, "set, doStep, get");
+    assert_eq!(f.set(&[0], &[3.0]), c::fmi2OK);
+    assert_eq!(f.get(&[1]).0, c::fmi2Error, "set, get");
+    assert!(
+        f.cap.text().contains("without fmi2DoStep"),
+        "{}",
+        f.cap.text()
+    );
+}
