@@ -70,6 +70,12 @@ impl FmuModel for Demo {
                 .max(2.0)
                 .parameter(1.0),
         );
+        // A constant (legal as causality output, variability constant,
+        // initial exact): any set refuses it.
+        let mut k0 = Variable::real("k0", "a constant, dimensionless").parameter(7.0);
+        k0.causality = super::variables::Causality::Output;
+        k0.variability = super::variables::Variability::Constant;
+        t.push_at(5, k0);
         t
     }
     fn initial_outputs(v: &mut Values, _t0: f64) -> Result<(), ModelError> {
@@ -622,6 +628,14 @@ fn bad_values_are_refused_by_name_without_side_effects() {
     assert!(g.cap.text().contains("mode = 3"), "{}", g.cap.text());
     assert_eq!(g.state(), State::Instantiated);
     assert_eq!(g.set(&[1], &[1.0]), c::fmi2Error, "output");
+    let g = reach(State::Instantiated);
+    g.log_all();
+    assert_eq!(g.set(&[5], &[7.0]), c::fmi2Error, "constant");
+    assert!(
+        g.cap.text().contains("k0 is a constant"),
+        "{}",
+        g.cap.text()
+    );
     // NULL arrays with a length.
     let h = reach(State::StepComplete);
     // SAFETY: NULL arrays are checked before use.
