@@ -93,8 +93,55 @@ fn linear_analysis() {
     }
 }
 
+/// The dominant oscillation of each joint's voltage in a chattering run:
+/// zero crossings of u_j minus its 50 ms moving mean, over t in [2, 10] s.
+fn limit_cycle() {
+    println!("\n## Limit cycle with the full current feed-forward (undisturbed)\n");
+    println!("| R_hat/R | joint | oscillation of u_j (rad/s) | RMS of u_j - mean (V) |");
+    println!("|---|---|---|---|");
+    for ratio in [0.9, 1.0] {
+        let o = run(
+            with_ratio(ratio, 20.0, 3000.0),
+            &Scenario::undisturbed(),
+            &RunOptions {
+                record_every: 1,
+                ..RunOptions::default()
+            },
+        );
+        let tr: Vec<_> = o.trace.iter().filter(|s| s.t >= 2.0).collect();
+        for j in 0..3 {
+            let u: Vec<f64> = tr.iter().map(|s| s.command[j]).collect();
+            let w = 25;
+            let mut crossings = 0;
+            let mut sq = 0.0;
+            let mut last = 0.0;
+            let mut n = 0;
+            for k in w..u.len() - w {
+                let mean = u[k - w..k + w].iter().sum::<f64>() / (2 * w) as f64;
+                let d = u[k] - mean;
+                if d * last < 0.0 {
+                    crossings += 1;
+                }
+                if d != 0.0 {
+                    last = d;
+                }
+                sq += d * d;
+                n += 1;
+            }
+            let span = n as f64 * 1e-3;
+            let omega = std::f64::consts::PI * crossings as f64 / span;
+            println!(
+                "| {ratio} | {} | {omega:.0} | {:.2} |",
+                j + 1,
+                (sq / n as f64).sqrt()
+            );
+        }
+    }
+}
+
 fn main() {
     linear_analysis();
+    limit_cycle();
     let opts = RunOptions::default();
     let harder = Scenario::harder();
     let pulses = Scenario::paper_default();
@@ -231,6 +278,6 @@ fn main() {
             },
         );
         let e = o.metrics.max_abs_error * 1e3;
-        println!("| {name} | {:.4} | {:.4} | {:.4} |", e[0], e[1], e[2]);
+        println!("| {name} | {:.6} | {:.6} | {:.6} |", e[0], e[1], e[2]);
     }
 }

@@ -51,8 +51,8 @@ fn torque(sc: Scenario) -> RunOutcome {
 #[test]
 fn voltage_afsmc_tracks_under_the_default_disturbance() {
     let o = voltage(Scenario::paper_default());
-    // Measured: 2.086, 1.741, 2.170 mm.
-    check("voltage, pulses", &o, [2.086, 1.741, 2.170]);
+    // Measured: 2.420, 2.295, 2.563 mm.
+    check("voltage, pulses", &o, [2.420, 2.295, 2.563]);
     // Smooth command: measured 0.018 V RMS change per step; the chattering
     // loops of the study (R_hat >= 0.9 R) are above 1 V.
     assert!(o.metrics.command_roughness < 0.1, "{:?}", o.metrics);
@@ -61,34 +61,34 @@ fn voltage_afsmc_tracks_under_the_default_disturbance() {
 #[test]
 fn voltage_afsmc_tracks_under_the_harder_disturbance() {
     let o = voltage(Scenario::harder());
-    // Measured: 1.472, 1.062, 1.699 mm, roughness 0.044 V.
-    check("voltage, sinusoid", &o, [1.472, 1.062, 1.699]);
+    // Measured: 1.747, 1.389, 1.527 mm, roughness 0.027 V.
+    check("voltage, sinusoid", &o, [1.747, 1.389, 1.527]);
     assert!(o.metrics.command_roughness < 0.1, "{:?}", o.metrics);
 }
 
 #[test]
 fn voltage_afsmc_tracks_undisturbed() {
-    // Measured: 1.690, 0.741, 2.538 mm (the Coulomb friction's reversals
+    // Measured: 1.706, 0.823, 3.639 mm (the Coulomb friction's reversals
     // dominate: the largest error is at t = 9-10 s where x reverses).
     check(
         "voltage, undisturbed",
         &voltage(Scenario::undisturbed()),
-        [1.690, 0.741, 2.538],
+        [1.706, 0.823, 3.639],
     );
 }
 
 #[test]
 fn torque_baseline_tracks_under_both_disturbances() {
-    // Measured: pulses 1.434, 1.341, 2.111 mm; sinusoid 1.849, 1.593, 1.704 mm.
+    // Measured: pulses 1.395, 1.334, 2.142 mm; sinusoid 1.835, 1.573, 1.715 mm.
     check(
         "torque, pulses",
         &torque(Scenario::paper_default()),
-        [1.434, 1.341, 2.111],
+        [1.395, 1.334, 2.142],
     );
     check(
         "torque, sinusoid",
         &torque(Scenario::harder()),
-        [1.849, 1.593, 1.704],
+        [1.835, 1.573, 1.715],
     );
 }
 
@@ -104,15 +104,15 @@ fn model_free_variant_tracks_too() {
         p,
         &RunOptions::default(),
     );
-    // Measured: 1.729, 1.187, 1.485 mm.
-    check("model-free, sinusoid", &o, [1.729, 1.187, 1.485]);
+    // Measured: 2.059, 1.576, 1.978 mm.
+    check("model-free, sinusoid", &o, [2.059, 1.576, 1.978]);
 }
 
 #[test]
 fn full_current_feed_forward_chatters_as_the_linear_analysis_predicts() {
     // R_hat = R cancels the electrical damping: the ~130 rad/s mode is left
     // with zeta ~ 0.02 and the sampled loop limit-cycles between the supply
-    // limits. Measured: command roughness 5.5 V, 83 % of steps saturated.
+    // limits. Measured: command roughness 5.2 V, 81 % of steps saturated.
     let p = AfsmcParams {
         r_hat: Vector3::repeat(2.03),
         ..AfsmcParams::default()
@@ -125,4 +125,49 @@ fn full_current_feed_forward_chatters_as_the_linear_analysis_predicts() {
     );
     assert!(o.metrics.command_roughness > 1.0, "{:?}", o.metrics);
     assert!(o.metrics.saturated_fraction > 0.3, "{:?}", o.metrics);
+}
+
+/// Ten minutes of the path under the sinusoid: the adaptive parameters stay
+/// strictly inside their boxes (sigma-modification, not the projection,
+/// holds them), nothing turns non-finite, and the error does not drift.
+fn long_scenario() -> Scenario {
+    Scenario {
+        duration: 600.0,
+        ..Scenario::harder()
+    }
+}
+
+#[test]
+fn long_run_voltage_afsmc_stays_bounded() {
+    let sc = long_scenario();
+    let arm = ArmParams::paper_default();
+    let d = AfsmcParams::default();
+    let o = run_voltage(&sc, &arm, d, &RunOptions::default());
+    assert!(o.failure.is_none(), "{:?}", o.failure);
+    // Measured (examples/long_run.rs): max |theta| 3.991 of 10, max P
+    // 0.0217 of 0.2, max |e| over t >= 2 s 1.75 mm.
+    assert!(o.metrics.max_theta < 0.5 * d.theta_max, "{:?}", o.metrics);
+    assert!(o.metrics.max_p < 0.5 * d.p_max[0], "{:?}", o.metrics);
+    assert!(
+        o.metrics.max_abs_error.amax() < 1.75e-3 * MARGIN,
+        "{:?}",
+        o.metrics
+    );
+    assert!(o.metrics.rms_error.iter().all(|v| v.is_finite()));
+}
+
+#[test]
+fn long_run_torque_baseline_stays_bounded() {
+    let sc = long_scenario();
+    let arm = ArmParams::paper_default();
+    let t = TorqueAfsmcParams::default();
+    let o = run_torque(&sc, &arm, t, &RunOptions::default());
+    assert!(o.failure.is_none(), "{:?}", o.failure);
+    // Measured: max |theta| 84.9 of 150 N m, max |e| 2.35 mm.
+    assert!(o.metrics.max_theta < 0.7 * t.theta_max, "{:?}", o.metrics);
+    assert!(
+        o.metrics.max_abs_error.amax() < 2.35e-3 * MARGIN,
+        "{:?}",
+        o.metrics
+    );
 }

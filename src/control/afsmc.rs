@@ -206,7 +206,9 @@ impl Default for AfsmcParams {
             p_max: Vector3::repeat(0.2),
             theta_max: 10.0,
             variant: Variant::NominalFeedForward,
-            adaptation: AdaptationBounding::Projection,
+            // Projection alone lets theta drift to the box over minutes and
+            // the error grows (docs/control.md, "Long run").
+            adaptation: AdaptationBounding::SigmaModification,
             dead_zone: 1e-4,
             sigma: 0.1,
             p_law: BoundLaw::STanh,

@@ -12,7 +12,8 @@
 //! ```
 //! fhat_i approximates the i-th component of `D qdd_r + C qd_r + G + F`
 //! (`qd_r = qd_d - 2 Lambda e - Lambda^2 int(e)`). The consequents are
-//! bounded by projection onto `|theta| <= theta_max`; the command is clamped
+//! bounded by projection onto `|theta| <= theta_max` and, by default,
+//! sigma-modification (`- sigma theta` in the law); the command is clamped
 //! to `tau_max[i]`, and while it is, the integral of e and theta are frozen
 //! when `anti_windup` is on (as in the voltage law). It measures q and qd.
 
@@ -58,6 +59,10 @@ pub struct TorqueAfsmcParams {
     /// `fuzzy_span_e`, rad, and `fuzzy_span_edot`, rad/s: outermost centres.
     pub fuzzy_span_e: f64,
     pub fuzzy_span_edot: f64,
+    /// `sigma`, 1/s: sigma-modification leakage of theta (0 = projection
+    /// only). Without it the consequents drift to the box in a long run
+    /// (docs/control.md, "Long run").
+    pub sigma: f64,
     /// `anti_windup`.
     pub anti_windup: bool,
     /// `reference` and the trajectories' parameters.
@@ -81,6 +86,7 @@ impl Default for TorqueAfsmcParams {
             theta_max: 150.0,
             fuzzy_span_e: 0.02,
             fuzzy_span_edot: 0.2,
+            sigma: 0.1,
             anti_windup: true,
             reference: ReferenceParams::default(),
         }
@@ -101,6 +107,7 @@ impl TorqueAfsmcParams {
         non_negative("theta_max", self.theta_max)?;
         positive("fuzzy_span_e", self.fuzzy_span_e)?;
         positive("fuzzy_span_edot", self.fuzzy_span_edot)?;
+        non_negative("sigma", self.sigma)?;
         self.reference.validate()
     }
 
@@ -230,7 +237,7 @@ impl TorqueAfsmc {
         for i in 0..3 {
             let mut col = st.theta.column_mut(i);
             for r in 0..FUZZY_RULES {
-                let d = -p.gamma_theta[i] * ev.out.s[i] * ev.xi[(r, i)];
+                let d = -p.gamma_theta[i] * ev.out.s[i] * ev.xi[(r, i)] - p.sigma * col[r];
                 col[r] = (col[r] + h * d).clamp(-p.theta_max, p.theta_max);
             }
         }
