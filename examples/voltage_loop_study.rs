@@ -7,7 +7,7 @@
 //! `cargo run --release --example voltage_loop_study` (about a minute).
 //! The tables it prints are in docs/control.md.
 
-use afsmc::control::{AfsmcParams, Variant};
+use afsmc::control::{AfsmcParams, BoundLaw, Variant};
 use afsmc::experiment::{accurate_integrator, run_voltage, RunOptions, Scenario};
 use afsmc::physics::{ArmParams, Geometry, IntegratorSettings, Method};
 use nalgebra::Vector3;
@@ -223,6 +223,15 @@ fn main() {
     println!("\n## Switching term (mu, gamma) and bound law at the default: harder / default\n");
     println!("| mu (m/s) | gamma (1/m) | result |");
     println!("|---|---|---|");
+    let abs_law = AfsmcParams {
+        p_law: BoundLaw::Abs,
+        ..AfsmcParams::default()
+    };
+    println!(
+        "| 0.2, P' = gamma2 abs(S) (paper) | 300 | {} / {} |",
+        classify(&run(abs_law, &harder, &opts)),
+        classify(&run(abs_law, &pulses, &opts))
+    );
     for (mu, gamma) in [
         (0.05, 300.0),
         (0.2, 100.0),
@@ -244,8 +253,8 @@ fn main() {
     }
 
     println!("\n## Plant integrator check at the default (harder): max |e| per axis, mm\n");
-    println!("| integrator | e_x | e_y | e_z |");
-    println!("|---|---|---|---|");
+    println!("| integrator | e_x | e_y | e_z | status |");
+    println!("|---|---|---|---|---|");
     let tight = IntegratorSettings {
         method: Method::Dopri45 {
             rtol: 1e-11,
@@ -268,6 +277,14 @@ fn main() {
                 max_steps: 100,
             },
         ),
+        (
+            "RK4, 1 substep per ms (too coarse: shows the check can see a difference)",
+            IntegratorSettings {
+                method: Method::Rk4 { substeps: 1 },
+                h_max: 1e-3,
+                max_steps: 100,
+            },
+        ),
     ] {
         let o = run(
             AfsmcParams::default(),
@@ -278,6 +295,10 @@ fn main() {
             },
         );
         let e = o.metrics.max_abs_error * 1e3;
-        println!("| {name} | {:.6} | {:.6} | {:.6} |", e[0], e[1], e[2]);
+        let status = o.failure.as_deref().unwrap_or("ok").to_string();
+        println!(
+            "| {name} | {:.6} | {:.6} | {:.6} | {status} |",
+            e[0], e[1], e[2]
+        );
     }
 }
