@@ -635,6 +635,73 @@ mod tests {
         }
     }
 
+    /// On the nominal task-space model itself, `Xdot = G1 u - F1 + d` with a
+    /// constant d, the re-derived signs make the fuzzy term converge to d
+    /// (nominal variant) or to F1 - d (model-free), and e to zero. A wrong
+    /// sign in the law or the adaptation makes this diverge.
+    fn converge_on_nominal_model(
+        variant: Variant,
+        adaptation: AdaptationBounding,
+    ) -> (AfsmcOutputs, Vector3<f64>) {
+        let p = AfsmcParams {
+            variant,
+            adaptation,
+            gamma1: 300.0,
+            ..Default::default()
+        };
+        let mut c = Afsmc::new(p).unwrap();
+        let g = p.geometry();
+        let d = Vector3::new(0.03, -0.02, 0.05);
+        let current = Vector3::new(0.5, -1.0, 2.0);
+        let mut x = p.reference.path.sample(0.0).x + Vector3::new(0.002, 0.0, -0.001);
+        let h = 1e-3;
+        let mut last = AfsmcOutputs::default();
+        for k in 0..20000 {
+            let q = g.inverse(&x, Elbow::Up).unwrap();
+            let inp = AfsmcInputs {
+                x,
+                q,
+                i: current,
+                ..Default::default()
+            };
+            last = c.step(k as f64 * h, h, &inp).unwrap();
+            let g1 = g.jacobian(&q) * (p.gear_hat[0] / p.kb_hat[0]);
+            let f1 = g1 * p.r_hat.component_mul(&current);
+            x += (g1 * last.u - f1 + d) * h;
+        }
+        let q = g.inverse(&x, Elbow::Up).unwrap();
+        let f1 = g.jacobian(&q) * (p.gear_hat[0] / p.kb_hat[0]) * p.r_hat.component_mul(&current);
+        (last, f1 - d)
+    }
+
+    #[test]
+    fn signs_make_the_fuzzy_term_learn_the_lumped_uncertainty() {
+        use AdaptationBounding::{Projection, SigmaModification};
+        let d = Vector3::new(0.03, -0.02, 0.05);
+        // Projection only: S -> 0, so fhat alone carries d.
+        let (out, _) = converge_on_nominal_model(Variant::NominalFeedForward, Projection);
+        assert!((out.fhat - d).amax() < 1e-3, "fhat {} vs d {d}", out.fhat);
+        assert!(out.e.amax() < 1e-4, "{}", out.e);
+        // Model-free: fhat follows F1 - d, which moves with J(q) along the
+        // path, so S keeps a small residual and Sdot ~ 0 gives
+        // fhat - (P + mu) tanh(gamma S) = F1 - d.
+        let (out, f1_minus_d) = converge_on_nominal_model(Variant::ModelFree, Projection);
+        let p = AfsmcParams::default();
+        let switching = (out.p + p.mu).component_mul(&out.s.map(|v| (p.gamma * v).tanh()));
+        assert!(
+            (out.fhat - switching - f1_minus_d).amax() < 2e-3,
+            "fhat {} - switching {switching} vs F1 - d {f1_minus_d}",
+            out.fhat
+        );
+        assert!(out.e.amax() < 1e-3, "{}", out.e);
+        // Sigma-modification leaves a residual S, and the switching term
+        // carries the rest: fhat + (P + mu) tanh(gamma S) = d.
+        let (out, _) = converge_on_nominal_model(Variant::NominalFeedForward, SigmaModification);
+        let switching = (out.p + p.mu).component_mul(&out.s.map(|v| (p.gamma * v).tanh()));
+        assert!((out.fhat + switching - d).amax() < 1e-4, "{out:?}");
+        assert!(out.fhat.component_mul(&d).min() > 0.0, "{}", out.fhat);
+    }
+
     #[test]
     fn mode_codes_round_trip() {
         for v in [Variant::NominalFeedForward, Variant::ModelFree] {
