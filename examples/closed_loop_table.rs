@@ -9,7 +9,7 @@ use afsmc::control::{AfsmcParams, TorqueAfsmcParams};
 use afsmc::experiment::{
     run_torque, run_voltage, RunOptions, RunOutcome, Scenario, PAPER_TORQUE, PAPER_VOLTAGE,
 };
-use afsmc::physics::ArmParams;
+use afsmc::physics::{ArmParams, DisturbanceProfile};
 use std::time::Instant;
 
 fn row(label: &str, sc: &Scenario, o: &RunOutcome, secs: f64) {
@@ -56,4 +56,38 @@ fn main() {
         "| paper torque | its disturbance | {:.3} | {:.3} | {:.3} | {:.2} % | {:.2} % | {:.2} % | | | | |",
         e[0] * 1e3, e[1] * 1e3, e[2] * 1e3, r[0] * 100.0, r[1] * 100.0, r[2] * 100.0
     );
+    println!("\nQuintic move: max |e| for t >= 1 s and |e| at t = 8 s (at rest since t = 4 s)\n");
+    println!("| controller | disturbance | max e_x (mm) | max e_y (mm) | max e_z (mm) | final max axis (mm) | status |");
+    println!("|---|---|---|---|---|---|---|");
+    for dist in [DisturbanceProfile::None, DisturbanceProfile::SmoothPulses] {
+        let sc = Scenario {
+            disturbance: dist,
+            ..Scenario::point_to_point()
+        };
+        let rec = RunOptions {
+            record_every: 1,
+            ..opts
+        };
+        for (label, o) in [
+            (
+                "voltage AFSMC",
+                run_voltage(&sc, &arm, AfsmcParams::default(), &rec),
+            ),
+            (
+                "torque baseline",
+                run_torque(&sc, &arm, TorqueAfsmcParams::default(), &rec),
+            ),
+        ] {
+            let last = o.trace.last().map_or(f64::NAN, |s| (s.x - s.xd).amax());
+            let e = o.metrics.max_abs_error * 1e3;
+            println!(
+                "| {label} | {dist:?} | {:.3} | {:.3} | {:.3} | {:.3} | {} |",
+                e[0],
+                e[1],
+                e[2],
+                last * 1e3,
+                o.failure.as_deref().unwrap_or("ok")
+            );
+        }
+    }
 }

@@ -68,6 +68,22 @@ impl Scenario {
         }
     }
 
+    /// The quintic point-to-point move of [`crate::control::QuinticParams`]
+    /// (default: (0.7, 0, 0.3) to (0.4, 0.2, 0.4) m over t = 1-4 s), the
+    /// default pulses, 8 s, metrics over t >= 1 s (the move itself).
+    pub fn point_to_point() -> Self {
+        Scenario {
+            name: "quintic move (pulses)",
+            reference: ReferenceParams {
+                kind: crate::control::ReferenceKind::Quintic,
+                ..ReferenceParams::default()
+            },
+            duration: 8.0,
+            transient: 1.0,
+            ..Self::paper_default()
+        }
+    }
+
     /// No disturbance: what the law does on the model's own uncertainty.
     pub fn undisturbed() -> Self {
         Scenario {

@@ -171,3 +171,28 @@ fn long_run_torque_baseline_stays_bounded() {
         o.metrics
     );
 }
+
+#[test]
+fn both_controllers_follow_the_quintic_move() {
+    // Measured: voltage 3.169, 1.932, 3.338 mm; torque 1.208, 1.144,
+    // 1.691 mm (max |e| over t >= 1 s, pulses).
+    let sc = Scenario::point_to_point();
+    let arm = ArmParams::paper_default();
+    let v = run_voltage(&sc, &arm, AfsmcParams::default(), &RunOptions::default());
+    let e = v.metrics.max_abs_error * 1e3;
+    assert!(v.failure.is_none(), "{:?}", v.failure);
+    for (i, m) in [3.169, 1.932, 3.338].iter().enumerate() {
+        assert!(e[i] <= m * MARGIN, "voltage quintic axis {}: {e}", i + 1);
+    }
+    let t = run_torque(
+        &sc,
+        &arm,
+        TorqueAfsmcParams::default(),
+        &RunOptions::default(),
+    );
+    let e = t.metrics.max_abs_error * 1e3;
+    assert!(t.failure.is_none(), "{:?}", t.failure);
+    for (i, m) in [1.208, 1.144, 1.691].iter().enumerate() {
+        assert!(e[i] <= m * MARGIN, "torque quintic axis {}: {e}", i + 1);
+    }
+}

@@ -703,6 +703,38 @@ mod tests {
     }
 
     #[test]
+    fn external_reference_matches_the_built_in_path() {
+        let mut ext = AfsmcParams::default();
+        ext.reference.kind = super::super::ReferenceKind::External;
+        let mut a = Afsmc::new(AfsmcParams::default()).unwrap();
+        let mut b = Afsmc::new(ext).unwrap();
+        let mut inp = inputs_at(q0());
+        inp.x += Vector3::new(0.001, 0.002, -0.001);
+        for k in 0..100 {
+            let t = k as f64 * 1e-3;
+            let r = ext.reference.path.sample(t);
+            let ib = AfsmcInputs {
+                xd_in: r.x,
+                xd_dot_in: r.v,
+                ..inp
+            };
+            assert_eq!(
+                a.step(t, 1e-3, &inp).unwrap(),
+                b.step(t, 1e-3, &ib).unwrap()
+            );
+        }
+        // With the external source, its inputs are checked.
+        let bad = AfsmcInputs {
+            xd_dot_in: Vector3::new(0.0, f64::NAN, 0.0),
+            ..inp
+        };
+        assert_eq!(
+            b.output(0.0, &bad).unwrap_err().to_string(),
+            "input Xd_dot_in[2] is not finite"
+        );
+    }
+
+    #[test]
     fn mode_codes_round_trip() {
         for v in [Variant::NominalFeedForward, Variant::ModelFree] {
             assert_eq!(Variant::from_code(v.code()), Some(v));
