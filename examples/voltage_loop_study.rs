@@ -232,6 +232,18 @@ fn main() {
         classify(&run(abs_law, &harder, &opts)),
         classify(&run(abs_law, &pulses, &opts))
     );
+    // P at its bound from the start: the largest switching slope the
+    // adaptation can reach, gamma (P_max + mu).
+    let at_bound = AfsmcParams {
+        p0: AfsmcParams::default().p_max,
+        gamma2: 0.0,
+        ..AfsmcParams::default()
+    };
+    println!(
+        "| 0.2 with P fixed at P_max = 0.2 | 300 | {} / {} |",
+        classify(&run(at_bound, &harder, &opts)),
+        classify(&run(at_bound, &pulses, &opts))
+    );
     for (mu, gamma) in [
         (0.05, 300.0),
         (0.2, 100.0),
