@@ -36,7 +36,8 @@ use std::fmt;
 /// is unchanged when a call returns an error.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ControlError {
-    /// An input (named by its FMI name, e.g. "X[2]") is NaN or infinite.
+    /// An input (named by its FMI base name, e.g. `X` for `X[2]`) is NaN or
+    /// infinite.
     NonFiniteInput { name: &'static str, index: usize },
     /// The time or step size is not usable.
     BadTime { t: f64, h: f64 },
