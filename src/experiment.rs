@@ -390,28 +390,24 @@ fn geometry_of(arm: &ArmParams) -> Geometry {
     }
 }
 
-/// The generic loop: `control(t, h, measured) -> (command, xd, s, p,
-/// saturated, max|theta|)`.
+/// What the loop needs from one controller update.
+struct ControlStep {
+    command: Vector3<f64>,
+    xd: Vector3<f64>,
+    s: Vector3<f64>,
+    p: Vector3<f64>,
+    saturated: bool,
+    /// Largest |theta| after the update.
+    max_theta: f64,
+}
+
+/// The generic loop over a controller `control(t, h, measured)`.
 fn run_loop(
     scenario: &Scenario,
     arm: &ArmParams,
     actuation: Actuation,
     opts: &RunOptions,
-    mut control: impl FnMut(
-        f64,
-        f64,
-        &Measurement,
-    ) -> Result<
-        (
-            Vector3<f64>,
-            Vector3<f64>,
-            Vector3<f64>,
-            Vector3<f64>,
-            bool,
-            f64,
-        ),
-        String,
-    >,
+    mut control: impl FnMut(f64, f64, &Measurement) -> Result<ControlStep, String>,
 ) -> RunOutcome {
     let geometry = geometry_of(arm);
     let mut tally = Tally::new(scenario.transient);
@@ -459,7 +455,14 @@ fn run_loop(
         let now = measure(&plant, &mut noise);
         let seen = if pert.one_step_delay { previous } else { now };
         previous = now;
-        let (command, xd, s, p, saturated, theta) = match control(t, h, &seen) {
+        let ControlStep {
+            command,
+            xd,
+            s,
+            p,
+            saturated,
+            max_theta: theta,
+        } = match control(t, h, &seen) {
             Ok(v) => v,
             Err(e) => {
                 failure = Some(format!("controller at t = {t:.4} s: {e}"));
@@ -542,8 +545,14 @@ pub fn run_voltage(
                 },
             )
             .map_err(|e| e.to_string())?;
-        let theta = ctrl.snapshot().theta.amax();
-        Ok((out.u, out.xd, out.s, out.p, out.saturated, theta))
+        Ok(ControlStep {
+            command: out.u,
+            xd: out.xd,
+            s: out.s,
+            p: out.p,
+            saturated: out.saturated,
+            max_theta: ctrl.snapshot().theta.amax(),
+        })
     })
 }
 
@@ -576,15 +585,14 @@ pub fn run_torque(
                 },
             )
             .map_err(|e| e.to_string())?;
-        let theta = ctrl.snapshot().theta.amax();
-        Ok((
-            out.tau,
-            out.xd,
-            out.s,
-            Vector3::zeros(),
-            out.saturated,
-            theta,
-        ))
+        Ok(ControlStep {
+            command: out.tau,
+            xd: out.xd,
+            s: out.s,
+            p: Vector3::zeros(),
+            saturated: out.saturated,
+            max_theta: ctrl.snapshot().theta.amax(),
+        })
     })
 }
 
