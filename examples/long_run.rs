@@ -5,7 +5,7 @@
 //! non-finite, and whether the error drifts: max |e| over the first minute
 //! after the transient and over the last minute.
 //!
-//! `cargo run --release --example long_run` (about a minute and a half).
+//! `cargo run --release --example long_run` (about three minutes).
 
 use afsmc::control::{AdaptationBounding, AfsmcParams, TorqueAfsmcParams};
 use afsmc::experiment::{run_torque, run_voltage, RunOptions, RunOutcome, Scenario};
@@ -82,6 +82,23 @@ fn main() {
         "torque baseline default, pulses",
         &run_torque(&pulses, &arm, t, &opts),
     );
+    println!("\nSigma-modification rate of the AFSMC (sinusoid / pulses):\n");
+    println!("| sigma (1/s) | max e, 2-62 s (mm) | max e, last 60 s (mm) | max abs theta |");
+    println!("|---|---|---|---|");
+    for sigma in [0.01, 0.03, 0.1, 0.3] {
+        let p = AfsmcParams { sigma, ..d };
+        let a = run_voltage(&sc, &arm, p, &opts);
+        let b = run_voltage(&pulses, &arm, p, &opts);
+        println!(
+            "| {sigma} | {:.2} / {:.2} | {:.2} / {:.2} | {:.2} / {:.2} |",
+            window_max(&a, 2.0, 62.0) * 1e3,
+            window_max(&b, 2.0, 62.0) * 1e3,
+            window_max(&a, DURATION - 60.0, DURATION) * 1e3,
+            window_max(&b, DURATION - 60.0, DURATION) * 1e3,
+            a.metrics.max_theta,
+            b.metrics.max_theta
+        );
+    }
     println!(
         "\nBoxes: AFSMC theta_max = {} m/s, P_max = {} m/s; baseline theta_max = {} N m. Rows without a scenario name: sinusoid.",
         d.theta_max, d.p_max[0], t.theta_max
