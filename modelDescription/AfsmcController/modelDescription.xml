@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AfsmcController" guid="{70573bb8-6666-4d88-e315-2be937c070be}" description="Decentralised adaptive fuzzy sliding-mode controller of Wang (2025): voltage output, workspace feedback (X, q, I), one fuzzy approximator per workspace axis" author="afsmc project" version="0.1.0" generationTool="afsmc 0.1.0 (Rust FMI 2.0 export layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AfsmcController" guid="{ae44d357-77a6-312d-17ba-2ed28be420f7}" description="Decentralised adaptive fuzzy sliding-mode controller of Wang (2025): voltage output, workspace feedback (X, q, I), one fuzzy approximator per workspace axis" author="afsmc project" version="0.1.0" generationTool="afsmc 0.1.0 (Rust FMI 2.0 export layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="AfsmcController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -375,7 +375,7 @@
     </ScalarVariable>
     <!-- index 80 -->
     <ScalarVariable name="adaptation" valueReference="1" description="Bounding of the adaptation: 1 = projection onto [-theta_max, theta_max] and [0, P_max], 2 = projection and a dead zone on |S|, 3 = projection and sigma-modification" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="1" max="3" start="1"/>
+      <Integer min="1" max="3" start="3"/>
     </ScalarVariable>
     <!-- index 81 -->
     <ScalarVariable name="p_law" valueReference="2" description="Switching-bound law: 1 = P&apos; = gamma2 |S| (paper), 2 = P&apos; = gamma2 S tanh(gamma S)" causality="parameter" variability="fixed" initial="exact">

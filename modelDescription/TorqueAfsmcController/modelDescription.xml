@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TorqueAfsmcController" guid="{cd28acf6-7e87-4a7e-14a8-f9e59f0848c6}" description="Torque-based joint-space adaptive fuzzy sliding-mode baseline (a reconstruction of Ho, Wong &amp; Rad 2007 from its abstract): torque output, feedback of q and qd" author="afsmc project" version="0.1.0" generationTool="afsmc 0.1.0 (Rust FMI 2.0 export layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TorqueAfsmcController" guid="{c34bfc2e-c39a-a6ca-c91c-1ee459bce1c1}" description="Torque-based joint-space adaptive fuzzy sliding-mode baseline (a reconstruction of Ho, Wong &amp; Rad 2007 from its abstract): torque output, feedback of q and qd" author="afsmc project" version="0.1.0" generationTool="afsmc 0.1.0 (Rust FMI 2.0 export layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TorqueAfsmcController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -258,74 +258,78 @@
       <Real unit="rad/s" displayUnit="deg/s" min="0" start="0.2"/>
     </ScalarVariable>
     <!-- index 52 -->
-    <ScalarVariable name="path_centre[1]" valueReference="51" description="Centre of the closed reference path, axis 1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="mm" start="0.5"/>
+    <ScalarVariable name="sigma" valueReference="51" description="Sigma-modification leakage rate of the fuzzy consequents (0 = none)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" displayUnit="1/ms" min="0" start="0.1"/>
     </ScalarVariable>
     <!-- index 53 -->
-    <ScalarVariable name="path_centre[2]" valueReference="52" description="Centre of the closed reference path, axis 2" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="mm" start="0"/>
+    <ScalarVariable name="path_centre[1]" valueReference="52" description="Centre of the closed reference path, axis 1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0.5"/>
     </ScalarVariable>
     <!-- index 54 -->
-    <ScalarVariable name="path_centre[3]" valueReference="53" description="Centre of the closed reference path, axis 3" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="mm" start="0.3"/>
+    <ScalarVariable name="path_centre[2]" valueReference="53" description="Centre of the closed reference path, axis 2" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0"/>
     </ScalarVariable>
     <!-- index 55 -->
-    <ScalarVariable name="path_amplitude[1]" valueReference="54" description="Amplitude of the path Xd = c + (A1 cos wt, A2 sin wt, A3 sin 2wt), axis 1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="mm" start="0.2"/>
+    <ScalarVariable name="path_centre[3]" valueReference="54" description="Centre of the closed reference path, axis 3" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0.3"/>
     </ScalarVariable>
     <!-- index 56 -->
-    <ScalarVariable name="path_amplitude[2]" valueReference="55" description="Amplitude of the path Xd = c + (A1 cos wt, A2 sin wt, A3 sin 2wt), axis 2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="path_amplitude[1]" valueReference="55" description="Amplitude of the path Xd = c + (A1 cos wt, A2 sin wt, A3 sin 2wt), axis 1" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" start="0.2"/>
     </ScalarVariable>
     <!-- index 57 -->
-    <ScalarVariable name="path_amplitude[3]" valueReference="56" description="Amplitude of the path Xd = c + (A1 cos wt, A2 sin wt, A3 sin 2wt), axis 3" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="mm" start="0.1"/>
-    </ScalarVariable>
-    <!-- index 58 -->
-    <ScalarVariable name="path_period" valueReference="57" description="Period 2 pi / w of the reference path" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" displayUnit="ms" min="0" start="10"/>
-    </ScalarVariable>
-    <!-- index 59 -->
-    <ScalarVariable name="p2p_start[1]" valueReference="58" description="Start of the quintic point-to-point move, axis 1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="mm" start="0.7"/>
-    </ScalarVariable>
-    <!-- index 60 -->
-    <ScalarVariable name="p2p_start[2]" valueReference="59" description="Start of the quintic point-to-point move, axis 2" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="mm" start="0"/>
-    </ScalarVariable>
-    <!-- index 61 -->
-    <ScalarVariable name="p2p_start[3]" valueReference="60" description="Start of the quintic point-to-point move, axis 3" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="mm" start="0.3"/>
-    </ScalarVariable>
-    <!-- index 62 -->
-    <ScalarVariable name="p2p_end[1]" valueReference="61" description="End of the quintic point-to-point move, axis 1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="mm" start="0.4"/>
-    </ScalarVariable>
-    <!-- index 63 -->
-    <ScalarVariable name="p2p_end[2]" valueReference="62" description="End of the quintic point-to-point move, axis 2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="path_amplitude[2]" valueReference="56" description="Amplitude of the path Xd = c + (A1 cos wt, A2 sin wt, A3 sin 2wt), axis 2" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" start="0.2"/>
     </ScalarVariable>
-    <!-- index 64 -->
-    <ScalarVariable name="p2p_end[3]" valueReference="63" description="End of the quintic point-to-point move, axis 3" causality="parameter" variability="fixed" initial="exact">
+    <!-- index 58 -->
+    <ScalarVariable name="path_amplitude[3]" valueReference="57" description="Amplitude of the path Xd = c + (A1 cos wt, A2 sin wt, A3 sin 2wt), axis 3" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0.1"/>
+    </ScalarVariable>
+    <!-- index 59 -->
+    <ScalarVariable name="path_period" valueReference="58" description="Period 2 pi / w of the reference path" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" displayUnit="ms" min="0" start="10"/>
+    </ScalarVariable>
+    <!-- index 60 -->
+    <ScalarVariable name="p2p_start[1]" valueReference="59" description="Start of the quintic point-to-point move, axis 1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0.7"/>
+    </ScalarVariable>
+    <!-- index 61 -->
+    <ScalarVariable name="p2p_start[2]" valueReference="60" description="Start of the quintic point-to-point move, axis 2" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0"/>
+    </ScalarVariable>
+    <!-- index 62 -->
+    <ScalarVariable name="p2p_start[3]" valueReference="61" description="Start of the quintic point-to-point move, axis 3" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0.3"/>
+    </ScalarVariable>
+    <!-- index 63 -->
+    <ScalarVariable name="p2p_end[1]" valueReference="62" description="End of the quintic point-to-point move, axis 1" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" start="0.4"/>
     </ScalarVariable>
+    <!-- index 64 -->
+    <ScalarVariable name="p2p_end[2]" valueReference="63" description="End of the quintic point-to-point move, axis 2" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0.2"/>
+    </ScalarVariable>
     <!-- index 65 -->
-    <ScalarVariable name="p2p_t0" valueReference="64" description="Start time of the quintic move" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" displayUnit="ms" start="1"/>
+    <ScalarVariable name="p2p_end[3]" valueReference="64" description="End of the quintic point-to-point move, axis 3" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0.4"/>
     </ScalarVariable>
     <!-- index 66 -->
-    <ScalarVariable name="p2p_duration" valueReference="65" description="Duration of the quintic move" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" displayUnit="ms" min="0" start="3"/>
+    <ScalarVariable name="p2p_t0" valueReference="65" description="Start time of the quintic move" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" displayUnit="ms" start="1"/>
     </ScalarVariable>
     <!-- index 67 -->
+    <ScalarVariable name="p2p_duration" valueReference="66" description="Duration of the quintic move" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" displayUnit="ms" min="0" start="3"/>
+    </ScalarVariable>
+    <!-- index 68 -->
     <ScalarVariable name="elbow" valueReference="0" description="Inverse-kinematics branch of q_d: 1 = elbow up (matches the plant&apos;s default), 2 = elbow down" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
-    <!-- index 68 -->
+    <!-- index 69 -->
     <ScalarVariable name="anti_windup" valueReference="1" description="1 = freeze the integrators while the command saturates, 0 = never" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="1" start="1"/>
     </ScalarVariable>
-    <!-- index 69 -->
+    <!-- index 70 -->
     <ScalarVariable name="reference" valueReference="2" description="Reference source: 1 = closed path (path_*), 2 = quintic point-to-point move (p2p_*), 3 = external (Xd_in inputs)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="3" start="1"/>
     </ScalarVariable>
@@ -346,18 +350,18 @@
       <Unknown index="27" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="17" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="18" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="19" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="20" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="21" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="22" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="23" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="24" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="25" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="26" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
-      <Unknown index="27" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69"/>
+      <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70"/>
+      <Unknown index="17" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70"/>
+      <Unknown index="18" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70"/>
+      <Unknown index="19" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70"/>
+      <Unknown index="20" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70"/>
+      <Unknown index="21" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70"/>
+      <Unknown index="22" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70"/>
+      <Unknown index="23" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70"/>
+      <Unknown index="24" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70"/>
+      <Unknown index="25" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70"/>
+      <Unknown index="26" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70"/>
+      <Unknown index="27" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

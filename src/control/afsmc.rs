@@ -145,7 +145,7 @@ pub struct AfsmcParams {
     pub gamma: f64,
     /// `gamma1`: fuzzy adaptation rate.
     pub gamma1: f64,
-    /// `gamma2`, 1/s: switching-bound adaptation rate.
+    /// `gamma2`, 1/s^2 (P in m/s, S in m): switching-bound adaptation rate.
     pub gamma2: f64,
     /// `R_hat[i]`, ohm: nominal resistance of the current feed-forward.
     pub r_hat: Vector3<f64>,

@@ -3,8 +3,11 @@
 //! the set of states in which a call is allowed. Each entry point checks it
 //! once, before anything else.
 //!
-//! The per-variable conditions of the table (its numbers 1, 2, 3, 6, 7, 8)
-//! are checked by the get/set functions themselves (see `instance.rs`).
+//! The per-variable conditions of the table for sets (its numbers 1, 3, 6)
+//! are checked by the set functions themselves (see `instance.rs`); gets
+//! answer for every variable in the states the table allows (docs/fmi.md
+//! says why condition 2 is not enforced: libcosim reads every variable in
+//! Initialization Mode).
 
 /// The states of the co-simulation slave. `StepInProgress` and
 /// `StepCanceled` are unreachable here (doStep is synchronous and never

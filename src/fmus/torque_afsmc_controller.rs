@@ -37,7 +37,8 @@ pub const A3_HAT: usize = 47;
 pub const THETA_MAX: usize = 48;
 pub const SPAN_E: usize = 49;
 pub const SPAN_EDOT: usize = 50;
-pub const REFERENCE_BASE: usize = 51;
+pub const SIGMA: usize = 51;
+pub const REFERENCE_BASE: usize = 52;
 pub const N_REAL: usize = REFERENCE_BASE + REFERENCE_REALS;
 pub const ELBOW: usize = 0;
 pub const ANTI_WINDUP: usize = 1;
@@ -64,6 +65,7 @@ fn params_from(v: &Values) -> Result<TorqueAfsmcParams, ModelError> {
         a3_hat: v.real[A3_HAT],
         elbow,
         theta_max: v.real[THETA_MAX],
+        sigma: v.real[SIGMA],
         fuzzy_span_e: v.real[SPAN_E],
         fuzzy_span_edot: v.real[SPAN_EDOT],
         anti_windup: v.int[ANTI_WINDUP] != 0,
@@ -263,6 +265,16 @@ impl FmuModel for TorqueAfsmcController {
             .unit(&RAD_PER_SECOND)
             .min(0.0)
             .parameter(d.fuzzy_span_edot),
+        );
+        t.push_at(
+            SIGMA,
+            Variable::real(
+                "sigma",
+                "Sigma-modification leakage rate of the fuzzy consequents (0 = none)",
+            )
+            .unit(&PER_SECOND)
+            .min(0.0)
+            .parameter(d.sigma),
         );
         common::push_reference_reals(&mut t, REFERENCE_BASE);
         t.push_at(
