@@ -3,5 +3,18 @@
 //! co-simulation components.
 //!
 //! - [`physics`]: the arm, its motors, friction and disturbances (no FMI).
+//! - [`control`]: the voltage AFSMC, the torque baseline, the fuzzy
+//!   approximator and the references (no FMI).
+//! - [`experiment`]: the paper's experiment as scenarios, a closed-loop
+//!   runner on the Rust plant and the metrics.
+//! - [`fmi`]: the FMI 2.0 co-simulation export layer (knows nothing of arms).
+//! - [`fmus`]: the adapters between FMI and physics/control, one variable
+//!   table per FMU.
+//! - [`package`]: builds the FMU archives (`afsmc package`).
 
+pub mod control;
+pub mod experiment;
+pub mod fmi;
+pub mod fmus;
+pub mod package;
 pub mod physics;
