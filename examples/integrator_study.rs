@@ -1,8 +1,8 @@
 //! Integrator choice by measurement: work per 1 ms communication step (RHS
 //! evaluations and wall time) against the error of q and I relative to the
 //! scipy Radau reference of the same equations (tests/python/
-//! radau_reference.py, rtol 1e-11, atol 1e-12), for RK4 with n sub-steps and
-//! Dormand-Prince 5(4) at several tolerances, and for the friction models
+//! radau_reference.py, rtol 1e-11, atol 1e-12), for RK4 with n sub-steps,
+//! Dormand-Prince 5(4) and Bogacki-Shampine 3(2) at several tolerances, and for the friction models
 //! and regularisation scales v_eps (the reference uses the same friction, so
 //! each row measures integration error only).
 //!
@@ -70,6 +70,8 @@ fn label(m: &Method) -> String {
         Method::Rk4 { substeps } => format!("RK4 x{substeps}"),
         Method::Dopri45 { rtol, atol } if rtol == atol => format!("DOPRI45 tol {rtol:.0e}"),
         Method::Dopri45 { rtol, atol } => format!("DOPRI45 rtol {rtol:.0e} atol {atol:.0e}"),
+        Method::Bs23 { rtol, atol } if rtol == atol => format!("BS23 tol {rtol:.0e}"),
+        Method::Bs23 { rtol, atol } => format!("BS23 rtol {rtol:.0e} atol {atol:.0e}"),
     }
 }
 
@@ -242,34 +244,14 @@ fn main() {
         stiffness_table(&[1e-3, 3e-3, 1e-2, 3e-2, 1e-1, 3e-1]);
         return;
     }
-    let methods = [
-        Method::Rk4 { substeps: 1 },
-        Method::Rk4 { substeps: 2 },
-        Method::Rk4 { substeps: 3 },
-        Method::Rk4 { substeps: 4 },
-        Method::Rk4 { substeps: 8 },
-        Method::Rk4 { substeps: 16 },
-        Method::Dopri45 {
-            rtol: 1e-5,
-            atol: 1e-5,
-        },
-        Method::Dopri45 {
-            rtol: 1e-6,
-            atol: 1e-6,
-        },
-        Method::Dopri45 {
-            rtol: 1e-7,
-            atol: 1e-7,
-        },
-        Method::Dopri45 {
-            rtol: 1e-8,
-            atol: 1e-8,
-        },
-        Method::Dopri45 {
-            rtol: 1e-10,
-            atol: 1e-10,
-        },
-    ];
+    let dopri = |t: f64| Method::Dopri45 { rtol: t, atol: t };
+    let bs23 = |t: f64| Method::Bs23 { rtol: t, atol: t };
+    let mut methods: Vec<Method> = [1, 2, 3, 4, 8, 16]
+        .iter()
+        .map(|&n| Method::Rk4 { substeps: n })
+        .collect();
+    methods.extend([1e-5, 1e-6, 1e-7, 1e-8, 1e-10].map(dopri));
+    methods.extend([1e-5, 1e-6, 1e-7, 1e-8].map(bs23));
     let default_friction = {
         let f = PlantConfig::default().arm.friction;
         (f.model, f.v_eps)

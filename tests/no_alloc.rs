@@ -34,6 +34,10 @@ fn steps_do_not_allocate() {
     let methods = [
         PlantConfig::default().integrator.method,
         Method::Rk4 { substeps: 4 },
+        Method::Bs23 {
+            rtol: 1e-7,
+            atol: 1e-7,
+        },
         Method::Dopri45 {
             rtol: 1e-10,
             atol: 1e-10,

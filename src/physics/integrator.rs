@@ -1,12 +1,14 @@
 //! Explicit Runge-Kutta integrators for the plant over one communication
 //! step with the inputs held.
 //!
-//! Two methods, selectable by parameter:
+//! Three methods, selectable by parameter:
 //! - classical RK4 with a fixed number of sub-steps (cheap and
 //!   deterministic in cost; stable while `h_sub * lambda_max < 2.78`);
 //! - Dormand-Prince 5(4) with error control (FSAL within a communication
 //!   step; the next step size is carried between steps as part of the
-//!   state, so a restored snapshot continues bit-identically).
+//!   state, so a restored snapshot continues bit-identically);
+//! - Bogacki-Shampine 3(2) with the same error control and driver, for the
+//!   cost study (fewer evaluations per step, lower order).
 //!
 //! The state is a fixed-size vector: nothing here allocates.
 
@@ -20,6 +22,9 @@ pub enum Method {
     Rk4 { substeps: u32 },
     /// Dormand-Prince 5(4), error per step below `atol + rtol |x|` (RMS).
     Dopri45 { rtol: f64, atol: f64 },
+    /// Bogacki-Shampine 3(2), same error control; three RHS evaluations per
+    /// internal step instead of six (measured in docs/physics.md).
+    Bs23 { rtol: f64, atol: f64 },
 }
 
 /// Settings shared by the methods.
@@ -38,6 +43,7 @@ impl IntegratorSettings {
         match self.method {
             Method::Rk4 { .. } => 1,
             Method::Dopri45 { .. } => 2,
+            Method::Bs23 { .. } => 3,
         }
     }
 }
@@ -102,7 +108,30 @@ pub fn advance<const N: usize>(
     }
     let result = match settings.method {
         Method::Rk4 { substeps } => rk4(&f, t0, h, *x, substeps.max(1)),
-        Method::Dopri45 { rtol, atol } => dopri45(&f, settings, rtol, atol, t0, h, *x, h_next),
+        Method::Dopri45 { rtol, atol } => adaptive(
+            &f,
+            dopri45_attempt,
+            5.0,
+            settings,
+            rtol,
+            atol,
+            t0,
+            h,
+            *x,
+            h_next,
+        ),
+        Method::Bs23 { rtol, atol } => adaptive(
+            &f,
+            bs23_attempt,
+            3.0,
+            settings,
+            rtol,
+            atol,
+            t0,
+            h,
+            *x,
+            h_next,
+        ),
     };
     let (x_new, stats) = result?;
     if !x_new.iter().all(|v| v.is_finite()) {
@@ -171,9 +200,76 @@ const E5: f64 = -17253.0 / 339200.0;
 const E6: f64 = 22.0 / 525.0;
 const E7: f64 = -1.0 / 40.0;
 
-#[allow(clippy::too_many_arguments)]
-fn dopri45<const N: usize>(
+/// One attempted step of an embedded pair with the FSAL property: from
+/// `(t, x)` with `k1 = f(t, x)`, returns the new state, `f` at it (the next
+/// step's `k1`), the error estimate vector, and the RHS evaluations used.
+type Attempt<const N: usize> = (SVector<f64, N>, SVector<f64, N>, SVector<f64, N>, u32);
+
+fn dopri45_attempt<const N: usize>(
     f: &impl Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
+    t: f64,
+    x: &SVector<f64, N>,
+    k1: &SVector<f64, N>,
+    step: f64,
+) -> Attempt<N> {
+    let k1 = *k1;
+    let k2 = f(t + C2 * step, &(x + k1 * (A21 * step)));
+    let k3 = f(t + C3 * step, &(x + (k1 * A31 + k2 * A32) * step));
+    let k4 = f(
+        t + C4 * step,
+        &(x + (k1 * A41 + k2 * A42 + k3 * A43) * step),
+    );
+    let k5 = f(
+        t + C5 * step,
+        &(x + (k1 * A51 + k2 * A52 + k3 * A53 + k4 * A54) * step),
+    );
+    let k6 = f(
+        t + step,
+        &(x + (k1 * A61 + k2 * A62 + k3 * A63 + k4 * A64 + k5 * A65) * step),
+    );
+    let x_new = x + (k1 * B1 + k3 * B3 + k4 * B4 + k5 * B5 + k6 * B6) * step;
+    let k7 = f(t + step, &x_new);
+    let err_vec = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * step;
+    (x_new, k7, err_vec, 6)
+}
+
+// Bogacki-Shampine 3(2) (Bogacki & Shampine 1989; MATLAB's ode23): three
+// new evaluations per step with FSAL, third-order solution.
+const BS_C2: f64 = 1.0 / 2.0;
+const BS_C3: f64 = 3.0 / 4.0;
+const BS_B1: f64 = 2.0 / 9.0;
+const BS_B2: f64 = 1.0 / 3.0;
+const BS_B3: f64 = 4.0 / 9.0;
+// Third-order minus embedded second-order solution.
+const BS_E1: f64 = 2.0 / 9.0 - 7.0 / 24.0;
+const BS_E2: f64 = 1.0 / 3.0 - 1.0 / 4.0;
+const BS_E3: f64 = 4.0 / 9.0 - 1.0 / 3.0;
+const BS_E4: f64 = -1.0 / 8.0;
+
+fn bs23_attempt<const N: usize>(
+    f: &impl Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
+    t: f64,
+    x: &SVector<f64, N>,
+    k1: &SVector<f64, N>,
+    step: f64,
+) -> Attempt<N> {
+    let k1 = *k1;
+    let k2 = f(t + BS_C2 * step, &(x + k1 * (BS_C2 * step)));
+    let k3 = f(t + BS_C3 * step, &(x + k2 * (BS_C3 * step)));
+    let x_new = x + (k1 * BS_B1 + k2 * BS_B2 + k3 * BS_B3) * step;
+    let k4 = f(t + step, &x_new);
+    let err_vec = (k1 * BS_E1 + k2 * BS_E2 + k3 * BS_E3 + k4 * BS_E4) * step;
+    (x_new, k4, err_vec, 3)
+}
+
+/// The error-controlled driver shared by the embedded pairs. `order` is
+/// the order of the error estimate plus one (5 for DOPRI45, 3 for BS23):
+/// the step-size controller uses `err^(-1/order)`.
+#[allow(clippy::too_many_arguments)]
+fn adaptive<const N: usize, F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>>(
+    f: &F,
+    attempt: fn(&F, f64, &SVector<f64, N>, &SVector<f64, N>, f64) -> Attempt<N>,
+    order: f64,
     settings: &IntegratorSettings,
     rtol: f64,
     atol: f64,
@@ -209,24 +305,8 @@ fn dopri45<const N: usize>(
         if step <= f64::EPSILON * t.abs().max(1.0) {
             return Err(IntegrationError::StepSizeUnderflow { t, h: step });
         }
-        let k2 = f(t + C2 * step, &(x + k1 * (A21 * step)));
-        let k3 = f(t + C3 * step, &(x + (k1 * A31 + k2 * A32) * step));
-        let k4 = f(
-            t + C4 * step,
-            &(x + (k1 * A41 + k2 * A42 + k3 * A43) * step),
-        );
-        let k5 = f(
-            t + C5 * step,
-            &(x + (k1 * A51 + k2 * A52 + k3 * A53 + k4 * A54) * step),
-        );
-        let k6 = f(
-            t + step,
-            &(x + (k1 * A61 + k2 * A62 + k3 * A63 + k4 * A64 + k5 * A65) * step),
-        );
-        let x_new = x + (k1 * B1 + k3 * B3 + k4 * B4 + k5 * B5 + k6 * B6) * step;
-        let k7 = f(t + step, &x_new);
-        stats.rhs_evaluations += 6;
-        let err_vec = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * step;
+        let (x_new, k_last, err_vec, evals) = attempt(f, t, &x, &k1, step);
+        stats.rhs_evaluations += evals;
         let mut sum = 0.0;
         for i in 0..N {
             let scale = atol + rtol * x[i].abs().max(x_new[i].abs());
@@ -241,12 +321,12 @@ fn dopri45<const N: usize>(
         let factor = if err == 0.0 {
             5.0
         } else {
-            (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
+            (0.9 * err.powf(-1.0 / order)).clamp(0.2, 5.0)
         };
         if err <= 1.0 {
             t = if last { t_end } else { t + step };
             x = x_new;
-            k1 = k7;
+            k1 = k_last;
             stats.accepted += 1;
             let grown = step * factor;
             // A last step cut short to land on t_end says nothing against
@@ -293,6 +373,7 @@ mod tests {
         for k in 0..n {
             let st = advance(&s, oscillator, k as f64 * h, h, &mut x, &mut hn).unwrap();
             total.accepted += st.accepted;
+            total.rejected += st.rejected;
             total.rhs_evaluations += st.rhs_evaluations;
         }
         ((x[0] - exact(n as f64 * h)).abs(), total)
@@ -320,6 +401,40 @@ mod tests {
             assert!(e < 100.0 * tol, "tol {tol}: error {e}");
             assert!(st.accepted >= 200);
         }
+    }
+
+    #[test]
+    fn bs23_meets_its_tolerance_at_three_evaluations_per_step() {
+        for tol in [1e-5, 1e-8] {
+            let method = Method::Bs23 {
+                rtol: tol,
+                atol: tol,
+            };
+            let (e, st) = run(method, 0.01, 200);
+            assert!(e < 100.0 * tol, "tol {tol}: error {e}");
+            // One restart evaluation per call, three per attempted step.
+            assert_eq!(st.rhs_evaluations, 200 + 3 * (st.accepted + st.rejected));
+        }
+        // Third order: a 10x tighter tolerance needs about 10^(1/3) times
+        // the steps (DOPRI45: 10^(1/5)).
+        let (_, a) = run(
+            Method::Bs23 {
+                rtol: 1e-6,
+                atol: 1e-6,
+            },
+            0.01,
+            200,
+        );
+        let (_, b) = run(
+            Method::Bs23 {
+                rtol: 1e-9,
+                atol: 1e-9,
+            },
+            0.01,
+            200,
+        );
+        let ratio = b.accepted as f64 / a.accepted as f64;
+        assert!((7.0..14.0).contains(&ratio), "steps ratio {ratio}");
     }
 
     #[test]

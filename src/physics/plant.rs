@@ -133,7 +133,7 @@ impl PlantConfig {
                     });
                 }
             }
-            Method::Dopri45 { rtol, atol } => {
+            Method::Dopri45 { rtol, atol } | Method::Bs23 { rtol, atol } => {
                 params::positive("rtol", rtol)?;
                 params::positive("atol", atol)?;
             }
