@@ -115,6 +115,10 @@ fn config_from(v: &Values) -> Result<PlantConfig, ModelError> {
             rtol: v.real[RTOL],
             atol: v.real[ATOL],
         },
+        3 => Method::Bs23 {
+            rtol: v.real[RTOL],
+            atol: v.real[ATOL],
+        },
         _ => return Err(ModelError::on("integrator", "unknown code")),
     };
     let mut arm = ArmParams::paper_default();
@@ -392,7 +396,7 @@ impl FmuModel for ArmPlant {
         );
         t.push_at(
             RTOL,
-            Variable::real("rtol", "Relative error tolerance of the Dormand-Prince integrator (integrator = 2), dimensionless")
+            Variable::real("rtol", "Relative error tolerance of the adaptive integrators (integrator = 2, 3), dimensionless")
                 .min(0.0)
                 .parameter(1e-8),
         );
@@ -400,7 +404,7 @@ impl FmuModel for ArmPlant {
             ATOL,
             Variable::real(
                 "atol",
-                "Absolute error tolerance of the Dormand-Prince integrator, in the units of each state (dimensionless number)",
+                "Absolute error tolerance of the adaptive integrators (integrator = 2, 3), in the units of each state (dimensionless number)",
             )
             .min(0.0)
             .parameter(1e-8),
@@ -455,10 +459,14 @@ impl FmuModel for ArmPlant {
         );
         t.push_at(
             INTEGRATOR,
-            Variable::integer("integrator", "Integrator: 1 = RK4 with rk4_substeps fixed sub-steps, 2 = Dormand-Prince 5(4) with rtol, atol, h_max")
-                .min(1.0)
-                .max(2.0)
-                .parameter(2.0),
+            Variable::integer(
+                "integrator",
+                "Integrator: 1 = RK4 with rk4_substeps fixed sub-steps, 2 = Dormand-Prince 5(4), \
+                 3 = Bogacki-Shampine 3(2); 2 and 3 with rtol, atol, h_max",
+            )
+            .min(1.0)
+            .max(3.0)
+            .parameter(2.0),
         );
         t.push_at(
             RK4_SUBSTEPS,
