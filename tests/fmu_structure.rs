@@ -1,0 +1,554 @@
+//! Structure of each packaged FMU (FMI 2.0.5 sections 2.2, 2.3, 4.3) and
+//! what `fmi2Instantiate` accepts and refuses (2.1.5).
+//!
+//! Every test loads `build/<Name>.fmu` (run `scripts/package.sh` first).
+
+mod fmu_common;
+
+use std::collections::BTreeSet;
+use std::ffi::CStr;
+use std::process::Command;
+
+use fmi::fmi2::binding as b;
+use fmu_common::*;
+
+/// Functions of the common API (2.1) and of the co-simulation API (4.2):
+/// a CS FMU must export every one of them (2.3: "all functions ... are
+/// present, even if they are only needed for capabilities that the FMU
+/// does not support").
+const COMMON_AND_CS: [&str; 34] = [
+    "fmi2GetTypesPlatform",
+    "fmi2GetVersion",
+    "fmi2SetDebugLogging",
+    "fmi2Instantiate",
+    "fmi2FreeInstance",
+    "fmi2SetupExperiment",
+    "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode",
+    "fmi2Terminate",
+    "fmi2Reset",
+    "fmi2GetReal",
+    "fmi2GetInteger",
+    "fmi2GetBoolean",
+    "fmi2GetString",
+    "fmi2SetReal",
+    "fmi2SetInteger",
+    "fmi2SetBoolean",
+    "fmi2SetString",
+    "fmi2GetFMUstate",
+    "fmi2SetFMUstate",
+    "fmi2FreeFMUstate",
+    "fmi2SerializedFMUstateSize",
+    "fmi2SerializeFMUstate",
+    "fmi2DeSerializeFMUstate",
+    "fmi2GetDirectionalDerivative",
+    "fmi2SetRealInputDerivatives",
+    "fmi2GetRealOutputDerivatives",
+    "fmi2DoStep",
+    "fmi2CancelStep",
+    "fmi2GetStatus",
+    "fmi2GetRealStatus",
+    "fmi2GetIntegerStatus",
+    "fmi2GetBooleanStatus",
+    "fmi2GetStringStatus",
+];
+
+/// Model-Exchange-only functions (3.2): a CS-only FMU has no business
+/// exporting them; a master that finds them may try Model Exchange.
+const ME_ONLY: [&str; 10] = [
+    "fmi2EnterEventMode",
+    "fmi2NewDiscreteStates",
+    "fmi2EnterContinuousTimeMode",
+    "fmi2CompletedIntegratorStep",
+    "fmi2SetTime",
+    "fmi2SetContinuousStates",
+    "fmi2GetDerivatives",
+    "fmi2GetEventIndicators",
+    "fmi2GetContinuousStates",
+    "fmi2GetNominalsOfContinuousStates",
+];
+
+fn for_each_fmu(mut f: impl FnMut(&Fmu)) {
+    for name in FMUS {
+        f(&Fmu::load(name));
+    }
+}
+
+macro_rules! per_fmu {
+    ($check:ident: $($test:ident => $name:literal),+ $(,)?) => {
+        $( #[test] fn $test() { $check(&Fmu::load($name)); } )+
+    };
+}
+
+// ------------------------------------------------------------ the archive
+
+fn archive_layout(fmu: &Fmu) {
+    let file = std::fs::File::open(&fmu.path).expect("open .fmu");
+    let mut zip = zip::ZipArchive::new(file).expect("the .fmu is a zip archive");
+    let names: BTreeSet<String> = (0..zip.len())
+        .map(|i| zip.by_index(i).expect("entry").name().to_owned())
+        .collect();
+    let lib = format!("binaries/linux64/{}.so", fmu.model_identifier);
+    for required in [
+        "modelDescription.xml",
+        lib.as_str(),
+        "documentation/index.html",
+    ] {
+        assert!(
+            names.contains(required),
+            "{}: no `{required}` in {names:?}",
+            fmu.name
+        );
+    }
+    // 2.3: the archive's top level holds only these names.
+    let allowed_top = [
+        "modelDescription.xml",
+        "model.png",
+        "documentation",
+        "licenses",
+        "sources",
+        "binaries",
+        "resources",
+        "extra",
+    ];
+    for n in &names {
+        assert!(
+            !n.starts_with('/') && !n.contains('\\') && !n.split('/').any(|p| p == ".."),
+            "{}: entry `{n}` is not a relative forward-slash path",
+            fmu.name
+        );
+        let top = n.split('/').next().unwrap_or_default();
+        assert!(
+            allowed_top.contains(&top),
+            "{}: unexpected top-level entry `{n}`",
+            fmu.name
+        );
+    }
+    // The model identifier names the library and must be a C identifier
+    // (4.3.1); the model name is the FMU's public name.
+    assert_eq!(fmu.md.modelName, fmu.name);
+    assert!(
+        fmu.model_identifier
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_')
+            && !fmu
+                .model_identifier
+                .starts_with(|c: char| c.is_ascii_digit()),
+        "modelIdentifier `{}` is no C identifier",
+        fmu.model_identifier
+    );
+    let doc = std::fs::read_to_string(fmu.unpacked_dir().join("documentation/index.html"))
+        .expect("documentation/index.html readable");
+    assert!(
+        doc.contains(&fmu.name),
+        "{}: documentation does not name the FMU",
+        fmu.name
+    );
+    // The committed copy of the generated XML is what is packaged (stale
+    // copies would mislead reviewers; DESIGN section 8).
+    let committed = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("modelDescription")
+        .join(format!("{}.xml", fmu.name));
+    if let Ok(text) = std::fs::read_to_string(&committed) {
+        assert_eq!(
+            text,
+            fmu.xml,
+            "{}: packaged XML differs from {}",
+            fmu.name,
+            committed.display()
+        );
+    }
+}
+
+per_fmu!(archive_layout:
+    plant_archive_layout => "ArmPlant",
+    afsmc_archive_layout => "AfsmcController",
+    torque_archive_layout => "TorqueAfsmcController",
+);
+
+// -------------------------------------------------------- exported symbols
+
+/// The library's defined dynamic symbols, as `nm -D --defined-only` lists
+/// them (the dynamic symbol table is what `dlsym` of a master sees).
+fn defined_dynamic_symbols(fmu: &Fmu) -> BTreeSet<String> {
+    let lib = fmu
+        .unpacked_dir()
+        .join(format!("binaries/linux64/{}.so", fmu.model_identifier));
+    let out = Command::new("nm")
+        .args(["-D", "--defined-only", "--format=posix"])
+        .arg(&lib)
+        .output()
+        .expect("run nm (binutils)");
+    assert!(
+        out.status.success(),
+        "nm failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .filter_map(|l| {
+            let mut it = l.split_whitespace();
+            let name = it.next()?;
+            let kind = it.next()?;
+            // Text, data and BSS symbols; not absolute version markers.
+            matches!(
+                kind,
+                "T" | "t" | "D" | "d" | "B" | "b" | "R" | "r" | "W" | "V"
+            )
+            .then(|| name.split('@').next().unwrap_or(name).to_owned())
+        })
+        .collect()
+}
+
+fn exported_symbols(fmu: &Fmu) {
+    let syms = defined_dynamic_symbols(fmu);
+    let missing: Vec<_> = COMMON_AND_CS
+        .iter()
+        .filter(|s| !syms.contains(**s))
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "{}: missing FMI functions {missing:?}",
+        fmu.name
+    );
+    let me: Vec<_> = ME_ONLY.iter().filter(|s| syms.contains(**s)).collect();
+    assert!(
+        me.is_empty(),
+        "{}: exports Model-Exchange-only functions {me:?}",
+        fmu.name
+    );
+    // "Nothing else of note": no other fmi2 symbol (a misspelt or prefixed
+    // one), and no Rust-mangled or other public symbol beyond the C
+    // runtime's bookkeeping (_init, _fini, ...).
+    let extra: Vec<_> = syms
+        .iter()
+        .filter(|s| !COMMON_AND_CS.contains(&s.as_str()))
+        .filter(|s| !s.starts_with('_') || s.starts_with("_ZN") || s.starts_with("_R"))
+        .collect();
+    assert!(
+        extra.is_empty(),
+        "{}: exports more than the FMI functions: {extra:?}",
+        fmu.name
+    );
+}
+
+per_fmu!(exported_symbols:
+    plant_exports_exactly_the_fmi_functions => "ArmPlant",
+    afsmc_exports_exactly_the_fmi_functions => "AfsmcController",
+    torque_exports_exactly_the_fmi_functions => "TorqueAfsmcController",
+);
+
+fn version_and_platform(fmu: &Fmu) {
+    // SAFETY: both functions take no argument and return a static string.
+    let (v, p) = unsafe {
+        (
+            CStr::from_ptr(fmu.binding.fmi2GetVersion())
+                .to_str()
+                .expect("UTF-8"),
+            CStr::from_ptr(fmu.binding.fmi2GetTypesPlatform())
+                .to_str()
+                .expect("UTF-8"),
+        )
+    };
+    assert_eq!(v, "2.0", "{}: fmi2GetVersion", fmu.name);
+    assert_eq!(p, "default", "{}: fmi2GetTypesPlatform", fmu.name);
+    assert!(
+        fmu.xml.contains("fmiVersion=\"2.0\""),
+        "{}: fmiVersion attribute",
+        fmu.name
+    );
+}
+
+per_fmu!(version_and_platform:
+    plant_version_and_types_platform => "ArmPlant",
+    afsmc_version_and_types_platform => "AfsmcController",
+    torque_version_and_types_platform => "TorqueAfsmcController",
+);
+
+// -------------------------------------------------------- model description
+
+fn model_description_rules(fmu: &Fmu) {
+    let md = &fmu.md;
+    let problems = md.validate();
+    assert!(
+        problems.is_empty(),
+        "{}: fmi-rs ModelDescription::validate() reports:\n{}",
+        fmu.name,
+        problems
+            .iter()
+            .map(|p| p.message.clone())
+            .collect::<Vec<_>>()
+            .join("\n")
+    );
+    assert!(
+        md.modelExchange.is_none(),
+        "{}: declares Model Exchange",
+        fmu.name
+    );
+    let cs = md.coSimulation.as_ref().expect("CoSimulation");
+    assert!(
+        cs.canHandleVariableCommunicationStepSize,
+        "{}: canHandleVariableCommunicationStepSize",
+        fmu.name
+    );
+    assert!(
+        cs.canGetAndSetFMUstate && cs.canSerializeFMUstate,
+        "{}: FMU state capabilities",
+        fmu.name
+    );
+    assert!(
+        cs.canNotUseMemoryManagementFunctions,
+        "{}: canNotUseMemoryManagementFunctions",
+        fmu.name
+    );
+    assert!(
+        !cs.canBeInstantiatedOnlyOncePerProcess,
+        "{}: must allow many instances",
+        fmu.name
+    );
+    assert!(
+        md.defaultExperiment.is_some(),
+        "{}: DefaultExperiment",
+        fmu.name
+    );
+    let cats: BTreeSet<&str> = md.logCategories.iter().map(|c| c.name.as_str()).collect();
+    for c in [
+        "logStatusWarning",
+        "logStatusDiscard",
+        "logStatusError",
+        "logStatusFatal",
+        "logAll",
+    ] {
+        assert!(
+            cats.contains(c),
+            "{}: no log category {c} in {cats:?}",
+            fmu.name
+        );
+    }
+
+    // 2.2.7: inputs carry no `initial`; they must have a start value.
+    for v in fmu.vars().filter(|v| v.causality == Causality::Input) {
+        assert!(
+            v.initial.is_none(),
+            "{}: input `{}` has `initial`",
+            fmu.name,
+            v.name
+        );
+        assert!(
+            v.variableType.start().is_some(),
+            "{}: input `{}` has no start",
+            fmu.name,
+            v.name
+        );
+    }
+
+    // 2.2.8: Outputs lists exactly the outputs, InitialUnknowns exactly the
+    // outputs with initial approx/calculated and the calculated parameters;
+    // both in increasing index order.
+    let index_of = |v: &ScalarVariable| {
+        1 + md
+            .modelVariables
+            .iter()
+            .position(|w| std::ptr::eq(v, w))
+            .expect("own variable") as u32
+    };
+    let out_idx: Vec<u32> = md.outputs.iter().map(|u| u.index).collect();
+    let mut sorted = out_idx.clone();
+    sorted.sort_unstable();
+    sorted.dedup();
+    assert_eq!(
+        out_idx, sorted,
+        "{}: Outputs not in strictly increasing index order",
+        fmu.name
+    );
+    let outputs: Vec<u32> = fmu
+        .vars()
+        .filter(|v| v.causality == Causality::Output)
+        .map(index_of)
+        .collect();
+    assert_eq!(
+        out_idx, outputs,
+        "{}: Outputs does not list exactly the outputs",
+        fmu.name
+    );
+
+    let init_idx: Vec<u32> = md.initialUnknowns.iter().map(|u| u.index).collect();
+    let mut sorted = init_idx.clone();
+    sorted.sort_unstable();
+    sorted.dedup();
+    assert_eq!(
+        init_idx, sorted,
+        "{}: InitialUnknowns not in strictly increasing index order",
+        fmu.name
+    );
+    let expected: Vec<u32> = fmu
+        .vars()
+        .filter(|v| {
+            (v.causality == Causality::Output && v.initial != Some(Initial::Exact))
+                || v.causality == Causality::CalculatedParameter
+        })
+        .map(index_of)
+        .collect();
+    assert_eq!(
+        init_idx, expected,
+        "{}: InitialUnknowns is not exactly the required set",
+        fmu.name
+    );
+
+    // DESIGN section 7: sampled-data outputs, no direct feed-through at a
+    // communication point (dependencies present and empty).
+    for u in &md.outputs {
+        let v = &md.modelVariables[u.index as usize - 1];
+        assert_eq!(
+            u.dependencies.as_deref(),
+            Some(&[][..]),
+            "{}: output `{}` must declare dependencies=\"\"",
+            fmu.name,
+            v.name
+        );
+    }
+}
+
+per_fmu!(model_description_rules:
+    plant_model_description_rules => "ArmPlant",
+    afsmc_model_description_rules => "AfsmcController",
+    torque_model_description_rules => "TorqueAfsmcController",
+);
+
+/// The controllers compute their first command from the initial inputs in
+/// Initialization Mode (DESIGN section 7): the command's InitialUnknown
+/// depends on inputs.
+fn controller_initial_unknowns_depend_on_inputs(fmu: &Fmu, command: &str) {
+    let md = &fmu.md;
+    let idx = 1 + md
+        .modelVariables
+        .iter()
+        .position(|v| v.name == command)
+        .expect("command") as u32;
+    let u = md
+        .initialUnknowns
+        .iter()
+        .find(|u| u.index == idx)
+        .unwrap_or_else(|| panic!("{}: `{command}` not under InitialUnknowns", fmu.name));
+    let deps = u.dependencies.clone().unwrap_or_default();
+    assert!(
+        deps.iter()
+            .any(|&d| md.modelVariables[d as usize - 1].causality == Causality::Input),
+        "{}: InitialUnknown `{command}` lists no input among {deps:?}",
+        fmu.name
+    );
+}
+
+#[test]
+fn afsmc_initial_command_depends_on_inputs() {
+    controller_initial_unknowns_depend_on_inputs(&Fmu::load("AfsmcController"), "u[1]");
+}
+
+#[test]
+fn torque_initial_command_depends_on_inputs() {
+    controller_initial_unknowns_depend_on_inputs(&Fmu::load("TorqueAfsmcController"), "tau[1]");
+}
+
+// ---------------------------------------------------------- instantiation
+
+fn instantiate_rules(fmu: &Fmu) {
+    let good = Options::new(fmu, "inst");
+    assert!(
+        fmu.instantiate_with(&good).is_some(),
+        "{}: refuses its own GUID",
+        fmu.name
+    );
+
+    // A wrong GUID: one character changed.
+    let mut o = Options::new(fmu, "guid");
+    let mut g: Vec<char> = o.guid.chars().collect();
+    let k = g.iter().position(|c| c.is_ascii_hexdigit()).unwrap_or(0);
+    g[k] = if g[k] == '0' { '1' } else { '0' };
+    o.guid = g.into_iter().collect();
+    assert!(
+        fmu.instantiate_with(&o).is_none(),
+        "{}: accepts the wrong GUID {}",
+        fmu.name,
+        o.guid
+    );
+    let logs = logs_of(&o.name);
+    assert!(
+        logs.iter()
+            .any(|r| r.level == log::Level::Error && r.message.to_lowercase().contains("guid")),
+        "{}: refusing a wrong GUID logs no error naming the GUID: {logs:?}",
+        fmu.name
+    );
+
+    let mut o = Options::new(fmu, "me");
+    o.fmu_type = b::fmi2Type_fmi2ModelExchange;
+    assert!(
+        fmu.instantiate_with(&o).is_none(),
+        "{}: accepts a Model Exchange request",
+        fmu.name
+    );
+
+    let mut o = Options::new(fmu, "empty");
+    o.name = String::new();
+    assert!(
+        fmu.instantiate_with(&o).is_none(),
+        "{}: accepts an empty instance name",
+        fmu.name
+    );
+
+    // canNotUseMemoryManagementFunctions: NULL allocate/free are fine.
+    let mut o = Options::new(fmu, "nullmem");
+    o.null_memory_callbacks = true;
+    let mut s = fmu
+        .instantiate_with(&o)
+        .unwrap_or_else(|| panic!("{}: refuses NULL memory callbacks", fmu.name));
+    s.init(0.0);
+    assert_eq!(s.do_step(0.0, 1e-3), St::Ok, "{}", s.log_text());
+    s.free();
+
+    // Resource locations in the forms real masters send.
+    let dir = fmu.unpacked_dir().join("resources");
+    let abs = std::path::absolute(&dir).expect("absolute");
+    let p = abs.to_str().expect("UTF-8 path").to_owned();
+    let escaped = p.replace('%', "%25").replace(' ', "%20");
+    // A percent-escape of an ordinary character ('r' = %72) must decode.
+    let hexed = escaped.replacen("/resources", "/%72esources", 1);
+    let forms = [
+        Some(format!("file://{escaped}")),
+        Some(format!("file://{escaped}/")),
+        Some(format!("file:{escaped}")),
+        Some(format!("file:{escaped}/")),
+        Some(format!("file://{hexed}/")),
+        None,
+    ];
+    for r in forms {
+        let mut o = Options::new(fmu, "res");
+        o.resource = r.clone();
+        let s = fmu.instantiate_with(&o);
+        assert!(
+            s.is_some(),
+            "{}: refuses resource location {r:?}: {:?}",
+            fmu.name,
+            logs_of(&o.name)
+        );
+    }
+}
+
+per_fmu!(instantiate_rules:
+    plant_instantiate_accepts_and_refuses => "ArmPlant",
+    afsmc_instantiate_accepts_and_refuses => "AfsmcController",
+    torque_instantiate_accepts_and_refuses => "TorqueAfsmcController",
+);
+
+/// The GUID is a hash of the interface: the three FMUs differ.
+#[test]
+fn guids_differ_between_fmus() {
+    let mut seen = BTreeSet::new();
+    for_each_fmu(|f| {
+        assert!(
+            seen.insert(f.md.guid.clone()),
+            "{}: GUID {} shared",
+            f.name,
+            f.md.guid
+        );
+    });
+}

@@ -1,0 +1,181 @@
+"""External validators and fmpy runs of the packaged FMUs (issue 4).
+
+- `fmpy validate` (fmpy.validation.validate_fmu) and
+  `fmutool -input X.fmu -check` (fmu-manipulation-toolbox) on each FMU;
+- fmpy simulates each FMU on its own and the result is compared with the
+  Rust model run directly (examples/standalone_reference.rs, which prints
+  the inputs it used and the outputs it got);
+- a call-level check through fmpy.fmi2.FMU2Slave that log messages reach
+  the master's logger with the instance name and a standard category.
+
+The FMUs are build/<Name>.fmu; run scripts/package.sh first.
+"""
+
+import csv
+import io
+import os
+import pathlib
+import subprocess
+import sys
+from ctypes import byref
+
+import numpy as np
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+BUILD = ROOT / "build"
+FMUS = ["ArmPlant", "AfsmcController", "TorqueAfsmcController"]
+BIN = pathlib.Path(sys.executable).parent
+
+
+def fmu_path(name):
+    path = BUILD / f"{name}.fmu"
+    if not path.is_file():
+        pytest.fail(f"{path} is missing: package the FMUs first with scripts/package.sh")
+    return path
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_fmpy_validate(name):
+    from fmpy.validation import validate_fmu
+
+    problems = validate_fmu(str(fmu_path(name)))
+    assert problems == [], "\n".join(problems)
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_fmutool_check(name):
+    proc = subprocess.run(
+        [str(BIN / "fmutool"), "-input", str(fmu_path(name)), "-check"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    text = proc.stdout + proc.stderr
+    assert proc.returncode == 0, text
+    errors = [line for line in text.splitlines() if "ERROR" in line]
+    assert errors == [], text
+    assert "compliant with FMI-2.0" in text, text
+
+
+def rust_reference(*args):
+    """Runs the crate's example and returns (header, rows) of its CSV."""
+    proc = subprocess.run(
+        ["cargo", "run", "--release", "--quiet", "--example", "standalone_reference", "--", *args],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=1800,
+    )
+    assert proc.returncode == 0, proc.stderr
+    reader = csv.reader(io.StringIO(proc.stdout))
+    header = next(reader)
+    rows = np.array([[float(x) for x in r] for r in reader])
+    return header, rows
+
+
+def input_table(header, rows, names):
+    dtype = [("time", np.float64)] + [(n, np.float64) for n in names]
+    table = np.zeros(len(rows), dtype=dtype)
+    table["time"] = rows[:, 0]
+    for n in names:
+        table[n] = rows[:, header.index(n)]
+    return table
+
+
+def compare(result, header, rows, outputs, rtol, atol):
+    """Max deviation of fmpy's outputs from the Rust reference, row by row
+    at the same times."""
+    assert len(result) == len(rows), (len(result), len(rows))
+    np.testing.assert_allclose(result["time"], rows[:, 0], rtol=0, atol=1e-12)
+    worst = 0.0
+    for n in outputs:
+        want = rows[:, header.index(n)]
+        got = result[n]
+        assert np.all(np.isfinite(got)), n
+        np.testing.assert_allclose(got, want, rtol=rtol, atol=atol, err_msg=n)
+        worst = max(worst, float(np.max(np.abs(got - want))))
+    return worst
+
+
+def test_plant_under_voltage_table_matches_rust_model():
+    """The plant's FMU, driven by fmpy with the reference's voltage table,
+    reproduces the plant model run directly. Both run the same Rust code on
+    the same held inputs (fmpy applies the table at t = k h, exactly at its
+    points), so the only admissible difference is none; 1e-12 leaves room
+    for nothing but last-bit effects of time arithmetic."""
+    from fmpy import simulate_fmu
+
+    h, n = 1e-3, 3000
+    header, rows = rust_reference("plant", repr(h), str(n))
+    inputs = ["u[1]", "u[2]", "u[3]"]
+    outputs = [f"{v}[{i}]" for v in ["X", "q", "qd", "I"] for i in (1, 2, 3)]
+    result = simulate_fmu(
+        str(fmu_path("ArmPlant")),
+        fmi_type="CoSimulation",
+        start_time=0.0,
+        stop_time=n * h,
+        step_size=h,
+        output_interval=h,
+        input=input_table(header, rows, inputs),
+        output=outputs,
+        start_values={"dist_profile": 0},
+    )
+    worst = compare(result, header, rows, outputs, rtol=1e-12, atol=1e-12)
+    # The run is not trivial: the arm moves and the currents flow.
+    q = rows[:, [header.index(f"q[{i}]") for i in (1, 2, 3)]]
+    assert np.ptp(q, axis=0).min() > 1e-3
+    print(f"ArmPlant: fmpy vs Rust model, {n} steps of {h} s: max |diff| = {worst:.3e}")
+
+
+def test_log_messages_reach_the_master_with_name_and_category():
+    """A refused NaN input (fmi2Discard) is logged through the master's
+    logger with the instance name it was given and a standard category."""
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import (
+        FMU2Slave,
+        fmi2CallbackAllocateMemoryTYPE,
+        fmi2CallbackFreeMemoryTYPE,
+        fmi2CallbackFunctions,
+        fmi2CallbackLoggerTYPE,
+    )
+    from fmpy.fmi1 import FMICallException
+    from fmpy.fmi2 import calloc, free
+    from fmpy.logging import addLoggerProxy
+
+    path = fmu_path("ArmPlant")
+    md = read_model_description(str(path))
+    unzipdir = extract(str(path))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    seen = []
+
+    def logger(env, name, status, category, message):
+        seen.append((name.decode(), status, category.decode(), message.decode()))
+
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = fmi2CallbackLoggerTYPE(logger)
+    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    addLoggerProxy(byref(callbacks))
+    fmu = FMU2Slave(
+        guid=md.guid,
+        unzipDirectory=unzipdir,
+        modelIdentifier=md.coSimulation.modelIdentifier,
+        instanceName="plant%s#1",
+    )
+    fmu.instantiate(callbacks=callbacks, loggingOn=True)
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    # fmpy raises on any status worse than fmi2Warning: expect fmi2Discard.
+    with pytest.raises(FMICallException, match=r"status 2 \(discard\)"):
+        fmu.setReal([vr["u[1]"]], [float("nan")])
+    fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=1e-3)
+    fmu.terminate()
+    fmu.freeInstance()
+    hits = [s for s in seen if "u[1]" in s[3]]
+    assert hits, seen
+    name, st, category, message = hits[0]
+    assert name == "plant%s#1", seen
+    assert st == 2, seen
+    assert category in ("logStatusDiscard", "logStatusWarning", "logAll"), seen
