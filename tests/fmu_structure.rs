@@ -148,16 +148,22 @@ fn archive_layout(fmu: &Fmu) {
     // copies would mislead reviewers; DESIGN section 8).
     let committed = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("modelDescription")
-        .join(format!("{}.xml", fmu.name));
-    if let Ok(text) = std::fs::read_to_string(&committed) {
-        assert_eq!(
-            text,
-            fmu.xml,
-            "{}: packaged XML differs from {}",
+        .join(&fmu.name)
+        .join("modelDescription.xml");
+    let text = std::fs::read_to_string(&committed).unwrap_or_else(|e| {
+        panic!(
+            "{}: no committed XML {}: {e}",
             fmu.name,
             committed.display()
-        );
-    }
+        )
+    });
+    assert_eq!(
+        text,
+        fmu.xml,
+        "{}: packaged XML differs from {}",
+        fmu.name,
+        committed.display()
+    );
 }
 
 per_fmu!(archive_layout:
@@ -326,21 +332,31 @@ fn model_description_rules(fmu: &Fmu) {
         );
     }
 
-    // 2.2.7: inputs carry no `initial`; they must have a start value.
-    for v in fmu.vars().filter(|v| v.causality == Causality::Input) {
-        assert!(
-            v.initial.is_none(),
-            "{}: input `{}` has `initial`",
-            fmu.name,
-            v.name
-        );
-        assert!(
-            v.variableType.start().is_some(),
-            "{}: input `{}` has no start",
-            fmu.name,
-            v.name
-        );
+    // 2.2.7: inputs carry no `initial` attribute (read from the XML text:
+    // fmi-rs fills in the default of the causality/variability table);
+    // they must have a start value.
+    let doc = roxmltree::Document::parse(&fmu.xml).expect("XML");
+    let mut inputs = 0;
+    for sv in doc
+        .descendants()
+        .filter(|n| n.has_tag_name("ScalarVariable"))
+    {
+        if sv.attribute("causality") == Some("input") {
+            inputs += 1;
+            let name = sv.attribute("name").unwrap_or("?");
+            assert!(
+                sv.attribute("initial").is_none(),
+                "{}: input `{name}` has `initial`",
+                fmu.name
+            );
+            let start = sv
+                .children()
+                .find(|c| c.is_element())
+                .and_then(|t| t.attribute("start"));
+            assert!(start.is_some(), "{}: input `{name}` has no start", fmu.name);
+        }
     }
+    assert!(inputs > 0, "{}: no inputs", fmu.name);
 
     // 2.2.8: Outputs lists exactly the outputs, InitialUnknowns exactly the
     // outputs with initial approx/calculated and the calculated parameters;

@@ -99,17 +99,27 @@ def compare(result, header, rows, outputs, rtol, atol):
 
 
 def test_plant_under_voltage_table_matches_rust_model():
-    """The plant's FMU, driven by fmpy with the reference's voltage table,
-    reproduces the plant model run directly. Both run the same Rust code on
-    the same held inputs (fmpy applies the table at t = k h, exactly at its
-    points), so the only admissible difference is none; 1e-12 leaves room
-    for nothing but last-bit effects of time arithmetic."""
+    """The plant's FMU, driven by fmpy's simulate_fmu with the reference's
+    voltage table, reproduces the plant model run directly. Both run the
+    same Rust code on the same held inputs, but fmpy passes the step size
+    as the difference of consecutive communication points,
+    (k + 1) h - k h, which differs from h in the last bits (0.003 - 0.002 =
+    0.0009999999999999998): the adaptive integrator then lands ulps apart.
+    1e-12 admits that and nothing else; the call-level test below, with
+    exact step sizes, demands bit identity."""
     from fmpy import simulate_fmu
 
     h, n = 1e-3, 3000
     header, rows = rust_reference("plant", repr(h), str(n))
     inputs = ["u[1]", "u[2]", "u[3]"]
     outputs = [f"{v}[{i}]" for v in ["X", "q", "qd", "I"] for i in (1, 2, 3)]
+    # The reference is the physics crate's default plant (PlantConfig::
+    # default) without the built-in disturbance; the FMU's documented
+    # defaults differ in the initial state, which is taken from row 0.
+    start_values = {"dist_profile": 0}
+    for v, p in [("q", "q0"), ("qd", "qd0"), ("I", "I0")]:
+        for i in (1, 2, 3):
+            start_values[f"{p}[{i}]"] = rows[0, header.index(f"{v}[{i}]")]
     result = simulate_fmu(
         str(fmu_path("ArmPlant")),
         fmi_type="CoSimulation",
@@ -119,13 +129,60 @@ def test_plant_under_voltage_table_matches_rust_model():
         output_interval=h,
         input=input_table(header, rows, inputs),
         output=outputs,
-        start_values={"dist_profile": 0},
+        start_values=start_values,
     )
     worst = compare(result, header, rows, outputs, rtol=1e-12, atol=1e-12)
     # The run is not trivial: the arm moves and the currents flow.
     q = rows[:, [header.index(f"q[{i}]") for i in (1, 2, 3)]]
     assert np.ptp(q, axis=0).min() > 1e-3
     print(f"ArmPlant: fmpy vs Rust model, {n} steps of {h} s: max |diff| = {worst:.3e}")
+
+
+def plant_slave(name, rows, header):
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+
+    path = fmu_path("ArmPlant")
+    md = read_model_description(str(path))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    fmu = FMU2Slave(
+        guid=md.guid,
+        unzipDirectory=extract(str(path)),
+        modelIdentifier=md.coSimulation.modelIdentifier,
+        instanceName=name,
+    )
+    fmu.instantiate()
+    fmu.setInteger([vr["dist_profile"]], [0])
+    for v, p in [("q", "q0"), ("qd", "qd0"), ("I", "I0")]:
+        for i in (1, 2, 3):
+            fmu.setReal([vr[f"{p}[{i}]"]], [rows[0, header.index(f"{v}[{i}]")]])
+    return fmu, vr
+
+
+def test_plant_call_level_is_bit_identical_to_rust_model():
+    """fmpy's FMU2Slave with the exact held inputs and doStep(k h, h):
+    every output after every step equals the Rust model's bit for bit."""
+    h, n = 1e-3, 3000
+    header, rows = rust_reference("plant", repr(h), str(n))
+    fmu, vr = plant_slave("exact", rows, header)
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    outputs = [f"{v}[{i}]" for v in ["X", "q", "qd", "I"] for i in (1, 2, 3)]
+    ovr = [vr[o] for o in outputs]
+    cols = [header.index(o) for o in outputs]
+    uvr = [vr[f"u[{i}]"] for i in (1, 2, 3)]
+    ucols = [header.index(f"u[{i}]") for i in (1, 2, 3)]
+    mismatches = []
+    for k in range(n):
+        fmu.setReal(uvr, list(rows[k, ucols]))
+        fmu.doStep(currentCommunicationPoint=k * h, communicationStepSize=h)
+        got = np.array(fmu.getReal(ovr))
+        if not np.array_equal(got, rows[k + 1, cols]):
+            mismatches.append((k, float(np.max(np.abs(got - rows[k + 1, cols])))))
+    fmu.terminate()
+    fmu.freeInstance()
+    assert mismatches == [], mismatches[:5]
 
 
 def test_log_messages_reach_the_master_with_name_and_category():
