@@ -56,7 +56,17 @@ fn bench_fmu(c: &mut Criterion, name: &str) {
 
 fn benches(c: &mut Criterion) {
     for name in FMUS {
-        bench_fmu(c, name);
+        // A bench is no test: a missing archive is reported and skipped.
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("build/{name}.fmu"));
+        if path.is_file() {
+            bench_fmu(c, name);
+        } else {
+            eprintln!(
+                "skipping {name}: {} is missing (run scripts/package.sh)",
+                path.display()
+            );
+        }
     }
 }
 

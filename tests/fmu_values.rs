@@ -578,8 +578,122 @@ macro_rules! value_tests {
             #[test] fn state_moves_between_instances_bit_identically() { state_moves_between_instances(&Fmu::load($name)); }
             #[test] fn bad_serialized_bytes_are_refused() { bad_serialized_bytes(&Fmu::load($name)); }
             #[test] fn threads_match_sequential_runs() { threads_match_sequential(Fmu::load($name)); }
+            #[test] fn logging_is_percent_safe() { percent_safe_logging(&Fmu::load($name)); }
         }
     )+ };
 }
 
 value_tests!(plant => "ArmPlant", afsmc => "AfsmcController", torque => "TorqueAfsmcController");
+
+// ------------------------------------------------------ a state blowing up
+
+/// An unstable but valid configuration (fixed-step RK4, one substep, a
+/// 1 nH winding, 50 ms steps): the state stops being finite. The step that
+/// finds it answers fmi2Error, no step ever answers fmi2OK with non-finite
+/// outputs, the instance then refuses doStep (error state, 2.1.3), and the
+/// standard's ways out work: fmi2SetFMUstate to a state saved before, and
+/// fmi2Reset.
+#[test]
+fn plant_non_finite_state_ends_the_step_with_error() {
+    let fmu = Fmu::load("ArmPlant");
+    let sc = Scenario::new(&fmu);
+    let mut s = fmu.instantiate("blowup");
+    for (n, x) in [("integrator", 1), ("rk4_substeps", 1)] {
+        assert_eq!(
+            s.set_integer(&[fmu.vr(n)], &[x]),
+            St::Ok,
+            "{n}: {}",
+            s.log_text()
+        );
+    }
+    for i in 1..=3 {
+        assert_eq!(s.set_real(&[fmu.vr(&format!("L[{i}]"))], &[1e-9]), St::Ok);
+    }
+    s.init(0.0);
+    let (st, mut saved) = s.get_fmu_state();
+    assert_eq!(st, St::Ok);
+    let h = 0.05;
+    let mut t = 0.0;
+    let mut failed_at = None;
+    for k in 0..400 {
+        sc.apply(&mut s, t);
+        let from = s.logs().len();
+        match s.do_step(t, h) {
+            St::Ok => {
+                let out = sc.read(&mut s);
+                assert!(
+                    out.iter().all(|v| v.is_finite()),
+                    "step {k} answered fmi2OK with outputs {out:?}"
+                );
+                t += h;
+            }
+            St::Error => {
+                assert!(
+                    s.logs()[from..]
+                        .iter()
+                        .any(|r| r.level == log::Level::Error),
+                    "no message says why step {k} failed"
+                );
+                failed_at = Some(k);
+                break;
+            }
+            other => panic!("step {k}: {other:?}: {}", s.log_text()),
+        }
+    }
+    let k = failed_at.expect("the configuration was expected to blow up within 400 steps");
+    eprintln!("ArmPlant: unstable configuration refused at step {k} (t = {t})");
+    assert_eq!(
+        s.do_step(t, h),
+        St::Error,
+        "doStep after a failed step (error state)"
+    );
+    assert_eq!(
+        s.set_fmu_state(saved),
+        St::Ok,
+        "fmi2SetFMUstate out of the error state"
+    );
+    assert_eq!(s.free_fmu_state(&mut saved), St::Ok);
+    sc.apply(&mut s, 0.0);
+    assert_eq!(
+        s.do_step(0.0, H),
+        St::Ok,
+        "stepping again after fmi2SetFMUstate: {}",
+        s.log_text()
+    );
+    assert_eq!(s.reset(), St::Ok);
+    let mut fresh = fmu.instantiate("fresh");
+    let want = sc.run(&mut fresh, H, 5);
+    assert_bit_identical(&sc.run(&mut s, H, 5), &want, "after fmi2Reset");
+}
+
+// --------------------------------------------------------------- logging
+
+/// Messages are safe for `%` and `#` in what the FMU passes through (the
+/// master's logger formats like printf): an instance name full of
+/// conversion specifiers comes back intact and every message is readable.
+fn percent_safe_logging(fmu: &Fmu) {
+    let mut o = Options::new(fmu, "pct%s%d%x#%%");
+    o.name = format!("{}-{}", o.name, fmu.name);
+    let mut s = fmu.instantiate_with(&o).expect("instantiate");
+    let vr = fmu.select(Causality::Input, "Real")[0].valueReference;
+    assert_eq!(s.set_real(&[fmu.unknown_vr()], &[0.0]), St::Error);
+    assert_eq!(s.reset(), St::Ok);
+    s.init(0.0);
+    assert_eq!(s.set_real(&[vr], &[f64::NAN]), St::Discard);
+    let logs = logs_of(&o.name);
+    assert!(
+        logs.len() >= 2,
+        "{}: messages not passed back under the instance name {:?}",
+        fmu.name,
+        o.name
+    );
+    for r in &logs {
+        assert!(
+            !r.message.contains("(null)"),
+            "{}: garbled message {:?}",
+            fmu.name,
+            r.message
+        );
+        assert!(!r.message.is_empty());
+    }
+}
