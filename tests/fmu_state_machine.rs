@@ -159,14 +159,14 @@ fn calls_forbidden_in(state: State) -> Vec<(&'static str, Call)> {
     if matches!(state, Terminated | Error) {
         // Blank cells for every fmi2SetXXX and for the input derivatives.
         c.push((
-            "fmi2SetReal",
+            "fmi2SetReal (input)",
             Box::new(|f, r| {
                 let vr = input_real(f);
                 r.s.set_real(&[vr], &[start_of(f, vr, false)])
             }),
         ));
         c.push((
-            "fmi2SetInteger",
+            "fmi2SetInteger (parameter)",
             Box::new(|f, r| {
                 let vr = param_int(f);
                 r.s.set_integer(&[vr], &[start_of(f, vr, true) as i32])
@@ -182,15 +182,15 @@ fn calls_forbidden_in(state: State) -> Vec<(&'static str, Call)> {
     if state == Instantiated {
         // Blank cells for every fmi2GetXXX before initialization.
         c.push((
-            "fmi2GetReal",
+            "fmi2GetReal (output)",
             Box::new(|f, r| r.s.get_real(&[output_real(f)]).0),
         ));
         c.push((
-            "fmi2GetReal",
+            "fmi2GetReal (parameter)",
             Box::new(|f, r| r.s.get_real(&[param_real(f)]).0),
         ));
         c.push((
-            "fmi2GetInteger",
+            "fmi2GetInteger (parameter)",
             Box::new(|f, r| r.s.get_integer(&[param_int(f)]).0),
         ));
         c.push(("fmi2GetBoolean", Box::new(|_, r| r.s.get_boolean(&[]).0)));
@@ -205,11 +205,11 @@ fn calls_forbidden_in(state: State) -> Vec<(&'static str, Call)> {
         // `initial` (2.2.7: "this prevents any changes to the input before
         // fmi2EnterInitializationMode is called"), outputs are calculated.
         c.push((
-            "fmi2SetReal",
+            "fmi2SetReal (input)",
             Box::new(|f, r| r.s.set_real(&[input_real(f)], &[0.0])),
         ));
         c.push((
-            "fmi2SetReal",
+            "fmi2SetReal (output)",
             Box::new(|f, r| r.s.set_real(&[output_real(f)], &[0.0])),
         ));
     }
@@ -222,31 +222,31 @@ fn calls_forbidden_in(state: State) -> Vec<(&'static str, Call)> {
     if state == InitMode {
         // Condition 2: only outputs and InitialUnknowns can be read.
         c.push((
-            "fmi2GetReal",
+            "fmi2GetReal (parameter)",
             Box::new(|f, r| r.s.get_real(&[param_real(f)]).0),
         ));
         c.push((
-            "fmi2GetReal",
+            "fmi2GetReal (input)",
             Box::new(|f, r| r.s.get_real(&[input_real(f)]).0),
         ));
         c.push((
-            "fmi2GetInteger",
+            "fmi2GetInteger (parameter)",
             Box::new(|f, r| r.s.get_integer(&[param_int(f)]).0),
         ));
         // Condition 3: only initial = exact or inputs can be set.
         c.push((
-            "fmi2SetReal",
+            "fmi2SetReal (output)",
             Box::new(|f, r| r.s.set_real(&[output_real(f)], &[0.0])),
         ));
     }
     if state == StepComplete {
         // Condition 6: only inputs and tunable parameters can be set.
         c.push((
-            "fmi2SetReal",
+            "fmi2SetReal (output)",
             Box::new(|f, r| r.s.set_real(&[output_real(f)], &[0.0])),
         ));
         c.push((
-            "fmi2SetReal",
+            "fmi2SetReal (fixed parameter)",
             Box::new(|f, r| {
                 let vr = first(f, |v| {
                     v.causality == Causality::Parameter
@@ -258,7 +258,7 @@ fn calls_forbidden_in(state: State) -> Vec<(&'static str, Call)> {
             }),
         ));
         c.push((
-            "fmi2SetInteger",
+            "fmi2SetInteger (fixed parameter)",
             Box::new(|f, r| {
                 let vr = first(f, |v| {
                     v.causality == Causality::Parameter
@@ -294,10 +294,10 @@ fn forbidden_calls_answer_error(fmu: &Fmu, state: State) {
         let new = &logs[before.min(logs.len())..];
         if st != St::Error {
             failures.push(format!("{name} answered {st:?}"));
-        } else if !new
-            .iter()
-            .any(|l| l.level == log::Level::Error && l.message.contains(name))
-        {
+        } else if !new.iter().any(|l| {
+            l.level == log::Level::Error
+                && l.message.contains(name.split(' ').next().unwrap_or(name))
+        }) {
             failures.push(format!(
                 "{name}: fmi2Error without an error message naming it: {new:?}"
             ));

@@ -236,3 +236,93 @@ def test_log_messages_reach_the_master_with_name_and_category():
     assert name == "plant%s#1", seen
     assert st == 2, seen
     assert category in ("logStatusDiscard", "logStatusWarning", "logAll"), seen
+
+
+CONTROLLERS = {
+    # FMU: (example model, recorded inputs, outputs compared)
+    "AfsmcController": ("afsmc", ["X", "q", "I"], ["u", "Xd", "e", "S", "P"]),
+    "TorqueAfsmcController": ("torque", ["q", "qd"], ["tau", "Xd", "q_d", "s"]),
+}
+
+
+def expand(groups):
+    return [f"{g}[{i}]" for g in groups for i in (1, 2, 3)]
+
+
+@pytest.mark.parametrize("name", list(CONTROLLERS))
+def test_controller_under_recorded_inputs_matches_rust_model(name):
+    """fmpy's simulate_fmu replays the inputs recorded in a closed loop of
+    the Rust models to the controller FMU alone. After doStep(t_k, h) the
+    FMU publishes the command for [t_k, t_k + h] (DESIGN section 7), so its
+    row k + 1 equals the reference's row k; its row 0 (Initialization Mode,
+    the command from the initial inputs) equals row 0 too. Tolerance as for
+    the plant: fmpy's step sizes are ulps off h, nothing else differs."""
+    from fmpy import simulate_fmu
+
+    model, ins, outs = CONTROLLERS[name]
+    h, n = 1e-3, 2000
+    header, rows = rust_reference(model, repr(h), str(n))
+    inputs, outputs = expand(ins), expand(outs)
+    result = simulate_fmu(
+        str(fmu_path(name)),
+        fmi_type="CoSimulation",
+        start_time=0.0,
+        stop_time=(n - 1) * h,
+        step_size=h,
+        output_interval=h,
+        input=input_table(header, rows, inputs),
+        output=outputs,
+    )
+    assert len(result) == n, len(result)
+    worst = 0.0
+    for o in outputs:
+        want = rows[:, header.index(o)]
+        got = result[o]
+        np.testing.assert_allclose(got[0], want[0], rtol=1e-12, atol=1e-12, err_msg=f"{o} at t = 0")
+        np.testing.assert_allclose(got[1:], want[:-1], rtol=1e-12, atol=1e-12, err_msg=o)
+        worst = max(worst, float(np.max(np.abs(got[1:] - want[:-1]))))
+    # The replay is not trivial: the command moves.
+    cmd = rows[:, [header.index(o) for o in expand(outs[:1])]]
+    assert np.ptp(cmd, axis=0).min() > 1e-3
+    print(f"{name}: fmpy vs Rust model, {n} steps of {h} s: max |diff| = {worst:.3e}")
+
+
+@pytest.mark.parametrize("name", list(CONTROLLERS))
+def test_controller_call_level_is_bit_identical_to_rust_model(name):
+    """FMU2Slave with the recorded inputs and exact doStep(k h, h): every
+    command equals the Rust controller's bit for bit."""
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+
+    model, ins, outs = CONTROLLERS[name]
+    h, n = 1e-3, 2000
+    header, rows = rust_reference(model, repr(h), str(n))
+    path = fmu_path(name)
+    md = read_model_description(str(path))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    fmu = FMU2Slave(
+        guid=md.guid,
+        unzipDirectory=extract(str(path)),
+        modelIdentifier=md.coSimulation.modelIdentifier,
+        instanceName="exact",
+    )
+    fmu.instantiate()
+    inputs, outputs = expand(ins), expand(outs)
+    ivr, icol = [vr[i] for i in inputs], [header.index(i) for i in inputs]
+    ovr, ocol = [vr[o] for o in outputs], [header.index(o) for o in outputs]
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.setReal(ivr, list(rows[0, icol]))
+    mismatches = []
+    if not np.array_equal(fmu.getReal(ovr), rows[0, ocol]):
+        mismatches.append(("init", fmu.getReal(ovr)))
+    fmu.exitInitializationMode()
+    for k in range(n):
+        fmu.setReal(ivr, list(rows[k, icol]))
+        fmu.doStep(currentCommunicationPoint=k * h, communicationStepSize=h)
+        got = np.array(fmu.getReal(ovr))
+        if not np.array_equal(got, rows[k, ocol]):
+            mismatches.append((k, float(np.max(np.abs(got - rows[k, ocol])))))
+    fmu.terminate()
+    fmu.freeInstance()
+    assert mismatches == [], mismatches[:5]
