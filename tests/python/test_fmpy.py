@@ -235,7 +235,10 @@ def test_log_messages_reach_the_master_with_name_and_category():
     name, st, category, message = hits[0]
     assert name == "plant%s#1", seen
     assert st == 2, seen
-    assert category in ("logStatusDiscard", "logStatusWarning", "logAll"), seen
+    assert category == "logStatusDiscard", seen
+    # Every category used is one the model description declares.
+    declared = {c.name for c in md.logCategories}
+    assert {s[2] for s in seen} <= declared, (seen, declared)
 
 
 CONTROLLERS = {
