@@ -579,6 +579,7 @@ macro_rules! value_tests {
             #[test] fn bad_serialized_bytes_are_refused() { bad_serialized_bytes(&Fmu::load($name)); }
             #[test] fn threads_match_sequential_runs() { threads_match_sequential(Fmu::load($name)); }
             #[test] fn logging_is_percent_safe() { percent_safe_logging(&Fmu::load($name)); }
+            #[test] fn debug_logging_is_filtered_by_category() { debug_logging_filters(&Fmu::load($name)); }
         }
     )+ };
 }
@@ -696,4 +697,68 @@ fn percent_safe_logging(fmu: &Fmu) {
         );
         assert!(!r.message.is_empty());
     }
+}
+
+/// Debug logging is filtered by category (2.1.5): with loggingOn = false
+/// a refused value (fmi2Discard) is not logged; `fmi2SetDebugLogging`
+/// with `logStatusDiscard` switches discard messages on, with
+/// loggingOn = false (all categories) off again; an undeclared category is
+/// an error, logged when `logStatusError` is on.
+fn debug_logging_filters(fmu: &Fmu) {
+    let sc = Scenario::new(fmu);
+    let mut o = Options::new(fmu, "filter");
+    o.logging_on = false;
+    let mut s = fmu.instantiate_with(&o).expect("instantiate");
+    sc.run(&mut s, H, 1);
+    let vr = sc.inputs[0];
+    let discards = |s: &Slave| {
+        s.logs()
+            .iter()
+            .filter(|r| r.level == log::Level::Trace)
+            .count()
+    };
+    let errors = |s: &Slave| {
+        s.logs()
+            .iter()
+            .filter(|r| r.level == log::Level::Error)
+            .count()
+    };
+
+    assert_eq!(s.set_real(&[vr], &[f64::NAN]), St::Discard);
+    assert_eq!(
+        discards(&s),
+        0,
+        "{}: discard logged with logging off",
+        fmu.name
+    );
+
+    assert_eq!(s.set_debug_logging(true, &["logStatusDiscard"]), St::Ok);
+    assert_eq!(s.set_real(&[vr], &[f64::NAN]), St::Discard);
+    assert_eq!(
+        discards(&s),
+        1,
+        "{}: logStatusDiscard on: {}",
+        fmu.name,
+        s.log_text()
+    );
+
+    assert_eq!(s.set_debug_logging(false, &[]), St::Ok);
+    assert_eq!(s.set_real(&[vr], &[f64::NAN]), St::Discard);
+    assert_eq!(
+        discards(&s),
+        1,
+        "{}: discard logged after logging off",
+        fmu.name
+    );
+
+    // 2.1.5: "logger should only be called for log categories that were
+    // enabled", so errors are switched back on before provoking one.
+    assert_eq!(s.set_debug_logging(true, &["logStatusError"]), St::Ok);
+    let before = errors(&s);
+    assert_eq!(s.set_debug_logging(true, &["noSuchCategory"]), St::Error);
+    assert!(
+        errors(&s) > before,
+        "{}: an fmi2Error without a message",
+        fmu.name
+    );
 }
