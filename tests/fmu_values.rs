@@ -576,6 +576,7 @@ macro_rules! value_tests {
             #[test] fn bad_do_step_arguments_are_errors() { bad_do_steps(&Fmu::load($name)); }
             #[test] fn reset_then_rerun_is_identical() { reset_reruns_identically(&Fmu::load($name)); }
             #[test] fn state_moves_between_instances_bit_identically() { state_moves_between_instances(&Fmu::load($name)); }
+            #[test] fn state_carries_parameters() { super::state_carries_parameters(&Fmu::load($name)); }
             #[test] fn bad_serialized_bytes_are_refused() { bad_serialized_bytes(&Fmu::load($name)); }
             #[test] fn threads_match_sequential_runs() { threads_match_sequential(Fmu::load($name)); }
             #[test] fn logging_is_percent_safe() { percent_safe_logging(&Fmu::load($name)); }
@@ -761,4 +762,39 @@ fn debug_logging_filters(fmu: &Fmu) {
         "{}: an fmi2Error without a message",
         fmu.name
     );
+}
+
+/// The FMU state carries the parameters too (2.1.8: everything needed to
+/// continue): a state of an instance with a changed parameter, restored
+/// into a default instance, continues like the original.
+fn state_carries_parameters(fmu: &Fmu) {
+    let sc = Scenario::new(fmu);
+    let mut fresh = fmu.instantiate("default");
+    let want = sc.run(&mut fresh, H, 50);
+    let (vr, x) = influential_parameter(fmu, &sc, &want);
+    let mut a = fmu.instantiate("changed");
+    assert_eq!(a.set_real(&[vr], &[x]), St::Ok);
+    sc.run(&mut a, H, 20);
+    let (st, mut p) = a.get_fmu_state();
+    assert_eq!(st, St::Ok);
+    let (st, bytes) = a.serialize(p);
+    assert_eq!(st, St::Ok);
+    assert_eq!(a.free_fmu_state(&mut p), St::Ok);
+    let t = 20.0 * H;
+    let cont_a = sc.run_from(&mut a, t, H, 30);
+    let mut b = fmu.instantiate("restored");
+    b.init(0.0);
+    let (st, mut q) = b.deserialize(&bytes);
+    assert_eq!(st, St::Ok);
+    assert_eq!(b.set_fmu_state(q), St::Ok, "{}", b.log_text());
+    assert_eq!(b.free_fmu_state(&mut q), St::Ok);
+    let (st, got) = b.get_real(&[vr]);
+    assert_eq!(
+        (st, got[0]),
+        (St::Ok, x),
+        "{}: restored parameter value",
+        fmu.name
+    );
+    let cont_b = sc.run_from(&mut b, t, H, 30);
+    assert_bit_identical(&cont_a, &cont_b, "continuation with the state's parameters");
 }
