@@ -552,3 +552,79 @@ fn enter_without_setup(fmu: &Fmu) {
         "fmi2EnterInitializationMode before fmi2SetupExperiment"
     );
 }
+
+/// Functions of capabilities the FMUs do not declare
+/// (providesDirectionalDerivative, canInterpolateInputs,
+/// maxOutputDerivativeOrder = 0) answer fmi2Error; status queries the slave
+/// cannot answer answer fmi2Discard (4.2.3) and the slave goes on.
+fn unsupported_optional_calls(fmu: &Fmu) {
+    let cs = fmu.md.coSimulation.as_ref().expect("CoSimulation");
+    assert!(!cs.providesDirectionalDerivative && !cs.canInterpolateInputs);
+    assert_eq!(cs.maxOutputDerivativeOrder, 0);
+    let errors: [(&str, Call); 3] = [
+        (
+            "fmi2GetDirectionalDerivative",
+            Box::new(|f, r| {
+                r.s.get_directional_derivative(&[output_real(f)], &[input_real(f)])
+            }),
+        ),
+        (
+            "fmi2SetRealInputDerivatives",
+            Box::new(|f, r| r.s.set_real_input_derivatives(&[input_real(f)])),
+        ),
+        (
+            "fmi2GetRealOutputDerivatives",
+            Box::new(|f, r| r.s.get_real_output_derivatives(&[output_real(f)])),
+        ),
+    ];
+    for (name, call) in &errors {
+        let mut r = reach(fmu, State::StepComplete);
+        assert_eq!(call(fmu, &mut r), St::Error, "{}: {name}", fmu.name);
+    }
+    let discards: [(&str, Call); 4] = [
+        (
+            "fmi2GetStatus(fmi2DoStepStatus)",
+            Box::new(|_, r| r.s.get_status(b::fmi2StatusKind_fmi2DoStepStatus).0),
+        ),
+        (
+            "fmi2GetStringStatus(fmi2PendingStatus)",
+            Box::new(|_, r| r.s.get_string_status(b::fmi2StatusKind_fmi2PendingStatus)),
+        ),
+        (
+            "fmi2GetIntegerStatus(fmi2LastSuccessfulTime)",
+            Box::new(|_, r| {
+                r.s.get_integer_status(b::fmi2StatusKind_fmi2LastSuccessfulTime)
+                    .0
+            }),
+        ),
+        (
+            "fmi2GetRealStatus(fmi2Terminated)",
+            Box::new(|_, r| r.s.get_real_status(b::fmi2StatusKind_fmi2Terminated).0),
+        ),
+    ];
+    let sc = Scenario::new(fmu);
+    for (name, call) in &discards {
+        let mut r = reach(fmu, State::StepComplete);
+        assert_eq!(call(fmu, &mut r), St::Discard, "{}: {name}", fmu.name);
+        sc.apply(&mut r.s, r.t);
+        assert_eq!(
+            r.s.do_step(r.t, H),
+            St::Ok,
+            "{}: doStep after {name}",
+            fmu.name
+        );
+    }
+}
+
+#[test]
+fn plant_unsupported_optional_calls() {
+    unsupported_optional_calls(&Fmu::load("ArmPlant"));
+}
+#[test]
+fn afsmc_unsupported_optional_calls() {
+    unsupported_optional_calls(&Fmu::load("AfsmcController"));
+}
+#[test]
+fn torque_unsupported_optional_calls() {
+    unsupported_optional_calls(&Fmu::load("TorqueAfsmcController"));
+}
