@@ -220,19 +220,8 @@ fn calls_forbidden_in(state: State) -> Vec<(&'static str, Call)> {
         ));
     }
     if state == InitMode {
-        // Condition 2: only outputs and InitialUnknowns can be read.
-        c.push((
-            "fmi2GetReal (parameter)",
-            Box::new(|f, r| r.s.get_real(&[param_real(f)]).0),
-        ));
-        c.push((
-            "fmi2GetReal (input)",
-            Box::new(|f, r| r.s.get_real(&[input_real(f)]).0),
-        ));
-        c.push((
-            "fmi2GetInteger (parameter)",
-            Box::new(|f, r| r.s.get_integer(&[param_int(f)]).0),
-        ));
+        // Condition 2 (only outputs and InitialUnknowns can be read) is
+        // tested apart: see `condition_2_calls`.
         // Condition 3: only initial = exact or inputs can be set.
         c.push((
             "fmi2SetReal (output)",
@@ -273,6 +262,77 @@ fn calls_forbidden_in(state: State) -> Vec<(&'static str, Call)> {
     c
 }
 
+/// Condition 2 of the table: in Initialization Mode only outputs and
+/// InitialUnknowns can be read; a parameter and an input cannot. The FMUs
+/// deliberately answer these reads (docs/fmi.md: libcosim 0.0.6 reads every
+/// variable it observes in Initialization Mode and aborts the run on an
+/// fmi2Error), so the strict test is `#[ignore]`d with that reason and run
+/// on demand (`--run-ignored only`); `initialization_mode_reads_are_harmless`
+/// checks what the deviation answers.
+fn condition_2_calls() -> Vec<(&'static str, Call)> {
+    vec![
+        (
+            "fmi2GetReal (parameter)",
+            Box::new(|f: &Fmu, r: &mut Reached| r.s.get_real(&[param_real(f)]).0) as Call,
+        ),
+        (
+            "fmi2GetReal (input)",
+            Box::new(|f: &Fmu, r: &mut Reached| r.s.get_real(&[input_real(f)]).0),
+        ),
+        (
+            "fmi2GetInteger (parameter)",
+            Box::new(|f: &Fmu, r: &mut Reached| r.s.get_integer(&[param_int(f)]).0),
+        ),
+    ]
+}
+
+/// What the deliberate deviation from condition 2 answers: reads of
+/// parameters and inputs in Initialization Mode give the start value (or
+/// the value set), have no side effect, and the run that follows equals a
+/// fresh one.
+fn initialization_mode_reads_are_harmless(fmu: &Fmu) {
+    let sc = Scenario::new(fmu);
+    let want = reference(fmu);
+    let mut s = fmu.instantiate("initreads");
+    assert_eq!(s.setup_experiment(None, 0.0, None), St::Ok);
+    assert_eq!(s.enter_init(), St::Ok);
+    let pr = param_real(fmu);
+    let (st, v) = s.get_real(&[pr]);
+    assert_eq!(
+        (st, Some(v[0])),
+        (
+            St::Ok,
+            real_attrs(
+                fmu.vars()
+                    .find(|v| v.valueReference == pr && is_real(v))
+                    .expect("param")
+            )
+            .2
+        )
+    );
+    let pi = param_int(fmu);
+    let (st, v) = s.get_integer(&[pi]);
+    let start = real_attrs(
+        fmu.vars()
+            .find(|v| v.valueReference == pi && is_int(v))
+            .expect("param"),
+    )
+    .2;
+    assert_eq!((st, Some(v[0] as f64)), (St::Ok, start));
+    sc.apply(&mut s, 0.0);
+    let ir = input_real(fmu);
+    let k = sc.inputs.iter().position(|&x| x == ir).expect("input");
+    let (st, v) = s.get_real(&[ir]);
+    assert_eq!(
+        (st, v[0]),
+        (St::Ok, sc.input_values(0.0)[k]),
+        "the input's value as set"
+    );
+    assert_eq!(s.exit_init(), St::Ok);
+    let got = sc.run_from(&mut s, 0.0, H, 3);
+    assert_bit_identical(&got, &want, "after reads in Initialization Mode");
+}
+
 /// The reference: a fresh instance's first steps.
 fn reference(fmu: &Fmu) -> Vec<Vec<f64>> {
     let sc = Scenario::new(fmu);
@@ -281,9 +341,12 @@ fn reference(fmu: &Fmu) -> Vec<Vec<f64>> {
 }
 
 fn forbidden_calls_answer_error(fmu: &Fmu, state: State) {
+    calls_answer_error(fmu, state, calls_forbidden_in(state));
+}
+
+fn calls_answer_error(fmu: &Fmu, state: State, calls: Vec<(&'static str, Call)>) {
     let want = reference(fmu);
     let sc = Scenario::new(fmu);
-    let calls = calls_forbidden_in(state);
     assert!(!calls.is_empty());
     let mut failures = Vec::new();
     for (name, call) in &calls {
@@ -419,6 +482,12 @@ macro_rules! state_tests {
                     allowed_calls_work(&f, s);
                 }
             }
+            #[test]
+            #[ignore = "deliberate deviation, docs/fmi.md: libcosim reads every variable in Initialization Mode"]
+            fn condition_2_reads_in_initialization_mode_are_refused() {
+                calls_answer_error(&Fmu::load($name), State::InitMode, condition_2_calls());
+            }
+            #[test] fn initialization_mode_reads_are_harmless() { super::initialization_mode_reads_are_harmless(&Fmu::load($name)); }
             #[test] fn happy_path() { super::happy_path(&Fmu::load($name)); }
             #[test] fn get_after_set_without_step_is_refused() { get_after_set(&Fmu::load($name)); }
             #[test] fn enter_initialization_needs_setup_experiment() { enter_without_setup(&Fmu::load($name)); }
