@@ -461,7 +461,7 @@ macro_rules! state_tests {
             }
             #[test] fn initialization_mode_reads_are_harmless() { super::initialization_mode_reads_are_harmless(&Fmu::load($name)); }
             #[test] fn happy_path() { super::happy_path(&Fmu::load($name)); }
-            #[test] fn get_after_set_without_step_is_refused() { get_after_set(&Fmu::load($name)); }
+            #[test] fn get_after_set_without_step_answers_the_current_outputs() { get_after_set(&Fmu::load($name)); }
             #[test] fn enter_initialization_needs_setup_experiment() { enter_without_setup(&Fmu::load($name)); }
         }
     )+ };
@@ -568,19 +568,24 @@ fn happy_path(fmu: &Fmu) {
     inst.terminate().expect("terminate");
 }
 
-/// 4.2.4: "not allowed to call fmi2GetXXX functions after fmi2SetXXX
-/// functions without an fmi2DoStep call in between".
+/// 4.2.4 calls a get after a set without a doStep in between "not allowed";
+/// the FMUs answer it on purpose (docs/fmi.md: fmucontainer does it after
+/// initialization), with the outputs of the communication point, which no
+/// input feeds through to.
 fn get_after_set(fmu: &Fmu) {
     let sc = Scenario::new(fmu);
     let mut s = fmu.instantiate("getset");
     sc.run(&mut s, H, 1);
+    let (st, before) = s.get_real(&sc.outputs);
+    assert_eq!(st, St::Ok);
     sc.apply(&mut s, H);
-    let (st, _) = s.get_real(&sc.outputs);
+    let (st, after) = s.get_real(&sc.outputs);
     assert_eq!(
         st,
-        St::Error,
+        St::Ok,
         "fmi2GetReal after fmi2SetReal without fmi2DoStep"
     );
+    assert_eq!(before, after, "a set moved an output before any doStep");
 }
 
 /// 2.1.6: "fmi2SetupExperiment must be called at least once before calling

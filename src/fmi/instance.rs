@@ -50,9 +50,6 @@ pub struct Instance<M: FmuModel> {
     last_successful_time: f64,
     /// A set happened in Initialization Mode since outputs were computed.
     init_dirty: bool,
-    /// A set happened in stepComplete since the last doStep: 4_2 forbids a
-    /// get then.
-    set_since_step: bool,
     /// Real value references of the outputs, and their values before the
     /// step under way (restored if the step fails: never NaN outputs).
     outputs: Vec<usize>,
@@ -117,7 +114,6 @@ impl<M: FmuModel> Instance<M> {
             time: 0.0,
             last_successful_time: 0.0,
             init_dirty: true,
-            set_since_step: false,
             outputs,
             outputs_before,
         }))
@@ -245,7 +241,6 @@ impl<M: FmuModel> Instance<M> {
             });
         }
         self.state = State::StepComplete;
-        self.set_since_step = false;
         self.time = self.start_time;
         self.last_successful_time = self.start_time;
         self.event(|| format!("initialized at t = {}", self.start_time));
@@ -257,7 +252,6 @@ impl<M: FmuModel> Instance<M> {
             return s;
         }
         self.state = State::Terminated;
-        self.set_since_step = false;
         self.event(|| format!("terminated at t = {}", self.time));
         c::fmi2OK
     }
@@ -275,7 +269,6 @@ impl<M: FmuModel> Instance<M> {
         self.time = 0.0;
         self.last_successful_time = 0.0;
         self.init_dirty = true;
-        self.set_since_step = false;
         self.event(|| "reset to the start values".into());
         c::fmi2OK
     }
@@ -296,18 +289,15 @@ impl<M: FmuModel> Instance<M> {
         })
     }
 
-    /// Brings outputs up to date before a get in Initialization Mode, and
-    /// refuses a get after a set without a doStep in between (4_2: "not
-    /// allowed" in slaveInitialized).
+    /// Brings outputs up to date before a get in Initialization Mode.
+    ///
+    /// A get after a set without a doStep in between (which 4_2 calls "not
+    /// allowed" in slaveInitialized) is answered, on purpose: no output
+    /// depends directly on an input, so the answer is the outputs of the
+    /// current communication point, and fmu-manipulation-toolbox's
+    /// fmucontainer makes exactly that call after initialization
+    /// (docs/fmi.md).
     fn refresh_initial(&mut self, f: Func) -> Result<(), Status> {
-        if self.state == State::StepComplete && self.set_since_step {
-            return Err(self.fail(c::fmi2Error, || {
-                format!(
-                    "{}: a get after fmi2SetXXX without fmi2DoStep in between is not allowed (4_2)",
-                    f.c_name()
-                )
-            }));
-        }
         if self.state == State::InitializationMode && self.init_dirty {
             if let Err(e) = M::initial_outputs(&mut self.values, self.start_time) {
                 return Err(self.fail(c::fmi2Error, || {
@@ -428,7 +418,6 @@ impl<M: FmuModel> Instance<M> {
         }
         if !vrs.is_empty() {
             self.init_dirty = true;
-            self.set_since_step = self.state == State::StepComplete;
         }
         c::fmi2OK
     }
@@ -515,7 +504,6 @@ impl<M: FmuModel> Instance<M> {
         }
         self.time = end;
         self.last_successful_time = end;
-        self.set_since_step = false;
         c::fmi2OK
     }
 
@@ -690,7 +678,6 @@ impl<M: FmuModel> Instance<M> {
         self.time = s.time;
         self.last_successful_time = s.last_successful_time;
         self.init_dirty = true;
-        self.set_since_step = false;
         self.event(|| format!("FMU state restored at t = {} ({})", s.time, s.state.name()));
         c::fmi2OK
     }

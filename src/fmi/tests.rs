@@ -856,7 +856,7 @@ fn debug_logging_categories() {
 }
 
 #[test]
-fn get_after_set_without_do_step_is_refused_only_in_step_complete() {
+fn get_after_set_without_do_step_answers_the_current_outputs() {
     let f = Fmu::<Demo>::new();
     f.setup(None);
     f.simple(Func::EnterInitializationMode);
@@ -866,21 +866,18 @@ fn get_after_set_without_do_step_is_refused_only_in_step_complete() {
         c::fmi2OK,
         "set and get interleave in Initialization Mode"
     );
-    assert_eq!(f.set(&[0], &[2.0]), c::fmi2OK);
     assert_eq!(f.simple(Func::ExitInitializationMode), c::fmi2OK);
-    assert_eq!(
-        f.get(&[1]).0,
-        c::fmi2OK,
-        "a set in Initialization Mode does not count"
-    );
-    assert_eq!(f.set(&[0], &[3.0]), c::fmi2OK);
     assert_eq!(f.step(0.0, 0.1), c::fmi2OK);
-    assert_eq!(f.get(&[1]).0, c::fmi2OK, "set, doStep, get");
+    let (st, before) = f.get(&[1]);
+    assert_eq!(st, c::fmi2OK, "set, doStep, get");
+    // Deliberately answered (docs/fmi.md: fmucontainer does this), with the
+    // outputs of the communication point: the set changes none of them.
     assert_eq!(f.set(&[0], &[3.0]), c::fmi2OK);
-    assert_eq!(f.get(&[1]).0, c::fmi2Error, "set, get");
-    assert!(
-        f.cap.text().contains("without fmi2DoStep"),
-        "{}",
-        f.cap.text()
+    let (st, after) = f.get(&[1]);
+    assert_eq!(st, c::fmi2OK, "set, get");
+    assert_eq!(
+        before, after,
+        "no direct feed-through: the set moved an output"
     );
+    assert_eq!(f.cap.count, 0, "{}", f.cap.text());
 }
