@@ -1,0 +1,203 @@
+//! The project's two closed loops as SSP systems (variable names: DESIGN
+//! section 6).
+
+use std::path::{Path, PathBuf};
+
+use super::{Kind, SspComponent, SspSystem, SspValue};
+use crate::master::{Component, Connection, Parameter, System};
+
+/// File names of the packaged FMUs and systems in `build/`.
+pub const ARM_PLANT_FMU: &str = "ArmPlant.fmu";
+pub const AFSMC_CONTROLLER_FMU: &str = "AfsmcController.fmu";
+pub const TORQUE_CONTROLLER_FMU: &str = "TorqueAfsmcController.fmu";
+pub const AFSMC_LOOP_SSP: &str = "AfsmcLoop.ssp";
+pub const TORQUE_LOOP_SSP: &str = "TorqueLoop.ssp";
+
+/// Which closed loop.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LoopKind {
+    /// AfsmcController (voltage output, workspace feedback) + ArmPlant in
+    /// voltage mode (actuation = 1).
+    Voltage,
+    /// TorqueAfsmcController (torque output, joint feedback) + ArmPlant in
+    /// torque mode (actuation = 2).
+    Torque,
+}
+
+impl LoopKind {
+    /// `(plant output, controller input)` and `(controller output, plant
+    /// input)` variable base names; each has components [1..3].
+    fn wiring(self) -> (&'static [&'static str], &'static str) {
+        match self {
+            LoopKind::Voltage => (&["X", "q", "I"], "u"),
+            LoopKind::Torque => (&["q", "qd"], "tau"),
+        }
+    }
+
+    pub fn actuation(self) -> i32 {
+        match self {
+            LoopKind::Voltage => 1,
+            LoopKind::Torque => 2,
+        }
+    }
+
+    pub fn controller_fmu(self) -> &'static str {
+        match self {
+            LoopKind::Voltage => AFSMC_CONTROLLER_FMU,
+            LoopKind::Torque => TORQUE_CONTROLLER_FMU,
+        }
+    }
+
+    pub fn ssp_name(self) -> &'static str {
+        match self {
+            LoopKind::Voltage => AFSMC_LOOP_SSP,
+            LoopKind::Torque => TORQUE_LOOP_SSP,
+        }
+    }
+
+    /// The plant input the controller's command drives.
+    pub fn command(self) -> &'static str {
+        self.wiring().1
+    }
+}
+
+/// The connections of a loop as `(start element, start connector, end
+/// element, end connector)`.
+pub fn connections(kind: LoopKind) -> Vec<(String, String, String, String)> {
+    let (feedback, command) = kind.wiring();
+    let mut c = Vec::new();
+    for name in feedback {
+        for i in 1..=3 {
+            let v = format!("{name}[{i}]");
+            c.push(("plant".into(), v.clone(), "controller".into(), v));
+        }
+    }
+    for i in 1..=3 {
+        let v = format!("{command}[{i}]");
+        c.push(("controller".into(), v.clone(), "plant".into(), v));
+    }
+    c
+}
+
+/// The loop as an SSP system: controller first (the Gauss-Seidel order),
+/// the plant's `actuation` bound to the loop's mode, plus `extra`
+/// parameters `(component, variable, value)`.
+pub fn system(
+    kind: LoopKind,
+    plant_fmu: &Path,
+    controller_fmu: &Path,
+    stop_time: f64,
+    extra: &[(&str, &str, SspValue)],
+) -> SspSystem {
+    let conns = connections(kind);
+    let connectors = |comp: &str| -> Vec<(String, Kind)> {
+        conns
+            .iter()
+            .flat_map(|(se, sc, ee, ec)| {
+                let mut v = Vec::new();
+                if se == comp {
+                    v.push((sc.clone(), Kind::Output));
+                }
+                if ee == comp {
+                    v.push((ec.clone(), Kind::Input));
+                }
+                v
+            })
+            .collect()
+    };
+    let params = |comp: &str| -> Vec<(String, SspValue)> {
+        let mut p = Vec::new();
+        if comp == "plant" {
+            p.push(("actuation".to_owned(), SspValue::Integer(kind.actuation())));
+        }
+        for (c, n, v) in extra {
+            if *c == comp {
+                p.retain(|(m, _)| m != n);
+                p.push(((*n).to_owned(), v.clone()));
+            }
+        }
+        p
+    };
+    SspSystem {
+        name: match kind {
+            LoopKind::Voltage => "AfsmcLoop".into(),
+            LoopKind::Torque => "TorqueLoop".into(),
+        },
+        components: vec![
+            SspComponent {
+                name: "controller".into(),
+                fmu: controller_fmu.to_path_buf(),
+                connectors: connectors("controller"),
+                parameters: params("controller"),
+            },
+            SspComponent {
+                name: "plant".into(),
+                fmu: plant_fmu.to_path_buf(),
+                connectors: connectors("plant"),
+                parameters: params("plant"),
+            },
+        ],
+        connections: conns,
+        start_time: 0.0,
+        stop_time,
+    }
+}
+
+/// Writes `AfsmcLoop.ssp` and `TorqueLoop.ssp` into `build_dir` from the
+/// FMUs there; returns their paths.
+pub fn write_both(build_dir: &Path, stop_time: f64) -> std::io::Result<Vec<PathBuf>> {
+    let plant = build_dir.join(ARM_PLANT_FMU);
+    let mut out = Vec::new();
+    for kind in [LoopKind::Voltage, LoopKind::Torque] {
+        let ctrl = build_dir.join(kind.controller_fmu());
+        for f in [&plant, &ctrl] {
+            if !f.is_file() {
+                return Err(std::io::Error::new(
+                    std::io::ErrorKind::NotFound,
+                    format!("{} is missing: run `afsmc package` first", f.display()),
+                ));
+            }
+        }
+        let path = build_dir.join(kind.ssp_name());
+        system(kind, &plant, &ctrl, stop_time, &[]).write(&path)?;
+        out.push(path);
+    }
+    Ok(out)
+}
+
+/// The same loop for the master without an SSP: two FMUs wired as
+/// [`connections`] says, controller first, the plant's `actuation` set.
+pub fn master_system(kind: LoopKind, plant: PathBuf, controller: PathBuf) -> System {
+    let mut s = System {
+        name: match kind {
+            LoopKind::Voltage => "AfsmcLoop".into(),
+            LoopKind::Torque => "TorqueLoop".into(),
+        },
+        components: vec![
+            Component {
+                name: "controller".into(),
+                fmu: controller,
+            },
+            Component {
+                name: "plant".into(),
+                fmu: plant,
+            },
+        ],
+        ..Default::default()
+    };
+    s.connections = connections(kind)
+        .into_iter()
+        .map(|(a, b, c, d)| Connection {
+            from_component: a,
+            from_var: b,
+            to_component: c,
+            to_var: d,
+        })
+        .collect();
+    s.set_parameter(Parameter {
+        component: "plant".into(),
+        variable: "actuation".into(),
+        value: kind.actuation().to_string(),
+    });
+    s
+}
