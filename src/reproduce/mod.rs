@@ -1,0 +1,488 @@
+//! The paper's experiment through the FMUs: every scenario of
+//! [`crate::experiment`] for both loops, each run from its SSP in the Rust
+//! co-simulation master (Gauss-Seidel unless told otherwise); the table of
+//! DESIGN section 5 beside the paper's numbers, one CSV per run and PNG
+//! plots in the spirit of the paper's Figures 2-11.
+//!
+//! What is measured and how:
+//! - The scenarios, the metric window and the metrics themselves are the
+//!   experiment module's ([`experiment::metrics_of`]); only the data comes
+//!   from the FMUs.
+//! - The error is `plant.X(t_k) - Xd(t_k)`, Xd from the scenario's
+//!   reference at the same instant (the controller's own `Xd`/`e` outputs
+//!   are read one communication point later, see [`crate::master`]).
+//! - The command at t_k is the controller's output read at t_{k+1}: the
+//!   value it computed at t_k and the plant held over [t_k, t_{k+1}].
+
+pub mod plot;
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use nalgebra::Vector3;
+
+use crate::experiment::{self, Metrics, RecordedSample, Scenario, PAPER_TORQUE, PAPER_VOLTAGE};
+use crate::master::{self, Order, Parameter, Results, SimOptions};
+use crate::physics::{Actuation, ArmParams, Geometry, PlantConfig};
+use crate::ssp::{self, loops::LoopKind};
+
+use plot::{Panel, Series};
+
+/// Options of [`run`].
+#[derive(Debug, Clone)]
+pub struct ReproduceOptions {
+    /// Where the FMUs and SSPs are (`build/`).
+    pub build_dir: PathBuf,
+    /// Where CSVs, plots and the table go (`out/`).
+    pub out_dir: PathBuf,
+    pub order: Order,
+    /// Draw progress bars.
+    pub progress: bool,
+    /// Skip the PNG plots.
+    pub no_plots: bool,
+}
+
+/// One run's outcome.
+pub struct RunReport {
+    pub scenario: Scenario,
+    pub kind: LoopKind,
+    pub metrics: Metrics,
+    pub csv: PathBuf,
+    pub wall_s: f64,
+    pub results: Results,
+}
+
+/// The scenarios of the experiment, in table order.
+pub fn scenarios() -> [Scenario; 3] {
+    [
+        Scenario::paper_default(),
+        Scenario::harder(),
+        Scenario::undisturbed(),
+    ]
+}
+
+fn slug(s: &Scenario) -> String {
+    s.name
+        .split(|c: char| !c.is_ascii_alphanumeric())
+        .find(|w| !w.is_empty())
+        .unwrap_or("run")
+        .to_owned()
+}
+
+fn loop_slug(k: LoopKind) -> &'static str {
+    match k {
+        LoopKind::Voltage => "voltage",
+        LoopKind::Torque => "torque",
+    }
+}
+
+fn geometry(arm: &ArmParams) -> Geometry {
+    Geometry {
+        d1: arm.links.d1,
+        a2: arm.links.a2,
+        a3: arm.links.a3,
+    }
+}
+
+fn vec3(r: &Results, base: &str, k: usize) -> Vector3<f64> {
+    let idx = |i: usize| {
+        r.column_index(&format!("{base}[{i}]"))
+            .expect("recorded column")
+    };
+    Vector3::new(r.rows[k][idx(1)], r.rows[k][idx(2)], r.rows[k][idx(3)])
+}
+
+/// The variables recorded for a loop.
+pub fn recorded(kind: LoopKind) -> Vec<String> {
+    let mut v = Vec::new();
+    let mut add = |comp: &str, names: &[&str]| {
+        for n in names {
+            for i in 1..=3 {
+                v.push(format!("{comp}.{n}[{i}]"));
+            }
+        }
+    };
+    add("plant", &["X", "q", "qd", "I"]);
+    match kind {
+        LoopKind::Voltage => add("controller", &["u", "Xd", "e", "S", "P"]),
+        LoopKind::Torque => add("controller", &["tau", "Xd", "q_d", "s"]),
+    }
+    v
+}
+
+/// Parameter bindings that put `scenario` into the SSP's FMUs: the plant's
+/// disturbance and initial state, the baseline's IK branch. The reference
+/// is the FMUs' default path; a scenario with another one is refused
+/// rather than silently run on the wrong path.
+pub fn scenario_parameters(
+    scenario: &Scenario,
+    kind: LoopKind,
+    arm: &ArmParams,
+) -> Result<Vec<Parameter>, String> {
+    if scenario.reference != crate::control::ReferenceParams::default() {
+        return Err(format!(
+            "scenario `{}` uses a non-default reference, which reproduce does not map to FMU parameters",
+            scenario.name
+        ));
+    }
+    let z0 = scenario
+        .initial_state(&geometry(arm))
+        .map_err(|e| format!("initial state: {e}"))?;
+    let p = |c: &str, v: String, x: String| Parameter {
+        component: c.into(),
+        variable: v,
+        value: x,
+    };
+    let mut out = vec![
+        p("plant", "actuation".into(), kind.actuation().to_string()),
+        p(
+            "plant",
+            "dist_profile".into(),
+            scenario.disturbance.code().to_string(),
+        ),
+        p(
+            "plant",
+            "dist_fraction".into(),
+            format!("{:?}", scenario.dist_fraction),
+        ),
+    ];
+    for i in 0..3 {
+        out.push(p("plant", format!("q0[{}]", i + 1), format!("{:?}", z0.q[i])));
+        out.push(p("plant", format!("qd0[{}]", i + 1), format!("{:?}", z0.qd[i])));
+        out.push(p("plant", format!("I0[{}]", i + 1), format!("{:?}", z0.i[i])));
+    }
+    if kind == LoopKind::Torque {
+        out.push(p("controller", "elbow".into(), scenario.elbow.code().to_string()));
+    }
+    Ok(out)
+}
+
+/// Metrics of one recorded run, with the experiment module's definition.
+pub fn metrics(r: &Results, scenario: &Scenario, kind: LoopKind, arm: &ArmParams) -> Metrics {
+    let (cmd, limit) = match kind {
+        LoopKind::Voltage => ("controller.u", Vector3::repeat(arm.u_max)),
+        LoopKind::Torque => ("controller.tau", arm.tau_max()),
+    };
+    let n = r.time.len().saturating_sub(1);
+    let samples = (0..n).map(|k| {
+        let t = r.time[k];
+        let command = vec3(r, cmd, k + 1);
+        RecordedSample {
+            t,
+            x: vec3(r, "plant.X", k),
+            xd: scenario.reference.sample(t, &Default::default()).x,
+            command,
+            saturated: (0..3).any(|i| command[i].abs() >= limit[i] * (1.0 - 1e-12)),
+            p: if kind == LoopKind::Voltage {
+                vec3(r, "controller.P", k + 1)
+            } else {
+                Vector3::zeros()
+            },
+        }
+    });
+    experiment::metrics_of(scenario.transient, samples)
+}
+
+/// Runs one scenario of one loop from `ssp_path`.
+pub fn run_one(
+    ssp_path: &Path,
+    scenario: &Scenario,
+    kind: LoopKind,
+    order: Order,
+    progress: bool,
+) -> Result<(Results, Metrics), String> {
+    let arm = ArmParams::paper_default();
+    let loaded = ssp::load(ssp_path).map_err(|e| format!("{}: {e}", ssp_path.display()))?;
+    let mut system = loaded.system.clone();
+    for p in scenario_parameters(scenario, kind, &arm)? {
+        system.set_parameter(p);
+    }
+    let opts = SimOptions {
+        start: 0.0,
+        stop: scenario.duration,
+        step: scenario.control_period,
+        order,
+        record: Some(recorded(kind)),
+        progress,
+    };
+    let r = master::simulate(&system, &opts).map_err(|e| e.to_string())?;
+    let m = metrics(&r, scenario, kind, &arm);
+    Ok((r, m))
+}
+
+fn mm(x: f64) -> String {
+    format!("{:.3}", x * 1e3)
+}
+fn pct(x: f64) -> String {
+    format!("{:.2}", x * 100.0)
+}
+
+/// The table of DESIGN section 5 (markdown).
+pub fn table(reports: &[RunReport]) -> String {
+    let mut t = String::new();
+    t.push_str("| loop | scenario | max abs e x, y, z (mm), t >= 2 s | ratio to peak-to-peak x, y, z (%) | paper max abs e (mm) | paper ratio (%) |\n");
+    t.push_str("| --- | --- | --- | --- | --- | --- |\n");
+    for r in reports {
+        let (pe, pr) = match r.kind {
+            LoopKind::Voltage => PAPER_VOLTAGE,
+            LoopKind::Torque => PAPER_TORQUE,
+        };
+        let m = &r.metrics;
+        let _ = writeln!(
+            t,
+            "| {} | {} | {} | {} | {} | {} |",
+            match r.kind {
+                LoopKind::Voltage => "voltage AFSMC",
+                LoopKind::Torque => "torque baseline",
+            },
+            r.scenario.name,
+            (0..3).map(|i| mm(m.max_abs_error[i])).collect::<Vec<_>>().join(", "),
+            (0..3).map(|i| pct(m.ratio[i])).collect::<Vec<_>>().join(", "),
+            pe.iter().map(|&x| mm(x)).collect::<Vec<_>>().join(", "),
+            pr.iter().map(|&x| pct(x)).collect::<Vec<_>>().join(", "),
+        );
+    }
+    t
+}
+
+/// Runs every scenario of both loops, writes CSVs, plots and `table.md`
+/// into `opts.out_dir`, and returns the reports. The SSPs must exist in
+/// `opts.build_dir` (the command line packages and writes them first).
+pub fn run(opts: &ReproduceOptions) -> Result<Vec<RunReport>, String> {
+    std::fs::create_dir_all(&opts.out_dir).map_err(|e| e.to_string())?;
+    let mut reports = Vec::new();
+    for kind in [LoopKind::Voltage, LoopKind::Torque] {
+        let ssp_path = opts.build_dir.join(kind.ssp_name());
+        for scenario in scenarios() {
+            let wall = std::time::Instant::now();
+            let (results, metrics) = run_one(&ssp_path, &scenario, kind, opts.order, opts.progress)?;
+            let csv = opts
+                .out_dir
+                .join(format!("{}_{}.csv", loop_slug(kind), slug(&scenario)));
+            results.write_csv(&csv).map_err(|e| e.to_string())?;
+            reports.push(RunReport {
+                scenario,
+                kind,
+                metrics,
+                csv,
+                wall_s: wall.elapsed().as_secs_f64(),
+                results,
+            });
+        }
+    }
+    let t = table(&reports);
+    std::fs::write(opts.out_dir.join("table.md"), &t).map_err(|e| e.to_string())?;
+    if !opts.no_plots {
+        plots(&reports, &opts.out_dir)?;
+    }
+    Ok(reports)
+}
+
+fn col(r: &Results, name: &str) -> Vec<f64> {
+    r.column(name).unwrap_or_default()
+}
+
+/// Commands shifted to the instant they were computed (row k+1 -> t_k).
+fn command_series<'a>(r: &'a Results, name: &str, label: String) -> Series<'a> {
+    let mut y = col(r, name);
+    if !y.is_empty() {
+        y.remove(0);
+    }
+    Series {
+        label,
+        x: &r.time[..y.len()],
+        y,
+    }
+}
+
+fn find<'a>(reports: &'a [RunReport], kind: LoopKind, scenario: &str) -> Option<&'a RunReport> {
+    reports
+        .iter()
+        .find(|r| r.kind == kind && r.scenario.name == scenario)
+}
+
+/// The figures (file names say which of the paper's they stand for).
+pub fn plots(reports: &[RunReport], out: &Path) -> Result<(), String> {
+    let axes = ["x", "y", "z"];
+    let default = Scenario::paper_default();
+    let arm = ArmParams::paper_default();
+
+    // Figs 2-3: references and the tracked path, voltage loop, default run.
+    if let Some(r) = find(reports, LoopKind::Voltage, default.name) {
+        let res = &r.results;
+        let panels: Vec<Panel> = (0..3)
+            .map(|i| {
+                let xd: Vec<f64> = res
+                    .time
+                    .iter()
+                    .map(|&t| default.reference.sample(t, &Default::default()).x[i])
+                    .collect();
+                Panel {
+                    title: format!("{} component", axes[i]),
+                    y_label: "position (m)".into(),
+                    series: vec![
+                        Series {
+                            label: format!("Xd {}", axes[i]),
+                            x: &res.time,
+                            y: xd,
+                        },
+                        Series {
+                            label: format!("X {} (voltage AFSMC)", axes[i]),
+                            x: &res.time,
+                            y: col(res, &format!("plant.X[{}]", i + 1)),
+                        },
+                    ],
+                }
+            })
+            .collect();
+        plot::figure(
+            &out.join("fig02_03_reference_and_path.png"),
+            "Workspace reference and end-effector path (default scenario, through the FMUs)",
+            "t (s)",
+            &panels,
+        )?;
+    }
+
+    // Fig 4: the built-in disturbances (voltage mode), both profiles.
+    {
+        let t: Vec<f64> = (0..=1000).map(|k| k as f64 * 0.01).collect();
+        let mut panels = Vec::new();
+        for s in [Scenario::paper_default(), Scenario::harder()] {
+            let cfg: PlantConfig = s
+                .plant_config(&arm, Actuation::Voltage, experiment::accurate_integrator())
+                .map_err(|e| e.to_string())?;
+            let d: Vec<Vector3<f64>> = t.iter().map(|&tt| cfg.builtin_disturbance(tt)).collect();
+            panels.push(Panel {
+                title: format!("{} disturbance", s.name),
+                y_label: "d_u (V)".into(),
+                series: (0..3)
+                    .map(|i| Series {
+                        label: format!("joint {}", i + 1),
+                        x: &t,
+                        y: d.iter().map(|v| v[i]).collect(),
+                    })
+                    .collect(),
+            });
+        }
+        // The t vector must outlive the panels: draw here.
+        plot::figure(
+            &out.join("fig04_disturbances.png"),
+            "Built-in voltage disturbances (25 % of u_max); the torque loop gets 25 % of tau_max",
+            "t (s)",
+            &panels,
+        )?;
+    }
+
+    // Figs 5-7: workspace errors, every scenario, both loops.
+    for kind in [LoopKind::Voltage, LoopKind::Torque] {
+        let runs: Vec<&RunReport> = reports.iter().filter(|r| r.kind == kind).collect();
+        let errs: Vec<Vec<Vec<f64>>> = runs
+            .iter()
+            .map(|r| {
+                let res = &r.results;
+                (0..3)
+                    .map(|i| {
+                        res.time
+                            .iter()
+                            .zip(col(res, &format!("plant.X[{}]", i + 1)))
+                            .map(|(&t, x)| x - r.scenario.reference.sample(t, &Default::default()).x[i])
+                            .collect()
+                    })
+                    .collect()
+            })
+            .collect();
+        let panels: Vec<Panel> = (0..3)
+            .map(|i| Panel {
+                title: format!("error e_{} = X_{} - Xd_{}", axes[i], axes[i], axes[i]),
+                y_label: "e (m)".into(),
+                series: runs
+                    .iter()
+                    .zip(&errs)
+                    .map(|(r, e)| Series {
+                        label: r.scenario.name.to_owned(),
+                        x: &r.results.time,
+                        y: e[i].clone(),
+                    })
+                    .collect(),
+            })
+            .collect();
+        let (file, title) = match kind {
+            LoopKind::Voltage => (
+                "fig05_07_errors_voltage.png",
+                "Workspace errors, voltage AFSMC (through the FMUs)",
+            ),
+            LoopKind::Torque => (
+                "fig05_07_errors_torque.png",
+                "Workspace errors, torque baseline (through the FMUs)",
+            ),
+        };
+        plot::figure(&out.join(file), title, "t (s)", &panels)?;
+    }
+
+    // Figs 8-9: control voltages; Fig 10: baseline torques; Fig 11: currents.
+    for (kind, base, file, title, unit) in [
+        (
+            LoopKind::Voltage,
+            "controller.u",
+            "fig08_09_voltages.png",
+            "Control voltages u, voltage AFSMC",
+            "u (V)",
+        ),
+        (
+            LoopKind::Torque,
+            "controller.tau",
+            "fig10_torques.png",
+            "Joint torques tau, torque baseline",
+            "tau (N m)",
+        ),
+    ] {
+        let runs: Vec<&RunReport> = reports.iter().filter(|r| r.kind == kind).collect();
+        let panels: Vec<Panel> = (0..3)
+            .map(|i| Panel {
+                title: format!("joint {}", i + 1),
+                y_label: unit.into(),
+                series: runs
+                    .iter()
+                    .map(|r| {
+                        command_series(
+                            &r.results,
+                            &format!("{base}[{}]", i + 1),
+                            r.scenario.name.to_owned(),
+                        )
+                    })
+                    .collect(),
+            })
+            .collect();
+        plot::figure(&out.join(file), title, "t (s)", &panels)?;
+    }
+    if let (Some(v), Some(tq)) = (
+        find(reports, LoopKind::Voltage, default.name),
+        find(reports, LoopKind::Torque, default.name),
+    ) {
+        let panels: Vec<Panel> = (0..3)
+            .map(|i| Panel {
+                title: format!("motor {}", i + 1),
+                y_label: "I (A)".into(),
+                series: vec![
+                    Series {
+                        label: "voltage AFSMC".into(),
+                        x: &v.results.time,
+                        y: col(&v.results, &format!("plant.I[{}]", i + 1)),
+                    },
+                    Series {
+                        label: "torque baseline".into(),
+                        x: &tq.results.time,
+                        y: col(&tq.results, &format!("plant.I[{}]", i + 1)),
+                    },
+                ],
+            })
+            .collect();
+        plot::figure(
+            &out.join("fig11_currents.png"),
+            "Motor currents, default scenario",
+            "t (s)",
+            &panels,
+        )?;
+    }
+    Ok(())
+}
