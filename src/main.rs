@@ -1,38 +1,76 @@
-//! The `afsmc` command: package the FMUs, write the SSP systems, simulate a
-//! system in the Rust co-simulation master, reproduce the paper.
-
-use std::path::PathBuf;
-use std::process::ExitCode;
+//! `afsmc`: the project's command line.
+//!
+//! - `afsmc package`: builds the FMU libraries (cargo build --release) and
+//!   writes build/ArmPlant.fmu, build/AfsmcController.fmu,
+//!   build/TorqueAfsmcController.fmu;
+//! - `afsmc model-descriptions [--check]`: writes (or checks) the committed
+//!   modelDescription/<Id>/modelDescription.xml files;
+//! - `afsmc ssp`: writes build/AfsmcLoop.ssp and build/TorqueLoop.ssp;
+//! - `afsmc simulate`: runs an SSP (or a pair of FMUs) in the Rust
+//!   co-simulation master and writes a CSV;
+//! - `afsmc reproduce`: packages what it needs, runs every scenario of the
+//!   experiment through the FMUs, prints the table beside the paper's
+//!   numbers and writes CSVs and plots.
 
 use clap::{Args, Parser, Subcommand};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
 
 use afsmc::master::{self, Order, Parameter, SimOptions};
+use afsmc::reproduce::{self, ReproduceOptions};
 use afsmc::ssp::{self, loops};
 
 #[derive(Parser)]
 #[command(
     name = "afsmc",
     version,
-    about = "Voltage-based AFSMC of a 3-DOF arm as FMI 2.0 FMUs"
+    about = "Voltage-based AFSMC robot arm as FMI 2.0 co-simulation FMUs"
 )]
 struct Cli {
+    /// Repository root (default: this crate's directory).
+    #[arg(long, global = true)]
+    root: Option<PathBuf>,
     #[command(subcommand)]
-    command: Command,
+    command: Cmd,
 }
 
 #[derive(Subcommand)]
-enum Command {
+enum Cmd {
+    /// Build the FMU libraries and write build/<Id>.fmu.
+    Package {
+        /// Use the libraries already in target/release.
+        #[arg(long)]
+        no_build: bool,
+    },
+    /// Write modelDescription/<Id>/modelDescription.xml (or check them).
+    ModelDescriptions {
+        /// Fail if a committed file differs from the generated one.
+        #[arg(long)]
+        check: bool,
+    },
     /// Write build/AfsmcLoop.ssp and build/TorqueLoop.ssp from the packaged FMUs.
     Ssp {
-        /// Folder holding the FMUs; the SSPs are written beside them.
-        #[arg(long, default_value = "build")]
-        build_dir: PathBuf,
         /// DefaultExperiment stop time written into the SSPs (s).
         #[arg(long, default_value_t = 10.0)]
         stop: f64,
     },
     /// Run a closed loop in the Rust master, from an SSP or a pair of FMUs.
     Simulate(SimulateArgs),
+    /// Reproduce the paper's experiment through the FMUs in the Rust master.
+    Reproduce {
+        /// Output folder for the CSVs, plots and table.md.
+        #[arg(long, short = 'o', default_value = "out")]
+        out: PathBuf,
+        /// gauss-seidel (default, no loop delay) or jacobi (one step of delay).
+        #[arg(long, default_value = "gauss-seidel")]
+        order: Order,
+        /// Use the FMUs and SSPs already in build/ instead of packaging.
+        #[arg(long)]
+        no_package: bool,
+        /// Skip the PNG plots.
+        #[arg(long)]
+        no_plots: bool,
+    },
 }
 
 #[derive(Args)]
@@ -75,12 +113,12 @@ struct SimulateArgs {
     output: PathBuf,
 }
 
-fn simulate(a: SimulateArgs) -> Result<(), Box<dyn std::error::Error>> {
-    let _loaded;
+fn simulate(a: SimulateArgs) -> Result<(), String> {
+    let _keep_unpacked;
     let mut system = if let Some(path) = &a.ssp {
-        let l = ssp::load(path)?;
+        let l = ssp::load(path).map_err(|e| format!("{}: {e}", path.display()))?;
         let s = l.system.clone();
-        _loaded = Some(l);
+        _keep_unpacked = Some(l);
         s
     } else if let (Some(p), Some(c)) = (&a.plant, &a.controller) {
         let kind = if a.torque {
@@ -104,8 +142,8 @@ fn simulate(a: SimulateArgs) -> Result<(), Box<dyn std::error::Error>> {
         progress: true,
     };
     let wall = std::time::Instant::now();
-    let res = master::simulate(&system, &opts)?;
-    res.write_csv(&a.output)?;
+    let res = master::simulate(&system, &opts).map_err(|e| e.to_string())?;
+    res.write_csv(&a.output).map_err(|e| e.to_string())?;
     eprintln!(
         "{}: {} steps of {} s ({}), {} columns, {:.2} s wall -> {}",
         system.name,
@@ -119,20 +157,104 @@ fn simulate(a: SimulateArgs) -> Result<(), Box<dyn std::error::Error>> {
     Ok(())
 }
 
-fn run() -> Result<(), Box<dyn std::error::Error>> {
-    match Cli::parse().command {
-        Command::Ssp { build_dir, stop } => {
-            for p in loops::write_both(&build_dir, stop)? {
-                println!("wrote {}", p.display());
-            }
-            Ok(())
-        }
-        Command::Simulate(a) => simulate(a),
+fn package(root: &Path, no_build: bool) -> Result<(), String> {
+    if !no_build {
+        afsmc::package::build_libraries(root)?;
     }
+    for p in afsmc::package::write_archives(root)? {
+        println!("wrote {}", p.display());
+    }
+    afsmc::package::write_model_descriptions(root).map_err(|e| e.to_string())?;
+    Ok(())
+}
+
+fn write_ssps(root: &Path, stop: f64) -> Result<(), String> {
+    for p in loops::write_both(&root.join("build"), stop).map_err(|e| e.to_string())? {
+        println!("wrote {}", p.display());
+    }
+    Ok(())
+}
+
+fn reproduce_cmd(
+    root: &Path,
+    out: PathBuf,
+    order: Order,
+    no_package: bool,
+    no_plots: bool,
+) -> Result<(), String> {
+    let wall = std::time::Instant::now();
+    if !no_package {
+        package(root, false)?;
+        write_ssps(root, 10.0)?;
+    }
+    let reports = reproduce::run(&ReproduceOptions {
+        build_dir: root.join("build"),
+        out_dir: out.clone(),
+        order,
+        progress: true,
+        no_plots,
+    })?;
+    println!(
+        "\nThe paper's experiment through the FMUs (Rust master, {order}, step {} s):\n",
+        afsmc::experiment::Scenario::paper_default().control_period
+    );
+    print!("{}", reproduce::table(&reports));
+    println!();
+    for r in &reports {
+        println!(
+            "  {:<40} max |u| or |tau| {:8.3}, saturated {:5.1} %, {:.2} s wall",
+            r.csv.display(),
+            r.metrics.max_command,
+            100.0 * r.metrics.saturated_fraction,
+            r.wall_s
+        );
+    }
+    println!(
+        "\nwrote {}/table.md, the CSVs{}; whole command {:.1} s",
+        out.display(),
+        if no_plots { "" } else { " and the PNG plots" },
+        wall.elapsed().as_secs_f64()
+    );
+    Ok(())
 }
 
 fn main() -> ExitCode {
-    match run() {
+    let cli = Cli::parse();
+    let root = cli
+        .root
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")));
+    let result = match cli.command {
+        Cmd::Package { no_build } => package(&root, no_build),
+        Cmd::ModelDescriptions { check: false } => afsmc::package::write_model_descriptions(&root)
+            .map(|ps| ps.iter().for_each(|p| println!("wrote {}", p.display())))
+            .map_err(|e| e.to_string()),
+        Cmd::ModelDescriptions { check: true } => {
+            let stale: Vec<String> = afsmc::package::all()
+                .iter()
+                .filter(|f| {
+                    std::fs::read_to_string(afsmc::package::committed_xml(&root, f.id)).ok()
+                        != Some(f.model_description())
+                })
+                .map(|f| f.id.to_owned())
+                .collect();
+            if stale.is_empty() {
+                Ok(())
+            } else {
+                Err(format!(
+                    "stale modelDescription.xml for {stale:?}: run `afsmc model-descriptions`"
+                ))
+            }
+        }
+        Cmd::Ssp { stop } => write_ssps(&root, stop),
+        Cmd::Simulate(a) => simulate(a),
+        Cmd::Reproduce {
+            out,
+            order,
+            no_package,
+            no_plots,
+        } => reproduce_cmd(&root, out, order, no_package, no_plots),
+    };
+    match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("afsmc: {e}");

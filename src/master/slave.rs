@@ -6,10 +6,10 @@
 use std::collections::HashMap;
 use std::path::Path;
 
-use fmi::fmi2::import::Fmi2Import;
-use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
-use fmi::fmi2::schema::{Causality, ScalarVariableElement};
-use fmi::traits::{FmiImport, FmiInstance};
+use ::fmi::fmi2::import::Fmi2Import;
+use ::fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use ::fmi::fmi2::schema::{Causality, ScalarVariableElement};
+use ::fmi::traits::{FmiImport, FmiInstance};
 
 use super::MasterError;
 
@@ -94,7 +94,7 @@ fn fmi_err(instance: &str, call: &str, e: impl std::fmt::Display) -> MasterError
 impl Slave {
     /// Unpacks `fmu` and instantiates it as `instance_name`.
     pub fn load(fmu: &Path, instance_name: &str) -> Result<Self, MasterError> {
-        let import: Fmi2Import = fmi::import::from_path(fmu)
+        let import: Fmi2Import = ::fmi::import::from_path(fmu)
             .map_err(|e| MasterError::Fmi(format!("cannot import {}: {e}", fmu.display())))?;
         let instance = import
             .instantiate_cs(instance_name, false, false)
