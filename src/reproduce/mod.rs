@@ -23,7 +23,7 @@ use nalgebra::Vector3;
 
 use crate::experiment::{self, Metrics, RecordedSample, Scenario, PAPER_TORQUE, PAPER_VOLTAGE};
 use crate::master::{self, Order, Parameter, Results, SimOptions};
-use crate::physics::{Actuation, ArmParams, Geometry, PlantConfig};
+use crate::physics::{Actuation, ArmParams, Geometry, Method, PlantConfig};
 use crate::ssp::{self, loops::LoopKind};
 
 use plot::{Panel, Series};
@@ -111,7 +111,7 @@ pub fn recorded(kind: LoopKind) -> Vec<String> {
 }
 
 /// Parameter bindings that put `scenario` into the SSP's FMUs: the plant's
-/// disturbance and initial state, the baseline's IK branch. The reference
+/// disturbance, initial state and integrator, the baseline's IK branch. The reference
 /// is the FMUs' default path; a scenario with another one is refused
 /// rather than silently run on the wrong path.
 pub fn scenario_parameters(
@@ -154,6 +154,22 @@ pub fn scenario_parameters(
     if kind == LoopKind::Torque {
         out.push(p("controller", "elbow".into(), scenario.elbow.code().to_string()));
     }
+    // The experiment's integrator, so that FMU runs and the experiment
+    // module's runner integrate the same way.
+    let integ = experiment::accurate_integrator();
+    match integ.method {
+        Method::Rk4 { substeps } => {
+            out.push(p("plant", "integrator".into(), "1".into()));
+            out.push(p("plant", "rk4_substeps".into(), substeps.to_string()));
+        }
+        Method::Dopri45 { rtol, atol } => {
+            out.push(p("plant", "integrator".into(), "2".into()));
+            out.push(p("plant", "rtol".into(), format!("{rtol:?}")));
+            out.push(p("plant", "atol".into(), format!("{atol:?}")));
+        }
+    }
+    out.push(p("plant", "h_max".into(), format!("{:?}", integ.h_max)));
+    out.push(p("plant", "max_steps".into(), integ.max_steps.to_string()));
     Ok(out)
 }
 
