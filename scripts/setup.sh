@@ -9,9 +9,10 @@ cd "$(dirname "$0")/.."
 as_root() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }
 
 # Debian packages: libclang for bindgen (the fmi crate), zip/unzip for
-# packaging checks, valgrind for memory checks.
+# packaging checks, valgrind for memory checks, DejaVu fonts for the text of
+# the reproduce plots (rasterised in Rust: no fontconfig/freetype needed).
 need_apt=()
-for pkg in libclang-dev zip unzip; do
+for pkg in libclang-dev zip unzip fonts-dejavu-core; do
   dpkg -s "$pkg" >/dev/null 2>&1 || need_apt+=("$pkg")
 done
 if [ ${#need_apt[@]} -gt 0 ]; then

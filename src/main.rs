@@ -2,7 +2,7 @@
 //!
 //! - `afsmc package`: builds the FMU libraries (cargo build --release) and
 //!   writes build/ArmPlant.fmu, build/AfsmcController.fmu,
-//!   build/TorqueAfsmcController.fmu;
+//!   build/TorqueAfsmcController.fmu, then the SSPs that embed them;
 //! - `afsmc model-descriptions [--check]`: writes (or checks) the committed
 //!   modelDescription/<Id>/modelDescription.xml files;
 //! - `afsmc ssp`: writes build/AfsmcLoop.ssp and build/TorqueLoop.ssp;
@@ -36,7 +36,7 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Cmd {
-    /// Build the FMU libraries and write build/<Id>.fmu.
+    /// Build the FMU libraries, write build/<Id>.fmu and the two SSPs.
     Package {
         /// Use the libraries already in target/release.
         #[arg(long)]
@@ -165,7 +165,8 @@ fn package(root: &Path, no_build: bool) -> Result<(), String> {
         println!("wrote {}", p.display());
     }
     afsmc::package::write_model_descriptions(root).map_err(|e| e.to_string())?;
-    Ok(())
+    // The SSPs embed the FMUs: rewrite them whenever the FMUs change.
+    write_ssps(root, 10.0)
 }
 
 fn write_ssps(root: &Path, stop: f64) -> Result<(), String> {
@@ -185,7 +186,6 @@ fn reproduce_cmd(
     let wall = std::time::Instant::now();
     if !no_package {
         package(root, false)?;
-        write_ssps(root, 10.0)?;
     }
     let reports = reproduce::run(&ReproduceOptions {
         build_dir: root.join("build"),

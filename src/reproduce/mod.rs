@@ -147,12 +147,28 @@ pub fn scenario_parameters(
         ),
     ];
     for i in 0..3 {
-        out.push(p("plant", format!("q0[{}]", i + 1), format!("{:?}", z0.q[i])));
-        out.push(p("plant", format!("qd0[{}]", i + 1), format!("{:?}", z0.qd[i])));
-        out.push(p("plant", format!("I0[{}]", i + 1), format!("{:?}", z0.i[i])));
+        out.push(p(
+            "plant",
+            format!("q0[{}]", i + 1),
+            format!("{:?}", z0.q[i]),
+        ));
+        out.push(p(
+            "plant",
+            format!("qd0[{}]", i + 1),
+            format!("{:?}", z0.qd[i]),
+        ));
+        out.push(p(
+            "plant",
+            format!("I0[{}]", i + 1),
+            format!("{:?}", z0.i[i]),
+        ));
     }
     if kind == LoopKind::Torque {
-        out.push(p("controller", "elbow".into(), scenario.elbow.code().to_string()));
+        out.push(p(
+            "controller",
+            "elbow".into(),
+            scenario.elbow.code().to_string(),
+        ));
     }
     // The experiment's integrator, so that FMU runs and the experiment
     // module's runner integrate the same way.
@@ -252,8 +268,14 @@ pub fn table(reports: &[RunReport]) -> String {
                 LoopKind::Torque => "torque baseline",
             },
             r.scenario.name,
-            (0..3).map(|i| mm(m.max_abs_error[i])).collect::<Vec<_>>().join(", "),
-            (0..3).map(|i| pct(m.ratio[i])).collect::<Vec<_>>().join(", "),
+            (0..3)
+                .map(|i| mm(m.max_abs_error[i]))
+                .collect::<Vec<_>>()
+                .join(", "),
+            (0..3)
+                .map(|i| pct(m.ratio[i]))
+                .collect::<Vec<_>>()
+                .join(", "),
             pe.iter().map(|&x| mm(x)).collect::<Vec<_>>().join(", "),
             pr.iter().map(|&x| pct(x)).collect::<Vec<_>>().join(", "),
         );
@@ -271,7 +293,8 @@ pub fn run(opts: &ReproduceOptions) -> Result<Vec<RunReport>, String> {
         let ssp_path = opts.build_dir.join(kind.ssp_name());
         for scenario in scenarios() {
             let wall = std::time::Instant::now();
-            let (results, metrics) = run_one(&ssp_path, &scenario, kind, opts.order, opts.progress)?;
+            let (results, metrics) =
+                run_one(&ssp_path, &scenario, kind, opts.order, opts.progress)?;
             let csv = opts
                 .out_dir
                 .join(format!("{}_{}.csv", loop_slug(kind), slug(&scenario)));
@@ -389,7 +412,8 @@ pub fn plots(reports: &[RunReport], out: &Path) -> Result<(), String> {
         )?;
     }
 
-    // Figs 5-7: workspace errors, every scenario, both loops.
+    // Figs 5-7: workspace errors (mm), every scenario, both loops; the
+    // whole run and the metric window t >= transient.
     for kind in [LoopKind::Voltage, LoopKind::Torque] {
         let runs: Vec<&RunReport> = reports.iter().filter(|r| r.kind == kind).collect();
         let errs: Vec<Vec<Vec<f64>>> = runs
@@ -401,38 +425,63 @@ pub fn plots(reports: &[RunReport], out: &Path) -> Result<(), String> {
                         res.time
                             .iter()
                             .zip(col(res, &format!("plant.X[{}]", i + 1)))
-                            .map(|(&t, x)| x - r.scenario.reference.sample(t, &Default::default()).x[i])
+                            .map(|(&t, x)| {
+                                1e3 * (x - r.scenario.reference.sample(t, &Default::default()).x[i])
+                            })
                             .collect()
                     })
                     .collect()
             })
             .collect();
-        let panels: Vec<Panel> = (0..3)
-            .map(|i| Panel {
-                title: format!("error e_{} = X_{} - Xd_{}", axes[i], axes[i], axes[i]),
-                y_label: "e (m)".into(),
-                series: runs
-                    .iter()
-                    .zip(&errs)
-                    .map(|(r, e)| Series {
-                        label: r.scenario.name.to_owned(),
-                        x: &r.results.time,
-                        y: e[i].clone(),
-                    })
-                    .collect(),
-            })
-            .collect();
-        let (file, title) = match kind {
-            LoopKind::Voltage => (
-                "fig05_07_errors_voltage.png",
-                "Workspace errors, voltage AFSMC (through the FMUs)",
-            ),
-            LoopKind::Torque => (
-                "fig05_07_errors_torque.png",
-                "Workspace errors, torque baseline (through the FMUs)",
-            ),
+        let name = loop_slug(kind);
+        let what = match kind {
+            LoopKind::Voltage => "voltage AFSMC",
+            LoopKind::Torque => "torque baseline",
         };
-        plot::figure(&out.join(file), title, "t (s)", &panels)?;
+        for window in [false, true] {
+            let panels: Vec<Panel> = (0..3)
+                .map(|i| Panel {
+                    title: format!("e_{} = X_{} - Xd_{}", axes[i], axes[i], axes[i]),
+                    y_label: "e (mm)".into(),
+                    series: runs
+                        .iter()
+                        .zip(&errs)
+                        .map(|(r, e)| {
+                            let k0 = if window {
+                                r.results
+                                    .time
+                                    .iter()
+                                    .position(|&t| t + 1e-12 >= r.scenario.transient)
+                                    .unwrap_or(0)
+                            } else {
+                                0
+                            };
+                            Series {
+                                label: r.scenario.name.to_owned(),
+                                x: &r.results.time[k0..],
+                                y: e[i][k0..].to_vec(),
+                            }
+                        })
+                        .collect(),
+                })
+                .collect();
+            let (file, title) = if window {
+                (
+                    format!("fig06_07_errors_{name}_window.png"),
+                    format!(
+                        "Workspace errors after the transient (t >= 2 s), {what}, through the FMUs"
+                    ),
+                )
+            } else {
+                (
+                    format!("fig05_errors_{name}.png"),
+                    format!(
+                        "Workspace errors with the initial transient, {what}, through the FMUs"
+                    ),
+                )
+            };
+            plot::figure(&out.join(file), &title, "t (s)", &panels)?;
+        }
     }
 
     // Figs 8-9: control voltages; Fig 10: baseline torques; Fig 11: currents.

@@ -81,6 +81,14 @@ fn range(vals: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// A tick label with as many decimals as the axis span needs (and no
+/// `3.5e-18` for a zero that rounding moved).
+fn tick(v: f64, span: f64) -> String {
+    let decimals = (2.0 - span.abs().max(1e-300).log10().floor()).clamp(0.0, 12.0) as usize;
+    let v = if v.abs() < span * 1e-9 { 0.0 } else { v };
+    format!("{v:.decimals$}")
+}
+
 /// Draws `panels` stacked vertically into a PNG at `path`, sharing the x
 /// label. Long series are thinned to about 4000 points per curve (the
 /// bitmap has fewer pixels than that).
@@ -109,23 +117,20 @@ pub fn figure(path: &Path, title: &str, x_label: &str, panels: &[Panel]) -> Resu
             .x_desc(x_label)
             .y_desc(&p.y_label)
             .label_style(("sans-serif", 14))
-            .y_label_formatter(&|v| format!("{v:.3e}"))
+            .y_label_formatter(&|v| tick(*v, y1 - y0))
             .draw()
             .map_err(|e| err(&e))?;
         for (k, s) in p.series.iter().enumerate() {
             let c = COLOURS[k % COLOURS.len()];
             let stride = (s.x.len() / 4000).max(1);
-            let pts = s
-                .x
-                .iter()
-                .zip(&s.y)
-                .step_by(stride)
-                .map(|(&x, &y)| (x, y));
+            let pts = s.x.iter().zip(&s.y).step_by(stride).map(|(&x, &y)| (x, y));
             chart
                 .draw_series(LineSeries::new(pts, c.stroke_width(2)))
                 .map_err(|e| err(&e))?
                 .label(s.label.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                });
         }
         chart
             .configure_series_labels()
