@@ -16,6 +16,13 @@ first (the SSP's order), the controller would see its link buffers, 0, as
 q: a singular arm, and it refuses to leave Initialization Mode. So the
 plant is listed first.
 
+Known to fail with the current FMUs: after fmi2ExitInitializationMode the
+container sets the plant's inputs and then gets its outputs without a
+doStep in between, which FMI 2.0 (section 4.2.4) does not allow in
+slaveInitialized, and the FMUs refuse it ("a get after fmi2SetXXX without
+fmi2DoStep in between is not allowed"). With FMUs that tolerated it, this
+script gave the Rust Jacobi master's trajectory exactly.
+
     python examples/fmucontainer_loop.py [build/AfsmcLoop.ssp]
 """
 import os

@@ -121,6 +121,15 @@ def test_controller_parameters_reach_libcosim_and_the_rust_master_alike(tmp_path
     assert gap(lc, default) > 1e-6  # the parameter changed the loop
 
 
+@pytest.mark.xfail(
+    strict=True,
+    raises=Exception,
+    reason="fmucontainer 2.0 sets the embedded plant's inputs and then gets its outputs after "
+    "fmi2ExitInitializationMode, without fmi2DoStep in between; FMI 2.0 (4_2) does not allow that in "
+    "slaveInitialized and the FMUs refuse it (src/fmi/instance.rs). With FMUs that tolerate it "
+    "(commit c99cac4) the container equalled the Rust Jacobi master exactly (0.0 m). Strict: "
+    "this fails once the container runs again, so that the mark is removed.",
+)
 def test_fmucontainer_fmu_equals_the_rust_jacobi_master(tmp_path):
     t_r, r = rust(VOLTAGE, "jacobi", tmp_path)
     t_c, c = fmucontainer_loop.run(VOLTAGE, stop=STOP)
