@@ -7,7 +7,7 @@
 //! `cargo run --release --example voltage_loop_study` (about a minute).
 //! The tables it prints are in docs/control.md.
 
-use afsmc::control::{AfsmcParams, Variant};
+use afsmc::control::{AfsmcParams, BoundLaw, Variant};
 use afsmc::experiment::{accurate_integrator, run_voltage, RunOptions, Scenario};
 use afsmc::physics::{ArmParams, Geometry, IntegratorSettings, Method};
 use nalgebra::Vector3;
@@ -93,8 +93,55 @@ fn linear_analysis() {
     }
 }
 
+/// The dominant oscillation of each joint's voltage in a chattering run:
+/// zero crossings of u_j minus its 50 ms moving mean, over t in [2, 10] s.
+fn limit_cycle() {
+    println!("\n## Limit cycle with the full current feed-forward (undisturbed)\n");
+    println!("| R_hat/R | joint | oscillation of u_j (rad/s) | RMS of u_j - mean (V) |");
+    println!("|---|---|---|---|");
+    for ratio in [0.9, 1.0] {
+        let o = run(
+            with_ratio(ratio, 20.0, 3000.0),
+            &Scenario::undisturbed(),
+            &RunOptions {
+                record_every: 1,
+                ..RunOptions::default()
+            },
+        );
+        let tr: Vec<_> = o.trace.iter().filter(|s| s.t >= 2.0).collect();
+        for j in 0..3 {
+            let u: Vec<f64> = tr.iter().map(|s| s.command[j]).collect();
+            let w = 25;
+            let mut crossings = 0;
+            let mut sq = 0.0;
+            let mut last = 0.0;
+            let mut n = 0;
+            for k in w..u.len() - w {
+                let mean = u[k - w..k + w].iter().sum::<f64>() / (2 * w) as f64;
+                let d = u[k] - mean;
+                if d * last < 0.0 {
+                    crossings += 1;
+                }
+                if d != 0.0 {
+                    last = d;
+                }
+                sq += d * d;
+                n += 1;
+            }
+            let span = n as f64 * 1e-3;
+            let omega = std::f64::consts::PI * crossings as f64 / span;
+            println!(
+                "| {ratio} | {} | {omega:.0} | {:.2} |",
+                j + 1,
+                (sq / n as f64).sqrt()
+            );
+        }
+    }
+}
+
 fn main() {
     linear_analysis();
+    limit_cycle();
     let opts = RunOptions::default();
     let harder = Scenario::harder();
     let pulses = Scenario::paper_default();
@@ -176,6 +223,27 @@ fn main() {
     println!("\n## Switching term (mu, gamma) and bound law at the default: harder / default\n");
     println!("| mu (m/s) | gamma (1/m) | result |");
     println!("|---|---|---|");
+    let abs_law = AfsmcParams {
+        p_law: BoundLaw::Abs,
+        ..AfsmcParams::default()
+    };
+    println!(
+        "| 0.2, P' = gamma2 abs(S) (paper) | 300 | {} / {} |",
+        classify(&run(abs_law, &harder, &opts)),
+        classify(&run(abs_law, &pulses, &opts))
+    );
+    // P at its bound from the start: the largest switching slope the
+    // adaptation can reach, gamma (P_max + mu).
+    let at_bound = AfsmcParams {
+        p0: AfsmcParams::default().p_max,
+        gamma2: 0.0,
+        ..AfsmcParams::default()
+    };
+    println!(
+        "| 0.2 with P fixed at P_max = 0.2 | 300 | {} / {} |",
+        classify(&run(at_bound, &harder, &opts)),
+        classify(&run(at_bound, &pulses, &opts))
+    );
     for (mu, gamma) in [
         (0.05, 300.0),
         (0.2, 100.0),
@@ -197,8 +265,8 @@ fn main() {
     }
 
     println!("\n## Plant integrator check at the default (harder): max |e| per axis, mm\n");
-    println!("| integrator | e_x | e_y | e_z |");
-    println!("|---|---|---|---|");
+    println!("| integrator | e_x | e_y | e_z | status |");
+    println!("|---|---|---|---|---|");
     let tight = IntegratorSettings {
         method: Method::Dopri45 {
             rtol: 1e-11,
@@ -221,6 +289,14 @@ fn main() {
                 max_steps: 100,
             },
         ),
+        (
+            "RK4, 1 substep per ms (too coarse: shows the check can see a difference)",
+            IntegratorSettings {
+                method: Method::Rk4 { substeps: 1 },
+                h_max: 1e-3,
+                max_steps: 100,
+            },
+        ),
     ] {
         let o = run(
             AfsmcParams::default(),
@@ -231,6 +307,10 @@ fn main() {
             },
         );
         let e = o.metrics.max_abs_error * 1e3;
-        println!("| {name} | {:.4} | {:.4} | {:.4} |", e[0], e[1], e[2]);
+        let status = o.failure.as_deref().unwrap_or("ok").to_string();
+        println!(
+            "| {name} | {:.6} | {:.6} | {:.6} | {status} |",
+            e[0], e[1], e[2]
+        );
     }
 }
