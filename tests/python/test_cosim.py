@@ -11,10 +11,10 @@ Tolerances follow from the masters' orders:
   Jacobi master, must agree exactly.
 - libcosim is a Jacobi master too, but keeps time in integer nanoseconds:
   the communication points it passes differ from k*h by rounding, so the
-  trajectories agree to rounding (1e-10 m bound; 1e-13 m observed).
+  trajectories agree to rounding (1e-10 m bound; up to 1.7e-13 m observed).
 - fmpy.ssp.simulate_ssp differs at t = 0 by construction (its connectors
   start at 0.0; see examples/fmpy_ssp.py), so it is compared after the
-  transient, with a measured bound (0.08 mm observed, 1 mm allowed).
+  transient, with a measured bound (0.012-0.08 mm observed, 1 mm allowed).
 """
 import os
 import subprocess
