@@ -83,6 +83,70 @@ impl fmt::Display for FuzzyError {
 
 impl std::error::Error for FuzzyError {}
 
+impl UniformGrid {
+    /// `Some` if the centres are evenly spaced (to 1e-14 relative, so the
+    /// recurrence computes the given sets, not a rounded neighbour) and all
+    /// widths are equal.
+    fn detect<const NS: usize>(centres: &[f64; NS], widths: &[f64; NS]) -> Option<Self> {
+        if NS < 2 || widths.iter().any(|w| *w != widths[0]) {
+            return None;
+        }
+        let c0 = centres[0];
+        let delta = (centres[NS - 1] - c0) / (NS - 1) as f64;
+        if !(delta > 0.0 && delta.is_finite()) {
+            return None;
+        }
+        let scale = c0.abs().max(centres[NS - 1].abs()).max(delta);
+        if (0..NS).any(|j| (centres[j] - (c0 + j as f64 * delta)).abs() > 1e-14 * scale) {
+            return None;
+        }
+        let iv = 1.0 / (widths[0] * widths[0]);
+        Some(UniformGrid {
+            c0,
+            delta,
+            inv_delta: 1.0 / delta,
+            iv_delta: iv * delta,
+            half_iv_delta2: 0.5 * iv * delta * delta,
+            q: (-iv * delta * delta).exp(),
+        })
+    }
+
+    /// Memberships scaled so that the nearest set has 1, as the general
+    /// path. A NaN input gives NaN.
+    fn memberships<const NS: usize>(&self, z: f64) -> [f64; NS] {
+        if z.is_nan() {
+            return [f64::NAN; NS];
+        }
+        let b = ((z - self.c0) * self.inv_delta)
+            .round()
+            .clamp(0.0, (NS - 1) as f64) as usize;
+        let d_b = z - (self.c0 + b as f64 * self.delta);
+        let mut mu = [0.0; NS];
+        mu[b] = 1.0;
+        // Upwards: mu_{j+1} = mu_j r_j, r_{j+1} = r_j q.
+        if b + 1 < NS {
+            let mut ratio = (self.iv_delta * d_b - self.half_iv_delta2).exp();
+            let mut m = 1.0;
+            for v in mu.iter_mut().skip(b + 1) {
+                m *= ratio;
+                *v = m;
+                ratio *= self.q;
+            }
+        }
+        // Downwards, the mirror image.
+        if b > 0 {
+            let mut ratio = (-self.iv_delta * d_b - self.half_iv_delta2).exp();
+            let mut m = 1.0;
+            for v in mu[..b].iter_mut().rev() {
+                m *= ratio;
+                *v = m;
+                ratio *= self.q;
+            }
+        }
+        mu
+    }
+}
+
 /// The approximator's structure (the sets); the consequents `theta` are
 /// kept by the caller because they are adaptive state.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -94,6 +158,27 @@ pub struct FuzzyApproximator<const NI: usize, const NS: usize, const NR: usize> 
     /// beyond the outermost centres): there the nearest set already takes
     /// all the weight, and the clamp keeps `(z - c)^2` from overflowing.
     z_range: [(f64, f64); NI],
+    /// Per input, `Some` when the sets are evenly spaced with one width
+    /// (what [`FuzzySets::uniform`] builds): the memberships then follow
+    /// a recurrence with two `exp` per input instead of `NS`.
+    grid: [Option<UniformGrid>; NI],
+}
+
+/// Evenly spaced sets of one width: centre j is `c0 + j delta`. Along the
+/// grid, the ratio of neighbouring Gaussians is itself geometric:
+/// `mu_{j+1} / mu_j = exp(iv delta d_j - iv delta^2 / 2)` with `d_j = z -
+/// c_j`, and consecutive ratios differ by the constant factor `q = exp(-iv
+/// delta^2)`. So from the nearest set (mu = 1) outwards each membership is
+/// one multiplication (docs/performance.md measures the saving).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct UniformGrid {
+    c0: f64,
+    delta: f64,
+    inv_delta: f64,
+    /// `iv delta`, `iv delta^2 / 2` and `q`, with `iv = 1 / sigma^2`.
+    iv_delta: f64,
+    half_iv_delta2: f64,
+    q: f64,
 }
 
 impl<const NI: usize, const NS: usize, const NR: usize> FuzzyApproximator<NI, NS, NR> {
@@ -120,10 +205,15 @@ impl<const NI: usize, const NS: usize, const NR: usize> FuzzyApproximator<NI, NS
                 range.1 = range.1.max(c + 1e3 * w);
             }
         }
+        let mut grid = [None; NI];
+        for (k, g) in grid.iter_mut().enumerate() {
+            *g = UniformGrid::detect(&sets.centres[k], &sets.widths[k]);
+        }
         Ok(FuzzyApproximator {
             sets,
             inv_var,
             z_range,
+            grid,
         })
     }
 
@@ -135,6 +225,9 @@ impl<const NI: usize, const NS: usize, const NR: usize> FuzzyApproximator<NI, NS
     /// common factor cancels in the normalisation). A NaN input gives NaN.
     fn memberships(&self, k: usize, z: f64) -> [f64; NS] {
         let z = z.clamp(self.z_range[k].0, self.z_range[k].1);
+        if let Some(g) = &self.grid[k] {
+            return g.memberships(z);
+        }
         let mut log_mu = [0.0; NS];
         let mut best = f64::NEG_INFINITY;
         for (j, l) in log_mu.iter_mut().enumerate() {
@@ -157,21 +250,26 @@ impl<const NI: usize, const NS: usize, const NR: usize> FuzzyApproximator<NI, NS
         for k in 0..NI {
             mu[k] = self.memberships(k, z[k]);
         }
-        let mut xi = SVector::<f64, NR>::zeros();
-        let mut sum = 0.0;
-        for r in 0..NR {
-            let mut w = 1.0;
-            let mut idx = r;
-            for mu_k in mu.iter() {
-                w *= mu_k[idx % NS];
-                idx /= NS;
+        // The grid of products as an outer product built input by input:
+        // after input k the first NS^(k+1) entries hold the products of
+        // inputs 0..=k, entry `r_0 + NS r_1 + ...`. Going down in j, entry
+        // `r` (j = 0) is overwritten last, after its products are taken.
+        let mut w = [0.0; NR];
+        w[0] = 1.0;
+        let mut len = 1;
+        for mu_k in mu.iter() {
+            for j in (0..NS).rev() {
+                for r in 0..len {
+                    w[j * len + r] = w[r] * mu_k[j];
+                }
             }
-            xi[r] = w;
-            sum += w;
+            len *= NS;
         }
         // sum >= 1 for finite z: the rule made of each input's best set
         // fires with strength 1.
-        xi / sum
+        let sum: f64 = w.iter().sum();
+        let inv = 1.0 / sum;
+        SVector::<f64, NR>::from_fn(|r, _| w[r] * inv)
     }
 
     /// `f(z) = theta . xi(z)`.
@@ -251,8 +349,48 @@ mod tests {
     }
 
     #[test]
+    fn uniform_sets_take_the_recurrence_and_match_the_direct_formula() {
+        let sets = FuzzySets::<2, 5>::uniform([0.01, 0.02]);
+        let f = F2::new(sets).unwrap();
+        assert!(f.grid.iter().all(|g| g.is_some()));
+        // Shifted centres: no longer uniform, the general path.
+        let mut skew = sets;
+        skew.centres[1][2] += 1e-4;
+        assert!(F2::new(skew).unwrap().grid[1].is_none());
+        let mu = |z: [f64; 2], k: usize, j: usize| {
+            let d = (z[k] - sets.centres[k][j]) / sets.widths[k][j];
+            (-0.5 * d * d).exp()
+        };
+        let mut x = 0.41f64;
+        for n in 0..400 {
+            x = (x * 997.0 + 0.321).fract();
+            let y = (x * 89.0 + 0.7).fract();
+            // Inside the grid, at its edges and well outside.
+            let scale = [0.005, 0.012, 0.03, 0.1][n % 4];
+            let z = [(x - 0.5) * 2.0 * scale, (y - 0.5) * 4.0 * scale];
+            let mut w = [0.0; 25];
+            for a in 0..5 {
+                for b in 0..5 {
+                    w[a + 5 * b] = mu(z, 0, a) * mu(z, 1, b);
+                }
+            }
+            let total: f64 = w.iter().sum();
+            let xi = f.basis(&z);
+            for r in 0..25 {
+                let direct = w[r] / total;
+                assert!(
+                    (xi[r] - direct).abs() <= 1e-13 * direct.max(1e-3),
+                    "z {z:?} rule {r}: {} vs {direct}",
+                    xi[r]
+                );
+            }
+        }
+    }
+
+    #[test]
     fn nan_input_propagates() {
         let f = F2::new(FuzzySets::uniform([1.0, 1.0])).unwrap();
         assert!(f.basis(&[f64::NAN, 0.0]).iter().any(|v| v.is_nan()));
+        assert!(f.basis(&[0.0, f64::NAN]).iter().any(|v| v.is_nan()));
     }
 }

@@ -27,7 +27,9 @@ impl LinkParams {
         let (m2, m3) = (self.m[1], self.m[2]);
         let (s2, c2) = q[1].sin_cos();
         let (s3, c3) = q[2].sin_cos();
-        let (s23, c23) = (q[1] + q[2]).sin_cos();
+        // The sum angle by the addition theorem: one sin_cos fewer per
+        // right-hand side (a third of the trigonometry, docs/performance.md).
+        let (s23, c23) = (s2 * c3 + c2 * s3, c2 * c3 - s2 * s3);
 
         // Horizontal distance of the centre of mass of link 3 from the base
         // axis, and its derivative with respect to q2.
