@@ -15,7 +15,8 @@
 //! must agree within 1e-8 rad and 1e-7 A: both solvers are far below that,
 //! so only a difference in the equations can exceed it (a 1 % change of any
 //! one parameter shows as >= 1e-5). At the default settings q must meet
-//! issue 6's accuracy target, 1e-6 rad.
+//! issue 6's accuracy target, 1e-6 rad, and so must the benchmark setting
+//! of docs/performance.md (DOPRI45 rtol = atol = 1e-6, `fast()`).
 
 mod common;
 
@@ -30,6 +31,19 @@ fn tight() -> IntegratorSettings {
         },
         h_max: 1e-3,
         max_steps: 100_000,
+    }
+}
+
+/// The loosest DOPRI45 tolerance whose open-loop error stays within issue
+/// 6's 1e-6 rad on the full runs (docs/physics.md table 5.2: 6.8e-7 rad):
+/// the setting of the closed-loop speed figures in docs/performance.md.
+fn fast() -> IntegratorSettings {
+    IntegratorSettings {
+        method: Method::Dopri45 {
+            rtol: 1e-6,
+            atol: 1e-6,
+        },
+        ..PlantConfig::default().integrator
     }
 }
 
@@ -67,8 +81,10 @@ fn open_loop_runs_match_the_radau_reference() {
         let (run_tight, ev_tight) = case.run_plant(tight(), None);
         let (qd, id) = max_errors(&run_default, reference);
         let (qt, it) = max_errors(&run_tight, reference);
+        let (run_fast, ev_fast) = case.run_plant(fast(), None);
+        let (qf, _) = max_errors(&run_fast, reference);
         eprintln!(
-            "{:34} {:.1} s  default: |q| {qd:.2e} rad |I| {id:.2e} A ({ev_default} RHS) | tight: |q| {qt:.2e} |I| {it:.2e} ({ev_tight} RHS) | Radau nfev {}",
+            "{:34} {:.1} s  default: |q| {qd:.2e} rad |I| {id:.2e} A ({ev_default} RHS) | tight: |q| {qt:.2e} |I| {it:.2e} ({ev_tight} RHS) | fast: |q| {qf:.2e} ({ev_fast} RHS) | Radau nfev {}",
             case.name, case.duration, reference["nfev"]
         );
         // A diverged run gives NaN, which must fail too.
@@ -78,6 +94,9 @@ fn open_loop_runs_match_the_radau_reference() {
         }
         if !within(qd, 1e-6) {
             failures.push(format!("{}: default q {qd:e}", case.name));
+        }
+        if !within(qf, 1e-6) {
+            failures.push(format!("{}: fast q {qf:e}", case.name));
         }
     }
     assert!(failures.is_empty(), "{failures:#?}");

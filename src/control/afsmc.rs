@@ -36,7 +36,7 @@ use super::fuzzy::{FuzzyApproximator, FuzzySets};
 use super::trajectory::{RefSample, ReferenceParams};
 use super::{check_finite, check_step, ControlError};
 use crate::physics::params::{each, finite, non_negative, positive};
-use crate::physics::{Geometry, ParamError};
+use crate::physics::{tanh_via_exp, Geometry, ParamError};
 use nalgebra::{SMatrix, SVector, Vector3};
 
 /// Fuzzy sets per input of each axis' approximator.
@@ -330,10 +330,6 @@ pub struct Afsmc {
 }
 
 /// What the command computation leaves for the integrator update.
-struct Evaluated {
-    out: AfsmcOutputs,
-    xi: Theta,
-}
 
 impl Afsmc {
     pub fn new(params: AfsmcParams) -> Result<Self, ParamError> {
@@ -382,7 +378,8 @@ impl Afsmc {
         if !t.is_finite() {
             return Err(ControlError::BadTime { t, h: f64::NAN });
         }
-        self.evaluate(t, inputs).map(|ev| ev.out)
+        let mut xi = Theta::zeros();
+        self.evaluate(t, inputs, &mut xi)
     }
 
     /// Computes the command for [t, t + h], then advances the integral of
@@ -394,8 +391,10 @@ impl Afsmc {
         inputs: &AfsmcInputs,
     ) -> Result<AfsmcOutputs, ControlError> {
         check_step(t, h)?;
-        let ev = self.evaluate(t, inputs)?;
-        let out = ev.out;
+        // The basis is written in place: returning it by value with the
+        // outputs cost a 600-byte copy per update (docs/performance.md).
+        let mut xi = Theta::zeros();
+        let out = self.evaluate(t, inputs, &mut xi)?;
         if out.saturated && self.params.anti_windup {
             return Ok(out);
         }
@@ -420,12 +419,12 @@ impl Afsmc {
             };
             let mut col = st.theta.column_mut(i);
             for r in 0..FUZZY_RULES {
-                let dtheta = sign * p.gamma1 * s * ev.xi[(r, i)] - leak * col[r];
+                let dtheta = sign * p.gamma1 * s * xi[(r, i)] - leak * col[r];
                 col[r] = (col[r] + h * dtheta).clamp(-p.theta_max, p.theta_max);
             }
             let drive = match p.p_law {
                 BoundLaw::Abs => s.abs(),
-                BoundLaw::STanh => s * (p.gamma * s).tanh(),
+                BoundLaw::STanh => s * tanh_via_exp(p.gamma * s),
             };
             let dp = p.gamma2 * drive - leak * (st.p[i] - p.p0[i]);
             st.p[i] = (st.p[i] + h * dp).clamp(0.0, p.p_max[i]);
@@ -433,7 +432,14 @@ impl Afsmc {
         Ok(out)
     }
 
-    fn evaluate(&self, t: f64, inputs: &AfsmcInputs) -> Result<Evaluated, ControlError> {
+    /// The command and outputs; the fuzzy basis of each axis goes to column
+    /// i of `xi` (the adaptation law needs it).
+    fn evaluate(
+        &self,
+        t: f64,
+        inputs: &AfsmcInputs,
+        xi: &mut Theta,
+    ) -> Result<AfsmcOutputs, ControlError> {
         check_finite("X", &inputs.x)?;
         check_finite("q", &inputs.q)?;
         check_finite("I", &inputs.i)?;
@@ -451,14 +457,13 @@ impl Afsmc {
         let st = &self.state;
         let e = inputs.x - r.x;
         let s = e + p.alpha.component_mul(&st.int_e);
-        let mut xi = Theta::zeros();
         let mut fhat = Vector3::zeros();
         for i in 0..3 {
             let b: SVector<f64, FUZZY_RULES> = self.fuzzy.basis(&[e[i], s[i]]);
             fhat[i] = st.theta.column(i).dot(&b);
             xi.set_column(i, &b);
         }
-        let switching = (st.p + p.mu).component_mul(&s.map(|v| (p.gamma * v).tanh()));
+        let switching = (st.p + p.mu).component_mul(&s.map(|v| tanh_via_exp(p.gamma * v)));
         let mut v = r.v - p.alpha.component_mul(&e) - switching;
         let feed_forward = match p.variant {
             Variant::NominalFeedForward => {
@@ -481,17 +486,14 @@ impl Afsmc {
         }
         let saturated = u_raw.iter().any(|x| x.abs() > p.u_max);
         let u = u_raw.map(|x| x.clamp(-p.u_max, p.u_max));
-        Ok(Evaluated {
-            out: AfsmcOutputs {
-                u,
-                xd: r.x,
-                e,
-                s,
-                p: st.p,
-                fhat,
-                saturated,
-            },
-            xi,
+        Ok(AfsmcOutputs {
+            u,
+            xd: r.x,
+            e,
+            s,
+            p: st.p,
+            fhat,
+            saturated,
         })
     }
 }

@@ -59,6 +59,27 @@ pub struct Instance<M: FmuModel> {
     outputs_before: Vec<f64>,
 }
 
+/// The model's GUID, computed once per model and process: it is a hash of
+/// the XML written from `info` and `table`, which are constants of the
+/// binary, so the value never changes, and computing it at every
+/// fmi2Instantiate cost more than a whole 10 s run's doSteps
+/// (docs/performance.md). Keyed by the model type; the few bytes per model
+/// stay allocated for the life of the process.
+fn own_guid<M: FmuModel>(info: &ModelInfo, table: &Table) -> &'static str {
+    use std::any::TypeId;
+    use std::sync::Mutex;
+    static CACHE: Mutex<Vec<(TypeId, &'static str)>> = Mutex::new(Vec::new());
+    let id = TypeId::of::<M>();
+    // A poisoned lock still holds complete entries (each is pushed whole).
+    let mut cache = CACHE.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((_, g)) = cache.iter().find(|(t, _)| *t == id) {
+        return g;
+    }
+    let g: &'static str = Box::leak(xml::guid(info, table).into_boxed_str());
+    cache.push((id, g));
+    g
+}
+
 fn time_tol(t: f64) -> f64 {
     TIME_TOLERANCE * t.abs().max(1.0)
 }
@@ -73,7 +94,7 @@ impl<M: FmuModel> Instance<M> {
     ) -> Result<Box<Self>, (Logger, String)> {
         let info = M::info();
         let table = M::table();
-        let own = xml::guid(&info, &table);
+        let own = own_guid::<M>(&info, &table);
         if guid != own {
             return Err((
                 logger,
@@ -104,7 +125,7 @@ impl<M: FmuModel> Instance<M> {
             magic: MAGIC,
             logger,
             info,
-            guid: own,
+            guid: own.to_owned(),
             values: start_values.clone(),
             start_values,
             table,

@@ -10,12 +10,24 @@ impl FrictionParams {
         Vector3::from_fn(|i, _| {
             let x = qd[i] / self.v_eps;
             let sgn = match self.model {
-                FrictionModel::Tanh => x.tanh(),
+                FrictionModel::Tanh => tanh_via_exp(x),
                 FrictionModel::Saturated => x.clamp(-1.0, 1.0),
             };
             self.fv[i] * qd[i] + self.fc[i] * sgn
         })
     }
+}
+
+/// `tanh(x)` through one `exp`: `sgn(x) (1 - e) / (1 + e)` with `e =
+/// exp(-2 |x|)`. libm's tanh goes through `expm1` to stay accurate
+/// relative to tiny `x`; here the result is only ever scaled by a force or
+/// gain and added to terms of that order, so an absolute error of a few
+/// 1e-16 (unit test) is what matters, and this costs about a third of the
+/// instructions (docs/performance.md). NaN stays NaN.
+#[inline]
+pub fn tanh_via_exp(x: f64) -> f64 {
+    let e = (-2.0 * x.abs()).exp();
+    ((1.0 - e) / (1.0 + e)).copysign(x)
 }
 
 /// Built-in external disturbance profiles, each with unit peak; the plant
@@ -98,6 +110,23 @@ mod tests {
             assert!(s.amax() <= 1.0);
         }
         assert!(p.shape(3.5).amax() < 1e-15);
+    }
+
+    #[test]
+    fn tanh_via_exp_is_within_a_few_ulp_of_one_of_tanh() {
+        let mut worst: f64 = 0.0;
+        let mut x = 0.1234f64;
+        for k in 0..200_000 {
+            x = (x * 991.0 + 0.377).fract();
+            // Tiny to saturated arguments, both signs.
+            let arg = (x - 0.5) * 10f64.powi((k % 12) as i32 - 8);
+            worst = worst.max((tanh_via_exp(arg) - arg.tanh()).abs());
+        }
+        assert!(worst <= 4.5e-16, "worst absolute difference {worst:e}");
+        assert_eq!(tanh_via_exp(0.0), 0.0);
+        assert_eq!(tanh_via_exp(1e300), 1.0);
+        assert_eq!(tanh_via_exp(-1e300), -1.0);
+        assert!(tanh_via_exp(f64::NAN).is_nan());
     }
 
     #[test]

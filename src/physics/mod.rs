@@ -9,7 +9,7 @@ pub mod kinematics;
 pub mod params;
 pub mod plant;
 
-pub use actuator::DisturbanceProfile;
+pub use actuator::{tanh_via_exp, DisturbanceProfile};
 pub use integrator::{IntegrationError, IntegratorSettings, Method, StepStats};
 pub use kinematics::{Elbow, Geometry, KinematicsError};
 pub use params::{ArmParams, FrictionModel, FrictionParams, LinkParams, MotorParams, ParamError};
