@@ -329,8 +329,6 @@ pub struct Afsmc {
     state: AfsmcSnapshot,
 }
 
-/// What the command computation leaves for the integrator update.
-
 impl Afsmc {
     pub fn new(params: AfsmcParams) -> Result<Self, ParamError> {
         params.validate()?;

@@ -116,10 +116,10 @@ mod tests {
     fn tanh_via_exp_is_within_a_few_ulp_of_one_of_tanh() {
         let mut worst: f64 = 0.0;
         let mut x = 0.1234f64;
-        for k in 0..200_000 {
+        for k in 0..200_000i32 {
             x = (x * 991.0 + 0.377).fract();
             // Tiny to saturated arguments, both signs.
-            let arg = (x - 0.5) * 10f64.powi((k % 12) as i32 - 8);
+            let arg = (x - 0.5) * 10f64.powi(k % 12 - 8);
             worst = worst.max((tanh_via_exp(arg) - arg.tanh()).abs());
         }
         assert!(worst <= 4.5e-16, "worst absolute difference {worst:e}");

@@ -1,0 +1,102 @@
+//! Heap held by one FMU instance of each model (live bytes after
+//! fmi2Instantiate + initialization, minus before, counted by a global
+//! allocator), and the size of the physics/control state structs.
+//! `cargo run --release --example instance_memory`; docs/performance.md.
+
+use afsmc::fmi::ctypes as c;
+use afsmc::fmi::state::Func;
+use afsmc::fmi::{ffi, xml, FmuModel};
+use afsmc::fmus::{AfsmcController, ArmPlant, TorqueAfsmcController};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::ffi::CString;
+use std::sync::atomic::{AtomicIsize, Ordering};
+
+struct Counting;
+static LIVE: AtomicIsize = AtomicIsize::new(0);
+// SAFETY: forwards to the system allocator; only counts live bytes.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        LIVE.fetch_add(l.size() as isize, Ordering::Relaxed);
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc(l) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        LIVE.fetch_sub(l.size() as isize, Ordering::Relaxed);
+        // SAFETY: same contract as the caller's.
+        unsafe { System.dealloc(p, l) }
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
+        LIVE.fetch_add(n as isize - l.size() as isize, Ordering::Relaxed);
+        // SAFETY: same contract as the caller's.
+        unsafe { System.realloc(p, l, n) }
+    }
+}
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[link(name = "afsmc_capture_logger", kind = "static")]
+extern "C" {
+    fn afsmc_capture_logger(
+        env: c::fmi2ComponentEnvironment,
+        instance: c::fmi2String,
+        status: c::fmi2Status,
+        category: c::fmi2String,
+        message: c::fmi2String,
+        ...
+    );
+}
+
+fn measure<M: FmuModel>(name: &str) {
+    let mut record = vec![0u8; 8192];
+    let cb = c::fmi2CallbackFunctions {
+        logger: Some(afsmc_capture_logger),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: record.as_mut_ptr().cast(),
+    };
+    let guid = CString::new(xml::guid(&M::info(), &M::table())).unwrap();
+    // SAFETY: valid strings and callbacks; instances freed before return.
+    unsafe {
+        // A first instance fills the process-wide GUID cache; the second
+        // is what each further instance costs.
+        let mut held = Vec::new();
+        for _ in 0..2 {
+            let before = LIVE.load(Ordering::Relaxed);
+            let comp = ffi::instantiate::<M>(
+                c"m".as_ptr(),
+                c::fmi2CoSimulation,
+                guid.as_ptr(),
+                std::ptr::null(),
+                &cb,
+                0,
+                0,
+            );
+            assert!(!comp.is_null());
+            ffi::setup_experiment::<M>(comp, 0, 0.0, 0.0, 0, 0.0);
+            ffi::simple::<M>(comp, Func::EnterInitializationMode);
+            ffi::simple::<M>(comp, Func::ExitInitializationMode);
+            ffi::do_step::<M>(comp, 0.0, 1e-3, 1);
+            held.push((comp, LIVE.load(Ordering::Relaxed) - before));
+        }
+        println!(
+            "{name}: first instance {} B, each further instance {} B of heap",
+            held[0].1, held[1].1
+        );
+        for (comp, _) in held {
+            ffi::free_instance::<M>(comp);
+        }
+    }
+}
+
+fn main() {
+    measure::<ArmPlant>("ArmPlant");
+    measure::<AfsmcController>("AfsmcController");
+    measure::<TorqueAfsmcController>("TorqueAfsmcController");
+    println!(
+        "size_of: Plant {} B, Afsmc {} B, TorqueAfsmc {} B",
+        std::mem::size_of::<afsmc::physics::Plant>(),
+        std::mem::size_of::<afsmc::control::Afsmc>(),
+        std::mem::size_of::<afsmc::control::TorqueAfsmc>()
+    );
+}

@@ -1,0 +1,124 @@
+//! Runs one kernel `n` times, for instruction counting under callgrind
+//! (docs/performance.md): `valgrind --tool=callgrind target/release/examples/kernel_counts <kernel> <n>`.
+//! Instructions per call = (Ir at n2 - Ir at n1) / (n2 - n1), so the set-up
+//! cancels. Kernels: rhs, plant_step (voltage mode), plant_step_torque
+//! (rigid body with ideal drives: the peer of MuJoCo's mj_step),
+//! afsmc_step, torque_step. Optional third/fourth arguments: the plant's
+//! integrator code (1 = RK4 with 1 sub-step, 2 = DOPRI45, 3 = BS23) and
+//! tolerance. With `AFSMC_TIME=1` it also prints the wall time per call
+//! (best of 5 passes of n calls), for scripts/bench_peers.py.
+
+use afsmc::control::{
+    Afsmc, AfsmcInputs, AfsmcParams, TorqueAfsmc, TorqueAfsmcInputs, TorqueAfsmcParams,
+};
+use afsmc::physics::{
+    Actuation, Elbow, Geometry, JointState, Method, Plant, PlantConfig, PlantInputs,
+};
+use nalgebra::Vector3;
+use std::hint::black_box;
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let kernel = args.get(1).map(String::as_str).unwrap_or("rhs");
+    let n: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(1000);
+    let code: i32 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(2);
+    let tol: f64 = args.get(4).and_then(|s| s.parse().ok()).unwrap_or(1e-8);
+    let timed = std::env::var("AFSMC_TIME").is_ok_and(|v| v == "1");
+    let passes = if timed { 5 } else { 1 };
+    let mut best = f64::INFINITY;
+    for _ in 0..passes {
+        let t0 = std::time::Instant::now();
+        once(kernel, n, code, tol);
+        best = best.min(t0.elapsed().as_secs_f64());
+    }
+    if timed {
+        println!("{{\"kernel\": \"{kernel}\", \"n\": {n}, \"integrator\": {code}, \"tol\": {tol:e}, \"ns_per_call\": {:.1}}}", best / n as f64 * 1e9);
+    }
+}
+
+fn once(kernel: &str, n: usize, code: i32, tol: f64) {
+    let state = JointState {
+        q: Vector3::new(0.05, 0.4271, -1.4608),
+        qd: Vector3::new(0.3, -0.2, 0.5),
+        i: Vector3::new(1.5, 4.0, -0.8),
+    };
+    let mut config = PlantConfig {
+        initial: state,
+        actuation: if kernel == "plant_step_torque" {
+            Actuation::Torque
+        } else {
+            Actuation::Voltage
+        },
+        ..Default::default()
+    };
+    config.integrator.method = match code {
+        1 => Method::Rk4 { substeps: 1 },
+        2 => Method::Dopri45 {
+            rtol: tol,
+            atol: tol,
+        },
+        3 => Method::Bs23 {
+            rtol: tol,
+            atol: tol,
+        },
+        other => panic!("unknown integrator code {other}"),
+    };
+    let inputs = PlantInputs {
+        u: Vector3::new(5.0, 12.0, -3.0),
+        tau: Vector3::new(5.0, 30.0, 2.0),
+        ..Default::default()
+    };
+    match kernel {
+        "rhs" => {
+            let p = Plant::new(config).unwrap();
+            let z = state.to_vector();
+            let mut acc = 0.0;
+            for k in 0..n {
+                acc += p.derivative(black_box(3.2 + k as f64 * 1e-9), black_box(&z), &inputs)[4];
+            }
+            black_box(acc);
+        }
+        "plant_step" | "plant_step_torque" => {
+            let mut p = Plant::new(config).unwrap();
+            p.reset(2.8);
+            for _ in 0..n {
+                p.step(black_box(&inputs), 1e-3).unwrap();
+            }
+            black_box(p.state());
+        }
+        "afsmc_step" | "torque_step" => {
+            let g = Geometry {
+                d1: 0.5,
+                a2: 0.5,
+                a3: 0.5,
+            };
+            let q = g
+                .inverse(&Vector3::new(0.69, 0.03, 0.31), Elbow::Up)
+                .unwrap()
+                + Vector3::new(1e-3, -2e-3, 1e-3);
+            if kernel == "afsmc_step" {
+                let va = AfsmcInputs {
+                    x: g.forward(&q),
+                    q,
+                    i: Vector3::new(0.3, 4.0, -1.0),
+                    ..Default::default()
+                };
+                let mut v = Afsmc::new(AfsmcParams::default()).unwrap();
+                for k in 0..n {
+                    black_box(v.step(k as f64 * 1e-3, 1e-3, black_box(&va)).unwrap());
+                }
+            } else {
+                let ta = TorqueAfsmcInputs {
+                    q,
+                    qd: Vector3::new(0.1, -0.05, 0.2),
+                    ..Default::default()
+                };
+                let mut t = TorqueAfsmc::new(TorqueAfsmcParams::default()).unwrap();
+                for k in 0..n {
+                    black_box(t.step(k as f64 * 1e-3, 1e-3, black_box(&ta)).unwrap());
+                }
+            }
+        }
+        other => panic!("unknown kernel {other}"),
+    }
+}
