@@ -162,12 +162,44 @@ impl Geometry {
         q: &Vector3<f64>,
         w: &Vector3<f64>,
     ) -> Result<Vector3<f64>, KinematicsError> {
-        self.check_regular(q)?;
-        let j = self.jacobian(q);
-        j.lu().solve(w).ok_or(KinematicsError::Singular {
-            what: "Jacobian not invertible",
-            measure: 0.0,
-        })
+        // The same checks as `check_regular`, on trigonometry shared with
+        // the solve (a controller calls this every update).
+        if !q.iter().all(|x| x.is_finite()) {
+            return Err(KinematicsError::NotFinite);
+        }
+        let (s1, c1) = q[0].sin_cos();
+        let (s2, c2) = q[1].sin_cos();
+        let (s3, c3) = q[2].sin_cos();
+        if s3.abs() < SINGULAR_TOL {
+            return Err(KinematicsError::Singular {
+                what: "elbow stretched or folded, sin(q3) = 0",
+                measure: s3,
+            });
+        }
+        let (s23, c23) = (s2 * c3 + c2 * s3, c2 * c3 - s2 * s3);
+        let (a2, a3) = (self.a2, self.a3);
+        let rho = a2 * c2 + a3 * c23;
+        if rho.abs() < SINGULAR_TOL * (a2 + a3) {
+            return Err(KinematicsError::Singular {
+                what: "wrist on the base axis, rho = 0",
+                measure: rho,
+            });
+        }
+        // In closed form instead of an LU: rotating the first two rows of
+        // J by -q1 leaves `rho v1` in one and joints 2-3 alone in the other,
+        // so v1 follows directly and (v2, v3) from a 2x2 system whose
+        // determinant is `a2 a3 sin(q3)` (docs/performance.md).
+        let a = c1 * w[1] - s1 * w[0];
+        let b = c1 * w[0] + s1 * w[1];
+        let sig2 = -a2 * s2 - a3 * s23;
+        let sig3 = -a3 * s23;
+        let j33 = a3 * c23;
+        let det = a2 * a3 * s3;
+        Ok(Vector3::new(
+            a / rho,
+            (j33 * b - sig3 * w[2]) / det,
+            (sig2 * w[2] - rho * b) / det,
+        ))
     }
 
     /// The inverse of J(q), refusing near-singular configurations.
@@ -247,6 +279,43 @@ impl Geometry {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn closed_form_jacobian_solve_equals_an_lu_solve() {
+        let g = Geometry {
+            d1: 0.5,
+            a2: 0.45,
+            a3: 0.6,
+        };
+        let mut x = 0.731f64;
+        let mut next = || {
+            x = (x * 613.0 + 0.271).fract();
+            x
+        };
+        let mut checked = 0;
+        for _ in 0..500 {
+            let q = Vector3::new(
+                (next() - 0.5) * 6.0,
+                (next() - 0.5) * 6.0,
+                (next() - 0.5) * 6.0,
+            );
+            let w = Vector3::new(next() - 0.5, next() - 0.5, next() - 0.5);
+            let Ok(v) = g.solve_jacobian(&q, &w) else {
+                continue;
+            };
+            let lu = g.jacobian(&q).lu().solve(&w).unwrap();
+            // The residual is the honest measure near a singularity.
+            let residual = (g.jacobian(&q) * v - w).amax();
+            assert!(residual <= 1e-12, "q {q}: residual {residual:e}");
+            let cond = 1.0 / (q[2].sin().abs() * g.jacobian_det(&q).abs().max(1e-300)).min(1.0);
+            assert!(
+                (v - lu).amax() <= 1e-12 * cond.max(1.0) * lu.amax().max(1.0),
+                "q {q}: {v} vs {lu}"
+            );
+            checked += 1;
+        }
+        assert!(checked > 400, "{checked}");
+    }
 
     const G: Geometry = Geometry {
         d1: 0.5,
