@@ -605,6 +605,35 @@ fn failed_outcome(msg: String) -> RunOutcome {
     }
 }
 
+/// One sample of a run recorded elsewhere (for example through the FMUs by
+/// the co-simulation master), for [`metrics_of`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RecordedSample {
+    pub t: f64,
+    pub x: Vector3<f64>,
+    pub xd: Vector3<f64>,
+    pub command: Vector3<f64>,
+    /// Whether the controller clamped the command at this sample.
+    pub saturated: bool,
+    pub p: Vector3<f64>,
+}
+
+/// The same [`Metrics`] as the runner's, from recorded samples (`max_theta`
+/// is not observable from outside and is left at 0): one definition of the
+/// metrics for every way of running the experiment.
+pub fn metrics_of(transient: f64, samples: impl IntoIterator<Item = RecordedSample>) -> Metrics {
+    let mut tally = Tally::new(transient);
+    for s in samples {
+        tally.add(s.t, &s.x, &s.xd);
+        tally.add_command(s.t, &s.command);
+        tally.steps += 1;
+        tally.saturated += s.saturated as usize;
+        tally.max_command = tally.max_command.max(s.command.amax());
+        tally.max_p = tally.max_p.max(s.p.amax());
+    }
+    tally.finish(false)
+}
+
 /// The paper's reported figures (design brief section 5): max error (m) and
 /// ratio per workspace axis, voltage AFSMC and torque baseline.
 pub const PAPER_VOLTAGE: ([f64; 3], [f64; 3]) = ([0.82e-3, 1.4e-3, 2.1e-3], [0.013, 0.0054, 0.012]);

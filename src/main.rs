@@ -2,13 +2,23 @@
 //!
 //! - `afsmc package`: builds the FMU libraries (cargo build --release) and
 //!   writes build/ArmPlant.fmu, build/AfsmcController.fmu,
-//!   build/TorqueAfsmcController.fmu;
+//!   build/TorqueAfsmcController.fmu, then the SSPs that embed them;
 //! - `afsmc model-descriptions [--check]`: writes (or checks) the committed
-//!   modelDescription/<Id>/modelDescription.xml files.
+//!   modelDescription/<Id>/modelDescription.xml files;
+//! - `afsmc ssp`: writes build/AfsmcLoop.ssp and build/TorqueLoop.ssp;
+//! - `afsmc simulate`: runs an SSP (or a pair of FMUs) in the Rust
+//!   co-simulation master and writes a CSV;
+//! - `afsmc reproduce`: packages what it needs, runs every scenario of the
+//!   experiment through the FMUs, prints the table beside the paper's
+//!   numbers and writes CSVs and plots.
 
-use clap::{Parser, Subcommand};
-use std::path::PathBuf;
+use clap::{Args, Parser, Subcommand};
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+
+use afsmc::master::{self, Order, Parameter, SimOptions};
+use afsmc::reproduce::{self, ReproduceOptions};
+use afsmc::ssp::{self, loops};
 
 #[derive(Parser)]
 #[command(
@@ -26,7 +36,7 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Cmd {
-    /// Build the FMU libraries and write build/<Id>.fmu.
+    /// Build the FMU libraries, write build/<Id>.fmu and the two SSPs.
     Package {
         /// Use the libraries already in target/release.
         #[arg(long)]
@@ -38,6 +48,174 @@ enum Cmd {
         #[arg(long)]
         check: bool,
     },
+    /// Write build/AfsmcLoop.ssp and build/TorqueLoop.ssp from the packaged FMUs.
+    Ssp {
+        /// DefaultExperiment stop time written into the SSPs (s).
+        #[arg(long, default_value_t = 10.0)]
+        stop: f64,
+    },
+    /// Run a closed loop in the Rust master, from an SSP or a pair of FMUs.
+    Simulate(SimulateArgs),
+    /// Reproduce the paper's experiment through the FMUs in the Rust master.
+    Reproduce {
+        /// Output folder for the CSVs, plots and table.md.
+        #[arg(long, short = 'o', default_value = "out")]
+        out: PathBuf,
+        /// gauss-seidel (default, no loop delay) or jacobi (one step of delay).
+        #[arg(long, default_value = "gauss-seidel")]
+        order: Order,
+        /// Use the FMUs and SSPs already in build/ instead of packaging.
+        #[arg(long)]
+        no_package: bool,
+        /// Skip the PNG plots.
+        #[arg(long)]
+        no_plots: bool,
+    },
+}
+
+#[derive(Args)]
+struct SimulateArgs {
+    /// The system (.ssp). Or give --plant and --controller instead.
+    ssp: Option<PathBuf>,
+    /// Plant FMU (with --controller, instead of an SSP).
+    #[arg(long, requires = "controller", conflicts_with = "ssp")]
+    plant: Option<PathBuf>,
+    /// Controller FMU (with --plant).
+    #[arg(long, requires = "plant")]
+    controller: Option<PathBuf>,
+    /// With --plant/--controller: wire the torque loop (q, qd -> tau, plant
+    /// actuation = 2) instead of the voltage loop (X, q, I -> u).
+    #[arg(long)]
+    torque: bool,
+    /// Parameter `instance.variable=value`, e.g. `controller.alpha[1]=5`
+    /// (repeatable; overrides the SSP's bindings).
+    #[arg(long = "param", short = 'p')]
+    params: Vec<String>,
+    /// Start time (s); default: the SSP's DefaultExperiment, else 0.
+    #[arg(long)]
+    start: Option<f64>,
+    /// Stop time (s); default: the SSP's DefaultExperiment, else 10.
+    #[arg(long)]
+    stop: Option<f64>,
+    /// Communication step (s).
+    #[arg(long, default_value_t = 1e-3)]
+    step: f64,
+    /// gauss-seidel (controller then plant, no delay) or jacobi (one step
+    /// of delay, as libcosim).
+    #[arg(long, default_value = "gauss-seidel")]
+    order: Order,
+    /// Variables to record (`instance.variable`, repeatable); default: every
+    /// Real output.
+    #[arg(long = "record")]
+    record: Vec<String>,
+    /// Output CSV (time first, columns `<instance>.<variable>`).
+    #[arg(long, short = 'o', default_value = "out/simulate.csv")]
+    output: PathBuf,
+}
+
+fn simulate(a: SimulateArgs) -> Result<(), String> {
+    let _keep_unpacked;
+    let mut system = if let Some(path) = &a.ssp {
+        let l = ssp::load(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let s = l.system.clone();
+        _keep_unpacked = Some(l);
+        s
+    } else if let (Some(p), Some(c)) = (&a.plant, &a.controller) {
+        let kind = if a.torque {
+            loops::LoopKind::Torque
+        } else {
+            loops::LoopKind::Voltage
+        };
+        loops::master_system(kind, p.clone(), c.clone())
+    } else {
+        return Err("give an .ssp file or --plant and --controller".into());
+    };
+    for p in &a.params {
+        system.set_parameter(Parameter::parse(p)?);
+    }
+    let opts = SimOptions {
+        start: a.start.or(system.start_time).unwrap_or(0.0),
+        stop: a.stop.or(system.stop_time).unwrap_or(10.0),
+        step: a.step,
+        order: a.order,
+        record: (!a.record.is_empty()).then(|| a.record.clone()),
+        progress: true,
+    };
+    let wall = std::time::Instant::now();
+    let res = master::simulate(&system, &opts).map_err(|e| e.to_string())?;
+    res.write_csv(&a.output).map_err(|e| e.to_string())?;
+    eprintln!(
+        "{}: {} steps of {} s ({}), {} columns, {:.2} s wall -> {}",
+        system.name,
+        res.time.len() - 1,
+        opts.step,
+        opts.order,
+        res.columns.len(),
+        wall.elapsed().as_secs_f64(),
+        a.output.display()
+    );
+    Ok(())
+}
+
+fn package(root: &Path, no_build: bool) -> Result<(), String> {
+    if !no_build {
+        afsmc::package::build_libraries(root)?;
+    }
+    for p in afsmc::package::write_archives(root)? {
+        println!("wrote {}", p.display());
+    }
+    afsmc::package::write_model_descriptions(root).map_err(|e| e.to_string())?;
+    // The SSPs embed the FMUs: rewrite them whenever the FMUs change.
+    write_ssps(root, 10.0)
+}
+
+fn write_ssps(root: &Path, stop: f64) -> Result<(), String> {
+    for p in loops::write_both(&root.join("build"), stop).map_err(|e| e.to_string())? {
+        println!("wrote {}", p.display());
+    }
+    Ok(())
+}
+
+fn reproduce_cmd(
+    root: &Path,
+    out: PathBuf,
+    order: Order,
+    no_package: bool,
+    no_plots: bool,
+) -> Result<(), String> {
+    let wall = std::time::Instant::now();
+    if !no_package {
+        package(root, false)?;
+    }
+    let reports = reproduce::run(&ReproduceOptions {
+        build_dir: root.join("build"),
+        out_dir: out.clone(),
+        order,
+        progress: true,
+        no_plots,
+    })?;
+    println!(
+        "\nThe paper's experiment through the FMUs (Rust master, {order}, step {} s):\n",
+        afsmc::experiment::Scenario::paper_default().control_period
+    );
+    print!("{}", reproduce::table(&reports));
+    println!();
+    for r in &reports {
+        println!(
+            "  {:<40} max |u| or |tau| {:8.3}, saturated {:5.1} %, {:.2} s wall",
+            r.csv.display(),
+            r.metrics.max_command,
+            100.0 * r.metrics.saturated_fraction,
+            r.wall_s
+        );
+    }
+    println!(
+        "\nwrote {}/table.md, the CSVs{}; whole command {:.1} s",
+        out.display(),
+        if no_plots { "" } else { " and the PNG plots" },
+        wall.elapsed().as_secs_f64()
+    );
+    Ok(())
 }
 
 fn main() -> ExitCode {
@@ -46,16 +224,7 @@ fn main() -> ExitCode {
         .root
         .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")));
     let result = match cli.command {
-        Cmd::Package { no_build } => (|| {
-            if !no_build {
-                afsmc::package::build_libraries(&root)?;
-            }
-            for p in afsmc::package::write_archives(&root)? {
-                println!("wrote {}", p.display());
-            }
-            afsmc::package::write_model_descriptions(&root).map_err(|e| e.to_string())?;
-            Ok(())
-        })(),
+        Cmd::Package { no_build } => package(&root, no_build),
         Cmd::ModelDescriptions { check: false } => afsmc::package::write_model_descriptions(&root)
             .map(|ps| ps.iter().for_each(|p| println!("wrote {}", p.display())))
             .map_err(|e| e.to_string()),
@@ -76,6 +245,14 @@ fn main() -> ExitCode {
                 ))
             }
         }
+        Cmd::Ssp { stop } => write_ssps(&root, stop),
+        Cmd::Simulate(a) => simulate(a),
+        Cmd::Reproduce {
+            out,
+            order,
+            no_package,
+            no_plots,
+        } => reproduce_cmd(&root, out, order, no_package, no_plots),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
