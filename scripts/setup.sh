@@ -11,7 +11,7 @@ as_root() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }
 # Debian packages: libclang for bindgen (the fmi crate), zip/unzip for
 # packaging checks, valgrind for memory checks.
 need_apt=()
-for pkg in libclang-dev zip unzip; do
+for pkg in libclang-dev zip unzip valgrind; do
   dpkg -s "$pkg" >/dev/null 2>&1 || need_apt+=("$pkg")
 done
 if [ ${#need_apt[@]} -gt 0 ]; then
@@ -23,6 +23,9 @@ fi
 # Rust tools.
 rustup component list --installed 2>/dev/null | grep -q '^clippy' || rustup component add clippy rustfmt
 command -v cargo-nextest >/dev/null 2>&1 || cargo install cargo-nextest --locked
+# cargo-fuzz for scripts/fuzz.sh (libFuzzer is built from source by the
+# libfuzzer-sys crate; RUSTC_BOOTSTRAP=1 admits its flags on stable).
+command -v cargo-fuzz >/dev/null 2>&1 || cargo install cargo-fuzz --locked
 
 # Python environment, rebuilt when the pinned requirements change.
 req=tests/python/requirements.txt

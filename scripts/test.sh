@@ -9,7 +9,13 @@ cargo fmt --all -- --check
 cargo clippy --workspace --all-targets --release -- -D warnings
 # The conformance tests load build/*.fmu.
 scripts/package.sh
+# tests/reliability.rs runs examples/memcheck_driver under valgrind.
+cargo build --release --example memcheck_driver
 cargo nextest run --workspace --release --no-fail-fast
+
+# Bounded fuzzing of the C API and a replay through the packaged libraries
+# (docs/reliability.md); about 4 minutes of build and 90 s of fuzzing.
+scripts/fuzz.sh smoke 45
 
 if compgen -G "tests/python/test_*.py" >/dev/null; then
   .venv/bin/python -m pytest -q tests/python

@@ -1,0 +1,823 @@
+//! The fuzz harness of the FMI C API (docs/reliability.md).
+//!
+//! The FMU functions are compiled into the fuzz targets: `export_fmu!(@fns
+//! ..)` writes the same `extern "C"` functions as the cdylibs in fmus/, here
+//! not exported (three models in one binary would clash) and built with
+//! cargo-fuzz's coverage instrumentation, which the packaged libraries do not
+//! have; libFuzzer would be blind to the FMU code behind dlopen. The very
+//! same byte interpreter ([`run_calls`]) then replays any corpus against
+//! the packaged libraries (`replay_packaged`, by dlopen of build/*.fmu), so
+//! what the fuzzer found is also run through the shipped binaries.
+
+#[path = "../../tests/fmi_host/mod.rs"]
+pub mod fmi_host;
+
+use afsmc::fmi::ctypes::*;
+use afsmc::fmi::FmuModel;
+use fmi_host::{callbacks, Api, Capture};
+use std::ffi::{c_void, CString};
+
+/// The FMU functions of each model, compiled in.
+pub mod arm {
+    afsmc::export_fmu!(@fns afsmc::fmus::ArmPlant, afsmc::fmi::ctypes, [allow(dead_code)]);
+}
+pub mod ctrl {
+    afsmc::export_fmu!(@fns afsmc::fmus::AfsmcController, afsmc::fmi::ctypes, [allow(dead_code)]);
+}
+pub mod torque {
+    afsmc::export_fmu!(@fns afsmc::fmus::TorqueAfsmcController, afsmc::fmi::ctypes, [allow(dead_code)]);
+}
+
+/// One FMU as the harness sees it.
+pub struct Target {
+    pub api: Api,
+    pub guid: CString,
+    pub n_real: u32,
+    pub n_int: u32,
+}
+
+fn target_of<M: FmuModel>(api: Api) -> Target {
+    let (info, table) = (M::info(), M::table());
+    let xml = afsmc::fmi::xml::model_description(&info, &table);
+    Target {
+        api,
+        guid: CString::new(afsmc::fmi::xml::guid(&info, &table)).unwrap(),
+        n_real: xml.matches("<Real").count() as u32,
+        n_int: xml.matches("<Integer").count() as u32,
+    }
+}
+
+/// The three models, compiled in (ArmPlant, AfsmcController,
+/// TorqueAfsmcController).
+pub fn compiled_in() -> [Target; 3] {
+    [
+        target_of::<afsmc::fmus::ArmPlant>(host_api!(crate::arm)),
+        target_of::<afsmc::fmus::AfsmcController>(host_api!(crate::ctrl)),
+        target_of::<afsmc::fmus::TorqueAfsmcController>(host_api!(crate::torque)),
+    ]
+}
+
+/// The fuzzer's bytes as a stream of choices; zeros when exhausted.
+pub struct Bytes<'a> {
+    d: &'a [u8],
+    p: usize,
+}
+
+impl<'a> Bytes<'a> {
+    pub fn new(d: &'a [u8]) -> Self {
+        Bytes { d, p: 0 }
+    }
+    pub fn done(&self) -> bool {
+        self.p >= self.d.len()
+    }
+    pub fn u8(&mut self) -> u8 {
+        let b = self.d.get(self.p).copied().unwrap_or(0);
+        self.p += 1;
+        b
+    }
+    pub fn u16(&mut self) -> u16 {
+        u16::from_le_bytes([self.u8(), self.u8()])
+    }
+    pub fn u32(&mut self) -> u32 {
+        u32::from_le_bytes([self.u8(), self.u8(), self.u8(), self.u8()])
+    }
+    pub fn u64(&mut self) -> u64 {
+        (self.u32() as u64) | ((self.u32() as u64) << 32)
+    }
+    pub fn rest(&mut self) -> &'a [u8] {
+        let r = self.d.get(self.p..).unwrap_or(&[]);
+        self.p = self.d.len();
+        r
+    }
+    /// A Real biased to the values that break things.
+    pub fn real(&mut self) -> f64 {
+        match self.u8() % 20 {
+            0 => 0.0,
+            1 => -0.0,
+            2 => 1.0,
+            3 => -1.0,
+            4 => f64::NAN,
+            5 => f64::INFINITY,
+            6 => f64::NEG_INFINITY,
+            7 => f64::MAX,
+            8 => f64::MIN,
+            9 => f64::MIN_POSITIVE,
+            10 => 5e-324,
+            11 => 1e-3,
+            12 => 1e300,
+            13 => -1e300,
+            14 | 15 => f64::from_bits(self.u64()),
+            _ => (self.u8() as f64 - 128.0) / 32.0,
+        }
+    }
+    /// A value reference: mostly valid, sometimes just past the end,
+    /// sometimes anything.
+    pub fn vr(&mut self, n: u32) -> u32 {
+        match self.u8() % 8 {
+            0 => self.u32(),
+            1 => n.wrapping_add(self.u8() as u32 % 4),
+            _ => self.u8() as u32 % n.max(1),
+        }
+    }
+    /// A step size: nominal, degenerate or anything.
+    pub fn step(&mut self) -> f64 {
+        match self.u8() % 12 {
+            0 => 0.0,
+            1 => -1e-3,
+            2 => f64::NAN,
+            3 => f64::INFINITY,
+            4 => 1e-12,
+            5 => 0.5,
+            6 => self.real(),
+            7 => 1e-2,
+            _ => 1e-3,
+        }
+    }
+}
+
+/// Checks what every call must satisfy, whatever came before: a status of
+/// the standard's enumeration, and never fmi2Fatal (a caught panic) or
+/// fmi2Pending (doStep is synchronous).
+fn status(s: fmi2Status, what: &str) -> fmi2Status {
+    assert!(s <= fmi2Error, "{what} answered status {s}");
+    s
+}
+
+struct Slot {
+    c: fmi2Component,
+    cap: Box<Capture>,
+    _cb: Box<fmi2CallbackFunctions>,
+    /// The time the harness believes the instance is at.
+    t: f64,
+    states: Vec<fmi2FMUstate>,
+}
+
+const CATEGORIES: [&std::ffi::CStr; 8] = [
+    c"logEvents",
+    c"logStatusWarning",
+    c"logStatusDiscard",
+    c"logStatusError",
+    c"logStatusFatal",
+    c"logAll",
+    c"",
+    c"noSuchCategory",
+];
+
+/// Interprets `data` as a sequence of FMI calls on target `t` (op codes
+/// below) and checks the answers. Only calls the standard allows a master
+/// to make with these pointers are made: no freed or foreign handle is
+/// passed, arrays have the length given, so anything that goes wrong is the
+/// FMU's fault. Order, state, value references, values and sizes are free.
+pub fn run_calls(t: &Target, data: &[u8]) {
+    let api = &t.api;
+    let mut b = Bytes::new(data);
+    let mut slots: Vec<Slot> = Vec::new();
+    let mut ops = 0;
+    while !b.done() && ops < 400 {
+        ops += 1;
+        let op = b.u8() % 26;
+        if op == 0 || slots.is_empty() {
+            if slots.len() < 3 {
+                instantiate(t, &mut b, &mut slots);
+            }
+            continue;
+        }
+        let k = b.u8() as usize % slots.len();
+        let s = &mut slots[k];
+        let c = s.c;
+        // SAFETY (every call below): `c` is a live instance of `api`'s
+        // library, every array pointer points to as many elements as the
+        // length passed, every state handle is live and of this library.
+        unsafe {
+            match op {
+                1 => {
+                    free_slot(api, slots.swap_remove(k));
+                }
+                2 => {
+                    let tol_def = b.u8() as i32 % 2;
+                    let tol = b.real();
+                    let start = if b.u8() % 4 == 0 { b.real() } else { 0.0 };
+                    let stop_def = b.u8() as i32 % 2;
+                    let stop = if b.u8() % 2 == 0 {
+                        b.real()
+                    } else {
+                        start + 1.0
+                    };
+                    let r = status(
+                        (api.setup_experiment)(c, tol_def, tol, start, stop_def, stop),
+                        "fmi2SetupExperiment",
+                    );
+                    if r == fmi2OK {
+                        s.t = start;
+                    }
+                }
+                3 => {
+                    status((api.enter_initialization_mode)(c), "enter");
+                }
+                4 => {
+                    status((api.exit_initialization_mode)(c), "exit");
+                }
+                5 => {
+                    status((api.terminate)(c), "terminate");
+                }
+                6 => {
+                    if status((api.reset)(c), "reset") == fmi2OK {
+                        s.t = 0.0;
+                    }
+                }
+                7 => {
+                    let n = b.u8() as usize % 9;
+                    let vr: Vec<u32> = (0..n).map(|_| b.vr(t.n_real)).collect();
+                    let mut v = vec![0.0; n];
+                    let r = status((api.get_real)(c, vr.as_ptr(), n, v.as_mut_ptr()), "get");
+                    if r == fmi2OK {
+                        assert!(
+                            v.iter().all(|x| x.is_finite()),
+                            "fmi2GetReal OK with a non-finite value: {vr:?} -> {v:?}"
+                        );
+                    }
+                }
+                8 => {
+                    let n = b.u8() as usize % 9;
+                    let vr: Vec<u32> = (0..n).map(|_| b.vr(t.n_real)).collect();
+                    let v: Vec<f64> = (0..n).map(|_| b.real()).collect();
+                    status((api.set_real)(c, vr.as_ptr(), n, v.as_ptr()), "set");
+                }
+                9 => {
+                    let n = b.u8() as usize % 5;
+                    let vr: Vec<u32> = (0..n).map(|_| b.vr(t.n_int)).collect();
+                    let mut v = vec![0; n];
+                    status((api.get_integer)(c, vr.as_ptr(), n, v.as_mut_ptr()), "geti");
+                }
+                10 => {
+                    let n = b.u8() as usize % 5;
+                    let vr: Vec<u32> = (0..n).map(|_| b.vr(t.n_int)).collect();
+                    let v: Vec<i32> = (0..n)
+                        .map(|_| match b.u8() % 4 {
+                            0 => b.u32() as i32,
+                            _ => b.u8() as i32 % 5 - 1,
+                        })
+                        .collect();
+                    status((api.set_integer)(c, vr.as_ptr(), n, v.as_ptr()), "seti");
+                }
+                11 => {
+                    let n = b.u8() as usize % 3;
+                    let vr: Vec<u32> = (0..n).map(|_| b.vr(2)).collect();
+                    let mut v = vec![0; n];
+                    status((api.get_boolean)(c, vr.as_ptr(), n, v.as_mut_ptr()), "getb");
+                    let w: Vec<i32> = (0..n).map(|_| b.u8() as i32).collect();
+                    status((api.set_boolean)(c, vr.as_ptr(), n, w.as_ptr()), "setb");
+                }
+                12 => {
+                    let n = b.u8() as usize % 3;
+                    let vr: Vec<u32> = (0..n).map(|_| b.vr(2)).collect();
+                    let mut v: Vec<fmi2String> = vec![std::ptr::null(); n];
+                    status((api.get_string)(c, vr.as_ptr(), n, v.as_mut_ptr()), "gets");
+                    let strs: Vec<fmi2String> = (0..n).map(|_| c"text".as_ptr()).collect();
+                    status((api.set_string)(c, vr.as_ptr(), n, strs.as_ptr()), "sets");
+                }
+                13 => {
+                    let at = match b.u8() % 6 {
+                        0 => b.real(),
+                        1 => s.t + 1e-6,
+                        _ => s.t,
+                    };
+                    let h = b.step();
+                    let r = status((api.do_step)(c, at, h, b.u8() as i32 % 2), "doStep");
+                    if r == fmi2OK {
+                        s.t = at + h;
+                    }
+                }
+                14 => {
+                    // Many nominal steps, to reach deep into a run.
+                    let n = 1 + b.u8() as usize % 64;
+                    let h = if b.u8() % 2 == 0 { 1e-3 } else { 1e-2 };
+                    for _ in 0..n {
+                        if status((api.do_step)(c, s.t, h, fmi2True), "doStep") != fmi2OK {
+                            break;
+                        }
+                        s.t += h;
+                    }
+                }
+                15 => {
+                    // New state or reuse of an existing handle.
+                    let reuse = !s.states.is_empty() && b.u8() % 2 == 0;
+                    if reuse {
+                        let j = b.u8() as usize % s.states.len();
+                        let mut h = s.states[j];
+                        status((api.get_fmu_state)(c, &mut h), "getState");
+                        assert_eq!(h, s.states[j], "fmi2GetFMUstate replaced a given handle");
+                    } else if s.states.len() < 4 {
+                        let mut h: fmi2FMUstate = std::ptr::null_mut();
+                        if status((api.get_fmu_state)(c, &mut h), "getState") == fmi2OK {
+                            assert!(!h.is_null());
+                            s.states.push(h);
+                        }
+                    }
+                }
+                16 => {
+                    if !s.states.is_empty() {
+                        let j = b.u8() as usize % s.states.len();
+                        let st = s.states[j];
+                        if status((api.set_fmu_state)(c, st), "setState") == fmi2OK {
+                            let mut tt = 0.0;
+                            if (api.get_real_status)(c, fmi2LastSuccessfulTime, &mut tt) == fmi2OK {
+                                s.t = tt;
+                            }
+                        }
+                    } else {
+                        status(
+                            (api.set_fmu_state)(c, std::ptr::null_mut()),
+                            "setState(NULL)",
+                        );
+                    }
+                }
+                17 => {
+                    if !s.states.is_empty() {
+                        let j = b.u8() as usize % s.states.len();
+                        let mut st = s.states.swap_remove(j);
+                        status((api.free_fmu_state)(c, &mut st), "freeState");
+                    } else {
+                        let mut st: fmi2FMUstate = std::ptr::null_mut();
+                        status((api.free_fmu_state)(c, &mut st), "freeState(NULL)");
+                    }
+                }
+                18 => {
+                    if !s.states.is_empty() {
+                        let j = b.u8() as usize % s.states.len();
+                        serialize_roundtrip(api, s, j, &mut b);
+                    }
+                }
+                19 => {
+                    // Random bytes into a new or an existing state.
+                    let n = b.u8() as usize;
+                    let bytes: Vec<u8> = (0..n).map(|_| b.u8()).collect();
+                    let into_existing = !s.states.is_empty() && b.u8() % 2 == 0;
+                    let mut h = if into_existing {
+                        s.states[0]
+                    } else {
+                        std::ptr::null_mut()
+                    };
+                    let r = status(
+                        (api.deserialize)(c, bytes.as_ptr().cast(), n, &mut h),
+                        "deserialize",
+                    );
+                    if !into_existing && r == fmi2OK {
+                        s.states.push(h);
+                    }
+                }
+                20 => {
+                    let on = b.u8() as i32 % 2;
+                    let n = b.u8() as usize % 4;
+                    let cats: Vec<fmi2String> = (0..n)
+                        .map(|_| CATEGORIES[b.u8() as usize % CATEGORIES.len()].as_ptr())
+                        .collect();
+                    status(
+                        (api.set_debug_logging)(c, on, n, cats.as_ptr()),
+                        "debugLogging",
+                    );
+                }
+                21 => {
+                    let kind = match b.u8() % 5 {
+                        4 => b.u32(),
+                        k => k as u32,
+                    };
+                    let mut st = 0;
+                    let mut r = 0.0;
+                    let mut i = 0;
+                    let mut bo = 0;
+                    let mut sp: fmi2String = std::ptr::null();
+                    status((api.get_status)(c, kind, &mut st), "status");
+                    status((api.get_real_status)(c, kind, &mut r), "realStatus");
+                    status((api.get_integer_status)(c, kind, &mut i), "intStatus");
+                    status((api.get_boolean_status)(c, kind, &mut bo), "boolStatus");
+                    status((api.get_string_status)(c, kind, &mut sp), "stringStatus");
+                    status((api.cancel_step)(c), "cancel");
+                }
+                22 => {
+                    let vr = [b.vr(t.n_real), b.vr(t.n_real)];
+                    let seed = [b.real(), b.real()];
+                    let mut out = [0.0; 2];
+                    let order = [b.u8() as i32, 1];
+                    status(
+                        (api.get_directional_derivative)(
+                            c,
+                            vr.as_ptr(),
+                            2,
+                            vr.as_ptr(),
+                            2,
+                            seed.as_ptr(),
+                            out.as_mut_ptr(),
+                        ),
+                        "dirDer",
+                    );
+                    status(
+                        (api.set_real_input_derivatives)(
+                            c,
+                            vr.as_ptr(),
+                            2,
+                            order.as_ptr(),
+                            seed.as_ptr(),
+                        ),
+                        "setDer",
+                    );
+                    status(
+                        (api.get_real_output_derivatives)(
+                            c,
+                            vr.as_ptr(),
+                            2,
+                            order.as_ptr(),
+                            out.as_mut_ptr(),
+                        ),
+                        "getDer",
+                    );
+                }
+                23 => {
+                    // NULL arrays with a non-zero length and a NULL
+                    // component: refused, never dereferenced.
+                    let n = 1 + b.u8() as usize % 4;
+                    let vr = [0u32; 4];
+                    assert_eq!(
+                        (api.get_real)(c, std::ptr::null(), n, std::ptr::null_mut()),
+                        fmi2Error
+                    );
+                    assert_eq!(
+                        (api.set_real)(c, vr.as_ptr(), n, std::ptr::null()),
+                        fmi2Error
+                    );
+                    let null = std::ptr::null_mut();
+                    assert_eq!((api.do_step)(null, 0.0, 1e-3, 1), fmi2Error);
+                    assert_eq!(
+                        (api.get_real)(null, vr.as_ptr(), 0, std::ptr::null_mut()),
+                        fmi2Error
+                    );
+                    assert_eq!(
+                        (api.deserialize)(c, std::ptr::null(), n, &mut std::ptr::null_mut()),
+                        fmi2Error
+                    );
+                    (api.free_instance)(null);
+                }
+                24 => {
+                    // A consistent snapshot: the reads after
+                    // get/serialize/deserialize/set equal those before.
+                    snapshot_invariant(t, s);
+                }
+                _ => {
+                    // Read everything (also exercises Initialization Mode
+                    // recomputation after sets).
+                    let vr: Vec<u32> = (0..t.n_real).collect();
+                    let mut v = vec![0.0; vr.len()];
+                    if status(
+                        (api.get_real)(c, vr.as_ptr(), vr.len(), v.as_mut_ptr()),
+                        "getAll",
+                    ) == fmi2OK
+                    {
+                        assert!(
+                            v.iter().all(|x| x.is_finite()),
+                            "non-finite Real read with fmi2OK: {v:?}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+    for s in slots {
+        free_slot(api, s);
+    }
+}
+
+fn instantiate(t: &Target, b: &mut Bytes, slots: &mut Vec<Slot>) {
+    let api = &t.api;
+    let mut cap = Capture::new();
+    let cb = Box::new(callbacks(&mut cap));
+    let name_c = CString::new(format!("fuzz{}", slots.len())).unwrap();
+    let wrong = CString::new("{not-the-guid}").unwrap();
+    let mode = b.u8();
+    // Mostly a valid instantiation; the rest probes each refusal.
+    let (name, ty, guid, res) = match mode % 12 {
+        0 => (
+            std::ptr::null(),
+            fmi2CoSimulation,
+            t.guid.as_ptr(),
+            std::ptr::null(),
+        ),
+        1 => (
+            c"  ".as_ptr(),
+            fmi2CoSimulation,
+            t.guid.as_ptr(),
+            std::ptr::null(),
+        ),
+        2 => (
+            name_c.as_ptr(),
+            fmi2ModelExchange,
+            t.guid.as_ptr(),
+            std::ptr::null(),
+        ),
+        3 => (
+            name_c.as_ptr(),
+            fmi2CoSimulation,
+            wrong.as_ptr(),
+            std::ptr::null(),
+        ),
+        4 => (
+            name_c.as_ptr(),
+            fmi2CoSimulation,
+            std::ptr::null(),
+            std::ptr::null(),
+        ),
+        5 => (
+            name_c.as_ptr(),
+            7,
+            t.guid.as_ptr(),
+            c"http://example/x".as_ptr(),
+        ),
+        6 => (
+            name_c.as_ptr(),
+            fmi2CoSimulation,
+            t.guid.as_ptr(),
+            c"file:///tmp/r%20s/".as_ptr(),
+        ),
+        7 => (
+            name_c.as_ptr(),
+            fmi2CoSimulation,
+            t.guid.as_ptr(),
+            c"file:/%zz".as_ptr(),
+        ),
+        _ => (
+            name_c.as_ptr(),
+            fmi2CoSimulation,
+            t.guid.as_ptr(),
+            std::ptr::null(),
+        ),
+    };
+    let logging = b.u8() as i32 % 2;
+    let cb_ptr: *const fmi2CallbackFunctions = if b.u8() == 255 {
+        std::ptr::null()
+    } else {
+        &*cb
+    };
+    // SAFETY: strings NUL-terminated or NULL, the callback struct (or NULL)
+    // and its environment `cap` outlive the instance (kept in the slot).
+    let c = unsafe { (api.instantiate)(name, ty, guid, res, cb_ptr, fmi2False, logging) };
+    let valid = (mode % 12 >= 6) && !cb_ptr.is_null();
+    assert_eq!(!c.is_null(), valid, "fmi2Instantiate mode {}", mode % 12);
+    if !c.is_null() {
+        slots.push(Slot {
+            c,
+            cap,
+            _cb: cb,
+            t: 0.0,
+            states: Vec::new(),
+        });
+    }
+}
+
+fn free_slot(api: &Api, mut s: Slot) {
+    // SAFETY: live states of this instance, then the live instance; none
+    // is used afterwards.
+    unsafe {
+        for mut st in s.states.drain(..) {
+            assert_eq!((api.free_fmu_state)(s.c, &mut st), fmi2OK);
+        }
+        (api.free_instance)(s.c);
+    }
+    let _ = s.cap.count;
+}
+
+/// serialize -> deserialize -> serialize gives the same bytes; a wrong
+/// buffer size is refused.
+///
+/// # Safety
+/// `s` holds a live instance and live states of `api`'s library.
+unsafe fn serialize_roundtrip(api: &Api, s: &mut Slot, j: usize, b: &mut Bytes) {
+    let c = s.c;
+    let st = s.states[j];
+    let mut n = 0usize;
+    // SAFETY: as the function's contract; buffers valid for their lengths.
+    unsafe {
+        if status((api.serialized_size)(c, st, &mut n), "size") != fmi2OK {
+            return;
+        }
+        let short = b.u8() % 4 == 0;
+        let len = if short {
+            n.saturating_sub(1 + b.u8() as usize)
+        } else {
+            n
+        };
+        let mut buf = vec![0u8; len];
+        let r = status(
+            (api.serialize)(c, st, buf.as_mut_ptr().cast(), len),
+            "serialize",
+        );
+        if short {
+            assert_ne!(r, fmi2OK, "serialize into a short buffer answered OK");
+            return;
+        }
+        if r != fmi2OK {
+            return;
+        }
+        let mut h: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(
+            (api.deserialize)(c, buf.as_ptr().cast(), len, &mut h),
+            fmi2OK,
+            "own serialized state refused: {}",
+            s.cap.text()
+        );
+        let mut n2 = 0usize;
+        assert_eq!((api.serialized_size)(c, h, &mut n2), fmi2OK);
+        let mut buf2 = vec![0u8; n2];
+        assert_eq!((api.serialize)(c, h, buf2.as_mut_ptr().cast(), n2), fmi2OK);
+        assert_eq!(buf, buf2, "serialize(deserialize(b)) != b");
+        if s.states.len() < 4 {
+            s.states.push(h);
+        } else {
+            assert_eq!((api.free_fmu_state)(c, &mut h), fmi2OK);
+        }
+    }
+}
+
+/// Reads all Reals, takes a state, serializes it, deserializes into a new
+/// state, sets that, reads again: the values must be identical.
+fn snapshot_invariant(t: &Target, s: &mut Slot) {
+    let api = &t.api;
+    let c = s.c;
+    let vr: Vec<u32> = (0..t.n_real).collect();
+    let mut before = vec![0.0; vr.len()];
+    let mut after = vec![0.0; vr.len()];
+    // SAFETY: a live instance; arrays of the given lengths; the states are
+    // made and freed here.
+    unsafe {
+        if (api.get_real)(c, vr.as_ptr(), vr.len(), before.as_mut_ptr()) != fmi2OK {
+            return;
+        }
+        let mut st: fmi2FMUstate = std::ptr::null_mut();
+        if (api.get_fmu_state)(c, &mut st) != fmi2OK {
+            return;
+        }
+        let mut n = 0usize;
+        assert_eq!((api.serialized_size)(c, st, &mut n), fmi2OK);
+        let mut buf = vec![0u8; n];
+        assert_eq!((api.serialize)(c, st, buf.as_mut_ptr().cast(), n), fmi2OK);
+        let mut st2: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(
+            (api.deserialize)(c, buf.as_ptr().cast(), n, &mut st2),
+            fmi2OK,
+            "{}",
+            s.cap.text()
+        );
+        assert_eq!((api.set_fmu_state)(c, st2), fmi2OK, "{}", s.cap.text());
+        assert_eq!(
+            (api.get_real)(c, vr.as_ptr(), vr.len(), after.as_mut_ptr()),
+            fmi2OK,
+            "get after set of own state: {}",
+            s.cap.text()
+        );
+        let same = before
+            .iter()
+            .zip(&after)
+            .all(|(x, y)| x.to_bits() == y.to_bits());
+        assert!(
+            same,
+            "state round trip changed values:\n{before:?}\n{after:?}"
+        );
+        assert_eq!((api.free_fmu_state)(c, &mut st), fmi2OK);
+        assert_eq!((api.free_fmu_state)(c, &mut st2), fmi2OK);
+    }
+}
+
+/// A valid serialized state of a running instance of `t` (a few steps in).
+pub fn valid_state_bytes(t: &Target) -> Vec<u8> {
+    let api = &t.api;
+    let mut cap = Capture::new();
+    let cb = callbacks(&mut cap);
+    // SAFETY: valid strings and callbacks outliving the instance, freed
+    // here; arrays of the given lengths.
+    unsafe {
+        let c = (api.instantiate)(
+            c"seed".as_ptr(),
+            fmi2CoSimulation,
+            t.guid.as_ptr(),
+            std::ptr::null(),
+            &cb,
+            fmi2False,
+            fmi2False,
+        );
+        assert!(!c.is_null());
+        assert_eq!((api.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
+        assert_eq!((api.enter_initialization_mode)(c), fmi2OK);
+        assert_eq!((api.exit_initialization_mode)(c), fmi2OK);
+        for k in 0..5 {
+            assert_eq!((api.do_step)(c, k as f64 * 1e-3, 1e-3, 1), fmi2OK);
+        }
+        let mut st: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!((api.get_fmu_state)(c, &mut st), fmi2OK);
+        let mut n = 0;
+        assert_eq!((api.serialized_size)(c, st, &mut n), fmi2OK);
+        let mut buf = vec![0u8; n];
+        assert_eq!((api.serialize)(c, st, buf.as_mut_ptr().cast(), n), fmi2OK);
+        assert_eq!((api.free_fmu_state)(c, &mut st), fmi2OK);
+        (api.free_instance)(c);
+        buf
+    }
+}
+
+/// Bytes into fmi2DeSerializeFMUstate: raw (mode even) or a valid state
+/// mutated at fuzzer-chosen places with the checksum recomputed (mode
+/// odd), so that the fuzzer gets past the CRC into the field checks. An
+/// accepted state is then set, read and stepped from.
+pub fn run_deserialize(t: &Target, valid: &[u8], data: &[u8]) {
+    let api = &t.api;
+    let mut b = Bytes::new(data);
+    let mode = b.u8();
+    let bytes: Vec<u8> = if mode % 2 == 0 {
+        b.rest().to_vec()
+    } else {
+        let mut v = valid.to_vec();
+        let edits = b.u8() % 8;
+        for _ in 0..edits {
+            if v.is_empty() {
+                break;
+            }
+            let at = b.u16() as usize % v.len();
+            match b.u8() % 5 {
+                0 => v[at] ^= b.u8(),
+                1 => {
+                    let x = b.real().to_le_bytes();
+                    let end = (at + 8).min(v.len());
+                    v[at..end].copy_from_slice(&x[..end - at]);
+                }
+                2 => v.truncate(at),
+                3 => v.insert(at, b.u8()),
+                _ => {
+                    let x = b.u32().to_le_bytes();
+                    let end = (at + 4).min(v.len());
+                    v[at..end].copy_from_slice(&x[..end - at]);
+                }
+            }
+        }
+        if mode % 4 == 1 && v.len() >= 4 {
+            let n = v.len() - 4;
+            let crc = crc32fast::hash(&v[..n]);
+            v[n..].copy_from_slice(&crc.to_le_bytes());
+        }
+        v
+    };
+    let mut cap = Capture::new();
+    let cb = callbacks(&mut cap);
+    // SAFETY: valid strings and callbacks outliving the instance, freed
+    // here; buffers of the given lengths; states made and freed here.
+    unsafe {
+        let c = (api.instantiate)(
+            c"deser".as_ptr(),
+            fmi2CoSimulation,
+            t.guid.as_ptr(),
+            std::ptr::null(),
+            &cb,
+            fmi2False,
+            (mode >> 2) as i32 & 1,
+        );
+        assert!(!c.is_null());
+        let mut st: fmi2FMUstate = std::ptr::null_mut();
+        if mode & 0x10 != 0 {
+            // Into an existing handle.
+            assert_eq!((api.get_fmu_state)(c, &mut st), fmi2OK);
+        }
+        let had = st;
+        let r = status(
+            (api.deserialize)(c, bytes.as_ptr().cast(), bytes.len(), &mut st),
+            "deserialize",
+        );
+        if r == fmi2OK {
+            assert!(!st.is_null());
+            if status((api.set_fmu_state)(c, st), "setState") == fmi2OK {
+                let vr: Vec<u32> = (0..t.n_real).collect();
+                let mut v = vec![0.0; vr.len()];
+                if status(
+                    (api.get_real)(c, vr.as_ptr(), vr.len(), v.as_mut_ptr()),
+                    "get",
+                ) == fmi2OK
+                {
+                    assert!(
+                        v.iter().all(|x| x.is_finite()),
+                        "non-finite after restore: {v:?}"
+                    );
+                }
+                let mut tt = 0.0;
+                status(
+                    (api.get_real_status)(c, fmi2LastSuccessfulTime, &mut tt),
+                    "time",
+                );
+                for k in 0..3 {
+                    status((api.do_step)(c, tt + k as f64 * 1e-3, 1e-3, 1), "doStep");
+                }
+            }
+        } else {
+            assert_eq!(st, had, "a refused deserialize changed the handle");
+        }
+        if !st.is_null() {
+            assert_eq!((api.free_fmu_state)(c, &mut st), fmi2OK);
+        }
+        (api.free_instance)(c);
+    }
+    let _: *mut c_void = std::ptr::null_mut();
+}
