@@ -695,14 +695,16 @@ pub unsafe fn serialize<M: FmuModel>(
 }
 
 /// # Safety
-/// `comp` as in `with`; `bytes` `size` readable bytes; `state` writable.
+/// `comp` as in `with`; `bytes` `size` readable bytes; `state` writable,
+/// `*state` NULL or a live handle of this library (reused, as in
+/// fmi2GetFMUstate).
 pub unsafe fn deserialize<M: FmuModel>(
     comp: c::fmi2Component,
     bytes: *const c_char,
     size: usize,
     state: *mut c::fmi2FMUstate,
 ) -> Status {
-    // SAFETY: see `with`, `slice_in`; `state` checked for NULL.
+    // SAFETY: see `with`, `slice_in`, `state_ref`; `state` checked for NULL.
     unsafe {
         with::<M>(comp, Func::DeSerializeFMUstate, |i| {
             if state.is_null() {
@@ -711,13 +713,28 @@ pub unsafe fn deserialize<M: FmuModel>(
             let Some(input) = slice_in(bytes as *const u8, size) else {
                 return null_arg(i, Func::DeSerializeFMUstate, "serializedState", size);
             };
+            // A non-NULL *FMUstate is a live state to overwrite, as in
+            // fmi2GetFMUstate (the standard's Reference FMUs read it so);
+            // replacing the handle would leak the master's state.
+            if !(*state).is_null() && state_ref(*state).is_none() {
+                if let Err(s) = i.check(Func::DeSerializeFMUstate) {
+                    return s;
+                }
+                return i.fail(c::fmi2Error, || {
+                    "fmi2DeSerializeFMUstate: *FMUstate is not a state of this FMU".into()
+                });
+            }
             match i.deserialize(input) {
                 Ok(saved) => {
-                    let b = Box::new(StateBox {
-                        magic: STATE_MAGIC,
-                        saved: *saved,
-                    });
-                    *state = Box::into_raw(b) as c::fmi2FMUstate;
+                    if let Some(b) = state_ref(*state) {
+                        b.saved = *saved;
+                    } else {
+                        let b = Box::new(StateBox {
+                            magic: STATE_MAGIC,
+                            saved: *saved,
+                        });
+                        *state = Box::into_raw(b) as c::fmi2FMUstate;
+                    }
                     c::fmi2OK
                 }
                 Err(s) => s,

@@ -804,6 +804,44 @@ fn fmu_state_serialized_in_one_instance_continues_bit_identically_in_another() {
     );
 }
 
+/// Regression (fuzz target `deserialize`, issue 7): a non-NULL `*FMUstate`
+/// given to fmi2DeSerializeFMUstate is a live state to overwrite, as in
+/// fmi2GetFMUstate (the standard's Reference FMUs read it so). The layer
+/// allocated a new state and overwrote the handle, so the master's state
+/// leaked (LeakSanitizer: 128 bytes per call).
+#[test]
+fn deserialize_into_an_existing_state_reuses_the_handle() {
+    let a = Fmu::<ArmPlant>::new();
+    a.init(None);
+    for k in 0..5 {
+        assert_eq!(a.step(k as f64 * 1e-3, 1e-3), c::fmi2OK);
+    }
+    let s1 = a.get_state();
+    let bytes1 = a.serialize(s1);
+    assert_eq!(a.step(5e-3, 1e-3), c::fmi2OK);
+    let s2 = a.get_state();
+    assert_ne!(a.serialize(s2), bytes1);
+    let mut h = s2;
+    // SAFETY: live instance, readable bytes, a live handle of this library.
+    let st = unsafe {
+        ffi::deserialize::<ArmPlant>(a.comp, bytes1.as_ptr().cast(), bytes1.len(), &mut h)
+    };
+    assert_eq!(st, c::fmi2OK, "{}", a.cap.text());
+    assert_eq!(h, s2, "the given handle was replaced (and leaked)");
+    assert_eq!(a.serialize(h), bytes1);
+    // A refused deserialize leaves the given handle as it was.
+    let mut bad = bytes1.clone();
+    bad[10] ^= 1;
+    // SAFETY: as above.
+    let st =
+        unsafe { ffi::deserialize::<ArmPlant>(a.comp, bad.as_ptr().cast(), bad.len(), &mut h) };
+    assert_eq!(st, c::fmi2Error);
+    assert_eq!(h, s2);
+    assert_eq!(a.serialize(h), bytes1);
+    a.free_state(h);
+    a.free_state(s1);
+}
+
 #[test]
 fn instances_in_threads_match_sequential_runs() {
     let run = |u: f64| {
