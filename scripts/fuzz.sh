@@ -47,7 +47,7 @@ case "$mode" in
       # -timeout: a single input running 10 s is a finding (a hang).
       "$bin/$t" -max_total_time="$secs" -timeout=10 -rss_limit_mb=4096 \
         -print_final_stats=1 -artifact_prefix="$work/artifacts/$t/" \
-        "$work/corpus/$t" "fuzz/seeds/$t" 2>&1 | grep -E '^(#[0-9]+ +DONE|stat::number_of_executed_units|==[0-9]+==ERROR|SUMMARY)' || true
+        "$work/corpus/$t" "fuzz/seeds/$t" 2>&1 | grep -E '^(#[0-9]+[[:space:]]+DONE|stat::number_of_executed_units|==[0-9]+==ERROR|SUMMARY)' || true
       if compgen -G "$work/artifacts/$t/*" >/dev/null; then
         echo "fuzz: $t found a failing input:"; ls "$work/artifacts/$t"
         for f in "$work/artifacts/$t"/*; do "$bin/$t" "$f" 2>&1 | tail -40; done
@@ -65,7 +65,7 @@ case "$mode" in
       "$bin/$t" -max_total_time="$secs" -timeout=10 -rss_limit_mb=4096 \
         -print_final_stats=1 -artifact_prefix="fuzz/artifacts/$t/" \
         "fuzz/corpus/$t" "fuzz/seeds/$t" > "fuzz/campaign-$t.log" 2>&1 || true
-      grep -E '^#[0-9]+ +DONE' "fuzz/campaign-$t.log" || tail -5 "fuzz/campaign-$t.log"
+      grep -E '^#[0-9]+[[:space:]]+DONE' "fuzz/campaign-$t.log" || tail -5 "fuzz/campaign-$t.log"
     done
     ;;
   replay)

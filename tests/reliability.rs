@@ -86,8 +86,8 @@ fn closed_loop_soak_stays_finite_with_flat_memory() {
         "RSS grew from {first} to {last} bytes: {:?}",
         s.rss
     );
-    // A diverged loop has errors of hundreds of mm; the hour run measured
-    // under 5 mm in every 10 s window after the transient.
+    // A diverged loop has errors of hundreds of mm; the hour run
+    // (examples/soak.rs) measured 1.3, 2.5, 3.3 mm in its last 10 s.
     for a in 0..3 {
         assert!(
             s.max_abs_e_tail[a] < 0.010,
