@@ -9,7 +9,11 @@
 //! the packaged libraries (`replay_packaged`, by dlopen of build/*.fmu), so
 //! what the fuzzer found is also run through the shipped binaries.
 
+// The state-handle methods of fmi_host::Inst take handles the same instance
+// returned; clippy asks public functions taking raw pointers to be unsafe,
+// which it does not in the main crate, where the module is private.
 #[path = "../../tests/fmi_host/mod.rs"]
+#[allow(clippy::not_unsafe_ptr_arg_deref)]
 pub mod fmi_host;
 
 use afsmc::fmi::ctypes::*;
@@ -196,9 +200,13 @@ pub fn run_calls(t: &Target, data: &[u8]) {
                 2 => {
                     let tol_def = b.u8() as i32 % 2;
                     let tol = b.real();
-                    let start = if b.u8() % 4 == 0 { b.real() } else { 0.0 };
+                    let start = if b.u8().is_multiple_of(4) {
+                        b.real()
+                    } else {
+                        0.0
+                    };
                     let stop_def = b.u8() as i32 % 2;
-                    let stop = if b.u8() % 2 == 0 {
+                    let stop = if b.u8().is_multiple_of(2) {
                         b.real()
                     } else {
                         start + 1.0
@@ -291,7 +299,7 @@ pub fn run_calls(t: &Target, data: &[u8]) {
                 14 => {
                     // Many nominal steps, to reach deep into a run.
                     let n = 1 + b.u8() as usize % 64;
-                    let h = if b.u8() % 2 == 0 { 1e-3 } else { 1e-2 };
+                    let h = if b.u8().is_multiple_of(2) { 1e-3 } else { 1e-2 };
                     for _ in 0..n {
                         if status((api.do_step)(c, s.t, h, fmi2True), "doStep") != fmi2OK {
                             break;
@@ -301,7 +309,7 @@ pub fn run_calls(t: &Target, data: &[u8]) {
                 }
                 15 => {
                     // New state or reuse of an existing handle.
-                    let reuse = !s.states.is_empty() && b.u8() % 2 == 0;
+                    let reuse = !s.states.is_empty() && b.u8().is_multiple_of(2);
                     if reuse {
                         let j = b.u8() as usize % s.states.len();
                         let mut h = s.states[j];
@@ -352,7 +360,7 @@ pub fn run_calls(t: &Target, data: &[u8]) {
                     // Random bytes into a new or an existing state.
                     let n = b.u8() as usize;
                     let bytes: Vec<u8> = (0..n).map(|_| b.u8()).collect();
-                    let into_existing = !s.states.is_empty() && b.u8() % 2 == 0;
+                    let into_existing = !s.states.is_empty() && b.u8().is_multiple_of(2);
                     let mut h = if into_existing {
                         s.states[0]
                     } else {
@@ -598,7 +606,7 @@ unsafe fn serialize_roundtrip(api: &Api, s: &mut Slot, j: usize, b: &mut Bytes) 
         if status((api.serialized_size)(c, st, &mut n), "size") != fmi2OK {
             return;
         }
-        let short = b.u8() % 4 == 0;
+        let short = b.u8().is_multiple_of(4);
         let len = if short {
             n.saturating_sub(1 + b.u8() as usize)
         } else {
@@ -729,7 +737,7 @@ pub fn run_deserialize(t: &Target, valid: &[u8], data: &[u8]) {
     let api = &t.api;
     let mut b = Bytes::new(data);
     let mode = b.u8();
-    let bytes: Vec<u8> = if mode % 2 == 0 {
+    let bytes: Vec<u8> = if mode.is_multiple_of(2) {
         b.rest().to_vec()
     } else {
         let mut v = valid.to_vec();
