@@ -385,16 +385,7 @@ impl FmuModel for AfsmcController {
             .max(2.0)
             .parameter(d.p_law.code() as f64),
         );
-        t.push_at(
-            ANTI_WINDUP,
-            Variable::integer(
-                "anti_windup",
-                "1 = freeze the integrators while the command saturates, 0 = never",
-            )
-            .min(0.0)
-            .max(1.0)
-            .parameter(if d.anti_windup { 1.0 } else { 0.0 }),
-        );
+        t.push_at(ANTI_WINDUP, common::anti_windup_integer(d.anti_windup));
         t.push_at(REFERENCE, common::reference_integer());
         let deps = common::knowns(&t);
         common::set_output_dependencies(&mut t, &deps);

@@ -73,6 +73,17 @@ pub fn push_reference_reals(t: &mut Table, base: usize) {
 }
 
 /// The `reference` Integer parameter.
+/// The `anti_windup` switch both controllers share.
+pub fn anti_windup_integer(default: bool) -> Variable {
+    Variable::integer(
+        "anti_windup",
+        "1 = freeze the integrators while the command saturates, 0 = never",
+    )
+    .min(0.0)
+    .max(1.0)
+    .parameter(if default { 1.0 } else { 0.0 })
+}
+
 pub fn reference_integer() -> Variable {
     Variable::integer(
         "reference",
