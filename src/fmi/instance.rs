@@ -56,24 +56,37 @@ pub struct Instance<M: FmuModel> {
     outputs_before: Vec<f64>,
 }
 
+/// Length of a GUID as `xml::guid` writes it: `{8-4-4-4-12}` hex digits.
+const GUID_LEN: usize = 38;
+
 /// The model's GUID, computed once per model and process: it is a hash of
 /// the XML written from `info` and `table`, which are constants of the
 /// binary, so the value never changes, and computing it at every
 /// fmi2Instantiate cost more than a whole 10 s run's doSteps
-/// (docs/performance.md). Keyed by the model type; the few bytes per model
-/// stay allocated for the life of the process.
-fn own_guid<M: FmuModel>(info: &ModelInfo, table: &Table) -> &'static str {
+/// (docs/performance.md). The memo lives in static memory and holds no heap
+/// pointer, so a master that dlcloses the library loses nothing (a heap
+/// cache leaked one block per load, found by tests/reliability.rs). It is
+/// keyed by the model type: a process can hold several models (tests, fuzz
+/// targets); past `SLOTS` of them the GUID is computed without the memo.
+fn own_guid<M: FmuModel>(info: &ModelInfo, table: &Table) -> String {
     use std::any::TypeId;
     use std::sync::Mutex;
-    static CACHE: Mutex<Vec<(TypeId, &'static str)>> = Mutex::new(Vec::new());
+    const SLOTS: usize = 8;
+    type Slot = Option<(TypeId, [u8; GUID_LEN])>;
+    static MEMO: Mutex<[Slot; SLOTS]> = Mutex::new([None; SLOTS]);
     let id = TypeId::of::<M>();
-    // A poisoned lock still holds complete entries (each is pushed whole).
-    let mut cache = CACHE.lock().unwrap_or_else(|e| e.into_inner());
-    if let Some((_, g)) = cache.iter().find(|(t, _)| *t == id) {
-        return g;
+    // A poisoned lock still holds complete entries (each is written whole).
+    let mut memo = MEMO.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((_, g)) = memo.iter().flatten().find(|(t, _)| *t == id) {
+        return String::from_utf8_lossy(g).into_owned();
     }
-    let g: &'static str = Box::leak(xml::guid(info, table).into_boxed_str());
-    cache.push((id, g));
+    let g = xml::guid(info, table);
+    if let (Ok(bytes), Some(free)) = (
+        <[u8; GUID_LEN]>::try_from(g.as_bytes()),
+        memo.iter_mut().find(|s| s.is_none()),
+    ) {
+        *free = Some((id, bytes));
+    }
     g
 }
 
@@ -122,7 +135,7 @@ impl<M: FmuModel> Instance<M> {
             magic: MAGIC,
             logger,
             info,
-            guid: own.to_owned(),
+            guid: own,
             values: start_values.clone(),
             start_values,
             table,
