@@ -19,7 +19,7 @@ use crate::control::{
     Variant,
 };
 use crate::fmi::units::*;
-use crate::fmi::{indexed, FmuModel, ModelError, ModelInfo, Table, Values, Variable};
+use crate::fmi::{FmuModel, ModelError, ModelInfo, Table, Values, Variable};
 use crate::physics::{ArmParams, Geometry};
 use nalgebra::Vector3;
 
@@ -120,21 +120,6 @@ fn write_outputs(v: &mut Values, o: &AfsmcOutputs) {
     v.set_vec3(P, &o.p);
 }
 
-fn real3(
-    t: &mut Table,
-    vr: usize,
-    base: &str,
-    desc: &str,
-    make: impl Fn(Variable, usize) -> Variable,
-) {
-    t.push3(vr, |i| {
-        make(
-            Variable::real(indexed(base, i), format!("{desc} {}", i + 1)),
-            i,
-        )
-    });
-}
-
 impl FmuModel for AfsmcController {
     const STATE_LEN: usize = 3 + THETA_LEN + 3;
 
@@ -164,31 +149,31 @@ impl FmuModel for AfsmcController {
         }
         .forward(&q0);
         let mut t = Table::new();
-        real3(
+        common::real3(
             &mut t,
             X,
             "X",
             "Measured end-effector position, axis",
             |v, i| v.unit(&METRE).input(x0[i]),
         );
-        real3(
+        common::real3(
             &mut t,
             Q,
             "q",
             "Measured joint position (for the Jacobian), joint",
             |v, i| v.unit(&RAD).input(q0[i]),
         );
-        real3(&mut t, I, "I", "Measured motor current, motor", |v, _| {
+        common::real3(&mut t, I, "I", "Measured motor current, motor", |v, _| {
             v.unit(&AMPERE).input(0.0)
         });
-        real3(
+        common::real3(
             &mut t,
             XD_IN,
             "Xd_in",
             "External reference position (reference = 3), axis",
             |v, i| v.unit(&METRE).input(x0[i]),
         );
-        real3(
+        common::real3(
             &mut t,
             XD_DOT_IN,
             "Xd_dot_in",
@@ -196,41 +181,41 @@ impl FmuModel for AfsmcController {
             |v, _| v.unit(&METRE_PER_SECOND).input(0.0),
         );
         let none: [&str; 0] = [];
-        real3(
+        common::real3(
             &mut t,
             U,
             "u",
             "Motor voltage command for [t, t + h], clamped to u_max, motor",
             |v, _| v.unit(&VOLT).nominal(10.0).output(none),
         );
-        real3(&mut t, XD, "Xd", "Reference position at t, axis", |v, _| {
+        common::real3(&mut t, XD, "Xd", "Reference position at t, axis", |v, _| {
             v.unit(&METRE).output(none)
         });
-        real3(
+        common::real3(
             &mut t,
             E,
             "e",
             "Tracking error X - Xd at t, axis",
             |v, _| v.unit(&METRE).output(none),
         );
-        real3(
+        common::real3(
             &mut t,
             S,
             "S",
             "Sliding variable e + alpha * integral(e), axis",
             |v, _| v.unit(&METRE).output(none),
         );
-        real3(&mut t, P, "P", "Adaptive switching bound, axis", |v, _| {
+        common::real3(&mut t, P, "P", "Adaptive switching bound, axis", |v, _| {
             v.unit(&METRE_PER_SECOND).output(none)
         });
-        real3(
+        common::real3(
             &mut t,
             ALPHA,
             "alpha",
             "Sliding-surface and error gain, axis",
             |v, i| v.unit(&PER_SECOND).min(0.0).parameter(d.alpha[i]),
         );
-        real3(
+        common::real3(
             &mut t,
             MU,
             "mu",
@@ -258,21 +243,21 @@ impl FmuModel for AfsmcController {
                 .min(0.0)
                 .parameter(d.gamma2),
         );
-        real3(
+        common::real3(
             &mut t,
             R_HAT,
             "R_hat",
             "Nominal armature resistance of the current feed-forward, motor",
             |v, i| v.unit(&OHM).min(0.0).parameter(d.r_hat[i]),
         );
-        real3(
+        common::real3(
             &mut t,
             KB_HAT,
             "Kb_hat",
             "Nominal back-EMF constant (motor side), motor",
             |v, i| v.unit(&V_S_PER_RAD).min(0.0).parameter(d.kb_hat[i]),
         );
-        real3(
+        common::real3(
             &mut t,
             GEAR_HAT,
             "r_hat",
@@ -307,10 +292,10 @@ impl FmuModel for AfsmcController {
                 .min(0.0)
                 .parameter(d.u_max),
         );
-        real3(&mut t, P0, "P0", "Initial switching bound, axis", |v, i| {
+        common::real3(&mut t, P0, "P0", "Initial switching bound, axis", |v, i| {
             v.unit(&METRE_PER_SECOND).min(0.0).parameter(d.p0[i])
         });
-        real3(
+        common::real3(
             &mut t,
             P_MAX,
             "P_max",

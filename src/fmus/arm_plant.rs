@@ -9,6 +9,7 @@
 //! parameters. In torque mode the current output is the ideal drive's
 //! `r sat(tau) / Km` after the first step and `I0` before it.
 
+use super::common;
 use crate::fmi::units::*;
 use crate::fmi::{indexed, FmuModel, ModelError, ModelInfo, Table, Values, Variable};
 use crate::physics::{
@@ -82,21 +83,6 @@ pub fn default_q0() -> Vector3<f64> {
 /// The running plant.
 pub struct ArmPlant {
     plant: Plant,
-}
-
-fn real3(
-    t: &mut Table,
-    vr: usize,
-    base: &str,
-    desc: &str,
-    make: impl Fn(Variable, usize) -> Variable,
-) {
-    t.push3(vr, |i| {
-        make(
-            Variable::real(indexed(base, i), format!("{desc} {}", i + 1)),
-            i,
-        )
-    });
 }
 
 fn config_from(v: &Values) -> Result<PlantConfig, ModelError> {
@@ -191,28 +177,28 @@ impl FmuModel for ArmPlant {
         let (l, mo, f) = (&d.links, &d.motors, &d.friction);
         let q0 = default_q0();
         let mut t = Table::new();
-        real3(
+        common::real3(
             &mut t,
             U,
             "u",
             "Motor voltage command (voltage mode; saturated at u_max by the plant), joint",
             |v, _| v.unit(&VOLT).nominal(10.0).input(0.0),
         );
-        real3(
+        common::real3(
             &mut t,
             TAU,
             "tau",
             "Joint torque command (torque mode; saturated at tau_max), joint",
             |v, _| v.unit(&NEWTON_METRE).nominal(10.0).input(0.0),
         );
-        real3(
+        common::real3(
             &mut t,
             D_U,
             "d_u",
             "External voltage disturbance added after saturation (voltage mode), motor",
             |v, _| v.unit(&VOLT).input(0.0),
         );
-        real3(
+        common::real3(
             &mut t,
             D_TAU,
             "d_tau",
@@ -225,20 +211,20 @@ impl FmuModel for ArmPlant {
             let _ = i;
             v
         };
-        real3(
+        common::real3(
             &mut t,
             X,
             "X",
             "End-effector position in the base frame, axis",
             |v, i| v.unit(&METRE).nominal(0.5).output(geo_deps(i)),
         );
-        real3(&mut t, Q, "q", "Joint position, joint", |v, i| {
+        common::real3(&mut t, Q, "q", "Joint position, joint", |v, i| {
             v.unit(&RAD).output([indexed("q0", i)])
         });
-        real3(&mut t, QD, "qd", "Joint velocity, joint", |v, i| {
+        common::real3(&mut t, QD, "qd", "Joint velocity, joint", |v, i| {
             v.unit(&RAD_PER_SECOND).output([indexed("qd0", i)])
         });
-        real3(&mut t, I, "I", "Motor current, motor", |v, i| {
+        common::real3(&mut t, I, "I", "Motor current, motor", |v, i| {
             v.unit(&AMPERE).output([indexed("I0", i)])
         });
         t.push_at(
@@ -262,86 +248,86 @@ impl FmuModel for ArmPlant {
                 .min(0.0)
                 .parameter(l.a3),
         );
-        real3(&mut t, M, "m", "Mass of link", |v, i| {
+        common::real3(&mut t, M, "m", "Mass of link", |v, i| {
             v.unit(&KG).min(0.0).parameter(l.m[i])
         });
-        real3(
+        common::real3(
             &mut t,
             LC,
             "lc",
             "Centre of mass distance from joint along the link, link",
             |v, i| v.unit(&METRE).min(0.0).parameter(l.lc[i]),
         );
-        real3(
+        common::real3(
             &mut t,
             IXX,
             "Ixx",
             "Principal inertia about x of DH frame at the centre of mass, link",
             |v, i| v.unit(&KG_M2).min(0.0).parameter(l.ixx[i]),
         );
-        real3(
+        common::real3(
             &mut t,
             IYY,
             "Iyy",
             "Principal inertia about y of DH frame at the centre of mass, link",
             |v, i| v.unit(&KG_M2).min(0.0).parameter(l.iyy[i]),
         );
-        real3(
+        common::real3(
             &mut t,
             IZZ,
             "Izz",
             "Principal inertia about z of DH frame at the centre of mass, link",
             |v, i| v.unit(&KG_M2).min(0.0).parameter(l.izz[i]),
         );
-        real3(&mut t, R, "R", "Armature resistance, motor", |v, i| {
+        common::real3(&mut t, R, "R", "Armature resistance, motor", |v, i| {
             v.unit(&OHM).min(0.0).parameter(mo.resistance[i])
         });
-        real3(&mut t, L, "L", "Armature inductance, motor", |v, i| {
+        common::real3(&mut t, L, "L", "Armature inductance, motor", |v, i| {
             v.unit(&HENRY).min(0.0).parameter(mo.inductance[i])
         });
-        real3(
+        common::real3(
             &mut t,
             KB,
             "Kb",
             "Back-EMF constant (motor side), motor",
             |v, i| v.unit(&V_S_PER_RAD).min(0.0).parameter(mo.kb[i]),
         );
-        real3(
+        common::real3(
             &mut t,
             KM,
             "Km",
             "Torque constant (motor side), motor",
             |v, i| v.unit(&NM_PER_A).min(0.0).parameter(mo.km[i]),
         );
-        real3(
+        common::real3(
             &mut t,
             JM,
             "Jm",
             "Rotor inertia (motor side), motor",
             |v, i| v.unit(&KG_M2).min(0.0).parameter(mo.jm[i]),
         );
-        real3(
+        common::real3(
             &mut t,
             BM,
             "Bm",
             "Rotor viscous damping (motor side), motor",
             |v, i| v.unit(&NM_S_PER_RAD).min(0.0).parameter(mo.bm[i]),
         );
-        real3(
+        common::real3(
             &mut t,
             GEAR,
             "r",
             "Gear ratio qd / thetad_m (dimensionless, 0 < r <= 1), joint",
             |v, i| v.min(0.0).max(1.0).parameter(mo.gear[i]),
         );
-        real3(
+        common::real3(
             &mut t,
             FV,
             "Fv",
             "Viscous friction coefficient (joint side), joint",
             |v, i| v.unit(&NM_S_PER_RAD).min(0.0).parameter(f.fv[i]),
         );
-        real3(
+        common::real3(
             &mut t,
             FC,
             "Fc",
@@ -372,17 +358,17 @@ impl FmuModel for ArmPlant {
                 .min(0.0)
                 .parameter(d.u_max),
         );
-        real3(&mut t, Q0, "q0", "Initial joint position, joint", |v, i| {
+        common::real3(&mut t, Q0, "q0", "Initial joint position, joint", |v, i| {
             v.unit(&RAD).parameter(q0[i])
         });
-        real3(
+        common::real3(
             &mut t,
             QD0,
             "qd0",
             "Initial joint velocity, joint",
             |v, _| v.unit(&RAD_PER_SECOND).parameter(0.0),
         );
-        real3(&mut t, I0, "I0", "Initial motor current, motor", |v, _| {
+        common::real3(&mut t, I0, "I0", "Initial motor current, motor", |v, _| {
             v.unit(&AMPERE).parameter(0.0)
         });
         t.push_at(
@@ -416,7 +402,7 @@ impl FmuModel for ArmPlant {
                 .min(0.0)
                 .parameter(1e-3),
         );
-        real3(
+        common::real3(
             &mut t,
             TAU_MAX,
             "tau_max",

@@ -73,6 +73,23 @@ pub fn push_reference_reals(t: &mut Table, base: usize) {
 }
 
 /// The `reference` Integer parameter.
+/// Pushes the three Real variables `base[1..3]` at `vr`, described as
+/// `desc i`, each finished by `make` (unit, causality, start).
+pub fn real3(
+    t: &mut Table,
+    vr: usize,
+    base: &str,
+    desc: &str,
+    make: impl Fn(Variable, usize) -> Variable,
+) {
+    t.push3(vr, |i| {
+        make(
+            Variable::real(indexed(base, i), format!("{desc} {}", i + 1)),
+            i,
+        )
+    });
+}
+
 /// The `anti_windup` switch both controllers share.
 pub fn anti_windup_integer(default: bool) -> Variable {
     Variable::integer(

@@ -12,7 +12,7 @@ use super::arm_plant::default_q0;
 use super::common::{self, REFERENCE_REALS};
 use crate::control::{TorqueAfsmc, TorqueAfsmcInputs, TorqueAfsmcOutputs, TorqueAfsmcParams};
 use crate::fmi::units::*;
-use crate::fmi::{indexed, FmuModel, ModelError, ModelInfo, Table, Values, Variable};
+use crate::fmi::{FmuModel, ModelError, ModelInfo, Table, Values, Variable};
 use crate::physics::Elbow;
 use nalgebra::Vector3;
 
@@ -90,21 +90,6 @@ fn write_outputs(v: &mut Values, o: &TorqueAfsmcOutputs) {
     v.set_vec3(S, &o.s);
 }
 
-fn real3(
-    t: &mut Table,
-    vr: usize,
-    base: &str,
-    desc: &str,
-    make: impl Fn(Variable, usize) -> Variable,
-) {
-    t.push3(vr, |i| {
-        make(
-            Variable::real(indexed(base, i), format!("{desc} {}", i + 1)),
-            i,
-        )
-    });
-}
-
 impl FmuModel for TorqueAfsmcController {
     const STATE_LEN: usize = 3 + THETA_LEN;
 
@@ -127,31 +112,31 @@ impl FmuModel for TorqueAfsmcController {
         let d = TorqueAfsmcParams::default();
         let q0 = default_q0();
         let mut t = Table::new();
-        real3(&mut t, Q, "q", "Measured joint position, joint", |v, i| {
+        common::real3(&mut t, Q, "q", "Measured joint position, joint", |v, i| {
             v.unit(&RAD).input(q0[i])
         });
-        real3(
+        common::real3(
             &mut t,
             QD,
             "qd",
             "Measured joint velocity, joint",
             |v, _| v.unit(&RAD_PER_SECOND).input(0.0),
         );
-        real3(
+        common::real3(
             &mut t,
             XD_IN,
             "Xd_in",
             "External reference position (reference = 3), axis",
             |v, i| v.unit(&METRE).input(common_x0()[i]),
         );
-        real3(
+        common::real3(
             &mut t,
             XD_DOT_IN,
             "Xd_dot_in",
             "External reference velocity (reference = 3), axis",
             |v, _| v.unit(&METRE_PER_SECOND).input(0.0),
         );
-        real3(
+        common::real3(
             &mut t,
             XD_DDOT_IN,
             "Xd_ddot_in",
@@ -159,62 +144,62 @@ impl FmuModel for TorqueAfsmcController {
             |v, _| v.unit(&METRE_PER_SECOND2).input(0.0),
         );
         let none: [&str; 0] = [];
-        real3(
+        common::real3(
             &mut t,
             TAU,
             "tau",
             "Joint torque command for [t, t + h], clamped to tau_max, joint",
             |v, _| v.unit(&NEWTON_METRE).nominal(10.0).output(none),
         );
-        real3(&mut t, XD, "Xd", "Reference position at t, axis", |v, _| {
+        common::real3(&mut t, XD, "Xd", "Reference position at t, axis", |v, _| {
             v.unit(&METRE).output(none)
         });
-        real3(
+        common::real3(
             &mut t,
             Q_D,
             "q_d",
             "Desired joint position IK(Xd) at t, joint",
             |v, _| v.unit(&RAD).output(none),
         );
-        real3(
+        common::real3(
             &mut t,
             S,
             "s",
             "Sliding variable edot + 2 Lambda e + Lambda^2 integral(e), joint",
             |v, _| v.unit(&RAD_PER_SECOND).output(none),
         );
-        real3(
+        common::real3(
             &mut t,
             LAMBDA,
             "Lambda",
             "Bandwidth of the sliding surface, joint",
             |v, i| v.unit(&PER_SECOND).min(0.0).parameter(d.lambda[i]),
         );
-        real3(
+        common::real3(
             &mut t,
             K_D,
             "K_D",
             "Sliding-variable feedback gain, joint",
             |v, i| v.unit(&NM_S_PER_RAD).min(0.0).parameter(d.k_d[i]),
         );
-        real3(&mut t, W, "W", "Robust switching gain, joint", |v, i| {
+        common::real3(&mut t, W, "W", "Robust switching gain, joint", |v, i| {
             v.unit(&NEWTON_METRE).min(0.0).parameter(d.w[i])
         });
-        real3(
+        common::real3(
             &mut t,
             PHI,
             "Phi",
             "Boundary-layer width of sat(s / Phi), joint",
             |v, i| v.unit(&RAD_PER_SECOND).min(0.0).parameter(d.phi[i]),
         );
-        real3(
+        common::real3(
             &mut t,
             GAMMA_THETA,
             "gamma_theta",
             "Fuzzy adaptation rate: theta' = -gamma_theta s xi, joint",
             |v, i| v.unit(&NM_PER_RAD).min(0.0).parameter(d.gamma_theta[i]),
         );
-        real3(
+        common::real3(
             &mut t,
             TAU_MAX,
             "tau_max",
