@@ -7,7 +7,8 @@
 //! each row measures integration error only).
 //!
 //! Run: `AFSMC_PYTHON=.venv/bin/python cargo run --release --example integrator_study`
-//! (add `-- quick` for the default friction only, `-- stiffness` for the
+//! (add `-- quick` for the default friction only, `-- sharp` for the default
+//! and v_eps = 1e-3, `-- stiffness` for the
 //! stiffness table only, `-- sensitivity` for the model change of the
 //! friction regularisation only). References are cached in
 //! target/integrator_study/ keyed by the full request, so a rerun with the
@@ -72,6 +73,10 @@ fn label(m: &Method) -> String {
         Method::Dopri45 { rtol, atol } => format!("DOPRI45 rtol {rtol:.0e} atol {atol:.0e}"),
         Method::Bs23 { rtol, atol } if rtol == atol => format!("BS23 tol {rtol:.0e}"),
         Method::Bs23 { rtol, atol } => format!("BS23 rtol {rtol:.0e} atol {atol:.0e}"),
+        Method::RosenbrockW { rtol, atol } if rtol == atol => format!("ROS34PW2 tol {rtol:.0e}"),
+        Method::RosenbrockW { rtol, atol } => {
+            format!("ROS34PW2 rtol {rtol:.0e} atol {atol:.0e}")
+        }
     }
 }
 
@@ -246,18 +251,23 @@ fn main() {
     }
     let dopri = |t: f64| Method::Dopri45 { rtol: t, atol: t };
     let bs23 = |t: f64| Method::Bs23 { rtol: t, atol: t };
+    let rosw = |t: f64| Method::RosenbrockW { rtol: t, atol: t };
     let mut methods: Vec<Method> = [1, 2, 3, 4, 8, 16]
         .iter()
         .map(|&n| Method::Rk4 { substeps: n })
         .collect();
     methods.extend([1e-5, 1e-6, 1e-7, 1e-8, 1e-10].map(dopri));
     methods.extend([1e-5, 1e-6, 1e-7, 1e-8].map(bs23));
+    methods.extend([1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8].map(rosw));
     let default_friction = {
         let f = PlantConfig::default().arm.friction;
         (f.model, f.v_eps)
     };
     let mut frictions = vec![default_friction];
-    if !quick {
+    if std::env::args().any(|a| a == "sharp") {
+        // The default and the sharpest regularisation only.
+        frictions.push((FrictionModel::Tanh, 1e-3));
+    } else if !quick {
         for v in [3e-3, 1e-2, 3e-2, 1e-1, 1e-3] {
             if (FrictionModel::Tanh, v) != default_friction {
                 frictions.push((FrictionModel::Tanh, v));
@@ -267,8 +277,8 @@ fn main() {
     }
     let cases = open_loop_cases();
     per_case_table(&cases, default_friction);
-    println!("| friction | method | RHS / step | ns / step | max abs q err (rad) | max abs I err (A) | q err, voltage cases | worst case (q) |");
-    println!("| --- | --- | --- | --- | --- | --- | --- | --- |");
+    println!("| friction | method | RHS / step | ns / step | max abs q err (rad) | max abs I err (A) | q err, voltage cases | RHS / step, voltage cases | worst case (q) |");
+    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- |");
     for &friction in &frictions {
         let refs: Vec<_> = cases
             .iter()
@@ -296,7 +306,7 @@ fn main() {
                 }
             }
             println!(
-                "| {:?} {:.0e} | Radau rtol 1e-10 vs 1e-11 | | | {eq:.1e} | {ei:.1e} | | |",
+                "| {:?} {:.0e} | Radau rtol 1e-10 vs 1e-11 | | | {eq:.1e} | {ei:.1e} | | | |",
                 friction.0, friction.1
             );
         }
@@ -304,6 +314,7 @@ fn main() {
             let (mut eq, mut ei, mut worst) = (0.0f64, 0.0f64, "");
             let mut eq_voltage = 0.0f64;
             let (mut evals, mut steps, mut ns_total) = (0u64, 0.0, 0.0);
+            let (mut evals_voltage, mut steps_voltage) = (0u64, 0.0);
             let mut failed = false;
             for (c, r) in cases.iter().zip(&refs) {
                 let (run, ns) = measure(c, settings(*m), friction);
@@ -322,6 +333,8 @@ fn main() {
                 }
                 if c.config.actuation == afsmc::physics::Actuation::Voltage {
                     eq_voltage = eq_voltage.max(q);
+                    evals_voltage += ev;
+                    steps_voltage += n;
                 }
                 eq = eq.max(q);
                 ei = ei.max(i);
@@ -331,7 +344,7 @@ fn main() {
             }
             if failed {
                 println!(
-                    "| {:?} {:.0e} | {} | | | failed (diverged or step limit) | | | |",
+                    "| {:?} {:.0e} | {} | | | failed (diverged or step limit) | | | | |",
                     friction.0,
                     friction.1,
                     label(m)
@@ -339,12 +352,13 @@ fn main() {
                 continue;
             }
             println!(
-                "| {:?} {:.0e} | {} | {:.1} | {:.0} | {eq:.1e} | {ei:.1e} | {eq_voltage:.1e} | {worst} |",
+                "| {:?} {:.0e} | {} | {:.1} | {:.0} | {eq:.1e} | {ei:.1e} | {eq_voltage:.1e} | {:.1} | {worst} |",
                 friction.0,
                 friction.1,
                 label(m),
                 evals as f64 / steps,
                 ns_total / steps,
+                evals_voltage as f64 / steps_voltage,
             );
         }
     }

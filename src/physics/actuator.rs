@@ -16,6 +16,29 @@ impl FrictionParams {
             self.fv[i] * qd[i] + self.fc[i] * sgn
         })
     }
+
+    /// The friction torque and its slope `dF/dqd` per joint, from one
+    /// evaluation of the regularised sign (the linearly implicit
+    /// integrator's Jacobian; the slope at rest, `Fv + Fc / v_eps`, is the
+    /// plant's stiffest term).
+    pub fn torque_and_slope(&self, qd: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+        let mut torque = Vector3::zeros();
+        let mut slope = Vector3::zeros();
+        for i in 0..3 {
+            let x = qd[i] / self.v_eps;
+            let (sgn, dsgn) = match self.model {
+                FrictionModel::Tanh => {
+                    let t = tanh_via_exp(x);
+                    (t, 1.0 - t * t)
+                }
+                FrictionModel::Saturated if x.abs() < 1.0 => (x, 1.0),
+                FrictionModel::Saturated => (x.clamp(-1.0, 1.0), 0.0),
+            };
+            torque[i] = self.fv[i] * qd[i] + self.fc[i] * sgn;
+            slope[i] = self.fv[i] + self.fc[i] * dsgn / self.v_eps;
+        }
+        (torque, slope)
+    }
 }
 
 /// `tanh(x)` through one `exp`: `sgn(x) (1 - e) / (1 + e)` with `e =

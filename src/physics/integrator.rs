@@ -8,7 +8,14 @@
 //!   step; the next step size is carried between steps as part of the
 //!   state, so a restored snapshot continues bit-identically);
 //! - Bogacki-Shampine 3(2) with the same error control and driver, for the
-//!   cost study (fewer evaluations per step, lower order).
+//!   cost study (fewer evaluations per step, lower order);
+//! - the linearly implicit Rosenbrock-W method ROS34PW2 (Rang & Angermann
+//!   2005: four stages, order 3 for any Jacobian approximation, embedded
+//!   order 2, L-stable, stiffly accurate) with the same error control. It
+//!   needs the system's approximate Jacobian and a solver for `(g I - J) u
+//!   = r` ([`OdeSystem`]); the plant supplies one for its stiff terms
+//!   (friction slope near rest, motor circuit), so its step is not limited
+//!   by their stability.
 //!
 //! The state is a fixed-size vector: nothing here allocates.
 
@@ -25,6 +32,22 @@ pub enum Method {
     /// Bogacki-Shampine 3(2), same error control; three RHS evaluations per
     /// internal step instead of six (measured in docs/physics.md).
     Bs23 { rtol: f64, atol: f64 },
+    /// Rosenbrock-W ROS34PW2, same error control: four RHS evaluations and
+    /// four linear solves with the system's approximate Jacobian per
+    /// internal step.
+    RosenbrockW { rtol: f64, atol: f64 },
+}
+
+impl Method {
+    /// `(rtol, atol)` of an error-controlled method; `None` for RK4.
+    pub fn tolerances(&self) -> Option<(f64, f64)> {
+        match *self {
+            Method::Rk4 { .. } => None,
+            Method::Dopri45 { rtol, atol }
+            | Method::Bs23 { rtol, atol }
+            | Method::RosenbrockW { rtol, atol } => Some((rtol, atol)),
+        }
+    }
 }
 
 /// Settings shared by the methods.
@@ -44,6 +67,7 @@ impl IntegratorSettings {
             Method::Rk4 { .. } => 1,
             Method::Dopri45 { .. } => 2,
             Method::Bs23 { .. } => 3,
+            Method::RosenbrockW { .. } => 4,
         }
     }
 }
@@ -90,11 +114,50 @@ impl fmt::Display for IntegrationError {
 
 impl std::error::Error for IntegrationError {}
 
-/// Advances `x` from `t0` to `t0 + h` under `f(t, x)`. `h_next` is the
-/// adaptive method's proposal for its first internal step; it is updated for
-/// the next call. On error `x` is left unchanged; a step that
-/// is not finite and positive is refused (RK4 would integrate backwards and
-/// DOPRI45 would do nothing and report success).
+/// A system of ODEs `dx/dt = f(t, x)` as the integrators see it: its
+/// right-hand side and, for the linearly implicit method, an approximation
+/// `J` of its Jacobian with a solver for `(g I - J) u = r`. A W-method keeps
+/// its order for any `J`; what `J` must capture is the stiff part, or the
+/// step stays limited by it as in an explicit method.
+pub trait OdeSystem<const N: usize> {
+    /// What [`OdeSystem::solve`] needs of `J` at the start of a step; it
+    /// does not depend on the step size, so a rejected step reuses it.
+    type Linearization;
+    fn rhs(&self, t: f64, x: &SVector<f64, N>) -> SVector<f64, N>;
+    /// `f(t, x)` together with the linearization at `(t, x)` (one call, so
+    /// that shared work is done once).
+    fn rhs_and_linearization(
+        &self,
+        t: f64,
+        x: &SVector<f64, N>,
+    ) -> (SVector<f64, N>, Self::Linearization);
+    /// Solves `(g I - J) u = r`. A singular system gives non-finite
+    /// entries, which the driver reports as `NotFinite`.
+    fn solve(&self, lin: &Self::Linearization, g: f64, r: &SVector<f64, N>) -> SVector<f64, N>;
+}
+
+/// A right-hand side without a Jacobian (`J = 0`): the explicit methods need
+/// nothing more, and the Rosenbrock-W method on it is an explicit
+/// third-order Runge-Kutta method (which its tests use).
+pub struct Explicit<F>(pub F);
+
+impl<const N: usize, F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>> OdeSystem<N>
+    for Explicit<F>
+{
+    type Linearization = ();
+    fn rhs(&self, t: f64, x: &SVector<f64, N>) -> SVector<f64, N> {
+        (self.0)(t, x)
+    }
+    fn rhs_and_linearization(&self, t: f64, x: &SVector<f64, N>) -> (SVector<f64, N>, ()) {
+        ((self.0)(t, x), ())
+    }
+    fn solve(&self, _: &(), g: f64, r: &SVector<f64, N>) -> SVector<f64, N> {
+        r / g
+    }
+}
+
+/// Advances `x` from `t0` to `t0 + h` under `f(t, x)` ([`advance_system`]
+/// for a right-hand side given as a closure).
 pub fn advance<const N: usize>(
     settings: &IntegratorSettings,
     f: impl Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
@@ -103,9 +166,26 @@ pub fn advance<const N: usize>(
     x: &mut SVector<f64, N>,
     h_next: &mut f64,
 ) -> Result<StepStats, IntegrationError> {
+    advance_system(settings, &Explicit(f), t0, h, x, h_next)
+}
+
+/// Advances `x` from `t0` to `t0 + h` under `system`. `h_next` is the
+/// adaptive methods' proposal for their first internal step; it is updated
+/// for the next call. On error `x` is left unchanged; a step that is not
+/// finite and positive is refused (RK4 would integrate backwards and the
+/// adaptive methods would do nothing and report success).
+pub fn advance_system<const N: usize, S: OdeSystem<N>>(
+    settings: &IntegratorSettings,
+    system: &S,
+    t0: f64,
+    h: f64,
+    x: &mut SVector<f64, N>,
+    h_next: &mut f64,
+) -> Result<StepStats, IntegrationError> {
     if !(h > 0.0 && h.is_finite()) {
         return Err(IntegrationError::InvalidStepSize { t: t0, h });
     }
+    let f = |t: f64, x: &SVector<f64, N>| system.rhs(t, x);
     let result = match settings.method {
         Method::Rk4 { substeps } => rk4(&f, t0, h, *x, substeps.max(1)),
         Method::Dopri45 { rtol, atol } => adaptive(
@@ -132,6 +212,9 @@ pub fn advance<const N: usize>(
             *x,
             h_next,
         ),
+        Method::RosenbrockW { rtol, atol } => {
+            rosenbrock_w(system, settings, rtol, atol, t0, h, *x, h_next)
+        }
     };
     let (x_new, stats) = result?;
     if !x_new.iter().all(|v| v.is_finite()) {
@@ -262,13 +345,184 @@ fn bs23_attempt<const N: usize>(
     (x_new, k4, err_vec, 3)
 }
 
-/// The error-controlled driver shared by the embedded pairs. `order` is
-/// the order of the error estimate plus one (5 for DOPRI45, 3 for BS23):
-/// the step-size controller uses `err^(-1/order)`.
+/// One embedded pair as the error-controlled driver sees it.
+trait Stepper<const N: usize> {
+    /// Prepares a step from `(t, x)`, the start or the end of an accepted
+    /// step; returns the RHS evaluations it used.
+    fn begin(&mut self, t: f64, x: &SVector<f64, N>) -> u32;
+    /// Attempts a step of size `step` from the prepared point: the new
+    /// state, the error estimate vector and the RHS evaluations used.
+    fn attempt(
+        &mut self,
+        t: f64,
+        x: &SVector<f64, N>,
+        step: f64,
+    ) -> (SVector<f64, N>, SVector<f64, N>, u32);
+}
+
+/// An explicit pair with the FSAL property: the last stage of an accepted
+/// step is the next step's first.
+struct Fsal<'a, F, const N: usize> {
+    f: &'a F,
+    attempt: fn(&F, f64, &SVector<f64, N>, &SVector<f64, N>, f64) -> Attempt<N>,
+    k1: SVector<f64, N>,
+    k_last: Option<SVector<f64, N>>,
+}
+
+impl<F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>, const N: usize> Stepper<N>
+    for Fsal<'_, F, N>
+{
+    fn begin(&mut self, t: f64, x: &SVector<f64, N>) -> u32 {
+        match self.k_last.take() {
+            Some(k) => {
+                self.k1 = k;
+                0
+            }
+            None => {
+                self.k1 = (self.f)(t, x);
+                1
+            }
+        }
+    }
+    fn attempt(
+        &mut self,
+        t: f64,
+        x: &SVector<f64, N>,
+        step: f64,
+    ) -> (SVector<f64, N>, SVector<f64, N>, u32) {
+        let (x_new, k_last, err, evals) = (self.attempt)(self.f, t, x, &self.k1, step);
+        self.k_last = Some(k_last);
+        (x_new, err, evals)
+    }
+}
+
+// ROS34PW2 (Rang & Angermann, BIT 45, 2005), in the transformed variables
+// u_i = sum_j gamma_ij k_j of Hairer & Wanner (Solving ODE II, IV.7), which
+// need no products with J:
+//   (1/(h gamma) - J) u_i = f(t + alpha_i h, x + sum_j a_ij u_j) + sum_j c_ij u_j / h
+//   x_new = x + sum_i m_i u_i,   error = sum_i e_i u_i.
+// A = alpha Gamma^-1, C = diag(1/gamma) - Gamma^-1, m = b Gamma^-1, e = (b -
+// b_hat) Gamma^-1, computed from the published alpha, Gamma, b, b_hat (the
+// unit test `ros34pw2_transformed_tableau_matches_the_published_one` redoes
+// it). The time derivative term gamma_i h^2 df/dt is left out: that is the
+// W-method applied to the autonomous form with a zero time column in J,
+// which keeps order 3.
+const RW_GAMMA: f64 = 0.435866521508459;
+const RW_ALPHA: [f64; 4] = [0.0, 0.871733043016918, 0.7315799577888524, 1.0];
+const RW_A21: f64 = 2.0;
+const RW_A31: f64 = 1.4192173174557652;
+const RW_A32: f64 = -0.25923221167296978;
+const RW_A41: f64 = 4.1847604823191613;
+const RW_A42: f64 = -0.28519201735549599;
+const RW_A43: f64 = 2.2942803602790423;
+const RW_C21: f64 = -4.5885607205580836;
+const RW_C31: f64 = -4.1847604823191613;
+const RW_C32: f64 = 0.28519201735549599;
+const RW_C41: f64 = -6.3681792001283597;
+const RW_C42: f64 = -6.7956209444668367;
+const RW_C43: f64 = 2.8700986043310550;
+// Stiffly accurate: m = (A41, A42, A43, 1), the new state is the last
+// stage's argument plus u4.
+const RW_E: [f64; 4] = [
+    0.27774994764797034,
+    -1.4032398951759986,
+    1.7726301276675511,
+    0.5,
+];
+
+/// ROS34PW2 on an [`OdeSystem`]: `f` and the linearization at the step
+/// start are kept over rejected attempts.
+struct RosW<'a, S: OdeSystem<N>, const N: usize> {
+    system: &'a S,
+    f0: SVector<f64, N>,
+    lin: Option<S::Linearization>,
+}
+
+impl<S: OdeSystem<N>, const N: usize> Stepper<N> for RosW<'_, S, N> {
+    fn begin(&mut self, t: f64, x: &SVector<f64, N>) -> u32 {
+        let (f0, lin) = self.system.rhs_and_linearization(t, x);
+        self.f0 = f0;
+        self.lin = Some(lin);
+        1
+    }
+    fn attempt(
+        &mut self,
+        t: f64,
+        x: &SVector<f64, N>,
+        step: f64,
+    ) -> (SVector<f64, N>, SVector<f64, N>, u32) {
+        let sys = self.system;
+        let Some(lin) = self.lin.as_ref() else {
+            unreachable!("begin() precedes every attempt")
+        };
+        let g = 1.0 / (step * RW_GAMMA);
+        let inv_h = 1.0 / step;
+        let u1 = sys.solve(lin, g, &self.f0);
+        let f2 = sys.rhs(t + RW_ALPHA[1] * step, &(x + u1 * RW_A21));
+        let u2 = sys.solve(lin, g, &(f2 + u1 * (RW_C21 * inv_h)));
+        let f3 = sys.rhs(t + RW_ALPHA[2] * step, &(x + u1 * RW_A31 + u2 * RW_A32));
+        let u3 = sys.solve(lin, g, &(f3 + (u1 * RW_C31 + u2 * RW_C32) * inv_h));
+        let x4 = x + u1 * RW_A41 + u2 * RW_A42 + u3 * RW_A43;
+        let f4 = sys.rhs(t + RW_ALPHA[3] * step, &x4);
+        let u4 = sys.solve(
+            lin,
+            g,
+            &(f4 + (u1 * RW_C41 + u2 * RW_C42 + u3 * RW_C43) * inv_h),
+        );
+        let x_new = x4 + u4;
+        let err = u1 * RW_E[0] + u2 * RW_E[1] + u3 * RW_E[2] + u4 * RW_E[3];
+        (x_new, err, 3)
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn rosenbrock_w<const N: usize, S: OdeSystem<N>>(
+    system: &S,
+    settings: &IntegratorSettings,
+    rtol: f64,
+    atol: f64,
+    t0: f64,
+    h_total: f64,
+    x: SVector<f64, N>,
+    h_next: &mut f64,
+) -> Result<(SVector<f64, N>, StepStats), IntegrationError> {
+    let mut stepper = RosW {
+        system,
+        f0: SVector::zeros(),
+        lin: None,
+    };
+    drive(&mut stepper, 3.0, settings, rtol, atol, t0, h_total, x, h_next)
+}
+
+/// The explicit embedded pairs. `order` is the order of the error estimate
+/// plus one (5 for DOPRI45, 3 for BS23).
 #[allow(clippy::too_many_arguments)]
 fn adaptive<const N: usize, F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>>(
     f: &F,
     attempt: fn(&F, f64, &SVector<f64, N>, &SVector<f64, N>, f64) -> Attempt<N>,
+    order: f64,
+    settings: &IntegratorSettings,
+    rtol: f64,
+    atol: f64,
+    t0: f64,
+    h_total: f64,
+    x: SVector<f64, N>,
+    h_next: &mut f64,
+) -> Result<(SVector<f64, N>, StepStats), IntegrationError> {
+    let mut stepper = Fsal {
+        f,
+        attempt,
+        k1: SVector::zeros(),
+        k_last: None,
+    };
+    drive(&mut stepper, order, settings, rtol, atol, t0, h_total, x, h_next)
+}
+
+/// The error-controlled driver shared by every embedded pair: RMS error
+/// norm, the standard controller `err^(-1/order)`.
+#[allow(clippy::too_many_arguments)]
+fn drive<const N: usize>(
+    stepper: &mut impl Stepper<N>,
     order: f64,
     settings: &IntegratorSettings,
     rtol: f64,
@@ -288,8 +542,7 @@ fn adaptive<const N: usize, F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>>(
         (h_total * 0.1).min(settings.h_max)
     };
     h = h.min(settings.h_max);
-    let mut k1 = f(t, &x);
-    stats.rhs_evaluations += 1;
+    stats.rhs_evaluations += stepper.begin(t, &x);
     let mut proposal = h;
     while t < t_end {
         if stats.accepted + stats.rejected >= settings.max_steps {
@@ -305,7 +558,7 @@ fn adaptive<const N: usize, F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>>(
         if step <= f64::EPSILON * t.abs().max(1.0) {
             return Err(IntegrationError::StepSizeUnderflow { t, h: step });
         }
-        let (x_new, k_last, err_vec, evals) = attempt(f, t, &x, &k1, step);
+        let (x_new, err_vec, evals) = stepper.attempt(t, &x, step);
         stats.rhs_evaluations += evals;
         let mut sum = 0.0;
         for i in 0..N {
@@ -326,8 +579,10 @@ fn adaptive<const N: usize, F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>>(
         if err <= 1.0 {
             t = if last { t_end } else { t + step };
             x = x_new;
-            k1 = k_last;
             stats.accepted += 1;
+            if t < t_end {
+                stats.rhs_evaluations += stepper.begin(t, &x);
+            }
             let grown = step * factor;
             // A last step cut short to land on t_end says nothing against
             // the size planned before the cut, unless its error shrinks it.
@@ -450,5 +705,209 @@ mod tests {
         let r = advance(&s, blow, 0.0, 0.1, &mut x, &mut hn);
         assert!(matches!(r, Err(IntegrationError::NotFinite { .. })));
         assert_eq!(x, Vector2::new(1.0, 0.0));
+    }
+
+    /// The constants of the transformed ROS34PW2 scheme against the method
+    /// as published (alpha, Gamma, b, b_hat of Rang & Angermann 2005), and
+    /// the order-3 conditions of a W-method on the published tableau.
+    #[test]
+    fn ros34pw2_transformed_tableau_matches_the_published_one() {
+        use nalgebra::{Matrix4, RowVector4};
+        let g = RW_GAMMA;
+        let mut alpha = Matrix4::zeros();
+        alpha[(1, 0)] = 0.87173304301691801;
+        alpha[(2, 0)] = 0.84457060015369423;
+        alpha[(2, 1)] = -0.11299064236484185;
+        alpha[(3, 2)] = 1.0;
+        let mut gamma = Matrix4::from_diagonal_element(g);
+        gamma[(1, 0)] = -0.87173304301691801;
+        gamma[(2, 0)] = -0.90338057013044082;
+        gamma[(2, 1)] = 0.054180672388095326;
+        gamma[(3, 0)] = 0.24212380706095346;
+        gamma[(3, 1)] = -1.2232505839045147;
+        gamma[(3, 2)] = 0.54526025533510214;
+        let b = RowVector4::new(
+            0.24212380706095346,
+            -1.2232505839045147,
+            1.5452602553351020,
+            0.435866521508459,
+        );
+        let b_hat = RowVector4::new(
+            0.37810903145819369,
+            -0.096042292212423178,
+            0.5,
+            0.2179332607542295,
+        );
+        let gi = gamma.try_inverse().unwrap();
+        let a = alpha * gi;
+        let c = Matrix4::from_diagonal_element(1.0 / g) - gi;
+        let m = b * gi;
+        let e = (b - b_hat) * gi;
+        let close = |x: f64, y: f64| (x - y).abs() <= 1e-14 * x.abs().max(1.0);
+        let ours_a = [
+            (1, 0, RW_A21),
+            (2, 0, RW_A31),
+            (2, 1, RW_A32),
+            (3, 0, RW_A41),
+            (3, 1, RW_A42),
+            (3, 2, RW_A43),
+        ];
+        for (i, j, v) in ours_a {
+            assert!(close(a[(i, j)], v), "A{}{}: {} vs {v}", i + 1, j + 1, a[(i, j)]);
+        }
+        let ours_c = [
+            (1, 0, RW_C21),
+            (2, 0, RW_C31),
+            (2, 1, RW_C32),
+            (3, 0, RW_C41),
+            (3, 1, RW_C42),
+            (3, 2, RW_C43),
+        ];
+        for (i, j, v) in ours_c {
+            assert!(close(c[(i, j)], v), "C{}{}: {} vs {v}", i + 1, j + 1, c[(i, j)]);
+        }
+        // Stiffly accurate: m is A's last row plus one in the last place.
+        for (j, v) in [RW_A41, RW_A42, RW_A43, 1.0].into_iter().enumerate() {
+            assert!(close(m[j], v), "m{}: {} vs {v}", j + 1, m[j]);
+        }
+        for (j, v) in RW_E.into_iter().enumerate() {
+            assert!(close(e[j], v), "e{}: {} vs {v}", j + 1, e[j]);
+        }
+        for (i, v) in RW_ALPHA.into_iter().enumerate() {
+            assert!(close(alpha.row(i).sum(), v), "alpha{}", i + 1);
+        }
+        // Order conditions up to order 3 for any J (Hairer & Wanner IV.7,
+        // W-methods): the classical ones in alpha, and every elementary
+        // weight that contains Gamma (diagonal included) must vanish.
+        let one = nalgebra::Vector4::repeat(1.0);
+        let av = alpha * one;
+        let conditions = [
+            ((b * one)[0], 1.0),
+            ((b * av)[0], 0.5),
+            ((b * av.component_mul(&av))[0], 1.0 / 3.0),
+            ((b * alpha * av)[0], 1.0 / 6.0),
+            ((b * gamma * one)[0], 0.0),
+            ((b * alpha * gamma * one)[0], 0.0),
+            ((b * gamma * av)[0], 0.0),
+            ((b * gamma * gamma * one)[0], 0.0),
+        ];
+        for (k, (got, want)) in conditions.into_iter().enumerate() {
+            assert!((got - want).abs() < 1e-14, "condition {k}: {got} vs {want}");
+        }
+        assert!(((b_hat * one)[0] - 1.0).abs() < 1e-14);
+    }
+
+    /// A linear system with a Jacobian approximation `J = scale * A`: the
+    /// W-method's order must not depend on `scale`.
+    struct Linear {
+        a: nalgebra::Matrix2<f64>,
+        scale: f64,
+    }
+
+    impl OdeSystem<2> for Linear {
+        type Linearization = nalgebra::Matrix2<f64>;
+        fn rhs(&self, _t: f64, x: &Vector2<f64>) -> Vector2<f64> {
+            self.a * x
+        }
+        fn rhs_and_linearization(
+            &self,
+            t: f64,
+            x: &Vector2<f64>,
+        ) -> (Vector2<f64>, nalgebra::Matrix2<f64>) {
+            (self.rhs(t, x), self.a * self.scale)
+        }
+        fn solve(&self, j: &nalgebra::Matrix2<f64>, g: f64, r: &Vector2<f64>) -> Vector2<f64> {
+            let w = nalgebra::Matrix2::from_diagonal_element(g) - j;
+            w.try_inverse().map_or(Vector2::repeat(f64::NAN), |wi| wi * r)
+        }
+    }
+
+    /// Error at t = 2 s of the oscillator under ROS34PW2 with every
+    /// internal step accepted at h (tolerance far too loose to reject).
+    fn rosw_error(scale: f64, h: f64) -> f64 {
+        let system = Linear {
+            a: nalgebra::Matrix2::new(0.0, 1.0, -100.0, -0.2),
+            scale,
+        };
+        let s = IntegratorSettings {
+            method: Method::RosenbrockW {
+                rtol: 1e9,
+                atol: 1e9,
+            },
+            h_max: h,
+            max_steps: 100,
+        };
+        let mut x = Vector2::new(1.0, 0.0);
+        // Start at the full step: the first call would otherwise begin at
+        // h / 10 and mix step sizes.
+        let mut hn = h;
+        let n = (2.0 / h).round() as usize;
+        for k in 0..n {
+            let st = advance_system(&s, &system, k as f64 * h, h, &mut x, &mut hn).unwrap();
+            assert_eq!((st.accepted, st.rejected, st.rhs_evaluations), (1, 0, 4));
+        }
+        (x[0] - exact(2.0)).abs()
+    }
+
+    #[test]
+    fn rosenbrock_w_is_third_order_for_any_jacobian() {
+        // Exact J, a wrong J, and J = 0 (then it is an explicit RK method).
+        for scale in [1.0, 0.3, 0.0] {
+            let e1 = rosw_error(scale, 0.01);
+            let e2 = rosw_error(scale, 0.005);
+            let ratio = e1 / e2;
+            assert!((6.5..10.0).contains(&ratio), "J scale {scale}: ratio {ratio}");
+        }
+    }
+
+    /// y' = -k (y - cos t) - sin t, y = cos t: an explicit method needs
+    /// h < 2.8 / k; ROS34PW2 with the exact Jacobian (-k) meets the
+    /// tolerance with steps set by accuracy alone.
+    struct Stiff {
+        k: f64,
+    }
+
+    impl OdeSystem<1> for Stiff {
+        type Linearization = f64;
+        fn rhs(&self, t: f64, y: &nalgebra::Vector1<f64>) -> nalgebra::Vector1<f64> {
+            nalgebra::Vector1::new(-self.k * (y[0] - t.cos()) - t.sin())
+        }
+        fn rhs_and_linearization(
+            &self,
+            t: f64,
+            y: &nalgebra::Vector1<f64>,
+        ) -> (nalgebra::Vector1<f64>, f64) {
+            (self.rhs(t, y), -self.k)
+        }
+        fn solve(&self, j: &f64, g: f64, r: &nalgebra::Vector1<f64>) -> nalgebra::Vector1<f64> {
+            r / (g - j)
+        }
+    }
+
+    #[test]
+    fn rosenbrock_w_steps_over_stiffness() {
+        let system = Stiff { k: 1e6 };
+        let s = IntegratorSettings {
+            method: Method::RosenbrockW {
+                rtol: 1e-6,
+                atol: 1e-6,
+            },
+            h_max: 0.05,
+            max_steps: 10_000,
+        };
+        let mut y = nalgebra::Vector1::new(1.0);
+        let mut hn = 0.0;
+        let mut total = StepStats::default();
+        let mut worst = 0.0f64;
+        for k in 0..100 {
+            let t = k as f64 * 0.05;
+            let st = advance_system(&s, &system, t, 0.05, &mut y, &mut hn).unwrap();
+            total.accepted += st.accepted;
+            total.rejected += st.rejected;
+            worst = worst.max((y[0] - (t + 0.05).cos()).abs());
+        }
+        assert!(worst < 1e-5, "error {worst}");
+        // An explicit method would need more than 5 s * 1e6 / 2.8 = 1.8e6 steps.
+        assert!(total.accepted + total.rejected < 1000, "{total:?}");
     }
 }

@@ -13,7 +13,10 @@
 //! current is `I = r sat(tau) / Km`.
 
 use super::actuator::DisturbanceProfile;
-use super::integrator::{self, IntegrationError, IntegratorSettings, Method, StepStats};
+use super::dynamics::RigidBodyTerms;
+use super::integrator::{
+    self, IntegrationError, IntegratorSettings, Method, OdeSystem, StepStats,
+};
 use super::kinematics::Geometry;
 use super::params::{self, ArmParams, ParamError};
 use nalgebra::{SVector, Vector3};
@@ -124,19 +127,15 @@ impl PlantConfig {
     pub fn validate(&self) -> Result<(), ParamError> {
         self.arm.validate()?;
         params::non_negative("dist_fraction", self.dist_fraction)?;
-        match self.integrator.method {
-            Method::Rk4 { substeps } => {
-                if substeps == 0 {
-                    return Err(ParamError {
-                        name: "rk4_substeps".into(),
-                        message: "must be at least 1".into(),
-                    });
-                }
-            }
-            Method::Dopri45 { rtol, atol } | Method::Bs23 { rtol, atol } => {
-                params::positive("rtol", rtol)?;
-                params::positive("atol", atol)?;
-            }
+        if let Method::Rk4 { substeps: 0 } = self.integrator.method {
+            return Err(ParamError {
+                name: "rk4_substeps".into(),
+                message: "must be at least 1".into(),
+            });
+        }
+        if let Some((rtol, atol)) = self.integrator.method.tolerances() {
+            params::positive("rtol", rtol)?;
+            params::positive("atol", atol)?;
         }
         params::positive("h_max", self.integrator.h_max)?;
         if self.integrator.max_steps == 0 {
@@ -198,6 +197,9 @@ struct Derived {
     torque_per_amp: Vector3<f64>,
     emf_per_speed: Vector3<f64>,
     inv_inductance: Vector3<f64>,
+    /// R / L and (Kb / r) / L, for the linearly implicit integrator.
+    resistance_per_inductance: Vector3<f64>,
+    emf_per_inductance: Vector3<f64>,
     tau_max: Vector3<f64>,
 }
 
@@ -267,6 +269,8 @@ impl Plant {
             torque_per_amp: a.torque_per_amp(),
             emf_per_speed: a.emf_per_joint_speed(),
             inv_inductance: a.motors.inductance.map(|l| 1.0 / l),
+            resistance_per_inductance: a.motors.resistance.component_div(&a.motors.inductance),
+            emf_per_inductance: a.emf_per_joint_speed().component_div(&a.motors.inductance),
             tau_max: a.tau_max(),
         };
         let state = config.initial;
@@ -336,8 +340,22 @@ impl Plant {
     pub fn derivative(&self, t: f64, z: &StateVector, inputs: &PlantInputs) -> StateVector {
         let s = JointState::from_vector(z);
         let arm = &self.config.arm;
-        let d = &self.derived;
         let terms = arm.links.rigid_body_terms(&s.q, &s.qd, arm.g);
+        let friction = arm.friction.torque(&s.qd);
+        self.derivative_from(t, &s, inputs, &terms, &friction)
+    }
+
+    /// The right-hand side from the rigid-body terms and friction at `s`.
+    fn derivative_from(
+        &self,
+        t: f64,
+        s: &JointState,
+        inputs: &PlantInputs,
+        terms: &RigidBodyTerms,
+        friction: &Vector3<f64>,
+    ) -> StateVector {
+        let arm = &self.config.arm;
+        let d = &self.derived;
         let applied = self.applied_input(t, inputs);
         let drive = match self.config.actuation {
             Actuation::Voltage => d.torque_per_amp.component_mul(&s.i),
@@ -346,7 +364,7 @@ impl Plant {
         let rhs = drive
             - terms.coriolis * s.qd
             - terms.gravity
-            - arm.friction.torque(&s.qd)
+            - friction
             - d.reflected_damping.component_mul(&s.qd);
         let qdd = solve_mass(&terms.mass, &d.reflected_inertia, &rhs);
         let di = match self.config.actuation {
@@ -368,9 +386,12 @@ impl Plant {
     pub fn step(&mut self, inputs: &PlantInputs, h: f64) -> Result<StepStats, IntegrationError> {
         let mut z = self.state.to_vector();
         let mut h_next = self.h_next;
-        let stats = integrator::advance(
+        let stats = integrator::advance_system(
             &self.config.integrator,
-            |t, z| self.derivative(t, z, inputs),
+            &HeldInputs {
+                plant: self,
+                inputs,
+            },
             self.time,
             h,
             &mut z,
@@ -425,6 +446,107 @@ impl Plant {
                 .dot(&s.qd),
             friction: arm.friction.torque(&s.qd).dot(&s.qd),
         }
+    }
+}
+
+/// The plant over one communication step with its inputs held, as the
+/// integrators see it.
+struct HeldInputs<'a> {
+    plant: &'a Plant,
+    inputs: &'a PlantInputs,
+}
+
+/// The stiff part of the plant's Jacobian at the start of a step, for the
+/// Rosenbrock-W method: `dqd/dt` depends on `qd` through the friction slope
+/// and the reflected damping (`-M^-1 Phi`, stiff near rest: `Fc / v_eps`
+/// over the joint inertia, up to 2e4 1/s) and on `I` through the torque
+/// constant; `dI/dt` on `qd` and `I` through the back EMF and the
+/// resistance (677 1/s). The `q` dependence of D, C, G and the Coriolis
+/// terms' `qd` dependence are left out: their rates are tens of 1/s, which
+/// a W-method tolerates without losing order.
+struct StiffPart {
+    /// The mass matrix with the reflected rotor inertia: its 1-1 entry and
+    /// the 2-3 block (D has no 1-2 or 1-3 coupling).
+    m11: f64,
+    m22: f64,
+    m33: f64,
+    m23: f64,
+    /// Friction slope plus reflected damping, N m s/rad.
+    phi: Vector3<f64>,
+}
+
+impl OdeSystem<9> for HeldInputs<'_> {
+    type Linearization = StiffPart;
+
+    fn rhs(&self, t: f64, z: &StateVector) -> StateVector {
+        self.plant.derivative(t, z, self.inputs)
+    }
+
+    fn rhs_and_linearization(&self, t: f64, z: &StateVector) -> (StateVector, StiffPart) {
+        let p = self.plant;
+        let s = JointState::from_vector(z);
+        let arm = &p.config.arm;
+        let terms = arm.links.rigid_body_terms(&s.q, &s.qd, arm.g);
+        let (friction, slope) = arm.friction.torque_and_slope(&s.qd);
+        let dz = p.derivative_from(t, &s, self.inputs, &terms, &friction);
+        let j = &p.derived.reflected_inertia;
+        let m = &terms.mass;
+        let lin = StiffPart {
+            m11: m[(0, 0)] + j[0],
+            m22: m[(1, 1)] + j[1],
+            m33: m[(2, 2)] + j[2],
+            m23: m[(1, 2)],
+            phi: slope + p.derived.reflected_damping,
+        };
+        (dz, lin)
+    }
+
+    /// `(g I - J) u = r` by elimination: the current rows give `u_I` in
+    /// terms of `u_qd`, which leaves `(g M + diag(Phi + Kt Kb' / a)) u_qd =
+    /// M r_qd + Kt r_I / a` with `a = g + R/L`, `Kb' = Kb/(r L)`: the mass
+    /// matrix's scalar + 2x2 structure with a changed diagonal.
+    fn solve(&self, lin: &StiffPart, g: f64, r: &StateVector) -> StateVector {
+        let d = &self.plant.derived;
+        let r_q = r.fixed_rows::<3>(0);
+        let r_v = r.fixed_rows::<3>(3);
+        let r_i = r.fixed_rows::<3>(6);
+        let m_rv = Vector3::new(
+            lin.m11 * r_v[0],
+            lin.m22 * r_v[1] + lin.m23 * r_v[2],
+            lin.m23 * r_v[1] + lin.m33 * r_v[2],
+        );
+        let (diag, rhs) = match self.plant.config.actuation {
+            Actuation::Voltage => {
+                let a = Vector3::from_fn(|k, _| g + d.resistance_per_inductance[k]);
+                let kt_a = d.torque_per_amp.component_div(&a);
+                (
+                    lin.phi + kt_a.component_mul(&d.emf_per_inductance),
+                    m_rv + kt_a.component_mul(&r_i),
+                )
+            }
+            Actuation::Torque => (lin.phi, m_rv),
+        };
+        let s11 = g * lin.m11 + diag[0];
+        let s22 = g * lin.m22 + diag[1];
+        let s33 = g * lin.m33 + diag[2];
+        let s23 = g * lin.m23;
+        let inv_det = 1.0 / (s22 * s33 - s23 * s23);
+        let u_v = Vector3::new(
+            rhs[0] / s11,
+            (s33 * rhs[1] - s23 * rhs[2]) * inv_det,
+            (s22 * rhs[2] - s23 * rhs[1]) * inv_det,
+        );
+        let u_i = match self.plant.config.actuation {
+            Actuation::Voltage => Vector3::from_fn(|k, _| {
+                (r_i[k] - d.emf_per_inductance[k] * u_v[k]) / (g + d.resistance_per_inductance[k])
+            }),
+            Actuation::Torque => r_i / g,
+        };
+        let mut u = StateVector::zeros();
+        u.fixed_rows_mut::<3>(0).copy_from(&((r_q + u_v) / g));
+        u.fixed_rows_mut::<3>(3).copy_from(&u_v);
+        u.fixed_rows_mut::<3>(6).copy_from(&u_i);
+        u
     }
 }
 

@@ -175,14 +175,12 @@ pub fn scenario_parameters(
     let integ = experiment::accurate_integrator();
     let code = integ.method_code().to_string();
     out.push(p("plant", "integrator".into(), code));
-    match integ.method {
-        Method::Rk4 { substeps } => {
-            out.push(p("plant", "rk4_substeps".into(), substeps.to_string()));
-        }
-        Method::Dopri45 { rtol, atol } | Method::Bs23 { rtol, atol } => {
-            out.push(p("plant", "rtol".into(), format!("{rtol:?}")));
-            out.push(p("plant", "atol".into(), format!("{atol:?}")));
-        }
+    if let Method::Rk4 { substeps } = integ.method {
+        out.push(p("plant", "rk4_substeps".into(), substeps.to_string()));
+    }
+    if let Some((rtol, atol)) = integ.method.tolerances() {
+        out.push(p("plant", "rtol".into(), format!("{rtol:?}")));
+        out.push(p("plant", "atol".into(), format!("{atol:?}")));
     }
     out.push(p("plant", "h_max".into(), format!("{:?}", integ.h_max)));
     out.push(p("plant", "max_steps".into(), integ.max_steps.to_string()));
