@@ -668,6 +668,39 @@ fn plant_non_finite_state_ends_the_step_with_error() {
     assert_bit_identical(&sc.run(&mut s, H, 5), &want, "after fmi2Reset");
 }
 
+/// Every integrator code of the XML (1-4) runs through the packaged
+/// ArmPlant and lands on the same trajectory (within its tolerance of a
+/// tight Dormand-Prince run); a code beyond the XML's max is discarded.
+#[test]
+fn plant_every_integrator_code_runs_the_same_physics() {
+    let fmu = Fmu::load("ArmPlant");
+    let sc = Scenario::new(&fmu);
+    let run = |code: i32, tol: f64| {
+        let mut s = fmu.instantiate(&format!("integrator{code}"));
+        assert_eq!(s.set_integer(&[fmu.vr("integrator")], &[code]), St::Ok);
+        assert_eq!(s.set_integer(&[fmu.vr("rk4_substeps")], &[16]), St::Ok);
+        for n in ["rtol", "atol"] {
+            assert_eq!(s.set_real(&[fmu.vr(n)], &[tol]), St::Ok);
+        }
+        sc.run(&mut s, H, 300)
+    };
+    let tight = run(2, 1e-12);
+    for code in 1..=4 {
+        let out = run(code, 1e-8);
+        let worst = out
+            .iter()
+            .zip(&tight)
+            .flat_map(|(a, b)| a.iter().zip(b).map(|(x, y)| (x - y).abs()))
+            .fold(0.0f64, f64::max);
+        assert!(
+            worst < 1e-5,
+            "integrator {code}: outputs differ by {worst:e}"
+        );
+    }
+    let mut s = fmu.instantiate("integrator5");
+    assert_eq!(s.set_integer(&[fmu.vr("integrator")], &[5]), St::Discard);
+}
+
 // --------------------------------------------------------------- logging
 
 /// Messages are safe for `%` and `#` in what the FMU passes through (the

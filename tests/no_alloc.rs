@@ -52,6 +52,10 @@ fn steps_do_not_allocate() {
             rtol: 1e-10,
             atol: 1e-10,
         },
+        Method::RosenbrockW {
+            rtol: 1e-7,
+            atol: 1e-7,
+        },
     ];
     for actuation in [Actuation::Voltage, Actuation::Torque] {
         for method in methods {

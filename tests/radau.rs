@@ -16,7 +16,8 @@
 //! so only a difference in the equations can exceed it (a 1 % change of any
 //! one parameter shows as >= 1e-5). At the default settings q must meet
 //! issue 6's accuracy target, 1e-6 rad, and so must the benchmark setting
-//! of docs/performance.md (DOPRI45 rtol = atol = 1e-6, `fast()`).
+//! of docs/performance.md (DOPRI45 rtol = atol = 1e-6, `fast()`), and the
+//! Rosenbrock-W method at the setting docs/physics.md names (`rosw()`).
 
 mod common;
 
@@ -42,6 +43,19 @@ fn fast() -> IntegratorSettings {
         method: Method::Dopri45 {
             rtol: 1e-6,
             atol: 1e-6,
+        },
+        ..PlantConfig::default().integrator
+    }
+}
+
+/// The Rosenbrock-W method (integrator = 4) at the loosest tolerance whose
+/// full-run error stays within 1e-6 rad on all five runs (docs/physics.md
+/// table 5.2: 6.4e-7 rad; the torque-mode run is its worst case).
+fn rosw() -> IntegratorSettings {
+    IntegratorSettings {
+        method: Method::RosenbrockW {
+            rtol: 1e-7,
+            atol: 1e-7,
         },
         ..PlantConfig::default().integrator
     }
@@ -83,8 +97,10 @@ fn open_loop_runs_match_the_radau_reference() {
         let (qt, it) = max_errors(&run_tight, reference);
         let (run_fast, ev_fast) = case.run_plant(fast(), None);
         let (qf, _) = max_errors(&run_fast, reference);
+        let (run_rosw, ev_rosw) = case.run_plant(rosw(), None);
+        let (qr, _) = max_errors(&run_rosw, reference);
         eprintln!(
-            "{:34} {:.1} s  default: |q| {qd:.2e} rad |I| {id:.2e} A ({ev_default} RHS) | tight: |q| {qt:.2e} |I| {it:.2e} ({ev_tight} RHS) | fast: |q| {qf:.2e} ({ev_fast} RHS) | Radau nfev {}",
+            "{:34} {:.1} s  default: |q| {qd:.2e} rad |I| {id:.2e} A ({ev_default} RHS) | tight: |q| {qt:.2e} |I| {it:.2e} ({ev_tight} RHS) | fast: |q| {qf:.2e} ({ev_fast} RHS) | rosw: |q| {qr:.2e} ({ev_rosw} RHS) | Radau nfev {}",
             case.name, case.duration, reference["nfev"]
         );
         // A diverged run gives NaN, which must fail too.
@@ -97,6 +113,9 @@ fn open_loop_runs_match_the_radau_reference() {
         }
         if !within(qf, 1e-6) {
             failures.push(format!("{}: fast q {qf:e}", case.name));
+        }
+        if !within(qr, 1e-6) {
+            failures.push(format!("{}: rosw q {qr:e}", case.name));
         }
     }
     assert!(failures.is_empty(), "{failures:#?}");

@@ -105,6 +105,10 @@ fn config_from(v: &Values) -> Result<PlantConfig, ModelError> {
             rtol: v.real[RTOL],
             atol: v.real[ATOL],
         },
+        4 => Method::RosenbrockW {
+            rtol: v.real[RTOL],
+            atol: v.real[ATOL],
+        },
         _ => return Err(ModelError::on("integrator", "unknown code")),
     };
     let mut arm = ArmParams::paper_default();
@@ -382,7 +386,7 @@ impl FmuModel for ArmPlant {
         );
         t.push_at(
             RTOL,
-            Variable::real("rtol", "Relative error tolerance of the adaptive integrators (integrator = 2, 3), dimensionless")
+            Variable::real("rtol", "Relative error tolerance of the adaptive integrators (integrator = 2, 3, 4), dimensionless")
                 .min(0.0)
                 .parameter(1e-8),
         );
@@ -390,7 +394,7 @@ impl FmuModel for ArmPlant {
             ATOL,
             Variable::real(
                 "atol",
-                "Absolute error tolerance of the adaptive integrators (integrator = 2, 3), in the units of each state (dimensionless number)",
+                "Absolute error tolerance of the adaptive integrators (integrator = 2, 3, 4), in the units of each state (dimensionless number)",
             )
             .min(0.0)
             .parameter(1e-8),
@@ -448,10 +452,11 @@ impl FmuModel for ArmPlant {
             Variable::integer(
                 "integrator",
                 "Integrator: 1 = RK4 with rk4_substeps fixed sub-steps, 2 = Dormand-Prince 5(4), \
-                 3 = Bogacki-Shampine 3(2); 2 and 3 with rtol, atol, h_max",
+                 3 = Bogacki-Shampine 3(2), 4 = Rosenbrock-W ROS34PW2 (linearly implicit: for stiff \
+                 friction, small v_eps); 2, 3 and 4 with rtol, atol, h_max",
             )
             .min(1.0)
-            .max(3.0)
+            .max(4.0)
             .parameter(2.0),
         );
         t.push_at(

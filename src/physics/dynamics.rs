@@ -77,6 +77,18 @@ impl LinkParams {
         }
     }
 
+    /// The gravity torques' gradient `dG/dq`: zero in the first row and
+    /// column (G has no q1 dependence and G1 = 0), symmetric, returned as
+    /// the 2-3 block `(k22, k23, k33)`.
+    pub fn gravity_gradient(&self, q: &Vector3<f64>, g: f64) -> (f64, f64, f64) {
+        let (a2, lc2, lc3) = (self.a2, self.lc[1], self.lc[2]);
+        let (m2, m3) = (self.m[1], self.m[2]);
+        let s2 = q[1].sin();
+        let s23 = (q[1] + q[2]).sin();
+        let k33 = -g * m3 * lc3 * s23;
+        (-g * (m2 * lc2 + m3 * a2) * s2 + k33, k33, k33)
+    }
+
     /// Kinetic energy `qd^T D qd / 2` and potential energy of the links,
     /// zero potential at the base (for the energy-balance checks).
     pub fn energies(&self, q: &Vector3<f64>, qd: &Vector3<f64>, g: f64) -> (f64, f64) {

@@ -141,9 +141,7 @@ pub trait OdeSystem<const N: usize> {
 /// third-order Runge-Kutta method (which its tests use).
 pub struct Explicit<F>(pub F);
 
-impl<const N: usize, F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>> OdeSystem<N>
-    for Explicit<F>
-{
+impl<const N: usize, F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>> OdeSystem<N> for Explicit<F> {
     type Linearization = ();
     fn rhs(&self, t: f64, x: &SVector<f64, N>) -> SVector<f64, N> {
         (self.0)(t, x)
@@ -491,7 +489,17 @@ fn rosenbrock_w<const N: usize, S: OdeSystem<N>>(
         f0: SVector::zeros(),
         lin: None,
     };
-    drive(&mut stepper, 3.0, settings, rtol, atol, t0, h_total, x, h_next)
+    drive(
+        &mut stepper,
+        3.0,
+        settings,
+        rtol,
+        atol,
+        t0,
+        h_total,
+        x,
+        h_next,
+    )
 }
 
 /// The explicit embedded pairs. `order` is the order of the error estimate
@@ -515,7 +523,17 @@ fn adaptive<const N: usize, F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>>(
         k1: SVector::zeros(),
         k_last: None,
     };
-    drive(&mut stepper, order, settings, rtol, atol, t0, h_total, x, h_next)
+    drive(
+        &mut stepper,
+        order,
+        settings,
+        rtol,
+        atol,
+        t0,
+        h_total,
+        x,
+        h_next,
+    )
 }
 
 /// The error-controlled driver shared by every embedded pair: RMS error
@@ -753,7 +771,13 @@ mod tests {
             (3, 2, RW_A43),
         ];
         for (i, j, v) in ours_a {
-            assert!(close(a[(i, j)], v), "A{}{}: {} vs {v}", i + 1, j + 1, a[(i, j)]);
+            assert!(
+                close(a[(i, j)], v),
+                "A{}{}: {} vs {v}",
+                i + 1,
+                j + 1,
+                a[(i, j)]
+            );
         }
         let ours_c = [
             (1, 0, RW_C21),
@@ -764,7 +788,13 @@ mod tests {
             (3, 2, RW_C43),
         ];
         for (i, j, v) in ours_c {
-            assert!(close(c[(i, j)], v), "C{}{}: {} vs {v}", i + 1, j + 1, c[(i, j)]);
+            assert!(
+                close(c[(i, j)], v),
+                "C{}{}: {} vs {v}",
+                i + 1,
+                j + 1,
+                c[(i, j)]
+            );
         }
         // Stiffly accurate: m is A's last row plus one in the last place.
         for (j, v) in [RW_A41, RW_A42, RW_A43, 1.0].into_iter().enumerate() {
@@ -818,7 +848,8 @@ mod tests {
         }
         fn solve(&self, j: &nalgebra::Matrix2<f64>, g: f64, r: &Vector2<f64>) -> Vector2<f64> {
             let w = nalgebra::Matrix2::from_diagonal_element(g) - j;
-            w.try_inverse().map_or(Vector2::repeat(f64::NAN), |wi| wi * r)
+            w.try_inverse()
+                .map_or(Vector2::repeat(f64::NAN), |wi| wi * r)
         }
     }
 
@@ -856,7 +887,10 @@ mod tests {
             let e1 = rosw_error(scale, 0.01);
             let e2 = rosw_error(scale, 0.005);
             let ratio = e1 / e2;
-            assert!((6.5..10.0).contains(&ratio), "J scale {scale}: ratio {ratio}");
+            assert!(
+                (6.5..10.0).contains(&ratio),
+                "J scale {scale}: ratio {ratio}"
+            );
         }
     }
 

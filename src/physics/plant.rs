@@ -14,9 +14,7 @@
 
 use super::actuator::DisturbanceProfile;
 use super::dynamics::RigidBodyTerms;
-use super::integrator::{
-    self, IntegrationError, IntegratorSettings, Method, OdeSystem, StepStats,
-};
+use super::integrator::{self, IntegrationError, IntegratorSettings, Method, OdeSystem, StepStats};
 use super::kinematics::Geometry;
 use super::params::{self, ArmParams, ParamError};
 use nalgebra::{SVector, Vector3};
@@ -461,9 +459,12 @@ struct HeldInputs<'a> {
 /// and the reflected damping (`-M^-1 Phi`, stiff near rest: `Fc / v_eps`
 /// over the joint inertia, up to 2e4 1/s) and on `I` through the torque
 /// constant; `dI/dt` on `qd` and `I` through the back EMF and the
-/// resistance (677 1/s). The `q` dependence of D, C, G and the Coriolis
-/// terms' `qd` dependence are left out: their rates are tens of 1/s, which
-/// a W-method tolerates without losing order.
+/// resistance (677 1/s). `dqd/dt` depends on `q` through the gravity
+/// gradient (`-M^-1 dG/dq`): not stiff, but it couples position to the
+/// stiff velocity rows, and without it the method loses accuracy while a
+/// joint sticks (friction against gravity, measured in docs/physics.md).
+/// The `q` dependence of D and C and the Coriolis terms' `qd` dependence
+/// are left out: a W-method keeps its order for any J.
 struct StiffPart {
     /// The mass matrix with the reflected rotor inertia: its 1-1 entry and
     /// the 2-3 block (D has no 1-2 or 1-3 coupling).
@@ -473,6 +474,10 @@ struct StiffPart {
     m23: f64,
     /// Friction slope plus reflected damping, N m s/rad.
     phi: Vector3<f64>,
+    /// The 2-3 block of dG/dq, N m/rad.
+    k22: f64,
+    k23: f64,
+    k33: f64,
 }
 
 impl OdeSystem<9> for HeldInputs<'_> {
@@ -491,7 +496,11 @@ impl OdeSystem<9> for HeldInputs<'_> {
         let dz = p.derivative_from(t, &s, self.inputs, &terms, &friction);
         let j = &p.derived.reflected_inertia;
         let m = &terms.mass;
+        let (k22, k23, k33) = arm.links.gravity_gradient(&s.q, arm.g);
         let lin = StiffPart {
+            k22,
+            k23,
+            k33,
             m11: m[(0, 0)] + j[0],
             m22: m[(1, 1)] + j[1],
             m33: m[(2, 2)] + j[2],
@@ -501,10 +510,11 @@ impl OdeSystem<9> for HeldInputs<'_> {
         (dz, lin)
     }
 
-    /// `(g I - J) u = r` by elimination: the current rows give `u_I` in
-    /// terms of `u_qd`, which leaves `(g M + diag(Phi + Kt Kb' / a)) u_qd =
-    /// M r_qd + Kt r_I / a` with `a = g + R/L`, `Kb' = Kb/(r L)`: the mass
-    /// matrix's scalar + 2x2 structure with a changed diagonal.
+    /// `(g I - J) u = r` by elimination: the position rows give `u_q = (r_q
+    /// + u_qd) / g` and the current rows `u_I` in terms of `u_qd`, which
+    /// leaves `(g M + K/g + diag(Phi + Kt Kb' / a)) u_qd = M r_qd - K r_q / g
+    /// + Kt r_I / a` with `K = dG/dq`, `a = g + R/L`, `Kb' = Kb/(r L)`: the
+    /// mass matrix's scalar + 2x2 structure, changed in place.
     fn solve(&self, lin: &StiffPart, g: f64, r: &StateVector) -> StateVector {
         let d = &self.plant.derived;
         let r_q = r.fixed_rows::<3>(0);
@@ -526,15 +536,18 @@ impl OdeSystem<9> for HeldInputs<'_> {
             }
             Actuation::Torque => (lin.phi, m_rv),
         };
+        let inv_g = 1.0 / g;
         let s11 = g * lin.m11 + diag[0];
-        let s22 = g * lin.m22 + diag[1];
-        let s33 = g * lin.m33 + diag[2];
-        let s23 = g * lin.m23;
+        let s22 = g * lin.m22 + lin.k22 * inv_g + diag[1];
+        let s33 = g * lin.m33 + lin.k33 * inv_g + diag[2];
+        let s23 = g * lin.m23 + lin.k23 * inv_g;
+        let rhs2 = rhs[1] - (lin.k22 * r_q[1] + lin.k23 * r_q[2]) * inv_g;
+        let rhs3 = rhs[2] - (lin.k23 * r_q[1] + lin.k33 * r_q[2]) * inv_g;
         let inv_det = 1.0 / (s22 * s33 - s23 * s23);
         let u_v = Vector3::new(
             rhs[0] / s11,
-            (s33 * rhs[1] - s23 * rhs[2]) * inv_det,
-            (s22 * rhs[2] - s23 * rhs[1]) * inv_det,
+            (s33 * rhs2 - s23 * rhs3) * inv_det,
+            (s22 * rhs3 - s23 * rhs2) * inv_det,
         );
         let u_i = match self.plant.config.actuation {
             Actuation::Voltage => Vector3::from_fn(|k, _| {
@@ -543,7 +556,7 @@ impl OdeSystem<9> for HeldInputs<'_> {
             Actuation::Torque => r_i / g,
         };
         let mut u = StateVector::zeros();
-        u.fixed_rows_mut::<3>(0).copy_from(&((r_q + u_v) / g));
+        u.fixed_rows_mut::<3>(0).copy_from(&((r_q + u_v) * inv_g));
         u.fixed_rows_mut::<3>(3).copy_from(&u_v);
         u.fixed_rows_mut::<3>(6).copy_from(&u_i);
         u
@@ -553,6 +566,9 @@ impl OdeSystem<9> for HeldInputs<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// ROS34PW2's gamma: the plant's g at a 1 ms step.
+    const RW_GAMMA_FOR_TESTS: f64 = 0.435866521508459;
 
     #[test]
     fn at_rest_without_input_gravity_pulls_the_arm_down() {
@@ -663,5 +679,119 @@ mod tests {
             p.step(&inputs, 1e-3).unwrap();
         }
         assert_eq!(a.state(), p.state());
+    }
+
+    /// The documented stiff Jacobian, assembled as a dense 9x9 matrix.
+    fn dense_stiff_jacobian(p: &Plant, lin: &StiffPart) -> nalgebra::SMatrix<f64, 9, 9> {
+        let d = &p.derived;
+        let m = nalgebra::Matrix3::new(
+            lin.m11, 0.0, 0.0, 0.0, lin.m22, lin.m23, 0.0, lin.m23, lin.m33,
+        );
+        let mi = m.try_inverse().unwrap();
+        let k = nalgebra::Matrix3::new(0.0, 0.0, 0.0, 0.0, lin.k22, lin.k23, 0.0, lin.k23, lin.k33);
+        let mut j = nalgebra::SMatrix::<f64, 9, 9>::zeros();
+        j.fixed_view_mut::<3, 3>(0, 3)
+            .copy_from(&nalgebra::Matrix3::identity());
+        j.fixed_view_mut::<3, 3>(3, 0).copy_from(&(-mi * k));
+        j.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&(-mi * nalgebra::Matrix3::from_diagonal(&lin.phi)));
+        if p.config.actuation == Actuation::Voltage {
+            j.fixed_view_mut::<3, 3>(3, 6)
+                .copy_from(&(mi * nalgebra::Matrix3::from_diagonal(&d.torque_per_amp)));
+            j.fixed_view_mut::<3, 3>(6, 3)
+                .copy_from(&-nalgebra::Matrix3::from_diagonal(&d.emf_per_inductance));
+            j.fixed_view_mut::<3, 3>(6, 6)
+                .copy_from(&-nalgebra::Matrix3::from_diagonal(
+                    &d.resistance_per_inductance,
+                ));
+        }
+        j
+    }
+
+    /// The elimination in `HeldInputs::solve` against an LU solve of the
+    /// dense `g I - J`, both actuation modes, moving and resting states.
+    #[test]
+    fn stiff_solve_equals_a_dense_solve() {
+        let mut x = 0.61f64;
+        let mut next = || {
+            x = (x * 991.0 + 0.377).fract();
+            x - 0.5
+        };
+        for actuation in [Actuation::Voltage, Actuation::Torque] {
+            let plant = Plant::new(PlantConfig {
+                actuation,
+                ..Default::default()
+            })
+            .unwrap();
+            let inputs = PlantInputs {
+                u: Vector3::new(3.0, -7.0, 12.0),
+                tau: Vector3::new(1.0, 20.0, -4.0),
+                ..Default::default()
+            };
+            let sys = HeldInputs {
+                plant: &plant,
+                inputs: &inputs,
+            };
+            for k in 0..100 {
+                let mut z = StateVector::from_fn(|_, _| 4.0 * next());
+                if k % 3 == 0 {
+                    z.fixed_rows_mut::<3>(3).fill(0.003 * next());
+                }
+                let (_, lin) = sys.rhs_and_linearization(0.7, &z);
+                let dense = dense_stiff_jacobian(&plant, &lin);
+                for g in [1.0 / (1e-3 * RW_GAMMA_FOR_TESTS), 1e5, 30.0] {
+                    let r = StateVector::from_fn(|_, _| 10.0 * next());
+                    let ours = sys.solve(&lin, g, &r);
+                    let w = nalgebra::SMatrix::<f64, 9, 9>::identity() * g - dense;
+                    let full = w.lu().solve(&r).unwrap();
+                    assert!(
+                        (ours - full).amax() <= 1e-10 * full.amax().max(1.0),
+                        "{actuation:?}, g = {g}: {ours} vs {full}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// The stiff part of the linearization is the RHS's true Jacobian in
+    /// the velocity and current columns at rest (where the Coriolis terms'
+    /// derivative vanishes), by central differences.
+    #[test]
+    fn stiff_part_matches_finite_differences_at_rest() {
+        let plant = Plant::new(PlantConfig::default()).unwrap();
+        let inputs = PlantInputs {
+            u: Vector3::new(3.0, -7.0, 12.0),
+            ..Default::default()
+        };
+        let sys = HeldInputs {
+            plant: &plant,
+            inputs: &inputs,
+        };
+        for q in [Vector3::new(0.1, 0.4, -1.2), Vector3::new(-2.0, 1.3, 0.7)] {
+            for v in [0.0, 0.004, -0.02] {
+                let z = JointState {
+                    q,
+                    qd: Vector3::new(v, -v, 0.5 * v),
+                    i: Vector3::new(1.0, -2.0, 0.5),
+                }
+                .to_vector();
+                let (_, lin) = sys.rhs_and_linearization(0.3, &z);
+                let dense = dense_stiff_jacobian(&plant, &lin);
+                for col in 3..9 {
+                    let e = 1e-7;
+                    let (mut zp, mut zm) = (z, z);
+                    zp[col] += e;
+                    zm[col] -= e;
+                    let fd = (plant.derivative(0.3, &zp, &inputs)
+                        - plant.derivative(0.3, &zm, &inputs))
+                        / (2.0 * e);
+                    // Coriolis terms are quadratic in qd: their derivative
+                    // is O(|qd|), left out of J.
+                    let slack = 1e-4 * fd.amax().max(1.0) + 50.0 * v.abs();
+                    let diff = (fd - dense.column(col)).amax();
+                    assert!(diff <= slack, "q {q:?}, qd {v}, column {col}: {diff:e}");
+                }
+            }
+        }
     }
 }
