@@ -510,11 +510,12 @@ impl OdeSystem<9> for HeldInputs<'_> {
         (dz, lin)
     }
 
-    /// `(g I - J) u = r` by elimination: the position rows give `u_q = (r_q
-    /// + u_qd) / g` and the current rows `u_I` in terms of `u_qd`, which
-    /// leaves `(g M + K/g + diag(Phi + Kt Kb' / a)) u_qd = M r_qd - K r_q / g
-    /// + Kt r_I / a` with `K = dG/dq`, `a = g + R/L`, `Kb' = Kb/(r L)`: the
-    /// mass matrix's scalar + 2x2 structure, changed in place.
+    /// `(g I - J) u = r` by elimination: the position rows give
+    /// `u_q = (r_q + u_qd) / g` and the current rows `u_I` in terms of
+    /// `u_qd`, which leaves
+    /// `(g M + K/g + diag(Phi + Kt Kb'/a)) u_qd = M r_qd - K r_q/g + Kt r_I/a`
+    /// with `K = dG/dq`, `a = g + R/L`, `Kb' = Kb/(r L)`: the mass matrix's
+    /// scalar + 2x2 structure, changed in place.
     fn solve(&self, lin: &StiffPart, g: f64, r: &StateVector) -> StateVector {
         let d = &self.plant.derived;
         let r_q = r.fixed_rows::<3>(0);
