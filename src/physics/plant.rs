@@ -461,10 +461,10 @@ struct HeldInputs<'a> {
 /// constant; `dI/dt` on `qd` and `I` through the back EMF and the
 /// resistance (677 1/s). `dqd/dt` depends on `q` through the gravity
 /// gradient (`-M^-1 dG/dq`): not stiff, but it couples position to the
-/// stiff velocity rows, and without it the method loses accuracy while a
-/// joint sticks (friction against gravity, measured in docs/physics.md).
-/// The `q` dependence of D and C and the Coriolis terms' `qd` dependence
-/// are left out: a W-method keeps its order for any J.
+/// stiff velocity rows where a joint sticks against gravity; it costs two
+/// `sin` per step and improved the torque-mode run by 5 % (docs/physics.md
+/// 5.7). The `q` dependence of D and C and the Coriolis terms' `qd`
+/// dependence are left out: a W-method keeps its order for any J.
 struct StiffPart {
     /// The mass matrix with the reflected rotor inertia: its 1-1 entry and
     /// the 2-3 block (D has no 1-2 or 1-3 coupling).
