@@ -343,11 +343,13 @@ fn bs23_attempt<const N: usize>(
     (x_new, k4, err_vec, 3)
 }
 
-/// One embedded pair as the error-controlled driver sees it.
+/// One embedded pair as the error-controlled driver sees it, created
+/// ready for a first step from the start point (one RHS evaluation there,
+/// which the driver counts).
 trait Stepper<const N: usize> {
-    /// Prepares a step from `(t, x)`, the start or the end of an accepted
-    /// step; returns the RHS evaluations it used.
-    fn begin(&mut self, t: f64, x: &SVector<f64, N>) -> u32;
+    /// Prepares the next step from `(t, x)`, the end of an accepted step;
+    /// returns the RHS evaluations it used.
+    fn accepted(&mut self, t: f64, x: &SVector<f64, N>) -> u32;
     /// Attempts a step of size `step` from the prepared point: the new
     /// state, the error estimate vector and the RHS evaluations used.
     fn attempt(
@@ -364,23 +366,16 @@ struct Fsal<'a, F, const N: usize> {
     f: &'a F,
     attempt: fn(&F, f64, &SVector<f64, N>, &SVector<f64, N>, f64) -> Attempt<N>,
     k1: SVector<f64, N>,
-    k_last: Option<SVector<f64, N>>,
+    /// `f` at the end of the last attempt.
+    k_last: SVector<f64, N>,
 }
 
 impl<F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>, const N: usize> Stepper<N>
     for Fsal<'_, F, N>
 {
-    fn begin(&mut self, t: f64, x: &SVector<f64, N>) -> u32 {
-        match self.k_last.take() {
-            Some(k) => {
-                self.k1 = k;
-                0
-            }
-            None => {
-                self.k1 = (self.f)(t, x);
-                1
-            }
-        }
+    fn accepted(&mut self, _t: f64, _x: &SVector<f64, N>) -> u32 {
+        self.k1 = self.k_last;
+        0
     }
     fn attempt(
         &mut self,
@@ -389,7 +384,7 @@ impl<F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>, const N: usize> Stepper<N>
         step: f64,
     ) -> (SVector<f64, N>, SVector<f64, N>, u32) {
         let (x_new, k_last, err, evals) = (self.attempt)(self.f, t, x, &self.k1, step);
-        self.k_last = Some(k_last);
+        self.k_last = k_last;
         (x_new, err, evals)
     }
 }
@@ -433,14 +428,12 @@ const RW_E: [f64; 4] = [
 struct RosW<'a, S: OdeSystem<N>, const N: usize> {
     system: &'a S,
     f0: SVector<f64, N>,
-    lin: Option<S::Linearization>,
+    lin: S::Linearization,
 }
 
 impl<S: OdeSystem<N>, const N: usize> Stepper<N> for RosW<'_, S, N> {
-    fn begin(&mut self, t: f64, x: &SVector<f64, N>) -> u32 {
-        let (f0, lin) = self.system.rhs_and_linearization(t, x);
-        self.f0 = f0;
-        self.lin = Some(lin);
+    fn accepted(&mut self, t: f64, x: &SVector<f64, N>) -> u32 {
+        (self.f0, self.lin) = self.system.rhs_and_linearization(t, x);
         1
     }
     fn attempt(
@@ -449,10 +442,7 @@ impl<S: OdeSystem<N>, const N: usize> Stepper<N> for RosW<'_, S, N> {
         x: &SVector<f64, N>,
         step: f64,
     ) -> (SVector<f64, N>, SVector<f64, N>, u32) {
-        let sys = self.system;
-        let Some(lin) = self.lin.as_ref() else {
-            unreachable!("begin() precedes every attempt")
-        };
+        let (sys, lin) = (self.system, &self.lin);
         let g = 1.0 / (step * RW_GAMMA);
         let inv_h = 1.0 / step;
         let u1 = sys.solve(lin, g, &self.f0);
@@ -484,11 +474,9 @@ fn rosenbrock_w<const N: usize, S: OdeSystem<N>>(
     x: SVector<f64, N>,
     h_next: &mut f64,
 ) -> Result<(SVector<f64, N>, StepStats), IntegrationError> {
-    let mut stepper = RosW {
-        system,
-        f0: SVector::zeros(),
-        lin: None,
-    };
+    // The first step's f and J (counted by the driver).
+    let (f0, lin) = system.rhs_and_linearization(t0, &x);
+    let mut stepper = RosW { system, f0, lin };
     drive(
         &mut stepper,
         3.0,
@@ -520,8 +508,8 @@ fn adaptive<const N: usize, F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>>(
     let mut stepper = Fsal {
         f,
         attempt,
-        k1: SVector::zeros(),
-        k_last: None,
+        k1: f(t0, &x),
+        k_last: SVector::zeros(),
     };
     drive(
         &mut stepper,
@@ -560,7 +548,8 @@ fn drive<const N: usize>(
         (h_total * 0.1).min(settings.h_max)
     };
     h = h.min(settings.h_max);
-    stats.rhs_evaluations += stepper.begin(t, &x);
+    // The stepper evaluated f once at the start when it was created.
+    stats.rhs_evaluations += 1;
     let mut proposal = h;
     while t < t_end {
         if stats.accepted + stats.rejected >= settings.max_steps {
@@ -599,7 +588,7 @@ fn drive<const N: usize>(
             x = x_new;
             stats.accepted += 1;
             if t < t_end {
-                stats.rhs_evaluations += stepper.begin(t, &x);
+                stats.rhs_evaluations += stepper.accepted(t, &x);
             }
             let grown = step * factor;
             // A last step cut short to land on t_end says nothing against
