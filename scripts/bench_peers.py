@@ -258,6 +258,9 @@ def main():
     # The benchmark setting: DOPRI45 tol 1e-6, within 1e-6 rad open loop
     # (tests/radau.rs `fast`).
     r["rust_c_abi_tol_1e-6"] = rust_loop("--tol", "1e-6")
+    # The Rosenbrock-W method at its setting within 1e-6 rad on all five
+    # open-loop runs (tests/radau.rs `rosw`, docs/physics.md 5.7).
+    r["rust_c_abi_rosw_1e-7"] = rust_loop("--integrator", 4, "--tol", "1e-7")
     r["rust_c_abi_torque_baseline"] = rust_loop("--controller", "torque")
     r["fmpy"] = fmpy_loop()
     r["libcosimpy"] = libcosim_loop()
