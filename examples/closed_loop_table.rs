@@ -3,7 +3,9 @@
 //! disturbance, max |e| per workspace axis for t >= 2 s and its ratio to the
 //! reference's peak-to-peak, beside the paper's figures.
 //!
-//! `cargo run --release --example closed_loop_table`
+//! `cargo run --release --example closed_loop_table`; `AFSMC_DIGITS=9`
+//! prints the errors with 9 decimals in mm (1e-12 m), to compare two builds
+//! (docs/performance.md).
 
 use afsmc::control::{AfsmcParams, TorqueAfsmcParams};
 use afsmc::experiment::{
@@ -12,10 +14,19 @@ use afsmc::experiment::{
 use afsmc::physics::{ArmParams, DisturbanceProfile};
 use std::time::Instant;
 
+/// Decimals of the error columns in mm (default 3, `AFSMC_DIGITS`).
+fn digits() -> usize {
+    std::env::var("AFSMC_DIGITS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(3)
+}
+
 fn row(label: &str, sc: &Scenario, o: &RunOutcome, secs: f64) {
     let m = &o.metrics;
+    let d = digits();
     println!(
-        "| {label} | {} | {:.3} | {:.3} | {:.3} | {:.2} % | {:.2} % | {:.2} % | {:.1} | {:.1} % | {} | {secs:.1} s |",
+        "| {label} | {} | {:.d$} | {:.d$} | {:.d$} | {:.2} % | {:.2} % | {:.2} % | {:.1} | {:.1} % | {} | {secs:.1} s |",
         sc.name,
         m.max_abs_error[0] * 1e3,
         m.max_abs_error[1] * 1e3,
@@ -80,8 +91,9 @@ fn main() {
         ] {
             let last = o.trace.last().map_or(f64::NAN, |s| (s.x - s.xd).amax());
             let e = o.metrics.max_abs_error * 1e3;
+            let d = digits();
             println!(
-                "| {label} | {dist:?} | {:.3} | {:.3} | {:.3} | {:.3} | {} |",
+                "| {label} | {dist:?} | {:.d$} | {:.d$} | {:.d$} | {:.d$} | {} |",
                 e[0],
                 e[1],
                 e[2],

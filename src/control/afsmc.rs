@@ -32,12 +32,12 @@
 //! The inputs are the measured X, q, I (no velocity sensor); X is used for
 //! the error, q only for the Jacobian.
 
-use super::fuzzy::{FuzzyApproximator, FuzzySets};
+use super::fuzzy::{outer_product, FuzzyApproximator, FuzzySets};
 use super::trajectory::{RefSample, ReferenceParams};
 use super::{check_finite, check_step, ControlError};
 use crate::physics::params::{each, finite, non_negative, positive};
 use crate::physics::{tanh_via_exp, Geometry, ParamError};
-use nalgebra::{SMatrix, SVector, Vector3};
+use nalgebra::{SMatrix, Vector3};
 
 /// Fuzzy sets per input of each axis' approximator.
 pub const FUZZY_SETS: usize = 5;
@@ -376,8 +376,8 @@ impl Afsmc {
         if !t.is_finite() {
             return Err(ControlError::BadTime { t, h: f64::NAN });
         }
-        let mut xi = Theta::zeros();
-        self.evaluate(t, inputs, &mut xi)
+        let mut scratch = Scratch::default();
+        self.evaluate(t, inputs, &mut scratch)
     }
 
     /// Computes the command for [t, t + h], then advances the integral of
@@ -389,10 +389,8 @@ impl Afsmc {
         inputs: &AfsmcInputs,
     ) -> Result<AfsmcOutputs, ControlError> {
         check_step(t, h)?;
-        // The basis is written in place: returning it by value with the
-        // outputs cost a 600-byte copy per update (docs/performance.md).
-        let mut xi = Theta::zeros();
-        let out = self.evaluate(t, inputs, &mut xi)?;
+        let mut scratch = Scratch::default();
+        let out = self.evaluate(t, inputs, &mut scratch)?;
         if out.saturated && self.params.anti_windup {
             return Ok(out);
         }
@@ -405,24 +403,31 @@ impl Afsmc {
             Variant::NominalFeedForward => 1.0,
             Variant::ModelFree => -1.0,
         };
-        for i in 0..3 {
+        let leak = if p.adaptation == AdaptationBounding::SigmaModification {
+            p.sigma
+        } else {
+            0.0
+        };
+        // theta + h (sign gamma1 S xi - leak theta), regrouped as
+        // `theta (1 - h leak) + (h sign gamma1 S) xi`: one multiply-add per
+        // consequent (the test `adaptation_update_matches_the_law_as_written`).
+        let decay = 1.0 - h * leak;
+        let theta_max = p.theta_max;
+        let columns = st.theta.as_mut_slice().chunks_exact_mut(FUZZY_RULES);
+        for (i, col) in columns.enumerate() {
             let s = out.s[i];
             if p.adaptation == AdaptationBounding::DeadZone && s.abs() < p.dead_zone {
                 continue;
             }
-            let leak = if p.adaptation == AdaptationBounding::SigmaModification {
-                p.sigma
-            } else {
-                0.0
-            };
-            let mut col = st.theta.column_mut(i);
-            for r in 0..FUZZY_RULES {
-                let dtheta = sign * p.gamma1 * s * xi[(r, i)] - leak * col[r];
-                col[r] = (col[r] + h * dtheta).clamp(-p.theta_max, p.theta_max);
+            let gain = h * sign * p.gamma1 * s;
+            let xi: [f64; FUZZY_RULES] = outer_product(&scratch.factors[i]);
+            for (th, x) in col.iter_mut().zip(xi.iter()) {
+                *th = clamp(*th * decay + gain * x, -theta_max, theta_max);
             }
+            // The switching term's tanh(gamma S), computed once in evaluate.
             let drive = match p.p_law {
                 BoundLaw::Abs => s.abs(),
-                BoundLaw::STanh => s * tanh_via_exp(p.gamma * s),
+                BoundLaw::STanh => s * scratch.tanh_gs[i],
             };
             let dp = p.gamma2 * drive - leak * (st.p[i] - p.p0[i]);
             st.p[i] = (st.p[i] + h * dp).clamp(0.0, p.p_max[i]);
@@ -430,13 +435,14 @@ impl Afsmc {
         Ok(out)
     }
 
-    /// The command and outputs; the fuzzy basis of each axis goes to column
-    /// i of `xi` (the adaptation law needs it).
+    /// The command and outputs; what the adaptation law needs besides them
+    /// goes to `scratch`.
+    #[inline(always)]
     fn evaluate(
         &self,
         t: f64,
         inputs: &AfsmcInputs,
-        xi: &mut Theta,
+        scratch: &mut Scratch,
     ) -> Result<AfsmcOutputs, ControlError> {
         check_finite("X", &inputs.x)?;
         check_finite("q", &inputs.q)?;
@@ -456,12 +462,15 @@ impl Afsmc {
         let e = inputs.x - r.x;
         let s = e + p.alpha.component_mul(&st.int_e);
         let mut fhat = Vector3::zeros();
-        for i in 0..3 {
-            let b: SVector<f64, FUZZY_RULES> = self.fuzzy.basis(&[e[i], s[i]]);
-            fhat[i] = st.theta.column(i).dot(&b);
-            xi.set_column(i, &b);
+        let columns = st.theta.as_slice().chunks_exact(FUZZY_RULES);
+        for (i, (col, f)) in columns.zip(scratch.factors.iter_mut()).enumerate() {
+            *f = self.fuzzy.factors(&[e[i], s[i]]);
+            let xi: [f64; FUZZY_RULES] = outer_product(f);
+            fhat[i] = col.iter().zip(xi.iter()).map(|(th, x)| th * x).sum();
         }
-        let switching = (st.p + p.mu).component_mul(&s.map(|v| tanh_via_exp(p.gamma * v)));
+        let tanh_gs = s.map(|v| tanh_via_exp(p.gamma * v));
+        scratch.tanh_gs = tanh_gs;
+        let switching = (st.p + p.mu).component_mul(&tanh_gs);
         let mut v = r.v - p.alpha.component_mul(&e) - switching;
         let feed_forward = match p.variant {
             Variant::NominalFeedForward => {
@@ -493,6 +502,30 @@ impl Afsmc {
             fhat,
             saturated,
         })
+    }
+}
+
+/// What one evaluation hands to the adaptation law besides the outputs:
+/// per axis the fuzzy basis in factored form
+/// ([`FuzzyApproximator::factors`], over e_i and S_i: 10 numbers instead
+/// of the 25 of xi), and tanh(gamma S_i).
+#[derive(Default)]
+struct Scratch {
+    factors: [[[f64; FUZZY_SETS]; 2]; 3],
+    tanh_gs: Vector3<f64>,
+}
+
+/// `x.clamp(lo, hi)` for `lo <= hi` (validated parameters), without
+/// `clamp`'s assertion, which kept the 25-consequent loop from being
+/// vectorised. NaN stays NaN, as with `clamp`.
+#[inline(always)]
+pub(crate) fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
+    if x < lo {
+        lo
+    } else if x > hi {
+        hi
+    } else {
+        x
     }
 }
 

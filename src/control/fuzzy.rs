@@ -101,46 +101,70 @@ impl UniformGrid {
             return None;
         }
         let iv = 1.0 / (widths[0] * widths[0]);
+        let q = (-iv * delta * delta).exp();
         Some(UniformGrid {
             c0,
             delta,
             inv_delta: 1.0 / delta,
             iv_delta: iv * delta,
             half_iv_delta2: 0.5 * iv * delta * delta,
-            q: (-iv * delta * delta).exp(),
+            q,
+            q_normal: q >= f64::MIN_POSITIVE,
         })
     }
 
     /// Memberships scaled so that the nearest set has 1, as the general
     /// path. A NaN input gives NaN.
+    #[inline(always)]
     fn memberships<const NS: usize>(&self, z: f64) -> [f64; NS] {
         if z.is_nan() {
             return [f64::NAN; NS];
         }
-        let b = ((z - self.c0) * self.inv_delta)
-            .round()
-            .clamp(0.0, (NS - 1) as f64) as usize;
+        // The nearest centre, counted by comparisons instead of `round()`
+        // (a library call on baseline x86-64) and a saturating float to
+        // integer cast (~16 instructions). Which neighbour wins a tie does
+        // not matter: any b gives the same memberships.
+        let x = (z - self.c0) * self.inv_delta;
+        let b = (1..NS)
+            .map(|j| usize::from(x > j as f64 - 0.5))
+            .sum::<usize>();
         let d_b = z - (self.c0 + b as f64 * self.delta);
         let mut mu = [0.0; NS];
         mu[b] = 1.0;
-        // Upwards: mu_{j+1} = mu_j r_j, r_{j+1} = r_j q.
-        if b + 1 < NS {
-            let mut ratio = (self.iv_delta * d_b - self.half_iv_delta2).exp();
-            let mut m = 1.0;
-            for v in mu.iter_mut().skip(b + 1) {
-                m *= ratio;
-                *v = m;
-                ratio *= self.q;
+        // The first ratio on each side: `r_up = exp(iv delta d_b - iv
+        // delta^2 / 2)`, `r_down = exp(-iv delta d_b - iv delta^2 / 2)`, so
+        // `r_up r_down = q` and an interior b needs one exp, not two. There
+        // |d_b| <= delta / 2, so `q <= r_up <= 1`, and the division is
+        // accurate whenever q is a normal number; at the ends only one side
+        // is needed (and d_b may be large, so r_up could overflow).
+        let up = b + 1 < NS;
+        let down = b > 0;
+        let r_up = if up {
+            (self.iv_delta * d_b - self.half_iv_delta2).exp()
+        } else {
+            0.0
+        };
+        let r_down = if !down {
+            0.0
+        } else if up && self.q_normal {
+            self.q / r_up
+        } else {
+            (-self.iv_delta * d_b - self.half_iv_delta2).exp()
+        };
+        // Upwards: mu_{j+1} = mu_j r_j, r_{j+1} = r_j q; downwards the
+        // mirror image. Constant trip counts, so the loops unroll.
+        let (mut m_up, mut ratio_up) = (1.0, r_up);
+        let (mut m_down, mut ratio_down) = (1.0, r_down);
+        for j in 1..NS {
+            if b + j < NS {
+                m_up *= ratio_up;
+                mu[b + j] = m_up;
+                ratio_up *= self.q;
             }
-        }
-        // Downwards, the mirror image.
-        if b > 0 {
-            let mut ratio = (-self.iv_delta * d_b - self.half_iv_delta2).exp();
-            let mut m = 1.0;
-            for v in mu[..b].iter_mut().rev() {
-                m *= ratio;
-                *v = m;
-                ratio *= self.q;
+            if j <= b {
+                m_down *= ratio_down;
+                mu[b - j] = m_down;
+                ratio_down *= self.q;
             }
         }
         mu
@@ -179,6 +203,8 @@ struct UniformGrid {
     iv_delta: f64,
     half_iv_delta2: f64,
     q: f64,
+    /// `q` is a normal number, so `q / r_up` is accurate.
+    q_normal: bool,
 }
 
 impl<const NI: usize, const NS: usize, const NR: usize> FuzzyApproximator<NI, NS, NR> {
@@ -221,23 +247,42 @@ impl<const NI: usize, const NS: usize, const NR: usize> FuzzyApproximator<NI, NS
         &self.sets
     }
 
-    /// Membership grades of input `k`, scaled so that the largest is 1 (the
-    /// common factor cancels in the normalisation). A NaN input gives NaN.
+    /// Membership grades of input `k`, normalised to sum 1 (computed
+    /// relative to the largest, which is 1 before the normalisation, so the
+    /// sum is >= 1 for finite z). A NaN input gives NaN.
+    #[inline(always)]
     fn memberships(&self, k: usize, z: f64) -> [f64; NS] {
         let z = z.clamp(self.z_range[k].0, self.z_range[k].1);
-        if let Some(g) = &self.grid[k] {
-            return g.memberships(z);
+        let mut mu = if let Some(g) = &self.grid[k] {
+            g.memberships(z)
+        } else {
+            let mut log_mu = [0.0; NS];
+            let mut best = f64::NEG_INFINITY;
+            for (j, l) in log_mu.iter_mut().enumerate() {
+                let d = z - self.sets.centres[k][j];
+                *l = -0.5 * d * d * self.inv_var[k][j];
+                best = best.max(*l);
+            }
+            log_mu.map(|l| (l - best).exp())
+        };
+        let inv = 1.0 / mu.iter().sum::<f64>();
+        for m in mu.iter_mut() {
+            *m *= inv;
         }
-        let mut log_mu = [0.0; NS];
-        let mut best = f64::NEG_INFINITY;
-        for (j, l) in log_mu.iter_mut().enumerate() {
-            let d = z - self.sets.centres[k][j];
-            *l = -0.5 * d * d * self.inv_var[k][j];
-            best = best.max(*l);
-        }
-        let mut mu = [0.0; NS];
-        for j in 0..NS {
-            mu[j] = (log_mu[j] - best).exp();
+        mu
+    }
+
+    /// The basis in factored form: row k holds input k's memberships
+    /// normalised to sum 1, and `xi_r = prod_k factors[k][r_k]`. The rule
+    /// grid's normaliser factorises, `sum_r prod_k mu_{k, r_k} = prod_k
+    /// sum_j mu_{k, j}`, so normalising each input is normalising xi
+    /// (NS NI multiplications instead of NR, no sum over the rules).
+    /// Controllers keep these `NS NI` numbers instead of the `NR` of xi.
+    #[inline(always)]
+    pub fn factors(&self, z: &[f64; NI]) -> [[f64; NS]; NI] {
+        let mut mu = [[0.0; NS]; NI];
+        for (k, m) in mu.iter_mut().enumerate() {
+            *m = self.memberships(k, z[k]);
         }
         mu
     }
@@ -246,36 +291,45 @@ impl<const NI: usize, const NS: usize, const NR: usize> FuzzyApproximator<NI, NS
     /// rules. Rule r uses set `(r / NS^k) % NS` of input k. Its entries are
     /// in [0, 1] and sum to 1 for finite z.
     pub fn basis(&self, z: &[f64; NI]) -> SVector<f64, NR> {
-        let mut mu = [[0.0; NS]; NI];
-        for k in 0..NI {
-            mu[k] = self.memberships(k, z[k]);
-        }
-        // The grid of products as an outer product built input by input:
-        // after input k the first NS^(k+1) entries hold the products of
-        // inputs 0..=k, entry `r_0 + NS r_1 + ...`. Going down in j, entry
-        // `r` (j = 0) is overwritten last, after its products are taken.
-        let mut w = [0.0; NR];
-        w[0] = 1.0;
-        let mut len = 1;
-        for mu_k in mu.iter() {
-            for j in (0..NS).rev() {
-                for r in 0..len {
-                    w[j * len + r] = w[r] * mu_k[j];
-                }
-            }
-            len *= NS;
-        }
-        // sum >= 1 for finite z: the rule made of each input's best set
-        // fires with strength 1.
-        let sum: f64 = w.iter().sum();
-        let inv = 1.0 / sum;
-        SVector::<f64, NR>::from_fn(|r, _| w[r] * inv)
+        SVector::<f64, NR>::from(outer_product::<NI, NS, NR>(&self.factors(z)))
     }
 
     /// `f(z) = theta . xi(z)`.
     pub fn evaluate(&self, theta: &SVector<f64, NR>, z: &[f64; NI]) -> f64 {
         theta.dot(&self.basis(z))
     }
+}
+
+/// The rule grid from the factors: entry `r_0 + NS r_1 + ...` is
+/// `prod_k factors[k][r_k]`, built input by input: after input k the first
+/// NS^(k+1) entries hold the products of inputs 0..=k. Going down in j,
+/// entry `r` (j = 0) is overwritten last, after its products are taken.
+#[inline(always)]
+pub fn outer_product<const NI: usize, const NS: usize, const NR: usize>(
+    factors: &[[f64; NS]; NI],
+) -> [f64; NR] {
+    let mut w = [0.0; NR];
+    if NI == 2 && NR == NS * NS {
+        // The controllers' case, with constant trip counts (unrolled and
+        // vectorised; the same products as the general loop, bit for bit).
+        for (row, m1) in w.chunks_exact_mut(NS).zip(factors[1].iter()) {
+            for (x, m0) in row.iter_mut().zip(factors[0].iter()) {
+                *x = m0 * m1;
+            }
+        }
+        return w;
+    }
+    w[0] = 1.0;
+    let mut len = 1;
+    for mu_k in factors.iter() {
+        for j in (0..NS).rev() {
+            for r in 0..len {
+                w[j * len + r] = w[r] * mu_k[j];
+            }
+        }
+        len *= NS;
+    }
+    w
 }
 
 #[cfg(test)]

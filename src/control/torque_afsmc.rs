@@ -17,12 +17,14 @@
 //! to `tau_max[i]`, and while it is, the integral of e and theta are frozen
 //! when `anti_windup` is on (as in the voltage law). It measures q and qd.
 
-use super::fuzzy::{FuzzyApproximator, FuzzySets};
+use super::afsmc::clamp;
+use super::fuzzy::{outer_product, FuzzyApproximator, FuzzySets};
 use super::trajectory::{RefSample, ReferenceKind, ReferenceParams};
 use super::{check_finite, check_step, ControlError};
 use crate::physics::params::{each, non_negative, positive};
 use crate::physics::{Elbow, Geometry, ParamError};
-use nalgebra::{SMatrix, SVector, Vector3};
+use nalgebra::{SMatrix, Vector3};
+use std::f64::consts::{PI, TAU};
 
 /// Fuzzy sets per input (e_i, edot_i) of each joint's approximator.
 pub const FUZZY_SETS: usize = 5;
@@ -166,10 +168,14 @@ pub struct TorqueAfsmc {
     state: TorqueAfsmcSnapshot,
 }
 
-struct Evaluated {
-    out: TorqueAfsmcOutputs,
+/// What one evaluation hands to the adaptation law besides the outputs:
+/// the joint error and, per joint, the fuzzy basis in factored form
+/// ([`FuzzyApproximator::factors`]: 10 numbers instead of the 25 of xi; the
+/// full matrix was a 600-byte copy per update).
+#[derive(Default)]
+struct Scratch {
     e: Vector3<f64>,
-    xi: Theta,
+    factors: [[[f64; FUZZY_SETS]; 2]; 3],
 }
 
 impl TorqueAfsmc {
@@ -217,7 +223,7 @@ impl TorqueAfsmc {
         if !t.is_finite() {
             return Err(ControlError::BadTime { t, h: f64::NAN });
         }
-        self.evaluate(t, inputs).map(|ev| ev.out)
+        self.evaluate(t, inputs, &mut Scratch::default())
     }
 
     pub fn step(
@@ -227,24 +233,37 @@ impl TorqueAfsmc {
         inputs: &TorqueAfsmcInputs,
     ) -> Result<TorqueAfsmcOutputs, ControlError> {
         check_step(t, h)?;
-        let ev = self.evaluate(t, inputs)?;
-        if ev.out.saturated && self.params.anti_windup {
-            return Ok(ev.out);
+        let mut scratch = Scratch::default();
+        let out = self.evaluate(t, inputs, &mut scratch)?;
+        if out.saturated && self.params.anti_windup {
+            return Ok(out);
         }
         let p = &self.params;
         let st = &mut self.state;
-        st.int_e += ev.e * h;
-        for i in 0..3 {
-            let mut col = st.theta.column_mut(i);
-            for r in 0..FUZZY_RULES {
-                let d = -p.gamma_theta[i] * ev.out.s[i] * ev.xi[(r, i)] - p.sigma * col[r];
-                col[r] = (col[r] + h * d).clamp(-p.theta_max, p.theta_max);
+        st.int_e += scratch.e * h;
+        // theta + h (-gamma_theta s xi - sigma theta), regrouped as
+        // `theta (1 - h sigma) + (-h gamma_theta s) xi` (the test
+        // `adaptation_update_matches_the_law_as_written`).
+        let decay = 1.0 - h * p.sigma;
+        let theta_max = p.theta_max;
+        let columns = st.theta.as_mut_slice().chunks_exact_mut(FUZZY_RULES);
+        for (i, col) in columns.enumerate() {
+            let gain = -h * p.gamma_theta[i] * out.s[i];
+            let xi: [f64; FUZZY_RULES] = outer_product(&scratch.factors[i]);
+            for (th, x) in col.iter_mut().zip(xi.iter()) {
+                *th = clamp(*th * decay + gain * x, -theta_max, theta_max);
             }
         }
-        Ok(ev.out)
+        Ok(out)
     }
 
-    fn evaluate(&self, t: f64, inputs: &TorqueAfsmcInputs) -> Result<Evaluated, ControlError> {
+    #[inline(always)]
+    fn evaluate(
+        &self,
+        t: f64,
+        inputs: &TorqueAfsmcInputs,
+        scratch: &mut Scratch,
+    ) -> Result<TorqueAfsmcOutputs, ControlError> {
         check_finite("q", &inputs.q)?;
         check_finite("qd", &inputs.qd)?;
         let p = &self.params;
@@ -262,30 +281,40 @@ impl TorqueAfsmc {
             },
         );
         let g = &self.geometry;
-        let q_d = g
-            .inverse(&r.x, p.elbow)
+        // The inverse kinematics also gives the sines and cosines of q_d,
+        // so the Jacobian solve at q_d needs no libm call (and no inverse).
+        let (q_d, trig) = g
+            .inverse_with_trig(&r.x, p.elbow)
             .map_err(ControlError::Unreachable)?;
-        let j_inv = g.jacobian_inverse(&q_d).map_err(ControlError::Singular)?;
         // qdd_d = J^-1 (Xd_ddot - Jdot qd_d) enters only fhat's target
         // (D qdd_r + ...), which the fuzzy system learns; the law itself
         // needs e and edot, so qdd_d is not computed.
-        let qd_d = j_inv * r.v;
+        let qd_d = g
+            .solve_jacobian_trig(&trig, &r.v)
+            .map_err(ControlError::Singular)?;
         let mut e = inputs.q - q_d;
         // q1 is an angle: take the error on the circle so that an IK branch
-        // at +pi and a measured -pi agree.
-        e[0] = (e[0] + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI)
-            - std::f64::consts::PI;
+        // at +pi and a measured -pi agree. `rem_euclid` is an fmod call; on
+        // [0, 2 pi) it is the identity, so that case skips it (same result).
+        let shifted = e[0] + PI;
+        let wrapped = if (0.0..TAU).contains(&shifted) {
+            shifted
+        } else {
+            shifted.rem_euclid(TAU)
+        };
+        e[0] = wrapped - PI;
         let edot = inputs.qd - qd_d;
         let st = &self.state;
         let l = &p.lambda;
         let s = edot + (l * 2.0).component_mul(&e) + l.component_mul(l).component_mul(&st.int_e);
-        let mut xi = Theta::zeros();
         let mut fhat = Vector3::zeros();
-        for i in 0..3 {
-            let b: SVector<f64, FUZZY_RULES> = self.fuzzy.basis(&[e[i], edot[i]]);
-            fhat[i] = st.theta.column(i).dot(&b);
-            xi.set_column(i, &b);
+        let columns = st.theta.as_slice().chunks_exact(FUZZY_RULES);
+        for (i, (col, f)) in columns.zip(scratch.factors.iter_mut()).enumerate() {
+            *f = self.fuzzy.factors(&[e[i], edot[i]]);
+            let xi: [f64; FUZZY_RULES] = outer_product(f);
+            fhat[i] = col.iter().zip(xi.iter()).map(|(th, x)| th * x).sum();
         }
+        scratch.e = e;
         let robust = Vector3::from_fn(|i, _| p.w[i] * (s[i] / p.phi[i]).clamp(-1.0, 1.0));
         let tau_raw = fhat - p.k_d.component_mul(&s) - robust;
         if !tau_raw.iter().all(|x| x.is_finite()) {
@@ -293,17 +322,13 @@ impl TorqueAfsmc {
         }
         let saturated = (0..3).any(|i| tau_raw[i].abs() > p.tau_max[i]);
         let tau = Vector3::from_fn(|i, _| tau_raw[i].clamp(-p.tau_max[i], p.tau_max[i]));
-        Ok(Evaluated {
-            out: TorqueAfsmcOutputs {
-                tau,
-                xd: r.x,
-                q_d,
-                s,
-                fhat,
-                saturated,
-            },
-            e,
-            xi,
+        Ok(TorqueAfsmcOutputs {
+            tau,
+            xd: r.x,
+            q_d,
+            s,
+            fhat,
+            saturated,
         })
     }
 }

@@ -68,10 +68,14 @@ impl Default for PathParams {
 }
 
 impl PathParams {
+    #[inline]
     pub fn sample(&self, t: f64) -> RefSample {
         let w = 2.0 * PI / self.period;
         let (s, c) = (w * t).sin_cos();
-        let (s2, c2) = (2.0 * w * t).sin_cos();
+        // sin/cos of 2wt by the double-angle identities instead of a second
+        // sin_cos (absolute difference a few 1e-16: the test
+        // `double_angle_matches_a_second_sin_cos`).
+        let (s2, c2) = double_angle(s, c);
         let a = &self.amplitude;
         RefSample {
             x: self.centre + Vector3::new(a[0] * c, a[1] * s, a[2] * s2),
@@ -89,6 +93,14 @@ impl PathParams {
         crate::physics::params::each("path_amplitude", &self.amplitude, finite)?;
         positive("path_period", self.period)
     }
+}
+
+/// `(sin 2x, cos 2x)` from `(sin x, cos x)`. `(c - s)(c + s)` rather than
+/// `1 - 2 s^2`: its absolute error stays at rounding level for every x
+/// (both factors are exact or nearly so where they are small).
+#[inline]
+fn double_angle(s: f64, c: f64) -> (f64, f64) {
+    (2.0 * s * c, (c - s) * (c + s))
 }
 
 /// A straight move from `start` to `end` with the quintic timing
@@ -170,6 +182,7 @@ impl Default for ReferenceParams {
 
 impl ReferenceParams {
     /// The reference at t; `external` is used when the kind is External.
+    #[inline]
     pub fn sample(&self, t: f64, external: &RefSample) -> RefSample {
         match self.kind {
             ReferenceKind::Path => self.path.sample(t),
@@ -213,6 +226,30 @@ mod tests {
         check_derivatives(|t| p.sample(t), &[0.0, 0.7, 2.5, 6.1, 9.99]);
         assert!((p.sample(0.0).x - Vector3::new(0.7, 0.0, 0.3)).amax() < 1e-15);
         assert!((p.sample(10.0).x - p.sample(0.0).x).amax() < 1e-12);
+    }
+
+    #[test]
+    fn double_angle_matches_a_second_sin_cos() {
+        let mut worst: f64 = 0.0;
+        for k in 0..200_000 {
+            // Over many periods of the default path and a few far ones.
+            let x = k as f64 * 1.234_567e-3 - 20.0 + if k % 7 == 0 { 1e4 } else { 0.0 };
+            let (s, c) = x.sin_cos();
+            let (s2, c2) = double_angle(s, c);
+            let (s2d, c2d) = (2.0 * x).sin_cos();
+            worst = worst.max((s2 - s2d).abs()).max((c2 - c2d).abs());
+        }
+        assert!(worst <= 6e-16, "{worst:e}");
+        // And the path itself against the formula with the second sin_cos.
+        let p = PathParams::default();
+        for k in 0..10_000 {
+            let t = k as f64 * 1.37e-3;
+            let w = 2.0 * PI / p.period;
+            let (s2, c2) = (2.0 * w * t).sin_cos();
+            let r = p.sample(t);
+            assert!((r.x[2] - (p.centre[2] + p.amplitude[2] * s2)).abs() <= 1e-16);
+            assert!((r.v[2] - 2.0 * p.amplitude[2] * w * c2).abs() <= 1e-16);
+        }
     }
 
     #[test]

@@ -162,14 +162,30 @@ impl Geometry {
         q: &Vector3<f64>,
         w: &Vector3<f64>,
     ) -> Result<Vector3<f64>, KinematicsError> {
-        // The same checks as `check_regular`, on trigonometry shared with
-        // the solve (a controller calls this every update).
         if !q.iter().all(|x| x.is_finite()) {
             return Err(KinematicsError::NotFinite);
         }
-        let (s1, c1) = q[0].sin_cos();
-        let (s2, c2) = q[1].sin_cos();
-        let (s3, c3) = q[2].sin_cos();
+        self.solve_jacobian_trig(&JointTrig::of(q), w)
+    }
+
+    /// [`Geometry::solve_jacobian`] from the joint angles' sines and
+    /// cosines, for a caller that has them without libm calls (the inverse
+    /// kinematics, [`Geometry::inverse_with_trig`]). The same checks as
+    /// `check_regular`, on the same trigonometry.
+    #[inline]
+    pub fn solve_jacobian_trig(
+        &self,
+        t: &JointTrig,
+        w: &Vector3<f64>,
+    ) -> Result<Vector3<f64>, KinematicsError> {
+        let JointTrig {
+            s1,
+            c1,
+            s2,
+            c2,
+            s3,
+            c3,
+        } = *t;
         if s3.abs() < SINGULAR_TOL {
             return Err(KinematicsError::Singular {
                 what: "elbow stretched or folded, sin(q3) = 0",
@@ -237,6 +253,22 @@ impl Geometry {
     /// Inverse kinematics on the branch facing the target (`q1 =
     /// atan2(y, x)`, `rho > 0`) with the chosen elbow.
     pub fn inverse(&self, x: &Vector3<f64>, elbow: Elbow) -> Result<Vector3<f64>, KinematicsError> {
+        self.inverse_with_trig(x, elbow).map(|(q, _)| q)
+    }
+
+    /// [`Geometry::inverse`], and the sines and cosines of the angles it
+    /// returns, from the same intermediate values instead of six libm
+    /// calls: `(c1, s1) = (x, y) / rho`; `q3` has `(cos3, s3)`; `q2 = phi -
+    /// psi` with `phi = atan2(h, rho)`, `psi = atan2(a3 s3, a2 + a3 cos3)`,
+    /// so `cos q2 = (rho A + h B) / (r_phi r_psi)`, `sin q2 = (h A - rho
+    /// B) / (r_phi r_psi)` (`A = a2 + a3 cos3`, `B = a3 s3`, `r` the hypot of
+    /// each pair). The test `inverse_trig_matches_sin_cos_of_the_angles`
+    /// compares them with libm's.
+    pub fn inverse_with_trig(
+        &self,
+        x: &Vector3<f64>,
+        elbow: Elbow,
+    ) -> Result<(Vector3<f64>, JointTrig), KinematicsError> {
         if !x.iter().all(|v| v.is_finite()) {
             return Err(KinematicsError::NotFinite);
         }
@@ -270,9 +302,49 @@ impl Geometry {
             Elbow::Down => sin3_abs,
         };
         let q3 = s3.atan2(cos3);
-        let q2 = h.atan2(rho) - (a3 * s3).atan2(a2 + a3 * cos3);
+        let (big_a, big_b) = (a2 + a3 * cos3, a3 * s3);
+        let q2 = h.atan2(rho) - big_b.atan2(big_a);
         let q1 = x[1].atan2(x[0]);
-        Ok(Vector3::new(q1, q2, q3))
+        // (cos3, s3) has unit norm to rounding (s3 from it); the pairs of
+        // phi and psi are normalised by their lengths.
+        let inv_r = 1.0 / (dist2 * (big_a * big_a + big_b * big_b)).sqrt();
+        let trig = JointTrig {
+            s1: x[1] / rho,
+            c1: x[0] / rho,
+            s2: (h * big_a - rho * big_b) * inv_r,
+            c2: (rho * big_a + h * big_b) * inv_r,
+            s3,
+            c3: cos3,
+        };
+        Ok((Vector3::new(q1, q2, q3), trig))
+    }
+}
+
+/// Sines and cosines of the three joint angles.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JointTrig {
+    pub s1: f64,
+    pub c1: f64,
+    pub s2: f64,
+    pub c2: f64,
+    pub s3: f64,
+    pub c3: f64,
+}
+
+impl JointTrig {
+    #[inline]
+    pub fn of(q: &Vector3<f64>) -> Self {
+        let (s1, c1) = q[0].sin_cos();
+        let (s2, c2) = q[1].sin_cos();
+        let (s3, c3) = q[2].sin_cos();
+        JointTrig {
+            s1,
+            c1,
+            s2,
+            c2,
+            s3,
+            c3,
+        }
     }
 }
 
@@ -315,6 +387,55 @@ mod tests {
             checked += 1;
         }
         assert!(checked > 400, "{checked}");
+    }
+
+    #[test]
+    fn inverse_trig_matches_sin_cos_of_the_angles() {
+        let g = Geometry {
+            d1: 0.5,
+            a2: 0.45,
+            a3: 0.6,
+        };
+        let mut seed = 7u64;
+        let mut checked = 0;
+        let mut worst: f64 = 0.0;
+        for n in 0..20_000 {
+            let x = Vector3::new(
+                (lcg(&mut seed) - 0.5) * 2.2,
+                (lcg(&mut seed) - 0.5) * 2.2,
+                0.5 + (lcg(&mut seed) - 0.5) * 2.2,
+            );
+            let elbow = if n % 2 == 0 { Elbow::Up } else { Elbow::Down };
+            let Ok((q, t)) = g.inverse_with_trig(&x, elbow) else {
+                assert!(g.inverse(&x, elbow).is_err());
+                continue;
+            };
+            assert_eq!(g.inverse(&x, elbow).unwrap(), q);
+            let d = JointTrig::of(&q);
+            for (a, b) in [
+                (t.s1, d.s1),
+                (t.c1, d.c1),
+                (t.s2, d.s2),
+                (t.c2, d.c2),
+                (t.s3, d.s3),
+                (t.c3, d.c3),
+            ] {
+                worst = worst.max((a - b).abs());
+            }
+            // And the solve from them against the one from q.
+            let w = Vector3::new(0.3, -0.2, 0.1);
+            if let (Ok(v1), Ok(v2)) = (g.solve_jacobian_trig(&t, &w), g.solve_jacobian(&q, &w)) {
+                let scale = v2.amax().max(1.0);
+                let cond = 1.0 / (d.s3.abs() * (g.a2 * d.c2 + g.a3 * (q[1] + q[2]).cos()).abs());
+                assert!(
+                    (v1 - v2).amax() <= 1e-13 * scale * cond.max(1.0),
+                    "x {x}: {v1} vs {v2}"
+                );
+            }
+            checked += 1;
+        }
+        assert!(checked > 5_000, "{checked}");
+        assert!(worst <= 1e-14, "{worst:e}");
     }
 
     const G: Geometry = Geometry {

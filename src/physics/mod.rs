@@ -11,6 +11,6 @@ pub mod plant;
 
 pub use actuator::{tanh_via_exp, DisturbanceProfile};
 pub use integrator::{IntegrationError, IntegratorSettings, Method, StepStats};
-pub use kinematics::{Elbow, Geometry, KinematicsError};
+pub use kinematics::{Elbow, Geometry, JointTrig, KinematicsError};
 pub use params::{ArmParams, FrictionModel, FrictionParams, LinkParams, MotorParams, ParamError};
 pub use plant::{Actuation, JointState, Plant, PlantConfig, PlantInputs, PlantSnapshot};
