@@ -32,7 +32,7 @@
 //! The inputs are the measured X, q, I (no velocity sensor); X is used for
 //! the error, q only for the Jacobian.
 
-use super::fuzzy::{outer_product, FuzzyApproximator, FuzzySets};
+use super::fuzzy::{dot_factored, update_factored, FuzzyApproximator, FuzzySets};
 use super::trajectory::{RefSample, ReferenceParams};
 use super::{check_finite, check_step, ControlError};
 use crate::physics::params::{each, finite, non_negative, positive};
@@ -420,10 +420,7 @@ impl Afsmc {
                 continue;
             }
             let gain = h * sign * p.gamma1 * s;
-            let xi: [f64; FUZZY_RULES] = outer_product(&scratch.factors[i]);
-            for (th, x) in col.iter_mut().zip(xi.iter()) {
-                *th = clamp(*th * decay + gain * x, -theta_max, theta_max);
-            }
+            update_factored(col, &scratch.factors[i], decay, gain, theta_max);
             // The switching term's tanh(gamma S), computed once in evaluate.
             let drive = match p.p_law {
                 BoundLaw::Abs => s.abs(),
@@ -465,8 +462,7 @@ impl Afsmc {
         let columns = st.theta.as_slice().chunks_exact(FUZZY_RULES);
         for (i, (col, f)) in columns.zip(scratch.factors.iter_mut()).enumerate() {
             *f = self.fuzzy.factors(&[e[i], s[i]]);
-            let xi: [f64; FUZZY_RULES] = outer_product(f);
-            fhat[i] = col.iter().zip(xi.iter()).map(|(th, x)| th * x).sum();
+            fhat[i] = dot_factored(col, f);
         }
         let tanh_gs = s.map(|v| tanh_via_exp(p.gamma * v));
         scratch.tanh_gs = tanh_gs;
@@ -513,20 +509,6 @@ impl Afsmc {
 struct Scratch {
     factors: [[[f64; FUZZY_SETS]; 2]; 3],
     tanh_gs: Vector3<f64>,
-}
-
-/// `x.clamp(lo, hi)` for `lo <= hi` (validated parameters), without
-/// `clamp`'s assertion, which kept the 25-consequent loop from being
-/// vectorised. NaN stays NaN, as with `clamp`.
-#[inline(always)]
-pub(crate) fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
-    if x < lo {
-        lo
-    } else if x > hi {
-        hi
-    } else {
-        x
-    }
 }
 
 #[cfg(test)]

@@ -332,6 +332,50 @@ pub fn outer_product<const NI: usize, const NS: usize, const NR: usize>(
     w
 }
 
+/// `theta . xi` for a two-input system from the factors, without forming
+/// xi: `sum_a f0[a] (sum_b theta[a + NS b] f1[b])`. The inner sums run in
+/// NS independent lanes (the loop vectorises; a plain dot product is one
+/// chain of dependent additions). A reassociation of the direct sum:
+/// `factored_dot_and_update_match_the_direct_formulas`.
+#[inline(always)]
+pub fn dot_factored<const NS: usize>(theta: &[f64], f: &[[f64; NS]; 2]) -> f64 {
+    let mut lanes = [0.0; NS];
+    for (row, m1) in theta.chunks_exact(NS).zip(f[1].iter()) {
+        for (l, th) in lanes.iter_mut().zip(row.iter()) {
+            *l += th * m1;
+        }
+    }
+    lanes.iter().zip(f[0].iter()).map(|(l, m0)| l * m0).sum()
+}
+
+/// The adaptation step shared by both controllers, for a two-input
+/// system: `theta_r <- clamp(theta_r decay + gain xi_r, -bound, bound)`
+/// with `xi_{a + NS b} = f0[a] f1[b]`, computed as `(gain f1[b]) f0[a]`.
+/// `bound >= 0`; NaN stays NaN, as with `f64::clamp`.
+#[inline(always)]
+pub fn update_factored<const NS: usize>(
+    theta: &mut [f64],
+    f: &[[f64; NS]; 2],
+    decay: f64,
+    gain: f64,
+    bound: f64,
+) {
+    for (row, m1) in theta.chunks_exact_mut(NS).zip(f[1].iter()) {
+        let g = gain * m1;
+        for (th, m0) in row.iter_mut().zip(f[0].iter()) {
+            let x = *th * decay + g * m0;
+            // `clamp` without its assertion (which kept the loop scalar).
+            *th = if x < -bound {
+                -bound
+            } else if x > bound {
+                bound
+            } else {
+                x
+            };
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

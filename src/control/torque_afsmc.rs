@@ -17,8 +17,7 @@
 //! to `tau_max[i]`, and while it is, the integral of e and theta are frozen
 //! when `anti_windup` is on (as in the voltage law). It measures q and qd.
 
-use super::afsmc::clamp;
-use super::fuzzy::{outer_product, FuzzyApproximator, FuzzySets};
+use super::fuzzy::{dot_factored, update_factored, FuzzyApproximator, FuzzySets};
 use super::trajectory::{RefSample, ReferenceKind, ReferenceParams};
 use super::{check_finite, check_step, ControlError};
 use crate::physics::params::{each, non_negative, positive};
@@ -249,10 +248,7 @@ impl TorqueAfsmc {
         let columns = st.theta.as_mut_slice().chunks_exact_mut(FUZZY_RULES);
         for (i, col) in columns.enumerate() {
             let gain = -h * p.gamma_theta[i] * out.s[i];
-            let xi: [f64; FUZZY_RULES] = outer_product(&scratch.factors[i]);
-            for (th, x) in col.iter_mut().zip(xi.iter()) {
-                *th = clamp(*th * decay + gain * x, -theta_max, theta_max);
-            }
+            update_factored(col, &scratch.factors[i], decay, gain, theta_max);
         }
         Ok(out)
     }
@@ -311,8 +307,7 @@ impl TorqueAfsmc {
         let columns = st.theta.as_slice().chunks_exact(FUZZY_RULES);
         for (i, (col, f)) in columns.zip(scratch.factors.iter_mut()).enumerate() {
             *f = self.fuzzy.factors(&[e[i], edot[i]]);
-            let xi: [f64; FUZZY_RULES] = outer_product(f);
-            fhat[i] = col.iter().zip(xi.iter()).map(|(th, x)| th * x).sum();
+            fhat[i] = dot_factored(col, f);
         }
         scratch.e = e;
         let robust = Vector3::from_fn(|i, _| p.w[i] * (s[i] / p.phi[i]).clamp(-1.0, 1.0));

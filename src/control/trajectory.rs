@@ -2,6 +2,7 @@
 //! (section 5), a quintic point-to-point move, and an external reference
 //! taken from inputs. Each yields position, velocity and acceleration.
 
+use crate::physics::trig::sin_cos;
 use crate::physics::ParamError;
 use nalgebra::Vector3;
 use std::f64::consts::PI;
@@ -71,7 +72,7 @@ impl PathParams {
     #[inline]
     pub fn sample(&self, t: f64) -> RefSample {
         let w = 2.0 * PI / self.period;
-        let (s, c) = (w * t).sin_cos();
+        let (s, c) = sin_cos(w * t);
         // sin/cos of 2wt by the double-angle identities instead of a second
         // sin_cos (absolute difference a few 1e-16: the test
         // `double_angle_matches_a_second_sin_cos`).

@@ -10,6 +10,7 @@
 //! d1 + a2 s2 + a3 s23)`. Singular where `sin q3 = 0` (arm stretched or
 //! folded) or `rho = 0` (wrist on the base axis).
 
+use super::trig::sin_cos;
 use nalgebra::{Matrix3, Vector3};
 use std::fmt;
 
@@ -253,22 +254,64 @@ impl Geometry {
     /// Inverse kinematics on the branch facing the target (`q1 =
     /// atan2(y, x)`, `rho > 0`) with the chosen elbow.
     pub fn inverse(&self, x: &Vector3<f64>, elbow: Elbow) -> Result<Vector3<f64>, KinematicsError> {
-        self.inverse_with_trig(x, elbow).map(|(q, _)| q)
+        let k = self.inverse_core(x, elbow)?;
+        let q3 = k.s3.atan2(k.cos3);
+        let q2 = k.h.atan2(k.rho) - k.big_b.atan2(k.big_a);
+        let q1 = x[1].atan2(x[0]);
+        Ok(Vector3::new(q1, q2, q3))
     }
 
-    /// [`Geometry::inverse`], and the sines and cosines of the angles it
-    /// returns, from the same intermediate values instead of six libm
-    /// calls: `(c1, s1) = (x, y) / rho`; `q3` has `(cos3, s3)`; `q2 = phi -
-    /// psi` with `phi = atan2(h, rho)`, `psi = atan2(a3 s3, a2 + a3 cos3)`,
-    /// so `cos q2 = (rho A + h B) / (r_phi r_psi)`, `sin q2 = (h A - rho
-    /// B) / (r_phi r_psi)` (`A = a2 + a3 cos3`, `B = a3 s3`, `r` the hypot of
-    /// each pair). The test `inverse_trig_matches_sin_cos_of_the_angles`
-    /// compares them with libm's.
+    /// [`Geometry::inverse`], and the sines and cosines of the angles, from
+    /// the same intermediate values instead of six libm calls: `(c1, s1) =
+    /// (x, y) / rho`; `q3` has `(cos3, s3)`; `q2 = phi - psi` with `phi =
+    /// atan2(h, rho)`, `psi = atan2(B, A)` (`A = a2 + a3 cos3`, `B = a3 s3`),
+    /// so `cos q2 = (rho A + h B) / (r_phi r_psi)` and `sin q2 = (h A - rho
+    /// B) / (r_phi r_psi)`, `r` the length of each pair.
+    ///
+    /// Where `cos q2 > 0`, q2 is taken as one `atan2(sin q2, cos q2)`
+    /// instead of the difference of two: `phi` is in (-pi/2, pi/2) and the
+    /// result in (-pi/2, pi/2), so both are the same angle, not one 2 pi
+    /// apart. It can therefore differ from [`Geometry::inverse`]'s q2 in the
+    /// last bits (which is why `inverse` itself, whose q0 default is
+    /// written into the plant's modelDescription, keeps its formula). The
+    /// test `inverse_trig_matches_sin_cos_of_the_angles` bounds both.
     pub fn inverse_with_trig(
         &self,
         x: &Vector3<f64>,
         elbow: Elbow,
     ) -> Result<(Vector3<f64>, JointTrig), KinematicsError> {
+        let k = self.inverse_core(x, elbow)?;
+        let (rho, h) = (k.rho, k.h);
+        let (big_a, big_b) = (k.big_a, k.big_b);
+        let q3 = k.s3.atan2(k.cos3);
+        let num_s2 = h * big_a - rho * big_b;
+        let num_c2 = rho * big_a + h * big_b;
+        let q2 = if num_c2 > 0.0 {
+            num_s2.atan2(num_c2)
+        } else {
+            h.atan2(rho) - big_b.atan2(big_a)
+        };
+        let q1 = x[1].atan2(x[0]);
+        // (cos3, s3) has unit norm to rounding (s3 is computed from cos3);
+        // the pairs of phi and psi are normalised by their lengths.
+        let inv_r = 1.0 / (k.dist2 * (big_a * big_a + big_b * big_b)).sqrt();
+        let inv_rho = 1.0 / rho;
+        let trig = JointTrig {
+            s1: x[1] * inv_rho,
+            c1: x[0] * inv_rho,
+            s2: num_s2 * inv_r,
+            c2: num_c2 * inv_r,
+            s3: k.s3,
+            c3: k.cos3,
+        };
+        Ok((Vector3::new(q1, q2, q3), trig))
+    }
+
+    /// The part of the inverse kinematics both variants share: checks,
+    /// `rho`, `h`, `cos q3`, `sin q3` on the chosen branch, and the pair
+    /// `(A, B)` whose angle is subtracted from `atan2(h, rho)` for q2.
+    #[inline(always)]
+    fn inverse_core(&self, x: &Vector3<f64>, elbow: Elbow) -> Result<IkCore, KinematicsError> {
         if !x.iter().all(|v| v.is_finite()) {
             return Err(KinematicsError::NotFinite);
         }
@@ -301,23 +344,26 @@ impl Geometry {
             Elbow::Up => -sin3_abs,
             Elbow::Down => sin3_abs,
         };
-        let q3 = s3.atan2(cos3);
-        let (big_a, big_b) = (a2 + a3 * cos3, a3 * s3);
-        let q2 = h.atan2(rho) - big_b.atan2(big_a);
-        let q1 = x[1].atan2(x[0]);
-        // (cos3, s3) has unit norm to rounding (s3 from it); the pairs of
-        // phi and psi are normalised by their lengths.
-        let inv_r = 1.0 / (dist2 * (big_a * big_a + big_b * big_b)).sqrt();
-        let trig = JointTrig {
-            s1: x[1] / rho,
-            c1: x[0] / rho,
-            s2: (h * big_a - rho * big_b) * inv_r,
-            c2: (rho * big_a + h * big_b) * inv_r,
+        Ok(IkCore {
+            rho,
+            h,
+            dist2,
+            cos3,
             s3,
-            c3: cos3,
-        };
-        Ok((Vector3::new(q1, q2, q3), trig))
+            big_a: a2 + a3 * cos3,
+            big_b: a3 * s3,
+        })
     }
+}
+
+struct IkCore {
+    rho: f64,
+    h: f64,
+    dist2: f64,
+    cos3: f64,
+    s3: f64,
+    big_a: f64,
+    big_b: f64,
 }
 
 /// Sines and cosines of the three joint angles.
@@ -332,11 +378,14 @@ pub struct JointTrig {
 }
 
 impl JointTrig {
+    /// From the angles, through [`super::trig::sin_cos`] (one reduction
+    /// for both values instead of two libm calls; absolute difference from
+    /// libm at most a few 1e-16).
     #[inline]
     pub fn of(q: &Vector3<f64>) -> Self {
-        let (s1, c1) = q[0].sin_cos();
-        let (s2, c2) = q[1].sin_cos();
-        let (s3, c3) = q[2].sin_cos();
+        let (s1, c1) = sin_cos(q[0]);
+        let (s2, c2) = sin_cos(q[1]);
+        let (s3, c3) = sin_cos(q[2]);
         JointTrig {
             s1,
             c1,
@@ -399,6 +448,7 @@ mod tests {
         let mut seed = 7u64;
         let mut checked = 0;
         let mut worst: f64 = 0.0;
+        let mut worst_q2: f64 = 0.0;
         for n in 0..20_000 {
             let x = Vector3::new(
                 (lcg(&mut seed) - 0.5) * 2.2,
@@ -410,7 +460,10 @@ mod tests {
                 assert!(g.inverse(&x, elbow).is_err());
                 continue;
             };
-            assert_eq!(g.inverse(&x, elbow).unwrap(), q);
+            // q1, q3 bit for bit; q2 to rounding (one atan2 instead of two).
+            let q_plain = g.inverse(&x, elbow).unwrap();
+            assert_eq!((q_plain[0], q_plain[2]), (q[0], q[2]));
+            worst_q2 = worst_q2.max((q_plain[1] - q[1]).abs());
             let d = JointTrig::of(&q);
             for (a, b) in [
                 (t.s1, d.s1),
@@ -436,6 +489,7 @@ mod tests {
         }
         assert!(checked > 5_000, "{checked}");
         assert!(worst <= 1e-14, "{worst:e}");
+        assert!(worst_q2 <= 2e-15, "{worst_q2:e}");
     }
 
     const G: Geometry = Geometry {

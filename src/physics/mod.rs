@@ -8,6 +8,7 @@ pub mod integrator;
 pub mod kinematics;
 pub mod params;
 pub mod plant;
+pub mod trig;
 
 pub use actuator::{tanh_via_exp, DisturbanceProfile};
 pub use integrator::{IntegrationError, IntegratorSettings, Method, StepStats};
