@@ -749,6 +749,98 @@ mod tests {
         );
     }
 
+    /// The update regroups the law's arithmetic and works on the fuzzy
+    /// basis in factored form; here it is checked against the law as
+    /// written, with the Gaussians evaluated directly, on random states.
+    #[test]
+    fn adaptation_update_matches_the_law_as_written() {
+        let mut seed = 0.6180339887f64;
+        let mut next = || {
+            seed = (seed * 877.0 + 0.2113).fract();
+            seed - 0.5
+        };
+        let mut checked = 0;
+        for (n, adaptation) in [
+            AdaptationBounding::SigmaModification,
+            AdaptationBounding::Projection,
+            AdaptationBounding::SigmaModification,
+        ]
+        .into_iter()
+        .cycle()
+        .take(300)
+        .enumerate()
+        {
+            let p = AfsmcParams {
+                adaptation,
+                variant: if n % 4 == 1 {
+                    Variant::ModelFree
+                } else {
+                    Variant::NominalFeedForward
+                },
+                p_law: if n % 3 == 2 {
+                    BoundLaw::Abs
+                } else {
+                    BoundLaw::STanh
+                },
+                ..Default::default()
+            };
+            let mut c = Afsmc::new(p).unwrap();
+            let snap = AfsmcSnapshot {
+                int_e: Vector3::from_fn(|_, _| next() * 2e-4),
+                theta: Theta::from_fn(|_, _| next() * 2.0),
+                p: Vector3::from_fn(|_, _| (next() + 0.5) * 0.2),
+            };
+            c.restore(&snap);
+            let mut inp = inputs_at(q0());
+            // Inside the fuzzy grid (span 0.01 m on e) and beyond it.
+            let spread = [0.004, 0.012, 0.03][n % 3];
+            inp.x += Vector3::from_fn(|_, _| next() * spread);
+            let (t, h) = (0.37 + n as f64 * 1e-3, 1e-3);
+            let out = c.step(t, h, &inp).unwrap();
+            if out.saturated {
+                continue;
+            }
+            checked += 1;
+            let sets = p.fuzzy_sets();
+            let leak = if adaptation == AdaptationBounding::SigmaModification {
+                p.sigma
+            } else {
+                0.0
+            };
+            let sign = if p.variant == Variant::ModelFree {
+                -1.0
+            } else {
+                1.0
+            };
+            let st = c.snapshot();
+            for i in 0..3 {
+                let z = [out.e[i], out.s[i]];
+                let mu = |k: usize, j: usize| {
+                    let d = (z[k] - sets.centres[k][j]) / sets.widths[k][j];
+                    (-0.5 * d * d).exp()
+                };
+                let w: Vec<f64> = (0..25).map(|r| mu(0, r % 5) * mu(1, r / 5)).collect();
+                let total: f64 = w.iter().sum();
+                let fhat: f64 = (0..25).map(|r| snap.theta[(r, i)] * w[r] / total).sum();
+                assert!((out.fhat[i] - fhat).abs() <= 1e-13, "fhat {i}");
+                for r in 0..25 {
+                    let th = snap.theta[(r, i)];
+                    let d = sign * p.gamma1 * out.s[i] * w[r] / total - leak * th;
+                    let want = (th + h * d).clamp(-p.theta_max, p.theta_max);
+                    assert!((st.theta[(r, i)] - want).abs() <= 1e-13, "theta {r} {i}");
+                }
+                let drive = match p.p_law {
+                    BoundLaw::Abs => out.s[i].abs(),
+                    BoundLaw::STanh => out.s[i] * (p.gamma * out.s[i]).tanh(),
+                };
+                let dp = p.gamma2 * drive - leak * (snap.p[i] - p.p0[i]);
+                let want = (snap.p[i] + h * dp).clamp(0.0, p.p_max[i]);
+                assert!((st.p[i] - want).abs() <= 1e-15, "P {i}");
+            }
+        }
+        assert!(checked > 150, "{checked}");
+    }
+
     #[test]
     fn mode_codes_round_trip() {
         for v in [Variant::NominalFeedForward, Variant::ModelFree] {

@@ -486,6 +486,36 @@ mod tests {
     }
 
     #[test]
+    fn factored_dot_and_update_match_the_direct_formulas() {
+        let f = F2::new(FuzzySets::uniform([0.01, 0.02])).unwrap();
+        let mut x = 0.137f64;
+        let mut next = || {
+            x = (x * 733.0 + 0.519).fract();
+            x - 0.5
+        };
+        for _ in 0..2000 {
+            let z = [next() * 0.05, next() * 0.1];
+            let theta: [f64; 25] = std::array::from_fn(|_| next() * 20.0);
+            let fac = f.factors(&z);
+            let xi = f.basis(&z);
+            // The basis is the outer product of the factors, bit for bit.
+            let outer: [f64; 25] = outer_product(&fac);
+            assert_eq!(xi.as_slice(), &outer[..]);
+            let direct: f64 = theta.iter().zip(xi.iter()).map(|(t, b)| t * b).sum();
+            let scale = theta.iter().fold(0.0f64, |m, t| m.max(t.abs()));
+            assert!((dot_factored(&theta, &fac) - direct).abs() <= 1e-14 * scale);
+            let (decay, gain, bound) = (1.0 - 1e-4, next() * 30.0, 9.0);
+            let mut updated = theta;
+            update_factored(&mut updated, &fac, decay, gain, bound);
+            for r in 0..25 {
+                let want =
+                    (theta[r] + (gain * xi[r] - (1.0 - decay) * theta[r])).clamp(-bound, bound);
+                assert!((updated[r] - want).abs() <= 1e-14 * scale, "rule {r}");
+            }
+        }
+    }
+
+    #[test]
     fn nan_input_propagates() {
         let f = F2::new(FuzzySets::uniform([1.0, 1.0])).unwrap();
         assert!(f.basis(&[f64::NAN, 0.0]).iter().any(|v| v.is_nan()));

@@ -381,6 +381,63 @@ mod tests {
         assert_eq!(ra, rc);
     }
 
+    /// The update regroups the law's arithmetic and works on the fuzzy
+    /// basis in factored form; here it is checked against the law as
+    /// written, with the Gaussians evaluated directly, on random states.
+    #[test]
+    fn adaptation_update_matches_the_law_as_written() {
+        let mut seed = 0.414f64;
+        let mut next = || {
+            seed = (seed * 911.0 + 0.377).fract();
+            seed - 0.5
+        };
+        let mut checked = 0;
+        for n in 0..300 {
+            let (mut c, mut inp) = on_reference();
+            let p = *c.params();
+            let snap = TorqueAfsmcSnapshot {
+                int_e: Vector3::from_fn(|_, _| next() * 1e-3),
+                theta: Theta::from_fn(|_, _| next() * 40.0),
+            };
+            c.restore(&snap);
+            inp.q += Vector3::from_fn(|_, _| next() * 0.03);
+            inp.qd += Vector3::from_fn(|_, _| next() * 0.3);
+            // Near t = 0, where the inputs were put on the reference.
+            let (t, h) = (n as f64 * 1e-5, 1e-3);
+            let before = c.output(t, &inp).unwrap();
+            let out = c.step(t, h, &inp).unwrap();
+            assert_eq!(before, out);
+            if out.saturated {
+                continue;
+            }
+            checked += 1;
+            let sets = p.fuzzy_sets();
+            let r = p.reference.path.sample(t);
+            let g = p.geometry();
+            let q_d = g.inverse(&r.x, p.elbow).unwrap();
+            let qd_d = g.jacobian_inverse(&q_d).unwrap() * r.v;
+            let st = c.snapshot();
+            for i in 0..3 {
+                let z = [inp.q[i] - q_d[i], inp.qd[i] - qd_d[i]];
+                let mu = |k: usize, j: usize| {
+                    let d = (z[k] - sets.centres[k][j]) / sets.widths[k][j];
+                    (-0.5 * d * d).exp()
+                };
+                let w: Vec<f64> = (0..25).map(|r| mu(0, r % 5) * mu(1, r / 5)).collect();
+                let total: f64 = w.iter().sum();
+                let fhat: f64 = (0..25).map(|r| snap.theta[(r, i)] * w[r] / total).sum();
+                assert!((out.fhat[i] - fhat).abs() <= 1e-11, "fhat {i}");
+                for r in 0..25 {
+                    let th = snap.theta[(r, i)];
+                    let d = -p.gamma_theta[i] * out.s[i] * w[r] / total - p.sigma * th;
+                    let want = (th + h * d).clamp(-p.theta_max, p.theta_max);
+                    assert!((st.theta[(r, i)] - want).abs() <= 1e-11, "theta {r} {i}");
+                }
+            }
+        }
+        assert!(checked > 150, "{checked}");
+    }
+
     #[test]
     fn errors_are_reported() {
         let (mut c, mut inp) = on_reference();
