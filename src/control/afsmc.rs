@@ -823,9 +823,9 @@ mod tests {
                 let total: f64 = w.iter().sum();
                 let fhat: f64 = (0..25).map(|r| snap.theta[(r, i)] * w[r] / total).sum();
                 assert!((out.fhat[i] - fhat).abs() <= 1e-13, "fhat {i}");
-                for r in 0..25 {
+                for (r, wr) in w.iter().enumerate() {
                     let th = snap.theta[(r, i)];
-                    let d = sign * p.gamma1 * out.s[i] * w[r] / total - leak * th;
+                    let d = sign * p.gamma1 * out.s[i] * wr / total - leak * th;
                     let want = (th + h * d).clamp(-p.theta_max, p.theta_max);
                     assert!((st.theta[(r, i)] - want).abs() <= 1e-13, "theta {r} {i}");
                 }

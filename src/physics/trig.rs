@@ -57,7 +57,9 @@ const C: [f64; 9] = [
 /// baseline's update slower by more than the call costs (callgrind).
 #[inline(never)]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    if !(x.abs() <= FAST_LIMIT) {
+    // Written so that NaN also takes libm.
+    let fast = x.abs() <= FAST_LIMIT;
+    if !fast {
         return x.sin_cos();
     }
     let shifted = x * TWO_OVER_PI + ROUNDER;
