@@ -1,6 +1,7 @@
 //! Friction (paper eq. 37) and the built-in disturbance profiles.
 
 use super::params::{FrictionModel, FrictionParams};
+use super::trig::sin_cos;
 use nalgebra::Vector3;
 
 impl FrictionParams {
@@ -47,8 +48,16 @@ impl FrictionParams {
 /// gain and added to terms of that order, so an absolute error of a few
 /// 1e-16 (unit test) is what matters, and this costs about a third of the
 /// instructions (docs/performance.md). NaN stays NaN.
+///
+/// Beyond |x| = 19 the exp is skipped: there `e < 2^-54`, so `1 - e` and
+/// `1 + e` both round to 1 and the formula gives exactly +-1 anyway (a fast
+/// joint's friction costs no exp).
 #[inline]
 pub fn tanh_via_exp(x: f64) -> f64 {
+    const SATURATED: f64 = 19.0;
+    if x.abs() > SATURATED {
+        return 1.0f64.copysign(x);
+    }
     let e = (-2.0 * x.abs()).exp();
     ((1.0 - e) / (1.0 + e)).copysign(x)
 }
@@ -106,10 +115,14 @@ impl DisturbanceProfile {
                     return 0.0;
                 }
                 let sign = if (k as i64) % 2 == 0 { 1.0 } else { -1.0 };
-                sign * 0.5 * (1.0 + (2.0 * PI * tau).cos())
+                sign * 0.5 * (1.0 + sin_cos(2.0 * PI * tau).1)
             }),
             DisturbanceProfile::Sinusoid => {
-                Vector3::from_fn(|i, _| (PI * t + 2.0 * PI * i as f64 / 3.0).sin())
+                // sin(pi t + 2 pi i / 3) from one sin_cos of pi t by the
+                // addition theorem (the profile is evaluated at every RHS).
+                let (s, c) = sin_cos(PI * t);
+                let (s120, c120) = (0.75f64.sqrt(), -0.5);
+                Vector3::new(s, s * c120 + c * s120, s * c120 - c * s120)
             }
         }
     }
@@ -150,6 +163,52 @@ mod tests {
         assert_eq!(tanh_via_exp(1e300), 1.0);
         assert_eq!(tanh_via_exp(-1e300), -1.0);
         assert!(tanh_via_exp(f64::NAN).is_nan());
+    }
+
+    /// The profiles by the shared sin_cos equal their defining formulas.
+    #[test]
+    fn profiles_equal_their_formulas() {
+        use std::f64::consts::PI;
+        for k in 0..20_000 {
+            let t = k as f64 * 7.3e-4;
+            let sine = DisturbanceProfile::Sinusoid.shape(t);
+            for i in 0..3 {
+                // The formula's own argument (up to ~50 here) carries a
+                // rounding of half an ulp, ~3.6e-15: that sets the bound.
+                let want = (PI * t + 2.0 * PI * i as f64 / 3.0).sin();
+                assert!((sine[i] - want).abs() <= 8e-15, "t {t}, joint {i}");
+            }
+            let pulses = DisturbanceProfile::SmoothPulses.shape(t);
+            for i in 0..3 {
+                let first = 3.0 + i as f64;
+                let n = ((t - first) / 4.0).round();
+                let tau = t - (first + 4.0 * n);
+                let want = if t < first - 0.5 || tau.abs() >= 0.5 {
+                    0.0
+                } else {
+                    (-1.0f64).powi(n as i32) * 0.5 * (1.0 + (2.0 * PI * tau).cos())
+                };
+                assert!((pulses[i] - want).abs() <= 1e-15, "t {t}, joint {i}");
+            }
+        }
+    }
+
+    /// The saturated shortcut changes no bit: beyond |x| = 19 the formula
+    /// itself gives exactly +-1.
+    #[test]
+    fn tanh_shortcut_equals_the_formula() {
+        let formula = |x: f64| {
+            let e = (-2.0 * x.abs()).exp();
+            ((1.0 - e) / (1.0 + e)).copysign(x)
+        };
+        let mut x = 18.0f64;
+        while x < 60.0 {
+            for v in [x, -x] {
+                assert_eq!(tanh_via_exp(v).to_bits(), formula(v).to_bits(), "{v}");
+            }
+            x += 1e-3;
+        }
+        assert_eq!(formula(19.0f64.next_up()), 1.0);
     }
 
     #[test]

@@ -10,6 +10,7 @@
 //! coupling. `C` is the Christoffel form, so `Ddot - 2 C` is skew-symmetric.
 
 use super::params::LinkParams;
+use super::trig::sin_cos;
 use nalgebra::{Matrix3, Vector3};
 
 /// The terms of the equation of motion at one state.
@@ -25,10 +26,11 @@ impl LinkParams {
     pub fn rigid_body_terms(&self, q: &Vector3<f64>, qd: &Vector3<f64>, g: f64) -> RigidBodyTerms {
         let (a2, lc2, lc3) = (self.a2, self.lc[1], self.lc[2]);
         let (m2, m3) = (self.m[1], self.m[2]);
-        let (s2, c2) = q[1].sin_cos();
-        let (s3, c3) = q[2].sin_cos();
-        // The sum angle by the addition theorem: one sin_cos fewer per
-        // right-hand side (a third of the trigonometry, docs/performance.md).
+        // One shared argument reduction per angle (physics::trig, about half
+        // of libm's sin_cos), and the sum angle by the addition theorem: one
+        // sin_cos fewer per right-hand side (docs/performance.md).
+        let (s2, c2) = sin_cos(q[1]);
+        let (s3, c3) = sin_cos(q[2]);
         let (s23, c23) = (s2 * c3 + c2 * s3, c2 * c3 - s2 * s3);
 
         // Horizontal distance of the centre of mass of link 3 from the base
