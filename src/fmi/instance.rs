@@ -14,9 +14,10 @@
 use super::ctypes as c;
 use super::logging::{Category, Logger};
 use super::model::{FmuModel, ModelInfo};
+use super::shared::{set_bit, settable_in, Consts, Shared};
 use super::snapshot::Saved;
 use super::state::{Func, State};
-use super::variables::{Causality, Initial, Kind, Table, Values, Variability, Variable};
+use super::variables::{Causality, Kind, Table, Values, Variable};
 use super::xml;
 use std::path::PathBuf;
 
@@ -35,12 +36,11 @@ pub struct Instance<M: FmuModel> {
     /// First field, at offset 0, so `ffi` can check it through a raw pointer.
     pub(crate) magic: u64,
     pub logger: Logger,
-    pub info: ModelInfo,
-    pub guid: String,
-    pub table: Table,
+    /// Table, info, GUID, start values and set rules, shared read-only by
+    /// every instance of the model (`shared.rs`).
+    consts: Shared,
     pub resource_dir: Option<PathBuf>,
     pub state: State,
-    start_values: Values,
     pub values: Values,
     model: Option<M>,
     setup_done: bool,
@@ -50,9 +50,8 @@ pub struct Instance<M: FmuModel> {
     last_successful_time: f64,
     /// A set happened in Initialization Mode since outputs were computed.
     init_dirty: bool,
-    /// Real value references of the outputs, and their values before the
-    /// step under way (restored if the step fails: never NaN outputs).
-    outputs: Vec<usize>,
+    /// The Real outputs' values before the step under way, in the order of
+    /// `consts.outputs` (restored if the step fails: never NaN outputs).
     outputs_before: Vec<f64>,
 }
 
@@ -102,16 +101,19 @@ impl<M: FmuModel> Instance<M> {
         guid: &str,
         resource_location: Option<&str>,
     ) -> Result<Box<Self>, (Logger, String)> {
-        let info = M::info();
-        let table = M::table();
-        let own = own_guid::<M>(&info, &table);
+        let consts = Shared::of::<M>(|| {
+            let (info, table) = (M::info(), M::table());
+            let guid = own_guid::<M>(&info, &table);
+            Consts::build(info, table, guid)
+        });
+        let own = &consts.guid;
         if guid != own {
             return Err((
                 logger,
                 format!(
                     "GUID {guid:?} does not match this {} binary's {own:?}: the modelDescription.xml \
                      and the library are from different builds",
-                    info.model_identifier
+                    consts.info.model_identifier
                 ),
             ));
         }
@@ -128,17 +130,12 @@ impl<M: FmuModel> Instance<M> {
                 }
             },
         };
-        let start_values = table.start_values();
-        let outputs = table.real_outputs();
-        let outputs_before = vec![0.0; outputs.len()];
+        let outputs_before = vec![0.0; consts.outputs.len()];
         Ok(Box::new(Instance {
             magic: MAGIC,
             logger,
-            info,
-            guid: own,
-            values: start_values.clone(),
-            start_values,
-            table,
+            values: consts.start_values.clone(),
+            consts,
             resource_dir,
             state: State::Instantiated,
             model: None,
@@ -148,9 +145,23 @@ impl<M: FmuModel> Instance<M> {
             time: 0.0,
             last_successful_time: 0.0,
             init_dirty: true,
-            outputs,
             outputs_before,
         }))
+    }
+
+    /// The model's description, shared by its instances.
+    pub fn info(&self) -> &ModelInfo {
+        &self.consts.info
+    }
+    pub fn table(&self) -> &Table {
+        &self.consts.table
+    }
+    pub fn guid(&self) -> &str {
+        &self.consts.guid
+    }
+    /// Whether two instances read one shared copy of the constants.
+    pub fn shares_constants_with(&self, other: &Instance<M>) -> bool {
+        Shared::same(&self.consts, &other.consts)
     }
 
     pub fn time(&self) -> f64 {
@@ -173,6 +184,7 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// The one state-machine check of every entry point.
+    #[inline]
     pub fn check(&mut self, f: Func) -> Result<(), Status> {
         if f.allows(self.state) {
             Ok(())
@@ -294,7 +306,7 @@ impl<M: FmuModel> Instance<M> {
         if let Err(s) = self.check(Func::Reset) {
             return s;
         }
-        self.values.clone_from(&self.start_values);
+        self.values.clone_from(&self.consts.start_values);
         self.model = None;
         self.state = State::Instantiated;
         self.setup_done = false;
@@ -309,8 +321,8 @@ impl<M: FmuModel> Instance<M> {
 
     fn lookup(&self, kind: Kind, vr: u32) -> Option<&Variable> {
         match kind {
-            Kind::Real => self.table.real(vr as usize),
-            Kind::Integer => self.table.int(vr as usize),
+            Kind::Real => self.consts.table.real(vr as usize),
+            Kind::Integer => self.consts.table.int(vr as usize),
         }
     }
 
@@ -331,6 +343,7 @@ impl<M: FmuModel> Instance<M> {
     /// current communication point, and fmu-manipulation-toolbox's
     /// fmucontainer makes exactly that call after initialization
     /// (docs/fmi.md).
+    #[inline]
     fn refresh_initial(&mut self, f: Func) -> Result<(), Status> {
         if self.state == State::InitializationMode && self.init_dirty {
             if let Err(e) = M::initial_outputs(&mut self.values, self.start_time) {
@@ -347,10 +360,10 @@ impl<M: FmuModel> Instance<M> {
         if let Err(s) = self.check(Func::GetReal) {
             return s;
         }
-        if let Some(&vr) = vrs
-            .iter()
-            .find(|&&vr| self.table.real(vr as usize).is_none())
-        {
+        // Value references are positions (variables.rs): known exactly
+        // when inside the value vector.
+        let n = self.values.real.len();
+        if let Some(&vr) = vrs.iter().find(|&&vr| vr as usize >= n) {
             return self.unknown_vr(Func::GetReal, Kind::Real, vr);
         }
         if let Err(s) = self.refresh_initial(Func::GetReal) {
@@ -366,10 +379,8 @@ impl<M: FmuModel> Instance<M> {
         if let Err(s) = self.check(Func::GetInteger) {
             return s;
         }
-        if let Some(&vr) = vrs
-            .iter()
-            .find(|&&vr| self.table.int(vr as usize).is_none())
-        {
+        let n = self.values.int.len();
+        if let Some(&vr) = vrs.iter().find(|&&vr| vr as usize >= n) {
             return self.unknown_vr(Func::GetInteger, Kind::Integer, vr);
         }
         if let Err(s) = self.refresh_initial(Func::GetInteger) {
@@ -381,24 +392,13 @@ impl<M: FmuModel> Instance<M> {
         c::fmi2OK
     }
 
-    /// The per-variable conditions of the state table (its numbers 1, 3, 6).
+    /// The per-variable conditions of the state table (its numbers 1, 3, 6),
+    /// with the reason of a refusal.
     fn settable(&self, v: &Variable) -> Result<(), String> {
-        if v.variability == Variability::Constant {
+        if v.variability == super::variables::Variability::Constant {
             return Err(format!("{} is a constant", v.name));
         }
-        let exact_or_approx = matches!(v.initial, Some(Initial::Exact | Initial::Approx));
-        let ok = match self.state {
-            State::Instantiated => exact_or_approx,
-            State::InitializationMode => {
-                v.initial == Some(Initial::Exact) || v.causality == Causality::Input
-            }
-            _ => {
-                v.causality == Causality::Input
-                    || (v.causality == Causality::Parameter
-                        && v.variability == Variability::Tunable)
-            }
-        };
-        if ok {
+        if settable_in(v, self.state) {
             return Ok(());
         }
         Err(match (self.state, v.causality) {
@@ -414,6 +414,15 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// The common part of fmi2SetReal and fmi2SetInteger; values as f64.
+    ///
+    /// Fast path: every element is checked against the precomputed rule of
+    /// its value reference (settable in this state, inside [min, max],
+    /// finite), which reads no string. If any element fails, the call is
+    /// answered by `set_values_checked`, the element-by-element check that
+    /// finds the first problem and words the refusal; the rules accept
+    /// exactly what it accepts (`shared.rs`, tested there), so the
+    /// behaviour is the same either way.
+    #[inline]
     fn set_values(
         &mut self,
         f: Func,
@@ -424,6 +433,50 @@ impl<M: FmuModel> Instance<M> {
         if let Err(s) = self.check(f) {
             return s;
         }
+        let rules = match kind {
+            Kind::Real => &self.consts.real_rules,
+            Kind::Integer => &self.consts.int_rules,
+        };
+        let bit = set_bit(self.state);
+        let all_ok = vrs.iter().enumerate().all(|(k, &vr)| {
+            rules
+                .get(vr as usize)
+                .is_some_and(|r| r.accepts(bit, vals(k)))
+        });
+        if !all_ok {
+            return self.set_values_checked(f, kind, vrs, vals);
+        }
+        match kind {
+            Kind::Real => {
+                for (k, &vr) in vrs.iter().enumerate() {
+                    self.values.real[vr as usize] = vals(k);
+                }
+            }
+            Kind::Integer => {
+                for (k, &vr) in vrs.iter().enumerate() {
+                    self.values.int[vr as usize] = vals(k) as i32;
+                }
+            }
+        }
+        if !vrs.is_empty() {
+            self.init_dirty = true;
+        }
+        c::fmi2OK
+    }
+
+    /// `set_values` element by element: the first unknown or unsettable
+    /// variable is an fmi2Error, a value out of range an fmi2Discard (after
+    /// the whole batch was checked for errors); nothing is stored unless
+    /// every element passes.
+    #[cold]
+    #[inline(never)]
+    fn set_values_checked(
+        &mut self,
+        f: Func,
+        kind: Kind,
+        vrs: &[u32],
+        vals: impl Fn(usize) -> f64,
+    ) -> Status {
         let mut discard: Option<String> = None;
         for (k, &vr) in vrs.iter().enumerate() {
             let Some(v) = self.lookup(kind, vr) else {
@@ -484,10 +537,37 @@ impl<M: FmuModel> Instance<M> {
     }
 
     fn nonfinite_output(&self) -> Option<&str> {
-        self.outputs
+        // No early exit: the common all-finite case is then a branch-free
+        // reduction over each run, which the compiler vectorizes.
+        let nonfinite = self.consts.output_runs.iter().any(|r| {
+            self.values.real[r.clone()]
+                .iter()
+                .fold(false, |bad, x| bad | !x.is_finite())
+        });
+        if !nonfinite {
+            return None;
+        }
+        self.consts
+            .outputs
             .iter()
             .find(|&&vr| !self.values.real[vr].is_finite())
-            .map(|&vr| self.table.real(vr).map_or("?", |v| v.name.as_str()))
+            .map(|&vr| self.consts.table.real(vr).map_or("?", |v| v.name.as_str()))
+    }
+
+    /// Copies the outputs into `outputs_before` (`back` false) or back.
+    #[inline]
+    fn snapshot_outputs(&mut self, back: bool) {
+        let mut o = 0;
+        for r in &self.consts.output_runs {
+            let before = &mut self.outputs_before[o..o + r.len()];
+            let now = &mut self.values.real[r.clone()];
+            if back {
+                now.copy_from_slice(before);
+            } else {
+                before.copy_from_slice(now);
+            }
+            o += r.len();
+        }
     }
 
     pub fn do_step(&mut self, t: f64, h: f64, _no_set_prior: bool) -> Status {
@@ -515,9 +595,7 @@ impl<M: FmuModel> Instance<M> {
                 });
             }
         }
-        for (b, &vr) in self.outputs_before.iter_mut().zip(&self.outputs) {
-            *b = self.values.real[vr];
-        }
+        self.snapshot_outputs(false);
         let Some(model) = self.model.as_mut() else {
             return self.fail(c::fmi2Error, || {
                 "fmi2DoStep: no running model (internal)".into()
@@ -531,9 +609,7 @@ impl<M: FmuModel> Instance<M> {
                 .map(|n| format!("fmi2DoStep from t = {t}: output {n} became non-finite")),
         };
         if let Some(msg) = failure {
-            for (b, &vr) in self.outputs_before.iter().zip(&self.outputs) {
-                self.values.real[vr] = *b;
-            }
+            self.snapshot_outputs(true);
             return self.fail(c::fmi2Error, || msg);
         }
         self.time = end;
@@ -663,7 +739,7 @@ impl<M: FmuModel> Instance<M> {
             ));
         }
         for (vr, v) in s.values.real.iter().enumerate() {
-            let var = self.table.real(vr).expect("sizes checked");
+            let var = self.consts.table.real(vr).expect("sizes checked");
             let settable = matches!(var.causality, Causality::Parameter | Causality::Input);
             if !v.is_finite() || (settable && var.check(*v).is_err()) {
                 return Err(format!(
@@ -673,7 +749,7 @@ impl<M: FmuModel> Instance<M> {
             }
         }
         for (vr, v) in s.values.int.iter().enumerate() {
-            let var = self.table.int(vr).expect("sizes checked");
+            let var = self.consts.table.int(vr).expect("sizes checked");
             if var.check(f64::from(*v)).is_err() {
                 return Err(format!(
                     "the FMU state holds an invalid value {v} for {}",
@@ -718,14 +794,14 @@ impl<M: FmuModel> Instance<M> {
 
     pub fn serialized_size(&mut self, s: &Saved) -> Result<usize, Status> {
         self.check(Func::SerializedFMUstateSize)?;
-        Ok(s.serialized_len(self.info.model_identifier, &self.guid))
+        Ok(s.serialized_len(self.consts.info.model_identifier, &self.consts.guid))
     }
 
     pub fn serialize(&mut self, s: &Saved, out: &mut [u8]) -> Status {
         if let Err(st) = self.check(Func::SerializeFMUstate) {
             return st;
         }
-        match s.serialize(self.info.model_identifier, &self.guid, out) {
+        match s.serialize(self.consts.info.model_identifier, &self.consts.guid, out) {
             Ok(()) => c::fmi2OK,
             Err(e) => self.fail(c::fmi2Error, || format!("fmi2SerializeFMUstate: {e}")),
         }
@@ -735,8 +811,8 @@ impl<M: FmuModel> Instance<M> {
         self.check(Func::DeSerializeFMUstate)?;
         let parsed = Saved::deserialize(
             bytes,
-            self.info.model_identifier,
-            &self.guid,
+            self.consts.info.model_identifier,
+            &self.consts.guid,
             self.values.real.len(),
             self.values.int.len(),
             M::STATE_LEN,

@@ -147,6 +147,7 @@ impl Logger {
         }
     }
 
+    #[inline]
     pub fn enabled(&self, c: Category) -> bool {
         self.enabled & (1 << c as u8) != 0 || self.enabled & (1 << Category::All as u8) != 0
     }

@@ -8,6 +8,8 @@
 //!   get/set, the XML and the GUID;
 //! - [`state`]: the standard's table of allowed calls per state;
 //! - [`instance`]: the safe implementation of every call;
+//! - [`shared`]: what the instances of one model share read-only (table,
+//!   GUID, start values, per-value-reference set rules);
 //! - [`ffi`], [`export`]: the C boundary (all `unsafe` lives there);
 //! - [`logging`], [`snapshot`], [`uri`], [`xml`]: logger callback, FMU
 //!   state byte format, resource URI parsing, modelDescription.xml and GUID.
@@ -18,6 +20,7 @@ pub mod ffi;
 pub mod instance;
 pub mod logging;
 pub mod model;
+pub mod shared;
 pub mod snapshot;
 pub mod state;
 pub mod units;

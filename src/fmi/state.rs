@@ -42,6 +42,7 @@ impl State {
     pub fn from_u8(v: u8) -> Option<State> {
         State::ALL.get(v as usize).copied()
     }
+    #[inline]
     const fn bit(self) -> u16 {
         1 << self as u8
     }
@@ -151,6 +152,7 @@ const STATUS: u16 = mask(&[StepComplete, StepInProgress, StepFailed, Terminated]
 
 impl Func {
     /// The bit set of states in which the standard allows the call.
+    #[inline]
     pub const fn allowed(self) -> u16 {
         match self {
             Func::SetDebugLogging => ALL_BUT_START,
@@ -181,6 +183,7 @@ impl Func {
         }
     }
 
+    #[inline]
     pub const fn allows(self, s: State) -> bool {
         self.allowed() & s.bit() != 0
     }

@@ -1,0 +1,321 @@
+//! What every instance of one model has in common, built once and shared:
+//! the variable table (names, descriptions, units: most of an instance's
+//! heap before it was shared), the model info, the GUID, the start values,
+//! and the per-value-reference rules the hot calls check instead of the
+//! table (docs/fmi.md, "Fast paths").
+//!
+//! Sharing is read-only: [`Consts`] has no interior mutability, so two
+//! instances share no mutable state through it. The registry holds one
+//! `Arc` per model type while an instance of it lives; the last instance to
+//! be freed takes it out, so nothing stays allocated once every instance is
+//! freed (a master that dlcloses the library afterwards loses nothing, as
+//! the memcheck test of tests/reliability.rs checks).
+
+use super::model::ModelInfo;
+use super::state::State;
+use super::variables::{Causality, Initial, Table, Values, Variability, Variable};
+use std::any::TypeId;
+use std::ops::Range;
+use std::sync::{Arc, Mutex, MutexGuard};
+
+/// Whether `v` may be set in `state` (the per-variable conditions 1, 3, 6
+/// of the 4_2 state table; `state` is one of the states in which sets are
+/// allowed at all). The one definition used by the precomputed rules and by
+/// the refusal messages.
+pub fn settable_in(v: &Variable, state: State) -> bool {
+    if v.variability == Variability::Constant {
+        return false;
+    }
+    match state {
+        State::Instantiated => matches!(v.initial, Some(Initial::Exact | Initial::Approx)),
+        State::InitializationMode => {
+            v.initial == Some(Initial::Exact) || v.causality == Causality::Input
+        }
+        _ => {
+            v.causality == Causality::Input
+                || (v.causality == Causality::Parameter && v.variability == Variability::Tunable)
+        }
+    }
+}
+
+/// The states a set can be allowed in, as bits of [`SetRule::states`].
+pub const SET_STATES: [State; 3] = [
+    State::Instantiated,
+    State::InitializationMode,
+    State::StepComplete,
+];
+
+/// The bit of `state` in [`SetRule::states`]; 0 for states in which no set
+/// is allowed (the state check refuses those before any rule is read).
+#[inline]
+pub fn set_bit(state: State) -> u8 {
+    match state {
+        State::Instantiated => 1,
+        State::InitializationMode => 2,
+        State::StepComplete => 4,
+        _ => 0,
+    }
+}
+
+/// What a set checks of one variable, without touching its strings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SetRule {
+    /// Bit `set_bit(s)` is set when the variable may be set in state `s`.
+    pub states: u8,
+    /// `lo <= x <= hi` holds exactly when `Variable::check(x)` accepts `x`:
+    /// the bounds are min/max clamped to the finite range, so NaN and
+    /// +-inf fail the comparisons.
+    pub lo: f64,
+    pub hi: f64,
+}
+
+impl SetRule {
+    pub fn of(v: &Variable) -> Self {
+        let mut states = 0;
+        for s in SET_STATES {
+            if settable_in(v, s) {
+                states |= set_bit(s);
+            }
+        }
+        // A finite x is >= min exactly when it is >= max(min, f64::MIN)
+        // (and likewise for max); a NaN bound never refuses in `check`, so
+        // it becomes the finite limit too (`f64::max`/`min` return the
+        // non-NaN operand).
+        SetRule {
+            states,
+            lo: v.min.map_or(f64::MIN, |m| m.max(f64::MIN)),
+            hi: v.max.map_or(f64::MAX, |m| m.min(f64::MAX)),
+        }
+    }
+
+    /// The rule's verdict for setting `x` in the state of bit `bit`.
+    #[inline]
+    pub fn accepts(&self, bit: u8, x: f64) -> bool {
+        self.states & bit != 0 && x >= self.lo && x <= self.hi
+    }
+}
+
+/// The constants of one model, shared by its instances.
+#[derive(Debug)]
+pub struct Consts {
+    pub info: ModelInfo,
+    pub table: Table,
+    pub guid: String,
+    pub start_values: Values,
+    /// Per Real / Integer value reference.
+    pub real_rules: Vec<SetRule>,
+    pub int_rules: Vec<SetRule>,
+    /// Value references of the Real outputs, ascending.
+    pub outputs: Vec<usize>,
+    /// The same as maximal runs of consecutive value references, so that
+    /// doStep's snapshot and finiteness check are slice operations.
+    pub output_runs: Vec<Range<usize>>,
+}
+
+impl Consts {
+    pub fn build(info: ModelInfo, table: Table, guid: String) -> Self {
+        let rules = |vrs: &[usize]| -> Vec<SetRule> {
+            vrs.iter()
+                .map(|&i| SetRule::of(&table.variables[i]))
+                .collect()
+        };
+        let real_rules = rules(&table.reals);
+        let int_rules = rules(&table.ints);
+        let outputs = table.real_outputs();
+        let mut output_runs: Vec<Range<usize>> = Vec::new();
+        for &vr in &outputs {
+            match output_runs.last_mut() {
+                Some(r) if r.end == vr => r.end += 1,
+                _ => output_runs.push(vr..vr + 1),
+            }
+        }
+        Consts {
+            start_values: table.start_values(),
+            info,
+            guid,
+            real_rules,
+            int_rules,
+            outputs,
+            output_runs,
+            table,
+        }
+    }
+}
+
+/// Models a process can hold at once with shared constants (tests and fuzz
+/// targets hold several); past that, an instance builds its own copy.
+const SLOTS: usize = 8;
+type Slot = Option<(TypeId, Arc<Consts>)>;
+const EMPTY: Slot = None;
+static REGISTRY: Mutex<[Slot; SLOTS]> = Mutex::new([EMPTY; SLOTS]);
+
+fn registry() -> MutexGuard<'static, [Slot; SLOTS]> {
+    // A poisoned lock still holds whole entries (each is written at once).
+    REGISTRY.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// An instance's handle on its model's constants. Dropping it releases the
+/// registry's copy when it was the last one.
+#[derive(Debug)]
+pub struct Shared {
+    /// `Some` for the handle's whole life; taken only in `drop`.
+    arc: Option<Arc<Consts>>,
+    key: TypeId,
+}
+
+impl Shared {
+    /// The constants of `M`, built by `build` if no live instance of `M`
+    /// holds them.
+    pub fn of<M: 'static>(build: impl FnOnce() -> Consts) -> Shared {
+        let key = TypeId::of::<M>();
+        let mut reg = registry();
+        if let Some((_, a)) = reg.iter().flatten().find(|(k, _)| *k == key) {
+            return Shared {
+                arc: Some(Arc::clone(a)),
+                key,
+            };
+        }
+        let a = Arc::new(build());
+        if let Some(free) = reg.iter_mut().find(|s| s.is_none()) {
+            *free = Some((key, Arc::clone(&a)));
+        }
+        Shared { arc: Some(a), key }
+    }
+
+    /// Whether `a` and `b` share one copy (for tests and the memory study).
+    pub fn same(a: &Shared, b: &Shared) -> bool {
+        match (&a.arc, &b.arc) {
+            (Some(x), Some(y)) => Arc::ptr_eq(x, y),
+            _ => false,
+        }
+    }
+}
+
+impl std::ops::Deref for Shared {
+    type Target = Consts;
+    #[inline]
+    fn deref(&self) -> &Consts {
+        // Always Some outside `drop`.
+        self.arc.as_deref().expect("constants released")
+    }
+}
+
+impl Drop for Shared {
+    fn drop(&mut self) {
+        // Under the lock, so that an instantiate cannot take a copy between
+        // the count and the removal, and two last frees cannot both miss it.
+        let mut reg = registry();
+        drop(self.arc.take());
+        let key = self.key;
+        if let Some(slot) = reg
+            .iter_mut()
+            .find(|s| matches!(s, Some((k, a)) if *k == key && Arc::strong_count(a) == 1))
+        {
+            *slot = None;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fmi::FmuModel;
+    use crate::fmus::{AfsmcController, ArmPlant, TorqueAfsmcController};
+
+    fn check_rules<M: FmuModel>() {
+        let t = M::table();
+        for (vrs, kind) in [(&t.reals, "real"), (&t.ints, "int")] {
+            for (vr, &i) in vrs.iter().enumerate() {
+                let v = &t.variables[i];
+                let r = SetRule::of(v);
+                for s in SET_STATES {
+                    assert_eq!(
+                        r.states & set_bit(s) != 0,
+                        settable_in(v, s),
+                        "{kind} vr {vr} {} in {}",
+                        v.name,
+                        s.name()
+                    );
+                }
+                let mut xs = vec![
+                    f64::NAN,
+                    f64::INFINITY,
+                    f64::NEG_INFINITY,
+                    f64::MAX,
+                    f64::MIN,
+                    0.0,
+                    -0.0,
+                    1.0,
+                    -1.0,
+                    1e300,
+                    -1e300,
+                ];
+                for b in [v.min, v.max, v.start].into_iter().flatten() {
+                    let ulp = b.abs() * f64::EPSILON + f64::MIN_POSITIVE;
+                    xs.extend([b, b + ulp, b - ulp]);
+                }
+                // The range part of the rule, whatever the state bits.
+                let range = SetRule { states: 7, ..r };
+                for x in xs {
+                    assert_eq!(
+                        range.accepts(7, x),
+                        v.check(x).is_ok(),
+                        "{kind} vr {vr} {} at {x}",
+                        v.name
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn rules_agree_with_the_table_for_every_model() {
+        check_rules::<ArmPlant>();
+        check_rules::<AfsmcController>();
+        check_rules::<TorqueAfsmcController>();
+    }
+
+    #[test]
+    fn bounds_at_the_edges_of_f64() {
+        let v = Variable::real("x", "dimensionless")
+            .parameter(0.0)
+            .min(f64::NEG_INFINITY)
+            .max(f64::NAN);
+        let r = SetRule::of(&v);
+        for x in [f64::MIN, f64::MAX, 0.0, f64::NAN, f64::INFINITY] {
+            assert_eq!(r.accepts(7, x), v.check(x).is_ok(), "{x}");
+        }
+    }
+
+    #[test]
+    fn instances_share_one_copy_and_the_last_frees_it() {
+        struct Key;
+        let live = || {
+            registry()
+                .iter()
+                .flatten()
+                .any(|(k, _)| *k == TypeId::of::<Key>())
+        };
+        let build = || Consts::build(ArmPlant::info(), ArmPlant::table(), String::new());
+        let a = Shared::of::<Key>(build);
+        let b = Shared::of::<Key>(|| unreachable!("a live copy exists"));
+        assert!(Shared::same(&a, &b));
+        drop(a);
+        assert!(live());
+        drop(b);
+        assert!(!live(), "the last handle must empty the slot");
+        let c = Shared::of::<Key>(build);
+        assert!(live());
+        drop(c);
+        assert!(!live());
+    }
+
+    #[test]
+    fn output_runs_cover_the_outputs() {
+        let t = ArmPlant::table();
+        let c = Consts::build(ArmPlant::info(), t, String::new());
+        let flat: Vec<usize> = c.output_runs.iter().flat_map(|r| r.clone()).collect();
+        assert_eq!(flat, c.outputs);
+        assert!(!c.outputs.is_empty());
+    }
+}
