@@ -145,13 +145,14 @@ fn simulate(a: SimulateArgs) -> Result<(), String> {
     let res = master::simulate(&system, &opts).map_err(|e| e.to_string())?;
     res.write_csv(&a.output).map_err(|e| e.to_string())?;
     eprintln!(
-        "{}: {} steps of {} s ({}), {} columns, {:.2} s wall -> {}",
+        "{}: {} steps of {} s ({}), {} columns, {:.2} s wall (steps {:.3} s) -> {}",
         system.name,
         res.time.len() - 1,
         opts.step,
         opts.order,
         res.columns.len(),
         wall.elapsed().as_secs_f64(),
+        res.timing.steps,
         a.output.display()
     );
     Ok(())

@@ -69,7 +69,7 @@ fn run_ssp(
 }
 
 fn x_at(r: &Results, k: usize) -> Vector3<f64> {
-    Vector3::from_fn(|i, _| r.rows[k][r.column_index(&format!("plant.X[{}]", i + 1)).unwrap()])
+    Vector3::from_fn(|i, _| r.row(k)[r.column_index(&format!("plant.X[{}]", i + 1)).unwrap()])
 }
 
 /// max over samples of |X_fmu - X_native|.
@@ -153,8 +153,8 @@ fn torque_baseline_runs_against_the_same_plant_fmu_in_torque_mode() {
     let k = r.time.len() / 2;
     let r1 = arm.motors.gear[0];
     let km1 = arm.motors.km[0];
-    let tau = r.rows[k][r.column_index("controller.tau[1]").unwrap()];
-    let i = r.rows[k][r.column_index("plant.I[1]").unwrap()];
+    let tau = r.row(k)[r.column_index("controller.tau[1]").unwrap()];
+    let i = r.row(k)[r.column_index("plant.I[1]").unwrap()];
     let tau_max = arm.tau_max()[0];
     let expected = r1 * tau.clamp(-tau_max, tau_max) / km1;
     assert!(
@@ -212,7 +212,7 @@ fn controller_parameters_change_through_the_ssp_without_rebuilding() {
         &overrides,
         None,
     );
-    assert_eq!(via_ssp.rows, via_param.rows);
+    assert_eq!(via_ssp.values, via_param.values);
 
     // It is the law with that alpha, and not the default one.
     let arm = ArmParams::paper_default();
@@ -265,7 +265,7 @@ fn jacobi_delays_the_command_by_exactly_one_step() {
         Some(rec.clone()),
     );
     let j = run_ssp(&ssp, &s, LoopKind::Voltage, Order::Jacobi, &[], Some(rec));
-    let c = |r: &Results, n: &str, k: usize| r.rows[k][r.column_index(n).unwrap()];
+    let c = |r: &Results, n: &str, k: usize| r.row(k)[r.column_index(n).unwrap()];
     for i in 1..=3 {
         let (cu, pu) = (format!("controller.u[{i}]"), format!("plant.u[{i}]"));
         for k in 1..gs.time.len() {
@@ -339,6 +339,6 @@ fn simulate_command_runs_a_pair_of_fmus_with_parameters() {
         },
     )
     .unwrap();
-    assert_eq!(lib.rows, r.rows);
+    assert_eq!(lib.values, r.values);
     let _ = std::fs::remove_file(&out);
 }

@@ -27,13 +27,20 @@
 //!
 //! Results: one row per communication point, the values read at that point
 //! (after initialization for t0, after the step that ends there otherwise),
-//! columns `<instance>.<variable>` after `time`.
+//! columns `<instance>.<variable>` after `time`, stored in one vector
+//! reserved before the loop; [`Timing`] gives the wall time of each phase.
+//!
+//! The step loop allocates nothing: the value references and value buffers
+//! of every get and set are resolved into vectors before it, and each step
+//! is one fmi2SetReal per component with connected inputs, one fmi2DoStep
+//! and one fmi2GetReal per component with read outputs (connections and
+//! recorded columns share one batch).
 
 mod results;
 mod slave;
 mod system;
 
-pub use results::Results;
+pub use results::{Results, Timing};
 pub use slave::{Slave, Value, VarInfo, VarType};
 pub use system::{simulate, Component, Connection, Order, Parameter, SimOptions, System};
 

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use super::slave::{Slave, Value, VarType};
-use super::{MasterError, Results};
+use super::{MasterError, Results, Timing};
 
 /// One FMU instance of a system.
 #[derive(Debug, Clone, PartialEq)]
@@ -128,7 +128,8 @@ pub struct SimOptions {
     pub step: f64,
     pub order: Order,
     /// Variables to record as `instance.variable`; `None` records every Real
-    /// output of every component.
+    /// output of every component; `Some(vec![])` records only the time
+    /// (the loop then reads just what the connections need).
     pub record: Option<Vec<String>>,
     /// Draw a progress bar on stderr (hidden when stderr is not a terminal).
     pub progress: bool,
@@ -196,6 +197,7 @@ pub fn simulate(system: &System, opts: &SimOptions) -> Result<Results, MasterErr
         )));
     }
 
+    let t_load = std::time::Instant::now();
     let mut slaves = Vec::with_capacity(system.components.len());
     for c in &system.components {
         if slaves.iter().any(|s: &Slave| s.name() == c.name) {
@@ -310,19 +312,21 @@ pub fn simulate(system: &System, opts: &SimOptions) -> Result<Results, MasterErr
         slaves[k].set_reals(&inp.vrs, &inp.vals)
     };
 
+    // Every sample goes into storage reserved here: the step loop does not
+    // allocate.
     let mut results = Results {
-        columns: names,
         time: Vec::with_capacity(n_steps + 1),
-        rows: Vec::with_capacity(n_steps + 1),
+        values: Vec::with_capacity((n_steps + 1) * names.len()),
+        columns: names,
+        ..Default::default()
     };
     let record = |t: f64, reads: &[Reads], results: &mut Results| {
-        results.time.push(t);
-        results
-            .rows
-            .push(columns.iter().map(|&(k, p)| reads[k].vals[p]).collect());
+        results.push(t, columns.iter().map(|&(k, p)| reads[k].vals[p]));
     };
+    let load = t_load.elapsed().as_secs_f64();
 
     // Initialization Mode: propagate the connections once in system order.
+    let t_init = std::time::Instant::now();
     for s in slaves.iter_mut() {
         s.enter_initialization(opts.start, opts.stop)?;
     }
@@ -340,6 +344,7 @@ pub fn simulate(system: &System, opts: &SimOptions) -> Result<Results, MasterErr
         read_all(&mut slaves[k], &mut reads[k])?;
     }
     record(opts.start, &reads, &mut results);
+    let init = t_init.elapsed().as_secs_f64();
 
     let bar = if opts.progress {
         let b = ProgressBar::with_draw_target(Some(n_steps as u64), ProgressDrawTarget::stderr());
@@ -354,6 +359,7 @@ pub fn simulate(system: &System, opts: &SimOptions) -> Result<Results, MasterErr
         ProgressBar::hidden()
     };
 
+    let t_steps = std::time::Instant::now();
     for n in 0..n_steps {
         // t from the step count, so that 10 000 steps of 1 ms end at 10 s
         // exactly instead of accumulating rounding.
@@ -387,10 +393,19 @@ pub fn simulate(system: &System, opts: &SimOptions) -> Result<Results, MasterErr
             bar.set_position(n as u64);
         }
     }
+    let steps = t_steps.elapsed().as_secs_f64();
     bar.finish_and_clear();
+    let t_finish = std::time::Instant::now();
     for s in slaves.iter_mut() {
         s.terminate()?;
     }
+    drop(slaves);
+    results.timing = Timing {
+        load,
+        init,
+        steps,
+        finish: t_finish.elapsed().as_secs_f64(),
+    };
     Ok(results)
 }
 

@@ -89,7 +89,8 @@ fn vec3(r: &Results, base: &str, k: usize) -> Vector3<f64> {
         r.column_index(&format!("{base}[{i}]"))
             .expect("recorded column")
     };
-    Vector3::new(r.rows[k][idx(1)], r.rows[k][idx(2)], r.rows[k][idx(3)])
+    let row = r.row(k);
+    Vector3::new(row[idx(1)], row[idx(2)], row[idx(3)])
 }
 
 /// The variables recorded for a loop.
