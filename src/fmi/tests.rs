@@ -919,3 +919,30 @@ fn get_after_set_without_do_step_answers_the_current_outputs() {
     );
     assert_eq!(f.cap.count, 0, "{}", f.cap.text());
 }
+
+#[test]
+fn instances_share_constants_but_no_values() {
+    let a = Fmu::<Demo>::new();
+    let b = Fmu::<Demo>::new();
+    // SAFETY: live instances of Demo (test access to the shared handle).
+    let (ia, ib) = unsafe {
+        (
+            &*(a.comp as *const super::instance::Instance<Demo>),
+            &*(b.comp as *const super::instance::Instance<Demo>),
+        )
+    };
+    assert!(ia.shares_constants_with(ib), "one table per model");
+    // A parameter set on one instance is not seen by the other, before and
+    // after initialization, nor by a reset of the other.
+    assert_eq!(a.set(&[2], &[7.0]), c::fmi2OK);
+    a.init(None);
+    b.init(None);
+    assert_eq!(a.get(&[2]).1, vec![7.0]);
+    assert_eq!(b.get(&[2]).1, vec![1.0]);
+    assert_eq!(b.simple(Func::Reset), c::fmi2OK);
+    assert_eq!(a.get(&[2]).1, vec![7.0]);
+    // The shared rules still refuse per instance state: a is running, so
+    // the fixed parameter k is refused there and b (reset) accepts it.
+    assert_eq!(a.set(&[2], &[3.0]), c::fmi2Error);
+    assert_eq!(b.set(&[2], &[3.0]), c::fmi2OK);
+}

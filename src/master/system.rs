@@ -148,17 +148,20 @@ impl Default for SimOptions {
     }
 }
 
-/// Per-slave buffers: the value references read at each communication
-/// point and their latest values.
+/// Per-slave batch of the value references read at each communication
+/// point; their latest values are the slave's range of one buffer shared
+/// by all slaves (`latest` in `simulate`), so that a connection source or a
+/// recorded column is one index into it.
 struct Reads {
     vrs: Vec<u32>,
-    vals: Vec<f64>,
 }
 
-/// A connection resolved to buffer positions.
+/// A connection resolved to its source's position in the slave's batch and,
+/// once every batch is known, in the shared buffer.
 struct Link {
     src_slave: usize,
     src_pos: usize,
+    flat: usize,
 }
 
 /// Per-slave input batch.
@@ -173,7 +176,6 @@ fn read_pos(reads: &mut Reads, vr: u32) -> usize {
         Some(p) => p,
         None => {
             reads.vrs.push(vr);
-            reads.vals.push(0.0);
             reads.vrs.len() - 1
         }
     }
@@ -225,13 +227,7 @@ pub fn simulate(system: &System, opts: &SimOptions) -> Result<Results, MasterErr
         slaves[k].set(&var, value)?;
     }
 
-    let mut reads: Vec<Reads> = slaves
-        .iter()
-        .map(|_| Reads {
-            vrs: Vec::new(),
-            vals: Vec::new(),
-        })
-        .collect();
+    let mut reads: Vec<Reads> = slaves.iter().map(|_| Reads { vrs: Vec::new() }).collect();
     let mut inputs: Vec<Inputs> = slaves
         .iter()
         .map(|_| Inputs {
@@ -261,6 +257,7 @@ pub fn simulate(system: &System, opts: &SimOptions) -> Result<Results, MasterErr
         inputs[kd].links.push(Link {
             src_slave: ks,
             src_pos: pos,
+            flat: 0,
         });
         inputs[kd].vals.push(0.0);
     }
@@ -291,23 +288,37 @@ pub fn simulate(system: &System, opts: &SimOptions) -> Result<Results, MasterErr
         columns.push((k, read_pos(&mut reads[k], v.vr)));
     }
 
-    let read_all = |slave: &mut Slave, r: &mut Reads| -> Result<(), MasterError> {
-        if r.vrs.is_empty() {
+    // The latest values read, slave after slave.
+    let mut offset = Vec::with_capacity(reads.len());
+    let mut total = 0;
+    for r in &reads {
+        offset.push(total);
+        total += r.vrs.len();
+    }
+    let mut latest = vec![0.0; total];
+    for l in inputs.iter_mut().flat_map(|i| i.links.iter_mut()) {
+        l.flat = offset[l.src_slave] + l.src_pos;
+    }
+    let columns: Vec<usize> = columns.iter().map(|&(k, p)| offset[k] + p).collect();
+
+    let read_all = |k: usize, slave: &mut Slave, latest: &mut [f64]| -> Result<(), MasterError> {
+        let vrs = &reads[k].vrs;
+        if vrs.is_empty() {
             Ok(())
         } else {
-            slave.get_reals(&r.vrs, &mut r.vals)
+            slave.get_reals(vrs, &mut latest[offset[k]..offset[k] + vrs.len()])
         }
     };
     let set_inputs = |k: usize,
                       slaves: &mut [Slave],
-                      reads: &[Reads],
+                      latest: &[f64],
                       inp: &mut Inputs|
      -> Result<(), MasterError> {
         if inp.vrs.is_empty() {
             return Ok(());
         }
         for (val, l) in inp.vals.iter_mut().zip(&inp.links) {
-            *val = reads[l.src_slave].vals[l.src_pos];
+            *val = latest[l.flat];
         }
         slaves[k].set_reals(&inp.vrs, &inp.vals)
     };
@@ -320,8 +331,8 @@ pub fn simulate(system: &System, opts: &SimOptions) -> Result<Results, MasterErr
         columns: names,
         ..Default::default()
     };
-    let record = |t: f64, reads: &[Reads], results: &mut Results| {
-        results.push(t, columns.iter().map(|&(k, p)| reads[k].vals[p]));
+    let record = |t: f64, latest: &[f64], results: &mut Results| {
+        results.push(t, columns.iter().map(|&i| latest[i]));
     };
     let load = t_load.elapsed().as_secs_f64();
 
@@ -330,20 +341,20 @@ pub fn simulate(system: &System, opts: &SimOptions) -> Result<Results, MasterErr
     for s in slaves.iter_mut() {
         s.enter_initialization(opts.start, opts.stop)?;
     }
-    for k in 0..slaves.len() {
-        read_all(&mut slaves[k], &mut reads[k])?;
+    for (k, s) in slaves.iter_mut().enumerate() {
+        read_all(k, s, &mut latest)?;
     }
     for k in 0..slaves.len() {
-        set_inputs(k, &mut slaves, &reads, &mut inputs[k])?;
-        read_all(&mut slaves[k], &mut reads[k])?;
+        set_inputs(k, &mut slaves, &latest, &mut inputs[k])?;
+        read_all(k, &mut slaves[k], &mut latest)?;
     }
     for s in slaves.iter_mut() {
         s.exit_initialization()?;
     }
-    for k in 0..slaves.len() {
-        read_all(&mut slaves[k], &mut reads[k])?;
+    for (k, s) in slaves.iter_mut().enumerate() {
+        read_all(k, s, &mut latest)?;
     }
-    record(opts.start, &reads, &mut results);
+    record(opts.start, &latest, &mut results);
     let init = t_init.elapsed().as_secs_f64();
 
     let bar = if opts.progress {
@@ -367,26 +378,26 @@ pub fn simulate(system: &System, opts: &SimOptions) -> Result<Results, MasterErr
         match opts.order {
             Order::GaussSeidel => {
                 for k in 0..slaves.len() {
-                    set_inputs(k, &mut slaves, &reads, &mut inputs[k])?;
+                    set_inputs(k, &mut slaves, &latest, &mut inputs[k])?;
                     slaves[k].do_step(t, opts.step)?;
-                    read_all(&mut slaves[k], &mut reads[k])?;
+                    read_all(k, &mut slaves[k], &mut latest)?;
                 }
             }
             Order::Jacobi => {
                 for (k, inp) in inputs.iter_mut().enumerate() {
-                    set_inputs(k, &mut slaves, &reads, inp)?;
+                    set_inputs(k, &mut slaves, &latest, inp)?;
                 }
                 for s in slaves.iter_mut() {
                     s.do_step(t, opts.step)?;
                 }
-                for k in 0..slaves.len() {
-                    read_all(&mut slaves[k], &mut reads[k])?;
+                for (k, s) in slaves.iter_mut().enumerate() {
+                    read_all(k, s, &mut latest)?;
                 }
             }
         }
         record(
             opts.start + (n + 1) as f64 * opts.step,
-            &reads,
+            &latest,
             &mut results,
         );
         if n % 256 == 0 {
