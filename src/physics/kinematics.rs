@@ -91,11 +91,12 @@ impl std::error::Error for KinematicsError {}
 pub const SINGULAR_TOL: f64 = 1e-9;
 
 impl Geometry {
-    /// End-effector position X = F(q).
+    /// End-effector position X = F(q) (the plant's output at every step:
+    /// physics::trig's sin_cos, about half of libm's).
     pub fn forward(&self, q: &Vector3<f64>) -> Vector3<f64> {
-        let (s1, c1) = q[0].sin_cos();
-        let (s2, c2) = q[1].sin_cos();
-        let (s23, c23) = (q[1] + q[2]).sin_cos();
+        let (s1, c1) = sin_cos(q[0]);
+        let (s2, c2) = sin_cos(q[1]);
+        let (s23, c23) = sin_cos(q[1] + q[2]);
         let rho = self.a2 * c2 + self.a3 * c23;
         Vector3::new(c1 * rho, s1 * rho, self.d1 + self.a2 * s2 + self.a3 * s23)
     }
