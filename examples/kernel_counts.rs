@@ -3,7 +3,9 @@
 //! Instructions per call = (Ir at n2 - Ir at n1) / (n2 - n1), so the set-up
 //! cancels. Kernels: rhs, plant_step (voltage mode), plant_step_torque
 //! (rigid body with ideal drives: the peer of MuJoCo's mj_step),
-//! afsmc_step, torque_step. Optional third/fourth arguments: the plant's
+//! afsmc_step, torque_step (each update on inputs recorded from a closed
+//! loop and replayed, see `record_voltage_loop`; a warning is printed if any
+//! update saturated). Optional third/fourth arguments: the plant's
 //! integrator code (1 = RK4 with 1 sub-step, 2 = DOPRI45, 3 = BS23) and
 //! tolerance. With `AFSMC_TIME=1` it also prints the wall time per call
 //! (best of 5 passes of n calls), for scripts/bench_peers.py.
@@ -87,38 +89,107 @@ fn once(kernel: &str, n: usize, code: i32, tol: f64) {
             black_box(p.state());
         }
         "afsmc_step" | "torque_step" => {
-            let g = Geometry {
-                d1: 0.5,
-                a2: 0.5,
-                a3: 0.5,
-            };
-            let q = g
-                .inverse(&Vector3::new(0.69, 0.03, 0.31), Elbow::Up)
-                .unwrap()
-                + Vector3::new(1e-3, -2e-3, 1e-3);
-            if kernel == "afsmc_step" {
-                let va = AfsmcInputs {
-                    x: g.forward(&q),
-                    q,
-                    i: Vector3::new(0.3, 4.0, -1.0),
-                    ..Default::default()
-                };
+            // Inputs recorded from a closed loop (kinematic models below),
+            // replayed to the controller from its initial state and reset
+            // every N updates: each update is one of a real tracking run,
+            // unsaturated, with the fuzzy inputs inside the grid and the
+            // adaptation law running. (This harness used to hold the
+            // inputs at a point 3 cm off the path: the command saturated
+            // and anti-windup skipped the adaptation, a cheaper path than
+            // the closed loop's.) The recording is set-up, the same for
+            // every n, so it cancels in the difference of two runs.
+            let (steps, saturated) = if kernel == "afsmc_step" {
+                let inputs = record_voltage_loop();
                 let mut v = Afsmc::new(AfsmcParams::default()).unwrap();
+                let mut saturated = 0usize;
                 for k in 0..n {
-                    black_box(v.step(k as f64 * 1e-3, 1e-3, black_box(&va)).unwrap());
+                    let j = k % N;
+                    if j == 0 {
+                        v.reset();
+                    }
+                    let out = v.step(j as f64 * H, H, black_box(&inputs[j])).unwrap();
+                    saturated += usize::from(black_box(out).saturated);
                 }
+                (n, saturated)
             } else {
-                let ta = TorqueAfsmcInputs {
-                    q,
-                    qd: Vector3::new(0.1, -0.05, 0.2),
-                    ..Default::default()
-                };
+                let inputs = record_torque_loop();
                 let mut t = TorqueAfsmc::new(TorqueAfsmcParams::default()).unwrap();
+                let mut saturated = 0usize;
                 for k in 0..n {
-                    black_box(t.step(k as f64 * 1e-3, 1e-3, black_box(&ta)).unwrap());
+                    let j = k % N;
+                    if j == 0 {
+                        t.reset();
+                    }
+                    let out = t.step(j as f64 * H, H, black_box(&inputs[j])).unwrap();
+                    saturated += usize::from(black_box(out).saturated);
                 }
+                (n, saturated)
+            };
+            if saturated > 0 {
+                eprintln!("warning: {saturated} of {steps} updates saturated (adaptation skipped)");
             }
         }
         other => panic!("unknown kernel {other}"),
     }
+}
+
+/// Length of the recorded loop (2 s at 1 ms) and its step.
+const N: usize = 2000;
+const H: f64 = 1e-3;
+
+const GEOMETRY: Geometry = Geometry {
+    d1: 0.5,
+    a2: 0.5,
+    a3: 0.5,
+};
+
+/// The voltage law on its nominal task-space model `Xdot = G1 u - F1 + d`
+/// (as in the unit test `signs_make_the_fuzzy_term_learn_the_lumped_uncertainty`),
+/// from 2 mm off the path start; the inputs of each update.
+fn record_voltage_loop() -> Vec<AfsmcInputs> {
+    let p = AfsmcParams::default();
+    let mut c = Afsmc::new(p).unwrap();
+    let current = Vector3::new(0.3, 4.0, -1.0);
+    let d = Vector3::new(0.03, -0.02, 0.05);
+    let mut x = p.reference.path.sample(0.0).x + Vector3::new(0.002, 0.0, -0.001);
+    (0..N)
+        .map(|j| {
+            let q = GEOMETRY.inverse(&x, Elbow::Up).unwrap();
+            let inp = AfsmcInputs {
+                x,
+                q,
+                i: current,
+                ..Default::default()
+            };
+            let out = c.step(j as f64 * H, H, &inp).unwrap();
+            let g1 = GEOMETRY.jacobian(&q) * (p.gear_hat[0] / p.kb_hat[0]);
+            x += (g1 * out.u - g1 * p.r_hat.component_mul(&current) + d) * H;
+            inp
+        })
+        .collect()
+}
+
+/// The torque baseline on decoupled unit inertias with a constant load
+/// (`qdd = tau - g`), from 2 mrad off the reference; the inputs of each
+/// update.
+fn record_torque_loop() -> Vec<TorqueAfsmcInputs> {
+    let p = TorqueAfsmcParams::default();
+    let mut c = TorqueAfsmc::new(p).unwrap();
+    let r = p.reference.path.sample(0.0);
+    let mut q = GEOMETRY.inverse(&r.x, Elbow::Up).unwrap() + Vector3::new(0.002, -0.002, 0.001);
+    let mut qd = GEOMETRY.solve_jacobian(&q, &r.v).unwrap();
+    let load = Vector3::new(0.0, 5.0, 2.0);
+    (0..N)
+        .map(|j| {
+            let inp = TorqueAfsmcInputs {
+                q,
+                qd,
+                ..Default::default()
+            };
+            let out = c.step(j as f64 * H, H, &inp).unwrap();
+            qd += (out.tau - load) * H;
+            q += qd * H;
+            inp
+        })
+        .collect()
 }

@@ -364,14 +364,12 @@ pub fn update_factored<const NS: usize>(
         let g = gain * m1;
         for (th, m0) in row.iter_mut().zip(f[0].iter()) {
             let x = *th * decay + g * m0;
-            // `clamp` without its assertion (which kept the loop scalar).
-            *th = if x < -bound {
-                -bound
-            } else if x > bound {
-                bound
-            } else {
-                x
-            };
+            // `clamp` without its assertion (which kept the loop scalar),
+            // as two selects in sequence, which are exactly `maxpd(-bound,
+            // x)` then `minpd(bound, .)` (NaN stays NaN); the nested
+            // `if / else if` form cost twice the instructions.
+            let y = if x < -bound { -bound } else { x };
+            *th = if y > bound { bound } else { y };
         }
     }
 }
