@@ -57,6 +57,16 @@ def rust_loop(*args):
     return json.loads(out)
 
 
+def master_loop(*args):
+    """The same loop through the project's master (src/master, the fmi
+    crate importing build/AfsmcLoop.ssp): examples/master_loop.rs."""
+    out = subprocess.run(
+        [str(REL / "examples" / "master_loop"), "--repeat", str(REPEAT), *map(str, args)],
+        check=True, capture_output=True, text=True,
+    ).stdout
+    return json.loads(out.strip().splitlines()[-1])
+
+
 def kernel(name, n, code=2, tol=1e-8):
     out = subprocess.run(
         [str(REL / "examples" / "kernel_counts"), name, str(n), str(code), str(tol)],
@@ -262,6 +272,11 @@ def main():
     # open-loop runs (tests/radau.rs `rosw`, docs/physics.md 5.7).
     r["rust_c_abi_rosw_1e-7"] = rust_loop("--integrator", 4, "--tol", "1e-7")
     r["rust_c_abi_torque_baseline"] = rust_loop("--controller", "torque")
+    # The project's own master on the same loop: step loop alone and whole
+    # call (FMU import included), recording everything or nothing.
+    r["rust_master"] = master_loop("--record", "all")
+    r["rust_master_tol_1e-6"] = master_loop(
+        "--record", "none", "-p", "plant.rtol=1e-6", "-p", "plant.atol=1e-6")
     r["fmpy"] = fmpy_loop()
     r["libcosimpy"] = libcosim_loop()
     r["fmpy_over_rust"] = r["fmpy"]["best_s"] / r["rust_c_abi"]["best_s"]

@@ -6,6 +6,6 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 PY="${AFSMC_PYTHON:-$PWD/.venv/bin/python}"
 cargo run --release --bin afsmc -- package
-cargo build --release --example fmu_loop --example kernel_counts
+cargo build --release --example fmu_loop --example kernel_counts --example master_loop
 uptime
 "$PY" scripts/bench_peers.py
