@@ -137,6 +137,7 @@ def libcosim_loop():
     from libcosimpy.CosimSlave import CosimLocalSlave
 
     best = float("inf")
+    best_sim = float("inf")
     for _ in range(REPEAT):
         t0 = time.perf_counter()
         ex = CosimExecution.from_step_size(step_size=int(STEP * 1e9))
@@ -146,10 +147,14 @@ def libcosim_loop():
             ex.connect_real_variables(ip, a, ik, b)
         for a, b in zip(CTRL_U, PLANT_U):
             ex.connect_real_variables(ik, a, ip, b)
+        t1 = time.perf_counter()
         assert ex.simulate_until(target_time=int(T_END * 1e9))
+        best_sim = min(best_sim, time.perf_counter() - t1)
         del ex
         best = min(best, time.perf_counter() - t0)
-    return {"best_s": best, "realtime_factor": T_END / best,
+    # best_s includes unpacking and loading the FMUs (per run) and the
+    # release; best_simulate_s is simulate_until alone.
+    return {"best_s": best, "best_simulate_s": best_sim, "realtime_factor": T_END / best,
             "note": "libcosim fixed_step_algorithm (Jacobi: both step on the previous step's values)"}
 
 
