@@ -6,17 +6,18 @@
 //! afsmc_step, torque_step (each update on inputs recorded from a closed
 //! loop and replayed, see `record_voltage_loop`; a warning is printed if any
 //! update saturated). Optional third/fourth arguments: the plant's
-//! integrator code (1 = RK4 with 1 sub-step, 2 = DOPRI45, 3 = BS23) and
+//! integrator code (1 = RK4 with 1 sub-step, 2 = DOPRI45, 3 = BS23,
+//! 4 = ROS34PW2) and
 //! tolerance. With `AFSMC_TIME=1` it also prints the wall time per call
 //! (best of 5 passes of n calls), for scripts/bench_peers.py.
 
-use afsmc::control::{
-    Afsmc, AfsmcInputs, AfsmcParams, TorqueAfsmc, TorqueAfsmcInputs, TorqueAfsmcParams,
-};
-use afsmc::physics::{
-    Actuation, Elbow, Geometry, JointState, Method, Plant, PlantConfig, PlantInputs,
-};
+#[path = "../benches/support/recorded_loops.rs"]
+mod recorded_loops;
+
+use afsmc::control::{Afsmc, AfsmcParams, TorqueAfsmc, TorqueAfsmcParams};
+use afsmc::physics::{Actuation, JointState, Method, Plant, PlantConfig, PlantInputs};
 use nalgebra::Vector3;
+use recorded_loops::{record_torque_loop, record_voltage_loop, H, N};
 use std::hint::black_box;
 
 fn main() {
@@ -60,6 +61,10 @@ fn once(kernel: &str, n: usize, code: i32, tol: f64) {
             atol: tol,
         },
         3 => Method::Bs23 {
+            rtol: tol,
+            atol: tol,
+        },
+        4 => Method::RosenbrockW {
             rtol: tol,
             atol: tol,
         },
@@ -131,65 +136,4 @@ fn once(kernel: &str, n: usize, code: i32, tol: f64) {
         }
         other => panic!("unknown kernel {other}"),
     }
-}
-
-/// Length of the recorded loop (2 s at 1 ms) and its step.
-const N: usize = 2000;
-const H: f64 = 1e-3;
-
-const GEOMETRY: Geometry = Geometry {
-    d1: 0.5,
-    a2: 0.5,
-    a3: 0.5,
-};
-
-/// The voltage law on its nominal task-space model `Xdot = G1 u - F1 + d`
-/// (as in the unit test `signs_make_the_fuzzy_term_learn_the_lumped_uncertainty`),
-/// from 2 mm off the path start; the inputs of each update.
-fn record_voltage_loop() -> Vec<AfsmcInputs> {
-    let p = AfsmcParams::default();
-    let mut c = Afsmc::new(p).unwrap();
-    let current = Vector3::new(0.3, 4.0, -1.0);
-    let d = Vector3::new(0.03, -0.02, 0.05);
-    let mut x = p.reference.path.sample(0.0).x + Vector3::new(0.002, 0.0, -0.001);
-    (0..N)
-        .map(|j| {
-            let q = GEOMETRY.inverse(&x, Elbow::Up).unwrap();
-            let inp = AfsmcInputs {
-                x,
-                q,
-                i: current,
-                ..Default::default()
-            };
-            let out = c.step(j as f64 * H, H, &inp).unwrap();
-            let g1 = GEOMETRY.jacobian(&q) * (p.gear_hat[0] / p.kb_hat[0]);
-            x += (g1 * out.u - g1 * p.r_hat.component_mul(&current) + d) * H;
-            inp
-        })
-        .collect()
-}
-
-/// The torque baseline on decoupled unit inertias with a constant load
-/// (`qdd = tau - g`), from 2 mrad off the reference; the inputs of each
-/// update.
-fn record_torque_loop() -> Vec<TorqueAfsmcInputs> {
-    let p = TorqueAfsmcParams::default();
-    let mut c = TorqueAfsmc::new(p).unwrap();
-    let r = p.reference.path.sample(0.0);
-    let mut q = GEOMETRY.inverse(&r.x, Elbow::Up).unwrap() + Vector3::new(0.002, -0.002, 0.001);
-    let mut qd = GEOMETRY.solve_jacobian(&q, &r.v).unwrap();
-    let load = Vector3::new(0.0, 5.0, 2.0);
-    (0..N)
-        .map(|j| {
-            let inp = TorqueAfsmcInputs {
-                q,
-                qd,
-                ..Default::default()
-            };
-            let out = c.step(j as f64 * H, H, &inp).unwrap();
-            qd += (out.tau - load) * H;
-            q += qd * H;
-            inp
-        })
-        .collect()
 }

@@ -39,24 +39,26 @@ fn tight() -> IntegratorSettings {
 /// 6's 1e-6 rad on the full runs (docs/physics.md table 5.2: 6.8e-7 rad):
 /// the setting of the closed-loop speed figures in docs/performance.md.
 fn fast() -> IntegratorSettings {
-    IntegratorSettings {
-        method: Method::Dopri45 {
-            rtol: 1e-6,
-            atol: 1e-6,
-        },
-        ..PlantConfig::default().integrator
-    }
+    with_method(Method::Dopri45 {
+        rtol: 1e-6,
+        atol: 1e-6,
+    })
 }
 
 /// The Rosenbrock-W method (integrator = 4) at the loosest tolerance whose
 /// full-run error stays within 1e-6 rad on all five runs (docs/physics.md
 /// table 5.2: 6.4e-7 rad; the torque-mode run is its worst case).
 fn rosw() -> IntegratorSettings {
+    with_method(Method::RosenbrockW {
+        rtol: 1e-7,
+        atol: 1e-7,
+    })
+}
+
+/// The plant's default settings (h_max, max_steps) with another method.
+fn with_method(method: Method) -> IntegratorSettings {
     IntegratorSettings {
-        method: Method::RosenbrockW {
-            rtol: 1e-7,
-            atol: 1e-7,
-        },
+        method,
         ..PlantConfig::default().integrator
     }
 }

@@ -22,6 +22,23 @@ pub struct FuzzySets<const NI: usize, const NS: usize> {
     pub widths: [[f64; NS]; NI],
 }
 
+impl FuzzySets<2, 5> {
+    /// The 25 normalised rule weights of a two-input, five-set system by
+    /// the defining formula (Gaussians evaluated directly, rule `r` pairs
+    /// set `r % 5` of input 0 with set `r / 5` of input 1): the reference
+    /// the controllers' tests check their fast paths against.
+    #[cfg(test)]
+    pub(crate) fn direct_weights(&self, z: [f64; 2]) -> [f64; 25] {
+        let mu = |k: usize, j: usize| {
+            let d = (z[k] - self.centres[k][j]) / self.widths[k][j];
+            (-0.5 * d * d).exp()
+        };
+        let w: [f64; 25] = std::array::from_fn(|r| mu(0, r % 5) * mu(1, r / 5));
+        let total: f64 = w.iter().sum();
+        w.map(|x| x / total)
+    }
+}
+
 impl<const NI: usize, const NS: usize> FuzzySets<NI, NS> {
     /// `NS` sets spread evenly over `[-span_k, span_k]` for each input k,
     /// each as wide (sigma) as the spacing of the centres, so that

@@ -419,17 +419,12 @@ mod tests {
             let st = c.snapshot();
             for i in 0..3 {
                 let z = [inp.q[i] - q_d[i], inp.qd[i] - qd_d[i]];
-                let mu = |k: usize, j: usize| {
-                    let d = (z[k] - sets.centres[k][j]) / sets.widths[k][j];
-                    (-0.5 * d * d).exp()
-                };
-                let w: Vec<f64> = (0..25).map(|r| mu(0, r % 5) * mu(1, r / 5)).collect();
-                let total: f64 = w.iter().sum();
-                let fhat: f64 = (0..25).map(|r| snap.theta[(r, i)] * w[r] / total).sum();
+                let w = sets.direct_weights(z);
+                let fhat: f64 = (0..25).map(|r| snap.theta[(r, i)] * w[r]).sum();
                 assert!((out.fhat[i] - fhat).abs() <= 1e-11, "fhat {i}");
                 for (r, wr) in w.iter().enumerate() {
                     let th = snap.theta[(r, i)];
-                    let d = -p.gamma_theta[i] * out.s[i] * wr / total - p.sigma * th;
+                    let d = -p.gamma_theta[i] * out.s[i] * wr - p.sigma * th;
                     let want = (th + h * d).clamp(-p.theta_max, p.theta_max);
                     assert!((st.theta[(r, i)] - want).abs() <= 1e-11, "theta {r} {i}");
                 }

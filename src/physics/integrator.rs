@@ -186,32 +186,17 @@ pub fn advance_system<const N: usize, S: OdeSystem<N>>(
     let f = |t: f64, x: &SVector<f64, N>| system.rhs(t, x);
     let result = match settings.method {
         Method::Rk4 { substeps } => rk4(&f, t0, h, *x, substeps.max(1)),
-        Method::Dopri45 { rtol, atol } => adaptive(
-            &f,
-            dopri45_attempt,
-            5.0,
-            settings,
-            rtol,
-            atol,
-            t0,
-            h,
-            *x,
-            h_next,
-        ),
-        Method::Bs23 { rtol, atol } => adaptive(
-            &f,
-            bs23_attempt,
-            3.0,
-            settings,
-            rtol,
-            atol,
-            t0,
-            h,
-            *x,
-            h_next,
-        ),
+        Method::Dopri45 { rtol, atol } => {
+            let mut pair = Fsal::new(&f, dopri45_attempt, t0, x);
+            drive(&mut pair, 5.0, settings, (rtol, atol), t0, h, *x, h_next)
+        }
+        Method::Bs23 { rtol, atol } => {
+            let mut pair = Fsal::new(&f, bs23_attempt, t0, x);
+            drive(&mut pair, 3.0, settings, (rtol, atol), t0, h, *x, h_next)
+        }
         Method::RosenbrockW { rtol, atol } => {
-            rosenbrock_w(system, settings, rtol, atol, t0, h, *x, h_next)
+            let mut pair = RosW::new(system, t0, x);
+            drive(&mut pair, 3.0, settings, (rtol, atol), t0, h, *x, h_next)
         }
     };
     let (x_new, stats) = result?;
@@ -370,6 +355,22 @@ struct Fsal<'a, F, const N: usize> {
     k_last: SVector<f64, N>,
 }
 
+impl<'a, F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>, const N: usize> Fsal<'a, F, N> {
+    fn new(
+        f: &'a F,
+        attempt: fn(&F, f64, &SVector<f64, N>, &SVector<f64, N>, f64) -> Attempt<N>,
+        t0: f64,
+        x0: &SVector<f64, N>,
+    ) -> Self {
+        Fsal {
+            f,
+            attempt,
+            k1: f(t0, x0),
+            k_last: SVector::zeros(),
+        }
+    }
+}
+
 impl<F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>, const N: usize> Stepper<N>
     for Fsal<'_, F, N>
 {
@@ -431,6 +432,13 @@ struct RosW<'a, S: OdeSystem<N>, const N: usize> {
     lin: S::Linearization,
 }
 
+impl<'a, S: OdeSystem<N>, const N: usize> RosW<'a, S, N> {
+    fn new(system: &'a S, t0: f64, x0: &SVector<f64, N>) -> Self {
+        let (f0, lin) = system.rhs_and_linearization(t0, x0);
+        RosW { system, f0, lin }
+    }
+}
+
 impl<S: OdeSystem<N>, const N: usize> Stepper<N> for RosW<'_, S, N> {
     fn accepted(&mut self, t: f64, x: &SVector<f64, N>) -> u32 {
         (self.f0, self.lin) = self.system.rhs_and_linearization(t, x);
@@ -463,76 +471,16 @@ impl<S: OdeSystem<N>, const N: usize> Stepper<N> for RosW<'_, S, N> {
     }
 }
 
-#[allow(clippy::too_many_arguments)]
-fn rosenbrock_w<const N: usize, S: OdeSystem<N>>(
-    system: &S,
-    settings: &IntegratorSettings,
-    rtol: f64,
-    atol: f64,
-    t0: f64,
-    h_total: f64,
-    x: SVector<f64, N>,
-    h_next: &mut f64,
-) -> Result<(SVector<f64, N>, StepStats), IntegrationError> {
-    // The first step's f and J (counted by the driver).
-    let (f0, lin) = system.rhs_and_linearization(t0, &x);
-    let mut stepper = RosW { system, f0, lin };
-    drive(
-        &mut stepper,
-        3.0,
-        settings,
-        rtol,
-        atol,
-        t0,
-        h_total,
-        x,
-        h_next,
-    )
-}
-
-/// The explicit embedded pairs. `order` is the order of the error estimate
-/// plus one (5 for DOPRI45, 3 for BS23).
-#[allow(clippy::too_many_arguments)]
-fn adaptive<const N: usize, F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>>(
-    f: &F,
-    attempt: fn(&F, f64, &SVector<f64, N>, &SVector<f64, N>, f64) -> Attempt<N>,
-    order: f64,
-    settings: &IntegratorSettings,
-    rtol: f64,
-    atol: f64,
-    t0: f64,
-    h_total: f64,
-    x: SVector<f64, N>,
-    h_next: &mut f64,
-) -> Result<(SVector<f64, N>, StepStats), IntegrationError> {
-    let mut stepper = Fsal {
-        f,
-        attempt,
-        k1: f(t0, &x),
-        k_last: SVector::zeros(),
-    };
-    drive(
-        &mut stepper,
-        order,
-        settings,
-        rtol,
-        atol,
-        t0,
-        h_total,
-        x,
-        h_next,
-    )
-}
-
 /// The error-controlled driver shared by every embedded pair: RMS error
-/// norm, the standard controller `err^(-1/order)`.
+/// norm, the standard controller `err^(-1/order)`, where `order` is the
+/// order of the error estimate plus one (5 for DOPRI45, 3 for BS23 and
+/// ROS34PW2).
 #[allow(clippy::too_many_arguments)]
 fn drive<const N: usize>(
     stepper: &mut impl Stepper<N>,
     order: f64,
     settings: &IntegratorSettings,
-    rtol: f64,
-    atol: f64,
+    (rtol, atol): (f64, f64),
     t0: f64,
     h_total: f64,
     mut x: SVector<f64, N>,
@@ -751,39 +699,14 @@ mod tests {
         let m = b * gi;
         let e = (b - b_hat) * gi;
         let close = |x: f64, y: f64| (x - y).abs() <= 1e-14 * x.abs().max(1.0);
-        let ours_a = [
-            (1, 0, RW_A21),
-            (2, 0, RW_A31),
-            (2, 1, RW_A32),
-            (3, 0, RW_A41),
-            (3, 1, RW_A42),
-            (3, 2, RW_A43),
-        ];
-        for (i, j, v) in ours_a {
-            assert!(
-                close(a[(i, j)], v),
-                "A{}{}: {} vs {v}",
-                i + 1,
-                j + 1,
-                a[(i, j)]
-            );
-        }
-        let ours_c = [
-            (1, 0, RW_C21),
-            (2, 0, RW_C31),
-            (2, 1, RW_C32),
-            (3, 0, RW_C41),
-            (3, 1, RW_C42),
-            (3, 2, RW_C43),
-        ];
-        for (i, j, v) in ours_c {
-            assert!(
-                close(c[(i, j)], v),
-                "C{}{}: {} vs {v}",
-                i + 1,
-                j + 1,
-                c[(i, j)]
-            );
+        let lower = [(1, 0), (2, 0), (2, 1), (3, 0), (3, 1), (3, 2)];
+        let ours_a = [RW_A21, RW_A31, RW_A32, RW_A41, RW_A42, RW_A43];
+        let ours_c = [RW_C21, RW_C31, RW_C32, RW_C41, RW_C42, RW_C43];
+        for (name, published, ours) in [("A", &a, ours_a), ("C", &c, ours_c)] {
+            for (&(i, j), v) in lower.iter().zip(ours) {
+                let want = published[(i, j)];
+                assert!(close(want, v), "{name}{}{}: {want} vs {v}", i + 1, j + 1);
+            }
         }
         // Stiffly accurate: m is A's last row plus one in the last place.
         for (j, v) in [RW_A41, RW_A42, RW_A43, 1.0].into_iter().enumerate() {

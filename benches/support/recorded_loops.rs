@@ -1,0 +1,74 @@
+//! Controller inputs recorded from closed tracking loops, shared by
+//! `benches/control.rs` and `examples/kernel_counts.rs`: each update is
+//! measured on inputs such a loop produces (unsaturated, fuzzy inputs inside
+//! the grid, adaptation running), replayed from the controller's initial
+//! state. Held inputs 3 cm off the path, as the harnesses used before,
+//! saturated the command, and anti-windup then skipped the adaptation
+//! (docs/performance.md 3.2).
+
+use afsmc::control::{
+    Afsmc, AfsmcInputs, AfsmcParams, TorqueAfsmc, TorqueAfsmcInputs, TorqueAfsmcParams,
+};
+use afsmc::physics::{Elbow, Geometry};
+use nalgebra::Vector3;
+
+/// Length of the recorded loop (2 s at 1 ms) and its step.
+pub const N: usize = 2000;
+pub const H: f64 = 1e-3;
+
+const GEOMETRY: Geometry = Geometry {
+    d1: 0.5,
+    a2: 0.5,
+    a3: 0.5,
+};
+
+/// The voltage law on its nominal task-space model `Xdot = G1 u - F1 + d`
+/// (as in the unit test `signs_make_the_fuzzy_term_learn_the_lumped_uncertainty`),
+/// from 2 mm off the path start; the inputs of each update.
+pub fn record_voltage_loop() -> Vec<AfsmcInputs> {
+    let p = AfsmcParams::default();
+    let mut c = Afsmc::new(p).unwrap();
+    let current = Vector3::new(0.3, 4.0, -1.0);
+    let d = Vector3::new(0.03, -0.02, 0.05);
+    let mut x = p.reference.path.sample(0.0).x + Vector3::new(0.002, 0.0, -0.001);
+    (0..N)
+        .map(|j| {
+            let q = GEOMETRY.inverse(&x, Elbow::Up).unwrap();
+            let inp = AfsmcInputs {
+                x,
+                q,
+                i: current,
+                ..Default::default()
+            };
+            let out = c.step(j as f64 * H, H, &inp).unwrap();
+            let g1 = GEOMETRY.jacobian(&q) * (p.gear_hat[0] / p.kb_hat[0]);
+            x += (g1 * out.u - g1 * p.r_hat.component_mul(&current) + d) * H;
+            inp
+        })
+        .collect()
+}
+
+/// The torque baseline on decoupled unit inertias with a constant load
+/// (`qdd = tau - g`), from 2 mrad off the reference; the inputs of each
+/// update.
+pub fn record_torque_loop() -> Vec<TorqueAfsmcInputs> {
+    let p = TorqueAfsmcParams::default();
+    let mut c = TorqueAfsmc::new(p).unwrap();
+    let r = p.reference.path.sample(0.0);
+    let mut q = GEOMETRY.inverse(&r.x, Elbow::Up).unwrap() + Vector3::new(0.002, -0.002, 0.001);
+    let mut qd = GEOMETRY.solve_jacobian(&q, &r.v).unwrap();
+    let load = Vector3::new(0.0, 5.0, 2.0);
+    (0..N)
+        .map(|j| {
+            let inp = TorqueAfsmcInputs {
+                q,
+                qd,
+                ..Default::default()
+            };
+            let out = c.step(j as f64 * H, H, &inp).unwrap();
+            qd += (out.tau - load) * H;
+            q += qd * H;
+            inp
+        })
+        .collect()
+}
