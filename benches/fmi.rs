@@ -2,12 +2,24 @@
 //! FMU libraries export as fmi2DoStep etc.): one set + doStep + get cycle
 //! of each model at a 1 ms step, and instantiate + free (GUID check
 //! included). `cargo bench --bench fmi`; docs/performance.md.
+//!
+//! The controllers are fed inputs recorded from closed tracking loops
+//! (`support/recorded_loops.rs`, as `benches/control.rs`), replayed from
+//! the initial state with an fmi2Reset every 2000 cycles: held inputs off
+//! the path would saturate the command, and anti-windup would then skip
+//! the adaptation law (docs/performance.md 3.2).
 
+#[path = "support/recorded_loops.rs"]
+mod recorded_loops;
+
+use afsmc::control::{Afsmc, AfsmcParams, TorqueAfsmc, TorqueAfsmcParams};
 use afsmc::fmi::ctypes as c;
 use afsmc::fmi::state::Func;
 use afsmc::fmi::{ffi, xml, FmuModel};
+use afsmc::fmus::{afsmc_controller, torque_afsmc_controller};
 use afsmc::fmus::{AfsmcController, ArmPlant, TorqueAfsmcController};
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use recorded_loops::H;
 use std::ffi::CString;
 
 #[link(name = "afsmc_capture_logger", kind = "static")]
@@ -32,14 +44,49 @@ fn callbacks(record: &mut [u8]) -> c::fmi2CallbackFunctions {
     }
 }
 
-/// A set + doStep + get cycle of model M, with `inputs` set before every
-/// step (as a master does) and three outputs read after it.
-fn cycle<M: FmuModel>(c_: &mut Criterion, name: &str, inputs: &[(u32, f64)], outs: [u32; 3]) {
+/// Setup and initialization of an instantiated component, asserting fmi2OK.
+///
+/// # Safety
+/// `comp` is a live instance of `M` from `ffi::instantiate::<M>`.
+unsafe fn initialize<M: FmuModel>(comp: c::fmi2Component) {
+    // SAFETY: the caller's contract.
+    unsafe {
+        assert_eq!(
+            ffi::setup_experiment::<M>(comp, 0, 0.0, 0.0, 0, 0.0),
+            c::fmi2OK
+        );
+        assert_eq!(
+            ffi::simple::<M>(comp, Func::EnterInitializationMode),
+            c::fmi2OK
+        );
+        assert_eq!(
+            ffi::simple::<M>(comp, Func::ExitInitializationMode),
+            c::fmi2OK
+        );
+    }
+}
+
+/// A set + doStep + get cycle of model M: the values of `rows` (one row a
+/// cycle, in turn) set to `vrs` before every step, as a master does, and
+/// three outputs read after it. With `reset`, the instance restarts from
+/// t = 0 (fmi2Reset and initialization, counted in the figure: once per
+/// `rows.len()` cycles) when the rows are used up. With `expected`, one
+/// pass over the rows first checks that the outputs are those (the native
+/// controller's commands on the same inputs: the FMU runs the same,
+/// unsaturated updates), then the instance restarts.
+fn cycle<M: FmuModel>(
+    c_: &mut Criterion,
+    name: &str,
+    vrs: &[u32],
+    rows: &[Vec<f64>],
+    expected: Option<&[[f64; 3]]>,
+    outs: [u32; 3],
+) {
+    let reset = expected.is_some();
     let mut record = vec![0u8; 8192];
     let cb = callbacks(&mut record);
     let guid = CString::new(xml::guid(&M::info(), &M::table())).unwrap();
-    let vr: Vec<u32> = inputs.iter().map(|p| p.0).collect();
-    let val: Vec<f64> = inputs.iter().map(|p| p.1).collect();
+    assert!(rows.iter().all(|r| r.len() == vrs.len()));
     let mut out = [0.0; 3];
     // SAFETY: valid strings and callbacks; the instance is used by this
     // thread only and freed at the end; arrays have the lengths passed.
@@ -54,24 +101,38 @@ fn cycle<M: FmuModel>(c_: &mut Criterion, name: &str, inputs: &[(u32, f64)], out
             0,
         );
         assert!(!comp.is_null());
-        assert_eq!(
-            ffi::setup_experiment::<M>(comp, 0, 0.0, 0.0, 0, 0.0),
-            c::fmi2OK
-        );
-        assert_eq!(
-            ffi::simple::<M>(comp, Func::EnterInitializationMode),
-            c::fmi2OK
-        );
-        assert_eq!(
-            ffi::simple::<M>(comp, Func::ExitInitializationMode),
-            c::fmi2OK
-        );
-        let mut t = 0.0;
+        initialize::<M>(comp);
+        if let Some(want) = expected {
+            for (k, (row, w)) in rows.iter().zip(want).enumerate() {
+                ffi::set_real::<M>(comp, vrs.as_ptr(), vrs.len(), row.as_ptr());
+                assert_eq!(ffi::do_step::<M>(comp, k as f64 * 1e-3, 1e-3, 1), c::fmi2OK);
+                ffi::get_real::<M>(comp, outs.as_ptr(), 3, out.as_mut_ptr());
+                let scale = w.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+                let diff = out
+                    .iter()
+                    .zip(w)
+                    .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+                assert!(diff <= 1e-12 * scale, "{name}: cycle {k}: {out:?} vs {w:?}");
+            }
+            assert_eq!(ffi::simple::<M>(comp, Func::Reset), c::fmi2OK);
+            initialize::<M>(comp);
+        }
+        let (mut t, mut k) = (0.0, 0);
         c_.bench_function(name, |b| {
             b.iter(|| {
-                ffi::set_real::<M>(comp, vr.as_ptr(), vr.len(), val.as_ptr());
+                if k == rows.len() {
+                    k = 0;
+                    if reset {
+                        assert_eq!(ffi::simple::<M>(comp, Func::Reset), c::fmi2OK);
+                        initialize::<M>(comp);
+                        t = 0.0;
+                    }
+                }
+                let row = &rows[k];
+                ffi::set_real::<M>(comp, vrs.as_ptr(), vrs.len(), row.as_ptr());
                 let s = ffi::do_step::<M>(comp, t, 1e-3, 1);
                 t += 1e-3;
+                k += 1;
                 ffi::get_real::<M>(comp, outs.as_ptr(), 3, out.as_mut_ptr());
                 black_box((s, out))
             })
@@ -104,27 +165,61 @@ fn instantiate_free<M: FmuModel>(c_: &mut Criterion, name: &str) {
     });
 }
 
+/// Value references `base..base + 3` for each base, in order.
+fn vrs(bases: &[usize]) -> Vec<u32> {
+    bases
+        .iter()
+        .flat_map(|&b| (b..b + 3).map(|v| v as u32))
+        .collect()
+}
+
 fn bench(c_: &mut Criterion) {
     // The plant driven with constant voltages from the brief's initial
     // state (the arm moves and the disturbance pulses come and go as t
-    // advances over the samples); the controllers at a state near the path.
+    // advances over the samples).
     cycle::<ArmPlant>(
         c_,
         "ArmPlant set u + doStep 1 ms + get X (default integrator)",
-        &[(0, 5.0), (1, 12.0), (2, -3.0)],
+        &[0, 1, 2],
+        &[vec![5.0, 12.0, -3.0]],
+        None,
         [12, 13, 14],
     );
+    use afsmc_controller as ac;
+    let inputs = recorded_loops::record_voltage_loop();
+    let voltage: Vec<Vec<f64>> = inputs
+        .iter()
+        .map(|r| r.x.iter().chain(&r.q).chain(&r.i).copied().collect())
+        .collect();
+    let mut native = Afsmc::new(AfsmcParams::default()).unwrap();
+    let commands: Vec<[f64; 3]> = (inputs.iter().enumerate())
+        .map(|(j, r)| native.step(j as f64 * H, H, r).unwrap().u.into())
+        .collect();
     cycle::<AfsmcController>(
         c_,
-        "AfsmcController set X + doStep + get u",
-        &[(0, 0.7), (1, 0.03), (2, 0.28)],
-        [15, 16, 17],
+        "AfsmcController set X, q, I + doStep + get u",
+        &vrs(&[ac::X, ac::Q, ac::I]),
+        &voltage,
+        Some(&commands),
+        [ac::U as u32, ac::U as u32 + 1, ac::U as u32 + 2],
     );
+    use torque_afsmc_controller as tc;
+    let inputs = recorded_loops::record_torque_loop();
+    let torque: Vec<Vec<f64>> = inputs
+        .iter()
+        .map(|r| r.q.iter().chain(&r.qd).copied().collect())
+        .collect();
+    let mut native = TorqueAfsmc::new(TorqueAfsmcParams::default()).unwrap();
+    let commands: Vec<[f64; 3]> = (inputs.iter().enumerate())
+        .map(|(j, r)| native.step(j as f64 * H, H, r).unwrap().tau.into())
+        .collect();
     cycle::<TorqueAfsmcController>(
         c_,
-        "TorqueAfsmcController set q + doStep + get tau",
-        &[(3, 0.01), (4, 0.0), (5, 0.0)],
-        [15, 16, 17],
+        "TorqueAfsmcController set q, qd + doStep + get tau",
+        &vrs(&[tc::Q, tc::QD]),
+        &torque,
+        Some(&commands),
+        [tc::TAU as u32, tc::TAU as u32 + 1, tc::TAU as u32 + 2],
     );
     instantiate_free::<ArmPlant>(c_, "ArmPlant instantiate + free");
     instantiate_free::<AfsmcController>(c_, "AfsmcController instantiate + free");
