@@ -9,62 +9,20 @@
 //! the path would saturate the command, and anti-windup would then skip
 //! the adaptation law (docs/performance.md 3.2).
 
+#[path = "../tests/layer_host/mod.rs"]
+mod layer_host;
 #[path = "support/recorded_loops.rs"]
 mod recorded_loops;
 
 use afsmc::control::{Afsmc, AfsmcParams, TorqueAfsmc, TorqueAfsmcParams};
 use afsmc::fmi::ctypes as c;
 use afsmc::fmi::state::Func;
-use afsmc::fmi::{ffi, xml, FmuModel};
+use afsmc::fmi::{ffi, FmuModel};
 use afsmc::fmus::{afsmc_controller, torque_afsmc_controller};
 use afsmc::fmus::{AfsmcController, ArmPlant, TorqueAfsmcController};
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use layer_host::{initialize, Host};
 use recorded_loops::H;
-use std::ffi::CString;
-
-#[link(name = "afsmc_capture_logger", kind = "static")]
-extern "C" {
-    fn afsmc_capture_logger(
-        env: c::fmi2ComponentEnvironment,
-        instance: c::fmi2String,
-        status: c::fmi2Status,
-        category: c::fmi2String,
-        message: c::fmi2String,
-        ...
-    );
-}
-
-fn callbacks(record: &mut [u8]) -> c::fmi2CallbackFunctions {
-    c::fmi2CallbackFunctions {
-        logger: Some(afsmc_capture_logger),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: record.as_mut_ptr().cast(),
-    }
-}
-
-/// Setup and initialization of an instantiated component, asserting fmi2OK.
-///
-/// # Safety
-/// `comp` is a live instance of `M` from `ffi::instantiate::<M>`.
-unsafe fn initialize<M: FmuModel>(comp: c::fmi2Component) {
-    // SAFETY: the caller's contract.
-    unsafe {
-        assert_eq!(
-            ffi::setup_experiment::<M>(comp, 0, 0.0, 0.0, 0, 0.0),
-            c::fmi2OK
-        );
-        assert_eq!(
-            ffi::simple::<M>(comp, Func::EnterInitializationMode),
-            c::fmi2OK
-        );
-        assert_eq!(
-            ffi::simple::<M>(comp, Func::ExitInitializationMode),
-            c::fmi2OK
-        );
-    }
-}
 
 /// A set + doStep + get cycle of model M: the values of `rows` (one row a
 /// cycle, in turn) set to `vrs` before every step, as a master does, and
@@ -83,24 +41,13 @@ fn cycle<M: FmuModel>(
     outs: [u32; 3],
 ) {
     let reset = expected.is_some();
-    let mut record = vec![0u8; 8192];
-    let cb = callbacks(&mut record);
-    let guid = CString::new(xml::guid(&M::info(), &M::table())).unwrap();
+    let host = Host::new::<M>();
     assert!(rows.iter().all(|r| r.len() == vrs.len()));
     let mut out = [0.0; 3];
-    // SAFETY: valid strings and callbacks; the instance is used by this
-    // thread only and freed at the end; arrays have the lengths passed.
+    // SAFETY: the instance is used by this thread only and freed at the
+    // end, before the host; arrays have the lengths passed.
     unsafe {
-        let comp = ffi::instantiate::<M>(
-            c"bench".as_ptr(),
-            c::fmi2CoSimulation,
-            guid.as_ptr(),
-            std::ptr::null(),
-            &cb,
-            0,
-            0,
-        );
-        assert!(!comp.is_null());
+        let comp = host.instantiate::<M>(c"bench");
         initialize::<M>(comp);
         if let Some(want) = expected {
             for (k, (row, w)) in rows.iter().zip(want).enumerate() {
@@ -142,23 +89,12 @@ fn cycle<M: FmuModel>(
 }
 
 fn instantiate_free<M: FmuModel>(c_: &mut Criterion, name: &str) {
-    let mut record = vec![0u8; 8192];
-    let cb = callbacks(&mut record);
-    let guid = CString::new(xml::guid(&M::info(), &M::table())).unwrap();
+    let host = Host::new::<M>();
     c_.bench_function(name, |b| {
         b.iter(|| {
-            // SAFETY: as in `cycle`.
+            // SAFETY: freed at once, before the host.
             unsafe {
-                let comp = ffi::instantiate::<M>(
-                    c"bench".as_ptr(),
-                    c::fmi2CoSimulation,
-                    guid.as_ptr(),
-                    std::ptr::null(),
-                    &cb,
-                    0,
-                    0,
-                );
-                assert!(!comp.is_null());
+                let comp = host.instantiate::<M>(c"bench");
                 ffi::free_instance::<M>(comp);
             }
         })

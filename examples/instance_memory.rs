@@ -3,12 +3,13 @@
 //! allocator), and the size of the physics/control state structs.
 //! `cargo run --release --example instance_memory`; docs/performance.md.
 
-use afsmc::fmi::ctypes as c;
-use afsmc::fmi::state::Func;
-use afsmc::fmi::{ffi, xml, FmuModel};
+#[path = "../tests/layer_host/mod.rs"]
+mod layer_host;
+
+use afsmc::fmi::{ffi, FmuModel};
 use afsmc::fmus::{AfsmcController, ArmPlant, TorqueAfsmcController};
+use layer_host::{initialize, Host};
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::ffi::CString;
 use std::sync::atomic::{AtomicIsize, Ordering};
 
 struct Counting;
@@ -34,48 +35,17 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-#[link(name = "afsmc_capture_logger", kind = "static")]
-extern "C" {
-    fn afsmc_capture_logger(
-        env: c::fmi2ComponentEnvironment,
-        instance: c::fmi2String,
-        status: c::fmi2Status,
-        category: c::fmi2String,
-        message: c::fmi2String,
-        ...
-    );
-}
-
 fn measure<M: FmuModel>(name: &str) {
-    let mut record = vec![0u8; 8192];
-    let cb = c::fmi2CallbackFunctions {
-        logger: Some(afsmc_capture_logger),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: record.as_mut_ptr().cast(),
-    };
-    let guid = CString::new(xml::guid(&M::info(), &M::table())).unwrap();
-    // SAFETY: valid strings and callbacks; instances freed before return.
+    let host = Host::new::<M>();
+    // SAFETY: instances freed before return, before the host.
     unsafe {
         // A first instance fills the process-wide GUID cache; the second
         // is what each further instance costs.
         let mut held = Vec::new();
         for _ in 0..2 {
             let before = LIVE.load(Ordering::Relaxed);
-            let comp = ffi::instantiate::<M>(
-                c"m".as_ptr(),
-                c::fmi2CoSimulation,
-                guid.as_ptr(),
-                std::ptr::null(),
-                &cb,
-                0,
-                0,
-            );
-            assert!(!comp.is_null());
-            ffi::setup_experiment::<M>(comp, 0, 0.0, 0.0, 0, 0.0);
-            ffi::simple::<M>(comp, Func::EnterInitializationMode);
-            ffi::simple::<M>(comp, Func::ExitInitializationMode);
+            let comp = host.instantiate::<M>(c"m");
+            initialize::<M>(comp);
             ffi::do_step::<M>(comp, 0.0, 1e-3, 1);
             held.push((comp, LIVE.load(Ordering::Relaxed) - before));
         }

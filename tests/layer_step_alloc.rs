@@ -3,11 +3,13 @@
 //! allocations made by the current thread only, so parallel tests do not
 //! disturb it.
 
+mod layer_host;
+
 use afsmc::fmi::ctypes as c;
-use afsmc::fmi::{ffi, xml, FmuModel};
+use afsmc::fmi::{ffi, FmuModel};
+use layer_host::{initialize, Host};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
-use std::ffi::CString;
 
 struct Counting;
 thread_local! {
@@ -33,53 +35,13 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-#[link(name = "afsmc_capture_logger", kind = "static")]
-extern "C" {
-    fn afsmc_capture_logger(
-        env: c::fmi2ComponentEnvironment,
-        instance: c::fmi2String,
-        status: c::fmi2Status,
-        category: c::fmi2String,
-        message: c::fmi2String,
-        ...
-    );
-}
-
 fn steps_allocate_nothing<M: FmuModel>(inputs: &[(u32, f64)]) {
-    let mut record = vec![0u8; 8192];
-    let cb = c::fmi2CallbackFunctions {
-        logger: Some(afsmc_capture_logger),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: record.as_mut_ptr().cast(),
-    };
-    let guid = CString::new(xml::guid(&M::info(), &M::table())).unwrap();
-    // SAFETY: valid strings and callbacks; the instance is used by this
-    // thread only and freed at the end.
+    let host = Host::new::<M>();
+    // SAFETY: the instance is used by this thread only and freed at the
+    // end, before the host.
     unsafe {
-        let comp = ffi::instantiate::<M>(
-            c"a".as_ptr(),
-            c::fmi2CoSimulation,
-            guid.as_ptr(),
-            std::ptr::null(),
-            &cb,
-            0,
-            0,
-        );
-        assert!(!comp.is_null());
-        assert_eq!(
-            ffi::setup_experiment::<M>(comp, 0, 0.0, 0.0, 0, 0.0),
-            c::fmi2OK
-        );
-        assert_eq!(
-            ffi::simple::<M>(comp, afsmc::fmi::state::Func::EnterInitializationMode),
-            c::fmi2OK
-        );
-        assert_eq!(
-            ffi::simple::<M>(comp, afsmc::fmi::state::Func::ExitInitializationMode),
-            c::fmi2OK
-        );
+        let comp = host.instantiate::<M>(c"a");
+        initialize::<M>(comp);
         let vr: Vec<u32> = inputs.iter().map(|p| p.0).collect();
         let val: Vec<f64> = inputs.iter().map(|p| p.1).collect();
         let mut out = [0.0; 3];
