@@ -526,18 +526,21 @@ impl OdeSystem<9> for HeldInputs<'_> {
             lin.m22 * r_v[1] + lin.m23 * r_v[2],
             lin.m23 * r_v[1] + lin.m33 * r_v[2],
         );
-        let (diag, rhs) = match self.plant.config.actuation {
-            Actuation::Voltage => {
-                let a = Vector3::from_fn(|k, _| g + d.resistance_per_inductance[k]);
-                let kt_a = d.torque_per_amp.component_div(&a);
-                (
-                    lin.phi + kt_a.component_mul(&d.emf_per_inductance),
-                    m_rv + kt_a.component_mul(&r_i),
-                )
-            }
-            Actuation::Torque => (lin.phi, m_rv),
-        };
         let inv_g = 1.0 / g;
+        // The current rows per joint: `a u_I + Kb' u_qd = r_I`, coupled to
+        // the velocity rows through Kt. Torque mode integrates no current
+        // (no coupling, a = g).
+        let (inv_a, kt, kb) = match self.plant.config.actuation {
+            Actuation::Voltage => (
+                d.resistance_per_inductance.map(|rl| 1.0 / (g + rl)),
+                d.torque_per_amp,
+                d.emf_per_inductance,
+            ),
+            Actuation::Torque => (Vector3::repeat(inv_g), Vector3::zeros(), Vector3::zeros()),
+        };
+        let kt_a = kt.component_mul(&inv_a);
+        let diag = lin.phi + kt_a.component_mul(&kb);
+        let rhs = m_rv + kt_a.component_mul(&r_i);
         let s11 = g * lin.m11 + diag[0];
         let s22 = g * lin.m22 + lin.k22 * inv_g + diag[1];
         let s33 = g * lin.m33 + lin.k33 * inv_g + diag[2];
@@ -550,12 +553,7 @@ impl OdeSystem<9> for HeldInputs<'_> {
             (s33 * rhs2 - s23 * rhs3) * inv_det,
             (s22 * rhs3 - s23 * rhs2) * inv_det,
         );
-        let u_i = match self.plant.config.actuation {
-            Actuation::Voltage => Vector3::from_fn(|k, _| {
-                (r_i[k] - d.emf_per_inductance[k] * u_v[k]) / (g + d.resistance_per_inductance[k])
-            }),
-            Actuation::Torque => r_i / g,
-        };
+        let u_i = (r_i - kb.component_mul(&u_v)).component_mul(&inv_a);
         let mut u = StateVector::zeros();
         u.fixed_rows_mut::<3>(0).copy_from(&((r_q + u_v) * inv_g));
         u.fixed_rows_mut::<3>(3).copy_from(&u_v);
