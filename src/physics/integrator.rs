@@ -134,6 +134,17 @@ pub trait OdeSystem<const N: usize> {
     /// Solves `(g I - J) u = r`. A singular system gives non-finite
     /// entries, which the driver reports as `NotFinite`.
     fn solve(&self, lin: &Self::Linearization, g: f64, r: &SVector<f64, N>) -> SVector<f64, N>;
+    /// `f(t0, x0)` for the first stage of a communication step, with the
+    /// number of full RHS evaluations it cost. A system that knows part of
+    /// it already (the plant keeps its accelerations from the end of the
+    /// last step, which the new inputs do not change) overrides this; the
+    /// result must be bit-identical to [`OdeSystem::rhs`].
+    fn rhs_at_start(&self, t: f64, x: &SVector<f64, N>) -> (SVector<f64, N>, u32) {
+        (self.rhs(t, x), 1)
+    }
+    /// Receives `f(t_end, x_end)` with the inputs of this step, when the
+    /// method computed it anyway (the FSAL pairs' last stage).
+    fn rhs_at_end(&self, _f: &SVector<f64, N>) {}
 }
 
 /// A right-hand side without a Jacobian (`J = 0`): the explicit methods need
@@ -184,22 +195,23 @@ pub fn advance_system<const N: usize, S: OdeSystem<N>>(
         return Err(IntegrationError::InvalidStepSize { t: t0, h });
     }
     let f = |t: f64, x: &SVector<f64, N>| system.rhs(t, x);
-    let result = match settings.method {
-        Method::Rk4 { substeps } => rk4(&f, t0, h, *x, substeps.max(1)),
+    let (x_new, stats) = match settings.method {
+        Method::Rk4 { substeps } => rk4(system, t0, h, *x, substeps.max(1)),
         Method::Dopri45 { rtol, atol } => {
-            let mut pair = Fsal::new(&f, dopri45_attempt, t0, x);
-            drive(&mut pair, 5.0, settings, (rtol, atol), t0, h, *x, h_next)
+            let mut pair = Fsal::new(system, &f, dopri45_attempt, t0, x);
+            let result = drive(&mut pair, 5.0, settings, (rtol, atol), t0, h, *x, h_next);
+            pair.report_end(result)
         }
         Method::Bs23 { rtol, atol } => {
-            let mut pair = Fsal::new(&f, bs23_attempt, t0, x);
-            drive(&mut pair, 3.0, settings, (rtol, atol), t0, h, *x, h_next)
+            let mut pair = Fsal::new(system, &f, bs23_attempt, t0, x);
+            let result = drive(&mut pair, 3.0, settings, (rtol, atol), t0, h, *x, h_next);
+            pair.report_end(result)
         }
         Method::RosenbrockW { rtol, atol } => {
             let mut pair = RosW::new(system, t0, x);
             drive(&mut pair, 3.0, settings, (rtol, atol), t0, h, *x, h_next)
         }
-    };
-    let (x_new, stats) = result?;
+    }?;
     if !x_new.iter().all(|v| v.is_finite()) {
         return Err(IntegrationError::NotFinite { t: t0 + h });
     }
@@ -208,27 +220,37 @@ pub fn advance_system<const N: usize, S: OdeSystem<N>>(
 }
 
 fn rk4<const N: usize>(
-    f: &impl Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
+    system: &impl OdeSystem<N>,
     t0: f64,
     h: f64,
     mut x: SVector<f64, N>,
     n: u32,
 ) -> Result<(SVector<f64, N>, StepStats), IntegrationError> {
+    let f = |t: f64, x: &SVector<f64, N>| system.rhs(t, x);
     let dt = h / n as f64;
+    let mut evaluations = 0;
     for k in 0..n {
         let t = t0 + k as f64 * dt;
-        let k1 = f(t, &x);
+        let k1 = if k == 0 {
+            let (k1, evals) = system.rhs_at_start(t, &x);
+            evaluations += evals;
+            k1
+        } else {
+            evaluations += 1;
+            f(t, &x)
+        };
         let k2 = f(t + 0.5 * dt, &(x + k1 * (0.5 * dt)));
         let k3 = f(t + 0.5 * dt, &(x + k2 * (0.5 * dt)));
         let k4 = f(t + dt, &(x + k3 * dt));
         x += (k1 + (k2 + k3) * 2.0 + k4) * (dt / 6.0);
+        evaluations += 3;
     }
     Ok((
         x,
         StepStats {
             accepted: n,
             rejected: 0,
-            rhs_evaluations: 4 * n,
+            rhs_evaluations: evaluations,
         },
     ))
 }
@@ -347,32 +369,53 @@ trait Stepper<const N: usize> {
 
 /// An explicit pair with the FSAL property: the last stage of an accepted
 /// step is the next step's first.
-struct Fsal<'a, F, const N: usize> {
+struct Fsal<'a, S, F, const N: usize> {
+    system: &'a S,
     f: &'a F,
     attempt: fn(&F, f64, &SVector<f64, N>, &SVector<f64, N>, f64) -> Attempt<N>,
     k1: SVector<f64, N>,
     /// `f` at the end of the last attempt.
     k_last: SVector<f64, N>,
+    /// Full RHS evaluations of the first stage (0 when the system knew it).
+    start_evaluations: u32,
 }
 
-impl<'a, F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>, const N: usize> Fsal<'a, F, N> {
+impl<'a, S: OdeSystem<N>, F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>, const N: usize>
+    Fsal<'a, S, F, N>
+{
     fn new(
+        system: &'a S,
         f: &'a F,
         attempt: fn(&F, f64, &SVector<f64, N>, &SVector<f64, N>, f64) -> Attempt<N>,
         t0: f64,
         x0: &SVector<f64, N>,
     ) -> Self {
+        let (k1, start_evaluations) = system.rhs_at_start(t0, x0);
         Fsal {
+            system,
             f,
             attempt,
-            k1: f(t0, x0),
+            k1,
             k_last: SVector::zeros(),
+            start_evaluations,
         }
+    }
+
+    /// Hands the system `f` at the end point (the last accepted attempt's
+    /// last stage) and corrects the count for a cheap first stage.
+    fn report_end(
+        &self,
+        result: Result<(SVector<f64, N>, StepStats), IntegrationError>,
+    ) -> Result<(SVector<f64, N>, StepStats), IntegrationError> {
+        let (x, mut stats) = result?;
+        self.system.rhs_at_end(&self.k_last);
+        stats.rhs_evaluations -= 1 - self.start_evaluations;
+        Ok((x, stats))
     }
 }
 
-impl<F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>, const N: usize> Stepper<N>
-    for Fsal<'_, F, N>
+impl<S, F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>, const N: usize> Stepper<N>
+    for Fsal<'_, S, F, N>
 {
     fn accepted(&mut self, _t: f64, _x: &SVector<f64, N>) -> u32 {
         self.k1 = self.k_last;

@@ -18,6 +18,7 @@ use super::integrator::{self, IntegrationError, IntegratorSettings, Method, OdeS
 use super::kinematics::Geometry;
 use super::params::{self, ArmParams, ParamError};
 use nalgebra::{SVector, Vector3};
+use std::cell::Cell;
 
 /// How the controller drives the joints.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -247,6 +248,13 @@ pub struct Plant {
     state: JointState,
     /// The adaptive integrator's next step proposal (0 = none yet).
     h_next: f64,
+    /// The joint accelerations at `state`, when the last step's FSAL stage
+    /// computed them (voltage mode: they depend on the state alone, not on
+    /// the inputs or the time, so the next step's first stage needs only
+    /// the current rows anew). Derived data: cleared by whatever else sets
+    /// the state, and not part of a snapshot (recomputing it gives the
+    /// same bits).
+    end_accel: Option<Vector3<f64>>,
 }
 
 /// A snapshot of everything that evolves in a [`Plant`].
@@ -278,6 +286,7 @@ impl Plant {
             time: 0.0,
             state,
             h_next: 0.0,
+            end_accel: None,
         })
     }
 
@@ -308,6 +317,7 @@ impl Plant {
         self.time = s.time;
         self.state = s.state;
         self.h_next = s.h_next;
+        self.end_accel = None;
     }
 
     /// Restarts at time `t0` from the configured initial state.
@@ -315,6 +325,7 @@ impl Plant {
         self.time = t0;
         self.state = self.config.initial;
         self.h_next = 0.0;
+        self.end_accel = None;
     }
 
     /// The applied actuator signal after saturation, with the disturbances:
@@ -352,7 +363,6 @@ impl Plant {
         terms: &RigidBodyTerms,
         friction: &Vector3<f64>,
     ) -> StateVector {
-        let arm = &self.config.arm;
         let d = &self.derived;
         let applied = self.applied_input(t, inputs);
         let drive = match self.config.actuation {
@@ -365,16 +375,23 @@ impl Plant {
             - friction
             - d.reflected_damping.component_mul(&s.qd);
         let qdd = solve_mass(&terms.mass, &d.reflected_inertia, &rhs);
+        self.assemble(s, &qdd, &applied)
+    }
+
+    /// `dz = (qd, qdd, dI/dt)` from the accelerations and the applied input
+    /// (the current rows are cheap; the accelerations are the RHS's cost).
+    fn assemble(&self, s: &JointState, qdd: &Vector3<f64>, applied: &Vector3<f64>) -> StateVector {
+        let d = &self.derived;
         let di = match self.config.actuation {
             Actuation::Voltage => (applied
-                - arm.motors.resistance.component_mul(&s.i)
+                - self.config.arm.motors.resistance.component_mul(&s.i)
                 - d.emf_per_speed.component_mul(&s.qd))
             .component_mul(&d.inv_inductance),
             Actuation::Torque => Vector3::zeros(),
         };
         let mut dz = StateVector::zeros();
         dz.fixed_rows_mut::<3>(0).copy_from(&s.qd);
-        dz.fixed_rows_mut::<3>(3).copy_from(&qdd);
+        dz.fixed_rows_mut::<3>(3).copy_from(qdd);
         dz.fixed_rows_mut::<3>(6).copy_from(&di);
         dz
     }
@@ -384,17 +401,20 @@ impl Plant {
     pub fn step(&mut self, inputs: &PlantInputs, h: f64) -> Result<StepStats, IntegrationError> {
         let mut z = self.state.to_vector();
         let mut h_next = self.h_next;
+        let system = HeldInputs::new(self, inputs);
         let stats = integrator::advance_system(
             &self.config.integrator,
-            &HeldInputs {
-                plant: self,
-                inputs,
-            },
+            &system,
             self.time,
             h,
             &mut z,
             &mut h_next,
         )?;
+        let end_accel = match self.config.actuation {
+            Actuation::Voltage => system.end_accel.get(),
+            // The accelerations follow the applied torque: nothing to keep.
+            Actuation::Torque => None,
+        };
         let mut state = JointState::from_vector(&z);
         if self.config.actuation == Actuation::Torque {
             // The ideal drive's current follows the saturated command.
@@ -404,6 +424,7 @@ impl Plant {
         }
         self.state = state;
         self.h_next = h_next;
+        self.end_accel = end_accel;
         self.time += h;
         Ok(stats)
     }
@@ -452,6 +473,18 @@ impl Plant {
 struct HeldInputs<'a> {
     plant: &'a Plant,
     inputs: &'a PlantInputs,
+    /// The accelerations at the end of the step, from the FSAL stage.
+    end_accel: Cell<Option<Vector3<f64>>>,
+}
+
+impl<'a> HeldInputs<'a> {
+    fn new(plant: &'a Plant, inputs: &'a PlantInputs) -> Self {
+        HeldInputs {
+            plant,
+            inputs,
+            end_accel: Cell::new(None),
+        }
+    }
 }
 
 /// The stiff part of the plant's Jacobian at the start of a step, for the
@@ -485,6 +518,24 @@ impl OdeSystem<9> for HeldInputs<'_> {
 
     fn rhs(&self, t: f64, z: &StateVector) -> StateVector {
         self.plant.derivative(t, z, self.inputs)
+    }
+
+    fn rhs_at_start(&self, t: f64, z: &StateVector) -> (StateVector, u32) {
+        let p = self.plant;
+        match p.end_accel {
+            // `z` is `p.state` here (Plant::step starts from it), and the
+            // accelerations do not depend on the new inputs: the same bits
+            // a full evaluation would give, for about a tenth of its work.
+            Some(qdd) if p.config.actuation == Actuation::Voltage => {
+                let s = JointState::from_vector(z);
+                (p.assemble(&s, &qdd, &p.applied_input(t, self.inputs)), 0)
+            }
+            _ => (self.rhs(t, z), 1),
+        }
+    }
+
+    fn rhs_at_end(&self, f: &StateVector) {
+        self.end_accel.set(Some(f.fixed_rows::<3>(3).into_owned()));
     }
 
     fn rhs_and_linearization(&self, t: f64, z: &StateVector) -> (StateVector, StiffPart) {
@@ -680,6 +731,52 @@ mod tests {
         assert_eq!(a.state(), p.state());
     }
 
+    /// The first stage of a step reuses the accelerations of the last
+    /// step's FSAL stage. A plant that must evaluate it in full (restored
+    /// from its own snapshot before every step, which clears the kept
+    /// accelerations) follows the same trajectory to the bit, with inputs
+    /// that change at every step and the built-in pulse running, and does
+    /// one full evaluation more per step (so the shortcut was taken).
+    #[test]
+    fn reused_accelerations_give_the_same_bits_as_a_full_first_stage() {
+        for (method, reuses) in [
+            (Method::Dopri45 { rtol: 1e-8, atol: 1e-8 }, true),
+            (Method::Bs23 { rtol: 1e-6, atol: 1e-6 }, true),
+            (Method::Rk4 { substeps: 2 }, false),
+            (Method::RosenbrockW { rtol: 1e-6, atol: 1e-6 }, false),
+        ] {
+            for actuation in [Actuation::Voltage, Actuation::Torque] {
+                let mut config = PlantConfig {
+                    actuation,
+                    ..Default::default()
+                };
+                config.integrator.method = method;
+                let mut kept = Plant::new(config).unwrap();
+                kept.reset(2.8);
+                let mut fresh = kept.clone();
+                let (mut n_kept, mut n_fresh) = (0, 0);
+                for k in 0..400 {
+                    let phase = k as f64 * 0.05;
+                    let inputs = PlantInputs {
+                        u: Vector3::new(8.0 * phase.sin(), 20.0 * phase.cos(), -3.0 + phase),
+                        tau: Vector3::new(5.0 * phase.sin(), 30.0, 2.0 * phase.cos()),
+                        d_u: Vector3::new(0.0, 0.5 * phase.sin(), 0.0),
+                        d_tau: Vector3::new(0.0, 0.0, 0.1 * phase.cos()),
+                    };
+                    n_kept += kept.step(&inputs, 1e-3).unwrap().rhs_evaluations;
+                    let snap = fresh.snapshot();
+                    fresh.restore(&snap);
+                    n_fresh += fresh.step(&inputs, 1e-3).unwrap().rhs_evaluations;
+                    assert_eq!(kept.state(), fresh.state(), "{method:?} {actuation:?} step {k}");
+                }
+                let shortcut = reuses && actuation == Actuation::Voltage;
+                // The first step of either plant starts without kept data.
+                let expected = if shortcut { n_kept + 399 } else { n_kept };
+                assert_eq!(n_fresh, expected, "{method:?} {actuation:?}");
+            }
+        }
+    }
+
     /// The documented stiff Jacobian, assembled as a dense 9x9 matrix.
     fn dense_stiff_jacobian(p: &Plant, lin: &StiffPart) -> nalgebra::SMatrix<f64, 9, 9> {
         let d = &p.derived;
@@ -727,10 +824,7 @@ mod tests {
                 tau: Vector3::new(1.0, 20.0, -4.0),
                 ..Default::default()
             };
-            let sys = HeldInputs {
-                plant: &plant,
-                inputs: &inputs,
-            };
+            let sys = HeldInputs::new(&plant, &inputs);
             for k in 0..100 {
                 let mut z = StateVector::from_fn(|_, _| 4.0 * next());
                 if k % 3 == 0 {
@@ -762,10 +856,7 @@ mod tests {
             u: Vector3::new(3.0, -7.0, 12.0),
             ..Default::default()
         };
-        let sys = HeldInputs {
-            plant: &plant,
-            inputs: &inputs,
-        };
+        let sys = HeldInputs::new(&plant, &inputs);
         for q in [Vector3::new(0.1, 0.4, -1.2), Vector3::new(-2.0, 1.3, 0.7)] {
             for v in [0.0, 0.004, -0.02] {
                 let z = JointState {
