@@ -514,6 +514,16 @@ impl<S: OdeSystem<N>, const N: usize> Stepper<N> for RosW<'_, S, N> {
     }
 }
 
+/// How far a planned internal step may be stretched to land on the
+/// communication point instead of leaving a sliver step after it. The
+/// safety factor 0.9 plans steps whose error is ~0.6 of the tolerance, so
+/// a step up to 10 % longer is still accepted most of the time. Chosen by
+/// measurement (docs/physics.md 5.8): against Hairer's 1.01, 1.1 takes the
+/// closed loop at tol 1e-6 from 8.24 to 7.60 RHS evaluations per 1 ms step
+/// with the open-loop error unchanged (6.9e-7 against 6.8e-7 rad); 1.2 and
+/// more add rejections and, from 1.3, error.
+const STRETCH: f64 = 1.1;
+
 /// The error-controlled driver shared by every embedded pair: RMS error
 /// norm, the standard controller `err^(-1/order)`, where `order` is the
 /// order of the error estimate plus one (5 for DOPRI45, 3 for BS23 and
@@ -542,6 +552,7 @@ fn drive<const N: usize>(
     // The stepper evaluated f once at the start when it was created.
     stats.rhs_evaluations += 1;
     let mut proposal = h;
+    let mut just_rejected = false;
     while t < t_end {
         if stats.accepted + stats.rejected >= settings.max_steps {
             return Err(IntegrationError::TooManySteps {
@@ -550,8 +561,12 @@ fn drive<const N: usize>(
             });
         }
         let remaining = t_end - t;
-        // Land exactly on the communication point, and avoid a sliver step.
-        let last = h >= remaining * (1.0 - 1e-12) || h * 1.01 >= remaining;
+        // Land exactly on the communication point, and avoid a sliver step:
+        // a planned step within STRETCH of the rest is stretched to it
+        // (after a rejection only within 1 %, or a stretched retry could be
+        // refused again and again).
+        let stretch = if just_rejected { 1.01 } else { STRETCH };
+        let last = h >= remaining * (1.0 - 1e-12) || h * stretch >= remaining;
         let step = if last { remaining } else { h };
         if step <= f64::EPSILON * t.abs().max(1.0) {
             return Err(IntegrationError::StepSizeUnderflow { t, h: step });
@@ -574,6 +589,7 @@ fn drive<const N: usize>(
         } else {
             (0.9 * err.powf(-1.0 / order)).clamp(0.2, 5.0)
         };
+        just_rejected = err > 1.0;
         if err <= 1.0 {
             t = if last { t_end } else { t + step };
             x = x_new;
@@ -688,6 +704,29 @@ mod tests {
         );
         let ratio = b.accepted as f64 / a.accepted as f64;
         assert!((7.0..14.0).contains(&ratio), "steps ratio {ratio}");
+    }
+
+    /// A planned step within 10 % of the rest of the communication step is
+    /// stretched to it; a shorter one leaves a second step. (`x' = 1` has
+    /// zero error, so the proposal decides alone.)
+    #[test]
+    fn a_step_close_to_the_rest_is_stretched_to_land_on_it() {
+        let s = IntegratorSettings {
+            method: Method::Dopri45 {
+                rtol: 1e-6,
+                atol: 1e-6,
+            },
+            h_max: 1.0,
+            max_steps: 100,
+        };
+        let steps = |planned: f64| {
+            let mut x = SVector::<f64, 1>::new(0.0);
+            let mut hn = planned;
+            let f = |_: f64, _: &SVector<f64, 1>| SVector::<f64, 1>::new(1.0);
+            advance(&s, f, 0.0, 1e-3, &mut x, &mut hn).unwrap().accepted
+        };
+        assert_eq!(steps(0.92e-3), 1);
+        assert_eq!(steps(0.90e-3), 2);
     }
 
     #[test]
