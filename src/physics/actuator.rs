@@ -58,8 +58,51 @@ pub fn tanh_via_exp(x: f64) -> f64 {
     if x.abs() > SATURATED {
         return 1.0f64.copysign(x);
     }
-    let e = (-2.0 * x.abs()).exp();
+    let e = exp_non_positive(-2.0 * x.abs());
     ((1.0 - e) / (1.0 + e)).copysign(x)
+}
+
+/// `exp(y)` for `y` in [-38, 0] (and NaN), the range `tanh_via_exp` needs:
+/// `y = k ln 2 + r` with |r| <= ln 2 / 2, the Taylor polynomial of `e^r` to
+/// r^13 (truncation below 5e-18 relative), times `2^k` by its bits. No
+/// table, no special cases but NaN: about two thirds of libm's
+/// instructions with its call, and within 4e-16 relative of it (unit test).
+/// The friction of a joint slower than 0.19 rad/s costs one per RHS.
+#[inline]
+fn exp_non_positive(y: f64) -> f64 {
+    debug_assert!(y.is_nan() || (-38.5..=0.0).contains(&y));
+    // ln 2 split so that k * LN2_HEAD is exact for |k| < 2^11.
+    const LN2_HEAD: f64 = 0.693_147_180_369_123_8; // 0x3fe62e42fee00000
+    const LN2_TAIL: f64 = 1.908_214_929_270_587_7e-10;
+    const ROUNDER: f64 = 6_755_399_441_055_744.0; // 1.5 2^52
+    let shifted = y * std::f64::consts::LOG2_E + ROUNDER;
+    let k = shifted - ROUNDER;
+    let r = (y - k * LN2_HEAD) - k * LN2_TAIL;
+    // 1/n! for n = 13 down to 1, Horner's scheme.
+    let mut p = 1.0 / 6_227_020_800.0;
+    for inv_fact in [
+        1.0 / 479_001_600.0,
+        1.0 / 39_916_800.0,
+        1.0 / 3_628_800.0,
+        1.0 / 362_880.0,
+        1.0 / 40_320.0,
+        1.0 / 5_040.0,
+        1.0 / 720.0,
+        1.0 / 120.0,
+        1.0 / 24.0,
+        1.0 / 6.0,
+        0.5,
+        1.0,
+    ] {
+        p = p * r + inv_fact;
+    }
+    let e_r = p * r + 1.0;
+    // k is an integer in [-56, 0]: 2^k is a normal number.
+    let two_k = f64::from_bits((((k as i64) + 1023) as u64) << 52);
+    if y.is_nan() {
+        return y;
+    }
+    e_r * two_k
 }
 
 /// Built-in external disturbance profiles, each with unit peak; the plant
@@ -104,19 +147,25 @@ impl DisturbanceProfile {
         use std::f64::consts::PI;
         match self {
             DisturbanceProfile::None => Vector3::zeros(),
-            DisturbanceProfile::SmoothPulses => Vector3::from_fn(|i, _| {
-                let first = 3.0 + i as f64;
-                if t < first - 0.5 {
-                    return 0.0;
+            DisturbanceProfile::SmoothPulses => {
+                // From t = 2.5 s the time falls into 1 s slots n = 4 k + i:
+                // slot i of cycle k holds joint i's pulse (sign (-1)^k),
+                // slot 3 none. One slot lookup instead of a test per joint
+                // (the profile is evaluated at every RHS).
+                let mut shape = Vector3::zeros();
+                if t >= 2.5 {
+                    let u = t - 2.5;
+                    // Truncation is floor here (u >= 0).
+                    let n = u as u64;
+                    let joint = (n % 4) as usize;
+                    if joint < 3 {
+                        let tau = (u - n as f64) - 0.5;
+                        let sign = if (n / 4) % 2 == 0 { 1.0 } else { -1.0 };
+                        shape[joint] = sign * 0.5 * (1.0 + sin_cos(2.0 * PI * tau).1);
+                    }
                 }
-                let k = ((t - first) / 4.0).round();
-                let tau = t - (first + 4.0 * k);
-                if tau.abs() >= 0.5 {
-                    return 0.0;
-                }
-                let sign = if (k as i64) % 2 == 0 { 1.0 } else { -1.0 };
-                sign * 0.5 * (1.0 + sin_cos(2.0 * PI * tau).1)
-            }),
+                shape
+            }
             DisturbanceProfile::Sinusoid => {
                 // sin(pi t + 2 pi i / 3) from one sin_cos of pi t by the
                 // addition theorem (the profile is evaluated at every RHS).
@@ -146,6 +195,56 @@ mod tests {
             assert!(s.amax() <= 1.0);
         }
         assert!(p.shape(3.5).amax() < 1e-15);
+    }
+
+    /// The slot lookup against the profile's definition per joint: pulse
+    /// i peaks at 3 + i + 4 k s with sign (-1)^k and is 1 s wide.
+    #[test]
+    fn pulses_follow_their_definition_per_joint() {
+        let p = DisturbanceProfile::SmoothPulses;
+        for step in 0..400_000 {
+            let t = step as f64 * 5e-5 + 1e-9;
+            let s = p.shape(t);
+            for i in 0..3 {
+                let first = 3.0 + i as f64;
+                let k = ((t - first) / 4.0).round();
+                let tau = t - (first + 4.0 * k);
+                let expected = if t < first - 0.5 || tau.abs() >= 0.5 {
+                    0.0
+                } else {
+                    (-1f64).powi(k as i32) * 0.5 * (1.0 + (2.0 * std::f64::consts::PI * tau).cos())
+                };
+                assert!(
+                    (s[i] - expected).abs() < 1e-12,
+                    "t {t} joint {i}: {} vs {expected}",
+                    s[i]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn exp_non_positive_is_within_rounding_of_libm() {
+        let mut worst: f64 = 0.0;
+        let mut x = 0.4321f64;
+        for _ in 0..1_000_000 {
+            x = (x * 991.0 + 0.377).fract();
+            let y = -38.0 * x;
+            let (fast, libm) = (exp_non_positive(y), y.exp());
+            worst = worst.max(((fast - libm) / libm).abs());
+        }
+        assert!(worst <= 4e-16, "worst relative difference {worst:e}");
+        for y in [
+            0.0,
+            -0.0,
+            -38.0,
+            -f64::MIN_POSITIVE,
+            -0.5 * std::f64::consts::LN_2,
+        ] {
+            let rel = ((exp_non_positive(y) - y.exp()) / y.exp()).abs();
+            assert!(rel <= 4e-16, "{y}: {rel:e}");
+        }
+        assert!(exp_non_positive(f64::NAN).is_nan());
     }
 
     #[test]

@@ -21,9 +21,40 @@ pub struct RigidBodyTerms {
     pub gravity: Vector3<f64>,
 }
 
+/// What the right-hand side needs: `D`, the Coriolis and centrifugal
+/// torques `C qd` as a vector (cheaper than the matrix and a product) and
+/// `G`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EquationTerms {
+    pub mass: Matrix3<f64>,
+    pub coriolis_torque: Vector3<f64>,
+    pub gravity: Vector3<f64>,
+}
+
+/// The configuration-dependent scalars both forms are built from: the
+/// entries of D, the Christoffel coefficients `b2 = (1/2) dD11/dq2`, `b3 =
+/// (1/2) dD11/dq3`, `h = dD23/dq3 = (1/2) dD22/dq3`, and G.
+struct Coefficients {
+    d11: f64,
+    d22: f64,
+    d23: f64,
+    d33: f64,
+    b2: f64,
+    b3: f64,
+    h: f64,
+    gravity: Vector3<f64>,
+}
+
+impl Coefficients {
+    fn mass(&self) -> Matrix3<f64> {
+        Matrix3::new(
+            self.d11, 0.0, 0.0, 0.0, self.d22, self.d23, 0.0, self.d23, self.d33,
+        )
+    }
+}
+
 impl LinkParams {
-    /// D(q), C(q, qd) and G(q) in one pass over the shared trigonometry.
-    pub fn rigid_body_terms(&self, q: &Vector3<f64>, qd: &Vector3<f64>, g: f64) -> RigidBodyTerms {
+    fn coefficients(&self, q: &Vector3<f64>, g: f64) -> Coefficients {
         let (a2, lc2, lc3) = (self.a2, self.lc[1], self.lc[2]);
         let (m2, m3) = (self.m[1], self.m[2]);
         // One shared argument reduction per angle (physics::trig, about half
@@ -48,8 +79,6 @@ impl LinkParams {
         let d23 = d33 + m3 * a2 * lc3 * c3;
         let d22 = self.izz[1] + m2 * lc2 * lc2 + m3 * a2 * a2 + 2.0 * d23 - d33;
 
-        // Half the partial derivatives of D11 with respect to q2, q3, and
-        // h = d D23 / d q3 = (1/2) d D22 / d q3.
         let (sin2q2, sin2q23) = (2.0 * s2 * c2, 2.0 * s23 * c23);
         let b3 = 0.5 * (self.ixx[2] - self.iyy[2]) * sin2q23 - m3 * rho3 * lc3 * s23;
         let b2 = 0.5 * (self.ixx[1] - self.iyy[1] - m2 * lc2 * lc2) * sin2q2
@@ -57,6 +86,24 @@ impl LinkParams {
             + m3 * rho3 * drho3_dq2;
         let h = -m3 * a2 * lc3 * s3;
 
+        let g3 = m3 * g * lc3 * c23;
+        let gravity = Vector3::new(0.0, m2 * g * lc2 * c2 + m3 * g * a2 * c2 + g3, g3);
+        Coefficients {
+            d11,
+            d22,
+            d23,
+            d33,
+            b2,
+            b3,
+            h,
+            gravity,
+        }
+    }
+
+    /// D(q), C(q, qd) and G(q) in one pass over the shared trigonometry.
+    pub fn rigid_body_terms(&self, q: &Vector3<f64>, qd: &Vector3<f64>, g: f64) -> RigidBodyTerms {
+        let k = self.coefficients(q, g);
+        let (b2, b3, h) = (k.b2, k.b3, k.h);
         let (w1, w2, w3) = (qd[0], qd[1], qd[2]);
         let coriolis = Matrix3::new(
             b2 * w2 + b3 * w3,
@@ -69,13 +116,28 @@ impl LinkParams {
             -h * w2,
             0.0,
         );
-        let mass = Matrix3::new(d11, 0.0, 0.0, 0.0, d22, d23, 0.0, d23, d33);
-        let g3 = m3 * g * lc3 * c23;
-        let gravity = Vector3::new(0.0, m2 * g * lc2 * c2 + m3 * g * a2 * c2 + g3, g3);
         RigidBodyTerms {
-            mass,
+            mass: k.mass(),
             coriolis,
-            gravity,
+            gravity: k.gravity,
+        }
+    }
+
+    /// D(q), `C(q, qd) qd` and G(q): the rows of [`Self::rigid_body_terms`]'
+    /// `C qd` multiplied out (`2 qd1 (b2 qd2 + b3 qd3)`, `-b2 qd1^2 + h qd3
+    /// (2 qd2 + qd3)`, `-b3 qd1^2 - h qd2^2`).
+    pub fn equation_terms(&self, q: &Vector3<f64>, qd: &Vector3<f64>, g: f64) -> EquationTerms {
+        let k = self.coefficients(q, g);
+        let (w1, w2, w3) = (qd[0], qd[1], qd[2]);
+        let coriolis_torque = Vector3::new(
+            2.0 * w1 * (k.b2 * w2 + k.b3 * w3),
+            -k.b2 * w1 * w1 + k.h * w3 * (2.0 * w2 + w3),
+            -k.b3 * w1 * w1 - k.h * w2 * w2,
+        );
+        EquationTerms {
+            mass: k.mass(),
+            coriolis_torque,
+            gravity: k.gravity,
         }
     }
 
@@ -133,6 +195,29 @@ mod tests {
         let ddot = (dp - dm) / (2.0 * h);
         let n = ddot - 2.0 * l.rigid_body_terms(&q, &qd, 9.81).coriolis;
         assert!((n + n.transpose()).amax() < 1e-8, "{n}");
+    }
+
+    #[test]
+    fn coriolis_torque_is_the_matrix_times_the_velocity() {
+        let l = ArmParams::paper_default().links;
+        let mut x = 0.37f64;
+        let mut next = || {
+            x = (x * 997.0 + 0.123).fract();
+            6.0 * x - 3.0
+        };
+        for _ in 0..1000 {
+            let q = Vector3::new(next(), next(), next());
+            let qd = Vector3::new(next(), next(), next());
+            let full = l.rigid_body_terms(&q, &qd, 9.81);
+            let eq = l.equation_terms(&q, &qd, 9.81);
+            assert_eq!(eq.mass, full.mass);
+            assert_eq!(eq.gravity, full.gravity);
+            let c = full.coriolis * qd;
+            assert!(
+                (eq.coriolis_torque - c).amax() <= 1e-14 * (1.0 + c.amax()),
+                "{q} {qd}"
+            );
+        }
     }
 
     #[test]

@@ -13,7 +13,7 @@
 //! current is `I = r sat(tau) / Km`.
 
 use super::actuator::DisturbanceProfile;
-use super::dynamics::RigidBodyTerms;
+use super::dynamics::EquationTerms;
 use super::integrator::{self, IntegrationError, IntegratorSettings, Method, OdeSystem, StepStats};
 use super::kinematics::Geometry;
 use super::params::{self, ArmParams, ParamError};
@@ -200,6 +200,8 @@ struct Derived {
     resistance_per_inductance: Vector3<f64>,
     emf_per_inductance: Vector3<f64>,
     tau_max: Vector3<f64>,
+    /// [`PlantConfig::disturbance_peak`].
+    disturbance_peak: Vector3<f64>,
 }
 
 /// Solves `(D + diag(j)) qdd = rhs`. D of this arm has no 1-2 or 1-3
@@ -278,6 +280,7 @@ impl Plant {
             resistance_per_inductance: a.motors.resistance.component_div(&a.motors.inductance),
             emf_per_inductance: a.emf_per_joint_speed().component_div(&a.motors.inductance),
             tau_max: a.tau_max(),
+            disturbance_peak: config.disturbance_peak(),
         };
         let state = config.initial;
         Ok(Plant {
@@ -331,7 +334,11 @@ impl Plant {
     /// The applied actuator signal after saturation, with the disturbances:
     /// volts in voltage mode, N m in torque mode.
     pub fn applied_input(&self, t: f64, inputs: &PlantInputs) -> Vector3<f64> {
-        let builtin = self.config.builtin_disturbance(t);
+        let builtin = self
+            .config
+            .disturbance
+            .shape(t)
+            .component_mul(&self.derived.disturbance_peak);
         match self.config.actuation {
             Actuation::Voltage => {
                 let u_max = self.config.arm.u_max;
@@ -349,7 +356,7 @@ impl Plant {
     pub fn derivative(&self, t: f64, z: &StateVector, inputs: &PlantInputs) -> StateVector {
         let s = JointState::from_vector(z);
         let arm = &self.config.arm;
-        let terms = arm.links.rigid_body_terms(&s.q, &s.qd, arm.g);
+        let terms = arm.links.equation_terms(&s.q, &s.qd, arm.g);
         let friction = arm.friction.torque(&s.qd);
         self.derivative_from(t, &s, inputs, &terms, &friction)
     }
@@ -360,7 +367,7 @@ impl Plant {
         t: f64,
         s: &JointState,
         inputs: &PlantInputs,
-        terms: &RigidBodyTerms,
+        terms: &EquationTerms,
         friction: &Vector3<f64>,
     ) -> StateVector {
         let d = &self.derived;
@@ -370,7 +377,7 @@ impl Plant {
             Actuation::Torque => applied,
         };
         let rhs = drive
-            - terms.coriolis * s.qd
+            - terms.coriolis_torque
             - terms.gravity
             - friction
             - d.reflected_damping.component_mul(&s.qd);
@@ -542,7 +549,7 @@ impl OdeSystem<9> for HeldInputs<'_> {
         let p = self.plant;
         let s = JointState::from_vector(z);
         let arm = &p.config.arm;
-        let terms = arm.links.rigid_body_terms(&s.q, &s.qd, arm.g);
+        let terms = arm.links.equation_terms(&s.q, &s.qd, arm.g);
         let (friction, slope) = arm.friction.torque_and_slope(&s.qd);
         let dz = p.derivative_from(t, &s, self.inputs, &terms, &friction);
         let j = &p.derived.reflected_inertia;
@@ -740,10 +747,28 @@ mod tests {
     #[test]
     fn reused_accelerations_give_the_same_bits_as_a_full_first_stage() {
         for (method, reuses) in [
-            (Method::Dopri45 { rtol: 1e-8, atol: 1e-8 }, true),
-            (Method::Bs23 { rtol: 1e-6, atol: 1e-6 }, true),
+            (
+                Method::Dopri45 {
+                    rtol: 1e-8,
+                    atol: 1e-8,
+                },
+                true,
+            ),
+            (
+                Method::Bs23 {
+                    rtol: 1e-6,
+                    atol: 1e-6,
+                },
+                true,
+            ),
             (Method::Rk4 { substeps: 2 }, false),
-            (Method::RosenbrockW { rtol: 1e-6, atol: 1e-6 }, false),
+            (
+                Method::RosenbrockW {
+                    rtol: 1e-6,
+                    atol: 1e-6,
+                },
+                false,
+            ),
         ] {
             for actuation in [Actuation::Voltage, Actuation::Torque] {
                 let mut config = PlantConfig {
@@ -767,7 +792,11 @@ mod tests {
                     let snap = fresh.snapshot();
                     fresh.restore(&snap);
                     n_fresh += fresh.step(&inputs, 1e-3).unwrap().rhs_evaluations;
-                    assert_eq!(kept.state(), fresh.state(), "{method:?} {actuation:?} step {k}");
+                    assert_eq!(
+                        kept.state(),
+                        fresh.state(),
+                        "{method:?} {actuation:?} step {k}"
+                    );
                 }
                 let shortcut = reuses && actuation == Actuation::Voltage;
                 // The first step of either plant starts without kept data.
