@@ -89,10 +89,14 @@ fn main() {
     let dopri = |r, a| Method::Dopri45 { rtol: r, atol: a };
     let bs23 = |r, a| Method::Bs23 { rtol: r, atol: a };
     let rosw = |r, a| Method::RosenbrockW { rtol: r, atol: a };
+    let tsit5 = |r, a| Method::Tsit5 { rtol: r, atol: a };
     let reference = run(tol(dopri, 1e-12));
     let mut methods = vec![Method::Rk4 { substeps: 1 }, Method::Rk4 { substeps: 4 }];
     for t in [1e-5, 1e-6, 1e-7, 1e-8] {
         methods.push(tol(dopri, t));
+    }
+    for t in [1e-5, 1e-6, 1e-7, 1e-8] {
+        methods.push(tol(tsit5, t));
     }
     for t in [1e-5, 1e-6] {
         methods.push(tol(bs23, t));

@@ -8,7 +8,7 @@
 //! ```text
 //! cargo build --release -p fmu-arm-plant -p fmu-afsmc-controller -p fmu-torque-afsmc-controller
 //! cargo run --release --example fmu_loop -- [--controller voltage|torque] [--t-end 10]
-//!     [--step 1e-3] [--integrator 2] [--tol 1e-8] [--substeps 4] [--repeat 5]
+//!     [--step 1e-3] [--integrator 5] [--tol 1e-8] [--substeps 4] [--repeat 5]
 //!     [--instances 1] [--lib-dir target/release]
 //! ```
 //!
@@ -300,7 +300,7 @@ fn main() {
         torque: false,
         t_end: 10.0,
         step: 1e-3,
-        integrator: 2,
+        integrator: 5,
         tol: 1e-8,
         substeps: 4,
         lib_dir: format!("{}/target/release", env!("CARGO_MANIFEST_DIR")),

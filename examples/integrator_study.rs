@@ -74,6 +74,8 @@ fn label(m: &Method) -> String {
         Method::Bs23 { rtol, atol } if rtol == atol => format!("BS23 tol {rtol:.0e}"),
         Method::Bs23 { rtol, atol } => format!("BS23 rtol {rtol:.0e} atol {atol:.0e}"),
         Method::RosenbrockW { rtol, atol } if rtol == atol => format!("ROS34PW2 tol {rtol:.0e}"),
+        Method::Tsit5 { rtol, atol } if rtol == atol => format!("Tsit5 tol {rtol:.0e}"),
+        Method::Tsit5 { rtol, atol } => format!("Tsit5 rtol {rtol:.0e} atol {atol:.0e}"),
         Method::RosenbrockW { rtol, atol } => {
             format!("ROS34PW2 rtol {rtol:.0e} atol {atol:.0e}")
         }
@@ -252,11 +254,13 @@ fn main() {
     let dopri = |t: f64| Method::Dopri45 { rtol: t, atol: t };
     let bs23 = |t: f64| Method::Bs23 { rtol: t, atol: t };
     let rosw = |t: f64| Method::RosenbrockW { rtol: t, atol: t };
+    let tsit5 = |t: f64| Method::Tsit5 { rtol: t, atol: t };
     let mut methods: Vec<Method> = [1, 2, 3, 4, 8, 16]
         .iter()
         .map(|&n| Method::Rk4 { substeps: n })
         .collect();
     methods.extend([1e-5, 1e-6, 1e-7, 1e-8, 1e-10].map(dopri));
+    methods.extend([1e-5, 1e-6, 1e-7, 1e-8, 1e-10].map(tsit5));
     methods.extend([1e-5, 1e-6, 1e-7, 1e-8].map(bs23));
     methods.extend([1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8].map(rosw));
     let default_friction = {

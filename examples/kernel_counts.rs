@@ -7,8 +7,7 @@
 //! loop and replayed, see `record_voltage_loop`; a warning is printed if any
 //! update saturated). Optional third/fourth arguments: the plant's
 //! integrator code (1 = RK4 with 1 sub-step, 2 = DOPRI45, 3 = BS23,
-//! 4 = ROS34PW2) and
-//! tolerance. With `AFSMC_TIME=1` it also prints the wall time per call
+//! 4 = ROS34PW2, 5 = Tsit5, the default) and tolerance (default 1e-8). With `AFSMC_TIME=1` it also prints the wall time per call
 //! (best of 5 passes of n calls), for scripts/bench_peers.py.
 
 #[path = "../benches/support/recorded_loops.rs"]
@@ -24,7 +23,7 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let kernel = args.get(1).map(String::as_str).unwrap_or("rhs");
     let n: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(1000);
-    let code: i32 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(2);
+    let code: i32 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(5);
     let tol: f64 = args.get(4).and_then(|s| s.parse().ok()).unwrap_or(1e-8);
     let timed = std::env::var("AFSMC_TIME").is_ok_and(|v| v == "1");
     let passes = if timed { 5 } else { 1 };
@@ -65,6 +64,10 @@ fn once(kernel: &str, n: usize, code: i32, tol: f64) {
             atol: tol,
         },
         4 => Method::RosenbrockW {
+            rtol: tol,
+            atol: tol,
+        },
+        5 => Method::Tsit5 {
             rtol: tol,
             atol: tol,
         },

@@ -668,7 +668,7 @@ fn plant_non_finite_state_ends_the_step_with_error() {
     assert_bit_identical(&sc.run(&mut s, H, 5), &want, "after fmi2Reset");
 }
 
-/// Every integrator code of the XML (1-4) runs through the packaged
+/// Every integrator code of the XML (1-5) runs through the packaged
 /// ArmPlant and lands on the same trajectory (within its tolerance of a
 /// tight Dormand-Prince run); a code beyond the XML's max is discarded.
 #[test]
@@ -685,7 +685,7 @@ fn plant_every_integrator_code_runs_the_same_physics() {
         sc.run(&mut s, H, 300)
     };
     let tight = run(2, 1e-12);
-    for code in 1..=4 {
+    for code in 1..=5 {
         let out = run(code, 1e-8);
         let worst = out
             .iter()
@@ -697,8 +697,8 @@ fn plant_every_integrator_code_runs_the_same_physics() {
             "integrator {code}: outputs differ by {worst:e}"
         );
     }
-    let mut s = fmu.instantiate("integrator5");
-    assert_eq!(s.set_integer(&[fmu.vr("integrator")], &[5]), St::Discard);
+    let mut s = fmu.instantiate("integrator6");
+    assert_eq!(s.set_integer(&[fmu.vr("integrator")], &[6]), St::Discard);
 }
 
 // --------------------------------------------------------------- logging

@@ -56,6 +56,10 @@ fn steps_do_not_allocate() {
             rtol: 1e-7,
             atol: 1e-7,
         },
+        Method::Tsit5 {
+            rtol: 1e-10,
+            atol: 1e-10,
+        },
     ];
     for actuation in [Actuation::Voltage, Actuation::Torque] {
         for method in methods {

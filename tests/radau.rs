@@ -16,8 +16,9 @@
 //! so only a difference in the equations can exceed it (a 1 % change of any
 //! one parameter shows as >= 1e-5). At the default settings q must meet
 //! issue 6's accuracy target, 1e-6 rad, and so must the benchmark setting
-//! of docs/performance.md (DOPRI45 rtol = atol = 1e-6, `fast()`), and the
-//! Rosenbrock-W method at the setting docs/physics.md names (`rosw()`).
+//! of docs/performance.md (DOPRI45 rtol = atol = 1e-6, `fast()`), the
+//! Rosenbrock-W method at the setting docs/physics.md names (`rosw()`), and
+//! Tsitouras 5(4) at rtol = atol = 1e-6 (`tsit5()`).
 
 mod common;
 
@@ -52,6 +53,17 @@ fn rosw() -> IntegratorSettings {
     with_method(Method::RosenbrockW {
         rtol: 1e-7,
         atol: 1e-7,
+    })
+}
+
+/// Tsitouras 5(4) (integrator = 5) at the same tolerance: fewer
+/// evaluations than DOPRI45 for a smaller error on the full runs
+/// (docs/physics.md 5.9: 6.1e-7 rad), the cheapest setting measured within
+/// the gate.
+fn tsit5() -> IntegratorSettings {
+    with_method(Method::Tsit5 {
+        rtol: 1e-6,
+        atol: 1e-6,
     })
 }
 
@@ -101,8 +113,10 @@ fn open_loop_runs_match_the_radau_reference() {
         let (qf, _) = max_errors(&run_fast, reference);
         let (run_rosw, ev_rosw) = case.run_plant(rosw(), None);
         let (qr, _) = max_errors(&run_rosw, reference);
+        let (run_tsit5, ev_tsit5) = case.run_plant(tsit5(), None);
+        let (qs, _) = max_errors(&run_tsit5, reference);
         eprintln!(
-            "{:34} {:.1} s  default: |q| {qd:.2e} rad |I| {id:.2e} A ({ev_default} RHS) | tight: |q| {qt:.2e} |I| {it:.2e} ({ev_tight} RHS) | fast: |q| {qf:.2e} ({ev_fast} RHS) | rosw: |q| {qr:.2e} ({ev_rosw} RHS) | Radau nfev {}",
+            "{:34} {:.1} s  default: |q| {qd:.2e} rad |I| {id:.2e} A ({ev_default} RHS) | tight: |q| {qt:.2e} |I| {it:.2e} ({ev_tight} RHS) | fast: |q| {qf:.2e} ({ev_fast} RHS) | rosw: |q| {qr:.2e} ({ev_rosw} RHS) | tsit5: |q| {qs:.2e} ({ev_tsit5} RHS) | Radau nfev {}",
             case.name, case.duration, reference["nfev"]
         );
         // A diverged run gives NaN, which must fail too.
@@ -118,6 +132,9 @@ fn open_loop_runs_match_the_radau_reference() {
         }
         if !within(qr, 1e-6) {
             failures.push(format!("{}: rosw q {qr:e}", case.name));
+        }
+        if !within(qs, 1e-6) {
+            failures.push(format!("{}: tsit5 q {qs:e}", case.name));
         }
     }
     assert!(failures.is_empty(), "{failures:#?}");

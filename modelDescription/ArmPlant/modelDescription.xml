@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ArmPlant" guid="{9c8cf907-94a5-da90-3ea2-e79a2dd3bbd8}" description="3-DOF articulated arm driven by three PMDC motors through gears, with friction and external disturbance; voltage-driven (actuation = 1) or torque-driven (actuation = 2)" author="afsmc project" version="0.1.0" generationTool="afsmc 0.1.0 (Rust FMI 2.0 export layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ArmPlant" guid="{609e5f89-c25c-e128-b7c6-c527e4f5da57}" description="3-DOF articulated arm driven by three PMDC motors through gears, with friction and external disturbance; voltage-driven (actuation = 1) or torque-driven (actuation = 2)" author="afsmc project" version="0.1.0" generationTool="afsmc 0.1.0 (Rust FMI 2.0 export layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ArmPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
   <UnitDefinitions>
     <Unit name="V">
@@ -402,11 +402,11 @@
       <Real min="0" start="0.25"/>
     </ScalarVariable>
     <!-- index 83 -->
-    <ScalarVariable name="rtol" valueReference="82" description="Relative error tolerance of the adaptive integrators (integrator = 2, 3, 4), dimensionless" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="rtol" valueReference="82" description="Relative error tolerance of the adaptive integrators (integrator = 2 to 5), dimensionless" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" start="0.00000001"/>
     </ScalarVariable>
     <!-- index 84 -->
-    <ScalarVariable name="atol" valueReference="83" description="Absolute error tolerance of the adaptive integrators (integrator = 2, 3, 4), in the units of each state (dimensionless number)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="atol" valueReference="83" description="Absolute error tolerance of the adaptive integrators (integrator = 2 to 5), in the units of each state (dimensionless number)" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" start="0.00000001"/>
     </ScalarVariable>
     <!-- index 85 -->
@@ -438,8 +438,8 @@
       <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <!-- index 92 -->
-    <ScalarVariable name="integrator" valueReference="3" description="Integrator: 1 = RK4 with rk4_substeps fixed sub-steps, 2 = Dormand-Prince 5(4), 3 = Bogacki-Shampine 3(2), 4 = Rosenbrock-W ROS34PW2 (linearly implicit: for stiff friction, small v_eps); 2, 3 and 4 with rtol, atol, h_max" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="1" max="4" start="2"/>
+    <ScalarVariable name="integrator" valueReference="3" description="Integrator: 1 = RK4 with rk4_substeps fixed sub-steps, 2 = Dormand-Prince 5(4), 3 = Bogacki-Shampine 3(2), 4 = Rosenbrock-W ROS34PW2 (linearly implicit: for stiff friction, small v_eps), 5 = Tsitouras 5(4); 2 to 5 with rtol, atol, h_max" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="5" start="5"/>
     </ScalarVariable>
     <!-- index 93 -->
     <ScalarVariable name="rk4_substeps" valueReference="4" description="RK4 sub-steps per communication step (integrator = 1)" causality="parameter" variability="fixed" initial="exact">

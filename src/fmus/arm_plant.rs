@@ -109,6 +109,10 @@ fn config_from(v: &Values) -> Result<PlantConfig, ModelError> {
             rtol: v.real[RTOL],
             atol: v.real[ATOL],
         },
+        5 => Method::Tsit5 {
+            rtol: v.real[RTOL],
+            atol: v.real[ATOL],
+        },
         _ => return Err(ModelError::on("integrator", "unknown code")),
     };
     let mut arm = ArmParams::paper_default();
@@ -386,7 +390,7 @@ impl FmuModel for ArmPlant {
         );
         t.push_at(
             RTOL,
-            Variable::real("rtol", "Relative error tolerance of the adaptive integrators (integrator = 2, 3, 4), dimensionless")
+            Variable::real("rtol", "Relative error tolerance of the adaptive integrators (integrator = 2 to 5), dimensionless")
                 .min(0.0)
                 .parameter(1e-8),
         );
@@ -394,7 +398,7 @@ impl FmuModel for ArmPlant {
             ATOL,
             Variable::real(
                 "atol",
-                "Absolute error tolerance of the adaptive integrators (integrator = 2, 3, 4), in the units of each state (dimensionless number)",
+                "Absolute error tolerance of the adaptive integrators (integrator = 2 to 5), in the units of each state (dimensionless number)",
             )
             .min(0.0)
             .parameter(1e-8),
@@ -453,11 +457,11 @@ impl FmuModel for ArmPlant {
                 "integrator",
                 "Integrator: 1 = RK4 with rk4_substeps fixed sub-steps, 2 = Dormand-Prince 5(4), \
                  3 = Bogacki-Shampine 3(2), 4 = Rosenbrock-W ROS34PW2 (linearly implicit: for stiff \
-                 friction, small v_eps); 2, 3 and 4 with rtol, atol, h_max",
+                 friction, small v_eps), 5 = Tsitouras 5(4); 2 to 5 with rtol, atol, h_max",
             )
             .min(1.0)
-            .max(4.0)
-            .parameter(2.0),
+            .max(5.0)
+            .parameter(5.0),
         );
         t.push_at(
             RK4_SUBSTEPS,

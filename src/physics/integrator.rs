@@ -9,6 +9,10 @@
 //!   state, so a restored snapshot continues bit-identically);
 //! - Bogacki-Shampine 3(2) with the same error control and driver, for the
 //!   cost study (fewer evaluations per step, lower order);
+//! - Tsitouras 5(4) (Tsit5; Tsitouras 2011) on the same driver: also
+//!   seven stages with FSAL, but coefficients chosen for a smaller
+//!   leading error; on this plant it needs fewer evaluations than DOPRI45
+//!   for a smaller error (docs/physics.md 5.9);
 //! - the linearly implicit Rosenbrock-W method ROS34PW2 (Rang & Angermann
 //!   2005: four stages, order 3 for any Jacobian approximation, embedded
 //!   order 2, L-stable, stiffly accurate) with the same error control. It
@@ -36,6 +40,9 @@ pub enum Method {
     /// four linear solves with the system's approximate Jacobian per
     /// internal step.
     RosenbrockW { rtol: f64, atol: f64 },
+    /// Tsitouras 5(4), same error control and cost per internal step as
+    /// DOPRI45.
+    Tsit5 { rtol: f64, atol: f64 },
 }
 
 impl Method {
@@ -45,7 +52,8 @@ impl Method {
             Method::Rk4 { .. } => None,
             Method::Dopri45 { rtol, atol }
             | Method::Bs23 { rtol, atol }
-            | Method::RosenbrockW { rtol, atol } => Some((rtol, atol)),
+            | Method::RosenbrockW { rtol, atol }
+            | Method::Tsit5 { rtol, atol } => Some((rtol, atol)),
         }
     }
 }
@@ -68,6 +76,7 @@ impl IntegratorSettings {
             Method::Dopri45 { .. } => 2,
             Method::Bs23 { .. } => 3,
             Method::RosenbrockW { .. } => 4,
+            Method::Tsit5 { .. } => 5,
         }
     }
 }
@@ -202,6 +211,11 @@ pub fn advance_system<const N: usize, S: OdeSystem<N>>(
             let result = drive(&mut pair, 5.0, settings, (rtol, atol), t0, h, *x, h_next);
             pair.report_end(result)
         }
+        Method::Tsit5 { rtol, atol } => {
+            let mut pair = Fsal::new(system, &f, tsit5_attempt, t0, x);
+            let result = drive(&mut pair, 5.0, settings, (rtol, atol), t0, h, *x, h_next);
+            pair.report_end(result)
+        }
         Method::Bs23 { rtol, atol } => {
             let mut pair = Fsal::new(system, &f, bs23_attempt, t0, x);
             let result = drive(&mut pair, 3.0, settings, (rtol, atol), t0, h, *x, h_next);
@@ -318,6 +332,93 @@ fn dopri45_attempt<const N: usize>(
     let x_new = x + (k1 * B1 + k3 * B3 + k4 * B4 + k5 * B5 + k6 * B6) * step;
     let k7 = f(t + step, &x_new);
     let err_vec = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * step;
+    (x_new, k7, err_vec, 6)
+}
+
+// Tsitouras 5(4) (Ch. Tsitouras, "Runge-Kutta pairs of order 5(4)
+// satisfying only the first column simplifying assumption", Computers &
+// Mathematics with Applications 62(2), 2011, Table 1), the 16-digit values
+// as published. Row 7 of A is b (FSAL). The unit test
+// `tsit5_tableau_satisfies_the_order_conditions` checks them.
+const TS_C: [f64; 5] = [0.161, 0.327, 0.9, 0.980_025_540_904_509_7, 1.0];
+const TS_A: [[f64; 5]; 5] = [
+    [0.161, 0.0, 0.0, 0.0, 0.0],
+    [
+        -0.008_480_655_492_356_989,
+        0.335_480_655_492_357,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        2.897_153_057_105_493_5,
+        -6.359_448_489_975_075,
+        4.362_295_432_869_581_5,
+        0.0,
+        0.0,
+    ],
+    [
+        5.325_864_828_439_257,
+        -11.748_883_564_062_828,
+        7.495_539_342_889_836_5,
+        -0.092_495_066_361_755_25,
+        0.0,
+    ],
+    [
+        5.861_455_442_946_42,
+        -12.920_969_317_847_11,
+        8.159_367_898_576_159,
+        -0.071_584_973_281_401,
+        -0.028_269_050_394_068_383,
+    ],
+];
+const TS_B: [f64; 6] = [
+    0.096_460_766_818_065_23,
+    0.01,
+    0.479_889_650_414_499_6,
+    1.379_008_574_103_742,
+    -3.290_069_515_436_081,
+    2.324_710_524_099_774,
+];
+// Error weights: 5th-order minus embedded 4th-order solution (the 7th
+// weight is -1/66: the embedded solution uses the FSAL stage).
+const TS_E: [f64; 7] = [
+    0.001_780_011_052_225_777_1,
+    0.000_816_434_459_656_746_9,
+    -0.007_880_878_010_261_995,
+    0.144_711_007_173_262_9,
+    -0.582_357_165_452_555_2,
+    0.458_082_105_929_186_97,
+    -1.0 / 66.0,
+];
+
+fn tsit5_attempt<const N: usize>(
+    f: &impl Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
+    t: f64,
+    x: &SVector<f64, N>,
+    k1: &SVector<f64, N>,
+    step: f64,
+) -> Attempt<N> {
+    let (a, c, b, e) = (&TS_A, &TS_C, &TS_B, &TS_E);
+    let k1 = *k1;
+    let k2 = f(t + c[0] * step, &(x + k1 * (a[0][0] * step)));
+    let k3 = f(t + c[1] * step, &(x + (k1 * a[1][0] + k2 * a[1][1]) * step));
+    let k4 = f(
+        t + c[2] * step,
+        &(x + (k1 * a[2][0] + k2 * a[2][1] + k3 * a[2][2]) * step),
+    );
+    let k5 = f(
+        t + c[3] * step,
+        &(x + (k1 * a[3][0] + k2 * a[3][1] + k3 * a[3][2] + k4 * a[3][3]) * step),
+    );
+    let k6 = f(
+        t + step,
+        &(x + (k1 * a[4][0] + k2 * a[4][1] + k3 * a[4][2] + k4 * a[4][3] + k5 * a[4][4]) * step),
+    );
+    let x_new = x + (k1 * b[0] + k2 * b[1] + k3 * b[2] + k4 * b[3] + k5 * b[4] + k6 * b[5]) * step;
+    let k7 = f(t + step, &x_new);
+    let err_vec =
+        (k1 * e[0] + k2 * e[1] + k3 * e[2] + k4 * e[3] + k5 * e[4] + k6 * e[5] + k7 * e[6]) * step;
     (x_new, k7, err_vec, 6)
 }
 
@@ -704,6 +805,122 @@ mod tests {
         );
         let ratio = b.accepted as f64 / a.accepted as f64;
         assert!((7.0..14.0).contains(&ratio), "steps ratio {ratio}");
+    }
+
+    /// The order conditions of an explicit tableau (rows of `a` as the
+    /// full lower triangle, `c` the row sums) for the 17 trees up to order
+    /// 5, as residuals (0 for a condition met).
+    fn order_residuals(a: &[[f64; 7]; 7], b: &[f64; 7]) -> Vec<(usize, f64)> {
+        let n = 7;
+        let c: Vec<f64> = (0..n).map(|i| a[i].iter().sum()).collect();
+        let av = |v: &[f64]| -> Vec<f64> {
+            (0..n)
+                .map(|i| (0..n).map(|j| a[i][j] * v[j]).sum())
+                .collect()
+        };
+        let bv = |v: &[f64]| -> f64 { (0..n).map(|i| b[i] * v[i]).sum() };
+        let mul =
+            |u: &[f64], v: &[f64]| -> Vec<f64> { u.iter().zip(v).map(|(x, y)| x * y).collect() };
+        let one = vec![1.0; n];
+        let c2 = mul(&c, &c);
+        let c3 = mul(&c2, &c);
+        let ac = av(&c);
+        let ac2 = av(&c2);
+        let aac = av(&ac);
+        vec![
+            (1, bv(&one) - 1.0),
+            (2, bv(&c) - 1.0 / 2.0),
+            (3, bv(&c2) - 1.0 / 3.0),
+            (3, bv(&ac) - 1.0 / 6.0),
+            (4, bv(&c3) - 1.0 / 4.0),
+            (4, bv(&mul(&c, &ac)) - 1.0 / 8.0),
+            (4, bv(&ac2) - 1.0 / 12.0),
+            (4, bv(&aac) - 1.0 / 24.0),
+            (5, bv(&mul(&c3, &c)) - 1.0 / 5.0),
+            (5, bv(&mul(&c2, &ac)) - 1.0 / 10.0),
+            (5, bv(&mul(&ac, &ac)) - 1.0 / 20.0),
+            (5, bv(&mul(&c, &ac2)) - 1.0 / 15.0),
+            (5, bv(&mul(&c, &aac)) - 1.0 / 30.0),
+            (5, bv(&av(&c3)) - 1.0 / 20.0),
+            (5, bv(&av(&mul(&c, &ac))) - 1.0 / 40.0),
+            (5, bv(&av(&ac2)) - 1.0 / 60.0),
+            (5, bv(&av(&aac)) - 1.0 / 120.0),
+        ]
+    }
+
+    /// The published Tsit5 values: the nodes are the row sums, b meets all
+    /// 17 conditions of order 5, and the embedded weights `b - e` all of
+    /// order 4 but not those of order 5 (so `e` estimates the error of a
+    /// fourth-order solution). DOPRI45's tableau, through the same
+    /// function, as a check of the check.
+    #[test]
+    fn tsit5_tableau_satisfies_the_order_conditions() {
+        let mut a = [[0.0; 7]; 7];
+        for i in 0..5 {
+            a[i + 1][..5].copy_from_slice(&TS_A[i]);
+        }
+        a[6][..6].copy_from_slice(&TS_B);
+        for i in 0..5 {
+            let row: f64 = a[i + 1].iter().sum();
+            assert!((row - TS_C[i]).abs() < 1e-15, "row {}: {row}", i + 2);
+        }
+        let b = a[6];
+        let b_hat: [f64; 7] = std::array::from_fn(|i| b[i] - TS_E[i]);
+        // The values are published to 16 digits, some as large as 12.9:
+        // the residuals they leave are ~1e-14 (largest seen 1.0e-14); a
+        // wrong digit in the 10th place leaves 1e-10 or more.
+        const PUBLISHED: f64 = 1e-13;
+        for (order, r) in order_residuals(&a, &b) {
+            assert!(r.abs() < PUBLISHED, "b, order {order}: {r:e}");
+        }
+        let hat = order_residuals(&a, &b_hat);
+        for &(order, r) in &hat {
+            if order <= 4 {
+                assert!(r.abs() < PUBLISHED, "b_hat, order {order}: {r:e}");
+            }
+        }
+        assert!(hat.iter().any(|&(order, r)| order == 5 && r.abs() > 1e-4));
+
+        let dp = [
+            [0.0; 7],
+            [A21, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [A31, A32, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [A41, A42, A43, 0.0, 0.0, 0.0, 0.0],
+            [A51, A52, A53, A54, 0.0, 0.0, 0.0],
+            [A61, A62, A63, A64, A65, 0.0, 0.0],
+            [B1, 0.0, B3, B4, B5, B6, 0.0],
+        ];
+        for (order, r) in order_residuals(&dp, &dp[6]) {
+            assert!(r.abs() < 1e-14, "DOPRI45, order {order}: {r:e}");
+        }
+    }
+
+    #[test]
+    fn tsit5_meets_its_tolerance_at_fifth_order() {
+        for tol in [1e-6, 1e-9] {
+            let method = Method::Tsit5 {
+                rtol: tol,
+                atol: tol,
+            };
+            let (e, st) = run(method, 0.01, 200);
+            assert!(e < 100.0 * tol, "tol {tol}: error {e}");
+            assert_eq!(st.rhs_evaluations, 200 + 6 * (st.accepted + st.rejected));
+        }
+        // Fifth order: 10^3 tighter needs about 10^(3/5) = 4 times the steps.
+        let steps = |tol: f64| {
+            run(
+                Method::Tsit5 {
+                    rtol: tol,
+                    atol: tol,
+                },
+                0.01,
+                200,
+            )
+            .1
+            .accepted as f64
+        };
+        let ratio = steps(1e-12) / steps(1e-9);
+        assert!((3.0..5.5).contains(&ratio), "steps ratio {ratio}");
     }
 
     /// A planned step within 10 % of the rest of the communication step is

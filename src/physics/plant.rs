@@ -89,12 +89,14 @@ pub struct PlantConfig {
 }
 
 impl Default for PlantConfig {
-    /// Integrator default chosen by measurement (docs/physics.md, section
-    /// 5; `cargo run --release --example integrator_study`): DOPRI45 at
-    /// rtol = atol = 1e-8 is the loosest setting measured whose worst error
-    /// on the five open-loop reference runs stays at least 50 times below
-    /// 1e-6 rad (1.4e-8 rad, 1.8e-7 A, about 16 RHS evaluations per 1 ms
-    /// step); RK4 needs 16 sub-steps (64 evaluations) for 3e-7 rad.
+    /// Integrator default chosen by measurement (docs/physics.md, sections
+    /// 5.5 and 5.9; `cargo run --release --example integrator_study`):
+    /// Tsitouras 5(4) at rtol = atol = 1e-8 is the loosest setting measured
+    /// whose worst error on the five open-loop reference runs stays at
+    /// least 50 times below 1e-6 rad (7.3e-9 rad, 1.7e-7 A, 13.4 RHS
+    /// evaluations per 1 ms step; DOPRI45, the default until session 3,
+    /// needs 14.4 for 1.4e-8 rad); RK4 needs 16 sub-steps (64 evaluations)
+    /// for 3e-7 rad.
     /// Friction: tanh with v_eps = 1e-2 rad/s, the compromise between the
     /// model change of the regularisation (6e-3 rad over 2 s open loop
     /// against v_eps = 1e-3) and stiffness (2e4 1/s at rest).
@@ -105,7 +107,7 @@ impl Default for PlantConfig {
             disturbance: DisturbanceProfile::SmoothPulses,
             dist_fraction: 0.25,
             integrator: IntegratorSettings {
-                method: Method::Dopri45 {
+                method: Method::Tsit5 {
                     rtol: 1e-8,
                     atol: 1e-8,
                 },
