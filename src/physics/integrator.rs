@@ -383,7 +383,7 @@ const TS_B: [f64; 6] = [
 // Error weights: 5th-order minus embedded 4th-order solution (the 7th
 // weight is -1/66: the embedded solution uses the FSAL stage).
 const TS_E: [f64; 7] = [
-    0.001_780_011_052_225_777_1,
+    0.001_780_011_052_225_777,
     0.000_816_434_459_656_746_9,
     -0.007_880_878_010_261_995,
     0.144_711_007_173_262_9,
