@@ -13,8 +13,9 @@ JSON object to stdout (and to target/bench_peers.json). Sections:
   mj_step (an MJCF of the same links, masses, inertias, reflected rotor
   inertia as armature and viscous damping) and, per forward-dynamics
   evaluation, against Pinocchio's aba through its Python binding;
-- accuracy: the Rust closed loop at the default integrator against the
-  tightest setting (DOPRI45 tol 1e-12);
+- accuracy: the Rust closed loop at the default integrator (Tsit5 tol
+  1e-8) against the tightest setting (Tsit5 tol 1e-12) and the benchmark
+  setting (tol 1e-6);
 - scaling: wall time against simulated time, communication step and the
   number of closed loops run in parallel on the machine's cores.
 
@@ -270,9 +271,13 @@ def main():
     result = {"load_before": loadavg(), "repeat": REPEAT}
     r = {}
     r["rust_c_abi"] = rust_loop()
-    # The benchmark setting: DOPRI45 tol 1e-6, within 1e-6 rad open loop
-    # (tests/radau.rs `fast`).
+    # The benchmark setting: the default Tsit5 at tol 1e-6, within 1e-6 rad
+    # open loop (tests/radau.rs `tsit5`).
     r["rust_c_abi_tol_1e-6"] = rust_loop("--tol", "1e-6")
+    # DOPRI45, the default until session 3, at its default and benchmark
+    # tolerances (tests/radau.rs `fast`).
+    r["rust_c_abi_dopri45"] = rust_loop("--integrator", 2)
+    r["rust_c_abi_dopri45_1e-6"] = rust_loop("--integrator", 2, "--tol", "1e-6")
     # The Rosenbrock-W method at its setting within 1e-6 rad on all five
     # open-loop runs (tests/radau.rs `rosw`, docs/physics.md 5.7).
     r["rust_c_abi_rosw_1e-7"] = rust_loop("--integrator", 4, "--tol", "1e-7")
@@ -290,7 +295,8 @@ def main():
 
     phys = {}
     n = int(round(T_END / STEP))
-    phys["ours_torque_default"] = kernel("plant_step_torque", n, 2, 1e-8)
+    phys["ours_torque_default"] = kernel("plant_step_torque", n, 5, 1e-8)
+    phys["ours_torque_dopri45"] = kernel("plant_step_torque", n, 2, 1e-8)
     phys["ours_torque_rk4x1"] = kernel("plant_step_torque", n, 1)
     phys["ours_rhs"] = kernel("rhs", 100000)
     phys["mujoco"] = mujoco_physics()
