@@ -224,9 +224,13 @@ pub struct Values {
 
 impl Values {
     /// A fixed-size 3-vector out of three consecutive Reals.
+    // Inline: the adapters' generic code (`fmus::sampled`) is instantiated
+    // in the FMU crates, which do not inline across crates otherwise.
+    #[inline]
     pub fn vec3(&self, first: usize) -> nalgebra::Vector3<f64> {
         nalgebra::Vector3::new(self.real[first], self.real[first + 1], self.real[first + 2])
     }
+    #[inline]
     pub fn set_vec3(&mut self, first: usize, v: &nalgebra::Vector3<f64>) {
         self.real[first..first + 3].copy_from_slice(v.as_slice());
     }

@@ -1,27 +1,24 @@
 //! AfsmcController: the adapter between the FMI layer and
 //! [`crate::control::Afsmc`] (the paper's voltage AFSMC).
 //!
-//! Sampled-data semantics (DESIGN section 7): `fmi2DoStep(t, h)` computes
-//! the command for [t, t + h] from the inputs held at t, publishes it as
-//! the outputs, then advances the integrators over h. In Initialization
-//! Mode the outputs are the command from the initial inputs. So under
-//! `<Outputs>` nothing depends on an input at a communication point
-//! (`dependencies=""`), while the InitialUnknowns depend on the inputs and
-//! parameters. The input start values are the plant's default initial
-//! configuration (q0, X(q0), I = 0), so that a master that reads the outputs
-//! in Initialization Mode before connecting the inputs gets a finite
-//! command rather than a singular Jacobian at q = 0.
+//! The sampled-data adapter is [`Sampled`] (`sampled.rs`, DESIGN section
+//! 7); this file says what is the voltage AFSMC's own: its variable table,
+//! how its parameters, inputs, outputs and state map onto
+//! [`crate::control::Afsmc`]. Its position inputs start at the plant's
+//! default initial configuration (q0, X(q0), I = 0), so that the command in
+//! Initialization Mode is finite rather than singular at q = 0.
 
 use super::arm_plant::default_q0;
 use super::common::{self, REFERENCE_REALS};
+use super::sampled::{self, Sampled, SampledLaw};
 use crate::control::{
-    AdaptationBounding, Afsmc, AfsmcInputs, AfsmcOutputs, AfsmcParams, AfsmcSnapshot, BoundLaw,
+    AdaptationBounding, Afsmc, AfsmcInputs, AfsmcOutputs, AfsmcParams, BoundLaw, ControlError,
     Variant,
 };
 use crate::fmi::units::*;
-use crate::fmi::{FmuModel, ModelError, ModelInfo, Table, Values, Variable};
-use crate::physics::{ArmParams, Geometry};
-use nalgebra::Vector3;
+#[cfg(test)]
+use crate::fmi::FmuModel;
+use crate::fmi::{ModelError, ModelInfo, Table, Values};
 
 pub const X: usize = 0;
 pub const Q: usize = 3;
@@ -62,9 +59,8 @@ pub const REFERENCE: usize = 4;
 
 const THETA_LEN: usize = 25 * 3;
 
-pub struct AfsmcController {
-    ctrl: Afsmc,
-}
+/// The AfsmcController FMU.
+pub type AfsmcController = Sampled<Afsmc>;
 
 fn params_from(v: &Values) -> Result<AfsmcParams, ModelError> {
     let code = |vr: usize, name: &str| (v.int[vr], ModelError::on(name, "unknown code"));
@@ -102,6 +98,7 @@ fn params_from(v: &Values) -> Result<AfsmcParams, ModelError> {
     })
 }
 
+#[inline]
 fn inputs_from(v: &Values) -> AfsmcInputs {
     AfsmcInputs {
         x: v.vec3(X),
@@ -112,6 +109,7 @@ fn inputs_from(v: &Values) -> AfsmcInputs {
     }
 }
 
+#[inline]
 fn write_outputs(v: &mut Values, o: &AfsmcOutputs) {
     v.set_vec3(U, &o.u);
     v.set_vec3(XD, &o.xd);
@@ -120,34 +118,27 @@ fn write_outputs(v: &mut Values, o: &AfsmcOutputs) {
     v.set_vec3(P, &o.p);
 }
 
-impl FmuModel for AfsmcController {
+impl SampledLaw for Afsmc {
+    type Inputs = AfsmcInputs;
+    type Outputs = AfsmcOutputs;
+    type Error = ControlError;
     const STATE_LEN: usize = 3 + THETA_LEN + 3;
 
     fn info() -> ModelInfo {
-        ModelInfo {
-            model_identifier: "AfsmcController",
-            model_name: "AfsmcController",
-            description: "Decentralised adaptive fuzzy sliding-mode controller of Wang (2025): voltage output, \
-                          workspace feedback (X, q, I), one fuzzy approximator per workspace axis",
-            author: "afsmc project",
-            version: env!("CARGO_PKG_VERSION"),
-            default_experiment: (0.0, 10.0, 1e-3),
-            documentation: "Sampled-data controller: doStep(t, h) computes the command u for [t, t + h] from the \
-                            inputs held at t, then advances the integral of e, the fuzzy consequents theta and the \
-                            switching bounds P over h. See docs/control.md of the project for the law and its tuning.",
-        }
+        common::model_info(
+            "AfsmcController",
+            "Decentralised adaptive fuzzy sliding-mode controller of Wang (2025): voltage output, \
+             workspace feedback (X, q, I), one fuzzy approximator per workspace axis",
+            "Sampled-data controller: doStep(t, h) computes the command u for [t, t + h] from the \
+             inputs held at t, then advances the integral of e, the fuzzy consequents theta and the \
+             switching bounds P over h. See docs/control.md of the project for the law and its tuning.",
+        )
     }
 
     fn table() -> Table {
         let d = AfsmcParams::default();
-        let arm = ArmParams::paper_default();
         let q0 = default_q0();
-        let x0 = Geometry {
-            d1: arm.links.d1,
-            a2: arm.links.a2,
-            a3: arm.links.a3,
-        }
-        .forward(&q0);
+        let x0 = common::default_x0();
         let mut t = Table::new();
         common::real3(
             &mut t,
@@ -166,20 +157,7 @@ impl FmuModel for AfsmcController {
         common::real3(&mut t, I, "I", "Measured motor current, motor", |v, _| {
             v.unit(&AMPERE).input(0.0)
         });
-        common::real3(
-            &mut t,
-            XD_IN,
-            "Xd_in",
-            "External reference position (reference = 3), axis",
-            |v, i| v.unit(&METRE).input(x0[i]),
-        );
-        common::real3(
-            &mut t,
-            XD_DOT_IN,
-            "Xd_dot_in",
-            "External reference velocity (reference = 3), axis",
-            |v, _| v.unit(&METRE_PER_SECOND).input(0.0),
-        );
+        common::push_reference_inputs(&mut t, XD_IN);
         let none: [&str; 0] = [];
         common::real3(
             &mut t,
@@ -188,9 +166,7 @@ impl FmuModel for AfsmcController {
             "Motor voltage command for [t, t + h], clamped to u_max, motor",
             |v, _| v.unit(&VOLT).nominal(10.0).output(none),
         );
-        common::real3(&mut t, XD, "Xd", "Reference position at t, axis", |v, _| {
-            v.unit(&METRE).output(none)
-        });
+        common::push_reference_output(&mut t, XD);
         common::real3(
             &mut t,
             E,
@@ -208,54 +184,61 @@ impl FmuModel for AfsmcController {
         common::real3(&mut t, P, "P", "Adaptive switching bound, axis", |v, _| {
             v.unit(&METRE_PER_SECOND).output(none)
         });
-        common::real3(
+        common::nonnegative3(
             &mut t,
             ALPHA,
             "alpha",
             "Sliding-surface and error gain, axis",
-            |v, i| v.unit(&PER_SECOND).min(0.0).parameter(d.alpha[i]),
+            &PER_SECOND,
+            &d.alpha,
         );
-        common::real3(
+        common::nonnegative3(
             &mut t,
             MU,
             "mu",
             "Fixed part of the switching gain, axis",
-            |v, i| v.unit(&METRE_PER_SECOND).min(0.0).parameter(d.mu[i]),
+            &METRE_PER_SECOND,
+            &d.mu,
         );
-        t.push_at(
+        common::nonnegative(
+            &mut t,
             GAMMA,
-            Variable::real("gamma", "Slope of tanh(gamma S)")
-                .unit(&PER_METRE)
-                .min(0.0)
-                .parameter(d.gamma),
+            "gamma",
+            "Slope of tanh(gamma S)",
+            &PER_METRE,
+            d.gamma,
         );
-        t.push_at(
+        common::nonnegative(
+            &mut t,
             GAMMA1,
-            Variable::real("gamma1", "Fuzzy adaptation rate: theta' = gamma1 S xi")
-                .unit(&PER_SECOND2)
-                .min(0.0)
-                .parameter(d.gamma1),
+            "gamma1",
+            "Fuzzy adaptation rate: theta' = gamma1 S xi",
+            &PER_SECOND2,
+            d.gamma1,
         );
-        t.push_at(
+        common::nonnegative(
+            &mut t,
             GAMMA2,
-            Variable::real("gamma2", "Switching-bound adaptation rate (p_law)")
-                .unit(&PER_SECOND2)
-                .min(0.0)
-                .parameter(d.gamma2),
+            "gamma2",
+            "Switching-bound adaptation rate (p_law)",
+            &PER_SECOND2,
+            d.gamma2,
         );
-        common::real3(
+        common::nonnegative3(
             &mut t,
             R_HAT,
             "R_hat",
             "Nominal armature resistance of the current feed-forward, motor",
-            |v, i| v.unit(&OHM).min(0.0).parameter(d.r_hat[i]),
+            &OHM,
+            &d.r_hat,
         );
-        common::real3(
+        common::nonnegative3(
             &mut t,
             KB_HAT,
             "Kb_hat",
             "Nominal back-EMF constant (motor side), motor",
-            |v, i| v.unit(&V_S_PER_RAD).min(0.0).parameter(d.kb_hat[i]),
+            &V_S_PER_RAD,
+            &d.kb_hat,
         );
         common::real3(
             &mut t,
@@ -264,167 +247,149 @@ impl FmuModel for AfsmcController {
             "Nominal gear ratio (dimensionless), joint",
             |v, i| v.min(0.0).max(1.0).parameter(d.gear_hat[i]),
         );
-        t.push_at(
-            D1_HAT,
-            Variable::real("d1_hat", "Nominal link 1 offset")
-                .unit(&METRE)
-                .min(0.0)
-                .parameter(d.d1_hat),
+        common::push_nominal_links(&mut t, D1_HAT, d.d1_hat, d.a2_hat, d.a3_hat);
+        common::nonnegative(&mut t, U_MAX, "u_max", "Command limit", &VOLT, d.u_max);
+        common::nonnegative3(
+            &mut t,
+            P0,
+            "P0",
+            "Initial switching bound, axis",
+            &METRE_PER_SECOND,
+            &d.p0,
         );
-        t.push_at(
-            A2_HAT,
-            Variable::real("a2_hat", "Nominal link 2 length")
-                .unit(&METRE)
-                .min(0.0)
-                .parameter(d.a2_hat),
-        );
-        t.push_at(
-            A3_HAT,
-            Variable::real("a3_hat", "Nominal link 3 length")
-                .unit(&METRE)
-                .min(0.0)
-                .parameter(d.a3_hat),
-        );
-        t.push_at(
-            U_MAX,
-            Variable::real("u_max", "Command limit")
-                .unit(&VOLT)
-                .min(0.0)
-                .parameter(d.u_max),
-        );
-        common::real3(&mut t, P0, "P0", "Initial switching bound, axis", |v, i| {
-            v.unit(&METRE_PER_SECOND).min(0.0).parameter(d.p0[i])
-        });
-        common::real3(
+        common::nonnegative3(
             &mut t,
             P_MAX,
             "P_max",
             "Upper bound of the switching bound, axis",
-            |v, i| v.unit(&METRE_PER_SECOND).min(0.0).parameter(d.p_max[i]),
+            &METRE_PER_SECOND,
+            &d.p_max,
         );
-        t.push_at(
+        common::nonnegative(
+            &mut t,
             THETA_MAX,
-            Variable::real("theta_max", "Bound of every fuzzy consequent (projection)")
-                .unit(&METRE_PER_SECOND)
-                .min(0.0)
-                .parameter(d.theta_max),
+            "theta_max",
+            "Bound of every fuzzy consequent (projection)",
+            &METRE_PER_SECOND,
+            d.theta_max,
         );
-        t.push_at(
+        common::nonnegative(
+            &mut t,
             DEAD_ZONE,
-            Variable::real("dead_zone", "Dead zone on |S| (adaptation = 2)")
-                .unit(&METRE)
-                .min(0.0)
-                .parameter(d.dead_zone),
+            "dead_zone",
+            "Dead zone on |S| (adaptation = 2)",
+            &METRE,
+            d.dead_zone,
         );
-        t.push_at(
+        common::nonnegative(
+            &mut t,
             SIGMA,
-            Variable::real("sigma", "Leakage rate (adaptation = 3)")
-                .unit(&PER_SECOND)
-                .min(0.0)
-                .parameter(d.sigma),
+            "sigma",
+            "Leakage rate (adaptation = 3)",
+            &PER_SECOND,
+            d.sigma,
         );
-        t.push_at(
+        common::nonnegative(
+            &mut t,
             SPAN_E,
-            Variable::real("fuzzy_span_e", "Outermost centre of the fuzzy sets on e")
-                .unit(&METRE)
-                .min(0.0)
-                .parameter(d.fuzzy_span_e),
+            "fuzzy_span_e",
+            "Outermost centre of the fuzzy sets on e",
+            &METRE,
+            d.fuzzy_span_e,
         );
-        t.push_at(
+        common::nonnegative(
+            &mut t,
             SPAN_S,
-            Variable::real("fuzzy_span_S", "Outermost centre of the fuzzy sets on S")
-                .unit(&METRE)
-                .min(0.0)
-                .parameter(d.fuzzy_span_s),
+            "fuzzy_span_S",
+            "Outermost centre of the fuzzy sets on S",
+            &METRE,
+            d.fuzzy_span_s,
         );
         common::push_reference_reals(&mut t, REFERENCE_BASE);
-        t.push_at(
+        common::integer(
+            &mut t,
             VARIANT,
-            Variable::integer(
-                "variant",
-                "1 = nominal current feed-forward R_hat I with the fuzzy term for the lumped uncertainty (default), \
-                 2 = model-free: the fuzzy term (an adaptive bias) replaces the feed-forward",
-            )
-            .min(1.0)
-            .max(2.0)
-            .parameter(d.variant.code() as f64),
+            "variant",
+            "1 = nominal current feed-forward R_hat I with the fuzzy term for the lumped uncertainty (default), \
+             2 = model-free: the fuzzy term (an adaptive bias) replaces the feed-forward",
+            1.0,
+            2.0,
+            d.variant.code() as f64,
         );
-        t.push_at(
+        common::integer(
+            &mut t,
             ADAPTATION,
-            Variable::integer(
-                "adaptation",
-                "Bounding of the adaptation: 1 = projection onto [-theta_max, theta_max] and [0, P_max], \
-                 2 = projection and a dead zone on |S|, 3 = projection and sigma-modification",
-            )
-            .min(1.0)
-            .max(3.0)
-            .parameter(d.adaptation.code() as f64),
+            "adaptation",
+            "Bounding of the adaptation: 1 = projection onto [-theta_max, theta_max] and [0, P_max], \
+             2 = projection and a dead zone on |S|, 3 = projection and sigma-modification",
+            1.0,
+            3.0,
+            d.adaptation.code() as f64,
         );
-        t.push_at(
+        common::integer(
+            &mut t,
             P_LAW,
-            Variable::integer(
-                "p_law",
-                "Switching-bound law: 1 = P' = gamma2 |S| (paper), 2 = P' = gamma2 S tanh(gamma S)",
-            )
-            .min(1.0)
-            .max(2.0)
-            .parameter(d.p_law.code() as f64),
+            "p_law",
+            "Switching-bound law: 1 = P' = gamma2 |S| (paper), 2 = P' = gamma2 S tanh(gamma S)",
+            1.0,
+            2.0,
+            d.p_law.code() as f64,
         );
-        t.push_at(ANTI_WINDUP, common::anti_windup_integer(d.anti_windup));
-        t.push_at(REFERENCE, common::reference_integer());
-        let deps = common::knowns(&t);
-        common::set_output_dependencies(&mut t, &deps);
+        common::push_common_integers(&mut t, ANTI_WINDUP, d.anti_windup);
         t
     }
 
-    fn initial_outputs(v: &mut Values, t0: f64) -> Result<(), ModelError> {
-        let ctrl = Afsmc::new(params_from(v)?)?;
-        let out = ctrl
-            .output(t0, &inputs_from(v))
-            .map_err(|e| ModelError::new(e.to_string()))?;
-        write_outputs(v, &out);
-        Ok(())
+    #[inline]
+    fn build(v: &Values) -> Result<Self, ModelError> {
+        Ok(Afsmc::new(params_from(v)?)?)
     }
 
-    fn start(v: &mut Values, t0: f64) -> Result<Self, ModelError> {
-        let ctrl = Afsmc::new(params_from(v)?)?;
-        let out = ctrl
-            .output(t0, &inputs_from(v))
-            .map_err(|e| ModelError::new(format!("initial command: {e}")))?;
-        write_outputs(v, &out);
-        Ok(AfsmcController { ctrl })
+    #[inline]
+    fn inputs(v: &Values) -> AfsmcInputs {
+        inputs_from(v)
     }
 
-    fn do_step(&mut self, v: &mut Values, t: f64, h: f64) -> Result<(), ModelError> {
-        let out = self
-            .ctrl
-            .step(t, h, &inputs_from(v))
-            .map_err(|e| ModelError::new(e.to_string()))?;
-        write_outputs(v, &out);
-        Ok(())
+    #[inline]
+    fn publish(v: &mut Values, o: &AfsmcOutputs) {
+        write_outputs(v, o);
     }
 
+    #[inline]
+    fn command(&self, t: f64, inputs: &AfsmcInputs) -> Result<AfsmcOutputs, ControlError> {
+        self.output(t, inputs)
+    }
+
+    #[inline]
+    fn advance(
+        &mut self,
+        t: f64,
+        h: f64,
+        inputs: &AfsmcInputs,
+    ) -> Result<AfsmcOutputs, ControlError> {
+        self.step(t, h, inputs)
+    }
+
+    #[inline]
     fn save(&self, out: &mut [f64]) {
-        let s = self.ctrl.snapshot();
-        out[0..3].copy_from_slice(s.int_e.as_slice());
-        out[3..3 + THETA_LEN].copy_from_slice(s.theta.as_slice());
-        out[3 + THETA_LEN..].copy_from_slice(s.p.as_slice());
+        let s = self.snapshot();
+        sampled::pack(
+            out,
+            &[s.int_e.as_slice(), s.theta.as_slice(), s.p.as_slice()],
+        );
     }
 
-    fn load(&mut self, s: &[f64]) -> Result<(), ModelError> {
-        if s.len() != Self::STATE_LEN || !s.iter().all(|x| x.is_finite()) {
-            return Err(ModelError::new(
-                "controller state vector has the wrong length or is not finite",
-            ));
-        }
-        let mut snap: AfsmcSnapshot = self.ctrl.snapshot();
-        snap.int_e = Vector3::from_column_slice(&s[0..3]);
-        snap.theta
-            .as_mut_slice()
-            .copy_from_slice(&s[3..3 + THETA_LEN]);
-        snap.p = Vector3::from_column_slice(&s[3 + THETA_LEN..]);
-        self.ctrl.restore(&snap);
-        Ok(())
+    #[inline]
+    fn load(&mut self, s: &[f64]) {
+        let mut snap = self.snapshot();
+        sampled::unpack(
+            s,
+            &mut [
+                snap.int_e.as_mut_slice(),
+                snap.theta.as_mut_slice(),
+                snap.p.as_mut_slice(),
+            ],
+        );
+        self.restore(&snap);
     }
 }
 

@@ -162,18 +162,14 @@ impl FmuModel for ArmPlant {
     const STATE_LEN: usize = 11;
 
     fn info() -> ModelInfo {
-        ModelInfo {
-            model_identifier: "ArmPlant",
-            model_name: "ArmPlant",
-            description: "3-DOF articulated arm driven by three PMDC motors through gears, with friction and \
-                          external disturbance; voltage-driven (actuation = 1) or torque-driven (actuation = 2)",
-            author: "afsmc project",
-            version: env!("CARGO_PKG_VERSION"),
-            default_experiment: (0.0, 10.0, 1e-3),
-            documentation: "The plant of Wang (2025): rigid-body dynamics of a 3-DOF elbow arm (standard DH), \
-                            three permanent-magnet DC motors with gears, viscous and regularised Coulomb friction, \
-                            a built-in disturbance profile and external disturbance inputs.",
-        }
+        common::model_info(
+            "ArmPlant",
+            "3-DOF articulated arm driven by three PMDC motors through gears, with friction and \
+             external disturbance; voltage-driven (actuation = 1) or torque-driven (actuation = 2)",
+            "The plant of Wang (2025): rigid-body dynamics of a 3-DOF elbow arm (standard DH), \
+             three permanent-magnet DC motors with gears, viscous and regularised Coulomb friction, \
+             a built-in disturbance profile and external disturbance inputs.",
+        )
     }
 
     fn table() -> Table {
@@ -231,91 +227,96 @@ impl FmuModel for ArmPlant {
         common::real3(&mut t, I, "I", "Motor current, motor", |v, i| {
             v.unit(&AMPERE).output([indexed("I0", i)])
         });
-        t.push_at(
+        common::nonnegative(
+            &mut t,
             D1,
-            Variable::real("d1", "Link 1 offset along z0 (DH d1)")
-                .unit(&METRE)
-                .min(0.0)
-                .parameter(l.d1),
+            "d1",
+            "Link 1 offset along z0 (DH d1)",
+            &METRE,
+            l.d1,
         );
-        t.push_at(
-            A2,
-            Variable::real("a2", "Link 2 length (DH a2)")
-                .unit(&METRE)
-                .min(0.0)
-                .parameter(l.a2),
-        );
-        t.push_at(
-            A3,
-            Variable::real("a3", "Link 3 length (DH a3)")
-                .unit(&METRE)
-                .min(0.0)
-                .parameter(l.a3),
-        );
-        common::real3(&mut t, M, "m", "Mass of link", |v, i| {
-            v.unit(&KG).min(0.0).parameter(l.m[i])
-        });
-        common::real3(
+        common::nonnegative(&mut t, A2, "a2", "Link 2 length (DH a2)", &METRE, l.a2);
+        common::nonnegative(&mut t, A3, "a3", "Link 3 length (DH a3)", &METRE, l.a3);
+        common::nonnegative3(&mut t, M, "m", "Mass of link", &KG, &l.m);
+        common::nonnegative3(
             &mut t,
             LC,
             "lc",
             "Centre of mass distance from joint along the link, link",
-            |v, i| v.unit(&METRE).min(0.0).parameter(l.lc[i]),
+            &METRE,
+            &l.lc,
         );
-        common::real3(
+        common::nonnegative3(
             &mut t,
             IXX,
             "Ixx",
             "Principal inertia about x of DH frame at the centre of mass, link",
-            |v, i| v.unit(&KG_M2).min(0.0).parameter(l.ixx[i]),
+            &KG_M2,
+            &l.ixx,
         );
-        common::real3(
+        common::nonnegative3(
             &mut t,
             IYY,
             "Iyy",
             "Principal inertia about y of DH frame at the centre of mass, link",
-            |v, i| v.unit(&KG_M2).min(0.0).parameter(l.iyy[i]),
+            &KG_M2,
+            &l.iyy,
         );
-        common::real3(
+        common::nonnegative3(
             &mut t,
             IZZ,
             "Izz",
             "Principal inertia about z of DH frame at the centre of mass, link",
-            |v, i| v.unit(&KG_M2).min(0.0).parameter(l.izz[i]),
+            &KG_M2,
+            &l.izz,
         );
-        common::real3(&mut t, R, "R", "Armature resistance, motor", |v, i| {
-            v.unit(&OHM).min(0.0).parameter(mo.resistance[i])
-        });
-        common::real3(&mut t, L, "L", "Armature inductance, motor", |v, i| {
-            v.unit(&HENRY).min(0.0).parameter(mo.inductance[i])
-        });
-        common::real3(
+        common::nonnegative3(
+            &mut t,
+            R,
+            "R",
+            "Armature resistance, motor",
+            &OHM,
+            &mo.resistance,
+        );
+        common::nonnegative3(
+            &mut t,
+            L,
+            "L",
+            "Armature inductance, motor",
+            &HENRY,
+            &mo.inductance,
+        );
+        common::nonnegative3(
             &mut t,
             KB,
             "Kb",
             "Back-EMF constant (motor side), motor",
-            |v, i| v.unit(&V_S_PER_RAD).min(0.0).parameter(mo.kb[i]),
+            &V_S_PER_RAD,
+            &mo.kb,
         );
-        common::real3(
+        common::nonnegative3(
             &mut t,
             KM,
             "Km",
             "Torque constant (motor side), motor",
-            |v, i| v.unit(&NM_PER_A).min(0.0).parameter(mo.km[i]),
+            &NM_PER_A,
+            &mo.km,
         );
-        common::real3(
+        common::nonnegative3(
             &mut t,
             JM,
             "Jm",
             "Rotor inertia (motor side), motor",
-            |v, i| v.unit(&KG_M2).min(0.0).parameter(mo.jm[i]),
+            &KG_M2,
+            &mo.jm,
         );
-        common::real3(
+        common::nonnegative3(
             &mut t,
             BM,
             "Bm",
             "Rotor viscous damping (motor side), motor",
-            |v, i| v.unit(&NM_S_PER_RAD).min(0.0).parameter(mo.bm[i]),
+            &NM_S_PER_RAD,
+            &mo.bm,
         );
         common::real3(
             &mut t,
@@ -324,43 +325,38 @@ impl FmuModel for ArmPlant {
             "Gear ratio qd / thetad_m (dimensionless, 0 < r <= 1), joint",
             |v, i| v.min(0.0).max(1.0).parameter(mo.gear[i]),
         );
-        common::real3(
+        common::nonnegative3(
             &mut t,
             FV,
             "Fv",
             "Viscous friction coefficient (joint side), joint",
-            |v, i| v.unit(&NM_S_PER_RAD).min(0.0).parameter(f.fv[i]),
+            &NM_S_PER_RAD,
+            &f.fv,
         );
-        common::real3(
+        common::nonnegative3(
             &mut t,
             FC,
             "Fc",
             "Coulomb friction level (joint side), joint",
-            |v, i| v.unit(&NEWTON_METRE).min(0.0).parameter(f.fc[i]),
+            &NEWTON_METRE,
+            &f.fc,
         );
-        t.push_at(
+        common::nonnegative(
+            &mut t,
             V_EPS,
-            Variable::real(
-                "v_eps",
-                "Velocity scale of the regularised Coulomb sign function",
-            )
-            .unit(&RAD_PER_SECOND)
-            .min(0.0)
-            .parameter(f.v_eps),
+            "v_eps",
+            "Velocity scale of the regularised Coulomb sign function",
+            &RAD_PER_SECOND,
+            f.v_eps,
         );
-        t.push_at(
-            G,
-            Variable::real("g", "Gravity along -z0")
-                .unit(&METRE_PER_SECOND2)
-                .min(0.0)
-                .parameter(d.g),
-        );
-        t.push_at(
+        common::nonnegative(&mut t, G, "g", "Gravity along -z0", &METRE_PER_SECOND2, d.g);
+        common::nonnegative(
+            &mut t,
             U_MAX,
-            Variable::real("u_max", "Supply limit: the plant applies sat(u, u_max)")
-                .unit(&VOLT)
-                .min(0.0)
-                .parameter(d.u_max),
+            "u_max",
+            "Supply limit: the plant applies sat(u, u_max)",
+            &VOLT,
+            d.u_max,
         );
         common::real3(&mut t, Q0, "q0", "Initial joint position, joint", |v, i| {
             v.unit(&RAD).parameter(q0[i])
@@ -399,12 +395,13 @@ impl FmuModel for ArmPlant {
             .min(0.0)
             .parameter(1e-8),
         );
-        t.push_at(
+        common::nonnegative(
+            &mut t,
             H_MAX,
-            Variable::real("h_max", "Largest internal step of the adaptive integrator")
-                .unit(&SECOND)
-                .min(0.0)
-                .parameter(1e-3),
+            "h_max",
+            "Largest internal step of the adaptive integrator",
+            &SECOND,
+            1e-3,
         );
         common::real3(
             &mut t,
@@ -420,64 +417,45 @@ impl FmuModel for ArmPlant {
                 ])
             },
         );
-        t.push_at(
+        common::integer(
+            &mut t,
             ACTUATION,
-            Variable::integer("actuation", "Actuation mode: 1 = motor voltages u (the paper), 2 = joint torques tau (baseline)")
-                .min(1.0)
-                .max(2.0)
-                .parameter(1.0),
+            "actuation",
+            "Actuation mode: 1 = motor voltages u (the paper), 2 = joint torques tau (baseline)",
+            1.0,
+            2.0,
+            1.0,
         );
-        t.push_at(
-            DIST_PROFILE,
-            Variable::integer(
-                "dist_profile",
-                "Built-in disturbance: 0 = none, 1 = smooth pulses (one joint at a time, from t = 2.5 s), 2 = 0.5 Hz sinusoid on every joint",
-            )
-            .min(0.0)
-            .max(2.0)
-            .parameter(1.0),
-        );
-        t.push_at(
+        common::integer(&mut t, DIST_PROFILE, "dist_profile", "Built-in disturbance: 0 = none, 1 = smooth pulses (one joint at a time, from t = 2.5 s), 2 = 0.5 Hz sinusoid on every joint", 0.0, 2.0, 1.0);
+        common::integer(
+            &mut t,
             FRICTION_MODEL,
-            Variable::integer(
-                "friction_model",
-                "Coulomb sign regularisation: 1 = Fc tanh(qd / v_eps), 2 = Fc clamp(qd / v_eps, -1, 1)",
-            )
-            .min(1.0)
-            .max(2.0)
-            .parameter(f.model.code() as f64),
+            "friction_model",
+            "Coulomb sign regularisation: 1 = Fc tanh(qd / v_eps), 2 = Fc clamp(qd / v_eps, -1, 1)",
+            1.0,
+            2.0,
+            f.model.code() as f64,
         );
-        t.push_at(
-            INTEGRATOR,
-            Variable::integer(
-                "integrator",
-                "Integrator: 1 = RK4 with rk4_substeps fixed sub-steps, 2 = Dormand-Prince 5(4), \
+        common::integer(&mut t, INTEGRATOR, "integrator", "Integrator: 1 = RK4 with rk4_substeps fixed sub-steps, 2 = Dormand-Prince 5(4), \
                  3 = Bogacki-Shampine 3(2), 4 = Rosenbrock-W ROS34PW2 (linearly implicit: for stiff \
-                 friction, small v_eps); 2, 3 and 4 with rtol, atol, h_max",
-            )
-            .min(1.0)
-            .max(4.0)
-            .parameter(2.0),
-        );
-        t.push_at(
+                 friction, small v_eps); 2, 3 and 4 with rtol, atol, h_max", 1.0, 4.0, 2.0);
+        common::integer(
+            &mut t,
             RK4_SUBSTEPS,
-            Variable::integer(
-                "rk4_substeps",
-                "RK4 sub-steps per communication step (integrator = 1)",
-            )
-            .min(1.0)
-            .max(1e6)
-            .parameter(4.0),
+            "rk4_substeps",
+            "RK4 sub-steps per communication step (integrator = 1)",
+            1.0,
+            1e6,
+            4.0,
         );
-        t.push_at(
+        common::integer(
+            &mut t,
             MAX_STEPS,
-            Variable::integer(
-                "max_steps",
-                "Most internal steps of the adaptive integrator per communication step",
-            )
-            .min(1.0)
-            .max(1e9)
-            .parameter(100_000.0),
+            "max_steps",
+            "Most internal steps of the adaptive integrator per communication step",
+            1.0,
+            1e9,
+            100_000.0,
         );
         t
     }

@@ -1,11 +1,16 @@
-//! Variables both controllers share: the reference selection and the
-//! trajectories' parameters, and the list of knowns their initial outputs
-//! depend on.
+//! What the three variable tables share: the shapes of their variables
+//! (vectors of three, parameters >= 0, integer codes), the model info, and
+//! the variables both controllers declare alike (the reference selection,
+//! the trajectories' parameters, the external reference inputs, the nominal
+//! links), and the list of knowns their initial outputs depend on.
 
+use super::arm_plant::default_q0;
 use crate::control::{PathParams, QuinticParams, ReferenceKind, ReferenceParams};
 use crate::fmi::units::*;
 use crate::fmi::variables::Causality;
-use crate::fmi::{indexed, ModelError, Table, Values, Variable};
+use crate::fmi::{indexed, ModelError, ModelInfo, Table, Values, Variable};
+use crate::physics::{ArmParams, Geometry};
+use nalgebra::Vector3;
 
 /// Number of Real reference parameters starting at the `base` value reference.
 pub const REFERENCE_REALS: usize = 15;
@@ -15,64 +20,175 @@ pub const REFERENCE_REALS: usize = 15;
 pub fn push_reference_reals(t: &mut Table, base: usize) {
     let p = PathParams::default();
     let q = QuinticParams::default();
-    t.push3(base, |i| {
-        Variable::real(
-            indexed("path_centre", i),
-            format!("Centre of the closed reference path, axis {}", i + 1),
-        )
-        .unit(&METRE)
-        .parameter(p.centre[i])
-    });
-    t.push3(base + 3, |i| {
-        Variable::real(
-            indexed("path_amplitude", i),
-            format!(
-                "Amplitude of the path Xd = c + (A1 cos wt, A2 sin wt, A3 sin 2wt), axis {}",
-                i + 1
-            ),
-        )
-        .unit(&METRE)
-        .parameter(p.amplitude[i])
-    });
-    t.push_at(
-        base + 6,
-        Variable::real("path_period", "Period 2 pi / w of the reference path")
-            .unit(&SECOND)
-            .min(0.0)
-            .parameter(p.period),
+    real3(
+        t,
+        base,
+        "path_centre",
+        "Centre of the closed reference path, axis",
+        |v, i| v.unit(&METRE).parameter(p.centre[i]),
     );
-    t.push3(base + 7, |i| {
-        Variable::real(
-            indexed("p2p_start", i),
-            format!("Start of the quintic point-to-point move, axis {}", i + 1),
-        )
-        .unit(&METRE)
-        .parameter(q.start[i])
-    });
-    t.push3(base + 10, |i| {
-        Variable::real(
-            indexed("p2p_end", i),
-            format!("End of the quintic point-to-point move, axis {}", i + 1),
-        )
-        .unit(&METRE)
-        .parameter(q.end[i])
-    });
+    real3(
+        t,
+        base + 3,
+        "path_amplitude",
+        "Amplitude of the path Xd = c + (A1 cos wt, A2 sin wt, A3 sin 2wt), axis",
+        |v, i| v.unit(&METRE).parameter(p.amplitude[i]),
+    );
+    nonnegative(
+        t,
+        base + 6,
+        "path_period",
+        "Period 2 pi / w of the reference path",
+        &SECOND,
+        p.period,
+    );
+    real3(
+        t,
+        base + 7,
+        "p2p_start",
+        "Start of the quintic point-to-point move, axis",
+        |v, i| v.unit(&METRE).parameter(q.start[i]),
+    );
+    real3(
+        t,
+        base + 10,
+        "p2p_end",
+        "End of the quintic point-to-point move, axis",
+        |v, i| v.unit(&METRE).parameter(q.end[i]),
+    );
     t.push_at(
         base + 13,
         Variable::real("p2p_t0", "Start time of the quintic move")
             .unit(&SECOND)
             .parameter(q.t0),
     );
-    t.push_at(
+    nonnegative(
+        t,
         base + 14,
-        Variable::real("p2p_duration", "Duration of the quintic move")
-            .unit(&SECOND)
-            .min(0.0)
-            .parameter(q.duration),
+        "p2p_duration",
+        "Duration of the quintic move",
+        &SECOND,
+        q.duration,
     );
 }
 
-/// The `reference` Integer parameter.
+/// A Real parameter `name` >= 0 in `unit` at `vr`: the shape of most
+/// parameters of the three tables.
+pub fn nonnegative(
+    t: &mut Table,
+    vr: usize,
+    name: &str,
+    desc: &str,
+    unit: &'static Unit,
+    start: f64,
+) {
+    t.push_at(
+        vr,
+        Variable::real(name, desc)
+            .unit(unit)
+            .min(0.0)
+            .parameter(start),
+    );
+}
+
+/// Three of them, `base[1..3]` at `vr`, described as `desc i`.
+pub fn nonnegative3(
+    t: &mut Table,
+    vr: usize,
+    base: &str,
+    desc: &str,
+    unit: &'static Unit,
+    start: &Vector3<f64>,
+) {
+    real3(t, vr, base, desc, |v, i| {
+        v.unit(unit).min(0.0).parameter(start[i])
+    });
+}
+
+/// An Integer parameter (a code or a count) in `[lo, hi]`.
+pub fn integer(t: &mut Table, vr: usize, name: &str, desc: &str, lo: f64, hi: f64, start: f64) {
+    t.push_at(
+        vr,
+        Variable::integer(name, desc)
+            .min(lo)
+            .max(hi)
+            .parameter(start),
+    );
+}
+
+/// The ModelInfo fields the three FMUs share (author, version, default
+/// experiment: 10 s at a 1 ms communication step).
+pub fn model_info(
+    name: &'static str,
+    description: &'static str,
+    documentation: &'static str,
+) -> ModelInfo {
+    ModelInfo {
+        model_identifier: name,
+        model_name: name,
+        description,
+        author: "afsmc project",
+        version: env!("CARGO_PKG_VERSION"),
+        default_experiment: (0.0, 10.0, 1e-3),
+        documentation,
+    }
+}
+
+/// X of the plant's default initial configuration: the start value of the
+/// controllers' position inputs.
+pub fn default_x0() -> Vector3<f64> {
+    let arm = ArmParams::paper_default();
+    Geometry {
+        d1: arm.links.d1,
+        a2: arm.links.a2,
+        a3: arm.links.a3,
+    }
+    .forward(&default_q0())
+}
+
+/// The external reference inputs of both controllers (reference = 3):
+/// Xd_in[3] at `vr`, Xd_dot_in[3] at `vr + 3`, at rest at `default_x0`.
+pub fn push_reference_inputs(t: &mut Table, vr: usize) {
+    let x0 = default_x0();
+    real3(
+        t,
+        vr,
+        "Xd_in",
+        "External reference position (reference = 3), axis",
+        |v, i| v.unit(&METRE).input(x0[i]),
+    );
+    real3(
+        t,
+        vr + 3,
+        "Xd_dot_in",
+        "External reference velocity (reference = 3), axis",
+        |v, _| v.unit(&METRE_PER_SECOND).input(0.0),
+    );
+}
+
+/// The Xd output both controllers publish.
+pub fn push_reference_output(t: &mut Table, vr: usize) {
+    let none: [&str; 0] = [];
+    real3(t, vr, "Xd", "Reference position at t, axis", |v, _| {
+        v.unit(&METRE).output(none)
+    });
+}
+
+/// d1_hat, a2_hat, a3_hat at `vr..vr + 3`: the nominal link geometry both
+/// controllers use for their kinematics.
+pub fn push_nominal_links(t: &mut Table, vr: usize, d1: f64, a2: f64, a3: f64) {
+    nonnegative(t, vr, "d1_hat", "Nominal link 1 offset", &METRE, d1);
+    nonnegative(t, vr + 1, "a2_hat", "Nominal link 2 length", &METRE, a2);
+    nonnegative(t, vr + 2, "a3_hat", "Nominal link 3 length", &METRE, a3);
+}
+
+/// The two Integers both controllers end their tables with: `anti_windup`
+/// at `vr`, `reference` at `vr + 1`.
+pub fn push_common_integers(t: &mut Table, vr: usize, anti_windup: bool) {
+    t.push_at(vr, anti_windup_integer(anti_windup));
+    t.push_at(vr + 1, reference_integer());
+}
+
 /// Pushes the three Real variables `base[1..3]` at `vr`, described as
 /// `desc i`, each finished by `make` (unit, causality, start).
 pub fn real3(
@@ -101,6 +217,7 @@ pub fn anti_windup_integer(default: bool) -> Variable {
     .parameter(if default { 1.0 } else { 0.0 })
 }
 
+/// The `reference` Integer parameter.
 pub fn reference_integer() -> Variable {
     Variable::integer(
         "reference",

@@ -7,6 +7,7 @@ pub mod arm_plant;
 pub use arm_plant::ArmPlant;
 pub mod afsmc_controller;
 pub mod common;
+pub mod sampled;
 
 pub use afsmc_controller::AfsmcController;
 pub mod torque_afsmc_controller;

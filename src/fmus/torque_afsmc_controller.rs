@@ -2,19 +2,25 @@
 //! [`crate::control::TorqueAfsmc`], the torque-based joint-space baseline
 //! (a reconstruction of Ho, Wong & Rad 2007; see its module docs).
 //!
-//! Same sampled-data semantics as AfsmcController: outputs after
-//! doStep(t, h) are the command for [t, t + h] from the inputs at t; no
-//! direct feed-through under `<Outputs>`; InitialUnknowns depend on the
-//! inputs and parameters. Input start values: the plant's default initial
-//! configuration at rest.
+//! The sampled-data adapter is [`Sampled`] (`sampled.rs`), as for
+//! AfsmcController: outputs after doStep(t, h) are the command for
+//! [t, t + h] from the inputs at t; no direct feed-through under
+//! `<Outputs>`; InitialUnknowns depend on the inputs and parameters. This
+//! file says what is the baseline's own: its variable table and how its
+//! parameters, inputs, outputs and state map onto the law. Input start
+//! values: the plant's default initial configuration at rest.
 
 use super::arm_plant::default_q0;
 use super::common::{self, REFERENCE_REALS};
-use crate::control::{TorqueAfsmc, TorqueAfsmcInputs, TorqueAfsmcOutputs, TorqueAfsmcParams};
+use super::sampled::{self, Sampled, SampledLaw};
+use crate::control::{
+    ControlError, TorqueAfsmc, TorqueAfsmcInputs, TorqueAfsmcOutputs, TorqueAfsmcParams,
+};
 use crate::fmi::units::*;
-use crate::fmi::{FmuModel, ModelError, ModelInfo, Table, Values, Variable};
+#[cfg(test)]
+use crate::fmi::FmuModel;
+use crate::fmi::{ModelError, ModelInfo, Table, Values};
 use crate::physics::Elbow;
-use nalgebra::Vector3;
 
 pub const Q: usize = 0;
 pub const QD: usize = 3;
@@ -46,9 +52,8 @@ pub const REFERENCE: usize = 2;
 
 const THETA_LEN: usize = 25 * 3;
 
-pub struct TorqueAfsmcController {
-    ctrl: TorqueAfsmc,
-}
+/// The TorqueAfsmcController FMU.
+pub type TorqueAfsmcController = Sampled<TorqueAfsmc>;
 
 fn params_from(v: &Values) -> Result<TorqueAfsmcParams, ModelError> {
     let elbow =
@@ -73,6 +78,7 @@ fn params_from(v: &Values) -> Result<TorqueAfsmcParams, ModelError> {
     })
 }
 
+#[inline]
 fn inputs_from(v: &Values) -> TorqueAfsmcInputs {
     TorqueAfsmcInputs {
         q: v.vec3(Q),
@@ -83,6 +89,7 @@ fn inputs_from(v: &Values) -> TorqueAfsmcInputs {
     }
 }
 
+#[inline]
 fn write_outputs(v: &mut Values, o: &TorqueAfsmcOutputs) {
     v.set_vec3(TAU, &o.tau);
     v.set_vec3(XD, &o.xd);
@@ -90,22 +97,21 @@ fn write_outputs(v: &mut Values, o: &TorqueAfsmcOutputs) {
     v.set_vec3(S, &o.s);
 }
 
-impl FmuModel for TorqueAfsmcController {
+impl SampledLaw for TorqueAfsmc {
+    type Inputs = TorqueAfsmcInputs;
+    type Outputs = TorqueAfsmcOutputs;
+    type Error = ControlError;
     const STATE_LEN: usize = 3 + THETA_LEN;
 
     fn info() -> ModelInfo {
-        ModelInfo {
-            model_identifier: "TorqueAfsmcController",
-            model_name: "TorqueAfsmcController",
-            description: "Torque-based joint-space adaptive fuzzy sliding-mode baseline (a reconstruction of \
-                          Ho, Wong & Rad 2007 from its abstract): torque output, feedback of q and qd",
-            author: "afsmc project",
-            version: env!("CARGO_PKG_VERSION"),
-            default_experiment: (0.0, 10.0, 1e-3),
-            documentation: "Sampled-data controller: doStep(t, h) computes tau for [t, t + h] from the inputs held \
-                            at t, then advances the integral of the joint error and the fuzzy consequents over h. \
-                            The law is a reconstruction: the paper it follows was not available.",
-        }
+        common::model_info(
+            "TorqueAfsmcController",
+            "Torque-based joint-space adaptive fuzzy sliding-mode baseline (a reconstruction of \
+             Ho, Wong & Rad 2007 from its abstract): torque output, feedback of q and qd",
+            "Sampled-data controller: doStep(t, h) computes tau for [t, t + h] from the inputs held \
+             at t, then advances the integral of the joint error and the fuzzy consequents over h. \
+             The law is a reconstruction: the paper it follows was not available.",
+        )
     }
 
     fn table() -> Table {
@@ -122,20 +128,7 @@ impl FmuModel for TorqueAfsmcController {
             "Measured joint velocity, joint",
             |v, _| v.unit(&RAD_PER_SECOND).input(0.0),
         );
-        common::real3(
-            &mut t,
-            XD_IN,
-            "Xd_in",
-            "External reference position (reference = 3), axis",
-            |v, i| v.unit(&METRE).input(common_x0()[i]),
-        );
-        common::real3(
-            &mut t,
-            XD_DOT_IN,
-            "Xd_dot_in",
-            "External reference velocity (reference = 3), axis",
-            |v, _| v.unit(&METRE_PER_SECOND).input(0.0),
-        );
+        common::push_reference_inputs(&mut t, XD_IN);
         common::real3(
             &mut t,
             XD_DDOT_IN,
@@ -151,9 +144,7 @@ impl FmuModel for TorqueAfsmcController {
             "Joint torque command for [t, t + h], clamped to tau_max, joint",
             |v, _| v.unit(&NEWTON_METRE).nominal(10.0).output(none),
         );
-        common::real3(&mut t, XD, "Xd", "Reference position at t, axis", |v, _| {
-            v.unit(&METRE).output(none)
-        });
+        common::push_reference_output(&mut t, XD);
         common::real3(
             &mut t,
             Q_D,
@@ -168,170 +159,150 @@ impl FmuModel for TorqueAfsmcController {
             "Sliding variable edot + 2 Lambda e + Lambda^2 integral(e), joint",
             |v, _| v.unit(&RAD_PER_SECOND).output(none),
         );
-        common::real3(
+        common::nonnegative3(
             &mut t,
             LAMBDA,
             "Lambda",
             "Bandwidth of the sliding surface, joint",
-            |v, i| v.unit(&PER_SECOND).min(0.0).parameter(d.lambda[i]),
+            &PER_SECOND,
+            &d.lambda,
         );
-        common::real3(
+        common::nonnegative3(
             &mut t,
             K_D,
             "K_D",
             "Sliding-variable feedback gain, joint",
-            |v, i| v.unit(&NM_S_PER_RAD).min(0.0).parameter(d.k_d[i]),
+            &NM_S_PER_RAD,
+            &d.k_d,
         );
-        common::real3(&mut t, W, "W", "Robust switching gain, joint", |v, i| {
-            v.unit(&NEWTON_METRE).min(0.0).parameter(d.w[i])
-        });
-        common::real3(
+        common::nonnegative3(
+            &mut t,
+            W,
+            "W",
+            "Robust switching gain, joint",
+            &NEWTON_METRE,
+            &d.w,
+        );
+        common::nonnegative3(
             &mut t,
             PHI,
             "Phi",
             "Boundary-layer width of sat(s / Phi), joint",
-            |v, i| v.unit(&RAD_PER_SECOND).min(0.0).parameter(d.phi[i]),
+            &RAD_PER_SECOND,
+            &d.phi,
         );
-        common::real3(
+        common::nonnegative3(
             &mut t,
             GAMMA_THETA,
             "gamma_theta",
             "Fuzzy adaptation rate: theta' = -gamma_theta s xi, joint",
-            |v, i| v.unit(&NM_PER_RAD).min(0.0).parameter(d.gamma_theta[i]),
+            &NM_PER_RAD,
+            &d.gamma_theta,
         );
-        common::real3(
+        common::nonnegative3(
             &mut t,
             TAU_MAX,
             "tau_max",
             "Command limit, joint",
-            |v, i| v.unit(&NEWTON_METRE).min(0.0).parameter(d.tau_max[i]),
+            &NEWTON_METRE,
+            &d.tau_max,
         );
-        t.push_at(
-            D1_HAT,
-            Variable::real("d1_hat", "Nominal link 1 offset")
-                .unit(&METRE)
-                .min(0.0)
-                .parameter(d.d1_hat),
-        );
-        t.push_at(
-            A2_HAT,
-            Variable::real("a2_hat", "Nominal link 2 length")
-                .unit(&METRE)
-                .min(0.0)
-                .parameter(d.a2_hat),
-        );
-        t.push_at(
-            A3_HAT,
-            Variable::real("a3_hat", "Nominal link 3 length")
-                .unit(&METRE)
-                .min(0.0)
-                .parameter(d.a3_hat),
-        );
-        t.push_at(
+        common::push_nominal_links(&mut t, D1_HAT, d.d1_hat, d.a2_hat, d.a3_hat);
+        common::nonnegative(
+            &mut t,
             THETA_MAX,
-            Variable::real("theta_max", "Bound of every fuzzy consequent")
-                .unit(&NEWTON_METRE)
-                .min(0.0)
-                .parameter(d.theta_max),
+            "theta_max",
+            "Bound of every fuzzy consequent",
+            &NEWTON_METRE,
+            d.theta_max,
         );
-        t.push_at(
+        common::nonnegative(
+            &mut t,
             SPAN_E,
-            Variable::real("fuzzy_span_e", "Outermost centre of the fuzzy sets on e")
-                .unit(&RAD)
-                .min(0.0)
-                .parameter(d.fuzzy_span_e),
+            "fuzzy_span_e",
+            "Outermost centre of the fuzzy sets on e",
+            &RAD,
+            d.fuzzy_span_e,
         );
-        t.push_at(
+        common::nonnegative(
+            &mut t,
             SPAN_EDOT,
-            Variable::real(
-                "fuzzy_span_edot",
-                "Outermost centre of the fuzzy sets on edot",
-            )
-            .unit(&RAD_PER_SECOND)
-            .min(0.0)
-            .parameter(d.fuzzy_span_edot),
+            "fuzzy_span_edot",
+            "Outermost centre of the fuzzy sets on edot",
+            &RAD_PER_SECOND,
+            d.fuzzy_span_edot,
         );
-        t.push_at(
+        common::nonnegative(
+            &mut t,
             SIGMA,
-            Variable::real(
-                "sigma",
-                "Sigma-modification leakage rate of the fuzzy consequents (0 = none)",
-            )
-            .unit(&PER_SECOND)
-            .min(0.0)
-            .parameter(d.sigma),
+            "sigma",
+            "Sigma-modification leakage rate of the fuzzy consequents (0 = none)",
+            &PER_SECOND,
+            d.sigma,
         );
         common::push_reference_reals(&mut t, REFERENCE_BASE);
-        t.push_at(
+        common::integer(
+            &mut t,
             ELBOW,
-            Variable::integer("elbow", "Inverse-kinematics branch of q_d: 1 = elbow up (matches the plant's default), 2 = elbow down")
-                .min(1.0)
-                .max(2.0)
-                .parameter(d.elbow.code() as f64),
+            "elbow",
+            "Inverse-kinematics branch of q_d: 1 = elbow up (matches the plant's default), 2 = elbow down",
+            1.0,
+            2.0,
+            d.elbow.code() as f64,
         );
-        t.push_at(ANTI_WINDUP, common::anti_windup_integer(d.anti_windup));
-        t.push_at(REFERENCE, common::reference_integer());
-        let deps = common::knowns(&t);
-        common::set_output_dependencies(&mut t, &deps);
+        common::push_common_integers(&mut t, ANTI_WINDUP, d.anti_windup);
         t
     }
 
-    fn initial_outputs(v: &mut Values, t0: f64) -> Result<(), ModelError> {
-        let ctrl = TorqueAfsmc::new(params_from(v)?)?;
-        let out = ctrl
-            .output(t0, &inputs_from(v))
-            .map_err(|e| ModelError::new(e.to_string()))?;
-        write_outputs(v, &out);
-        Ok(())
+    #[inline]
+    fn build(v: &Values) -> Result<Self, ModelError> {
+        Ok(TorqueAfsmc::new(params_from(v)?)?)
     }
 
-    fn start(v: &mut Values, t0: f64) -> Result<Self, ModelError> {
-        let ctrl = TorqueAfsmc::new(params_from(v)?)?;
-        let out = ctrl
-            .output(t0, &inputs_from(v))
-            .map_err(|e| ModelError::new(format!("initial command: {e}")))?;
-        write_outputs(v, &out);
-        Ok(TorqueAfsmcController { ctrl })
+    #[inline]
+    fn inputs(v: &Values) -> TorqueAfsmcInputs {
+        inputs_from(v)
     }
 
-    fn do_step(&mut self, v: &mut Values, t: f64, h: f64) -> Result<(), ModelError> {
-        let out = self
-            .ctrl
-            .step(t, h, &inputs_from(v))
-            .map_err(|e| ModelError::new(e.to_string()))?;
-        write_outputs(v, &out);
-        Ok(())
+    #[inline]
+    fn publish(v: &mut Values, o: &TorqueAfsmcOutputs) {
+        write_outputs(v, o);
     }
 
+    #[inline]
+    fn command(
+        &self,
+        t: f64,
+        inputs: &TorqueAfsmcInputs,
+    ) -> Result<TorqueAfsmcOutputs, ControlError> {
+        self.output(t, inputs)
+    }
+
+    #[inline]
+    fn advance(
+        &mut self,
+        t: f64,
+        h: f64,
+        inputs: &TorqueAfsmcInputs,
+    ) -> Result<TorqueAfsmcOutputs, ControlError> {
+        self.step(t, h, inputs)
+    }
+
+    #[inline]
     fn save(&self, out: &mut [f64]) {
-        let s = self.ctrl.snapshot();
-        out[0..3].copy_from_slice(s.int_e.as_slice());
-        out[3..].copy_from_slice(s.theta.as_slice());
+        let s = self.snapshot();
+        sampled::pack(out, &[s.int_e.as_slice(), s.theta.as_slice()]);
     }
 
-    fn load(&mut self, s: &[f64]) -> Result<(), ModelError> {
-        if s.len() != Self::STATE_LEN || !s.iter().all(|x| x.is_finite()) {
-            return Err(ModelError::new(
-                "controller state vector has the wrong length or is not finite",
-            ));
-        }
-        let mut snap = self.ctrl.snapshot();
-        snap.int_e = Vector3::from_column_slice(&s[0..3]);
-        snap.theta.as_mut_slice().copy_from_slice(&s[3..]);
-        self.ctrl.restore(&snap);
-        Ok(())
+    #[inline]
+    fn load(&mut self, s: &[f64]) {
+        let mut snap = self.snapshot();
+        sampled::unpack(
+            s,
+            &mut [snap.int_e.as_mut_slice(), snap.theta.as_mut_slice()],
+        );
+        self.restore(&snap);
     }
-}
-
-/// X of the plant's default initial configuration.
-fn common_x0() -> Vector3<f64> {
-    let arm = crate::physics::ArmParams::paper_default();
-    crate::physics::Geometry {
-        d1: arm.links.d1,
-        a2: arm.links.a2,
-        a3: arm.links.a3,
-    }
-    .forward(&default_q0())
 }
 
 #[cfg(test)]
