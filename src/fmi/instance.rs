@@ -89,6 +89,19 @@ fn own_guid<M: FmuModel>(info: &ModelInfo, table: &Table) -> String {
     g
 }
 
+/// `Some(first)` when `vrs` is `first, first + 1, ...` (not empty). The
+/// comparison is branch-free so that it vectorizes; a run that wraps past
+/// `u32::MAX` ends beyond every value vector and goes the checked way.
+#[inline]
+fn run_start(vrs: &[u32]) -> Option<usize> {
+    let first = *vrs.first()?;
+    let broken = vrs
+        .iter()
+        .zip(0u32..)
+        .fold(false, |b, (&vr, k)| b | (vr != first.wrapping_add(k)));
+    (!broken).then_some(first as usize)
+}
+
 fn time_tol(t: f64) -> f64 {
     TIME_TOLERANCE * t.abs().max(1.0)
 }
@@ -356,40 +369,56 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
-    pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
-        if let Err(s) = self.check(Func::GetReal) {
+    /// fmi2GetReal and fmi2GetInteger: every value reference is checked
+    /// before anything is written; a batch of consecutive value references
+    /// (what masters send for a vector port) is checked by one comparison
+    /// and copied as one slice.
+    #[inline]
+    fn get_values<T: Copy>(
+        &mut self,
+        f: Func,
+        kind: Kind,
+        vrs: &[u32],
+        out: &mut [T],
+        of: fn(&Values) -> &[T],
+    ) -> Status {
+        if let Err(s) = self.check(f) {
             return s;
         }
         // Value references are positions (variables.rs): known exactly
         // when inside the value vector.
-        let n = self.values.real.len();
-        if let Some(&vr) = vrs.iter().find(|&&vr| vr as usize >= n) {
-            return self.unknown_vr(Func::GetReal, Kind::Real, vr);
+        let n = of(&self.values).len();
+        let run = run_start(vrs).filter(|&a| a + vrs.len() <= n);
+        if run.is_none() {
+            if let Some(&vr) = vrs.iter().find(|&&vr| vr as usize >= n) {
+                return self.unknown_vr(f, kind, vr);
+            }
         }
-        if let Err(s) = self.refresh_initial(Func::GetReal) {
+        if let Err(s) = self.refresh_initial(f) {
             return s;
         }
-        for (o, &vr) in out.iter_mut().zip(vrs) {
-            *o = self.values.real[vr as usize];
+        let src = of(&self.values);
+        match run {
+            Some(a) => {
+                for (o, x) in out.iter_mut().zip(&src[a..a + vrs.len()]) {
+                    *o = *x;
+                }
+            }
+            None => {
+                for (o, &vr) in out.iter_mut().zip(vrs) {
+                    *o = src[vr as usize];
+                }
+            }
         }
         c::fmi2OK
     }
 
+    pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
+        self.get_values(Func::GetReal, Kind::Real, vrs, out, |v| &v.real)
+    }
+
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
-        if let Err(s) = self.check(Func::GetInteger) {
-            return s;
-        }
-        let n = self.values.int.len();
-        if let Some(&vr) = vrs.iter().find(|&&vr| vr as usize >= n) {
-            return self.unknown_vr(Func::GetInteger, Kind::Integer, vr);
-        }
-        if let Err(s) = self.refresh_initial(Func::GetInteger) {
-            return s;
-        }
-        for (o, &vr) in out.iter_mut().zip(vrs) {
-            *o = self.values.int[vr as usize];
-        }
-        c::fmi2OK
+        self.get_values(Func::GetInteger, Kind::Integer, vrs, out, |v| &v.int)
     }
 
     /// The per-variable conditions of the state table (its numbers 1, 3, 6),
@@ -413,7 +442,8 @@ impl<M: FmuModel> Instance<M> {
         })
     }
 
-    /// The common part of fmi2SetReal and fmi2SetInteger; values as f64.
+    /// The common part of fmi2SetReal and fmi2SetInteger (`to_f64` gives the
+    /// value the rules compare).
     ///
     /// Fast path: every element is checked against the precomputed rule of
     /// its value reference (settable in this state, inside [min, max],
@@ -423,12 +453,14 @@ impl<M: FmuModel> Instance<M> {
     /// exactly what it accepts (`shared.rs`, tested there), so the
     /// behaviour is the same either way.
     #[inline]
-    fn set_values(
+    fn set_values<T: Copy>(
         &mut self,
         f: Func,
         kind: Kind,
         vrs: &[u32],
-        vals: impl Fn(usize) -> f64,
+        vals: &[T],
+        to_f64: fn(T) -> f64,
+        of: fn(&mut Values) -> &mut [T],
     ) -> Status {
         if let Err(s) = self.check(f) {
             return s;
@@ -438,25 +470,17 @@ impl<M: FmuModel> Instance<M> {
             Kind::Integer => &self.consts.int_rules,
         };
         let bit = set_bit(self.state);
-        let all_ok = vrs.iter().enumerate().all(|(k, &vr)| {
+        let all_ok = vrs.iter().zip(vals).all(|(&vr, &x)| {
             rules
                 .get(vr as usize)
-                .is_some_and(|r| r.accepts(bit, vals(k)))
+                .is_some_and(|r| r.accepts(bit, to_f64(x)))
         });
-        if !all_ok {
-            return self.set_values_checked(f, kind, vrs, vals);
+        if !all_ok || vals.len() < vrs.len() {
+            return self.set_values_checked(f, kind, vrs, |k| to_f64(vals[k]));
         }
-        match kind {
-            Kind::Real => {
-                for (k, &vr) in vrs.iter().enumerate() {
-                    self.values.real[vr as usize] = vals(k);
-                }
-            }
-            Kind::Integer => {
-                for (k, &vr) in vrs.iter().enumerate() {
-                    self.values.int[vr as usize] = vals(k) as i32;
-                }
-            }
+        let dst = of(&mut self.values);
+        for (&vr, &x) in vrs.iter().zip(vals) {
+            dst[vr as usize] = x;
         }
         if !vrs.is_empty() {
             self.init_dirty = true;
@@ -510,11 +534,13 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn set_real(&mut self, vrs: &[u32], vals: &[f64]) -> Status {
-        self.set_values(Func::SetReal, Kind::Real, vrs, |k| vals[k])
+        self.set_values(Func::SetReal, Kind::Real, vrs, vals, |x| x, |v| &mut v.real)
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], vals: &[i32]) -> Status {
-        self.set_values(Func::SetInteger, Kind::Integer, vrs, |k| f64::from(vals[k]))
+        self.set_values(Func::SetInteger, Kind::Integer, vrs, vals, f64::from, |v| {
+            &mut v.int
+        })
     }
 
     /// Boolean and String: these FMUs have no such variables.

@@ -946,3 +946,58 @@ fn instances_share_constants_but_no_values() {
     assert_eq!(a.set(&[2], &[3.0]), c::fmi2Error);
     assert_eq!(b.set(&[2], &[3.0]), c::fmi2OK);
 }
+
+#[test]
+fn gets_of_runs_and_of_scattered_references_agree_and_unknown_ones_write_nothing() {
+    let f = reach(State::StepComplete);
+    f.log_all();
+    assert_eq!(f.set(&[0, 4], &[4.0, 2.5]), c::fmi2OK);
+    // SAFETY: read back through the instance (debug values allowed).
+    let inst = unsafe { &*(f.comp as *const super::instance::Instance<Demo>) };
+    let all = inst.values.real.clone();
+    assert_eq!(all.len(), 6);
+    // Runs (one range check, one slice copy) and every other shape (the
+    // element-wise path) must answer the same values.
+    let batches: [&[u32]; 9] = [
+        &[0, 1, 2, 3, 4, 5],
+        &[2, 3, 4],
+        &[5],
+        &[4, 3],
+        &[1, 1, 1],
+        &[0, 2, 4],
+        &[3, 4, 5, 0],
+        &[5, 4, 3, 2, 1, 0],
+        &[],
+    ];
+    for vrs in batches {
+        let (s, out) = f.get(vrs);
+        assert_eq!(s, c::fmi2OK, "{vrs:?}");
+        let want: Vec<f64> = vrs.iter().map(|&vr| all[vr as usize]).collect();
+        assert_eq!(out, want, "{vrs:?}");
+    }
+    // An unknown reference anywhere, also at the end of a run or where a
+    // run wraps past u32::MAX, is an error that writes nothing.
+    for (vrs, bad) in [
+        (&[4u32, 5, 6][..], 6u32),
+        (&[6], 6),
+        (&[3, 99, 4], 99),
+        (&[u32::MAX, 0], u32::MAX),
+        (&[0, 1, u32::MAX], u32::MAX),
+    ] {
+        let f = reach(State::StepComplete);
+        f.log_all();
+        let (s, out) = f.get(vrs);
+        assert_eq!(s, c::fmi2Error, "{vrs:?}");
+        assert!(out.iter().all(|x| x.is_nan()), "{vrs:?}: wrote {out:?}");
+        let text = format!("unknown value reference {bad} ");
+        assert!(f.cap.text().contains(&text), "{vrs:?}: {}", f.cap.text());
+    }
+    let g = reach(State::StepComplete);
+    let mut out = [-1i32; 2];
+    // SAFETY: live instance, arrays of length 1 and 2.
+    let s = unsafe { ffi::get_integer::<Demo>(g.comp, [0u32].as_ptr(), 1, out.as_mut_ptr()) };
+    assert_eq!((s, out[0]), (c::fmi2OK, 1));
+    // SAFETY: as above.
+    let s = unsafe { ffi::get_integer::<Demo>(g.comp, [0u32, 1].as_ptr(), 2, out.as_mut_ptr()) };
+    assert_eq!((s, out), (c::fmi2Error, [1, -1]));
+}

@@ -228,7 +228,9 @@ impl Values {
     // in the FMU crates, which do not inline across crates otherwise.
     #[inline]
     pub fn vec3(&self, first: usize) -> nalgebra::Vector3<f64> {
-        nalgebra::Vector3::new(self.real[first], self.real[first + 1], self.real[first + 2])
+        // One range check for the three (a step reads ten of these).
+        let r = &self.real[first..first + 3];
+        nalgebra::Vector3::new(r[0], r[1], r[2])
     }
     #[inline]
     pub fn set_vec3(&mut self, first: usize, v: &nalgebra::Vector3<f64>) {

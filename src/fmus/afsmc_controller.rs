@@ -344,12 +344,12 @@ impl SampledLaw for Afsmc {
         Ok(Afsmc::new(params_from(v)?)?)
     }
 
-    #[inline]
+    #[inline(always)]
     fn inputs(v: &Values) -> AfsmcInputs {
         inputs_from(v)
     }
 
-    #[inline]
+    #[inline(always)]
     fn publish(v: &mut Values, o: &AfsmcOutputs) {
         write_outputs(v, o);
     }

@@ -259,12 +259,12 @@ impl SampledLaw for TorqueAfsmc {
         Ok(TorqueAfsmc::new(params_from(v)?)?)
     }
 
-    #[inline]
+    #[inline(always)]
     fn inputs(v: &Values) -> TorqueAfsmcInputs {
         inputs_from(v)
     }
 
-    #[inline]
+    #[inline(always)]
     fn publish(v: &mut Values, o: &TorqueAfsmcOutputs) {
         write_outputs(v, o);
     }
