@@ -14,7 +14,7 @@
 use super::ctypes as c;
 use super::logging::{Category, Logger};
 use super::model::{FmuModel, ModelInfo};
-use super::shared::{set_bit, settable_in, Consts, Shared};
+use super::shared::{set_index, settable_in, Consts, Shared};
 use super::snapshot::Saved;
 use super::state::{Func, State};
 use super::variables::{Causality, Kind, Table, Values, Variable};
@@ -445,9 +445,11 @@ impl<M: FmuModel> Instance<M> {
     /// The common part of fmi2SetReal and fmi2SetInteger (`to_f64` gives the
     /// value the rules compare).
     ///
-    /// Fast path: every element is checked against the precomputed rule of
-    /// its value reference (settable in this state, inside [min, max],
-    /// finite), which reads no string. If any element fails, the call is
+    /// Fast path: every element is checked against the precomputed range of
+    /// its value reference in the current state (`shared::SetRange`: empty
+    /// where the variable cannot be set in this state, else [min, max]
+    /// clamped to the finite numbers), two comparisons that read no string.
+    /// If any element fails, the call is
     /// answered by `set_values_checked`, the element-by-element check that
     /// finds the first problem and words the refusal; the rules accept
     /// exactly what it accepts (`shared.rs`, tested there), so the
@@ -465,15 +467,18 @@ impl<M: FmuModel> Instance<M> {
         if let Err(s) = self.check(f) {
             return s;
         }
-        let rules = match kind {
-            Kind::Real => &self.consts.real_rules,
-            Kind::Integer => &self.consts.int_rules,
+        // The state check above leaves only states with ranges.
+        let Some(i) = set_index(self.state) else {
+            return self.set_values_checked(f, kind, vrs, |k| to_f64(vals[k]));
         };
-        let bit = set_bit(self.state);
+        let ranges = match kind {
+            Kind::Real => &self.consts.real_ranges[i],
+            Kind::Integer => &self.consts.int_ranges[i],
+        };
         let all_ok = vrs.iter().zip(vals).all(|(&vr, &x)| {
-            rules
+            ranges
                 .get(vr as usize)
-                .is_some_and(|r| r.accepts(bit, to_f64(x)))
+                .is_some_and(|r| r.accepts(to_f64(x)))
         });
         if !all_ok || vals.len() < vrs.len() {
             return self.set_values_checked(f, kind, vrs, |k| to_f64(vals[k]));

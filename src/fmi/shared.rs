@@ -95,6 +95,51 @@ impl SetRule {
     }
 }
 
+/// What a set of one variable in one state must hit: the rule's bounds
+/// where the state allows the set, and the empty range [+inf, -inf] (which
+/// holds no value, not even +-inf or NaN) where it does not. With one list
+/// per state, the per-element check of a set is two comparisons.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SetRange {
+    pub lo: f64,
+    pub hi: f64,
+}
+
+impl SetRange {
+    pub fn of(rule: &SetRule, bit: u8) -> Self {
+        if rule.states & bit != 0 {
+            SetRange {
+                lo: rule.lo,
+                hi: rule.hi,
+            }
+        } else {
+            SetRange {
+                lo: f64::INFINITY,
+                hi: f64::NEG_INFINITY,
+            }
+        }
+    }
+
+    /// The same verdict as `rule.accepts(bit, x)` for the rule and bit the
+    /// range was made from.
+    #[inline]
+    pub fn accepts(&self, x: f64) -> bool {
+        x >= self.lo && x <= self.hi
+    }
+}
+
+/// The position of `state` in [`SET_STATES`] (and in [`Consts`]' range
+/// lists); `None` where no set is allowed.
+#[inline]
+pub fn set_index(state: State) -> Option<usize> {
+    match state {
+        State::Instantiated => Some(0),
+        State::InitializationMode => Some(1),
+        State::StepComplete => Some(2),
+        _ => None,
+    }
+}
+
 /// The constants of one model, shared by its instances.
 #[derive(Debug)]
 pub struct Consts {
@@ -102,9 +147,9 @@ pub struct Consts {
     pub table: Table,
     pub guid: String,
     pub start_values: Values,
-    /// Per Real / Integer value reference.
-    pub real_rules: Vec<SetRule>,
-    pub int_rules: Vec<SetRule>,
+    /// Per state of [`SET_STATES`], per Real / Integer value reference.
+    pub real_ranges: [Vec<SetRange>; 3],
+    pub int_ranges: [Vec<SetRange>; 3],
     /// Value references of the Real outputs, ascending.
     pub outputs: Vec<usize>,
     /// The same as maximal runs of consecutive value references, so that
@@ -114,13 +159,15 @@ pub struct Consts {
 
 impl Consts {
     pub fn build(info: ModelInfo, table: Table, guid: String) -> Self {
-        let rules = |vrs: &[usize]| -> Vec<SetRule> {
-            vrs.iter()
-                .map(|&i| SetRule::of(&table.variables[i]))
-                .collect()
+        let ranges = |vrs: &[usize]| -> [Vec<SetRange>; 3] {
+            SET_STATES.map(|st| {
+                vrs.iter()
+                    .map(|&i| SetRange::of(&SetRule::of(&table.variables[i]), set_bit(st)))
+                    .collect()
+            })
         };
-        let real_rules = rules(&table.reals);
-        let int_rules = rules(&table.ints);
+        let real_ranges = ranges(&table.reals);
+        let int_ranges = ranges(&table.ints);
         let outputs = table.real_outputs();
         let mut output_runs: Vec<Range<usize>> = Vec::new();
         for &vr in &outputs {
@@ -133,8 +180,8 @@ impl Consts {
             start_values: table.start_values(),
             info,
             guid,
-            real_rules,
-            int_rules,
+            real_ranges,
+            int_ranges,
             outputs,
             output_runs,
             table,
@@ -256,13 +303,27 @@ mod tests {
                 }
                 // The range part of the rule, whatever the state bits.
                 let range = SetRule { states: 7, ..r };
-                for x in xs {
+                for &x in &xs {
                     assert_eq!(
                         range.accepts(7, x),
                         v.check(x).is_ok(),
                         "{kind} vr {vr} {} at {x}",
                         v.name
                     );
+                }
+                // The per-state ranges the set path reads give the rule's
+                // verdict in every state.
+                for st in SET_STATES {
+                    let sr = SetRange::of(&r, set_bit(st));
+                    for &x in &xs {
+                        assert_eq!(
+                            sr.accepts(x),
+                            r.accepts(set_bit(st), x),
+                            "{kind} vr {vr} {} in {} at {x}",
+                            v.name,
+                            st.name()
+                        );
+                    }
                 }
             }
         }
