@@ -32,21 +32,15 @@
 //! The inputs are the measured X, q, I (no velocity sensor); X is used for
 //! the error, q only for the Jacobian.
 
-use super::fuzzy::{dot_factored, update_factored, FuzzyApproximator, FuzzySets};
+use super::bank::{adapt, nominal_geometry, Factors, FuzzyBank};
+pub use super::bank::{AxisFuzzy, Theta, FUZZY_RULES, FUZZY_SETS};
+use super::fuzzy::FuzzySets;
+use super::lanes::tanh_lanes;
 use super::trajectory::{RefSample, ReferenceParams};
 use super::{check_finite, check_step, ControlError};
 use crate::physics::params::{each, finite, non_negative, positive};
-use crate::physics::{tanh_via_exp, Geometry, ParamError};
-use nalgebra::{SMatrix, Vector3};
-
-/// Fuzzy sets per input of each axis' approximator.
-pub const FUZZY_SETS: usize = 5;
-/// Rules per axis: `FUZZY_SETS^2` on the grid over (e_i, S_i).
-pub const FUZZY_RULES: usize = FUZZY_SETS * FUZZY_SETS;
-/// One axis' approximator.
-pub type AxisFuzzy = FuzzyApproximator<2, FUZZY_SETS, FUZZY_RULES>;
-/// The consequents of the three axes, column i for axis i.
-pub type Theta = SMatrix<f64, FUZZY_RULES, 3>;
+use crate::physics::{Geometry, ParamError};
+use nalgebra::Vector3;
 
 /// Where the fuzzy term enters (FMI Integer `variant`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -232,9 +226,7 @@ impl AfsmcParams {
         each("R_hat", &self.r_hat, non_negative)?;
         each("Kb_hat", &self.kb_hat, positive)?;
         each("r_hat", &self.gear_hat, positive)?;
-        positive("d1_hat", self.d1_hat)?;
-        positive("a2_hat", self.a2_hat)?;
-        positive("a3_hat", self.a3_hat)?;
+        nominal_geometry(self.d1_hat, self.a2_hat, self.a3_hat)?;
         positive("u_max", self.u_max)?;
         each("P_max", &self.p_max, non_negative)?;
         each("P0", &self.p0, non_negative)?;
@@ -323,7 +315,7 @@ pub struct AfsmcSnapshot {
 pub struct Afsmc {
     params: AfsmcParams,
     geometry: Geometry,
-    fuzzy: AxisFuzzy,
+    fuzzy: FuzzyBank,
     /// `Kb^ / r^`, V per joint rad/s.
     emf_hat: Vector3<f64>,
     state: AfsmcSnapshot,
@@ -332,10 +324,7 @@ pub struct Afsmc {
 impl Afsmc {
     pub fn new(params: AfsmcParams) -> Result<Self, ParamError> {
         params.validate()?;
-        let fuzzy = AxisFuzzy::new(params.fuzzy_sets()).map_err(|e| ParamError {
-            name: "fuzzy_span_e".into(),
-            message: e.to_string(),
-        })?;
+        let fuzzy = FuzzyBank::new(params.fuzzy_sets())?;
         Ok(Afsmc {
             geometry: params.geometry(),
             fuzzy,
@@ -412,15 +401,20 @@ impl Afsmc {
         // `theta (1 - h leak) + (h sign gamma1 S) xi`: one multiply-add per
         // consequent (the test `adaptation_update_matches_the_law_as_written`).
         let decay = 1.0 - h * leak;
-        let theta_max = p.theta_max;
-        let columns = st.theta.as_mut_slice().chunks_exact_mut(FUZZY_RULES);
-        for (i, col) in columns.enumerate() {
+        let active = std::array::from_fn(|i| {
+            !(p.adaptation == AdaptationBounding::DeadZone && out.s[i].abs() < p.dead_zone)
+        });
+        let gain = out.s * (h * sign * p.gamma1);
+        adapt(
+            &mut st.theta,
+            &scratch.factors,
+            decay,
+            &gain,
+            active,
+            p.theta_max,
+        );
+        for i in (0..3).filter(|&i| active[i]) {
             let s = out.s[i];
-            if p.adaptation == AdaptationBounding::DeadZone && s.abs() < p.dead_zone {
-                continue;
-            }
-            let gain = h * sign * p.gamma1 * s;
-            update_factored(col, &scratch.factors[i], decay, gain, theta_max);
             // The switching term's tanh(gamma S), computed once in evaluate.
             let drive = match p.p_law {
                 BoundLaw::Abs => s.abs(),
@@ -458,13 +452,9 @@ impl Afsmc {
         let st = &self.state;
         let e = inputs.x - r.x;
         let s = e + p.alpha.component_mul(&st.int_e);
-        let mut fhat = Vector3::zeros();
-        let columns = st.theta.as_slice().chunks_exact(FUZZY_RULES);
-        for (i, (col, f)) in columns.zip(scratch.factors.iter_mut()).enumerate() {
-            *f = self.fuzzy.factors(&[e[i], s[i]]);
-            fhat[i] = dot_factored(col, f);
-        }
-        let tanh_gs = s.map(|v| tanh_via_exp(p.gamma * v));
+        let fhat = self.fuzzy.evaluate(&st.theta, &e, &s, &mut scratch.factors);
+        let [t0, t1, t2] = tanh_lanes([p.gamma * s[0], p.gamma * s[1], p.gamma * s[2]]);
+        let tanh_gs = Vector3::new(t0, t1, t2);
         scratch.tanh_gs = tanh_gs;
         let switching = (st.p + p.mu).component_mul(&tanh_gs);
         let mut v = r.v - p.alpha.component_mul(&e) - switching;
@@ -502,12 +492,11 @@ impl Afsmc {
 }
 
 /// What one evaluation hands to the adaptation law besides the outputs:
-/// per axis the fuzzy basis in factored form
-/// ([`FuzzyApproximator::factors`], over e_i and S_i: 10 numbers instead
-/// of the 25 of xi), and tanh(gamma S_i).
+/// per axis the fuzzy basis in factored form (over e_i and S_i), and
+/// tanh(gamma S_i).
 #[derive(Default)]
 struct Scratch {
-    factors: [[[f64; FUZZY_SETS]; 2]; 3],
+    factors: Factors,
     tanh_gs: Vector3<f64>,
 }
 

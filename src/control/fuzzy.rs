@@ -264,6 +264,12 @@ impl<const NI: usize, const NS: usize, const NR: usize> FuzzyApproximator<NI, NS
         &self.sets
     }
 
+    /// Input k's sets as `(centres, delta, 1 / sigma^2)` when they are
+    /// evenly spaced (`delta` apart) with one width, else `None`.
+    pub(crate) fn uniform_grid(&self, k: usize) -> Option<(&[f64; NS], f64, f64)> {
+        self.grid[k].map(|g| (&self.sets.centres[k], g.delta, self.inv_var[k][0]))
+    }
+
     /// Membership grades of input `k`, normalised to sum 1 (computed
     /// relative to the largest, which is 1 before the normalisation, so the
     /// sum is >= 1 for finite z). A NaN input gives NaN.

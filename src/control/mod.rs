@@ -15,7 +15,9 @@
 //! them, it does not approximate anything).
 
 pub mod afsmc;
+mod bank;
 pub mod fuzzy;
+pub mod lanes;
 pub mod torque_afsmc;
 pub mod trajectory;
 

@@ -17,20 +17,17 @@
 //! to `tau_max[i]`, and while it is, the integral of e and theta are frozen
 //! when `anti_windup` is on (as in the voltage law). It measures q and qd.
 
-use super::fuzzy::{dot_factored, update_factored, FuzzyApproximator, FuzzySets};
+use super::bank::{adapt, nominal_geometry, Factors, FuzzyBank};
+/// The sets (per input e_i, edot_i), rules and consequents (column i for
+/// joint i, N m) of the joints' approximators, as the voltage law's.
+pub use super::bank::{AxisFuzzy as JointFuzzy, Theta, FUZZY_RULES, FUZZY_SETS};
+use super::fuzzy::FuzzySets;
 use super::trajectory::{RefSample, ReferenceKind, ReferenceParams};
 use super::{check_finite, check_step, ControlError};
 use crate::physics::params::{each, non_negative, positive};
 use crate::physics::{Elbow, Geometry, ParamError};
-use nalgebra::{SMatrix, Vector3};
+use nalgebra::Vector3;
 use std::f64::consts::{PI, TAU};
-
-/// Fuzzy sets per input (e_i, edot_i) of each joint's approximator.
-pub const FUZZY_SETS: usize = 5;
-pub const FUZZY_RULES: usize = FUZZY_SETS * FUZZY_SETS;
-pub type JointFuzzy = FuzzyApproximator<2, FUZZY_SETS, FUZZY_RULES>;
-/// Consequents, column i for joint i, N m.
-pub type Theta = SMatrix<f64, FUZZY_RULES, 3>;
 
 /// Parameters of the baseline. Field docs give the FMI names; index i is
 /// the joint.
@@ -102,9 +99,7 @@ impl TorqueAfsmcParams {
         each("Phi", &self.phi, positive)?;
         each("gamma_theta", &self.gamma_theta, non_negative)?;
         each("tau_max", &self.tau_max, positive)?;
-        positive("d1_hat", self.d1_hat)?;
-        positive("a2_hat", self.a2_hat)?;
-        positive("a3_hat", self.a3_hat)?;
+        nominal_geometry(self.d1_hat, self.a2_hat, self.a3_hat)?;
         non_negative("theta_max", self.theta_max)?;
         positive("fuzzy_span_e", self.fuzzy_span_e)?;
         positive("fuzzy_span_edot", self.fuzzy_span_edot)?;
@@ -163,27 +158,24 @@ pub struct TorqueAfsmcSnapshot {
 pub struct TorqueAfsmc {
     params: TorqueAfsmcParams,
     geometry: Geometry,
-    fuzzy: JointFuzzy,
+    fuzzy: FuzzyBank,
     state: TorqueAfsmcSnapshot,
 }
 
 /// What one evaluation hands to the adaptation law besides the outputs:
-/// the joint error and, per joint, the fuzzy basis in factored form
-/// ([`FuzzyApproximator::factors`]: 10 numbers instead of the 25 of xi; the
-/// full matrix was a 600-byte copy per update).
+/// the joint error and, per joint, the fuzzy basis in factored form (10
+/// numbers instead of the 25 of xi; the full matrix was a 600-byte copy
+/// per update).
 #[derive(Default)]
 struct Scratch {
     e: Vector3<f64>,
-    factors: [[[f64; FUZZY_SETS]; 2]; 3],
+    factors: Factors,
 }
 
 impl TorqueAfsmc {
     pub fn new(params: TorqueAfsmcParams) -> Result<Self, ParamError> {
         params.validate()?;
-        let fuzzy = JointFuzzy::new(params.fuzzy_sets()).map_err(|e| ParamError {
-            name: "fuzzy_span_e".into(),
-            message: e.to_string(),
-        })?;
+        let fuzzy = FuzzyBank::new(params.fuzzy_sets())?;
         Ok(TorqueAfsmc {
             geometry: params.geometry(),
             fuzzy,
@@ -244,12 +236,15 @@ impl TorqueAfsmc {
         // `theta (1 - h sigma) + (-h gamma_theta s) xi` (the test
         // `adaptation_update_matches_the_law_as_written`).
         let decay = 1.0 - h * p.sigma;
-        let theta_max = p.theta_max;
-        let columns = st.theta.as_mut_slice().chunks_exact_mut(FUZZY_RULES);
-        for (i, col) in columns.enumerate() {
-            let gain = -h * p.gamma_theta[i] * out.s[i];
-            update_factored(col, &scratch.factors[i], decay, gain, theta_max);
-        }
+        let gain = Vector3::from_fn(|i, _| -h * p.gamma_theta[i] * out.s[i]);
+        adapt(
+            &mut st.theta,
+            &scratch.factors,
+            decay,
+            &gain,
+            [true; 3],
+            p.theta_max,
+        );
         Ok(out)
     }
 
@@ -303,12 +298,9 @@ impl TorqueAfsmc {
         let st = &self.state;
         let l = &p.lambda;
         let s = edot + (l * 2.0).component_mul(&e) + l.component_mul(l).component_mul(&st.int_e);
-        let mut fhat = Vector3::zeros();
-        let columns = st.theta.as_slice().chunks_exact(FUZZY_RULES);
-        for (i, (col, f)) in columns.zip(scratch.factors.iter_mut()).enumerate() {
-            *f = self.fuzzy.factors(&[e[i], edot[i]]);
-            fhat[i] = dot_factored(col, f);
-        }
+        let fhat = self
+            .fuzzy
+            .evaluate(&st.theta, &e, &edot, &mut scratch.factors);
         scratch.e = e;
         let robust = Vector3::from_fn(|i, _| p.w[i] * (s[i] / p.phi[i]).clamp(-1.0, 1.0));
         let tau_raw = fhat - p.k_d.component_mul(&s) - robust;
