@@ -83,24 +83,37 @@ impl Anchored {
         usable.then_some(a)
     }
 
-    /// The factors of all three axes, or `None` if an input is outside the
-    /// anchored form's range (or NaN).
+    /// Writes the factors of all three axes and returns true, or returns
+    /// false (and writes nothing) if an input is outside the anchored
+    /// form's range (or NaN).
     #[inline(always)]
-    fn factors(&self, z: &[f64; LANES]) -> Option<Factors> {
-        let arg: [f64; LANES] = std::array::from_fn(|l| self.slope[l] * (z[l] - self.centre[l]));
+    fn factors(&self, z: &[f64; LANES], out: &mut Factors) -> bool {
+        // Plain loops over the lanes throughout: `array::from_fn` and
+        // `map` were not always inlined here (a call per element).
+        let mut arg = [0.0; LANES];
+        for l in 0..LANES {
+            arg[l] = self.slope[l] * (z[l] - self.centre[l]);
+        }
         // A NaN fails the comparison too.
         if !arg.iter().all(|a| a.abs() <= ARG_MAX) {
-            return None;
+            return false;
         }
         let g = exp_lanes(arg);
-        let g_inv = g.map(|x| 1.0 / x);
+        let mut g_inv = [0.0; LANES];
+        for l in 0..LANES {
+            g_inv[l] = 1.0 / g[l];
+        }
         // Powers of G by set, upwards and downwards from the middle.
         let mut mu = [[1.0; LANES]; FUZZY_SETS];
         for j in MID + 1..FUZZY_SETS {
-            mu[j] = std::array::from_fn(|l| mu[j - 1][l] * g[l]);
+            for l in 0..LANES {
+                mu[j][l] = mu[j - 1][l] * g[l];
+            }
         }
         for j in (0..MID).rev() {
-            mu[j] = std::array::from_fn(|l| mu[j + 1][l] * g_inv[l]);
+            for l in 0..LANES {
+                mu[j][l] = mu[j + 1][l] * g_inv[l];
+            }
         }
         let mut sum = [0.0; LANES];
         for (m, w) in mu.iter_mut().zip(self.weight.iter()) {
@@ -109,10 +122,18 @@ impl Anchored {
                 sum[l] += m[l];
             }
         }
-        let inv = sum.map(|s| 1.0 / s);
-        Some(std::array::from_fn(|i| {
-            std::array::from_fn(|k| std::array::from_fn(|j| mu[j][2 * i + k] * inv[2 * i + k]))
-        }))
+        let mut inv = [0.0; LANES];
+        for l in 0..LANES {
+            inv[l] = 1.0 / sum[l];
+        }
+        for (i, axis) in out.iter_mut().enumerate() {
+            for (k, f) in axis.iter_mut().enumerate() {
+                for (j, x) in f.iter_mut().enumerate() {
+                    *x = mu[j][2 * i + k] * inv[2 * i + k];
+                }
+            }
+        }
+        true
     }
 }
 
@@ -141,10 +162,15 @@ impl FuzzyBank {
         factors: &mut Factors,
     ) -> Vector3<f64> {
         let z = [z0[0], z1[0], z0[1], z1[1], z0[2], z1[2]];
-        *factors = match self.anchored.as_ref().and_then(|a| a.factors(&z)) {
-            Some(f) => f,
-            None => std::array::from_fn(|i| self.fuzzy.factors(&[z[2 * i], z[2 * i + 1]])),
+        let done = match &self.anchored {
+            Some(a) => a.factors(&z, factors),
+            None => false,
         };
+        if !done {
+            for (i, f) in factors.iter_mut().enumerate() {
+                *f = self.fuzzy.factors(&[z[2 * i], z[2 * i + 1]]);
+            }
+        }
         let mut fhat = Vector3::zeros();
         let columns = theta.as_slice().chunks_exact(FUZZY_RULES);
         for (i, (col, f)) in columns.zip(factors.iter()).enumerate() {
@@ -209,7 +235,7 @@ mod tests {
             let z0 = Vector3::from_fn(|_, _| next() * 2.0 * scale);
             let z1 = Vector3::from_fn(|_, _| next() * 4.0 * scale);
             let z = [z0[0], z1[0], z0[1], z1[1], z0[2], z1[2]];
-            fast += usize::from(anchored.factors(&z).is_some());
+            fast += usize::from(anchored.factors(&z, &mut Factors::default()));
             let theta = Theta::from_fn(|_, _| next() * 20.0);
             let mut factors = Factors::default();
             let fhat = bank.evaluate(&theta, &z0, &z1, &mut factors);

@@ -81,7 +81,11 @@ fn exp_lane(x: f64) -> f64 {
 #[inline(always)]
 pub fn tanh_lanes<const N: usize>(x: [f64; N]) -> [f64; N] {
     const SATURATED: f64 = 19.0;
-    let e = exp_lanes(x.map(|v| -2.0 * v.abs()));
+    let mut arg = [0.0; N];
+    for (a, v) in arg.iter_mut().zip(x) {
+        *a = -2.0 * v.abs();
+    }
+    let e = exp_lanes(arg);
     let mut out = [0.0; N];
     for ((o, x), e) in out.iter_mut().zip(x).zip(e) {
         let t = if x.abs() > SATURATED {
