@@ -32,12 +32,12 @@
 //! The inputs are the measured X, q, I (no velocity sensor); X is used for
 //! the error, q only for the Jacobian.
 
-use super::bank::{adapt, nominal_geometry, Factors, FuzzyBank};
+use super::bank::{adapt, geometry, nominal_geometry, Factors, FuzzyBank};
 pub use super::bank::{AxisFuzzy, Theta, FUZZY_RULES, FUZZY_SETS};
 use super::fuzzy::FuzzySets;
 use super::lanes::tanh_lanes;
 use super::trajectory::{RefSample, ReferenceParams};
-use super::{check_finite, check_step, ControlError};
+use super::{check_finite, check_step, check_time, ControlError};
 use crate::physics::params::{each, finite, non_negative, positive};
 use crate::physics::{Geometry, ParamError};
 use nalgebra::Vector3;
@@ -253,11 +253,7 @@ impl AfsmcParams {
     }
 
     pub fn geometry(&self) -> Geometry {
-        Geometry {
-            d1: self.d1_hat,
-            a2: self.a2_hat,
-            a3: self.a3_hat,
-        }
+        geometry(self.d1_hat, self.a2_hat, self.a3_hat)
     }
 
     pub fn fuzzy_sets(&self) -> FuzzySets<2, FUZZY_SETS> {
@@ -362,9 +358,7 @@ impl Afsmc {
     /// The command for [t, t + h] from the inputs held at t, without
     /// advancing the state.
     pub fn output(&self, t: f64, inputs: &AfsmcInputs) -> Result<AfsmcOutputs, ControlError> {
-        if !t.is_finite() {
-            return Err(ControlError::BadTime { t, h: f64::NAN });
-        }
+        check_time(t)?;
         let mut scratch = Scratch::default();
         self.evaluate(t, inputs, &mut scratch)
     }

@@ -208,7 +208,12 @@ pub(crate) fn nominal_geometry(d1: f64, a2: f64, a3: f64) -> Result<Geometry, Pa
     positive("d1_hat", d1)?;
     positive("a2_hat", a2)?;
     positive("a3_hat", a3)?;
-    Ok(Geometry { d1, a2, a3 })
+    Ok(geometry(d1, a2, a3))
+}
+
+/// The nominal geometry, unchecked (the parameters' `geometry()`).
+pub(crate) fn geometry(d1: f64, a2: f64, a3: f64) -> Geometry {
+    Geometry { d1, a2, a3 }
 }
 
 #[cfg(test)]

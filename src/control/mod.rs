@@ -84,6 +84,15 @@ pub(crate) fn check_finite(
     }
 }
 
+/// The time of an `output` call (no step size).
+pub(crate) fn check_time(t: f64) -> Result<(), ControlError> {
+    if t.is_finite() {
+        Ok(())
+    } else {
+        Err(ControlError::BadTime { t, h: f64::NAN })
+    }
+}
+
 pub(crate) fn check_step(t: f64, h: f64) -> Result<(), ControlError> {
     if t.is_finite() && h.is_finite() && h > 0.0 {
         Ok(())

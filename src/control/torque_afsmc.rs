@@ -17,13 +17,13 @@
 //! to `tau_max[i]`, and while it is, the integral of e and theta are frozen
 //! when `anti_windup` is on (as in the voltage law). It measures q and qd.
 
-use super::bank::{adapt, nominal_geometry, Factors, FuzzyBank};
+use super::bank::{adapt, geometry, nominal_geometry, Factors, FuzzyBank};
 /// The sets (per input e_i, edot_i), rules and consequents (column i for
 /// joint i, N m) of the joints' approximators, as the voltage law's.
 pub use super::bank::{AxisFuzzy as JointFuzzy, Theta, FUZZY_RULES, FUZZY_SETS};
 use super::fuzzy::FuzzySets;
 use super::trajectory::{RefSample, ReferenceKind, ReferenceParams};
-use super::{check_finite, check_step, ControlError};
+use super::{check_finite, check_step, check_time, ControlError};
 use crate::physics::params::{each, non_negative, positive};
 use crate::physics::{Elbow, Geometry, ParamError};
 use nalgebra::Vector3;
@@ -108,11 +108,7 @@ impl TorqueAfsmcParams {
     }
 
     pub fn geometry(&self) -> Geometry {
-        Geometry {
-            d1: self.d1_hat,
-            a2: self.a2_hat,
-            a3: self.a3_hat,
-        }
+        geometry(self.d1_hat, self.a2_hat, self.a3_hat)
     }
 
     pub fn fuzzy_sets(&self) -> FuzzySets<2, FUZZY_SETS> {
@@ -211,9 +207,7 @@ impl TorqueAfsmc {
         t: f64,
         inputs: &TorqueAfsmcInputs,
     ) -> Result<TorqueAfsmcOutputs, ControlError> {
-        if !t.is_finite() {
-            return Err(ControlError::BadTime { t, h: f64::NAN });
-        }
+        check_time(t)?;
         self.evaluate(t, inputs, &mut Scratch::default())
     }
 
