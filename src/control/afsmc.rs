@@ -13,7 +13,8 @@
 //! ```
 //! `fhat_i = theta_i . xi(e_i, S_i)` per workspace axis i, with the fuzzy
 //! system of [`super::fuzzy`] (5 Gaussian sets on each of e_i and S_i, 25
-//! rules). In the model-free variant the fuzzy term has to stand in for
+//! rules), evaluated and adapted by the bank both controllers share
+//! (`control/bank.rs`). In the model-free variant the fuzzy term has to stand in for
 //! `F1 = G1 R^ I`, which depends on I and q that (e_i, S_i) do not carry:
 //! there it is an adaptive bias scheduled on (e_i, S_i), and that is what it
 //! is called in the docs.

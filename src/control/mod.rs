@@ -5,6 +5,12 @@
 //! - [`torque_afsmc`]: the torque-based joint-space baseline (section 4, a
 //!   reconstruction);
 //! - [`fuzzy`]: the singleton-consequent fuzzy approximator both use;
+//! - `bank` (crate-private): what both controllers share, written once: the
+//!   three per-axis approximators with their evaluation (memberships of the
+//!   six inputs computed together) and adaptation step, and the checks of
+//!   the nominal geometry;
+//! - [`lanes`]: `exp` and `tanh` on small arrays without library calls, so
+//!   that several lanes are computed per instruction;
 //! - [`trajectory`]: the references (path, quintic move, external).
 //!
 //! Both controllers are sampled-data (section 7): `output(t, inputs)` is
