@@ -13,8 +13,9 @@
 //! [`FuzzyApproximator`] scalar). That holds exactly; in floating point
 //! the relative error of `G^k` grows with `|iv delta (z - c_m)| |k|`, so
 //! the anchored form is taken while every input has `|iv delta (z - c_m)|
-//! <= 16` (10 spans out for the default sets) and the approximator's own
-//! path otherwise (far outside, non-uniform sets, NaN).
+//! <= 16` (16 set spacings, i.e. 8 spans, from the middle for the sets
+//! of [`FuzzySets::uniform`], where sigma = delta) and the approximator's
+//! own path otherwise (far outside, non-uniform sets, NaN).
 
 use super::fuzzy::{dot_factored, update_factored, FuzzyApproximator, FuzzySets};
 use super::lanes::exp_lanes;
