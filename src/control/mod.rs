@@ -5,6 +5,12 @@
 //! - [`torque_afsmc`]: the torque-based joint-space baseline (section 4, a
 //!   reconstruction);
 //! - [`fuzzy`]: the singleton-consequent fuzzy approximator both use;
+//! - `bank` (crate-private): what both controllers share, written once: the
+//!   three per-axis approximators with their evaluation (memberships of the
+//!   six inputs computed together) and adaptation step, and the checks of
+//!   the nominal geometry;
+//! - [`lanes`]: `exp` and `tanh` on small arrays without library calls, so
+//!   that several lanes are computed per instruction;
 //! - [`trajectory`]: the references (path, quintic move, external).
 //!
 //! Both controllers are sampled-data (section 7): `output(t, inputs)` is
@@ -15,7 +21,9 @@
 //! them, it does not approximate anything).
 
 pub mod afsmc;
+mod bank;
 pub mod fuzzy;
+pub mod lanes;
 pub mod torque_afsmc;
 pub mod trajectory;
 
@@ -79,6 +87,15 @@ pub(crate) fn check_finite(
     match v.iter().position(|x| !x.is_finite()) {
         Some(index) => Err(ControlError::NonFiniteInput { name, index }),
         None => Ok(()),
+    }
+}
+
+/// The time of an `output` call (no step size).
+pub(crate) fn check_time(t: f64) -> Result<(), ControlError> {
+    if t.is_finite() {
+        Ok(())
+    } else {
+        Err(ControlError::BadTime { t, h: f64::NAN })
     }
 }
 
