@@ -36,9 +36,9 @@
 use super::bank::{adapt, geometry, nominal_geometry, Factors, FuzzyBank};
 pub use super::bank::{AxisFuzzy, Theta, FUZZY_RULES, FUZZY_SETS};
 use super::fuzzy::FuzzySets;
-use super::lanes::tanh_lanes;
 use super::trajectory::{RefSample, ReferenceParams};
 use super::{check_finite, check_step, check_time, ControlError};
+use crate::physics::lanes::tanh_lanes;
 use crate::physics::params::{each, finite, non_negative, positive};
 use crate::physics::{Geometry, ParamError};
 use nalgebra::Vector3;

@@ -5,7 +5,7 @@
 //! adaptation step of the consequents; and the nominal geometry's checks.
 //!
 //! The six inputs' memberships are computed together, lane by lane
-//! ([`super::lanes`]), anchored at the middle set: for evenly spaced sets
+//! ([`crate::physics::lanes`]), anchored at the middle set: for evenly spaced sets
 //! of one width, `mu_{m+k} / mu_m = G^k C_k` with `G = exp(iv delta (z -
 //! c_m))` and the constants `C_k = exp(-iv delta^2 k^2 / 2)` (`iv = 1 /
 //! sigma^2`), so an input needs one exp, one division and a few products,
@@ -18,7 +18,7 @@
 //! own path otherwise (far outside, non-uniform sets, NaN).
 
 use super::fuzzy::{dot_factored, update_factored, FuzzyApproximator, FuzzySets};
-use super::lanes::exp_lanes;
+use crate::physics::lanes::exp_lanes;
 use crate::physics::params::positive;
 use crate::physics::{Geometry, ParamError};
 use nalgebra::{SMatrix, Vector3};

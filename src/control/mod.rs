@@ -9,8 +9,6 @@
 //!   three per-axis approximators with their evaluation (memberships of the
 //!   six inputs computed together) and adaptation step, and the checks of
 //!   the nominal geometry;
-//! - [`lanes`]: `exp` and `tanh` on small arrays without library calls, so
-//!   that several lanes are computed per instruction;
 //! - [`trajectory`]: the references (path, quintic move, external).
 //!
 //! Both controllers are sampled-data (section 7): `output(t, inputs)` is
@@ -23,7 +21,6 @@
 pub mod afsmc;
 mod bank;
 pub mod fuzzy;
-pub mod lanes;
 pub mod torque_afsmc;
 pub mod trajectory;
 

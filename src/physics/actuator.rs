@@ -1,5 +1,6 @@
 //! Friction (paper eq. 37) and the built-in disturbance profiles.
 
+use super::lanes::{exp_lane, tanh_lanes};
 use super::params::{FrictionModel, FrictionParams};
 use super::trig::sin_cos;
 use nalgebra::Vector3;
@@ -8,14 +9,14 @@ impl FrictionParams {
     /// Joint-side friction torque `Fv qd + Fc sgn~(qd)`, with the sign
     /// function regularised by the chosen model over the scale `v_eps`.
     pub fn torque(&self, qd: &Vector3<f64>) -> Vector3<f64> {
-        Vector3::from_fn(|i, _| {
-            let x = qd[i] / self.v_eps;
-            let sgn = match self.model {
-                FrictionModel::Tanh => tanh_via_exp(x),
-                FrictionModel::Saturated => x.clamp(-1.0, 1.0),
-            };
-            self.fv[i] * qd[i] + self.fc[i] * sgn
-        })
+        let x = [qd[0] / self.v_eps, qd[1] / self.v_eps, qd[2] / self.v_eps];
+        // The three joints' tanh side by side (physics::lanes): no libm
+        // call, two lanes per instruction; the same bits as tanh_via_exp.
+        let sgn = match self.model {
+            FrictionModel::Tanh => tanh_lanes(x),
+            FrictionModel::Saturated => x.map(|v| v.clamp(-1.0, 1.0)),
+        };
+        Vector3::from_fn(|i, _| self.fv[i] * qd[i] + self.fc[i] * sgn[i])
     }
 
     /// The friction torque and its slope `dF/dqd` per joint, from one
@@ -58,51 +59,8 @@ pub fn tanh_via_exp(x: f64) -> f64 {
     if x.abs() > SATURATED {
         return 1.0f64.copysign(x);
     }
-    let e = exp_non_positive(-2.0 * x.abs());
+    let e = exp_lane(-2.0 * x.abs());
     ((1.0 - e) / (1.0 + e)).copysign(x)
-}
-
-/// `exp(y)` for `y` in [-38, 0] (and NaN), the range `tanh_via_exp` needs:
-/// `y = k ln 2 + r` with |r| <= ln 2 / 2, the Taylor polynomial of `e^r` to
-/// r^13 (truncation below 5e-18 relative), times `2^k` by its bits. No
-/// table, no special cases but NaN: about two thirds of libm's
-/// instructions with its call, and within 4e-16 relative of it (unit test).
-/// The friction of a joint slower than 0.19 rad/s costs one per RHS.
-#[inline]
-fn exp_non_positive(y: f64) -> f64 {
-    debug_assert!(y.is_nan() || (-38.5..=0.0).contains(&y));
-    // ln 2 split so that k * LN2_HEAD is exact for |k| < 2^11.
-    const LN2_HEAD: f64 = 0.693_147_180_369_123_8; // 0x3fe62e42fee00000
-    const LN2_TAIL: f64 = 1.908_214_929_270_587_7e-10;
-    const ROUNDER: f64 = 6_755_399_441_055_744.0; // 1.5 2^52
-    let shifted = y * std::f64::consts::LOG2_E + ROUNDER;
-    let k = shifted - ROUNDER;
-    let r = (y - k * LN2_HEAD) - k * LN2_TAIL;
-    // 1/n! for n = 13 down to 1, Horner's scheme.
-    let mut p = 1.0 / 6_227_020_800.0;
-    for inv_fact in [
-        1.0 / 479_001_600.0,
-        1.0 / 39_916_800.0,
-        1.0 / 3_628_800.0,
-        1.0 / 362_880.0,
-        1.0 / 40_320.0,
-        1.0 / 5_040.0,
-        1.0 / 720.0,
-        1.0 / 120.0,
-        1.0 / 24.0,
-        1.0 / 6.0,
-        0.5,
-        1.0,
-    ] {
-        p = p * r + inv_fact;
-    }
-    let e_r = p * r + 1.0;
-    // k is an integer in [-56, 0]: 2^k is a normal number.
-    let two_k = f64::from_bits((((k as i64) + 1023) as u64) << 52);
-    if y.is_nan() {
-        return y;
-    }
-    e_r * two_k
 }
 
 /// Built-in external disturbance profiles, each with unit peak; the plant
@@ -223,28 +181,22 @@ mod tests {
         }
     }
 
+    /// The friction's three-lane tanh gives the bits of the scalar one.
     #[test]
-    fn exp_non_positive_is_within_rounding_of_libm() {
-        let mut worst: f64 = 0.0;
-        let mut x = 0.4321f64;
-        for _ in 0..1_000_000 {
+    fn tanh_lanes_equal_tanh_via_exp() {
+        let mut x = 0.77f64;
+        for k in 0..100_000i32 {
             x = (x * 991.0 + 0.377).fract();
-            let y = -38.0 * x;
-            let (fast, libm) = (exp_non_positive(y), y.exp());
-            worst = worst.max(((fast - libm) / libm).abs());
+            let v = [
+                (x - 0.5) * 50.0,
+                (0.5 - x) * 3.0,
+                (x - 0.25) * 10f64.powi(k % 6 - 4),
+            ];
+            let lanes = tanh_lanes(v);
+            for i in 0..3 {
+                assert_eq!(lanes[i].to_bits(), tanh_via_exp(v[i]).to_bits(), "{}", v[i]);
+            }
         }
-        assert!(worst <= 4e-16, "worst relative difference {worst:e}");
-        for y in [
-            0.0,
-            -0.0,
-            -38.0,
-            -f64::MIN_POSITIVE,
-            -0.5 * std::f64::consts::LN_2,
-        ] {
-            let rel = ((exp_non_positive(y) - y.exp()) / y.exp()).abs();
-            assert!(rel <= 4e-16, "{y}: {rel:e}");
-        }
-        assert!(exp_non_positive(f64::NAN).is_nan());
     }
 
     #[test]

@@ -6,6 +6,7 @@ pub mod actuator;
 pub mod dynamics;
 pub mod integrator;
 pub mod kinematics;
+pub mod lanes;
 pub mod params;
 pub mod plant;
 pub mod trig;

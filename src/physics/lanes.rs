@@ -1,9 +1,10 @@
 //! `exp` and `tanh` element-wise on small fixed arrays, written without
 //! branches or library calls so that the compiler evaluates several lanes
-//! per instruction (two on baseline x86-64). The controllers need 6 `exp`
-//! for the fuzzy memberships and 3 for tanh(gamma S) per update; as libm
-//! calls that was ~51 instructions each, and each call also keeps the
-//! surrounding arithmetic scalar (docs/performance.md, section 3.2).
+//! per instruction (two on baseline x86-64). The plant's friction needs a
+//! tanh per joint in every RHS, the controllers 6 `exp` for the fuzzy
+//! memberships and 3 for tanh(gamma S) per update; as libm calls that was
+//! ~51 instructions each, and each call also keeps the surrounding
+//! arithmetic scalar (docs/performance.md, sections 3.2 and 3.4).
 //!
 //! Accuracy: within 2 ulp of libm's correctly rounded `exp` over the range
 //! used (test `exp_lanes_is_within_two_ulp_of_libm`), so results change
@@ -39,9 +40,10 @@ pub fn exp_lanes<const N: usize>(x: [f64; N]) -> [f64; N] {
 
 /// `exp(x) = 2^k exp(r)`, `k = round(x / ln 2)`, `|r| <= ln 2 / 2`
 /// (Cody-Waite reduction), exp(r) by its Taylor series to r^13 (truncation
-/// below 5e-18 relative), 2^k built in the exponent bits.
+/// below 5e-18 relative), 2^k built in the exponent bits. One lane of
+/// [`exp_lanes`]; arguments beyond [-708, 709] are clamped to it.
 #[inline(always)]
-fn exp_lane(x: f64) -> f64 {
+pub fn exp_lane(x: f64) -> f64 {
     // Two selects (maxpd / minpd); a NaN x passes through both.
     let x = if x < X_MIN { X_MIN } else { x };
     let x = if x > X_MAX { X_MAX } else { x };
@@ -75,9 +77,9 @@ fn exp_lane(x: f64) -> f64 {
     p * scale
 }
 
-/// tanh(x) lane by lane, as `physics::tanh_via_exp` (`sgn(x) (1 - e) / (1
-/// + e)`, `e = exp(-2 |x|)`, exactly +-1 beyond |x| = 19) with the exp of
-/// [`exp_lanes`]. A NaN lane gives NaN.
+/// tanh(x) lane by lane, as [`super::tanh_via_exp`] computes it (`sgn(x)
+/// (1 - e) / (1 + e)`, `e = exp(-2 |x|)`, exactly +-1 beyond |x| = 19),
+/// bit for bit. A NaN lane gives NaN.
 #[inline(always)]
 pub fn tanh_lanes<const N: usize>(x: [f64; N]) -> [f64; N] {
     const SATURATED: f64 = 19.0;
