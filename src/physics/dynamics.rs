@@ -10,7 +10,7 @@
 //! coupling. `C` is the Christoffel form, so `Ddot - 2 C` is skew-symmetric.
 
 use super::params::LinkParams;
-use super::trig::sin_cos;
+use super::trig::sin_cos_lanes;
 use nalgebra::{Matrix3, Vector3};
 
 /// The terms of the equation of motion at one state.
@@ -60,8 +60,7 @@ impl LinkParams {
         // One shared argument reduction per angle (physics::trig, about half
         // of libm's sin_cos), and the sum angle by the addition theorem: one
         // sin_cos fewer per right-hand side (docs/performance.md).
-        let (s2, c2) = sin_cos(q[1]);
-        let (s3, c3) = sin_cos(q[2]);
+        let ([s2, s3], [c2, c3]) = sin_cos_lanes([q[1], q[2]]);
         let (s23, c23) = (s2 * c3 + c2 * s3, c2 * c3 - s2 * s3);
 
         // Horizontal distance of the centre of mass of link 3 from the base

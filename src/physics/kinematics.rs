@@ -10,7 +10,7 @@
 //! d1 + a2 s2 + a3 s23)`. Singular where `sin q3 = 0` (arm stretched or
 //! folded) or `rho = 0` (wrist on the base axis).
 
-use super::trig::sin_cos;
+use super::trig::sin_cos_lanes;
 use nalgebra::{Matrix3, Vector3};
 use std::fmt;
 
@@ -94,9 +94,7 @@ impl Geometry {
     /// End-effector position X = F(q) (the plant's output at every step:
     /// physics::trig's sin_cos, about half of libm's).
     pub fn forward(&self, q: &Vector3<f64>) -> Vector3<f64> {
-        let (s1, c1) = sin_cos(q[0]);
-        let (s2, c2) = sin_cos(q[1]);
-        let (s23, c23) = sin_cos(q[1] + q[2]);
+        let ([s1, s2, s23], [c1, c2, c23]) = sin_cos_lanes([q[0], q[1], q[1] + q[2]]);
         let rho = self.a2 * c2 + self.a3 * c23;
         Vector3::new(c1 * rho, s1 * rho, self.d1 + self.a2 * s2 + self.a3 * s23)
     }
@@ -384,9 +382,7 @@ impl JointTrig {
     /// libm at most a few 1e-16).
     #[inline]
     pub fn of(q: &Vector3<f64>) -> Self {
-        let (s1, c1) = sin_cos(q[0]);
-        let (s2, c2) = sin_cos(q[1]);
-        let (s3, c3) = sin_cos(q[2]);
+        let ([s1, s2, s3], [c1, c2, c3]) = sin_cos_lanes([q[0], q[1], q[2]]);
         JointTrig {
             s1,
             c1,

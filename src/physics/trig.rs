@@ -86,9 +86,94 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     }
 }
 
+/// [`sin_cos`] of several angles side by side: the same arithmetic lane by
+/// lane (the quadrant applied by selects and sign-bit flips instead of a
+/// match), so the compiler computes two lanes per instruction and the
+/// results are the scalar function's bits (unit test). The plant's RHS
+/// needs q2 and q3, the forward kinematics and the controllers' Jacobian
+/// three angles. A lane outside the fast range (or NaN) sends all lanes
+/// through the scalar function.
+#[inline]
+pub fn sin_cos_lanes<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+    let mut sin = [0.0; N];
+    let mut cos = [0.0; N];
+    // `!(a <= b)` so that NaN counts as outside.
+    if x.iter().any(|v| !(v.abs() <= FAST_LIMIT)) {
+        for i in 0..N {
+            (sin[i], cos[i]) = sin_cos(x[i]);
+        }
+        return (sin, cos);
+    }
+    for i in 0..N {
+        let shifted = x[i] * TWO_OVER_PI + ROUNDER;
+        let quadrant = shifted.to_bits() & 3;
+        let k = shifted - ROUNDER;
+        let r = (x[i] - k * PIO2_HEAD) - k * PIO2_TAIL;
+        let r2 = r * r;
+        let mut ps = S[7];
+        for c in S[..7].iter().rev() {
+            ps = ps * r2 + c;
+        }
+        let sin_r = (r + r * r2 * ps).copysign(r);
+        let mut pc = C[8];
+        for c in C[..8].iter().rev() {
+            pc = pc * r2 + c;
+        }
+        let cos_r = 1.0 + r2 * pc;
+        // Quadrants 1 and 3 swap sin and cos; the sine is negated in 2 and
+        // 3, the cosine in 1 and 2 (the match of `sin_cos`).
+        let odd = quadrant & 1 == 1;
+        let (s, c) = if odd { (cos_r, sin_r) } else { (sin_r, cos_r) };
+        let sin_flip = (quadrant >> 1) << 63;
+        let cos_flip = ((quadrant + 1) >> 1 & 1) << 63;
+        sin[i] = f64::from_bits(s.to_bits() ^ sin_flip);
+        cos[i] = f64::from_bits(c.to_bits() ^ cos_flip);
+    }
+    (sin, cos)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sin_cos_lanes_give_the_scalar_bits() {
+        let mut x = 0.123f64;
+        for n in 0..300_000 {
+            x = (x * 997.0 + 0.31).fract();
+            let scale = [4.0, 40.0, 1e4, 1e-6][n % 4];
+            let v = [(x - 0.5) * 2.0 * scale, (0.5 - x) * 7.0, x * 100.0 - 50.0];
+            let (s, c) = sin_cos_lanes(v);
+            for i in 0..3 {
+                let (ss, cs) = sin_cos(v[i]);
+                assert_eq!(
+                    (s[i].to_bits(), c[i].to_bits()),
+                    (ss.to_bits(), cs.to_bits()),
+                    "{}",
+                    v[i]
+                );
+            }
+        }
+        for k in -40i32..40 {
+            let x0 = k as f64 * std::f64::consts::FRAC_PI_2;
+            let v = [x0, x0.next_up(), x0.next_down(), -0.0];
+            let (s, c) = sin_cos_lanes(v);
+            for i in 0..4 {
+                let (ss, cs) = sin_cos(v[i]);
+                assert_eq!(
+                    (s[i].to_bits(), c[i].to_bits()),
+                    (ss.to_bits(), cs.to_bits()),
+                    "{}",
+                    v[i]
+                );
+            }
+        }
+        // A lane outside the fast range, or NaN, takes the scalar path.
+        let (s, c) = sin_cos_lanes([1.0, 1e7, f64::NAN]);
+        assert_eq!((s[1], c[1]), 1e7f64.sin_cos());
+        assert_eq!((s[0], c[0]), sin_cos(1.0));
+        assert!(s[2].is_nan() && c[2].is_nan());
+    }
 
     #[test]
     fn constants_are_pi_over_two() {
