@@ -97,8 +97,7 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 pub fn sin_cos_lanes<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
     let mut sin = [0.0; N];
     let mut cos = [0.0; N];
-    // `!(a <= b)` so that NaN counts as outside.
-    if x.iter().any(|v| !(v.abs() <= FAST_LIMIT)) {
+    if x.iter().any(|v| v.is_nan() || v.abs() > FAST_LIMIT) {
         for i in 0..N {
             (sin[i], cos[i]) = sin_cos(x[i]);
         }
