@@ -757,54 +757,49 @@ mod tests {
         assert!((12.0..20.0).contains(&ratio), "ratio {ratio}");
     }
 
-    #[test]
-    fn dopri_meets_its_tolerance() {
+    /// An embedded pair on the oscillator: within 100 tol of the exact
+    /// solution at two tolerances, `evals` RHS evaluations per attempted
+    /// step plus one restart per call, and a 10^3 tighter tolerance than
+    /// `loose` taking about 10^(3/p) times the steps for a method of order
+    /// p (`loose` small enough that the 10 ms calls do not bound the steps).
+    fn check_pair(
+        method: fn(f64) -> Method,
+        evals: u32,
+        loose: f64,
+        steps_ratio: std::ops::Range<f64>,
+    ) {
         for tol in [1e-6, 1e-9] {
-            let (e, st) = run(
-                Method::Dopri45 {
-                    rtol: tol,
-                    atol: tol,
-                },
-                0.01,
-                200,
-            );
-            assert!(e < 100.0 * tol, "tol {tol}: error {e}");
+            let (e, st) = run(method(tol), 0.01, 200);
+            assert!(e < 100.0 * tol, "{:?}: error {e}", method(tol));
             assert!(st.accepted >= 200);
+            assert_eq!(
+                st.rhs_evaluations,
+                200 + evals * (st.accepted + st.rejected)
+            );
         }
+        let (_, a) = run(method(loose), 0.01, 200);
+        let (_, b) = run(method(loose * 1e-3), 0.01, 200);
+        let ratio = b.accepted as f64 / a.accepted as f64;
+        assert!(
+            steps_ratio.contains(&ratio),
+            "{:?}: steps ratio {ratio}",
+            method(loose)
+        );
     }
 
     #[test]
-    fn bs23_meets_its_tolerance_at_three_evaluations_per_step() {
-        for tol in [1e-5, 1e-8] {
-            let method = Method::Bs23 {
-                rtol: tol,
-                atol: tol,
-            };
-            let (e, st) = run(method, 0.01, 200);
-            assert!(e < 100.0 * tol, "tol {tol}: error {e}");
-            // One restart evaluation per call, three per attempted step.
-            assert_eq!(st.rhs_evaluations, 200 + 3 * (st.accepted + st.rejected));
-        }
-        // Third order: a 10x tighter tolerance needs about 10^(1/3) times
-        // the steps (DOPRI45: 10^(1/5)).
-        let (_, a) = run(
-            Method::Bs23 {
-                rtol: 1e-6,
-                atol: 1e-6,
-            },
-            0.01,
-            200,
-        );
-        let (_, b) = run(
-            Method::Bs23 {
-                rtol: 1e-9,
-                atol: 1e-9,
-            },
-            0.01,
-            200,
-        );
-        let ratio = b.accepted as f64 / a.accepted as f64;
-        assert!((7.0..14.0).contains(&ratio), "steps ratio {ratio}");
+    fn dopri_meets_its_tolerance_at_fifth_order() {
+        check_pair(|t| Method::Dopri45 { rtol: t, atol: t }, 6, 1e-9, 3.0..5.5);
+    }
+
+    #[test]
+    fn bs23_meets_its_tolerance_at_third_order() {
+        check_pair(|t| Method::Bs23 { rtol: t, atol: t }, 3, 1e-6, 7.0..14.0);
+    }
+
+    #[test]
+    fn tsit5_meets_its_tolerance_at_fifth_order() {
+        check_pair(|t| Method::Tsit5 { rtol: t, atol: t }, 6, 1e-9, 3.0..5.5);
     }
 
     /// The order conditions of an explicit tableau (rows of `a` as the
@@ -893,34 +888,6 @@ mod tests {
         for (order, r) in order_residuals(&dp, &dp[6]) {
             assert!(r.abs() < 1e-14, "DOPRI45, order {order}: {r:e}");
         }
-    }
-
-    #[test]
-    fn tsit5_meets_its_tolerance_at_fifth_order() {
-        for tol in [1e-6, 1e-9] {
-            let method = Method::Tsit5 {
-                rtol: tol,
-                atol: tol,
-            };
-            let (e, st) = run(method, 0.01, 200);
-            assert!(e < 100.0 * tol, "tol {tol}: error {e}");
-            assert_eq!(st.rhs_evaluations, 200 + 6 * (st.accepted + st.rejected));
-        }
-        // Fifth order: 10^3 tighter needs about 10^(3/5) = 4 times the steps.
-        let steps = |tol: f64| {
-            run(
-                Method::Tsit5 {
-                    rtol: tol,
-                    atol: tol,
-                },
-                0.01,
-                200,
-            )
-            .1
-            .accepted as f64
-        };
-        let ratio = steps(1e-12) / steps(1e-9);
-        assert!((3.0..5.5).contains(&ratio), "steps ratio {ratio}");
     }
 
     /// A planned step within 10 % of the rest of the communication step is

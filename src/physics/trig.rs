@@ -62,22 +62,7 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     if !fast {
         return x.sin_cos();
     }
-    let shifted = x * TWO_OVER_PI + ROUNDER;
-    let quadrant = shifted.to_bits() & 3;
-    let k = shifted - ROUNDER;
-    let r = (x - k * PIO2_HEAD) - k * PIO2_TAIL;
-    let r2 = r * r;
-    let mut ps = S[7];
-    for c in S[..7].iter().rev() {
-        ps = ps * r2 + c;
-    }
-    // sin r has the sign of r on [-pi/4, pi/4]; copysign keeps sin(-0) = -0.
-    let sin_r = (r + r * r2 * ps).copysign(r);
-    let mut pc = C[8];
-    for c in C[..8].iter().rev() {
-        pc = pc * r2 + c;
-    }
-    let cos_r = 1.0 + r2 * pc;
+    let (sin_r, cos_r, quadrant) = reduced(x);
     match quadrant {
         0 => (sin_r, cos_r),
         1 => (cos_r, -sin_r),
@@ -104,21 +89,7 @@ pub fn sin_cos_lanes<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
         return (sin, cos);
     }
     for i in 0..N {
-        let shifted = x[i] * TWO_OVER_PI + ROUNDER;
-        let quadrant = shifted.to_bits() & 3;
-        let k = shifted - ROUNDER;
-        let r = (x[i] - k * PIO2_HEAD) - k * PIO2_TAIL;
-        let r2 = r * r;
-        let mut ps = S[7];
-        for c in S[..7].iter().rev() {
-            ps = ps * r2 + c;
-        }
-        let sin_r = (r + r * r2 * ps).copysign(r);
-        let mut pc = C[8];
-        for c in C[..8].iter().rev() {
-            pc = pc * r2 + c;
-        }
-        let cos_r = 1.0 + r2 * pc;
+        let (sin_r, cos_r, quadrant) = reduced(x[i]);
         // Quadrants 1 and 3 swap sin and cos; the sine is negated in 2 and
         // 3, the cosine in 1 and 2 (the match of `sin_cos`).
         let odd = quadrant & 1 == 1;
@@ -131,9 +102,41 @@ pub fn sin_cos_lanes<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
     (sin, cos)
 }
 
+/// The shared kernel for |x| <= FAST_LIMIT: `x = k pi/2 + r`, |r| <= pi/4,
+/// and `(sin r, cos r, k mod 4)`.
+#[inline(always)]
+fn reduced(x: f64) -> (f64, f64, u64) {
+    let shifted = x * TWO_OVER_PI + ROUNDER;
+    let quadrant = shifted.to_bits() & 3;
+    let k = shifted - ROUNDER;
+    let r = (x - k * PIO2_HEAD) - k * PIO2_TAIL;
+    let r2 = r * r;
+    let mut ps = S[7];
+    for c in S[..7].iter().rev() {
+        ps = ps * r2 + c;
+    }
+    // sin r has the sign of r on [-pi/4, pi/4]; copysign keeps sin(-0) = -0.
+    let sin_r = (r + r * r2 * ps).copysign(r);
+    let mut pc = C[8];
+    for c in C[..8].iter().rev() {
+        pc = pc * r2 + c;
+    }
+    (sin_r, 1.0 + r2 * pc, quadrant)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Each lane of `sin_cos_lanes(v)` has the bits of `sin_cos(v[i])`.
+    fn assert_lanes_match<const N: usize>(v: [f64; N]) {
+        let (s, c) = sin_cos_lanes(v);
+        for i in 0..N {
+            let (ss, cs) = sin_cos(v[i]);
+            let got = (s[i].to_bits(), c[i].to_bits());
+            assert_eq!(got, (ss.to_bits(), cs.to_bits()), "{}", v[i]);
+        }
+    }
 
     #[test]
     fn sin_cos_lanes_give_the_scalar_bits() {
@@ -141,31 +144,12 @@ mod tests {
         for n in 0..300_000 {
             x = (x * 997.0 + 0.31).fract();
             let scale = [4.0, 40.0, 1e4, 1e-6][n % 4];
-            let v = [(x - 0.5) * 2.0 * scale, (0.5 - x) * 7.0, x * 100.0 - 50.0];
-            let (s, c) = sin_cos_lanes(v);
-            for i in 0..3 {
-                let (ss, cs) = sin_cos(v[i]);
-                assert_eq!(
-                    (s[i].to_bits(), c[i].to_bits()),
-                    (ss.to_bits(), cs.to_bits()),
-                    "{}",
-                    v[i]
-                );
-            }
+            assert_lanes_match([(x - 0.5) * 2.0 * scale, (0.5 - x) * 7.0, x * 100.0 - 50.0]);
         }
+        // Multiples of pi/2 and their neighbours, where the quadrant flips.
         for k in -40i32..40 {
             let x0 = k as f64 * std::f64::consts::FRAC_PI_2;
-            let v = [x0, x0.next_up(), x0.next_down(), -0.0];
-            let (s, c) = sin_cos_lanes(v);
-            for i in 0..4 {
-                let (ss, cs) = sin_cos(v[i]);
-                assert_eq!(
-                    (s[i].to_bits(), c[i].to_bits()),
-                    (ss.to_bits(), cs.to_bits()),
-                    "{}",
-                    v[i]
-                );
-            }
+            assert_lanes_match([x0, x0.next_up(), x0.next_down(), -0.0]);
         }
         // A lane outside the fast range, or NaN, takes the scalar path.
         let (s, c) = sin_cos_lanes([1.0, 1e7, f64::NAN]);
