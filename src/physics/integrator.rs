@@ -1,7 +1,7 @@
-//! Explicit Runge-Kutta integrators for the plant over one communication
-//! step with the inputs held.
+//! Runge-Kutta integrators for the plant over one communication step with
+//! the inputs held.
 //!
-//! Three methods, selectable by parameter:
+//! Five methods, selectable by parameter:
 //! - classical RK4 with a fixed number of sub-steps (cheap and
 //!   deterministic in cost; stable while `h_sub * lambda_max < 2.78`);
 //! - Dormand-Prince 5(4) with error control (FSAL within a communication
@@ -9,10 +9,10 @@
 //!   state, so a restored snapshot continues bit-identically);
 //! - Bogacki-Shampine 3(2) with the same error control and driver, for the
 //!   cost study (fewer evaluations per step, lower order);
-//! - Tsitouras 5(4) (Tsit5; Tsitouras 2011) on the same driver: also
-//!   seven stages with FSAL, but coefficients chosen for a smaller
-//!   leading error; on this plant it needs fewer evaluations than DOPRI45
-//!   for a smaller error (docs/physics.md 5.9);
+//! - Tsitouras 5(4) (Tsit5; Tsitouras 2011, the default) on the same
+//!   driver: also seven stages with FSAL, but coefficients chosen for a
+//!   smaller leading error; on this plant it needs fewer evaluations than
+//!   DOPRI45 for a smaller error (docs/physics.md 5.9);
 //! - the linearly implicit Rosenbrock-W method ROS34PW2 (Rang & Angermann
 //!   2005: four stages, order 3 for any Jacobian approximation, embedded
 //!   order 2, L-stable, stiffly accurate) with the same error control. It
@@ -20,6 +20,10 @@
 //!   = r` ([`OdeSystem`]); the plant supplies one for its stiff terms
 //!   (friction slope near rest, motor circuit), so its step is not limited
 //!   by their stability.
+//!
+//! The embedded pairs take their first stage from the system
+//! ([`OdeSystem::rhs_at_start`]), which may know part of it, and hand it
+//! their last ([`OdeSystem::rhs_at_end`]).
 //!
 //! The state is a fixed-size vector: nothing here allocates.
 
