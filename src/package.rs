@@ -56,7 +56,7 @@ pub fn committed_xml(root: &Path, id: &str) -> PathBuf {
         .join("modelDescription.xml")
 }
 
-/// Writes every modelDescription/<Id>/modelDescription.xml.
+/// Writes every `modelDescription/<Id>/modelDescription.xml`.
 pub fn write_model_descriptions(root: &Path) -> std::io::Result<Vec<PathBuf>> {
     let mut written = Vec::new();
     for f in all() {
@@ -148,7 +148,7 @@ pub fn build_libraries(root: &Path) -> Result<(), String> {
     Ok(())
 }
 
-/// Writes build/<Id>.fmu for every FMU from the built libraries.
+/// Writes `build/<Id>.fmu` for every FMU from the built libraries.
 pub fn write_archives(root: &Path) -> Result<Vec<PathBuf>, String> {
     let out_dir = root.join("build");
     std::fs::create_dir_all(&out_dir).map_err(|e| e.to_string())?;

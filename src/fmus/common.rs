@@ -15,8 +15,8 @@ use nalgebra::Vector3;
 /// Number of Real reference parameters starting at the `base` value reference.
 pub const REFERENCE_REALS: usize = 15;
 
-/// path_centre[3], path_amplitude[3], path_period, p2p_start[3],
-/// p2p_end[3], p2p_t0, p2p_duration, from `base`.
+/// `path_centre[3]`, `path_amplitude[3]`, `path_period`, `p2p_start[3]`,
+/// `p2p_end[3]`, `p2p_t0`, `p2p_duration`, from `base`.
 pub fn push_reference_reals(t: &mut Table, base: usize) {
     let p = PathParams::default();
     let q = QuinticParams::default();
@@ -147,7 +147,7 @@ pub fn default_x0() -> Vector3<f64> {
 }
 
 /// The external reference inputs of both controllers (reference = 3):
-/// Xd_in[3] at `vr`, Xd_dot_in[3] at `vr + 3`, at rest at `default_x0`.
+/// `Xd_in[3]` at `vr`, `Xd_dot_in[3]` at `vr + 3`, at rest at `default_x0`.
 pub fn push_reference_inputs(t: &mut Table, vr: usize) {
     let x0 = default_x0();
     real3(

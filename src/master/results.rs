@@ -70,7 +70,7 @@ impl Results {
     /// shortest decimal that reads back to the same f64, in the form of
     /// `{:e}` (`-7.5226924435494e0`), so that tools can be compared at
     /// machine precision from the files. The digits come from `ryu`
-    /// ([`write_e`]) at a fraction of core::fmt's cost (with `{:e}` the CSV
+    /// (`write_e`) at a fraction of core::fmt's cost (with `{:e}` the CSV
     /// was half the instructions of `afsmc simulate`); the text is what
     /// `{:e}` writes except when two shortest digit strings are equally
     /// close to the value, where the last digit may differ by one (both read
