@@ -53,26 +53,8 @@ fn once(kernel: &str, n: usize, code: i32, tol: f64) {
         },
         ..Default::default()
     };
-    config.integrator.method = match code {
-        1 => Method::Rk4 { substeps: 1 },
-        2 => Method::Dopri45 {
-            rtol: tol,
-            atol: tol,
-        },
-        3 => Method::Bs23 {
-            rtol: tol,
-            atol: tol,
-        },
-        4 => Method::RosenbrockW {
-            rtol: tol,
-            atol: tol,
-        },
-        5 => Method::Tsit5 {
-            rtol: tol,
-            atol: tol,
-        },
-        other => panic!("unknown integrator code {other}"),
-    };
+    config.integrator.method = Method::from_code(code, 1, tol, tol)
+        .unwrap_or_else(|| panic!("unknown integrator code {code}"));
     let inputs = PlantInputs {
         u: Vector3::new(5.0, 12.0, -3.0),
         tau: Vector3::new(5.0, 30.0, 2.0),

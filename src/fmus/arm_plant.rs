@@ -93,28 +93,10 @@ fn config_from(v: &Values) -> Result<PlantConfig, ModelError> {
         .ok_or_else(|| ModelError::on("dist_profile", "unknown code"))?;
     let friction_model = FrictionModel::from_code(ints[FRICTION_MODEL])
         .ok_or_else(|| ModelError::on("friction_model", "unknown code"))?;
-    let method = match ints[INTEGRATOR] {
-        1 => Method::Rk4 {
-            substeps: u32::try_from(ints[RK4_SUBSTEPS]).unwrap_or(0),
-        },
-        2 => Method::Dopri45 {
-            rtol: v.real[RTOL],
-            atol: v.real[ATOL],
-        },
-        3 => Method::Bs23 {
-            rtol: v.real[RTOL],
-            atol: v.real[ATOL],
-        },
-        4 => Method::RosenbrockW {
-            rtol: v.real[RTOL],
-            atol: v.real[ATOL],
-        },
-        5 => Method::Tsit5 {
-            rtol: v.real[RTOL],
-            atol: v.real[ATOL],
-        },
-        _ => return Err(ModelError::on("integrator", "unknown code")),
-    };
+    // A negative sub-step count becomes 0, which validation refuses by name.
+    let substeps = u32::try_from(ints[RK4_SUBSTEPS]).unwrap_or(0);
+    let method = Method::from_code(ints[INTEGRATOR], substeps, v.real[RTOL], v.real[ATOL])
+        .ok_or_else(|| ModelError::on("integrator", "unknown code"))?;
     let mut arm = ArmParams::paper_default();
     arm.links.d1 = v.real[D1];
     arm.links.a2 = v.real[A2];

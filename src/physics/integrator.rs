@@ -50,6 +50,21 @@ pub enum Method {
 }
 
 impl Method {
+    /// The method of an FMI Integer code (`integrator` parameter; the
+    /// inverse of [`IntegratorSettings::method_code`]) with its settings:
+    /// `substeps` for RK4, the tolerances for the others. `None` for an
+    /// unknown code.
+    pub fn from_code(code: i32, substeps: u32, rtol: f64, atol: f64) -> Option<Method> {
+        Some(match code {
+            1 => Method::Rk4 { substeps },
+            2 => Method::Dopri45 { rtol, atol },
+            3 => Method::Bs23 { rtol, atol },
+            4 => Method::RosenbrockW { rtol, atol },
+            5 => Method::Tsit5 { rtol, atol },
+            _ => return None,
+        })
+    }
+
     /// `(rtol, atol)` of an error-controlled method; `None` for RK4.
     pub fn tolerances(&self) -> Option<(f64, f64)> {
         match *self {
@@ -892,6 +907,25 @@ mod tests {
         for (order, r) in order_residuals(&dp, &dp[6]) {
             assert!(r.abs() < 1e-14, "DOPRI45, order {order}: {r:e}");
         }
+    }
+
+    #[test]
+    fn method_codes_round_trip() {
+        for code in 1..=5 {
+            let method = Method::from_code(code, 3, 1e-7, 2e-7).unwrap();
+            let settings = IntegratorSettings {
+                method,
+                h_max: 1e-3,
+                max_steps: 10,
+            };
+            assert_eq!(settings.method_code(), code);
+            match method {
+                Method::Rk4 { substeps } => assert_eq!(substeps, 3),
+                m => assert_eq!(m.tolerances(), Some((1e-7, 2e-7))),
+            }
+        }
+        assert_eq!(Method::from_code(0, 3, 1e-7, 1e-7), None);
+        assert_eq!(Method::from_code(6, 3, 1e-7, 1e-7), None);
     }
 
     /// A planned step within 10 % of the rest of the communication step is
