@@ -1,9 +1,11 @@
-//! Compiles the C test logger (tests/c/capture_logger.c). It is linked only
-//! by `#[cfg(test)]` code (no cargo metadata), so no FMU library contains it.
+//! Compiles the C test logger (crates/fmi2/c/capture_logger.c) for the
+//! integration tests, benches and examples that host FMUs in-process (they
+//! declare it with `#[link]`; no cargo link metadata here). The tools'
+//! library and binary do not use it.
 fn main() {
-    println!("cargo:rerun-if-changed=tests/c/capture_logger.c");
+    println!("cargo:rerun-if-changed=crates/fmi2/c/capture_logger.c");
     cc::Build::new()
-        .file("tests/c/capture_logger.c")
+        .file("crates/fmi2/c/capture_logger.c")
         .cargo_metadata(false)
         .compile("afsmc_capture_logger");
     let out = std::env::var("OUT_DIR").expect("OUT_DIR");

@@ -28,7 +28,7 @@ extern "C" {
 }
 const RTLD_NOW: c_int = 2;
 
-// The C test logger (a real variadic function, tests/c/capture_logger.c).
+// The C test logger (a real variadic function, crates/fmi2/c/capture_logger.c).
 #[link(name = "afsmc_capture_logger", kind = "static")]
 extern "C" {
     fn afsmc_capture_logger(

@@ -1,8 +1,8 @@
 //! The C logger of the FMU tests (a real variadic function), linked into the
 //! fuzz targets.
 fn main() {
-    println!("cargo:rerun-if-changed=../tests/c/capture_logger.c");
+    println!("cargo:rerun-if-changed=../crates/fmi2/c/capture_logger.c");
     cc::Build::new()
-        .file("../tests/c/capture_logger.c")
+        .file("../crates/fmi2/c/capture_logger.c")
         .compile("afsmc_capture_logger");
 }

@@ -1,15 +1,18 @@
 //! Wang (2025), "Decentralised adaptive fuzzy sliding mode control for
 //! robotic arms using a voltage control approach in workspace", as FMI 2.0
-//! co-simulation components.
+//! co-simulation components: the tools around the FMUs.
 //!
-//! - [`physics`]: the arm, its motors, friction and disturbances (no FMI).
-//! - [`control`]: the voltage AFSMC, the torque baseline, the fuzzy
-//!   approximator and the references (no FMI).
+//! The FMU libraries are built from three crates of their own (none of
+//! which knows of this one), re-exported here under short names:
+//! - [`physics`], [`control`] (crate `afsmc_model`): the arm and the control
+//!   laws, no FMI;
+//! - [`fmi`] (crate `afsmc_fmi2`): the FMI 2.0 co-simulation export layer,
+//!   which knows nothing of arms;
+//! - [`fmus`] (crate `afsmc_fmus`): the adapters, one variable table per FMU.
+//!
+//! This crate:
 //! - [`experiment`]: the paper's experiment as scenarios, a closed-loop
 //!   runner on the Rust plant and the metrics.
-//! - [`fmi`]: the FMI 2.0 co-simulation export layer (knows nothing of arms).
-//! - [`fmus`]: the adapters between FMI and physics/control, one variable
-//!   table per FMU.
 //! - [`package`]: builds the FMU archives (`afsmc package`).
 //! - `master` (feature `master`, default): a fixed-step FMI 2.0
 //!   co-simulation master that imports `.fmu` archives through the `fmi`
@@ -18,14 +21,15 @@
 //! - `reproduce` (feature `master`): the paper's experiment through the
 //!   FMUs in the master: table, CSV files and plots.
 
-pub mod control;
+pub use afsmc_fmi2 as fmi;
+pub use afsmc_fmi2::export_fmu;
+pub use afsmc_fmus as fmus;
+pub use afsmc_model::{control, physics};
+
 pub mod experiment;
-pub mod fmi;
-pub mod fmus;
 #[cfg(feature = "master")]
 pub mod master;
 pub mod package;
-pub mod physics;
 #[cfg(feature = "master")]
 pub mod reproduce;
 #[cfg(feature = "master")]

@@ -6,7 +6,7 @@
 //! into the caller (`host_api!`, used by the fuzz targets so that libFuzzer's
 //! coverage instrumentation sees the FMU code).
 //!
-//! The logger is the C function of tests/c/capture_logger.c (a real variadic
+//! The logger is the C function of crates/fmi2/c/capture_logger.c (a real variadic
 //! function with vsnprintf; stable Rust cannot define one); the crate that
 //! includes this file links it.
 #![allow(dead_code, non_snake_case, non_upper_case_globals)] // each driver uses a subset
@@ -15,7 +15,7 @@ use afsmc::fmi::ctypes::*;
 use std::ffi::{c_char, c_int, c_void, CString};
 use std::path::Path;
 
-/// What tests/c/capture_logger.c records of the last message.
+/// What crates/fmi2/c/capture_logger.c records of the last message.
 #[repr(C)]
 pub struct Capture {
     pub count: c_int,

@@ -9,7 +9,7 @@ use afsmc::fmi::state::Func;
 use afsmc::fmi::{ffi, xml, FmuModel};
 use std::ffi::{CStr, CString};
 
-// The C test logger (a real variadic function, tests/c/capture_logger.c).
+// The C test logger (a real variadic function, crates/fmi2/c/capture_logger.c).
 #[link(name = "afsmc_capture_logger", kind = "static")]
 extern "C" {
     fn afsmc_capture_logger(

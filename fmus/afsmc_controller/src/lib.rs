@@ -1,5 +1,5 @@
 //! The AfsmcController FMU library: every fmi2* function for
-//! [`afsmc::fmus::AfsmcController`], written by the export macro.
+//! [`afsmc_fmus::AfsmcController`], written by the export macro.
 #![allow(non_snake_case)]
 
-afsmc::export_fmu!(afsmc::fmus::AfsmcController);
+afsmc_fmi2::export_fmu!(afsmc_fmus::AfsmcController);

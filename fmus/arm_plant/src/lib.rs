@@ -1,5 +1,5 @@
 //! The ArmPlant FMU library: every fmi2* function for
-//! [`afsmc::fmus::ArmPlant`], written by the export macro.
+//! [`afsmc_fmus::ArmPlant`], written by the export macro.
 #![allow(non_snake_case)]
 
-afsmc::export_fmu!(afsmc::fmus::ArmPlant);
+afsmc_fmi2::export_fmu!(afsmc_fmus::ArmPlant);

@@ -1,5 +1,5 @@
 //! The TorqueAfsmcController FMU library: every fmi2* function for
-//! [`afsmc::fmus::TorqueAfsmcController`], written by the export macro.
+//! [`afsmc_fmus::TorqueAfsmcController`], written by the export macro.
 #![allow(non_snake_case)]
 
-afsmc::export_fmu!(afsmc::fmus::TorqueAfsmcController);
+afsmc_fmi2::export_fmu!(afsmc_fmus::TorqueAfsmcController);

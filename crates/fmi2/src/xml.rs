@@ -270,8 +270,8 @@ pub fn model_description(info: &ModelInfo, table: &Table) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fmi::units;
-    use crate::fmi::variables::Variable;
+    use crate::units;
+    use crate::variables::Variable;
 
     fn info() -> ModelInfo {
         ModelInfo {

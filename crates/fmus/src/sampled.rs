@@ -15,7 +15,7 @@
 //! Initialization Mode before connecting the inputs gets a finite command.
 
 use super::common;
-use crate::fmi::{FmuModel, ModelError, ModelInfo, Table, Values};
+use afsmc_fmi2::{FmuModel, ModelError, ModelInfo, Table, Values};
 
 /// A sampled-data control law as one controller FMU sees it.
 pub trait SampledLaw: Sized + Send + 'static {

@@ -48,12 +48,6 @@ impl std::fmt::Display for ModelError {
     }
 }
 
-impl From<crate::physics::ParamError> for ModelError {
-    fn from(e: crate::physics::ParamError) -> Self {
-        ModelError::on(e.name, e.message)
-    }
-}
-
 /// A co-simulation model: its variable table, how it starts, steps and
 /// saves its state. The FMI layer owns the variable values ([`Values`],
 /// indexed by value reference), checks every call against the standard and

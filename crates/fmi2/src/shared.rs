@@ -263,77 +263,78 @@ impl Drop for Shared {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::fmi::FmuModel;
-    use crate::fmus::{AfsmcController, ArmPlant, TorqueAfsmcController};
-
-    fn check_rules<M: FmuModel>() {
-        let t = M::table();
-        for (vrs, kind) in [(&t.reals, "real"), (&t.ints, "int")] {
-            for (vr, &i) in vrs.iter().enumerate() {
-                let v = &t.variables[i];
-                let r = SetRule::of(v);
-                for s in SET_STATES {
-                    assert_eq!(
-                        r.states & set_bit(s) != 0,
-                        settable_in(v, s),
-                        "{kind} vr {vr} {} in {}",
+/// Checks the set rules of every variable of `table` against the plain
+/// rules they are derived from ([`settable_in`], [`Variable::check`]): in
+/// every set state, at the edges of f64 and at one ulp either side of each
+/// bound and start value. The first disagreement, if any, as text. A model
+/// crate calls it on its tables in its tests.
+pub fn check_set_rules(table: &Table) -> Result<(), String> {
+    let t = table;
+    for (vrs, kind) in [(&t.reals, "real"), (&t.ints, "int")] {
+        for (vr, &i) in vrs.iter().enumerate() {
+            let v = &t.variables[i];
+            let r = SetRule::of(v);
+            for s in SET_STATES {
+                if (r.states & set_bit(s) != 0) != settable_in(v, s) {
+                    return Err(format!(
+                        "{kind} vr {vr} {}: state rule in {}",
                         v.name,
                         s.name()
-                    );
+                    ));
                 }
-                let mut xs = vec![
-                    f64::NAN,
-                    f64::INFINITY,
-                    f64::NEG_INFINITY,
-                    f64::MAX,
-                    f64::MIN,
-                    0.0,
-                    -0.0,
-                    1.0,
-                    -1.0,
-                    1e300,
-                    -1e300,
-                ];
-                for b in [v.min, v.max, v.start].into_iter().flatten() {
-                    let ulp = b.abs() * f64::EPSILON + f64::MIN_POSITIVE;
-                    xs.extend([b, b + ulp, b - ulp]);
+            }
+            let mut xs = vec![
+                f64::NAN,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::MAX,
+                f64::MIN,
+                0.0,
+                -0.0,
+                1.0,
+                -1.0,
+                1e300,
+                -1e300,
+            ];
+            for b in [v.min, v.max, v.start].into_iter().flatten() {
+                let ulp = b.abs() * f64::EPSILON + f64::MIN_POSITIVE;
+                xs.extend([b, b + ulp, b - ulp]);
+            }
+            // The range part of the rule, whatever the state bits.
+            let range = SetRule { states: 7, ..r };
+            for &x in &xs {
+                if range.accepts(7, x) != v.check(x).is_ok() {
+                    return Err(format!("{kind} vr {vr} {}: range at {x}", v.name));
                 }
-                // The range part of the rule, whatever the state bits.
-                let range = SetRule { states: 7, ..r };
+            }
+            // The per-state ranges the set path reads give the rule's
+            // verdict in every state.
+            for st in SET_STATES {
+                let sr = SetRange::of(&r, set_bit(st));
                 for &x in &xs {
-                    assert_eq!(
-                        range.accepts(7, x),
-                        v.check(x).is_ok(),
-                        "{kind} vr {vr} {} at {x}",
-                        v.name
-                    );
-                }
-                // The per-state ranges the set path reads give the rule's
-                // verdict in every state.
-                for st in SET_STATES {
-                    let sr = SetRange::of(&r, set_bit(st));
-                    for &x in &xs {
-                        assert_eq!(
-                            sr.accepts(x),
-                            r.accepts(set_bit(st), x),
-                            "{kind} vr {vr} {} in {} at {x}",
+                    if sr.accepts(x) != r.accepts(set_bit(st), x) {
+                        return Err(format!(
+                            "{kind} vr {vr} {}: state range in {} at {x}",
                             v.name,
                             st.name()
-                        );
+                        ));
                     }
                 }
             }
         }
     }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tests::Demo;
+    use crate::FmuModel;
 
     #[test]
     fn rules_agree_with_the_table_for_every_model() {
-        check_rules::<ArmPlant>();
-        check_rules::<AfsmcController>();
-        check_rules::<TorqueAfsmcController>();
+        check_set_rules(&Demo::table()).unwrap();
     }
 
     #[test]
@@ -357,7 +358,7 @@ mod tests {
                 .flatten()
                 .any(|(k, _)| *k == TypeId::of::<Key>())
         };
-        let build = || Consts::build(ArmPlant::info(), ArmPlant::table(), String::new());
+        let build = || Consts::build(Demo::info(), Demo::table(), String::new());
         let a = Shared::of::<Key>(build);
         let b = Shared::of::<Key>(|| unreachable!("a live copy exists"));
         assert!(Shared::same(&a, &b));
@@ -373,8 +374,8 @@ mod tests {
 
     #[test]
     fn output_runs_cover_the_outputs() {
-        let t = ArmPlant::table();
-        let c = Consts::build(ArmPlant::info(), t, String::new());
+        let t = Demo::table();
+        let c = Consts::build(Demo::info(), t, String::new());
         let flat: Vec<usize> = c.output_runs.iter().flat_map(|r| r.clone()).collect();
         assert_eq!(flat, c.outputs);
         assert!(!c.outputs.is_empty());

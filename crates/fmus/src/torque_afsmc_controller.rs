@@ -1,5 +1,5 @@
 //! TorqueAfsmcController: the adapter between the FMI layer and
-//! [`crate::control::TorqueAfsmc`], the torque-based joint-space baseline
+//! [`afsmc_model::control::TorqueAfsmc`], the torque-based joint-space baseline
 //! (a reconstruction of Ho, Wong & Rad 2007; see its module docs).
 //!
 //! The sampled-data adapter is [`Sampled`] (`sampled.rs`), as for
@@ -13,14 +13,15 @@
 use super::arm_plant::default_q0;
 use super::common::{self, REFERENCE_REALS};
 use super::sampled::{self, Sampled, SampledLaw};
-use crate::control::{
+use crate::Vec3Values;
+use afsmc_fmi2::units::*;
+#[cfg(test)]
+use afsmc_fmi2::FmuModel;
+use afsmc_fmi2::{ModelError, ModelInfo, Table, Values};
+use afsmc_model::control::{
     ControlError, TorqueAfsmc, TorqueAfsmcInputs, TorqueAfsmcOutputs, TorqueAfsmcParams,
 };
-use crate::fmi::units::*;
-#[cfg(test)]
-use crate::fmi::FmuModel;
-use crate::fmi::{ModelError, ModelInfo, Table, Values};
-use crate::physics::Elbow;
+use afsmc_model::physics::Elbow;
 
 pub const Q: usize = 0;
 pub const QD: usize = 3;
@@ -256,7 +257,7 @@ impl SampledLaw for TorqueAfsmc {
 
     #[inline]
     fn build(v: &Values) -> Result<Self, ModelError> {
-        Ok(TorqueAfsmc::new(params_from(v)?)?)
+        TorqueAfsmc::new(params_from(v)?).map_err(crate::param_error)
     }
 
     #[inline(always)]

@@ -194,7 +194,7 @@ pub fn log_once(
     );
 }
 
-/// The C test logger of `tests/c/capture_logger.c` and the record it fills.
+/// The C test logger of `c/capture_logger.c` and the record it fills.
 #[cfg(test)]
 pub(crate) mod capture {
     use super::sys;

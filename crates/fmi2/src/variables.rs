@@ -223,18 +223,18 @@ pub struct Values {
 }
 
 impl Values {
-    /// A fixed-size 3-vector out of three consecutive Reals.
-    // Inline: the adapters' generic code (`fmus::sampled`) is instantiated
-    // in the FMU crates, which do not inline across crates otherwise.
+    /// Three consecutive Reals (a vector variable of the model).
+    // Inline: the adapters' generic code is instantiated in the FMU crates,
+    // which do not inline across crates otherwise.
     #[inline]
-    pub fn vec3(&self, first: usize) -> nalgebra::Vector3<f64> {
+    pub fn real3(&self, first: usize) -> [f64; 3] {
         // One range check for the three (a step reads ten of these).
         let r = &self.real[first..first + 3];
-        nalgebra::Vector3::new(r[0], r[1], r[2])
+        [r[0], r[1], r[2]]
     }
     #[inline]
-    pub fn set_vec3(&mut self, first: usize, v: &nalgebra::Vector3<f64>) {
-        self.real[first..first + 3].copy_from_slice(v.as_slice());
+    pub fn set_real3(&mut self, first: usize, v: &[f64; 3]) {
+        self.real[first..first + 3].copy_from_slice(v);
     }
 }
 
@@ -415,7 +415,7 @@ pub fn indexed(base: &str, i: usize) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fmi::units;
+    use crate::units;
 
     #[test]
     fn value_references_are_positions_per_type() {

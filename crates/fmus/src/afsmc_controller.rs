@@ -1,24 +1,25 @@
 //! AfsmcController: the adapter between the FMI layer and
-//! [`crate::control::Afsmc`] (the paper's voltage AFSMC).
+//! [`afsmc_model::control::Afsmc`] (the paper's voltage AFSMC).
 //!
 //! The sampled-data adapter is [`Sampled`] (`sampled.rs`, DESIGN section
 //! 7); this file says what is the voltage AFSMC's own: its variable table,
 //! how its parameters, inputs, outputs and state map onto
-//! [`crate::control::Afsmc`]. Its position inputs start at the plant's
+//! [`afsmc_model::control::Afsmc`]. Its position inputs start at the plant's
 //! default initial configuration (q0, X(q0), I = 0), so that the command in
 //! Initialization Mode is finite rather than singular at q = 0.
 
 use super::arm_plant::default_q0;
 use super::common::{self, REFERENCE_REALS};
 use super::sampled::{self, Sampled, SampledLaw};
-use crate::control::{
+use crate::Vec3Values;
+use afsmc_fmi2::units::*;
+#[cfg(test)]
+use afsmc_fmi2::FmuModel;
+use afsmc_fmi2::{ModelError, ModelInfo, Table, Values};
+use afsmc_model::control::{
     AdaptationBounding, Afsmc, AfsmcInputs, AfsmcOutputs, AfsmcParams, BoundLaw, ControlError,
     Variant,
 };
-use crate::fmi::units::*;
-#[cfg(test)]
-use crate::fmi::FmuModel;
-use crate::fmi::{ModelError, ModelInfo, Table, Values};
 
 pub const X: usize = 0;
 pub const Q: usize = 3;
@@ -341,7 +342,7 @@ impl SampledLaw for Afsmc {
 
     #[inline]
     fn build(v: &Values) -> Result<Self, ModelError> {
-        Ok(Afsmc::new(params_from(v)?)?)
+        Afsmc::new(params_from(v)?).map_err(crate::param_error)
     }
 
     #[inline(always)]

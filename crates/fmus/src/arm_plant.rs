@@ -1,4 +1,4 @@
-//! ArmPlant: the adapter between the FMI layer and [`crate::physics`].
+//! ArmPlant: the adapter between the FMI layer and [`afsmc_model::physics`].
 //! The variable table below is the FMU's public interface (DESIGN section 6)
 //! and drives runtime get/set, modelDescription.xml and the GUID.
 //!
@@ -10,9 +10,10 @@
 //! `r sat(tau) / Km` after the first step and `I0` before it.
 
 use super::common;
-use crate::fmi::units::*;
-use crate::fmi::{indexed, FmuModel, ModelError, ModelInfo, Table, Values, Variable};
-use crate::physics::{
+use crate::Vec3Values;
+use afsmc_fmi2::units::*;
+use afsmc_fmi2::{indexed, FmuModel, ModelError, ModelInfo, Table, Values, Variable};
+use afsmc_model::physics::{
     Actuation, ArmParams, DisturbanceProfile, Elbow, FrictionModel, IntegratorSettings, JointState,
     Method, Plant, PlantConfig, PlantInputs, PlantSnapshot,
 };
@@ -69,7 +70,7 @@ pub const MAX_STEPS: usize = 5;
 /// (0.05, -0.05, 0.05) rad, so that the initial transient shows.
 pub fn default_q0() -> Vector3<f64> {
     let arm = ArmParams::paper_default();
-    let geo = crate::physics::Geometry {
+    let geo = afsmc_model::physics::Geometry {
         d1: arm.links.d1,
         a2: arm.links.a2,
         a3: arm.links.a3,
@@ -447,7 +448,7 @@ impl FmuModel for ArmPlant {
     }
 
     fn initial_outputs(v: &mut Values, _t0: f64) -> Result<(), ModelError> {
-        let geo = crate::physics::Geometry {
+        let geo = afsmc_model::physics::Geometry {
             d1: v.real[D1],
             a2: v.real[A2],
             a3: v.real[A3],
@@ -473,7 +474,7 @@ impl FmuModel for ArmPlant {
 
     fn start(v: &mut Values, t0: f64) -> Result<Self, ModelError> {
         let cfg = config_from(v)?;
-        let mut plant = Plant::new(cfg)?;
+        let mut plant = Plant::new(cfg).map_err(crate::param_error)?;
         plant.reset(t0);
         v.set_vec3(TAU_MAX, &plant.config().arm.tau_max());
         write_state(v, &plant.position(), plant.state());

@@ -5,11 +5,12 @@
 //! links), and the list of knowns their initial outputs depend on.
 
 use super::arm_plant::default_q0;
-use crate::control::{PathParams, QuinticParams, ReferenceKind, ReferenceParams};
-use crate::fmi::units::*;
-use crate::fmi::variables::Causality;
-use crate::fmi::{indexed, ModelError, ModelInfo, Table, Values, Variable};
-use crate::physics::{ArmParams, Geometry};
+use crate::Vec3Values;
+use afsmc_fmi2::units::*;
+use afsmc_fmi2::variables::Causality;
+use afsmc_fmi2::{indexed, ModelError, ModelInfo, Table, Values, Variable};
+use afsmc_model::control::{PathParams, QuinticParams, ReferenceKind, ReferenceParams};
+use afsmc_model::physics::{ArmParams, Geometry};
 use nalgebra::Vector3;
 
 /// Number of Real reference parameters starting at the `base` value reference.

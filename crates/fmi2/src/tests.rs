@@ -1,5 +1,5 @@
 //! Tests of the layer through its C boundary (`ffi`), with a real variadic
-//! C logger (tests/c/capture_logger.c): state machine, argument checks, bad
+//! C logger (c/capture_logger.c): state machine, argument checks, bad
 //! values, panics, FMU state, reset, threads. The packaged libraries are
 //! exercised by the conformance suite; these run in-process on the same
 //! generic functions the exported ones call.
@@ -10,12 +10,11 @@ use super::logging::capture::{afsmc_capture_logger, Capture};
 use super::state::{Func, State};
 use super::units;
 use super::{FmuModel, ModelError, ModelInfo, Table, Values, Variable};
-use crate::fmus::ArmPlant;
 use std::ffi::{CStr, CString};
 use std::ptr::{null, null_mut};
 
 /// A small model: y' = k u, with a panic on u = 13 to test fmi2Fatal.
-struct Demo {
+pub(crate) struct Demo {
     y: f64,
 }
 
@@ -107,6 +106,39 @@ impl FmuModel for Demo {
     fn load(&mut self, s: &[f64]) -> Result<(), ModelError> {
         self.y = s[0];
         Ok(())
+    }
+}
+
+/// The same equations under another identifier: a state of one model must
+/// not load into the other.
+struct Twin(Demo);
+
+impl FmuModel for Twin {
+    const STATE_LEN: usize = Demo::STATE_LEN;
+    fn info() -> ModelInfo {
+        ModelInfo {
+            model_identifier: "Twin",
+            model_name: "Twin",
+            ..Demo::info()
+        }
+    }
+    fn table() -> Table {
+        Demo::table()
+    }
+    fn initial_outputs(v: &mut Values, t0: f64) -> Result<(), ModelError> {
+        Demo::initial_outputs(v, t0)
+    }
+    fn start(v: &mut Values, t0: f64) -> Result<Self, ModelError> {
+        Demo::start(v, t0).map(Twin)
+    }
+    fn do_step(&mut self, v: &mut Values, t: f64, h: f64) -> Result<(), ModelError> {
+        self.0.do_step(v, t, h)
+    }
+    fn save(&self, out: &mut [f64]) {
+        self.0.save(out)
+    }
+    fn load(&mut self, s: &[f64]) -> Result<(), ModelError> {
+        self.0.load(s)
     }
 }
 
@@ -758,47 +790,46 @@ fn reset_restores_start_values_and_reruns_identically() {
 
 #[test]
 fn fmu_state_serialized_in_one_instance_continues_bit_identically_in_another() {
-    let a = Fmu::<ArmPlant>::new();
+    // Demo: u (vr 0) in, y (vr 1) out, y += k u h; the input changes every
+    // step so that the continuation depends on the carried state.
+    let u = |k: usize| (k as f64 * 0.37).sin();
+    let a = Fmu::<Twin>::new();
     a.init(Some(10.0));
-    let u = [0u32, 1, 2];
-    a.set(&u, &[5.0, 12.0, -3.0]);
     for k in 0..20 {
+        a.set(&[0], &[u(k)]);
         assert_eq!(a.step(k as f64 * 1e-3, 1e-3), c::fmi2OK);
     }
     let s = a.get_state();
     let bytes = a.serialize(s);
-    let outs: Vec<u32> = (12..24).collect();
     let mut expect = Vec::new();
     for k in 20..40 {
+        a.set(&[0], &[u(k)]);
         a.step(k as f64 * 1e-3, 1e-3);
-        expect.push(a.get(&outs).1);
+        expect.push(a.get(&[1]).1[0]);
     }
-    let b = Fmu::<ArmPlant>::new();
+    let b = Fmu::<Twin>::new();
     let (st, h) = b.deserialize(&bytes);
     assert_eq!(st, c::fmi2OK, "{}", b.cap.text());
     assert_eq!(b.set_state(h), c::fmi2OK, "{}", b.cap.text());
     for (k, e) in (20..40).zip(&expect) {
+        b.set(&[0], &[u(k)]);
         assert_eq!(b.step(k as f64 * 1e-3, 1e-3), c::fmi2OK, "{}", b.cap.text());
-        let got = b.get(&outs).1;
-        assert!(
-            got.iter().zip(e).all(|(x, y)| x.to_bits() == y.to_bits()),
-            "step {k}"
-        );
+        assert_eq!(b.get(&[1]).1[0].to_bits(), e.to_bits(), "step {k}");
     }
     b.free_state(h);
     a.free_state(s);
     // Corrupt, truncated and foreign bytes are refused with a message.
-    let c1 = Fmu::<ArmPlant>::new();
+    let c1 = Fmu::<Twin>::new();
     let mut bad = bytes.clone();
     bad[bytes.len() / 2] ^= 1;
     assert_eq!(c1.deserialize(&bad).0, c::fmi2Error);
     assert!(c1.cap.text().contains("corrupt"), "{}", c1.cap.text());
-    let c2 = Fmu::<ArmPlant>::new();
+    let c2 = Fmu::<Twin>::new();
     assert_eq!(c2.deserialize(&bytes[..bytes.len() - 9]).0, c::fmi2Error);
     let d = Fmu::<Demo>::new();
     assert_eq!(d.deserialize(&bytes).0, c::fmi2Error);
     assert!(
-        d.cap.text().contains("belongs to model \"ArmPlant\""),
+        d.cap.text().contains("belongs to model \"Twin\""),
         "{}",
         d.cap.text()
     );
@@ -811,9 +842,10 @@ fn fmu_state_serialized_in_one_instance_continues_bit_identically_in_another() {
 /// leaked (LeakSanitizer: 128 bytes per call).
 #[test]
 fn deserialize_into_an_existing_state_reuses_the_handle() {
-    let a = Fmu::<ArmPlant>::new();
+    let a = Fmu::<Twin>::new();
     a.init(None);
     for k in 0..5 {
+        a.set(&[0], &[k as f64 + 1.0]);
         assert_eq!(a.step(k as f64 * 1e-3, 1e-3), c::fmi2OK);
     }
     let s1 = a.get_state();
@@ -823,9 +855,8 @@ fn deserialize_into_an_existing_state_reuses_the_handle() {
     assert_ne!(a.serialize(s2), bytes1);
     let mut h = s2;
     // SAFETY: live instance, readable bytes, a live handle of this library.
-    let st = unsafe {
-        ffi::deserialize::<ArmPlant>(a.comp, bytes1.as_ptr().cast(), bytes1.len(), &mut h)
-    };
+    let st =
+        unsafe { ffi::deserialize::<Twin>(a.comp, bytes1.as_ptr().cast(), bytes1.len(), &mut h) };
     assert_eq!(st, c::fmi2OK, "{}", a.cap.text());
     assert_eq!(h, s2, "the given handle was replaced (and leaked)");
     assert_eq!(a.serialize(h), bytes1);
@@ -833,8 +864,7 @@ fn deserialize_into_an_existing_state_reuses_the_handle() {
     let mut bad = bytes1.clone();
     bad[10] ^= 1;
     // SAFETY: as above.
-    let st =
-        unsafe { ffi::deserialize::<ArmPlant>(a.comp, bad.as_ptr().cast(), bad.len(), &mut h) };
+    let st = unsafe { ffi::deserialize::<Twin>(a.comp, bad.as_ptr().cast(), bad.len(), &mut h) };
     assert_eq!(st, c::fmi2Error);
     assert_eq!(h, s2);
     assert_eq!(a.serialize(h), bytes1);
@@ -845,13 +875,13 @@ fn deserialize_into_an_existing_state_reuses_the_handle() {
 #[test]
 fn instances_in_threads_match_sequential_runs() {
     let run = |u: f64| {
-        let f = Fmu::<ArmPlant>::new();
+        let f = Fmu::<Demo>::new();
         f.init(None);
-        f.set(&[0, 1, 2], &[u, -u, 2.0 * u]);
         for k in 0..50 {
+            f.set(&[0], &[u * (k as f64 * 0.1).cos()]);
             assert_eq!(f.step(k as f64 * 1e-3, 1e-3), c::fmi2OK);
         }
-        f.get(&(12..24).collect::<Vec<u32>>()).1
+        f.get(&[1]).1
     };
     let seq: Vec<Vec<f64>> = (0..4).map(|k| run(k as f64 + 1.0)).collect();
     let par: Vec<Vec<f64>> = std::thread::scope(|s| {

@@ -17,7 +17,7 @@
 #[macro_export]
 macro_rules! export_fmu {
     ($model:ty) => {
-        $crate::export_fmu!(@fns $model, $crate::fmi::ctypes, [no_mangle]);
+        $crate::export_fmu!(@fns $model, $crate::ctypes, [no_mangle]);
     };
     ($model:ty, check_against = $t:path) => {
         $crate::export_fmu!(@fns $model, $t, [allow(dead_code)]);
@@ -65,8 +65,8 @@ macro_rules! export_fmu {
     (@fns $model:ty, $t:path, [$($attr:meta)*]) => {
         #[allow(unused_imports)]
         use $t as __fmi2;
-        use $crate::fmi::ffi as __ffi;
-        use $crate::fmi::state::Func as __Func;
+        use $crate::ffi as __ffi;
+        use $crate::state::Func as __Func;
 
         /// fmi2GetTypesPlatform.
         $(#[$attr])*
