@@ -16,7 +16,7 @@ use clap::{Args, Parser, Subcommand};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use afsmc::master::{self, Order, Parameter, SimOptions};
+use afsmc::master::{self, LogOptions, Order, Parameter, SimOptions};
 use afsmc::reproduce::{self, ReproduceOptions};
 use afsmc::ssp::{self, loops};
 
@@ -70,7 +70,29 @@ enum Cmd {
         /// Skip the PNG plots.
         #[arg(long)]
         no_plots: bool,
+        #[command(flatten)]
+        log: LogArgs,
     },
+}
+
+/// The FMUs' log, for every command that runs a system.
+#[derive(Args)]
+struct LogArgs {
+    /// Switch on these FMU log categories (comma-separated, e.g.
+    /// `logEvents,logStatusDiscard`, or `all`) and print everything the FMUs
+    /// log, prefixed with the instance name and the simulated time. Without
+    /// it the FMUs' messages are shown only with a failing call or a warning.
+    #[arg(long = "log", value_name = "CATEGORIES")]
+    log: Option<String>,
+}
+
+impl LogArgs {
+    fn options(&self) -> LogOptions {
+        LogOptions {
+            categories: self.log.as_deref().map(LogOptions::parse_categories),
+            label: None,
+        }
+    }
 }
 
 #[derive(Args)]
@@ -111,6 +133,23 @@ struct SimulateArgs {
     /// Output CSV (time first, columns `<instance>.<variable>`).
     #[arg(long, short = 'o', default_value = "out/simulate.csv")]
     output: PathBuf,
+    #[command(flatten)]
+    log: LogArgs,
+}
+
+/// Creates `dir` and checks that a file can be written in it, so that a
+/// run is not lost to an output folder found unusable at its end.
+fn writable_dir(dir: &Path) -> Result<(), String> {
+    let dir = if dir.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        dir
+    };
+    let probe = dir.join(format!(".afsmc-write-test-{}", std::process::id()));
+    std::fs::create_dir_all(dir)
+        .and_then(|()| std::fs::write(&probe, b""))
+        .and_then(|()| std::fs::remove_file(&probe))
+        .map_err(|e| format!("output folder {} is not writable: {e}", dir.display()))
 }
 
 fn simulate(a: SimulateArgs) -> Result<(), String> {
@@ -133,6 +172,7 @@ fn simulate(a: SimulateArgs) -> Result<(), String> {
     for p in &a.params {
         system.set_parameter(Parameter::parse(p)?);
     }
+    writable_dir(a.output.parent().unwrap_or(Path::new("")))?;
     let opts = SimOptions {
         start: a.start.or(system.start_time).unwrap_or(0.0),
         stop: a.stop.or(system.stop_time).unwrap_or(10.0),
@@ -140,10 +180,12 @@ fn simulate(a: SimulateArgs) -> Result<(), String> {
         order: a.order,
         record: (!a.record.is_empty()).then(|| a.record.clone()),
         progress: true,
+        log: a.log.options(),
     };
     let wall = std::time::Instant::now();
     let res = master::simulate(&system, &opts).map_err(|e| e.to_string())?;
-    res.write_csv(&a.output).map_err(|e| e.to_string())?;
+    res.write_csv(&a.output)
+        .map_err(|e| format!("cannot write {}: {e}", a.output.display()))?;
     eprintln!(
         "{}: {} steps of {} s ({}), {} columns, {:.2} s wall (steps {:.3} s) -> {}",
         system.name,
@@ -183,8 +225,11 @@ fn reproduce_cmd(
     order: Order,
     no_package: bool,
     no_plots: bool,
+    log: LogOptions,
 ) -> Result<(), String> {
     let wall = std::time::Instant::now();
+    // Before the build and the runs, which take minutes.
+    writable_dir(&out)?;
     if !no_package {
         package(root, false)?;
     }
@@ -194,6 +239,7 @@ fn reproduce_cmd(
         order,
         progress: true,
         no_plots,
+        log,
     })?;
     println!(
         "\nThe paper's experiment through the FMUs (Rust master, {order}, step {} s):\n",
@@ -253,7 +299,8 @@ fn main() -> ExitCode {
             order,
             no_package,
             no_plots,
-        } => reproduce_cmd(&root, out, order, no_package, no_plots),
+            log,
+        } => reproduce_cmd(&root, out, order, no_package, no_plots, log.options()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -64,6 +64,7 @@ fn run_ssp(
         order,
         record: Some(record.unwrap_or_else(|| reproduce::recorded(kind))),
         progress: false,
+        log: Default::default(),
     };
     master::simulate(&sys, &opts).unwrap()
 }

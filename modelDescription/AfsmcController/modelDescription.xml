@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AfsmcController" guid="{ae44d357-77a6-312d-17ba-2ed28be420f7}" description="Decentralised adaptive fuzzy sliding-mode controller of Wang (2025): voltage output, workspace feedback (X, q, I), one fuzzy approximator per workspace axis" author="afsmc project" version="0.1.0" generationTool="afsmc 0.1.0 (Rust FMI 2.0 export layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AfsmcController" guid="{c226f03e-76ee-8c7c-948a-e8e6def4715a}" description="Decentralised adaptive fuzzy sliding-mode controller of Wang (2025): voltage output, workspace feedback (X, q, I), one fuzzy approximator per workspace axis" author="afsmc project" version="0.1.0" generationTool="afsmc 0.1.0 (Rust FMI 2.0 export layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="AfsmcController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -202,7 +202,7 @@
       <Real unit="m/s" displayUnit="mm/s" min="0" start="0.2"/>
     </ScalarVariable>
     <!-- index 37 -->
-    <ScalarVariable name="gamma" valueReference="36" description="Slope of tanh(gamma S)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="gamma" valueReference="36" description="Slope of tanh(gamma S); must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/m" displayUnit="1/mm" min="0" start="300"/>
     </ScalarVariable>
     <!-- index 38 -->
@@ -226,43 +226,43 @@
       <Real unit="Ohm" displayUnit="mOhm" min="0" start="0.5075"/>
     </ScalarVariable>
     <!-- index 43 -->
-    <ScalarVariable name="Kb_hat[1]" valueReference="42" description="Nominal back-EMF constant (motor side), motor 1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="Kb_hat[1]" valueReference="42" description="Nominal back-EMF constant (motor side), motor 1; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="V.s/rad" displayUnit="mV.s/rad" min="0" start="0.35"/>
     </ScalarVariable>
     <!-- index 44 -->
-    <ScalarVariable name="Kb_hat[2]" valueReference="43" description="Nominal back-EMF constant (motor side), motor 2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="Kb_hat[2]" valueReference="43" description="Nominal back-EMF constant (motor side), motor 2; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="V.s/rad" displayUnit="mV.s/rad" min="0" start="0.35"/>
     </ScalarVariable>
     <!-- index 45 -->
-    <ScalarVariable name="Kb_hat[3]" valueReference="44" description="Nominal back-EMF constant (motor side), motor 3" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="Kb_hat[3]" valueReference="44" description="Nominal back-EMF constant (motor side), motor 3; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="V.s/rad" displayUnit="mV.s/rad" min="0" start="0.35"/>
     </ScalarVariable>
     <!-- index 46 -->
-    <ScalarVariable name="r_hat[1]" valueReference="45" description="Nominal gear ratio (dimensionless), joint 1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="r_hat[1]" valueReference="45" description="Nominal gear ratio (dimensionless, at most 1), joint 1; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" max="1" start="0.05"/>
     </ScalarVariable>
     <!-- index 47 -->
-    <ScalarVariable name="r_hat[2]" valueReference="46" description="Nominal gear ratio (dimensionless), joint 2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="r_hat[2]" valueReference="46" description="Nominal gear ratio (dimensionless, at most 1), joint 2; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" max="1" start="0.05"/>
     </ScalarVariable>
     <!-- index 48 -->
-    <ScalarVariable name="r_hat[3]" valueReference="47" description="Nominal gear ratio (dimensionless), joint 3" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="r_hat[3]" valueReference="47" description="Nominal gear ratio (dimensionless, at most 1), joint 3; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" max="1" start="0.05"/>
     </ScalarVariable>
     <!-- index 49 -->
-    <ScalarVariable name="d1_hat" valueReference="48" description="Nominal link 1 offset" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="d1_hat" valueReference="48" description="Nominal link 1 offset; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" min="0" start="0.5"/>
     </ScalarVariable>
     <!-- index 50 -->
-    <ScalarVariable name="a2_hat" valueReference="49" description="Nominal link 2 length" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="a2_hat" valueReference="49" description="Nominal link 2 length; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" min="0" start="0.5"/>
     </ScalarVariable>
     <!-- index 51 -->
-    <ScalarVariable name="a3_hat" valueReference="50" description="Nominal link 3 length" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="a3_hat" valueReference="50" description="Nominal link 3 length; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" min="0" start="0.5"/>
     </ScalarVariable>
     <!-- index 52 -->
-    <ScalarVariable name="u_max" valueReference="51" description="Command limit" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="u_max" valueReference="51" description="Command limit; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="V" displayUnit="mV" min="0" start="40"/>
     </ScalarVariable>
     <!-- index 53 -->
@@ -302,11 +302,11 @@
       <Real unit="1/s" displayUnit="1/ms" min="0" start="0.1"/>
     </ScalarVariable>
     <!-- index 62 -->
-    <ScalarVariable name="fuzzy_span_e" valueReference="61" description="Outermost centre of the fuzzy sets on e" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="fuzzy_span_e" valueReference="61" description="Outermost centre of the fuzzy sets on e; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" min="0" start="0.01"/>
     </ScalarVariable>
     <!-- index 63 -->
-    <ScalarVariable name="fuzzy_span_S" valueReference="62" description="Outermost centre of the fuzzy sets on S" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="fuzzy_span_S" valueReference="62" description="Outermost centre of the fuzzy sets on S; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" min="0" start="0.02"/>
     </ScalarVariable>
     <!-- index 64 -->
@@ -334,7 +334,7 @@
       <Real unit="m" displayUnit="mm" start="0.1"/>
     </ScalarVariable>
     <!-- index 70 -->
-    <ScalarVariable name="path_period" valueReference="69" description="Period 2 pi / w of the reference path" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="path_period" valueReference="69" description="Period 2 pi / w of the reference path; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" displayUnit="ms" min="0" start="10"/>
     </ScalarVariable>
     <!-- index 71 -->
@@ -366,7 +366,7 @@
       <Real unit="s" displayUnit="ms" start="1"/>
     </ScalarVariable>
     <!-- index 78 -->
-    <ScalarVariable name="p2p_duration" valueReference="77" description="Duration of the quintic move" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="p2p_duration" valueReference="77" description="Duration of the quintic move; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" displayUnit="ms" min="0" start="3"/>
     </ScalarVariable>
     <!-- index 79 -->

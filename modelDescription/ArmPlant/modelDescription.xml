@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ArmPlant" guid="{609e5f89-c25c-e128-b7c6-c527e4f5da57}" description="3-DOF articulated arm driven by three PMDC motors through gears, with friction and external disturbance; voltage-driven (actuation = 1) or torque-driven (actuation = 2)" author="afsmc project" version="0.1.0" generationTool="afsmc 0.1.0 (Rust FMI 2.0 export layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ArmPlant" guid="{bbb95c40-b2b4-3cb9-838b-ecb06c8d6936}" description="3-DOF articulated arm driven by three PMDC motors through gears, with friction and external disturbance; voltage-driven (actuation = 1) or torque-driven (actuation = 2)" author="afsmc project" version="0.1.0" generationTool="afsmc 0.1.0 (Rust FMI 2.0 export layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ArmPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
   <UnitDefinitions>
     <Unit name="V">
@@ -170,27 +170,27 @@
       <Real unit="A" displayUnit="mA"/>
     </ScalarVariable>
     <!-- index 25 -->
-    <ScalarVariable name="d1" valueReference="24" description="Link 1 offset along z0 (DH d1)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="d1" valueReference="24" description="Link 1 offset along z0 (DH d1); must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" min="0" start="0.5"/>
     </ScalarVariable>
     <!-- index 26 -->
-    <ScalarVariable name="a2" valueReference="25" description="Link 2 length (DH a2)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="a2" valueReference="25" description="Link 2 length (DH a2); must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" min="0" start="0.5"/>
     </ScalarVariable>
     <!-- index 27 -->
-    <ScalarVariable name="a3" valueReference="26" description="Link 3 length (DH a3)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="a3" valueReference="26" description="Link 3 length (DH a3); must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" min="0" start="0.5"/>
     </ScalarVariable>
     <!-- index 28 -->
-    <ScalarVariable name="m[1]" valueReference="27" description="Mass of link 1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="m[1]" valueReference="27" description="Mass of link 1; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" displayUnit="g" min="0" start="3"/>
     </ScalarVariable>
     <!-- index 29 -->
-    <ScalarVariable name="m[2]" valueReference="28" description="Mass of link 2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="m[2]" valueReference="28" description="Mass of link 2; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" displayUnit="g" min="0" start="3"/>
     </ScalarVariable>
     <!-- index 30 -->
-    <ScalarVariable name="m[3]" valueReference="29" description="Mass of link 3" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="m[3]" valueReference="29" description="Mass of link 3; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" displayUnit="g" min="0" start="2"/>
     </ScalarVariable>
     <!-- index 31 -->
@@ -242,51 +242,51 @@
       <Real unit="kg.m2" displayUnit="g.cm2" min="0" start="0.0429167"/>
     </ScalarVariable>
     <!-- index 43 -->
-    <ScalarVariable name="R[1]" valueReference="42" description="Armature resistance, motor 1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="R[1]" valueReference="42" description="Armature resistance, motor 1; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Ohm" displayUnit="mOhm" min="0" start="2.03"/>
     </ScalarVariable>
     <!-- index 44 -->
-    <ScalarVariable name="R[2]" valueReference="43" description="Armature resistance, motor 2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="R[2]" valueReference="43" description="Armature resistance, motor 2; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Ohm" displayUnit="mOhm" min="0" start="2.03"/>
     </ScalarVariable>
     <!-- index 45 -->
-    <ScalarVariable name="R[3]" valueReference="44" description="Armature resistance, motor 3" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="R[3]" valueReference="44" description="Armature resistance, motor 3; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Ohm" displayUnit="mOhm" min="0" start="2.03"/>
     </ScalarVariable>
     <!-- index 46 -->
-    <ScalarVariable name="L[1]" valueReference="45" description="Armature inductance, motor 1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="L[1]" valueReference="45" description="Armature inductance, motor 1; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="H" displayUnit="mH" min="0" start="0.003"/>
     </ScalarVariable>
     <!-- index 47 -->
-    <ScalarVariable name="L[2]" valueReference="46" description="Armature inductance, motor 2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="L[2]" valueReference="46" description="Armature inductance, motor 2; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="H" displayUnit="mH" min="0" start="0.003"/>
     </ScalarVariable>
     <!-- index 48 -->
-    <ScalarVariable name="L[3]" valueReference="47" description="Armature inductance, motor 3" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="L[3]" valueReference="47" description="Armature inductance, motor 3; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="H" displayUnit="mH" min="0" start="0.003"/>
     </ScalarVariable>
     <!-- index 49 -->
-    <ScalarVariable name="Kb[1]" valueReference="48" description="Back-EMF constant (motor side), motor 1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="Kb[1]" valueReference="48" description="Back-EMF constant (motor side), motor 1; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="V.s/rad" displayUnit="mV.s/rad" min="0" start="0.35"/>
     </ScalarVariable>
     <!-- index 50 -->
-    <ScalarVariable name="Kb[2]" valueReference="49" description="Back-EMF constant (motor side), motor 2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="Kb[2]" valueReference="49" description="Back-EMF constant (motor side), motor 2; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="V.s/rad" displayUnit="mV.s/rad" min="0" start="0.35"/>
     </ScalarVariable>
     <!-- index 51 -->
-    <ScalarVariable name="Kb[3]" valueReference="50" description="Back-EMF constant (motor side), motor 3" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="Kb[3]" valueReference="50" description="Back-EMF constant (motor side), motor 3; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="V.s/rad" displayUnit="mV.s/rad" min="0" start="0.35"/>
     </ScalarVariable>
     <!-- index 52 -->
-    <ScalarVariable name="Km[1]" valueReference="51" description="Torque constant (motor side), motor 1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="Km[1]" valueReference="51" description="Torque constant (motor side), motor 1; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m/A" displayUnit="mN.m/A" min="0" start="0.35"/>
     </ScalarVariable>
     <!-- index 53 -->
-    <ScalarVariable name="Km[2]" valueReference="52" description="Torque constant (motor side), motor 2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="Km[2]" valueReference="52" description="Torque constant (motor side), motor 2; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m/A" displayUnit="mN.m/A" min="0" start="0.35"/>
     </ScalarVariable>
     <!-- index 54 -->
-    <ScalarVariable name="Km[3]" valueReference="53" description="Torque constant (motor side), motor 3" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="Km[3]" valueReference="53" description="Torque constant (motor side), motor 3; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m/A" displayUnit="mN.m/A" min="0" start="0.35"/>
     </ScalarVariable>
     <!-- index 55 -->
@@ -314,15 +314,15 @@
       <Real unit="N.m.s/rad" displayUnit="N.mm.s/rad" min="0" start="0.002"/>
     </ScalarVariable>
     <!-- index 61 -->
-    <ScalarVariable name="r[1]" valueReference="60" description="Gear ratio qd / thetad_m (dimensionless, 0 &lt; r &lt;= 1), joint 1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="r[1]" valueReference="60" description="Gear ratio qd / thetad_m (dimensionless, at most 1), joint 1; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" max="1" start="0.05"/>
     </ScalarVariable>
     <!-- index 62 -->
-    <ScalarVariable name="r[2]" valueReference="61" description="Gear ratio qd / thetad_m (dimensionless, 0 &lt; r &lt;= 1), joint 2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="r[2]" valueReference="61" description="Gear ratio qd / thetad_m (dimensionless, at most 1), joint 2; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" max="1" start="0.05"/>
     </ScalarVariable>
     <!-- index 63 -->
-    <ScalarVariable name="r[3]" valueReference="62" description="Gear ratio qd / thetad_m (dimensionless, 0 &lt; r &lt;= 1), joint 3" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="r[3]" valueReference="62" description="Gear ratio qd / thetad_m (dimensionless, at most 1), joint 3; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" max="1" start="0.05"/>
     </ScalarVariable>
     <!-- index 64 -->
@@ -350,7 +350,7 @@
       <Real unit="N.m" displayUnit="N.mm" min="0" start="8"/>
     </ScalarVariable>
     <!-- index 70 -->
-    <ScalarVariable name="v_eps" valueReference="69" description="Velocity scale of the regularised Coulomb sign function" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="v_eps" valueReference="69" description="Velocity scale of the regularised Coulomb sign function; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" displayUnit="deg/s" min="0" start="0.01"/>
     </ScalarVariable>
     <!-- index 71 -->
@@ -358,7 +358,7 @@
       <Real unit="m/s2" displayUnit="mm/s2" min="0" start="9.81"/>
     </ScalarVariable>
     <!-- index 72 -->
-    <ScalarVariable name="u_max" valueReference="71" description="Supply limit: the plant applies sat(u, u_max)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="u_max" valueReference="71" description="Supply limit: the plant applies sat(u, u_max); must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="V" displayUnit="mV" min="0" start="40"/>
     </ScalarVariable>
     <!-- index 73 -->
@@ -402,15 +402,15 @@
       <Real min="0" start="0.25"/>
     </ScalarVariable>
     <!-- index 83 -->
-    <ScalarVariable name="rtol" valueReference="82" description="Relative error tolerance of the adaptive integrators (integrator = 2 to 5), dimensionless" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="rtol" valueReference="82" description="Relative error tolerance of the adaptive integrators (integrator = 2 to 5), dimensionless; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" start="0.00000001"/>
     </ScalarVariable>
     <!-- index 84 -->
-    <ScalarVariable name="atol" valueReference="83" description="Absolute error tolerance of the adaptive integrators (integrator = 2 to 5), in the units of each state (dimensionless number)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="atol" valueReference="83" description="Absolute error tolerance of the adaptive integrators (integrator = 2 to 5), in the units of each state (dimensionless number); must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" start="0.00000001"/>
     </ScalarVariable>
     <!-- index 85 -->
-    <ScalarVariable name="h_max" valueReference="84" description="Largest internal step of the adaptive integrator" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="h_max" valueReference="84" description="Largest internal step of the adaptive integrator; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" displayUnit="ms" min="0" start="0.001"/>
     </ScalarVariable>
     <!-- index 86 -->

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TorqueAfsmcController" guid="{c34bfc2e-c39a-a6ca-c91c-1ee459bce1c1}" description="Torque-based joint-space adaptive fuzzy sliding-mode baseline (a reconstruction of Ho, Wong &amp; Rad 2007 from its abstract): torque output, feedback of q and qd" author="afsmc project" version="0.1.0" generationTool="afsmc 0.1.0 (Rust FMI 2.0 export layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TorqueAfsmcController" guid="{fdd6a5cd-fee7-041e-abfb-46df02c0bcce}" description="Torque-based joint-space adaptive fuzzy sliding-mode baseline (a reconstruction of Ho, Wong &amp; Rad 2007 from its abstract): torque output, feedback of q and qd" author="afsmc project" version="0.1.0" generationTool="afsmc 0.1.0 (Rust FMI 2.0 export layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TorqueAfsmcController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -198,15 +198,15 @@
       <Real unit="N.m" displayUnit="N.mm" min="0" start="5"/>
     </ScalarVariable>
     <!-- index 37 -->
-    <ScalarVariable name="Phi[1]" valueReference="36" description="Boundary-layer width of sat(s / Phi), joint 1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="Phi[1]" valueReference="36" description="Boundary-layer width of sat(s / Phi), joint 1; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" displayUnit="deg/s" min="0" start="0.05"/>
     </ScalarVariable>
     <!-- index 38 -->
-    <ScalarVariable name="Phi[2]" valueReference="37" description="Boundary-layer width of sat(s / Phi), joint 2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="Phi[2]" valueReference="37" description="Boundary-layer width of sat(s / Phi), joint 2; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" displayUnit="deg/s" min="0" start="0.05"/>
     </ScalarVariable>
     <!-- index 39 -->
-    <ScalarVariable name="Phi[3]" valueReference="38" description="Boundary-layer width of sat(s / Phi), joint 3" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="Phi[3]" valueReference="38" description="Boundary-layer width of sat(s / Phi), joint 3; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" displayUnit="deg/s" min="0" start="0.05"/>
     </ScalarVariable>
     <!-- index 40 -->
@@ -222,27 +222,27 @@
       <Real unit="N.m/rad" displayUnit="N.mm/rad" min="0" start="2000"/>
     </ScalarVariable>
     <!-- index 43 -->
-    <ScalarVariable name="tau_max[1]" valueReference="42" description="Command limit, joint 1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="tau_max[1]" valueReference="42" description="Command limit, joint 1; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m" displayUnit="N.mm" min="0" start="137.9310344827586"/>
     </ScalarVariable>
     <!-- index 44 -->
-    <ScalarVariable name="tau_max[2]" valueReference="43" description="Command limit, joint 2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="tau_max[2]" valueReference="43" description="Command limit, joint 2; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m" displayUnit="N.mm" min="0" start="137.9310344827586"/>
     </ScalarVariable>
     <!-- index 45 -->
-    <ScalarVariable name="tau_max[3]" valueReference="44" description="Command limit, joint 3" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="tau_max[3]" valueReference="44" description="Command limit, joint 3; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m" displayUnit="N.mm" min="0" start="137.9310344827586"/>
     </ScalarVariable>
     <!-- index 46 -->
-    <ScalarVariable name="d1_hat" valueReference="45" description="Nominal link 1 offset" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="d1_hat" valueReference="45" description="Nominal link 1 offset; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" min="0" start="0.5"/>
     </ScalarVariable>
     <!-- index 47 -->
-    <ScalarVariable name="a2_hat" valueReference="46" description="Nominal link 2 length" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="a2_hat" valueReference="46" description="Nominal link 2 length; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" min="0" start="0.5"/>
     </ScalarVariable>
     <!-- index 48 -->
-    <ScalarVariable name="a3_hat" valueReference="47" description="Nominal link 3 length" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="a3_hat" valueReference="47" description="Nominal link 3 length; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" min="0" start="0.5"/>
     </ScalarVariable>
     <!-- index 49 -->
@@ -250,11 +250,11 @@
       <Real unit="N.m" displayUnit="N.mm" min="0" start="150"/>
     </ScalarVariable>
     <!-- index 50 -->
-    <ScalarVariable name="fuzzy_span_e" valueReference="49" description="Outermost centre of the fuzzy sets on e" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="fuzzy_span_e" valueReference="49" description="Outermost centre of the fuzzy sets on e; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" min="0" start="0.02"/>
     </ScalarVariable>
     <!-- index 51 -->
-    <ScalarVariable name="fuzzy_span_edot" valueReference="50" description="Outermost centre of the fuzzy sets on edot" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="fuzzy_span_edot" valueReference="50" description="Outermost centre of the fuzzy sets on edot; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" displayUnit="deg/s" min="0" start="0.2"/>
     </ScalarVariable>
     <!-- index 52 -->
@@ -286,7 +286,7 @@
       <Real unit="m" displayUnit="mm" start="0.1"/>
     </ScalarVariable>
     <!-- index 59 -->
-    <ScalarVariable name="path_period" valueReference="58" description="Period 2 pi / w of the reference path" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="path_period" valueReference="58" description="Period 2 pi / w of the reference path; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" displayUnit="ms" min="0" start="10"/>
     </ScalarVariable>
     <!-- index 60 -->
@@ -318,7 +318,7 @@
       <Real unit="s" displayUnit="ms" start="1"/>
     </ScalarVariable>
     <!-- index 67 -->
-    <ScalarVariable name="p2p_duration" valueReference="66" description="Duration of the quintic move" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="p2p_duration" valueReference="66" description="Duration of the quintic move; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" displayUnit="ms" min="0" start="3"/>
     </ScalarVariable>
     <!-- index 68 -->

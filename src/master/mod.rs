@@ -35,20 +35,54 @@
 //! is one fmi2SetReal per component with connected inputs, one fmi2DoStep
 //! and one fmi2GetReal per component with read outputs (connections and
 //! recorded columns share one batch).
+//!
+//! Messages: every FMI call is followed by a look at what the FMU logged
+//! during it ([`messages`]). A call that fails (fmi2Discard, fmi2Error,
+//! fmi2Fatal) ends the run with [`MasterError::Call`], which names the
+//! instance, the call and its status and carries the FMU's messages; a
+//! warning is printed to stderr and the run goes on; [`LogOptions`] turns on
+//! the FMUs' log categories and prints everything they log.
 
+pub mod messages;
 mod results;
 mod slave;
 mod system;
 
+pub use messages::{FmuMessage, LogOptions, MessageStatus};
 pub use results::{Results, Timing};
-pub use slave::{Slave, Value, VarInfo, VarType};
+pub use slave::{Slave, Value, VarInfo, VarType, STATUS_CATEGORIES};
 pub use system::{simulate, Component, Connection, Order, Parameter, SimOptions, System};
+
+/// An FMI call that failed, with what the FMU logged during it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CallError {
+    pub instance: String,
+    /// The C function and what it was asked (`fmi2SetReal m[1] = 0`).
+    pub call: String,
+    /// `Discard`, `Error`, `Fatal`, or why fmi2Instantiate gave no instance.
+    pub status: String,
+    /// The FMU's messages, without a leading repetition of the function.
+    pub messages: Vec<String>,
+}
+
+impl std::fmt::Display for CallError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: {}: {}", self.instance, self.call, self.status)?;
+        if self.messages.is_empty() {
+            f.write_str(" (the FMU logged no reason)")
+        } else {
+            write!(f, ": {}", self.messages.join("; "))
+        }
+    }
+}
 
 /// What can go wrong in a co-simulation run.
 #[derive(Debug)]
 pub enum MasterError {
-    /// The FMU could not be imported, or an FMI call returned an error.
+    /// The FMU could not be imported.
     Fmi(String),
+    /// An FMI call failed.
+    Call(CallError),
     /// A name that no model description declares.
     UnknownVariable(String),
     /// A value or connection between incompatible types.
@@ -62,6 +96,7 @@ impl std::fmt::Display for MasterError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             MasterError::Fmi(s) => write!(f, "FMI: {s}"),
+            MasterError::Call(e) => e.fmt(f),
             MasterError::UnknownVariable(s) => write!(f, "unknown variable {s}"),
             MasterError::Type(s) => write!(f, "type mismatch: {s}"),
             MasterError::System(s) => write!(f, "system: {s}"),

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use super::slave::{Slave, Value, VarType};
-use super::{MasterError, Results, Timing};
+use super::{LogOptions, MasterError, Results, Timing};
 
 /// One FMU instance of a system.
 #[derive(Debug, Clone, PartialEq)]
@@ -133,6 +133,9 @@ pub struct SimOptions {
     pub record: Option<Vec<String>>,
     /// Draw a progress bar on stderr (hidden when stderr is not a terminal).
     pub progress: bool,
+    /// The FMUs' log categories to switch on, and whether to print what
+    /// they log (`--log`); failing calls carry their messages either way.
+    pub log: LogOptions,
 }
 
 impl Default for SimOptions {
@@ -144,6 +147,7 @@ impl Default for SimOptions {
             order: Order::GaussSeidel,
             record: None,
             progress: false,
+            log: LogOptions::default(),
         }
     }
 }
@@ -209,6 +213,22 @@ pub fn simulate(system: &System, opts: &SimOptions) -> Result<Results, MasterErr
             )));
         }
         slaves.push(Slave::load(&c.fmu, &c.name)?);
+    }
+    // A category no FMU of the system declares is a typo: say so rather
+    // than run silently.
+    for c in opts.log.categories.iter().flatten() {
+        if c != "all" && !slaves.iter().any(|s| s.log_categories().contains(c)) {
+            let mut known: Vec<String> = slaves.iter().flat_map(|s| s.log_categories()).collect();
+            known.sort();
+            known.dedup();
+            return Err(MasterError::System(format!(
+                "no FMU declares the log category `{c}` (they declare: all, {})",
+                known.join(", ")
+            )));
+        }
+    }
+    for s in slaves.iter_mut() {
+        s.set_logging(&opts.log, opts.start)?;
     }
     let instance_names: Vec<String> = slaves.iter().map(|s| s.name().to_owned()).collect();
     let index = |name: &str| {
@@ -357,7 +377,8 @@ pub fn simulate(system: &System, opts: &SimOptions) -> Result<Results, MasterErr
     record(opts.start, &latest, &mut results);
     let init = t_init.elapsed().as_secs_f64();
 
-    let bar = if opts.progress {
+    // The bar would overwrite the printed log lines.
+    let bar = if opts.progress && !opts.log.echo() {
         let b = ProgressBar::with_draw_target(Some(n_steps as u64), ProgressDrawTarget::stderr());
         if let Ok(style) = ProgressStyle::with_template(
             "{msg} [{bar:40}] {percent:>3}% {elapsed_precise} eta {eta}",
@@ -395,11 +416,11 @@ pub fn simulate(system: &System, opts: &SimOptions) -> Result<Results, MasterErr
                 }
             }
         }
-        record(
-            opts.start + (n + 1) as f64 * opts.step,
-            &latest,
-            &mut results,
-        );
+        let t_next = opts.start + (n + 1) as f64 * opts.step;
+        for s in slaves.iter_mut() {
+            s.set_time(t_next);
+        }
+        record(t_next, &latest, &mut results);
         if n % 256 == 0 {
             bar.set_position(n as u64);
         }

@@ -22,7 +22,7 @@ use std::path::{Path, PathBuf};
 use nalgebra::Vector3;
 
 use crate::experiment::{self, Metrics, RecordedSample, Scenario, PAPER_TORQUE, PAPER_VOLTAGE};
-use crate::master::{self, Order, Parameter, Results, SimOptions};
+use crate::master::{self, LogOptions, Order, Parameter, Results, SimOptions};
 use crate::physics::{Actuation, ArmParams, Geometry, Method, PlantConfig};
 use crate::ssp::{self, loops::LoopKind};
 
@@ -40,6 +40,8 @@ pub struct ReproduceOptions {
     pub progress: bool,
     /// Skip the PNG plots.
     pub no_plots: bool,
+    /// The FMUs' log in every run (`--log`).
+    pub log: LogOptions,
 }
 
 /// One run's outcome.
@@ -221,6 +223,7 @@ pub fn run_one(
     kind: LoopKind,
     order: Order,
     progress: bool,
+    log: &LogOptions,
 ) -> Result<(Results, Metrics), String> {
     let arm = ArmParams::paper_default();
     let loaded = ssp::load(ssp_path).map_err(|e| format!("{}: {e}", ssp_path.display()))?;
@@ -235,6 +238,7 @@ pub fn run_one(
         order,
         record: Some(recorded(kind)),
         progress,
+        log: log.clone(),
     };
     let r = master::simulate(&system, &opts).map_err(|e| e.to_string())?;
     let m = metrics(&r, scenario, kind, &arm);
@@ -292,8 +296,14 @@ pub fn run(opts: &ReproduceOptions) -> Result<Vec<RunReport>, String> {
         let ssp_path = opts.build_dir.join(kind.ssp_name());
         for scenario in scenarios() {
             let wall = std::time::Instant::now();
-            let (results, metrics) =
-                run_one(&ssp_path, &scenario, kind, opts.order, opts.progress)?;
+            let (results, metrics) = run_one(
+                &ssp_path,
+                &scenario,
+                kind,
+                opts.order,
+                opts.progress,
+                &opts.log,
+            )?;
             let csv = opts
                 .out_dir
                 .join(format!("{}_{}.csv", loop_slug(kind), slug(&scenario)));

@@ -64,7 +64,8 @@ pub struct SetRule {
     pub states: u8,
     /// `lo <= x <= hi` holds exactly when `Variable::check(x)` accepts `x`:
     /// the bounds are min/max clamped to the finite range, so NaN and
-    /// +-inf fail the comparisons.
+    /// +-inf fail the comparisons; an exclusive min becomes the next f64
+    /// above it, so that `x >= lo` is `x > min`.
     pub lo: f64,
     pub hi: f64,
 }
@@ -80,10 +81,16 @@ impl SetRule {
         // A finite x is >= min exactly when it is >= max(min, f64::MIN)
         // (and likewise for max); a NaN bound never refuses in `check`, so
         // it becomes the finite limit too (`f64::max`/`min` return the
-        // non-NaN operand).
+        // non-NaN operand). A finite x is > m exactly when it is >=
+        // next_up(m) (for m = f64::MAX that is +inf, which `hi` keeps out);
+        // x > -inf is every finite x.
+        let lo = match v.min {
+            Some(m) if v.min_exclusive && m.is_finite() => next_up(m),
+            m => m.map_or(f64::MIN, |m| m.max(f64::MIN)),
+        };
         SetRule {
             states,
-            lo: v.min.map_or(f64::MIN, |m| m.max(f64::MIN)),
+            lo,
             hi: v.max.map_or(f64::MAX, |m| m.min(f64::MAX)),
         }
     }
@@ -92,6 +99,18 @@ impl SetRule {
     #[inline]
     pub fn accepts(&self, bit: u8, x: f64) -> bool {
         self.states & bit != 0 && x >= self.lo && x <= self.hi
+    }
+}
+
+/// The least f64 above the finite `x` (`f64::next_up` needs a newer Rust
+/// than the workspace's minimum).
+pub fn next_up(x: f64) -> f64 {
+    if x == 0.0 {
+        f64::from_bits(1)
+    } else if x > 0.0 {
+        f64::from_bits(x.to_bits() + 1)
+    } else {
+        f64::from_bits(x.to_bits() - 1)
     }
 }
 
@@ -266,7 +285,8 @@ impl Drop for Shared {
 /// Checks the set rules of every variable of `table` against the plain
 /// rules they are derived from ([`settable_in`], [`Variable::check`]): in
 /// every set state, at the edges of f64 and at one ulp either side of each
-/// bound and start value. The first disagreement, if any, as text. A model
+/// bound and start value (the ulp of the bound's magnitude and the adjacent
+/// f64, which is what an exclusive min turns on). The first disagreement, if any, as text. A model
 /// crate calls it on its tables in its tests.
 pub fn check_set_rules(table: &Table) -> Result<(), String> {
     let t = table;
@@ -298,7 +318,7 @@ pub fn check_set_rules(table: &Table) -> Result<(), String> {
             ];
             for b in [v.min, v.max, v.start].into_iter().flatten() {
                 let ulp = b.abs() * f64::EPSILON + f64::MIN_POSITIVE;
-                xs.extend([b, b + ulp, b - ulp]);
+                xs.extend([b, b + ulp, b - ulp, next_up(b), -next_up(-b)]);
             }
             // The range part of the rule, whatever the state bits.
             let range = SetRule { states: 7, ..r };
@@ -347,6 +367,51 @@ mod tests {
         for x in [f64::MIN, f64::MAX, 0.0, f64::NAN, f64::INFINITY] {
             assert_eq!(r.accepts(7, x), v.check(x).is_ok(), "{x}");
         }
+    }
+
+    #[test]
+    fn exclusive_mins_at_zero_and_the_edges_of_f64() {
+        let probes = [
+            f64::MIN,
+            -next_up(-f64::MIN),
+            -1.0,
+            -0.0,
+            0.0,
+            f64::from_bits(1),
+            f64::MIN_POSITIVE,
+            1.0,
+            next_up(1.0),
+            -next_up(-f64::MAX),
+            f64::MAX,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        let mins = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            f64::MIN,
+            f64::MAX,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NAN,
+        ];
+        for m in mins {
+            let v = Variable::real("x", "dimensionless").above(m);
+            let r = SetRule::of(&v);
+            for x in probes {
+                assert_eq!(
+                    r.accepts(7, x),
+                    v.check(x).is_ok(),
+                    "min {m} exclusive, x {x}"
+                );
+            }
+        }
+        let positive = SetRule::of(&Variable::real("x", "dimensionless").above(0.0));
+        assert!(!positive.accepts(7, 0.0) && !positive.accepts(7, -0.0));
+        assert!(positive.accepts(7, f64::from_bits(1)));
     }
 
     #[test]

@@ -89,6 +89,11 @@ pub struct Variable {
     pub initial: Option<Initial>,
     pub start: Option<f64>,
     pub min: Option<f64>,
+    /// `min` itself is refused (x > min, not x >= min). FMI 2.0 has no
+    /// exclusive bound, so the XML still says `min`; [`Variable::above`]
+    /// writes the rule into the description and [`Variable::check`] (and the
+    /// set rules built from it) enforces it.
+    pub min_exclusive: bool,
     pub max: Option<f64>,
     pub nominal: Option<f64>,
     pub unit: Option<&'static Unit>,
@@ -113,6 +118,7 @@ impl Variable {
             initial: None,
             start: None,
             min: None,
+            min_exclusive: false,
             max: None,
             nominal: None,
             unit: None,
@@ -184,6 +190,17 @@ impl Variable {
     }
     pub fn min(mut self, v: f64) -> Self {
         self.min = Some(v);
+        self.min_exclusive = false;
+        self
+    }
+    /// An exclusive lower bound: values must be > `v` (a strictly positive
+    /// quantity: `above(0.0)`). The XML declares `min = v` and the
+    /// description ends with "; must be > v", since FMI 2.0 cannot say it
+    /// otherwise.
+    pub fn above(mut self, v: f64) -> Self {
+        self.min = Some(v);
+        self.min_exclusive = true;
+        self.description.push_str(&format!("; must be > {v}"));
         self
     }
     pub fn max(mut self, v: f64) -> Self {
@@ -195,12 +212,16 @@ impl Variable {
         self
     }
     /// Whether `v` is a value this variable may hold: finite and inside
-    /// [min, max]. Returns the reason otherwise.
+    /// [min, max] (or (min, max] with an exclusive min). Returns the reason
+    /// otherwise.
     pub fn check(&self, v: f64) -> Result<(), String> {
         if !v.is_finite() {
             return Err(format!("{} = {v} is not finite", self.name));
         }
         if let Some(min) = self.min {
+            if self.min_exclusive && v <= min {
+                return Err(format!("{} = {v}: must be > {min}", self.name));
+            }
             if v < min {
                 return Err(format!("{} = {v} is below its min {min}", self.name));
             }
@@ -476,5 +497,33 @@ mod tests {
             let e = v.check(bad).unwrap_err();
             assert!(e.contains("m[1]"), "{e}");
         }
+        assert!(v.check(0.0).is_ok(), "an inclusive min admits itself");
+    }
+
+    #[test]
+    fn an_exclusive_min_refuses_itself_and_says_so() {
+        let v = Variable::real("m[1]", "Mass, link 1")
+            .unit(&units::KG)
+            .above(0.0)
+            .parameter(1.0);
+        assert_eq!(v.description, "Mass, link 1; must be > 0");
+        assert_eq!(v.min, Some(0.0));
+        for bad in [0.0, -0.0, -1.0] {
+            let e = v.check(bad).unwrap_err();
+            assert!(e.contains("m[1]") && e.contains("must be > 0"), "{e}");
+        }
+        assert!(v.check(f64::from_bits(1)).is_ok(), "the least positive f64");
+        // A start value at the exclusive bound is a table error.
+        let mut t = Table::new();
+        t.push(
+            Variable::real("r", "dimensionless")
+                .above(0.0)
+                .parameter(0.0),
+        );
+        assert!(
+            t.lint().iter().any(|p| p.contains("must be > 0")),
+            "{:?}",
+            t.lint()
+        );
     }
 }

@@ -201,7 +201,7 @@ impl SampledLaw for Afsmc {
             &METRE_PER_SECOND,
             &d.mu,
         );
-        common::nonnegative(
+        common::positive(
             &mut t,
             GAMMA,
             "gamma",
@@ -233,7 +233,7 @@ impl SampledLaw for Afsmc {
             &OHM,
             &d.r_hat,
         );
-        common::nonnegative3(
+        common::positive3(
             &mut t,
             KB_HAT,
             "Kb_hat",
@@ -245,11 +245,11 @@ impl SampledLaw for Afsmc {
             &mut t,
             GEAR_HAT,
             "r_hat",
-            "Nominal gear ratio (dimensionless), joint",
-            |v, i| v.min(0.0).max(1.0).parameter(d.gear_hat[i]),
+            "Nominal gear ratio (dimensionless, at most 1), joint",
+            |v, i| v.above(0.0).max(1.0).parameter(d.gear_hat[i]),
         );
         common::push_nominal_links(&mut t, D1_HAT, d.d1_hat, d.a2_hat, d.a3_hat);
-        common::nonnegative(&mut t, U_MAX, "u_max", "Command limit", &VOLT, d.u_max);
+        common::positive(&mut t, U_MAX, "u_max", "Command limit", &VOLT, d.u_max);
         common::nonnegative3(
             &mut t,
             P0,
@@ -290,7 +290,7 @@ impl SampledLaw for Afsmc {
             &PER_SECOND,
             d.sigma,
         );
-        common::nonnegative(
+        common::positive(
             &mut t,
             SPAN_E,
             "fuzzy_span_e",
@@ -298,7 +298,7 @@ impl SampledLaw for Afsmc {
             &METRE,
             d.fuzzy_span_e,
         );
-        common::nonnegative(
+        common::positive(
             &mut t,
             SPAN_S,
             "fuzzy_span_S",

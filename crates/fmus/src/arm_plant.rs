@@ -214,7 +214,7 @@ impl FmuModel for ArmPlant {
         common::real3(&mut t, I, "I", "Motor current, motor", |v, i| {
             v.unit(&AMPERE).output([indexed("I0", i)])
         });
-        common::nonnegative(
+        common::positive(
             &mut t,
             D1,
             "d1",
@@ -222,9 +222,9 @@ impl FmuModel for ArmPlant {
             &METRE,
             l.d1,
         );
-        common::nonnegative(&mut t, A2, "a2", "Link 2 length (DH a2)", &METRE, l.a2);
-        common::nonnegative(&mut t, A3, "a3", "Link 3 length (DH a3)", &METRE, l.a3);
-        common::nonnegative3(&mut t, M, "m", "Mass of link", &KG, &l.m);
+        common::positive(&mut t, A2, "a2", "Link 2 length (DH a2)", &METRE, l.a2);
+        common::positive(&mut t, A3, "a3", "Link 3 length (DH a3)", &METRE, l.a3);
+        common::positive3(&mut t, M, "m", "Mass of link", &KG, &l.m);
         common::nonnegative3(
             &mut t,
             LC,
@@ -257,7 +257,7 @@ impl FmuModel for ArmPlant {
             &KG_M2,
             &l.izz,
         );
-        common::nonnegative3(
+        common::positive3(
             &mut t,
             R,
             "R",
@@ -265,7 +265,7 @@ impl FmuModel for ArmPlant {
             &OHM,
             &mo.resistance,
         );
-        common::nonnegative3(
+        common::positive3(
             &mut t,
             L,
             "L",
@@ -273,7 +273,7 @@ impl FmuModel for ArmPlant {
             &HENRY,
             &mo.inductance,
         );
-        common::nonnegative3(
+        common::positive3(
             &mut t,
             KB,
             "Kb",
@@ -281,7 +281,7 @@ impl FmuModel for ArmPlant {
             &V_S_PER_RAD,
             &mo.kb,
         );
-        common::nonnegative3(
+        common::positive3(
             &mut t,
             KM,
             "Km",
@@ -309,8 +309,8 @@ impl FmuModel for ArmPlant {
             &mut t,
             GEAR,
             "r",
-            "Gear ratio qd / thetad_m (dimensionless, 0 < r <= 1), joint",
-            |v, i| v.min(0.0).max(1.0).parameter(mo.gear[i]),
+            "Gear ratio qd / thetad_m (dimensionless, at most 1), joint",
+            |v, i| v.above(0.0).max(1.0).parameter(mo.gear[i]),
         );
         common::nonnegative3(
             &mut t,
@@ -328,7 +328,7 @@ impl FmuModel for ArmPlant {
             &NEWTON_METRE,
             &f.fc,
         );
-        common::nonnegative(
+        common::positive(
             &mut t,
             V_EPS,
             "v_eps",
@@ -337,7 +337,7 @@ impl FmuModel for ArmPlant {
             f.v_eps,
         );
         common::nonnegative(&mut t, G, "g", "Gravity along -z0", &METRE_PER_SECOND2, d.g);
-        common::nonnegative(
+        common::positive(
             &mut t,
             U_MAX,
             "u_max",
@@ -370,7 +370,7 @@ impl FmuModel for ArmPlant {
         t.push_at(
             RTOL,
             Variable::real("rtol", "Relative error tolerance of the adaptive integrators (integrator = 2 to 5), dimensionless")
-                .min(0.0)
+                .above(0.0)
                 .parameter(1e-8),
         );
         t.push_at(
@@ -379,10 +379,10 @@ impl FmuModel for ArmPlant {
                 "atol",
                 "Absolute error tolerance of the adaptive integrators (integrator = 2 to 5), in the units of each state (dimensionless number)",
             )
-            .min(0.0)
+            .above(0.0)
             .parameter(1e-8),
         );
-        common::nonnegative(
+        common::positive(
             &mut t,
             H_MAX,
             "h_max",

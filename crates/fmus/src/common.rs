@@ -1,5 +1,5 @@
 //! What the three variable tables share: the shapes of their variables
-//! (vectors of three, parameters >= 0, integer codes), the model info, and
+//! (vectors of three, parameters >= 0 or > 0, integer codes), the model info, and
 //! the variables both controllers declare alike (the reference selection,
 //! the trajectories' parameters, the external reference inputs, the nominal
 //! links), and the list of knowns their initial outputs depend on.
@@ -35,7 +35,7 @@ pub fn push_reference_reals(t: &mut Table, base: usize) {
         "Amplitude of the path Xd = c + (A1 cos wt, A2 sin wt, A3 sin 2wt), axis",
         |v, i| v.unit(&METRE).parameter(p.amplitude[i]),
     );
-    nonnegative(
+    positive(
         t,
         base + 6,
         "path_period",
@@ -63,7 +63,7 @@ pub fn push_reference_reals(t: &mut Table, base: usize) {
             .unit(&SECOND)
             .parameter(q.t0),
     );
-    nonnegative(
+    positive(
         t,
         base + 14,
         "p2p_duration",
@@ -90,6 +90,32 @@ pub fn nonnegative(
             .min(0.0)
             .parameter(start),
     );
+}
+
+/// A Real parameter `name` > 0 (exclusive min, `Variable::above`): a
+/// quantity the model divides by or needs strictly positive.
+pub fn positive(t: &mut Table, vr: usize, name: &str, desc: &str, unit: &'static Unit, start: f64) {
+    t.push_at(
+        vr,
+        Variable::real(name, desc)
+            .unit(unit)
+            .above(0.0)
+            .parameter(start),
+    );
+}
+
+/// Three of them, `base[1..3]` at `vr`, each > 0.
+pub fn positive3(
+    t: &mut Table,
+    vr: usize,
+    base: &str,
+    desc: &str,
+    unit: &'static Unit,
+    start: &Vector3<f64>,
+) {
+    real3(t, vr, base, desc, |v, i| {
+        v.unit(unit).above(0.0).parameter(start[i])
+    });
 }
 
 /// Three of them, `base[1..3]` at `vr`, described as `desc i`.
@@ -178,9 +204,9 @@ pub fn push_reference_output(t: &mut Table, vr: usize) {
 /// d1_hat, a2_hat, a3_hat at `vr..vr + 3`: the nominal link geometry both
 /// controllers use for their kinematics.
 pub fn push_nominal_links(t: &mut Table, vr: usize, d1: f64, a2: f64, a3: f64) {
-    nonnegative(t, vr, "d1_hat", "Nominal link 1 offset", &METRE, d1);
-    nonnegative(t, vr + 1, "a2_hat", "Nominal link 2 length", &METRE, a2);
-    nonnegative(t, vr + 2, "a3_hat", "Nominal link 3 length", &METRE, a3);
+    positive(t, vr, "d1_hat", "Nominal link 1 offset", &METRE, d1);
+    positive(t, vr + 1, "a2_hat", "Nominal link 2 length", &METRE, a2);
+    positive(t, vr + 2, "a3_hat", "Nominal link 3 length", &METRE, a3);
 }
 
 /// The two Integers both controllers end their tables with: `anti_windup`

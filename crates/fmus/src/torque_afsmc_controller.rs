@@ -184,7 +184,7 @@ impl SampledLaw for TorqueAfsmc {
             &NEWTON_METRE,
             &d.w,
         );
-        common::nonnegative3(
+        common::positive3(
             &mut t,
             PHI,
             "Phi",
@@ -200,7 +200,7 @@ impl SampledLaw for TorqueAfsmc {
             &NM_PER_RAD,
             &d.gamma_theta,
         );
-        common::nonnegative3(
+        common::positive3(
             &mut t,
             TAU_MAX,
             "tau_max",
@@ -217,7 +217,7 @@ impl SampledLaw for TorqueAfsmc {
             &NEWTON_METRE,
             d.theta_max,
         );
-        common::nonnegative(
+        common::positive(
             &mut t,
             SPAN_E,
             "fuzzy_span_e",
@@ -225,7 +225,7 @@ impl SampledLaw for TorqueAfsmc {
             &RAD,
             d.fuzzy_span_e,
         );
-        common::nonnegative(
+        common::positive(
             &mut t,
             SPAN_EDOT,
             "fuzzy_span_edot",
