@@ -93,7 +93,9 @@ fn batch_with_bad_value(fmu: &Fmu) {
 // ------------------------------------------------------ min/max of params
 
 /// Every parameter with a min or max: a value beyond it, and NaN, answer
-/// fmi2Discard with a message naming it, and the start value stays.
+/// fmi2Discard with a message naming it, and the start value stays. A
+/// description that ends "; must be > m" (an exclusive min, which FMI 2.0
+/// cannot declare) makes `m` itself such a value.
 fn parameters_outside_bounds(fmu: &Fmu) {
     let mut s = fmu.instantiate("bounds");
     let params: Vec<&ScalarVariable> = fmu
@@ -102,6 +104,7 @@ fn parameters_outside_bounds(fmu: &Fmu) {
         .filter(|v| matches!(v.variableType.name(), "Real" | "Integer"))
         .collect();
     let mut checked = 0;
+    let mut exclusive_mins = 0;
     for v in &params {
         let (min, max, _) = real_attrs(v);
         let is_int = v.variableType.name() == "Integer";
@@ -122,6 +125,16 @@ fn parameters_outside_bounds(fmu: &Fmu) {
         }
         if !is_int {
             bad.push(f64::NAN);
+        }
+        let exclusive = v
+            .description
+            .as_deref()
+            .and_then(|d| d.rsplit_once("; must be > "))
+            .map(|(_, m)| m.parse::<f64>().expect("exclusive min"));
+        if let Some(m) = exclusive {
+            assert_eq!(Some(m), min, "{}: `{}` says > {m}", fmu.name, v.name);
+            bad.push(m);
+            exclusive_mins += 1;
         }
         for x in bad {
             let from = s.logs().len();
@@ -147,6 +160,8 @@ fn parameters_outside_bounds(fmu: &Fmu) {
         }
     }
     assert!(checked > 0, "{}: no parameter declares min/max", fmu.name);
+    // Each FMU has strictly positive parameters (gains, lengths, limits).
+    assert!(exclusive_mins > 0, "{}: no exclusive min", fmu.name);
     s.init(0.0);
     for v in &params {
         let (_, _, start) = real_attrs(v);

@@ -399,7 +399,7 @@ mod tests {
             f64::NAN,
         ];
         for m in mins {
-            let v = Variable::real("x", "dimensionless").above(m);
+            let v = Variable::real("x", "dimensionless").parameter(0.0).above(m);
             let r = SetRule::of(&v);
             for x in probes {
                 assert_eq!(
@@ -409,7 +409,11 @@ mod tests {
                 );
             }
         }
-        let positive = SetRule::of(&Variable::real("x", "dimensionless").above(0.0));
+        let positive = SetRule::of(
+            &Variable::real("x", "dimensionless")
+                .parameter(1.0)
+                .above(0.0),
+        );
         assert!(!positive.accepts(7, 0.0) && !positive.accepts(7, -0.0));
         assert!(positive.accepts(7, f64::from_bits(1)));
     }
