@@ -2,7 +2,7 @@
 # Runs every check and test of the project on a fresh or prepared machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/setup.sh
+scripts/setup-test.sh
 export AFSMC_PYTHON="$PWD/.venv/bin/python"
 
 cargo fmt --all -- --check

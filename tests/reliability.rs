@@ -43,7 +43,7 @@ fn memcheck_finds_no_invalid_access_and_no_definite_leak() {
         .arg(example("memcheck_driver"))
         .args(["2", "20"])
         .output()
-        .expect("valgrind is needed (scripts/setup.sh installs it)");
+        .expect("valgrind is needed (scripts/setup-test.sh installs it)");
     let err = String::from_utf8_lossy(&out.stderr);
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(

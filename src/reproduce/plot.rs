@@ -2,7 +2,7 @@
 //!
 //! Text is rasterised by plotters' pure-Rust `ab_glyph` feature from a
 //! TrueType file read at run time (DejaVu Sans, Debian's
-//! `fonts-dejavu-core`, installed by scripts/setup.sh), so neither
+//! `fonts-dejavu-core`, installed by scripts/setup-main.sh), so neither
 //! fontconfig nor freetype is linked. `AFSMC_FONT` names another file.
 
 use std::path::Path;
@@ -38,7 +38,7 @@ fn ensure_font() -> Result<(), String> {
         }
         Err(format!(
             "no TrueType font found for the plots (tried {}); install Debian's fonts-dejavu-core \
-             (scripts/setup.sh does) or set AFSMC_FONT",
+             (scripts/setup-main.sh does) or set AFSMC_FONT",
             candidates.join(", ")
         ))
     })
