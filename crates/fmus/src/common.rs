@@ -73,6 +73,45 @@ pub fn push_reference_reals(t: &mut Table, base: usize) {
     );
 }
 
+/// `v` bounded below by 0: inclusive (`min`), or exclusive (`above`) for a
+/// quantity the model divides by or needs strictly positive.
+fn from_zero(v: Variable, strict: bool) -> Variable {
+    if strict {
+        v.above(0.0)
+    } else {
+        v.min(0.0)
+    }
+}
+
+fn scalar(
+    t: &mut Table,
+    vr: usize,
+    name: &str,
+    desc: &str,
+    unit: &'static Unit,
+    start: f64,
+    strict: bool,
+) {
+    t.push_at(
+        vr,
+        from_zero(Variable::real(name, desc).unit(unit), strict).parameter(start),
+    );
+}
+
+fn triple(
+    t: &mut Table,
+    vr: usize,
+    base: &str,
+    desc: &str,
+    unit: &'static Unit,
+    start: &Vector3<f64>,
+    strict: bool,
+) {
+    real3(t, vr, base, desc, |v, i| {
+        from_zero(v.unit(unit), strict).parameter(start[i])
+    });
+}
+
 /// A Real parameter `name` >= 0 in `unit` at `vr`: the shape of most
 /// parameters of the three tables.
 pub fn nonnegative(
@@ -83,39 +122,7 @@ pub fn nonnegative(
     unit: &'static Unit,
     start: f64,
 ) {
-    t.push_at(
-        vr,
-        Variable::real(name, desc)
-            .unit(unit)
-            .min(0.0)
-            .parameter(start),
-    );
-}
-
-/// A Real parameter `name` > 0 (exclusive min, `Variable::above`): a
-/// quantity the model divides by or needs strictly positive.
-pub fn positive(t: &mut Table, vr: usize, name: &str, desc: &str, unit: &'static Unit, start: f64) {
-    t.push_at(
-        vr,
-        Variable::real(name, desc)
-            .unit(unit)
-            .above(0.0)
-            .parameter(start),
-    );
-}
-
-/// Three of them, `base[1..3]` at `vr`, each > 0.
-pub fn positive3(
-    t: &mut Table,
-    vr: usize,
-    base: &str,
-    desc: &str,
-    unit: &'static Unit,
-    start: &Vector3<f64>,
-) {
-    real3(t, vr, base, desc, |v, i| {
-        v.unit(unit).above(0.0).parameter(start[i])
-    });
+    scalar(t, vr, name, desc, unit, start, false);
 }
 
 /// Three of them, `base[1..3]` at `vr`, described as `desc i`.
@@ -127,9 +134,24 @@ pub fn nonnegative3(
     unit: &'static Unit,
     start: &Vector3<f64>,
 ) {
-    real3(t, vr, base, desc, |v, i| {
-        v.unit(unit).min(0.0).parameter(start[i])
-    });
+    triple(t, vr, base, desc, unit, start, false);
+}
+
+/// A Real parameter `name` > 0 (an exclusive min, `Variable::above`).
+pub fn positive(t: &mut Table, vr: usize, name: &str, desc: &str, unit: &'static Unit, start: f64) {
+    scalar(t, vr, name, desc, unit, start, true);
+}
+
+/// Three of them, `base[1..3]` at `vr`, each > 0.
+pub fn positive3(
+    t: &mut Table,
+    vr: usize,
+    base: &str,
+    desc: &str,
+    unit: &'static Unit,
+    start: &Vector3<f64>,
+) {
+    triple(t, vr, base, desc, unit, start, true);
 }
 
 /// An Integer parameter (a code or a count) in `[lo, hi]`.
