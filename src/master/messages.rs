@@ -8,9 +8,9 @@
 //! dropped). [`install`] makes [`Collector`] the process's `log` logger, and
 //! the collector keeps those records in a per-thread list. The FMUs call the
 //! logger from inside the FMI call, on the caller's thread, so after a call
-//! the list holds exactly what that call logged; [`take`] empties it for one
-//! instance. Parallel runs (a sweep) keep apart because each thread has its
-//! own list; instance names are unique within a run.
+//! the list holds exactly what that call logged, and [`take`] empties it
+//! after each call. Parallel runs (a sweep) keep apart because each thread
+//! has its own list.
 //!
 //! A quiet call logs nothing, and looking at an empty list allocates
 //! nothing: the step loop stays allocation-free.
@@ -120,18 +120,11 @@ pub fn install() -> bool {
     })
 }
 
-/// Takes the messages logged on this thread by `instance` since the last
-/// call. Allocates nothing when there are none.
-pub fn take(instance: &str) -> Vec<FmuMessage> {
-    PENDING.with(|p| {
-        let mut p = p.borrow_mut();
-        if p.is_empty() {
-            return Vec::new();
-        }
-        let (mine, rest): (Vec<_>, Vec<_>) = p.drain(..).partition(|m| m.instance == instance);
-        *p = rest;
-        mine
-    })
+/// Takes the messages logged on this thread since the last take: those of
+/// the FMI call just made, whatever instance name the FMU put on them.
+/// Allocates nothing when there are none.
+pub fn take() -> Vec<FmuMessage> {
+    PENDING.with(|p| std::mem::take(&mut *p.borrow_mut()))
 }
 
 /// What the FMUs are asked to log in a run and where it goes.
@@ -184,5 +177,75 @@ impl LogOptions {
                 m.instance, m.status, m.text
             );
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use log::Log;
+
+    fn record(level: log::Level, module: &str, instance: &str, text: &str) {
+        COLLECTOR.log(
+            &log::Record::builder()
+                .args(format_args!("{text}"))
+                .level(level)
+                .module_path(Some(module))
+                .target(instance)
+                .build(),
+        );
+    }
+
+    #[test]
+    fn the_collector_keeps_fmu_records_per_thread_until_taken() {
+        assert!(take().is_empty());
+        record(
+            log::Level::Trace,
+            "logger",
+            "plant",
+            "m[1] = 0: must be > 0",
+        );
+        record(log::Level::Error, "logger", "controller", "impossible");
+        // Not from the FMUs' callback: printed, not kept.
+        record(log::Level::Error, "fmi::import", "fmi", "unpacking failed");
+        let other = std::thread::spawn(take).join().unwrap();
+        assert!(other.is_empty(), "another thread's list is its own");
+        let got = take();
+        assert_eq!(
+            got,
+            [
+                FmuMessage {
+                    instance: "plant".into(),
+                    status: MessageStatus::Discard,
+                    text: "m[1] = 0: must be > 0".into(),
+                },
+                FmuMessage {
+                    instance: "controller".into(),
+                    status: MessageStatus::Error,
+                    text: "impossible".into(),
+                },
+            ]
+        );
+        assert!(take().is_empty(), "taken once");
+    }
+
+    #[test]
+    fn log_options_from_the_command_line() {
+        assert_eq!(
+            LogOptions::parse_categories("logEvents, logStatusDiscard,"),
+            ["logEvents", "logStatusDiscard"]
+        );
+        let off = LogOptions::default();
+        assert!(!off.echo() && !off.all());
+        let all = LogOptions {
+            categories: Some(vec!["all".into()]),
+            label: None,
+        };
+        assert!(all.echo() && all.all());
+        let some = LogOptions {
+            categories: Some(vec!["logEvents".into()]),
+            label: None,
+        };
+        assert!(some.echo() && !some.all());
     }
 }

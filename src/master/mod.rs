@@ -112,3 +112,27 @@ impl From<std::io::Error> for MasterError {
         MasterError::Io(e)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_call_error_names_instance_call_status_and_reason() {
+        let mut e = CallError {
+            instance: "plant".into(),
+            call: "fmi2SetReal m[1] = 0".into(),
+            status: "Discard".into(),
+            messages: vec!["m[1] = 0: must be > 0".into(), "second".into()],
+        };
+        assert_eq!(
+            MasterError::Call(e.clone()).to_string(),
+            "plant: fmi2SetReal m[1] = 0: Discard: m[1] = 0: must be > 0; second"
+        );
+        e.messages.clear();
+        assert_eq!(
+            e.to_string(),
+            "plant: fmi2SetReal m[1] = 0: Discard (the FMU logged no reason)"
+        );
+    }
+}

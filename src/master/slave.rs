@@ -121,7 +121,7 @@ impl Slave {
             .map_err(|e| MasterError::Fmi(format!("cannot import {}: {e}", fmu.display())))?;
         let instantiated = import.instantiate_cs(instance_name, false, false);
         // fmi2Instantiate's refusals come through the logger too.
-        let logged = messages::take(instance_name);
+        let logged = messages::take();
         let instance = instantiated.map_err(|e| {
             MasterError::Call(CallError {
                 instance: instance_name.to_owned(),
@@ -215,7 +215,7 @@ impl Slave {
         call: impl FnOnce() -> String,
         r: Result<Fmi2Res, Fmi2Error>,
     ) -> Result<(), MasterError> {
-        let logged = messages::take(&self.name);
+        let logged = messages::take();
         match r {
             Err(e) => Err(MasterError::Call(CallError {
                 instance: self.name.clone(),
