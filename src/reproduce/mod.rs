@@ -238,7 +238,11 @@ pub fn run_one(
         order,
         record: Some(recorded(kind)),
         progress,
-        log: log.clone(),
+        // Lines of the FMUs' log name the run they come from.
+        log: LogOptions {
+            label: Some(format!("{}/{}", loop_slug(kind), slug(scenario))),
+            ..log.clone()
+        },
     };
     let r = master::simulate(&system, &opts).map_err(|e| e.to_string())?;
     let m = metrics(&r, scenario, kind, &arm);
