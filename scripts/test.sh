@@ -14,7 +14,7 @@ cargo build --release --example memcheck_driver
 cargo nextest run --workspace --release --no-fail-fast
 
 # Bounded fuzzing of the C API and a replay through the packaged libraries
-# (docs/reliability.md); about 4 minutes of build and 60 s of fuzzing.
+# (docs/reliability.md); about a minute of build on a warm machine and 60 s of fuzzing.
 scripts/fuzz.sh smoke 30
 
 if compgen -G "tests/python/test_*.py" >/dev/null; then

@@ -16,20 +16,20 @@
 #[allow(clippy::not_unsafe_ptr_arg_deref)]
 pub mod fmi_host;
 
-use afsmc::fmi::ctypes::*;
-use afsmc::fmi::FmuModel;
+use afsmc_fmi2::ctypes::*;
+use afsmc_fmi2::FmuModel;
 use fmi_host::{callbacks, Api, Capture};
 use std::ffi::{c_void, CString};
 
 /// The FMU functions of each model, compiled in.
 pub mod arm {
-    afsmc::export_fmu!(@fns afsmc::fmus::ArmPlant, afsmc::fmi::ctypes, [allow(dead_code)]);
+    afsmc_fmi2::export_fmu!(@fns afsmc_fmus::ArmPlant, afsmc_fmi2::ctypes, [allow(dead_code)]);
 }
 pub mod ctrl {
-    afsmc::export_fmu!(@fns afsmc::fmus::AfsmcController, afsmc::fmi::ctypes, [allow(dead_code)]);
+    afsmc_fmi2::export_fmu!(@fns afsmc_fmus::AfsmcController, afsmc_fmi2::ctypes, [allow(dead_code)]);
 }
 pub mod torque {
-    afsmc::export_fmu!(@fns afsmc::fmus::TorqueAfsmcController, afsmc::fmi::ctypes, [allow(dead_code)]);
+    afsmc_fmi2::export_fmu!(@fns afsmc_fmus::TorqueAfsmcController, afsmc_fmi2::ctypes, [allow(dead_code)]);
 }
 
 /// One FMU as the harness sees it.
@@ -42,10 +42,10 @@ pub struct Target {
 
 fn target_of<M: FmuModel>(api: Api) -> Target {
     let (info, table) = (M::info(), M::table());
-    let xml = afsmc::fmi::xml::model_description(&info, &table);
+    let xml = afsmc_fmi2::xml::model_description(&info, &table);
     Target {
         api,
-        guid: CString::new(afsmc::fmi::xml::guid(&info, &table)).unwrap(),
+        guid: CString::new(afsmc_fmi2::xml::guid(&info, &table)).unwrap(),
         n_real: xml.matches("<Real").count() as u32,
         n_int: xml.matches("<Integer").count() as u32,
     }
@@ -55,9 +55,9 @@ fn target_of<M: FmuModel>(api: Api) -> Target {
 /// TorqueAfsmcController).
 pub fn compiled_in() -> [Target; 3] {
     [
-        target_of::<afsmc::fmus::ArmPlant>(host_api!(crate::arm)),
-        target_of::<afsmc::fmus::AfsmcController>(host_api!(crate::ctrl)),
-        target_of::<afsmc::fmus::TorqueAfsmcController>(host_api!(crate::torque)),
+        target_of::<afsmc_fmus::ArmPlant>(host_api!(crate::arm)),
+        target_of::<afsmc_fmus::AfsmcController>(host_api!(crate::ctrl)),
+        target_of::<afsmc_fmus::TorqueAfsmcController>(host_api!(crate::torque)),
     ]
 }
 

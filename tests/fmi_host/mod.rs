@@ -11,7 +11,7 @@
 //! includes this file links it.
 #![allow(dead_code, non_snake_case, non_upper_case_globals)] // each driver uses a subset
 
-use afsmc::fmi::ctypes::*;
+use afsmc_fmi2::ctypes::*;
 use std::ffi::{c_char, c_int, c_void, CString};
 use std::path::Path;
 
@@ -91,7 +91,7 @@ macro_rules! api_struct {
             }
         }
         /// An `Api` of functions written into module `$m` by
-        /// `afsmc::export_fmu!(@fns ...)`.
+        /// `afsmc_fmi2::export_fmu!(@fns ...)`.
         #[macro_export]
         macro_rules! host_api {
             ($d m:path) => {{
