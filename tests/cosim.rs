@@ -5,9 +5,11 @@
 //! Tolerances, derived rather than tuned:
 //! - FMU runs against the experiment module's runner: the FMUs wrap the same
 //!   plant and control code, the master reproduces the runner's
-//!   Gauss-Seidel order, and every parameter crosses the FMI boundary as an
-//!   exact f64, so the trajectories must agree to rounding (1e-12 m, a
-//!   thousand ulps of 0.7 m, leaves room for nothing else).
+//!   Gauss-Seidel order, the time points are the same `k as f64 * h`, and
+//!   every parameter and value crosses the FMI boundary as an exact f64, so
+//!   the same operations run on the same numbers: every scenario of the
+//!   reproduce table, for both loops, must agree bit for bit (X, the
+//!   command and the table's metrics, compared with `to_bits`).
 //! - Jacobi delays the command by exactly one step: checked as an equality
 //!   on the plant's recorded input, and the Gauss-Seidel/Jacobi difference
 //!   must shrink like h (first order), as a one-step delay does.
@@ -85,6 +87,43 @@ fn max_gap(r: &Results, native: &[afsmc::experiment::TraceSample]) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// The first place where the FMU run `r` and the native trace differ in a
+/// single bit: the time, X at each row, or the command computed at each
+/// row's time (the master records it after the controller's step, one row
+/// later).
+fn first_bit_difference(
+    r: &Results,
+    native: &[afsmc::experiment::TraceSample],
+    command: &str,
+) -> Option<String> {
+    if native.len() + 1 != r.time.len() {
+        return Some(format!(
+            "{} native samples, {} FMU rows",
+            native.len(),
+            r.time.len()
+        ));
+    }
+    let bits = |v: Vector3<f64>| v.map(f64::to_bits);
+    for (k, s) in native.iter().enumerate() {
+        let u = Vector3::from_fn(|i, _| {
+            r.row(k + 1)[r.column_index(&format!("{command}[{}]", i + 1)).unwrap()]
+        });
+        if r.time[k].to_bits() != s.t.to_bits() {
+            return Some(format!("row {k}: t {} against {}", r.time[k], s.t));
+        }
+        if bits(x_at(r, k)) != bits(s.x) {
+            return Some(format!("t = {}: X {:?} against {:?}", s.t, x_at(r, k), s.x));
+        }
+        if bits(u) != bits(s.command) {
+            return Some(format!(
+                "t = {}: {command} {u:?} against {:?}",
+                s.t, s.command
+            ));
+        }
+    }
+    None
+}
+
 fn native_opts() -> RunOptions {
     RunOptions {
         record_every: 1,
@@ -92,27 +131,52 @@ fn native_opts() -> RunOptions {
     }
 }
 
-#[test]
-fn voltage_loop_through_the_fmus_equals_the_native_runner() {
-    let s = Scenario::paper_default();
-    let r = run_ssp(
-        &ssp_path(LoopKind::Voltage),
-        &s,
-        LoopKind::Voltage,
-        Order::GaussSeidel,
-        &[],
-        None,
-    );
+/// Every scenario of the reproduce table through the loop's SSP and FMUs
+/// against the experiment module's runner, bit for bit; then the table's
+/// figures (max |e| and its ratio per axis) from both.
+fn table_through_the_fmus_is_bit_identical_to_the_native_runner(kind: LoopKind) {
     let arm = ArmParams::paper_default();
-    let native = run_voltage(&s, &arm, AfsmcParams::default(), &native_opts());
-    assert!(native.failure.is_none());
-    let gap = max_gap(&r, &native.trace);
-    eprintln!("max |X_fmu - X_native| = {gap:e} m");
-    assert!(gap <= 1e-12, "max |X_fmu - X_native| = {gap:e} m");
-    let m = reproduce::metrics(&r, &s, LoopKind::Voltage, &arm);
-    let d = (m.max_abs_error - native.metrics.max_abs_error).amax();
-    assert!(d <= 1e-12, "metrics differ by {d:e} m");
-    assert_eq!(m.samples, native.metrics.samples);
+    let mut differences = Vec::new();
+    for s in reproduce::scenarios() {
+        let r = run_ssp(&ssp_path(kind), &s, kind, Order::GaussSeidel, &[], None);
+        let (native, command) = match kind {
+            LoopKind::Voltage => (
+                run_voltage(&s, &arm, AfsmcParams::default(), &native_opts()),
+                "controller.u",
+            ),
+            LoopKind::Torque => (
+                run_torque(&s, &arm, TorqueAfsmcParams::default(), &native_opts()),
+                "controller.tau",
+            ),
+        };
+        assert!(native.failure.is_none(), "{}: {:?}", s.name, native.failure);
+        if let Some(d) = first_bit_difference(&r, &native.trace, command) {
+            differences.push(format!("{:?} {}: {d}", kind, s.name));
+        }
+        let m = reproduce::metrics(&r, &s, kind, &arm);
+        let n = &native.metrics;
+        let bits = |v: Vector3<f64>| v.map(f64::to_bits);
+        if bits(m.max_abs_error) != bits(n.max_abs_error)
+            || bits(m.ratio) != bits(n.ratio)
+            || m.samples != n.samples
+        {
+            differences.push(format!(
+                "{:?} {}: table row {:?} {:?} against native {:?} {:?}",
+                kind, s.name, m.max_abs_error, m.ratio, n.max_abs_error, n.ratio
+            ));
+        }
+    }
+    assert!(differences.is_empty(), "{differences:#?}");
+}
+
+#[test]
+fn voltage_table_through_the_fmus_is_bit_identical_to_the_native_runner() {
+    table_through_the_fmus_is_bit_identical_to_the_native_runner(LoopKind::Voltage);
+}
+
+#[test]
+fn torque_table_through_the_fmus_is_bit_identical_to_the_native_runner() {
+    table_through_the_fmus_is_bit_identical_to_the_native_runner(LoopKind::Torque);
 }
 
 #[test]
@@ -143,11 +207,6 @@ fn torque_baseline_runs_against_the_same_plant_fmu_in_torque_mode() {
         None,
     );
     let arm = ArmParams::paper_default();
-    let native = run_torque(&s, &arm, TorqueAfsmcParams::default(), &native_opts());
-    assert!(native.failure.is_none());
-    let gap = max_gap(&r, &native.trace);
-    eprintln!("max |X_fmu - X_native| = {gap:e} m");
-    assert!(gap <= 1e-12, "max |X_fmu - X_native| = {gap:e} m");
     // Torque mode really is on: the plant reports I = r sat(tau) / Km, the
     // current of an ideal drive, which voltage mode would not.
     let k = r.time.len() / 2;
@@ -222,8 +281,8 @@ fn controller_parameters_change_through_the_ssp_without_rebuilding() {
     };
     assert_ne!(params.alpha, AfsmcParams::default().alpha);
     let native = run_voltage(&s, &arm, params, &native_opts());
-    let gap = max_gap(&via_ssp, &native.trace);
-    assert!(gap <= 1e-12, "max |X_fmu - X_native(alpha)| = {gap:e} m");
+    let d = first_bit_difference(&via_ssp, &native.trace, "controller.u");
+    assert!(d.is_none(), "FMU against native(alpha): {d:?}");
     let default = run_voltage(&s, &arm, AfsmcParams::default(), &native_opts());
     assert!(max_gap(&via_ssp, &default.trace) > 1e-6);
 
