@@ -4,17 +4,22 @@ master, libcosim (libcosimpy), fmpy and an fmucontainer FMU (issue 5).
 Needs build/*.fmu and build/*.ssp and the `afsmc` binary: scripts/test.sh
 packages them before running pytest (`afsmc package`).
 
-Tolerances follow from the masters' orders:
+Tolerances follow from the masters' orders (all runs 3 s of both loops,
+except where a test says otherwise):
 - Same order and same initialization => the same FMI calls with the same
   arguments: the Rust Gauss-Seidel master and the fmpy FMU2Slave master
   (both orders), and the fmucontainer (parallel = Jacobi) against the Rust
-  Jacobi master, must agree exactly.
+  Jacobi master, must agree exactly: the same time points and X bit for
+  bit (np.array_equal).
 - libcosim is a Jacobi master too, but keeps time in integer nanoseconds:
-  the communication points it passes differ from k*h by rounding, so the
-  trajectories agree to rounding (1e-10 m bound; up to 1.7e-13 m observed).
+  the communication points it passes may differ from k*h by rounding
+  (presumed, not traced: the times it reports equal k*h), so the
+  trajectories agree to rounding, not exactly. Bound 1e-10 m; measured
+  2.9e-15 m (voltage) and 1.3e-13 m (torque), printed by the test.
 - fmpy.ssp.simulate_ssp differs at t = 0 by construction (its connectors
   start at 0.0; see examples/fmpy_ssp.py), so it is compared after the
-  transient, with a measured bound (0.012-0.08 mm observed, 1 mm allowed).
+  transient, with a measured bound (0.56 mm over the whole run and
+  0.012 mm for t >= 2 s measured, 1 mm allowed after 2 s).
 """
 import os
 import subprocess
@@ -59,6 +64,11 @@ def gap(a, b, names=X, rows=slice(None)):
     return max(float(np.max(np.abs(a[n][rows] - b[n][rows]))) for n in names)
 
 
+def identical(a, b, names=X):
+    """Every column equal value for value (NaN never equals)."""
+    return all(np.array_equal(a[n], b[n]) for n in names)
+
+
 @pytest.fixture(scope="module", autouse=True)
 def fmus_exist():
     for p in (VOLTAGE, TORQUE):
@@ -83,12 +93,13 @@ def test_ssps_are_valid_ssp_1_0_with_end_elements():
         assert bound["actuation"] == ("2" if p == TORQUE else "1")
 
 
+@pytest.mark.parametrize("ssp", [VOLTAGE, TORQUE], ids=["voltage", "torque"])
 @pytest.mark.parametrize("order", ["gauss-seidel", "jacobi"])
-def test_fmpy_fmu2slave_master_equals_the_rust_master(order, tmp_path):
-    t_r, r = rust(VOLTAGE, order, tmp_path)
-    t_f, f = fmpy_master.run(VOLTAGE, stop=STOP, order=order)
+def test_fmpy_fmu2slave_master_equals_the_rust_master(order, ssp, tmp_path):
+    t_r, r = rust(ssp, order, tmp_path)
+    t_f, f = fmpy_master.run(ssp, stop=STOP, order=order)
     assert np.array_equal(t_r, t_f)
-    assert gap(r, f) == 0.0
+    assert identical(r, f), f"max |X_rust - X_fmpy| = {gap(r, f):.3e} m"
 
 
 @pytest.mark.parametrize("ssp", [VOLTAGE, TORQUE], ids=["voltage", "torque"])
@@ -109,7 +120,7 @@ def test_libcosim_by_hand_equals_libcosim_from_ssp():
     for kind, ssp in (("voltage", VOLTAGE), ("torque", TORQUE)):
         _, a = libcosim_ssp.run(ssp, stop=1.0)
         _, b = libcosim_manual.run(kind, stop=1.0)
-        assert gap(a, b) == 0.0, kind
+        assert identical(a, b), kind
 
 
 def test_controller_parameters_reach_libcosim_and_the_rust_master_alike(tmp_path):
@@ -121,13 +132,14 @@ def test_controller_parameters_reach_libcosim_and_the_rust_master_alike(tmp_path
     assert gap(lc, default) > 1e-6  # the parameter changed the loop
 
 
-def test_fmucontainer_fmu_equals_the_rust_jacobi_master(tmp_path):
-    t_r, r = rust(VOLTAGE, "jacobi", tmp_path)
-    t_c, c = fmucontainer_loop.run(VOLTAGE, stop=STOP)
-    np.testing.assert_allclose(t_c, t_r, rtol=0, atol=1e-12)
+@pytest.mark.parametrize("ssp", [VOLTAGE, TORQUE], ids=["voltage", "torque"])
+def test_fmucontainer_fmu_equals_the_rust_jacobi_master(ssp, tmp_path):
+    t_r, r = rust(ssp, "jacobi", tmp_path)
+    t_c, c = fmucontainer_loop.run(ssp, stop=STOP)
+    assert np.array_equal(t_c, t_r)
     d = gap(r, c)
-    print(f"max |X_rust_jacobi - X_container| = {d:.3e} m")
-    assert d <= 1e-10
+    print(f"{os.path.basename(ssp)}: max |X_rust_jacobi - X_container| = {d:.3e} m")
+    assert identical(r, c)
 
 
 def test_fmpy_simulate_ssp_tracks_like_the_jacobi_master_after_its_start_up(tmp_path):
