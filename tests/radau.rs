@@ -14,9 +14,13 @@
 //! Bounds: at tight settings (DOPRI45 rtol = atol = 1e-12) the Rust run
 //! must agree within 1e-8 rad and 1e-7 A: both solvers are far below that,
 //! so only a difference in the equations can exceed it (a 1 % change of any
-//! one parameter shows as >= 1e-5). At the default settings q must meet
-//! issue 6's accuracy target, 1e-6 rad, and so must the benchmark setting
-//! of docs/performance.md (DOPRI45 rtol = atol = 1e-6, `fast()`), the
+//! one parameter shows as >= 1e-5). At the default settings (Tsit5, rtol =
+//! atol = 1e-8) q must stay within `DEFAULT_Q_BOUND`, 1e-8 rad: the
+//! requested tolerance as a bound on the global error (measured worst
+//! 5.0e-9 rad on the CI windows, torque mode; 7.3e-9 rad on the full runs,
+//! docs/physics.md 5.9), so a tenfold loss of accuracy fails. Issue 6's
+//! accuracy target, 1e-6 rad, is the bound of the benchmark setting of
+//! docs/performance.md (DOPRI45 rtol = atol = 1e-6, `fast()`), the
 //! Rosenbrock-W method at the setting docs/physics.md names (`rosw()`), and
 //! Tsitouras 5(4) at rtol = atol = 1e-6 (`tsit5()`).
 
@@ -24,6 +28,9 @@ mod common;
 
 use afsmc::physics::{IntegratorSettings, Method, PlantConfig};
 use common::{max_errors, open_loop_cases, run_python, OpenLoop};
+
+/// The bound on the q error of the default settings (see the header).
+const DEFAULT_Q_BOUND: f64 = 1e-8;
 
 fn tight() -> IntegratorSettings {
     IntegratorSettings {
@@ -124,7 +131,7 @@ fn open_loop_runs_match_the_radau_reference() {
         if !(within(qt, 1e-8) && within(it, 1e-7)) {
             failures.push(format!("{}: tight q {qt:e}, I {it:e}", case.name));
         }
-        if !within(qd, 1e-6) {
+        if !within(qd, DEFAULT_Q_BOUND) {
             failures.push(format!("{}: default q {qd:e}", case.name));
         }
         if !within(qf, 1e-6) {
