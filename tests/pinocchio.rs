@@ -48,6 +48,23 @@ fn parameter_sets() -> Vec<(LinkParams, f64)> {
     sets
 }
 
+/// Row-major entries of a 3x3 matrix.
+fn flat(m: &Matrix3<f64>) -> Vec<f64> {
+    m.transpose().as_slice().to_vec()
+}
+
+fn request(sets: &[(LinkParams, f64)], all_states: &[Vec<State>]) -> serde_json::Value {
+    json!({
+        "cases": sets.iter().zip(all_states).map(|((l, g), st)| json!({
+            "links": links_json(l),
+            "g": g,
+            "states": st.iter().map(|s| json!({
+                "q": s.q.as_slice(), "qd": s.qd.as_slice(), "qdd": s.qdd.as_slice()
+            })).collect::<Vec<_>>(),
+        })).collect::<Vec<_>>(),
+    })
+}
+
 fn states(rng: &mut Lcg) -> Vec<State> {
     let pi = std::f64::consts::PI;
     (0..STATES_PER_SET)
@@ -59,13 +76,19 @@ fn states(rng: &mut Lcg) -> Vec<State> {
         .collect()
 }
 
-/// Largest error relative to the bound's scale; <= 1 passes.
-fn check(name: &str, set: usize, k: usize, ours: &[f64], theirs: &[f64], worst: &mut f64) {
+/// The largest error and the bound's scale, max(1, max |pinocchio entry|):
+/// the comparison passes when error <= TOL * scale.
+fn error_and_scale(ours: &[f64], theirs: &[f64]) -> (f64, f64) {
     let scale = theirs.iter().fold(1.0f64, |a, b| a.max(b.abs()));
     let err = ours
         .iter()
         .zip(theirs)
         .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+    (err, scale)
+}
+
+fn check(name: &str, set: usize, k: usize, ours: &[f64], theirs: &[f64], worst: &mut f64) {
+    let (err, scale) = error_and_scale(ours, theirs);
     *worst = worst.max(err / scale);
     assert!(
         err <= TOL * scale,
@@ -78,16 +101,7 @@ fn rigid_body_terms_and_kinematics_match_pinocchio() {
     let sets = parameter_sets();
     let mut rng = Lcg(7);
     let all_states: Vec<Vec<State>> = sets.iter().map(|_| states(&mut rng)).collect();
-    let request = json!({
-        "cases": sets.iter().zip(&all_states).map(|((l, g), st)| json!({
-            "links": links_json(l),
-            "g": g,
-            "states": st.iter().map(|s| json!({
-                "q": s.q.as_slice(), "qd": s.qd.as_slice(), "qdd": s.qdd.as_slice()
-            })).collect::<Vec<_>>(),
-        })).collect::<Vec<_>>(),
-    });
-    let answer = run_python("pin_reference.py", "dynamics", &request);
+    let answer = run_python("pin_reference.py", "dynamics", &request(&sets, &all_states));
     let mut worst = [0.0f64; 7];
     for (set, ((links, g), st)) in sets.iter().zip(&all_states).enumerate() {
         let geo = Geometry {
@@ -98,7 +112,6 @@ fn rigid_body_terms_and_kinematics_match_pinocchio() {
         for (k, s) in st.iter().enumerate() {
             let r = &answer["cases"][set][k];
             let t = links.rigid_body_terms(&s.q, &s.qd, *g);
-            let flat = |m: &Matrix3<f64>| m.transpose().as_slice().to_vec();
             check(
                 "D",
                 set,
@@ -158,4 +171,54 @@ fn rigid_body_terms_and_kinematics_match_pinocchio() {
         "pinocchio {}: worst relative errors D {:.1e} C {:.1e} G {:.1e} tau {:.1e} FK {:.1e} J {:.1e} Xdd {:.1e}",
         answer["pinocchio"], worst[0], worst[1], worst[2], worst[3], worst[4], worst[5], worst[6]
     );
+}
+
+/// The comparison must be able to fail (docs/physics.md section 4): one
+/// entry of our Coriolis matrix changed by 1e-6 of itself is outside the
+/// bound, for every entry on every state where the entry is not small
+/// against the matrix (|c_ij| >= 1e-3 of the bound's scale; an entry that
+/// is zero, such as c_33 with D_33 constant, has no relative change).
+#[test]
+fn pinocchio_comparison_detects_a_1e_6_change_of_one_coriolis_term() {
+    let sets = parameter_sets();
+    let mut rng = Lcg(7);
+    let all_states: Vec<Vec<State>> = sets.iter().map(|_| states(&mut rng)).collect();
+    let answer = run_python(
+        "pin_reference.py",
+        "coriolis_changed",
+        &request(&sets, &all_states),
+    );
+    let (mut tried, mut missed) = (0, Vec::new());
+    for (set, ((links, g), st)) in sets.iter().zip(&all_states).enumerate() {
+        for (k, s) in st.iter().enumerate() {
+            let theirs = flat(&mat3(&answer["cases"][set][k]["C"]));
+            let ours = flat(&links.rigid_body_terms(&s.q, &s.qd, *g).coriolis);
+            let (err, scale) = error_and_scale(&ours, &theirs);
+            assert!(
+                err <= TOL * scale,
+                "set {set}, state {k}: unchanged C fails"
+            );
+            for e in 0..9 {
+                if ours[e].abs() < 1e-3 * scale {
+                    continue;
+                }
+                let mut changed = ours.clone();
+                changed[e] *= 1.0 + 1e-6;
+                let (err, scale) = error_and_scale(&changed, &theirs);
+                tried += 1;
+                if err <= TOL * scale {
+                    missed.push(format!("set {set}, state {k}, entry {e}: {err:e}"));
+                }
+            }
+        }
+    }
+    eprintln!(
+        "1e-6 relative change of one Coriolis entry: {tried} tried, {} missed",
+        missed.len()
+    );
+    assert!(
+        tried >= 6 * STATES_PER_SET,
+        "only {tried} entries large enough"
+    );
+    assert!(missed.is_empty(), "{missed:#?}");
 }
