@@ -571,21 +571,46 @@ fn happy_path(fmu: &Fmu) {
 /// 4.2.4 calls a get after a set without a doStep in between "not allowed";
 /// the FMUs answer it on purpose (docs/fmi.md: fmucontainer does it after
 /// initialization), with the outputs of the communication point, which no
-/// input feeds through to.
+/// input feeds through to. The inputs set differ from the ones held (the
+/// controllers' scenario holds its start values, so setting those again
+/// would prove nothing), and a twin instance shows that the difference
+/// does reach the outputs at the next step: a feed-through would be seen.
 fn get_after_set(fmu: &Fmu) {
     let sc = Scenario::new(fmu);
+    let other: Vec<f64> = sc
+        .input_values(H)
+        .iter()
+        .map(|v| v + 0.01 * (1.0 + v.abs()))
+        .collect();
     let mut s = fmu.instantiate("getset");
+    let mut twin = fmu.instantiate("twin");
     sc.run(&mut s, H, 1);
+    sc.run(&mut twin, H, 1);
     let (st, before) = s.get_real(&sc.outputs);
     assert_eq!(st, St::Ok);
-    sc.apply(&mut s, H);
+    assert_eq!(s.set_real(&sc.inputs, &other), St::Ok, "{}", s.log_text());
     let (st, after) = s.get_real(&sc.outputs);
     assert_eq!(
         st,
         St::Ok,
         "fmi2GetReal after fmi2SetReal without fmi2DoStep"
     );
-    assert_eq!(before, after, "a set moved an output before any doStep");
+    assert_bit_identical(
+        &[before],
+        &[after],
+        "a set moved an output before any doStep",
+    );
+    sc.apply(&mut twin, H);
+    for x in [&mut s, &mut twin] {
+        assert_eq!(x.do_step(H, H), St::Ok, "{}", x.log_text());
+    }
+    assert_ne!(
+        sc.read(&mut s),
+        sc.read(&mut twin),
+        "the inputs set changed no output of the next step: the check proves nothing"
+    );
+    s.free();
+    twin.free();
 }
 
 /// 2.1.6: "fmi2SetupExperiment must be called at least once before calling

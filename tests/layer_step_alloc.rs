@@ -1,7 +1,9 @@
-//! A doStep through the layer's C entry point allocates nothing on the heap,
-//! for each of the three models (their step and the layer's checks). Counts
-//! allocations made by the current thread only, so parallel tests do not
-//! disturb it.
+//! A set/doStep/get cycle through the layer's C entry points (inputs set,
+//! every Real output read) allocates nothing on the heap, for each of the
+//! three models (their step and the layer's checks). Counts allocations
+//! made by the current thread only, so parallel tests do not disturb it;
+//! the test first shows that the counter sees an allocation of its own and
+//! one inside the layer (fmi2GetFMUstate).
 
 mod layer_host;
 
@@ -35,38 +37,61 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
+fn allocations_in<R>(f: impl FnOnce() -> R) -> (usize, R) {
+    let before = ALLOCS.with(Cell::get);
+    let r = f();
+    (ALLOCS.with(Cell::get) - before, r)
+}
+
 fn steps_allocate_nothing<M: FmuModel>(inputs: &[(u32, f64)]) {
     let host = Host::new::<M>();
     // SAFETY: the instance is used by this thread only and freed at the
     // end, before the host.
     unsafe {
         let comp = host.instantiate::<M>(c"a");
+        // Sensitivity first: an allocation here, and one inside the layer
+        // (fmi2GetFMUstate boxes the state), are both counted.
+        let (n, v) = allocations_in(|| std::hint::black_box(Vec::<u8>::with_capacity(64)));
+        drop(v);
+        assert!(n >= 1, "the counter does not see this thread's allocations");
+        let mut state: c::fmi2FMUstate = std::ptr::null_mut();
+        let (n, st) = allocations_in(|| ffi::get_fmu_state::<M>(comp, &mut state));
+        assert_eq!(st, c::fmi2OK);
+        assert!(n >= 1, "the counter does not see the layer's allocations");
+        assert_eq!(ffi::free_fmu_state::<M>(comp, &mut state), c::fmi2OK);
+
         initialize::<M>(comp);
         let vr: Vec<u32> = inputs.iter().map(|p| p.0).collect();
         let val: Vec<f64> = inputs.iter().map(|p| p.1).collect();
-        let mut out = [0.0; 3];
-        let outs = [vr[0], vr[0] + 1, vr[0] + 2];
+        // Every Real output, as a master reads them after each step.
+        let outs: Vec<u32> = M::table()
+            .real_outputs()
+            .into_iter()
+            .map(|vr| vr as u32)
+            .collect();
+        assert!(
+            vr.iter().all(|v| !outs.contains(v)),
+            "inputs among the outputs"
+        );
+        let mut out = vec![0.0; outs.len()];
         // Warm up (lazy one-time initialisations of std, if any).
         assert_eq!(ffi::do_step::<M>(comp, 0.0, 1e-3, 0), c::fmi2OK);
-        let before = ALLOCS.with(Cell::get);
-        for k in 1..200 {
-            assert_eq!(
-                ffi::set_real::<M>(comp, vr.as_ptr(), vr.len(), val.as_ptr()),
-                c::fmi2OK
-            );
-            assert_eq!(ffi::do_step::<M>(comp, k as f64 * 1e-3, 1e-3, 0), c::fmi2OK);
-            assert_eq!(
-                ffi::get_real::<M>(comp, outs.as_ptr(), 3, out.as_mut_ptr()),
-                c::fmi2OK
-            );
-        }
-        let after = ALLOCS.with(Cell::get);
+        let (n, ()) = allocations_in(|| {
+            for k in 1..200 {
+                assert_eq!(
+                    ffi::set_real::<M>(comp, vr.as_ptr(), vr.len(), val.as_ptr()),
+                    c::fmi2OK
+                );
+                assert_eq!(ffi::do_step::<M>(comp, k as f64 * 1e-3, 1e-3, 0), c::fmi2OK);
+                assert_eq!(
+                    ffi::get_real::<M>(comp, outs.as_ptr(), outs.len(), out.as_mut_ptr()),
+                    c::fmi2OK
+                );
+            }
+        });
+        assert!(out.iter().all(|x| x.is_finite()), "outputs {out:?}");
         ffi::free_instance::<M>(comp);
-        assert_eq!(
-            after - before,
-            0,
-            "heap allocations in 199 set/doStep/get cycles"
-        );
+        assert_eq!(n, 0, "heap allocations in 199 set/doStep/get cycles");
     }
 }
 
