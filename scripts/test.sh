@@ -17,6 +17,6 @@ cargo nextest run --workspace --release --no-fail-fast
 # (docs/reliability.md); about 4 minutes of build and 60 s of fuzzing.
 scripts/fuzz.sh smoke 30
 
-if compgen -G "tests/python/test_*.py" >/dev/null; then
-  .venv/bin/python -m pytest -q tests/python
-fi
+# Always run: pytest exits with 5 when it collects no test, which fails
+# this script (set -e) rather than letting renamed tests drop out.
+.venv/bin/python -m pytest -q tests/python
