@@ -43,14 +43,30 @@ case "$mode" in
     work=$(mktemp -d)
     trap 'rm -rf "$work"' EXIT
     for t in "${targets[@]}"; do
+      # libFuzzer stops at start-up on a missing folder; an empty one would
+      # fuzz from nothing. Either is a broken smoke run, not "found nothing".
+      if ! compgen -G "fuzz/seeds/$t/*" >/dev/null; then
+        echo "fuzz: the seed folder fuzz/seeds/$t is missing or empty" >&2
+        exit 1
+      fi
       mkdir -p "$work/corpus/$t" "$work/artifacts/$t"
       # -timeout: a single input running 10 s is a finding (a hang).
+      status=0
       "$bin/$t" -max_total_time="$secs" -timeout=10 -rss_limit_mb=4096 \
         -print_final_stats=1 -artifact_prefix="$work/artifacts/$t/" \
-        "$work/corpus/$t" "fuzz/seeds/$t" 2>&1 | grep -E '^(#[0-9]+[[:space:]]+DONE|stat::number_of_executed_units|==[0-9]+==ERROR|SUMMARY)' || true
+        "$work/corpus/$t" "fuzz/seeds/$t" >"$work/$t.log" 2>&1 || status=$?
+      grep -E '^(#[0-9]+[[:space:]]+DONE|stat::number_of_executed_units|==[0-9]+==ERROR|SUMMARY)' "$work/$t.log" || true
       if compgen -G "$work/artifacts/$t/*" >/dev/null; then
         echo "fuzz: $t found a failing input:"; ls "$work/artifacts/$t"
         for f in "$work/artifacts/$t"/*; do "$bin/$t" "$f" 2>&1 | tail -40; done
+        exit 1
+      fi
+      # The normal end of a -max_total_time run: exit 0 after its DONE line.
+      # Anything else (a start-up error, a crash that wrote no artifact)
+      # fails the smoke run.
+      if [ "$status" -ne 0 ] || ! grep -qE '^#[0-9]+[[:space:]]+DONE' "$work/$t.log"; then
+        echo "fuzz: $t ended abnormally (exit status $status, no artifact):" >&2
+        tail -40 "$work/$t.log" >&2
         exit 1
       fi
     done
