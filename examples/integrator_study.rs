@@ -10,7 +10,8 @@
 //! (add `-- quick` for the default friction only, `-- sharp` for the default
 //! and v_eps = 1e-3, `-- stiffness` for the
 //! stiffness table only, `-- sensitivity` for the model change of the
-//! friction regularisation only). References are cached in
+//! friction regularisation only, `-- drives` for the drive modes of
+//! actuation 3 and 4, docs/physics.md section 8). References are cached in
 //! target/integrator_study/ keyed by the full request, so a rerun with the
 //! same cases costs only the Rust runs.
 
@@ -18,7 +19,7 @@
 mod common;
 
 use afsmc::physics::{FrictionModel, IntegratorSettings, Method, PlantConfig};
-use common::{max_errors, open_loop_cases, run_python, OpenLoop};
+use common::{drive_open_loop_cases, max_errors, open_loop_cases, run_python, OpenLoop};
 use std::path::Path;
 use std::time::Instant;
 
@@ -235,6 +236,122 @@ fn per_case_table(cases: &[OpenLoop], friction: (FrictionModel, f64)) {
     println!();
 }
 
+/// The drive modes (docs/physics.md section 8): the open-loop drive runs
+/// over their full durations, the current drive also at 5 kHz, against
+/// Radau at rtol 1e-11, for a range of integrators; then the closed loop of
+/// the baseline through each drive (10 s, default scenario), RHS
+/// evaluations per 1 ms step.
+fn drive_tables(methods: &[Method]) {
+    use afsmc::physics::Actuation;
+    let mut cases = drive_open_loop_cases();
+    let mut fast = OpenLoop {
+        config: cases[0].config.clone(),
+        ..cases[0]
+    };
+    fast.name = "current drive 5 kHz + built-in sinusoid";
+    fast.config.drive.bandwidth.fill(5000.0);
+    cases.insert(1, fast);
+    let friction = {
+        let f = PlantConfig::default().arm.friction;
+        (f.model, f.v_eps)
+    };
+    let refs: Vec<_> = cases
+        .iter()
+        .map(|c| reference(c, friction, 1e-11, 1e-12))
+        .collect();
+    println!(
+        "| method | case | RHS / step | ns / step | max abs q err (rad) | max abs I err (A) |"
+    );
+    println!("| --- | --- | --- | --- | --- | --- |");
+    for m in methods {
+        for (c, r) in cases.iter().zip(&refs) {
+            let (run, ns) = measure(c, settings(*m), friction);
+            let n = (c.duration / common::COMM_STEP).round();
+            match run {
+                Some((run, ev)) => {
+                    let (q, i) = max_errors(&run, r);
+                    println!(
+                        "| {} | {} | {:.1} | {ns:.0} | {q:.1e} | {i:.1e} |",
+                        label(m),
+                        c.name,
+                        ev as f64 / n
+                    );
+                }
+                None => println!("| {} | {} | failed | | | |", label(m), c.name),
+            }
+        }
+    }
+    println!();
+    // The closed loop: the baseline through each drive, 10 s.
+    use afsmc::control::{TorqueAfsmc, TorqueAfsmcInputs, TorqueAfsmcParams};
+    use afsmc::experiment::Scenario;
+    use afsmc::physics::{ArmParams, Plant, PlantInputs};
+    println!(
+        "| drive | plant integrator | RHS / 1 ms step | internal steps / 1 ms step | ns / step |"
+    );
+    println!("| --- | --- | --- | --- | --- |");
+    let sc = Scenario::paper_default();
+    let arm = ArmParams::paper_default();
+    for (label_drive, actuation, bandwidth) in [
+        ("ideal torque (2)", Actuation::Torque, 1000.0),
+        ("current drive 1 kHz (3)", Actuation::CurrentDrive, 1000.0),
+        ("current drive 5 kHz (3)", Actuation::CurrentDrive, 5000.0),
+        ("open-loop voltage (4)", Actuation::VoltageDrive, 1000.0),
+    ] {
+        for tol in [1e-6, 1e-8] {
+            let integ = settings(Method::Tsit5 {
+                rtol: tol,
+                atol: tol,
+            });
+            let mut cfg = sc.plant_config(&arm, actuation, integ).unwrap();
+            cfg.drive.bandwidth.fill(bandwidth);
+            let mut plant = Plant::new(cfg).unwrap();
+            let mut ctrl = TorqueAfsmc::new(TorqueAfsmcParams {
+                reference: sc.reference,
+                elbow: sc.elbow,
+                ..Default::default()
+            })
+            .unwrap();
+            let (mut rhs, mut internal) = (0u64, 0u64);
+            let t0 = Instant::now();
+            for k in 0..sc.steps() {
+                let t = k as f64 * sc.control_period;
+                let s = *plant.state();
+                let out = ctrl
+                    .step(
+                        t,
+                        sc.control_period,
+                        &TorqueAfsmcInputs {
+                            q: s.q,
+                            qd: s.qd,
+                            ..Default::default()
+                        },
+                    )
+                    .unwrap();
+                let st = plant
+                    .step(
+                        &PlantInputs {
+                            tau: out.tau,
+                            ..Default::default()
+                        },
+                        sc.control_period,
+                    )
+                    .unwrap();
+                rhs += st.rhs_evaluations as u64;
+                internal += st.accepted as u64 + st.rejected as u64;
+            }
+            let n = sc.steps() as f64;
+            println!(
+                "| {label_drive} | Tsit5 tol {tol:.0e} | {:.2} | {:.2} | {:.0} |",
+                rhs as f64 / n,
+                internal as f64 / n,
+                t0.elapsed().as_secs_f64() * 1e9 / n
+            );
+        }
+    }
+    println!();
+}
+
 fn main() {
     let quick = std::env::args().any(|a| a == "quick");
     if std::env::args().any(|a| a == "sensitivity") {
@@ -263,6 +380,17 @@ fn main() {
     methods.extend([1e-5, 1e-6, 1e-7, 1e-8, 1e-10].map(tsit5));
     methods.extend([1e-5, 1e-6, 1e-7, 1e-8].map(bs23));
     methods.extend([1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8].map(rosw));
+    if std::env::args().any(|a| a == "drives") {
+        let mut m: Vec<Method> = [4, 8, 16]
+            .iter()
+            .map(|&n| Method::Rk4 { substeps: n })
+            .collect();
+        m.extend([1e-6, 1e-8].map(dopri));
+        m.extend([1e-6, 1e-7, 1e-8, 1e-10].map(tsit5));
+        m.extend([1e-6, 1e-7].map(rosw));
+        drive_tables(&m);
+        return;
+    }
     let default_friction = {
         let f = PlantConfig::default().arm.friction;
         (f.model, f.v_eps)

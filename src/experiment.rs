@@ -14,8 +14,8 @@ use crate::control::{
     TorqueAfsmcParams,
 };
 use crate::physics::{
-    Actuation, ArmParams, DisturbanceProfile, Elbow, Geometry, IntegratorSettings, JointState,
-    KinematicsError, Method, Plant, PlantConfig, PlantInputs,
+    Actuation, ArmParams, DisturbanceProfile, DriveParams, Elbow, Geometry, IntegratorSettings,
+    JointState, KinematicsError, Method, Plant, PlantConfig, PlantInputs,
 };
 use nalgebra::Vector3;
 
@@ -25,8 +25,9 @@ pub struct Scenario {
     pub name: &'static str,
     pub reference: ReferenceParams,
     pub disturbance: DisturbanceProfile,
-    /// Peak of the built-in disturbance as a fraction of u_max (voltage) or
-    /// tau_max (torque). The paper: 25 %.
+    /// Peak of the built-in disturbance as a fraction of u_max (every
+    /// actuation but the ideal torque drive) or tau_max (that one). The
+    /// paper: 25 %.
     pub dist_fraction: f64,
     /// Joint offset added to the IK solution of Xd(0), rad: the initial
     /// transient of the paper's Figure 5.
@@ -104,7 +105,8 @@ impl Scenario {
         })
     }
 
-    /// The plant configuration of this scenario on `arm`.
+    /// The plant configuration of this scenario on `arm` (the drive of
+    /// actuation 3 and 4: [`DriveParams::nominal`] of its motors).
     pub fn plant_config(
         &self,
         arm: &ArmParams,
@@ -119,6 +121,7 @@ impl Scenario {
         Ok(PlantConfig {
             arm: arm.clone(),
             actuation,
+            drive: DriveParams::nominal(&arm.motors),
             disturbance: self.disturbance,
             dist_fraction: self.dist_fraction,
             integrator,
@@ -189,6 +192,9 @@ pub struct RunOptions {
     pub record_every: usize,
     /// Stop as failed when |X - Xd| exceeds this, m.
     pub divergence_limit: f64,
+    /// The drive of actuation 3 and 4 (`None`: the scenario's default,
+    /// [`DriveParams::nominal`]).
+    pub drive: Option<DriveParams>,
 }
 
 impl Default for RunOptions {
@@ -198,6 +204,7 @@ impl Default for RunOptions {
             perturbations: Perturbations::default(),
             record_every: 0,
             divergence_limit: 0.5,
+            drive: None,
         }
     }
 }
@@ -413,7 +420,10 @@ fn run_loop(
     let mut tally = Tally::new(scenario.transient);
     let mut trace = Vec::new();
     let config = match scenario.plant_config(arm, actuation, opts.integrator) {
-        Ok(c) => c,
+        Ok(c) => PlantConfig {
+            drive: opts.drive.unwrap_or(c.drive),
+            ..c
+        },
         Err(e) => {
             return RunOutcome {
                 metrics: tally.finish(true),
@@ -492,15 +502,16 @@ fn run_loop(
                 p,
             });
         }
-        let inputs = match actuation {
-            Actuation::Voltage => PlantInputs {
-                u: command,
-                ..Default::default()
-            },
-            Actuation::Torque => PlantInputs {
+        let inputs = if actuation.takes_torque() {
+            PlantInputs {
                 tau: command,
                 ..Default::default()
-            },
+            }
+        } else {
+            PlantInputs {
+                u: command,
+                ..Default::default()
+            }
         };
         if let Err(e) = plant.step(&inputs, h) {
             failure = Some(format!("plant at t = {t:.4} s: {e}"));
@@ -556,14 +567,28 @@ pub fn run_voltage(
     })
 }
 
-/// The torque baseline on the torque-driven plant `arm`. The scenario's
-/// reference and elbow replace the params'.
+/// The torque baseline on the torque-driven plant `arm` (the ideal drive,
+/// actuation 2). The scenario's reference and elbow replace the params'.
 pub fn run_torque(
     scenario: &Scenario,
     arm: &ArmParams,
     params: TorqueAfsmcParams,
     opts: &RunOptions,
 ) -> RunOutcome {
+    run_torque_on(scenario, arm, Actuation::Torque, params, opts)
+}
+
+/// The torque baseline on `arm` through the drive `actuation` (2 ideal, 3
+/// current loop, 4 open-loop voltage; the drive's settings from
+/// `opts.drive`).
+pub fn run_torque_on(
+    scenario: &Scenario,
+    arm: &ArmParams,
+    actuation: Actuation,
+    params: TorqueAfsmcParams,
+    opts: &RunOptions,
+) -> RunOutcome {
+    assert!(actuation.takes_torque(), "the baseline commands torques");
     let params = TorqueAfsmcParams {
         reference: scenario.reference,
         elbow: scenario.elbow,
@@ -573,7 +598,7 @@ pub fn run_torque(
         Ok(c) => c,
         Err(e) => return failed_outcome(e.to_string()),
     };
-    run_loop(scenario, arm, Actuation::Torque, opts, |t, h, m| {
+    run_loop(scenario, arm, actuation, opts, |t, h, m| {
         let out = ctrl
             .step(
                 t,

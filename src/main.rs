@@ -5,7 +5,7 @@
 //!   build/TorqueAfsmcController.fmu, then the SSPs that embed them;
 //! - `afsmc model-descriptions [--check]`: writes (or checks) the committed
 //!   modelDescription/<Id>/modelDescription.xml files;
-//! - `afsmc ssp`: writes build/AfsmcLoop.ssp and build/TorqueLoop.ssp;
+//! - `afsmc ssp`: writes build/AfsmcLoop.ssp, build/TorqueLoop.ssp and the drive loops;
 //! - `afsmc simulate`: runs an SSP (or a pair of FMUs) in the Rust
 //!   co-simulation master and writes a CSV;
 //! - `afsmc reproduce`: packages what it needs, runs every scenario of the
@@ -48,7 +48,7 @@ enum Cmd {
         #[arg(long)]
         check: bool,
     },
-    /// Write build/AfsmcLoop.ssp and build/TorqueLoop.ssp from the packaged FMUs.
+    /// Write every loop's SSP (build/AfsmcLoop.ssp, build/TorqueLoop.ssp, ...) from the packaged FMUs.
     Ssp {
         /// DefaultExperiment stop time written into the SSPs (s).
         #[arg(long, default_value_t = 10.0)]
@@ -171,7 +171,7 @@ fn package(root: &Path, no_build: bool) -> Result<(), String> {
 }
 
 fn write_ssps(root: &Path, stop: f64) -> Result<(), String> {
-    for p in loops::write_both(&root.join("build"), stop).map_err(|e| e.to_string())? {
+    for p in loops::write_all(&root.join("build"), stop).map_err(|e| e.to_string())? {
         println!("wrote {}", p.display());
     }
     Ok(())

@@ -66,6 +66,7 @@ fn run(config: PlantConfig, duration: f64) -> Balance {
             p.restore(&PlantSnapshot {
                 time: t,
                 state: JointState::from_vector(&s),
+                drive_integral: Default::default(),
                 h_next: 0.0,
             });
             let f = p.power_flows(&inputs);
@@ -84,6 +85,7 @@ fn run(config: PlantConfig, duration: f64) -> Balance {
     plant.restore(&PlantSnapshot {
         time: duration,
         state: JointState::from_vector(&s),
+        drive_integral: Default::default(),
         h_next: 0.0,
     });
     let stored_change = plant.stored_energy() - e0;

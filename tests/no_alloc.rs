@@ -1,5 +1,5 @@
 //! A plant step must not touch the heap (real-time use inside an FMU): a
-//! counting global allocator watches steps in both actuation modes and with
+//! counting global allocator watches steps in every actuation mode and with
 //! every integrator. Allocations are counted per thread: the test harness'
 //! main thread may allocate while the test runs (seen once under heavy
 //! load: 4 allocations during a 0.4 s run that normally takes 7 ms), and
@@ -61,7 +61,12 @@ fn steps_do_not_allocate() {
             atol: 1e-10,
         },
     ];
-    for actuation in [Actuation::Voltage, Actuation::Torque] {
+    for actuation in [
+        Actuation::Voltage,
+        Actuation::Torque,
+        Actuation::CurrentDrive,
+        Actuation::VoltageDrive,
+    ] {
         for method in methods {
             let mut plant = Plant::new(PlantConfig {
                 actuation,

@@ -19,11 +19,16 @@
 //! of docs/performance.md (DOPRI45 rtol = atol = 1e-6, `fast()`), the
 //! Rosenbrock-W method at the setting docs/physics.md names (`rosw()`), and
 //! Tsitouras 5(4) at rtol = atol = 1e-6 (`tsit5()`).
+//!
+//! The drive modes (actuation 3 and 4) have their own two runs
+//! (`drive_open_loop_cases`) against the same reference, which integrates
+//! the drives' equations too (12 states with the current loops'
+//! integrators), under the same bounds at the tight and default settings.
 
 mod common;
 
 use afsmc::physics::{IntegratorSettings, Method, PlantConfig};
-use common::{max_errors, open_loop_cases, run_python, OpenLoop};
+use common::{drive_open_loop_cases, max_errors, open_loop_cases, run_python, OpenLoop};
 
 fn tight() -> IntegratorSettings {
     IntegratorSettings {
@@ -158,4 +163,59 @@ fn radau_comparison_detects_a_one_percent_parameter_change() {
     let (run, _) = case.run_plant(tight(), None);
     let (q, i) = max_errors(&run, &reference);
     assert!(q > 1e-5 && i > 1e-4, "q {q:e}, I {i:e}");
+}
+
+/// The drive modes against the reference: the PI current drive (with its
+/// integrators and anti-windup) and the open-loop voltage drive, both into
+/// the supply limit, at the tight and the default settings with the same
+/// bounds as the other runs; and the comparison sees a 1 % change of the
+/// current loop's bandwidth.
+#[test]
+fn drive_modes_match_the_radau_reference() {
+    let default = PlantConfig::default().integrator;
+    let cases: Vec<OpenLoop> = drive_open_loop_cases().into_iter().map(ci_window).collect();
+    let mut changed = OpenLoop {
+        config: cases[0].config.clone(),
+        ..cases[0]
+    };
+    changed.config.drive.bandwidth[1] *= 1.01;
+    let requests: Vec<(String, serde_json::Value)> = cases
+        .iter()
+        .map(|c| (c.name.replace(' ', "_"), c.reference_request(1e-9, 1e-10)))
+        .chain([(
+            "bandwidth_changed".to_owned(),
+            changed.reference_request(1e-9, 1e-10),
+        )])
+        .collect();
+    let references: Vec<serde_json::Value> = std::thread::scope(|s| {
+        let handles: Vec<_> = requests
+            .iter()
+            .map(|(tag, r)| s.spawn(move || run_python("radau_reference.py", tag, r)))
+            .collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    let mut failures = Vec::new();
+    for (case, reference) in cases.iter().zip(&references) {
+        assert_eq!(reference["q"].as_array().unwrap().len(), case.segments());
+        let (run_default, ev_default) = case.run_plant(default, None);
+        let (run_tight, ev_tight) = case.run_plant(tight(), None);
+        let (qd, id) = max_errors(&run_default, reference);
+        let (qt, it) = max_errors(&run_tight, reference);
+        eprintln!(
+            "{:42} {:.1} s  default: |q| {qd:.2e} rad |I| {id:.2e} A ({ev_default} RHS) | tight: |q| {qt:.2e} |I| {it:.2e} ({ev_tight} RHS) | Radau nfev {}",
+            case.name, case.duration, reference["nfev"]
+        );
+        let within = |x: f64, b: f64| x.is_finite() && x <= b;
+        if !(within(qt, 1e-8) && within(it, 1e-7)) {
+            failures.push(format!("{}: tight q {qt:e}, I {it:e}", case.name));
+        }
+        if !within(qd, 1e-6) {
+            failures.push(format!("{}: default q {qd:e}", case.name));
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+    let (run, _) = cases[0].run_plant(tight(), None);
+    let (q, i) = max_errors(&run, &references[2]);
+    eprintln!("bandwidth[2] x 1.01 in the reference: |q| {q:.2e} rad, |I| {i:.2e} A");
+    assert!(q > 1e-6 && i > 1e-4, "q {q:e}, I {i:e}");
 }

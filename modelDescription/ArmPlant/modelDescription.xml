@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ArmPlant" guid="{609e5f89-c25c-e128-b7c6-c527e4f5da57}" description="3-DOF articulated arm driven by three PMDC motors through gears, with friction and external disturbance; voltage-driven (actuation = 1) or torque-driven (actuation = 2)" author="afsmc project" version="0.1.0" generationTool="afsmc 0.1.0 (Rust FMI 2.0 export layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ArmPlant" guid="{ca978efd-571e-8a64-cf50-b584004c7cfb}" description="3-DOF articulated arm driven by three PMDC motors through gears, with friction and external disturbance; voltage-driven (actuation = 1) or torque-driven (actuation = 2: ideal drive, 3: PI current loop, 4: open-loop voltage drive)" author="afsmc project" version="0.1.0" generationTool="afsmc 0.1.0 (Rust FMI 2.0 export layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ArmPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
   <UnitDefinitions>
     <Unit name="V">
@@ -62,6 +62,10 @@
       <BaseUnit s="1"/>
       <DisplayUnit name="ms" factor="1000"/>
     </Unit>
+    <Unit name="Hz">
+      <BaseUnit s="-1"/>
+      <DisplayUnit name="kHz" factor="0.001"/>
+    </Unit>
   </UnitDefinitions>
   <LogCategories>
     <Category name="logEvents" description="State changes: initialization, termination, reset, FMU state restored"/>
@@ -86,27 +90,27 @@
       <Real unit="V" displayUnit="mV" nominal="10" start="0"/>
     </ScalarVariable>
     <!-- index 4 -->
-    <ScalarVariable name="tau[1]" valueReference="3" description="Joint torque command (torque mode; saturated at tau_max), joint 1" causality="input" variability="continuous">
+    <ScalarVariable name="tau[1]" valueReference="3" description="Joint torque command (actuation 2, saturated at tau_max; 3 and 4, through the drive), joint 1" causality="input" variability="continuous">
       <Real unit="N.m" displayUnit="N.mm" nominal="10" start="0"/>
     </ScalarVariable>
     <!-- index 5 -->
-    <ScalarVariable name="tau[2]" valueReference="4" description="Joint torque command (torque mode; saturated at tau_max), joint 2" causality="input" variability="continuous">
+    <ScalarVariable name="tau[2]" valueReference="4" description="Joint torque command (actuation 2, saturated at tau_max; 3 and 4, through the drive), joint 2" causality="input" variability="continuous">
       <Real unit="N.m" displayUnit="N.mm" nominal="10" start="0"/>
     </ScalarVariable>
     <!-- index 6 -->
-    <ScalarVariable name="tau[3]" valueReference="5" description="Joint torque command (torque mode; saturated at tau_max), joint 3" causality="input" variability="continuous">
+    <ScalarVariable name="tau[3]" valueReference="5" description="Joint torque command (actuation 2, saturated at tau_max; 3 and 4, through the drive), joint 3" causality="input" variability="continuous">
       <Real unit="N.m" displayUnit="N.mm" nominal="10" start="0"/>
     </ScalarVariable>
     <!-- index 7 -->
-    <ScalarVariable name="d_u[1]" valueReference="6" description="External voltage disturbance added after saturation (voltage mode), motor 1" causality="input" variability="continuous">
+    <ScalarVariable name="d_u[1]" valueReference="6" description="External voltage disturbance added after saturation (actuation 1, 3 and 4), motor 1" causality="input" variability="continuous">
       <Real unit="V" displayUnit="mV" start="0"/>
     </ScalarVariable>
     <!-- index 8 -->
-    <ScalarVariable name="d_u[2]" valueReference="7" description="External voltage disturbance added after saturation (voltage mode), motor 2" causality="input" variability="continuous">
+    <ScalarVariable name="d_u[2]" valueReference="7" description="External voltage disturbance added after saturation (actuation 1, 3 and 4), motor 2" causality="input" variability="continuous">
       <Real unit="V" displayUnit="mV" start="0"/>
     </ScalarVariable>
     <!-- index 9 -->
-    <ScalarVariable name="d_u[3]" valueReference="8" description="External voltage disturbance added after saturation (voltage mode), motor 3" causality="input" variability="continuous">
+    <ScalarVariable name="d_u[3]" valueReference="8" description="External voltage disturbance added after saturation (actuation 1, 3 and 4), motor 3" causality="input" variability="continuous">
       <Real unit="V" displayUnit="mV" start="0"/>
     </ScalarVariable>
     <!-- index 10 -->
@@ -398,7 +402,7 @@
       <Real unit="A" displayUnit="mA" start="0"/>
     </ScalarVariable>
     <!-- index 82 -->
-    <ScalarVariable name="dist_fraction" valueReference="81" description="Peak of the built-in disturbance as a fraction of u_max (voltage mode) or tau_max (torque mode), dimensionless" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="dist_fraction" valueReference="81" description="Peak of the built-in disturbance as a fraction of u_max (actuation 1, 3, 4) or tau_max (actuation 2), dimensionless" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" start="0.25"/>
     </ScalarVariable>
     <!-- index 83 -->
@@ -426,26 +430,74 @@
       <Real unit="N.m" displayUnit="N.mm"/>
     </ScalarVariable>
     <!-- index 89 -->
-    <ScalarVariable name="actuation" valueReference="0" description="Actuation mode: 1 = motor voltages u (the paper), 2 = joint torques tau (baseline)" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="1" max="2" start="1"/>
+    <ScalarVariable name="u_motor[1]" valueReference="88" description="Voltage at the motor terminals after saturation and disturbance, at the end of the last step (actuation 2: R I + (Kb/r) qd, the voltage the reported current would need, for plotting only), motor 1" causality="output" variability="continuous" initial="calculated">
+      <Real unit="V" displayUnit="mV"/>
     </ScalarVariable>
     <!-- index 90 -->
+    <ScalarVariable name="u_motor[2]" valueReference="89" description="Voltage at the motor terminals after saturation and disturbance, at the end of the last step (actuation 2: R I + (Kb/r) qd, the voltage the reported current would need, for plotting only), motor 2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="V" displayUnit="mV"/>
+    </ScalarVariable>
+    <!-- index 91 -->
+    <ScalarVariable name="u_motor[3]" valueReference="90" description="Voltage at the motor terminals after saturation and disturbance, at the end of the last step (actuation 2: R I + (Kb/r) qd, the voltage the reported current would need, for plotting only), motor 3" causality="output" variability="continuous" initial="calculated">
+      <Real unit="V" displayUnit="mV"/>
+    </ScalarVariable>
+    <!-- index 92 -->
+    <ScalarVariable name="drive_bandwidth[1]" valueReference="91" description="Current-loop bandwidth of the PI drive of actuation 3 (Kp = 2 pi bandwidth drive_L, Ki = 2 pi bandwidth drive_R: pole-zero cancellation), motor 1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Hz" displayUnit="kHz" min="0" start="1000"/>
+    </ScalarVariable>
+    <!-- index 93 -->
+    <ScalarVariable name="drive_bandwidth[2]" valueReference="92" description="Current-loop bandwidth of the PI drive of actuation 3 (Kp = 2 pi bandwidth drive_L, Ki = 2 pi bandwidth drive_R: pole-zero cancellation), motor 2" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Hz" displayUnit="kHz" min="0" start="1000"/>
+    </ScalarVariable>
+    <!-- index 94 -->
+    <ScalarVariable name="drive_bandwidth[3]" valueReference="93" description="Current-loop bandwidth of the PI drive of actuation 3 (Kp = 2 pi bandwidth drive_L, Ki = 2 pi bandwidth drive_R: pole-zero cancellation), motor 3" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Hz" displayUnit="kHz" min="0" start="1000"/>
+    </ScalarVariable>
+    <!-- index 95 -->
+    <ScalarVariable name="drive_R[1]" valueReference="94" description="The drive&apos;s nominal armature resistance (actuation 3: PI tuning; 4: the inverse model drive_R r tau / Km + Kb qd / r), motor 1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Ohm" displayUnit="mOhm" min="0" start="2.03"/>
+    </ScalarVariable>
+    <!-- index 96 -->
+    <ScalarVariable name="drive_R[2]" valueReference="95" description="The drive&apos;s nominal armature resistance (actuation 3: PI tuning; 4: the inverse model drive_R r tau / Km + Kb qd / r), motor 2" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Ohm" displayUnit="mOhm" min="0" start="2.03"/>
+    </ScalarVariable>
+    <!-- index 97 -->
+    <ScalarVariable name="drive_R[3]" valueReference="96" description="The drive&apos;s nominal armature resistance (actuation 3: PI tuning; 4: the inverse model drive_R r tau / Km + Kb qd / r), motor 3" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Ohm" displayUnit="mOhm" min="0" start="2.03"/>
+    </ScalarVariable>
+    <!-- index 98 -->
+    <ScalarVariable name="drive_L[1]" valueReference="97" description="The drive&apos;s nominal armature inductance (actuation 3: PI tuning), motor 1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="H" displayUnit="mH" min="0" start="0.003"/>
+    </ScalarVariable>
+    <!-- index 99 -->
+    <ScalarVariable name="drive_L[2]" valueReference="98" description="The drive&apos;s nominal armature inductance (actuation 3: PI tuning), motor 2" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="H" displayUnit="mH" min="0" start="0.003"/>
+    </ScalarVariable>
+    <!-- index 100 -->
+    <ScalarVariable name="drive_L[3]" valueReference="99" description="The drive&apos;s nominal armature inductance (actuation 3: PI tuning), motor 3" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="H" displayUnit="mH" min="0" start="0.003"/>
+    </ScalarVariable>
+    <!-- index 101 -->
+    <ScalarVariable name="actuation" valueReference="0" description="Actuation mode: 1 = motor voltages u (the paper), 2 = joint torques tau through an ideal current drive (baseline), 3 = tau through a PI current loop per motor (I_ref = r tau / Km, saturated at u_max, back-calculation anti-windup), 4 = tau through the open-loop voltage drive drive_R r tau / Km + Kb qd / r saturated at u_max; in 1, 3 and 4 the disturbances are volts" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="4" start="1"/>
+    </ScalarVariable>
+    <!-- index 102 -->
     <ScalarVariable name="dist_profile" valueReference="1" description="Built-in disturbance: 0 = none, 1 = smooth pulses (one joint at a time, from t = 2.5 s), 2 = 0.5 Hz sinusoid on every joint" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="2" start="1"/>
     </ScalarVariable>
-    <!-- index 91 -->
+    <!-- index 103 -->
     <ScalarVariable name="friction_model" valueReference="2" description="Coulomb sign regularisation: 1 = Fc tanh(qd / v_eps), 2 = Fc clamp(qd / v_eps, -1, 1)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
-    <!-- index 92 -->
+    <!-- index 104 -->
     <ScalarVariable name="integrator" valueReference="3" description="Integrator: 1 = RK4 with rk4_substeps fixed sub-steps, 2 = Dormand-Prince 5(4), 3 = Bogacki-Shampine 3(2), 4 = Rosenbrock-W ROS34PW2 (linearly implicit: for stiff friction, small v_eps), 5 = Tsitouras 5(4); 2 to 5 with rtol, atol, h_max" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="5" start="5"/>
     </ScalarVariable>
-    <!-- index 93 -->
+    <!-- index 105 -->
     <ScalarVariable name="rk4_substeps" valueReference="4" description="RK4 sub-steps per communication step (integrator = 1)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="1000000" start="4"/>
     </ScalarVariable>
-    <!-- index 94 -->
+    <!-- index 106 -->
     <ScalarVariable name="max_steps" valueReference="5" description="Most internal steps of the adaptive integrator per communication step" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="1000000000" start="100000"/>
     </ScalarVariable>
@@ -464,6 +516,9 @@
       <Unknown index="22" dependencies=""/>
       <Unknown index="23" dependencies=""/>
       <Unknown index="24" dependencies=""/>
+      <Unknown index="89" dependencies=""/>
+      <Unknown index="90" dependencies=""/>
+      <Unknown index="91" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="13" dependencies="25 26 27 73 74 75"/>
@@ -481,6 +536,9 @@
       <Unknown index="86" dependencies="43 52 61 72"/>
       <Unknown index="87" dependencies="44 53 62 72"/>
       <Unknown index="88" dependencies="45 54 63 72"/>
+      <Unknown index="89" dependencies="43 49 61 76 79"/>
+      <Unknown index="90" dependencies="44 50 62 77 80"/>
+      <Unknown index="91" dependencies="45 51 63 78 81"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

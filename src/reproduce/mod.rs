@@ -1,5 +1,7 @@
 //! The paper's experiment through the FMUs: every scenario of
-//! [`crate::experiment`] for both loops, each run from its SSP in the Rust
+//! [`crate::experiment`] for every loop (the voltage AFSMC, and the torque
+//! baseline through the ideal drive, the PI current drive and the open-loop
+//! voltage drive on the same motors), each run from its SSP in the Rust
 //! co-simulation master (Gauss-Seidel unless told otherwise); the table of
 //! DESIGN section 5 beside the paper's numbers, one CSV per run and PNG
 //! plots in the spirit of the paper's Figures 2-11.
@@ -73,6 +75,18 @@ fn loop_slug(k: LoopKind) -> &'static str {
     match k {
         LoopKind::Voltage => "voltage",
         LoopKind::Torque => "torque",
+        LoopKind::TorqueCurrentDrive => "torque_current_drive",
+        LoopKind::TorqueVoltageDrive => "torque_voltage_drive",
+    }
+}
+
+/// The loop's name in the table and the plots.
+pub fn loop_label(k: LoopKind) -> &'static str {
+    match k {
+        LoopKind::Voltage => "voltage AFSMC",
+        LoopKind::Torque => "torque baseline, ideal torque",
+        LoopKind::TorqueCurrentDrive => "torque baseline, current drive",
+        LoopKind::TorqueVoltageDrive => "torque baseline, open-loop voltage",
     }
 }
 
@@ -103,10 +117,11 @@ pub fn recorded(kind: LoopKind) -> Vec<String> {
             }
         }
     };
-    add("plant", &["X", "q", "qd", "I"]);
-    match kind {
-        LoopKind::Voltage => add("controller", &["u", "Xd", "e", "S", "P"]),
-        LoopKind::Torque => add("controller", &["tau", "Xd", "q_d", "s"]),
+    add("plant", &["X", "q", "qd", "I", "u_motor"]);
+    if kind.is_torque() {
+        add("controller", &["tau", "Xd", "q_d", "s"]);
+    } else {
+        add("controller", &["u", "Xd", "e", "S", "P"]);
     }
     v
 }
@@ -164,7 +179,7 @@ pub fn scenario_parameters(
             format!("{:?}", z0.i[i]),
         ));
     }
-    if kind == LoopKind::Torque {
+    if kind.is_torque() {
         out.push(p(
             "controller",
             "elbow".into(),
@@ -190,9 +205,10 @@ pub fn scenario_parameters(
 
 /// Metrics of one recorded run, with the experiment module's definition.
 pub fn metrics(r: &Results, scenario: &Scenario, kind: LoopKind, arm: &ArmParams) -> Metrics {
-    let (cmd, limit) = match kind {
-        LoopKind::Voltage => ("controller.u", Vector3::repeat(arm.u_max)),
-        LoopKind::Torque => ("controller.tau", arm.tau_max()),
+    let (cmd, limit) = if kind.is_torque() {
+        ("controller.tau", arm.tau_max())
+    } else {
+        ("controller.u", Vector3::repeat(arm.u_max))
     };
     let n = r.time.len().saturating_sub(1);
     let samples = (0..n).map(|k| {
@@ -254,18 +270,16 @@ pub fn table(reports: &[RunReport]) -> String {
     t.push_str("| loop | scenario | max abs e x, y, z (mm), t >= 2 s | ratio to peak-to-peak x, y, z (%) | paper max abs e (mm) | paper ratio (%) |\n");
     t.push_str("| --- | --- | --- | --- | --- | --- |\n");
     for r in reports {
-        let (pe, pr) = match r.kind {
-            LoopKind::Voltage => PAPER_VOLTAGE,
-            LoopKind::Torque => PAPER_TORQUE,
+        let (pe, pr) = if r.kind.is_torque() {
+            PAPER_TORQUE
+        } else {
+            PAPER_VOLTAGE
         };
         let m = &r.metrics;
         let _ = writeln!(
             t,
             "| {} | {} | {} | {} | {} | {} |",
-            match r.kind {
-                LoopKind::Voltage => "voltage AFSMC",
-                LoopKind::Torque => "torque baseline",
-            },
+            loop_label(r.kind),
             r.scenario.name,
             (0..3)
                 .map(|i| mm(m.max_abs_error[i]))
@@ -282,13 +296,13 @@ pub fn table(reports: &[RunReport]) -> String {
     t
 }
 
-/// Runs every scenario of both loops, writes CSVs, plots and `table.md`
+/// Runs every scenario of every loop, writes CSVs, plots and `table.md`
 /// into `opts.out_dir`, and returns the reports. The SSPs must exist in
 /// `opts.build_dir` (the command line packages and writes them first).
 pub fn run(opts: &ReproduceOptions) -> Result<Vec<RunReport>, String> {
     std::fs::create_dir_all(&opts.out_dir).map_err(|e| e.to_string())?;
     let mut reports = Vec::new();
-    for kind in [LoopKind::Voltage, LoopKind::Torque] {
+    for kind in LoopKind::ALL {
         let ssp_path = opts.build_dir.join(kind.ssp_name());
         for scenario in scenarios() {
             let wall = std::time::Instant::now();
@@ -405,15 +419,15 @@ pub fn plots(reports: &[RunReport], out: &Path) -> Result<(), String> {
         // The t vector must outlive the panels: draw here.
         plot::figure(
             &out.join("fig04_disturbances.png"),
-            "Built-in voltage disturbances (25 % of u_max); the torque loop gets 25 % of tau_max",
+            "Built-in voltage disturbances (25 % of u_max; the drive loops too); the ideal-torque loop gets 25 % of tau_max",
             "t (s)",
             &panels,
         )?;
     }
 
-    // Figs 5-7: workspace errors (mm), every scenario, both loops; the
+    // Figs 5-7: workspace errors (mm), every scenario, every loop; the
     // whole run and the metric window t >= transient.
-    for kind in [LoopKind::Voltage, LoopKind::Torque] {
+    for kind in LoopKind::ALL {
         let runs: Vec<&RunReport> = reports.iter().filter(|r| r.kind == kind).collect();
         let errs: Vec<Vec<Vec<f64>>> = runs
             .iter()
@@ -433,10 +447,7 @@ pub fn plots(reports: &[RunReport], out: &Path) -> Result<(), String> {
             })
             .collect();
         let name = loop_slug(kind);
-        let what = match kind {
-            LoopKind::Voltage => "voltage AFSMC",
-            LoopKind::Torque => "torque baseline",
-        };
+        let what = loop_label(kind);
         for window in [false, true] {
             let panels: Vec<Panel> = (0..3)
                 .map(|i| Panel {
@@ -519,34 +530,42 @@ pub fn plots(reports: &[RunReport], out: &Path) -> Result<(), String> {
             .collect();
         plot::figure(&out.join(file), title, "t (s)", &panels)?;
     }
-    if let (Some(v), Some(tq)) = (
-        find(reports, LoopKind::Voltage, default.name),
-        find(reports, LoopKind::Torque, default.name),
-    ) {
+    // Fig 11: currents; Fig 12: the voltage at the motor terminals, every
+    // loop, default scenario (the ideal drive's is the voltage its current
+    // would need).
+    let runs: Vec<&RunReport> = LoopKind::ALL
+        .iter()
+        .filter_map(|&k| find(reports, k, default.name))
+        .collect();
+    for (base, unit, file, title) in [
+        (
+            "plant.I",
+            "I (A)",
+            "fig11_currents.png",
+            "Motor currents, default scenario",
+        ),
+        (
+            "plant.u_motor",
+            "u_motor (V)",
+            "fig12_motor_voltages.png",
+            "Voltage at the motor terminals (after saturation and disturbance), default scenario",
+        ),
+    ] {
         let panels: Vec<Panel> = (0..3)
             .map(|i| Panel {
                 title: format!("motor {}", i + 1),
-                y_label: "I (A)".into(),
-                series: vec![
-                    Series {
-                        label: "voltage AFSMC".into(),
-                        x: &v.results.time,
-                        y: col(&v.results, &format!("plant.I[{}]", i + 1)),
-                    },
-                    Series {
-                        label: "torque baseline".into(),
-                        x: &tq.results.time,
-                        y: col(&tq.results, &format!("plant.I[{}]", i + 1)),
-                    },
-                ],
+                y_label: unit.into(),
+                series: runs
+                    .iter()
+                    .map(|r| Series {
+                        label: loop_label(r.kind).into(),
+                        x: &r.results.time,
+                        y: col(&r.results, &format!("{base}[{}]", i + 1)),
+                    })
+                    .collect(),
             })
             .collect();
-        plot::figure(
-            &out.join("fig11_currents.png"),
-            "Motor currents, default scenario",
-            "t (s)",
-            &panels,
-        )?;
+        plot::figure(&out.join(file), title, "t (s)", &panels)?;
     }
     Ok(())
 }

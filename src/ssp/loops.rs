@@ -1,5 +1,6 @@
-//! The project's two closed loops as SSP systems (variable names: DESIGN
-//! section 6).
+//! The project's closed loops as SSP systems (variable names: DESIGN
+//! section 6): the voltage AFSMC, and the torque baseline on each of the
+//! plant's three torque drives.
 
 use std::path::{Path, PathBuf};
 
@@ -12,6 +13,8 @@ pub const AFSMC_CONTROLLER_FMU: &str = "AfsmcController.fmu";
 pub const TORQUE_CONTROLLER_FMU: &str = "TorqueAfsmcController.fmu";
 pub const AFSMC_LOOP_SSP: &str = "AfsmcLoop.ssp";
 pub const TORQUE_LOOP_SSP: &str = "TorqueLoop.ssp";
+pub const TORQUE_CURRENT_DRIVE_LOOP_SSP: &str = "TorqueCurrentDriveLoop.ssp";
+pub const TORQUE_VOLTAGE_DRIVE_LOOP_SSP: &str = "TorqueVoltageDriveLoop.ssp";
 
 /// Which closed loop.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -20,17 +23,37 @@ pub enum LoopKind {
     /// voltage mode (actuation = 1).
     Voltage,
     /// TorqueAfsmcController (torque output, joint feedback) + ArmPlant in
-    /// torque mode (actuation = 2).
+    /// torque mode (actuation = 2, the ideal drive).
     Torque,
+    /// The same controller through the PI current drive on the motors
+    /// (actuation = 3).
+    TorqueCurrentDrive,
+    /// The same controller through the open-loop voltage drive on the
+    /// motors (actuation = 4).
+    TorqueVoltageDrive,
 }
 
 impl LoopKind {
+    /// Every loop, in the order of the experiment's table.
+    pub const ALL: [LoopKind; 4] = [
+        LoopKind::Voltage,
+        LoopKind::Torque,
+        LoopKind::TorqueCurrentDrive,
+        LoopKind::TorqueVoltageDrive,
+    ];
+
+    /// Whether the torque baseline is the controller.
+    pub fn is_torque(self) -> bool {
+        self != LoopKind::Voltage
+    }
+
     /// `(plant output, controller input)` and `(controller output, plant
     /// input)` variable base names; each has components [1..3].
     fn wiring(self) -> (&'static [&'static str], &'static str) {
-        match self {
-            LoopKind::Voltage => (&["X", "q", "I"], "u"),
-            LoopKind::Torque => (&["q", "qd"], "tau"),
+        if self.is_torque() {
+            (&["q", "qd"], "tau")
+        } else {
+            (&["X", "q", "I"], "u")
         }
     }
 
@@ -38,13 +61,16 @@ impl LoopKind {
         match self {
             LoopKind::Voltage => 1,
             LoopKind::Torque => 2,
+            LoopKind::TorqueCurrentDrive => 3,
+            LoopKind::TorqueVoltageDrive => 4,
         }
     }
 
     pub fn controller_fmu(self) -> &'static str {
-        match self {
-            LoopKind::Voltage => AFSMC_CONTROLLER_FMU,
-            LoopKind::Torque => TORQUE_CONTROLLER_FMU,
+        if self.is_torque() {
+            TORQUE_CONTROLLER_FMU
+        } else {
+            AFSMC_CONTROLLER_FMU
         }
     }
 
@@ -52,7 +78,14 @@ impl LoopKind {
         match self {
             LoopKind::Voltage => AFSMC_LOOP_SSP,
             LoopKind::Torque => TORQUE_LOOP_SSP,
+            LoopKind::TorqueCurrentDrive => TORQUE_CURRENT_DRIVE_LOOP_SSP,
+            LoopKind::TorqueVoltageDrive => TORQUE_VOLTAGE_DRIVE_LOOP_SSP,
         }
+    }
+
+    /// The system's name (the SSP file's stem).
+    pub fn system_name(self) -> &'static str {
+        self.ssp_name().trim_end_matches(".ssp")
     }
 
     /// The plant input the controller's command drives.
@@ -119,10 +152,7 @@ pub fn system(
         p
     };
     SspSystem {
-        name: match kind {
-            LoopKind::Voltage => "AfsmcLoop".into(),
-            LoopKind::Torque => "TorqueLoop".into(),
-        },
+        name: kind.system_name().into(),
         components: vec![
             SspComponent {
                 name: "controller".into(),
@@ -143,12 +173,13 @@ pub fn system(
     }
 }
 
-/// Writes `AfsmcLoop.ssp` and `TorqueLoop.ssp` into `build_dir` from the
-/// FMUs there; returns their paths.
-pub fn write_both(build_dir: &Path, stop_time: f64) -> std::io::Result<Vec<PathBuf>> {
+/// Writes every loop's SSP (`AfsmcLoop.ssp`, `TorqueLoop.ssp`,
+/// `TorqueCurrentDriveLoop.ssp`, `TorqueVoltageDriveLoop.ssp`) into
+/// `build_dir` from the FMUs there; returns their paths.
+pub fn write_all(build_dir: &Path, stop_time: f64) -> std::io::Result<Vec<PathBuf>> {
     let plant = build_dir.join(ARM_PLANT_FMU);
     let mut out = Vec::new();
-    for kind in [LoopKind::Voltage, LoopKind::Torque] {
+    for kind in LoopKind::ALL {
         let ctrl = build_dir.join(kind.controller_fmu());
         for f in [&plant, &ctrl] {
             if !f.is_file() {
@@ -169,10 +200,7 @@ pub fn write_both(build_dir: &Path, stop_time: f64) -> std::io::Result<Vec<PathB
 /// [`connections`] says, controller first, the plant's `actuation` set.
 pub fn master_system(kind: LoopKind, plant: PathBuf, controller: PathBuf) -> System {
     let mut s = System {
-        name: match kind {
-            LoopKind::Voltage => "AfsmcLoop".into(),
-            LoopKind::Torque => "TorqueLoop".into(),
-        },
+        name: kind.system_name().into(),
         components: vec![
             Component {
                 name: "controller".into(),

@@ -155,7 +155,6 @@ impl OpenLoop {
     }
 
     pub fn reference_request(&self, rtol: f64, atol: f64) -> serde_json::Value {
-        use afsmc::physics::Actuation;
         let c = &self.config;
         let segments: Vec<_> = (0..self.segments())
             .map(|k| {
@@ -165,7 +164,8 @@ impl OpenLoop {
             .collect();
         serde_json::json!({
             "arm": serde_json::to_value(&c.arm).unwrap(),
-            "actuation": if c.actuation == Actuation::Voltage { "voltage" } else { "torque" },
+            "actuation": c.actuation.code(),
+            "drive": serde_json::to_value(c.drive).unwrap(),
             "profile": c.disturbance.code(),
             "dist_peak": c.disturbance_peak().as_slice(),
             "t0": self.t0,
@@ -204,6 +204,12 @@ impl OpenLoop {
                 Actuation::Torque => PlantInputs {
                     tau: u,
                     d_tau: d,
+                    ..Default::default()
+                },
+                // The drives take torques and are disturbed in volts.
+                Actuation::CurrentDrive | Actuation::VoltageDrive => PlantInputs {
+                    tau: u,
+                    d_u: d,
                     ..Default::default()
                 },
             };
@@ -333,6 +339,59 @@ pub fn open_loop_cases() -> Vec<OpenLoop> {
                     10.0 * (2.0 * PI * t).cos(),
                 );
                 (tau, Vector3::new(1.0, 0.0, -2.0))
+            },
+        },
+    ]
+}
+
+/// The open-loop runs of the drive modes (actuation 3 and 4) for the Radau
+/// comparison: torque commands through each drive, with a voltage
+/// disturbance and a built-in profile, and commands large enough to drive
+/// the terminal voltage into the supply limit (so that the saturation and
+/// the current loop's anti-windup are compared too).
+pub fn drive_open_loop_cases() -> Vec<OpenLoop> {
+    use afsmc::physics::{Actuation, DisturbanceProfile, PlantConfig};
+    use std::f64::consts::PI;
+    let drive = |actuation, dist| PlantConfig {
+        actuation,
+        disturbance: dist,
+        initial: brief_initial(),
+        ..Default::default()
+    };
+    vec![
+        OpenLoop {
+            name: "current drive + built-in sinusoid",
+            config: drive(Actuation::CurrentDrive, DisturbanceProfile::Sinusoid),
+            t0: 0.0,
+            duration: 2.0,
+            ci_duration: 0.5,
+            hold: 0.01,
+            input: |t| {
+                // Joint 2 asks for 250 N m (36 A) from t = 0.3 s for 0.1 s:
+                // beyond the supply, so the loop saturates and must not wind
+                // up.
+                let burst = if (0.3..0.4).contains(&t) { 210.0 } else { 0.0 };
+                let tau = Vector3::new(
+                    20.0 * (2.0 * PI * 0.8 * t).sin(),
+                    40.0 + burst + 30.0 * (2.0 * PI * 1.5 * t).sin(),
+                    10.0 * (2.0 * PI * t).cos(),
+                );
+                (tau, Vector3::new(1.0, 0.0, -2.0))
+            },
+        },
+        OpenLoop {
+            name: "open-loop voltage drive + built-in pulses",
+            config: drive(Actuation::VoltageDrive, DisturbanceProfile::SmoothPulses),
+            t0: 2.4,
+            duration: 1.8,
+            ci_duration: 0.5,
+            hold: 0.01,
+            input: |t| {
+                let s = 180.0 * (2.0 * PI * (0.5 * (t - 2.4) + 1.5 * (t - 2.4).powi(2))).sin();
+                (
+                    Vector3::new(0.3 * s, 40.0 + 0.5 * s, -0.2 * s),
+                    Vector3::new(0.5, -1.0, 0.0),
+                )
             },
         },
     ]

@@ -8,7 +8,10 @@ integration error) and the built-in disturbance profiles.
 
 Reads JSON on stdin:
   {"arm": {"links": {...}, "motors": {...}, "friction": {...}, "g", "u_max"},
-   "actuation": "voltage" | "torque", "profile": 0 | 1 | 2, "dist_peak": [3],
+   "actuation": 1 | 2 | 3 | 4 (the FMU's codes: voltage, ideal torque,
+   current-controlled drive, open-loop voltage drive),
+   "drive": {"bandwidth": [3], "resistance": [3], "inductance": [3]},
+   "profile": 0 | 1 | 2, "dist_peak": [3],
    "t0": s, "initial": {"q", "qd", "i"}, "rtol", "atol",
    "segments": [{"t1": s, "u": [3], "d": [3]}, ...]}
 Each segment holds its input (u: volts or torque command, d: the external
@@ -16,6 +19,13 @@ disturbance d_u or d_tau) from the previous segment's end to t1; the solver
 restarts at every segment boundary because the input jumps there. Writes
 {"t": [...], "q": [[3]...], "qd": [...], "i": [...], "nfev": n} at each t1.
 In torque mode the current reported is r sat(tau) / Km, as in the plant.
+
+The drives (DESIGN section 4.1), written from the brief: mode 3 adds the
+PI integrators xi (12 states), I_ref = r tau / Km, Kp = 2 pi f L_drive,
+Ki = 2 pi f R_drive, u_drv = Kp (I_ref - I) + xi + Kb qd / r, u = sat(u_drv)
++ d, xi' = Ki (I_ref - I) + 2 pi f (sat(u_drv) - u_drv) (back-calculation
+anti-windup); mode 4: u = sat(R_drive I_ref + Kb qd / r) + d. Both act on the
+voltage equation of mode 1; xi starts at R_drive I0.
 """
 
 import json
@@ -65,9 +75,13 @@ def main():
     k_emf = mot["kb"] / r
     u_max = arm["u_max"]
     tau_max = k_tau * u_max / mot["resistance"]
-    voltage = req["actuation"] == "voltage"
+    mode = int(req["actuation"])
+    voltage = mode != 2  # the electrical equation is integrated
     profile = req["profile"]
     peak = np.array(req["dist_peak"], dtype=float)
+    drive = {k: np.array(v, dtype=float) for k, v in req["drive"].items()}
+    wc = 2.0 * np.pi * drive["bandwidth"]
+    kp, ki = wc * drive["inductance"], wc * drive["resistance"]
 
     def friction(qd):
         x = qd / v_eps
@@ -75,22 +89,40 @@ def main():
         return fv * qd + fc * sgn
 
     def rhs(t, z, cmd, dist):
-        q, qd, cur = z[:3], z[3:6], z[6:]
-        applied = cmd + dist + peak * disturbance_shape(profile, t)
-        drive = k_tau * cur if voltage else applied
-        qdd = pin.aba(model, data, q, qd, drive - friction(qd) - b_refl * qd)
+        q, qd, cur = z[:3], z[3:6], z[6:9]
+        dxi = []
+        if mode == 3:
+            xi = z[9:12]
+            err = cmd / k_tau - cur
+            u_drv = kp * err + xi + k_emf * qd
+            terminal = np.clip(u_drv, -u_max, u_max)
+            dxi = ki * err + wc * (terminal - u_drv)
+        elif mode == 4:
+            terminal = np.clip(drive["resistance"] * cmd / k_tau + k_emf * qd, -u_max, u_max)
+        else:
+            terminal = cmd
+        applied = terminal + dist + peak * disturbance_shape(profile, t)
+        torque = k_tau * cur if voltage else applied
+        qdd = pin.aba(model, data, q, qd, torque - friction(qd) - b_refl * qd)
         di = (applied - mot["resistance"] * cur - k_emf * qd) / mot["inductance"] if voltage else np.zeros(3)
-        return np.concatenate([qd, qdd, di])
+        return np.concatenate([qd, qdd, di, dxi])
 
     init = req["initial"]
     z = np.concatenate([init["q"], init["qd"], init["i"]]).astype(float)
+    if mode == 3:
+        z = np.concatenate([z, drive["resistance"] * np.array(init["i"], dtype=float)])
     t = req["t0"]
     out = {"t": [], "q": [], "qd": [], "i": [], "nfev": 0}
     first_step = None
     for seg in req["segments"]:
         t1 = seg["t1"]
         cmd = np.array(seg["u"], dtype=float)
-        cmd = np.clip(cmd, -u_max, u_max) if voltage else np.clip(cmd, -tau_max, tau_max)
+        # The command's own limit: the supply (mode 1) or the ideal drive's
+        # (mode 2); the drives saturate their voltage inside the RHS.
+        if mode == 1:
+            cmd = np.clip(cmd, -u_max, u_max)
+        elif mode == 2:
+            cmd = np.clip(cmd, -tau_max, tau_max)
         dist = np.array(seg["d"], dtype=float)
         # Restarting from scipy's own initial-step guess costs thousands of
         # evaluations per segment; start from the last accepted step instead
@@ -105,7 +137,7 @@ def main():
         out["nfev"] += int(sol.nfev)
         z = sol.y[:, -1]
         t = t1
-        cur = z[6:] if voltage else cmd / k_tau
+        cur = z[6:9] if voltage else cmd / k_tau
         out["t"].append(t)
         out["q"].append(z[:3].tolist())
         out["qd"].append(z[3:6].tolist())

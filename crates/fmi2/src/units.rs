@@ -45,6 +45,7 @@ pub static METRE_PER_SECOND2: Unit = unit("m/s2", [0, 1, -2, 0, 0, 0, 0, 0], &[d
 pub static RAD: Unit = unit("rad", [0, 0, 0, 0, 0, 0, 0, 1], &[du("deg", DEG)]);
 pub static RAD_PER_SECOND: Unit = unit("rad/s", [0, 0, -1, 0, 0, 0, 0, 1], &[du("deg/s", DEG)]);
 pub static PER_SECOND: Unit = unit("1/s", [0, 0, -1, 0, 0, 0, 0, 0], &[du("1/ms", 1e-3)]);
+pub static HERTZ: Unit = unit("Hz", [0, 0, -1, 0, 0, 0, 0, 0], &[du("kHz", 1e-3)]);
 pub static PER_SECOND2: Unit = unit("1/s2", [0, 0, -2, 0, 0, 0, 0, 0], &[du("1/ms2", 1e-6)]);
 pub static PER_METRE: Unit = unit("1/m", [0, -1, 0, 0, 0, 0, 0, 0], &[du("1/mm", 1e-3)]);
 /// Torque per joint angle (an adaptation rate of the torque baseline).
@@ -84,6 +85,7 @@ pub static ALL: &[&Unit] = &[
     &RAD,
     &RAD_PER_SECOND,
     &PER_SECOND,
+    &HERTZ,
     &PER_SECOND2,
     &PER_METRE,
     &NM_PER_RAD,

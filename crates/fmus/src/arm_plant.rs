@@ -8,14 +8,20 @@
 //! Initialization Mode they follow from the initial state and geometry
 //! parameters. In torque mode the current output is the ideal drive's
 //! `r sat(tau) / Km` after the first step and `I0` before it.
+//!
+//! `u_motor` is the terminal voltage at the end of the last step, with the
+//! inputs held over it ([`Plant::terminal_voltage`]); before the first
+//! step, `R I0 + (Kb/r) qd0` (the voltage that holds the initial current at
+//! the initial speed), so it too depends on no input. In actuation 3 the
+//! current loops' integrators are part of the FMU state.
 
 use super::common;
 use crate::Vec3Values;
 use afsmc_fmi2::units::*;
 use afsmc_fmi2::{indexed, FmuModel, ModelError, ModelInfo, Table, Values, Variable};
 use afsmc_model::physics::{
-    Actuation, ArmParams, DisturbanceProfile, Elbow, FrictionModel, IntegratorSettings, JointState,
-    Method, Plant, PlantConfig, PlantInputs, PlantSnapshot,
+    Actuation, ArmParams, DisturbanceProfile, DriveParams, Elbow, FrictionModel,
+    IntegratorSettings, JointState, Method, Plant, PlantConfig, PlantInputs, PlantSnapshot,
 };
 use nalgebra::Vector3;
 
@@ -56,7 +62,11 @@ pub const RTOL: usize = 82;
 pub const ATOL: usize = 83;
 pub const H_MAX: usize = 84;
 pub const TAU_MAX: usize = 85;
-pub const N_REAL: usize = 88;
+pub const U_MOTOR: usize = 88;
+pub const DRIVE_BANDWIDTH: usize = 91;
+pub const DRIVE_R: usize = 94;
+pub const DRIVE_L: usize = 97;
+pub const N_REAL: usize = 100;
 // Integer value references.
 pub const ACTUATION: usize = 0;
 pub const DIST_PROFILE: usize = 1;
@@ -123,6 +133,11 @@ fn config_from(v: &Values) -> Result<PlantConfig, ModelError> {
     Ok(PlantConfig {
         arm,
         actuation,
+        drive: DriveParams {
+            bandwidth: v.vec3(DRIVE_BANDWIDTH),
+            resistance: v.vec3(DRIVE_R),
+            inductance: v.vec3(DRIVE_L),
+        },
         disturbance,
         dist_fraction: v.real[DIST_FRACTION],
         integrator: IntegratorSettings {
@@ -138,6 +153,13 @@ fn config_from(v: &Values) -> Result<PlantConfig, ModelError> {
     })
 }
 
+/// `u_motor` before the first step: `R I0 + (Kb/r) qd0`.
+fn initial_u_motor(v: &Values) -> Vector3<f64> {
+    Vector3::from_fn(|i, _| {
+        v.real[R + i] * v.real[I0 + i] + v.real[KB + i] / v.real[GEAR + i] * v.real[QD0 + i]
+    })
+}
+
 fn write_state(v: &mut Values, x: &Vector3<f64>, s: &JointState) {
     v.set_vec3(X, x);
     v.set_vec3(Q, &s.q);
@@ -146,13 +168,14 @@ fn write_state(v: &mut Values, x: &Vector3<f64>, s: &JointState) {
 }
 
 impl FmuModel for ArmPlant {
-    const STATE_LEN: usize = 11;
+    const STATE_LEN: usize = 14;
 
     fn info() -> ModelInfo {
         common::model_info(
             "ArmPlant",
             "3-DOF articulated arm driven by three PMDC motors through gears, with friction and \
-             external disturbance; voltage-driven (actuation = 1) or torque-driven (actuation = 2)",
+             external disturbance; voltage-driven (actuation = 1) or torque-driven (actuation = 2: \
+             ideal drive, 3: PI current loop, 4: open-loop voltage drive)",
             "The plant of Wang (2025): rigid-body dynamics of a 3-DOF elbow arm (standard DH), \
              three permanent-magnet DC motors with gears, viscous and regularised Coulomb friction, \
              a built-in disturbance profile and external disturbance inputs.",
@@ -175,14 +198,14 @@ impl FmuModel for ArmPlant {
             &mut t,
             TAU,
             "tau",
-            "Joint torque command (torque mode; saturated at tau_max), joint",
+            "Joint torque command (actuation 2, saturated at tau_max; 3 and 4, through the drive), joint",
             |v, _| v.unit(&NEWTON_METRE).nominal(10.0).input(0.0),
         );
         common::real3(
             &mut t,
             D_U,
             "d_u",
-            "External voltage disturbance added after saturation (voltage mode), motor",
+            "External voltage disturbance added after saturation (actuation 1, 3 and 4), motor",
             |v, _| v.unit(&VOLT).input(0.0),
         );
         common::real3(
@@ -362,7 +385,7 @@ impl FmuModel for ArmPlant {
             DIST_FRACTION,
             Variable::real(
                 "dist_fraction",
-                "Peak of the built-in disturbance as a fraction of u_max (voltage mode) or tau_max (torque mode), dimensionless",
+                "Peak of the built-in disturbance as a fraction of u_max (actuation 1, 3, 4) or tau_max (actuation 2), dimensionless",
             )
             .min(0.0)
             .parameter(0.25),
@@ -404,13 +427,59 @@ impl FmuModel for ArmPlant {
                 ])
             },
         );
+        common::real3(
+            &mut t,
+            U_MOTOR,
+            "u_motor",
+            "Voltage at the motor terminals after saturation and disturbance, at the end of the \
+             last step (actuation 2: R I + (Kb/r) qd, the voltage the reported current would need, \
+             for plotting only), motor",
+            |v, i| {
+                v.unit(&VOLT).output([
+                    indexed("R", i),
+                    indexed("I0", i),
+                    indexed("Kb", i),
+                    indexed("r", i),
+                    indexed("qd0", i),
+                ])
+            },
+        );
+        common::real3(
+            &mut t,
+            DRIVE_BANDWIDTH,
+            "drive_bandwidth",
+            "Current-loop bandwidth of the PI drive of actuation 3 (Kp = 2 pi bandwidth drive_L, \
+             Ki = 2 pi bandwidth drive_R: pole-zero cancellation), motor",
+            |v, _| v.unit(&HERTZ).min(0.0).parameter(1000.0),
+        );
+        common::nonnegative3(
+            &mut t,
+            DRIVE_R,
+            "drive_R",
+            "The drive's nominal armature resistance (actuation 3: PI tuning; 4: the inverse model \
+             drive_R r tau / Km + Kb qd / r), motor",
+            &OHM,
+            &mo.resistance,
+        );
+        common::nonnegative3(
+            &mut t,
+            DRIVE_L,
+            "drive_L",
+            "The drive's nominal armature inductance (actuation 3: PI tuning), motor",
+            &HENRY,
+            &mo.inductance,
+        );
         common::integer(
             &mut t,
             ACTUATION,
             "actuation",
-            "Actuation mode: 1 = motor voltages u (the paper), 2 = joint torques tau (baseline)",
+            "Actuation mode: 1 = motor voltages u (the paper), 2 = joint torques tau through an \
+             ideal current drive (baseline), 3 = tau through a PI current loop per motor \
+             (I_ref = r tau / Km, saturated at u_max, back-calculation anti-windup), 4 = tau through the open-loop \
+             voltage drive drive_R r tau / Km + Kb qd / r saturated at u_max; in 1, 3 and 4 the \
+             disturbances are volts",
             1.0,
-            2.0,
+            4.0,
             1.0,
         );
         common::integer(&mut t, DIST_PROFILE, "dist_profile", "Built-in disturbance: 0 = none, 1 = smooth pulses (one joint at a time, from t = 2.5 s), 2 = 0.5 Hz sinusoid on every joint", 0.0, 2.0, 1.0);
@@ -459,6 +528,14 @@ impl FmuModel for ArmPlant {
             i: v.vec3(I0),
         };
         write_state(v, &geo.forward(&s.q), &s);
+        let u_motor = initial_u_motor(v);
+        if let Some(i) = u_motor.iter().position(|x| !x.is_finite()) {
+            return Err(ModelError::on(
+                indexed("u_motor", i),
+                "is not finite: r must be > 0 and R, I0, Kb, qd0 finite",
+            ));
+        }
+        v.set_vec3(U_MOTOR, &u_motor);
         let tau_max = Vector3::from_fn(|i, _| {
             v.real[KM + i] / v.real[GEAR + i] * v.real[U_MAX] / v.real[R + i]
         });
@@ -478,6 +555,7 @@ impl FmuModel for ArmPlant {
         plant.reset(t0);
         v.set_vec3(TAU_MAX, &plant.config().arm.tau_max());
         write_state(v, &plant.position(), plant.state());
+        v.set_vec3(U_MOTOR, &initial_u_motor(v));
         Ok(ArmPlant { plant })
     }
 
@@ -499,6 +577,7 @@ impl FmuModel for ArmPlant {
             ));
         }
         write_state(v, &x, self.plant.state());
+        v.set_vec3(U_MOTOR, &self.plant.terminal_voltage(&inputs));
         Ok(())
     }
 
@@ -509,6 +588,7 @@ impl FmuModel for ArmPlant {
         out[4..7].copy_from_slice(s.state.qd.as_slice());
         out[7..10].copy_from_slice(s.state.i.as_slice());
         out[10] = s.h_next;
+        out[11..14].copy_from_slice(s.drive_integral.as_slice());
     }
 
     fn load(&mut self, s: &[f64]) -> Result<(), ModelError> {
@@ -525,6 +605,7 @@ impl FmuModel for ArmPlant {
                 qd: v3(4),
                 i: v3(7),
             },
+            drive_integral: v3(11),
             h_next: s[10],
         });
         Ok(())

@@ -1,9 +1,63 @@
-//! Friction (paper eq. 37) and the built-in disturbance profiles.
+//! Friction (paper eq. 37), the built-in disturbance profiles and the
+//! drives between a torque command and the motors (actuation 3 and 4).
 
 use super::lanes::{exp_lane, tanh_lanes};
-use super::params::{FrictionModel, FrictionParams};
+use super::params::{self, FrictionModel, FrictionParams, MotorParams, ParamError};
 use super::trig::sin_cos;
 use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+/// The drive between a joint torque command and a motor's terminals
+/// (design brief section 4.1), per motor: its nominal armature resistance
+/// and inductance and, for the current-controlled drive of actuation 3, the
+/// current loop's bandwidth.
+///
+/// Actuation 3 sets the current reference `I_ref = r tau / Km` and closes
+/// a PI loop `u = Kp (I_ref - I) + xi + (Kb / r) qd`, `xi' = Ki (I_ref - I)`
+/// plus back-calculation anti-windup (back-EMF feed-forward from the
+/// measured speed, with the motor's own Kb), tuned by pole-zero
+/// cancellation: `Kp = w_c L_drive`, `Ki = w_c R_drive`, `w_c = 2 pi
+/// bandwidth`. On the nominal motor and unsaturated this gives `I / I_ref =
+/// w_c / (s + w_c)`. Actuation 4 applies the nominal inverse model
+/// `u = R_drive I_ref + (Kb / r) qd` open loop.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DriveParams {
+    /// Current-loop bandwidth `w_c / 2 pi`, Hz (actuation 3).
+    pub bandwidth: Vector3<f64>,
+    /// The drive's nominal armature resistance, ohm.
+    pub resistance: Vector3<f64>,
+    /// The drive's nominal armature inductance, H (actuation 3).
+    pub inductance: Vector3<f64>,
+}
+
+impl DriveParams {
+    /// The default drive of `motors`: tuned on their own R and L, 1 kHz
+    /// current loops (a servo amplifier's loop is a few kHz at most; 1 kHz
+    /// is ten times the electrical corner R/L = 108 Hz of the default
+    /// motor, so the loop is what sets the current's response).
+    pub fn nominal(motors: &MotorParams) -> Self {
+        DriveParams {
+            bandwidth: Vector3::repeat(1000.0),
+            resistance: motors.resistance,
+            inductance: motors.inductance,
+        }
+    }
+
+    pub fn validate(&self) -> Result<(), ParamError> {
+        params::each("drive_bandwidth", &self.bandwidth, params::positive)?;
+        params::each("drive_R", &self.resistance, params::positive)?;
+        params::each("drive_L", &self.inductance, params::positive)
+    }
+
+    /// The PI gains `(Kp, Ki)` of the current loop, V/A and V/(A s).
+    pub fn pi_gains(&self) -> (Vector3<f64>, Vector3<f64>) {
+        let wc = self.bandwidth * (2.0 * std::f64::consts::PI);
+        (
+            wc.component_mul(&self.inductance),
+            wc.component_mul(&self.resistance),
+        )
+    }
+}
 
 impl FrictionParams {
     /// Joint-side friction torque `Fv qd + Fc sgn~(qd)`, with the sign

@@ -11,8 +11,10 @@ pub mod params;
 pub mod plant;
 pub mod trig;
 
-pub use actuator::{tanh_via_exp, DisturbanceProfile};
+pub use actuator::{tanh_via_exp, DisturbanceProfile, DriveParams};
 pub use integrator::{IntegrationError, IntegratorSettings, Method, OdeSystem, StepStats};
 pub use kinematics::{Elbow, Geometry, JointTrig, KinematicsError};
 pub use params::{ArmParams, FrictionModel, FrictionParams, LinkParams, MotorParams, ParamError};
-pub use plant::{Actuation, JointState, Plant, PlantConfig, PlantInputs, PlantSnapshot};
+pub use plant::{
+    Actuation, DriveStateVector, JointState, Plant, PlantConfig, PlantInputs, PlantSnapshot,
+};

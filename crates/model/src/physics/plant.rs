@@ -11,8 +11,18 @@
 //! applied torque `sat(tau, tau_max) + d_tau + d_builtin(t)` replaces
 //! `(Km/r) I`, the electrical equation is not integrated, and the reported
 //! current is `I = r sat(tau) / Km`.
+//!
+//! The drive modes (a torque command on the voltage-driven motors, brief
+//! section 4.1; [`DriveParams`]): the voltage equation above with the
+//! terminal voltage set by a drive instead of the input `u`, the same
+//! saturation and the same voltage disturbances. Current-controlled drive:
+//! `u = sat(Kp (I_ref - I) + xi + (Kb/r) qd, u_max) + d_u + d_builtin(t)`,
+//! `I_ref = r tau / Km`, `xi' = Ki (I_ref - I) + w_c (sat(u) - u)` (u the
+//! drive's voltage before saturation: back-calculation anti-windup), so the
+//! state grows to 12 (q, qd, I, xi). Open-loop voltage drive:
+//! `u = sat(R_drive I_ref + (Kb/r) qd, u_max) + d_u + d_builtin(t)`.
 
-use super::actuator::DisturbanceProfile;
+use super::actuator::{DisturbanceProfile, DriveParams};
 use super::dynamics::EquationTerms;
 use super::integrator::{self, IntegrationError, IntegratorSettings, Method, OdeSystem, StepStats};
 use super::kinematics::Geometry;
@@ -27,22 +37,45 @@ pub enum Actuation {
     Voltage,
     /// Joint torques through an ideal current drive (the baseline).
     Torque,
+    /// Joint torques through a PI current loop per motor on the real
+    /// motors, supply and voltage disturbance.
+    CurrentDrive,
+    /// Joint torques through the nominal inverse motor model, open loop,
+    /// on the real motors, supply and voltage disturbance.
+    VoltageDrive,
 }
 
 impl Actuation {
-    /// FMI Integer code (`actuation` parameter): voltage = 1, torque = 2.
+    /// FMI Integer code (`actuation` parameter): voltage = 1, torque = 2,
+    /// current-controlled drive = 3, open-loop voltage drive = 4.
     pub fn code(self) -> i32 {
         match self {
             Actuation::Voltage => 1,
             Actuation::Torque => 2,
+            Actuation::CurrentDrive => 3,
+            Actuation::VoltageDrive => 4,
         }
     }
     pub fn from_code(code: i32) -> Option<Self> {
         match code {
             1 => Some(Actuation::Voltage),
             2 => Some(Actuation::Torque),
+            3 => Some(Actuation::CurrentDrive),
+            4 => Some(Actuation::VoltageDrive),
             _ => None,
         }
+    }
+
+    /// Whether the command is a joint torque (`tau`) rather than a voltage.
+    pub fn takes_torque(self) -> bool {
+        self != Actuation::Voltage
+    }
+
+    /// Whether the motors' electrical equation is integrated, so that the
+    /// actuator channel (command limit, disturbances) is in volts: every
+    /// mode but the ideal torque drive.
+    pub fn drives_motors(self) -> bool {
+        self != Actuation::Torque
     }
 }
 
@@ -80,9 +113,11 @@ impl JointState {
 pub struct PlantConfig {
     pub arm: ArmParams,
     pub actuation: Actuation,
+    /// The drive of actuation 3 and 4 (unused by 1 and 2).
+    pub drive: DriveParams,
     pub disturbance: DisturbanceProfile,
-    /// Peak of the built-in disturbance as a fraction of u_max (voltage
-    /// mode) or tau_max (torque mode).
+    /// Peak of the built-in disturbance as a fraction of u_max (every mode
+    /// but the ideal torque drive) or tau_max (torque mode).
     pub dist_fraction: f64,
     pub integrator: IntegratorSettings,
     pub initial: JointState,
@@ -101,8 +136,10 @@ impl Default for PlantConfig {
     /// model change of the regularisation (6e-3 rad over 2 s open loop
     /// against v_eps = 1e-3) and stiffness (2e4 1/s at rest).
     fn default() -> Self {
+        let arm = ArmParams::paper_default();
         PlantConfig {
-            arm: ArmParams::paper_default(),
+            drive: DriveParams::nominal(&arm.motors),
+            arm,
             actuation: Actuation::Voltage,
             disturbance: DisturbanceProfile::SmoothPulses,
             dist_fraction: 0.25,
@@ -127,6 +164,7 @@ impl PlantConfig {
     /// Refuses an impossible configuration, naming the parameter.
     pub fn validate(&self) -> Result<(), ParamError> {
         self.arm.validate()?;
+        self.drive.validate()?;
         params::non_negative("dist_fraction", self.dist_fraction)?;
         if let Method::Rk4 { substeps: 0 } = self.integrator.method {
             return Err(ParamError {
@@ -163,12 +201,13 @@ impl PlantConfig {
     /// Peak of the built-in disturbance in the active actuator channel.
     pub fn disturbance_peak(&self) -> Vector3<f64> {
         match self.actuation {
-            Actuation::Voltage => Vector3::repeat(self.dist_fraction * self.arm.u_max),
             Actuation::Torque => self.arm.tau_max() * self.dist_fraction,
+            _ => Vector3::repeat(self.dist_fraction * self.arm.u_max),
         }
     }
 
-    /// The built-in disturbance at time t, in V (voltage mode) or N m.
+    /// The built-in disturbance at time t, in V (every mode but torque
+    /// mode) or N m.
     pub fn builtin_disturbance(&self, t: f64) -> Vector3<f64> {
         self.disturbance
             .shape(t)
@@ -181,9 +220,9 @@ impl PlantConfig {
 pub struct PlantInputs {
     /// Motor voltage commands, V (voltage mode).
     pub u: Vector3<f64>,
-    /// Joint torque commands, N m (torque mode).
+    /// Joint torque commands, N m (torque mode and the drive modes).
     pub tau: Vector3<f64>,
-    /// External voltage disturbance, V (voltage mode).
+    /// External voltage disturbance, V (voltage mode and the drive modes).
     pub d_u: Vector3<f64>,
     /// External torque disturbance, N m (torque mode).
     pub d_tau: Vector3<f64>,
@@ -204,6 +243,14 @@ struct Derived {
     tau_max: Vector3<f64>,
     /// [`PlantConfig::disturbance_peak`].
     disturbance_peak: Vector3<f64>,
+    /// The drives': `r / Km` (current reference per N m), the PI gains
+    /// and `R_drive r / Km` (the open-loop drive's volts per N m).
+    amp_per_torque: Vector3<f64>,
+    drive_kp: Vector3<f64>,
+    drive_ki: Vector3<f64>,
+    /// `w_c = 2 pi drive_bandwidth`, also the anti-windup's tracking rate.
+    drive_wc: Vector3<f64>,
+    drive_volt_per_torque: Vector3<f64>,
 }
 
 /// Solves `(D + diag(j)) qdd = rhs`. D of this arm has no 1-2 or 1-3
@@ -250,6 +297,9 @@ pub struct Plant {
     derived: Derived,
     time: f64,
     state: JointState,
+    /// The integrator states `xi` of the current loops (V; actuation 3,
+    /// zero otherwise).
+    drive_integral: Vector3<f64>,
     /// The adaptive integrator's next step proposal (0 = none yet).
     h_next: f64,
     /// The joint accelerations at `state`, when the last step's FSAL stage
@@ -266,6 +316,8 @@ pub struct Plant {
 pub struct PlantSnapshot {
     pub time: f64,
     pub state: JointState,
+    /// The current loops' integrator states (actuation 3), V.
+    pub drive_integral: Vector3<f64>,
     pub h_next: f64,
 }
 
@@ -273,6 +325,8 @@ impl Plant {
     pub fn new(config: PlantConfig) -> Result<Self, ParamError> {
         config.validate()?;
         let a = &config.arm;
+        let amp_per_torque = a.torque_per_amp().map(|k| 1.0 / k);
+        let (drive_kp, drive_ki) = config.drive.pi_gains();
         let derived = Derived {
             reflected_inertia: a.reflected_inertia(),
             reflected_damping: a.reflected_damping(),
@@ -283,13 +337,20 @@ impl Plant {
             emf_per_inductance: a.emf_per_joint_speed().component_div(&a.motors.inductance),
             tau_max: a.tau_max(),
             disturbance_peak: config.disturbance_peak(),
+            amp_per_torque,
+            drive_kp,
+            drive_ki,
+            drive_wc: config.drive.bandwidth * (2.0 * std::f64::consts::PI),
+            drive_volt_per_torque: config.drive.resistance.component_mul(&amp_per_torque),
         };
         let state = config.initial;
+        let drive_integral = initial_drive_integral(&config);
         Ok(Plant {
             config,
             derived,
             time: 0.0,
             state,
+            drive_integral,
             h_next: 0.0,
             end_accel: None,
         })
@@ -304,6 +365,10 @@ impl Plant {
     pub fn state(&self) -> &JointState {
         &self.state
     }
+    /// The current loops' integrator states `xi` (actuation 3), V.
+    pub fn drive_integral(&self) -> &Vector3<f64> {
+        &self.drive_integral
+    }
 
     /// End-effector position of the current state.
     pub fn position(&self) -> Vector3<f64> {
@@ -314,6 +379,7 @@ impl Plant {
         PlantSnapshot {
             time: self.time,
             state: self.state,
+            drive_integral: self.drive_integral,
             h_next: self.h_next,
         }
     }
@@ -321,6 +387,7 @@ impl Plant {
     pub fn restore(&mut self, s: &PlantSnapshot) {
         self.time = s.time;
         self.state = s.state;
+        self.drive_integral = s.drive_integral;
         self.h_next = s.h_next;
         self.end_accel = None;
     }
@@ -329,38 +396,137 @@ impl Plant {
     pub fn reset(&mut self, t0: f64) {
         self.time = t0;
         self.state = self.config.initial;
+        self.drive_integral = initial_drive_integral(&self.config);
         self.h_next = 0.0;
         self.end_accel = None;
     }
 
-    /// The applied actuator signal after saturation, with the disturbances:
-    /// volts in voltage mode, N m in torque mode.
+    /// The applied actuator signal after saturation, with the disturbances,
+    /// at the current state: volts (the terminal voltage) in every mode but
+    /// torque mode, N m there.
     pub fn applied_input(&self, t: f64, inputs: &PlantInputs) -> Vector3<f64> {
+        self.applied(t, &self.state, &self.drive_integral, inputs)
+    }
+
+    /// The voltage at the motor terminals after saturation and disturbance
+    /// (the FMU's `u_motor`), at the current state and time with `inputs`
+    /// held. In torque mode, where no voltage is modelled, the voltage the
+    /// motor would need in steady state for the reported current at the
+    /// present speed, `R I + (Kb/r) qd` (for plotting only).
+    pub fn terminal_voltage(&self, inputs: &PlantInputs) -> Vector3<f64> {
+        match self.config.actuation {
+            Actuation::Torque => {
+                self.config
+                    .arm
+                    .motors
+                    .resistance
+                    .component_mul(&self.state.i)
+                    + self.derived.emf_per_speed.component_mul(&self.state.qd)
+            }
+            _ => self.applied_input(self.time, inputs),
+        }
+    }
+
+    /// [`Plant::applied_input`] at the state `s` (and drive integral `xi`).
+    fn applied(
+        &self,
+        t: f64,
+        s: &JointState,
+        xi: &Vector3<f64>,
+        inputs: &PlantInputs,
+    ) -> Vector3<f64> {
         let builtin = self
             .config
             .disturbance
             .shape(t)
             .component_mul(&self.derived.disturbance_peak);
+        let u_max = self.config.arm.u_max;
         match self.config.actuation {
-            Actuation::Voltage => {
-                let u_max = self.config.arm.u_max;
-                inputs.u.map(|v| v.clamp(-u_max, u_max)) + inputs.d_u + builtin
-            }
+            Actuation::Voltage => inputs.u.map(|v| v.clamp(-u_max, u_max)) + inputs.d_u + builtin,
             Actuation::Torque => self.saturated_torque(&inputs.tau) + inputs.d_tau + builtin,
+            Actuation::CurrentDrive | Actuation::VoltageDrive => {
+                self.drive_command(s, xi, &inputs.tau)
+                    .0
+                    .map(|v| v.clamp(-u_max, u_max))
+                    + inputs.d_u
+                    + builtin
+            }
         }
+    }
+
+    /// The drive's terminal voltage before saturation and, for the current
+    /// loop, its error `I_ref - I` (zero for the open-loop drive).
+    fn drive_command(
+        &self,
+        s: &JointState,
+        xi: &Vector3<f64>,
+        tau: &Vector3<f64>,
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        let d = &self.derived;
+        let emf = d.emf_per_speed.component_mul(&s.qd);
+        if self.config.actuation == Actuation::CurrentDrive {
+            let error = tau.component_mul(&d.amp_per_torque) - s.i;
+            (d.drive_kp.component_mul(&error) + xi + emf, error)
+        } else {
+            (
+                d.drive_volt_per_torque.component_mul(tau) + emf,
+                Vector3::zeros(),
+            )
+        }
+    }
+
+    /// `xi'` of the current loops with back-calculation anti-windup:
+    /// `Ki (I_ref - I) + w_c (sat(u) - u)`, u the drive's voltage before
+    /// saturation. While the supply limits the voltage the integral tracks
+    /// the limit with time constant `1 / w_c` instead of winding up (it
+    /// settles where `u` exceeds the limit by `R_drive (I_ref - I)`).
+    /// Conditional integration (freezing `xi` while saturated in the sign
+    /// of the error) was tried first: it makes the right-hand side
+    /// discontinuous with a sliding surface at `|u| = u_max`, on which the
+    /// baseline's first transient cost more than 100000 internal steps in
+    /// 35 us (docs/physics.md section 8).
+    fn drive_integral_rate(
+        &self,
+        s: &JointState,
+        xi: &Vector3<f64>,
+        tau: &Vector3<f64>,
+    ) -> Vector3<f64> {
+        let (u, error) = self.drive_command(s, xi, tau);
+        let u_max = self.config.arm.u_max;
+        let d = &self.derived;
+        Vector3::from_fn(|i, _| {
+            d.drive_ki[i] * error[i] + d.drive_wc[i] * (u[i].clamp(-u_max, u_max) - u[i])
+        })
     }
 
     fn saturated_torque(&self, tau: &Vector3<f64>) -> Vector3<f64> {
         Vector3::from_fn(|i, _| tau[i].clamp(-self.derived.tau_max[i], self.derived.tau_max[i]))
     }
 
-    /// The right-hand side dz/dt at time t, inputs held.
+    /// The right-hand side dz/dt at time t, inputs held. With actuation 3
+    /// the current loops' integrators are held at the plant's present
+    /// values ([`Plant::drive_derivative`] has all 12 states).
     pub fn derivative(&self, t: f64, z: &StateVector, inputs: &PlantInputs) -> StateVector {
         let s = JointState::from_vector(z);
         let arm = &self.config.arm;
         let terms = arm.links.equation_terms(&s.q, &s.qd, arm.g);
         let friction = arm.friction.torque(&s.qd);
-        self.derivative_from(t, &s, inputs, &terms, &friction)
+        self.derivative_from(t, &s, &self.drive_integral, inputs, &terms, &friction)
+    }
+
+    /// The right-hand side of the 12 states (q, qd, I, xi) of actuation 3.
+    pub fn drive_derivative(
+        &self,
+        t: f64,
+        z: &DriveStateVector,
+        inputs: &PlantInputs,
+    ) -> DriveStateVector {
+        let (s, xi) = split_drive_state(z);
+        let arm = &self.config.arm;
+        let terms = arm.links.equation_terms(&s.q, &s.qd, arm.g);
+        let friction = arm.friction.torque(&s.qd);
+        let dz = self.derivative_from(t, &s, &xi, inputs, &terms, &friction);
+        join_drive_state(&dz, &self.drive_integral_rate(&s, &xi, &inputs.tau))
     }
 
     /// The right-hand side from the rigid-body terms and friction at `s`.
@@ -368,15 +534,16 @@ impl Plant {
         &self,
         t: f64,
         s: &JointState,
+        xi: &Vector3<f64>,
         inputs: &PlantInputs,
         terms: &EquationTerms,
         friction: &Vector3<f64>,
     ) -> StateVector {
         let d = &self.derived;
-        let applied = self.applied_input(t, inputs);
+        let applied = self.applied(t, s, xi, inputs);
         let drive = match self.config.actuation {
-            Actuation::Voltage => d.torque_per_amp.component_mul(&s.i),
             Actuation::Torque => applied,
+            _ => d.torque_per_amp.component_mul(&s.i),
         };
         let rhs = drive
             - terms.coriolis_torque
@@ -392,11 +559,11 @@ impl Plant {
     fn assemble(&self, s: &JointState, qdd: &Vector3<f64>, applied: &Vector3<f64>) -> StateVector {
         let d = &self.derived;
         let di = match self.config.actuation {
-            Actuation::Voltage => (applied
+            Actuation::Torque => Vector3::zeros(),
+            _ => (applied
                 - self.config.arm.motors.resistance.component_mul(&s.i)
                 - d.emf_per_speed.component_mul(&s.qd))
             .component_mul(&d.inv_inductance),
-            Actuation::Torque => Vector3::zeros(),
         };
         let mut dz = StateVector::zeros();
         dz.fixed_rows_mut::<3>(0).copy_from(&s.qd);
@@ -408,6 +575,9 @@ impl Plant {
     /// Advances the plant by `h` with the inputs held. On error the state
     /// and time are unchanged.
     pub fn step(&mut self, inputs: &PlantInputs, h: f64) -> Result<StepStats, IntegrationError> {
+        if self.config.actuation == Actuation::CurrentDrive {
+            return self.step_current_drive(inputs, h);
+        }
         let mut z = self.state.to_vector();
         let mut h_next = self.h_next;
         let system = HeldInputs::new(self, inputs);
@@ -420,9 +590,9 @@ impl Plant {
             &mut h_next,
         )?;
         let end_accel = match self.config.actuation {
-            Actuation::Voltage => system.end_accel.get(),
             // The accelerations follow the applied torque: nothing to keep.
             Actuation::Torque => None,
+            _ => system.end_accel.get(),
         };
         let mut state = JointState::from_vector(&z);
         if self.config.actuation == Actuation::Torque {
@@ -432,6 +602,34 @@ impl Plant {
                 .component_div(&self.derived.torque_per_amp);
         }
         self.state = state;
+        self.h_next = h_next;
+        self.end_accel = end_accel;
+        self.time += h;
+        Ok(stats)
+    }
+
+    /// [`Plant::step`] of actuation 3: the 12 states with the current loops'
+    /// integrators.
+    fn step_current_drive(
+        &mut self,
+        inputs: &PlantInputs,
+        h: f64,
+    ) -> Result<StepStats, IntegrationError> {
+        let mut z = join_drive_state(&self.state.to_vector(), &self.drive_integral);
+        let mut h_next = self.h_next;
+        let system = DriveHeldInputs(HeldInputs::new(self, inputs));
+        let stats = integrator::advance_system(
+            &self.config.integrator,
+            &system,
+            self.time,
+            h,
+            &mut z,
+            &mut h_next,
+        )?;
+        let end_accel = system.0.end_accel.get();
+        let (state, xi) = split_drive_state(&z);
+        self.state = state;
+        self.drive_integral = xi;
         self.h_next = h_next;
         self.end_accel = end_accel;
         self.time += h;
@@ -474,6 +672,34 @@ impl Plant {
                 .dot(&s.qd),
             friction: arm.friction.torque(&s.qd).dot(&s.qd),
         }
+    }
+}
+
+/// The 12 states of actuation 3: (q, qd, I, xi).
+pub type DriveStateVector = SVector<f64, 12>;
+
+fn join_drive_state(z: &StateVector, xi: &Vector3<f64>) -> DriveStateVector {
+    let mut out = DriveStateVector::zeros();
+    out.fixed_rows_mut::<9>(0).copy_from(z);
+    out.fixed_rows_mut::<3>(9).copy_from(xi);
+    out
+}
+
+fn split_drive_state(z: &DriveStateVector) -> (JointState, Vector3<f64>) {
+    (
+        JointState::from_vector(&z.fixed_rows::<9>(0).into_owned()),
+        z.fixed_rows::<3>(9).into_owned(),
+    )
+}
+
+/// The current loops' integrators at the start: `R_drive I0`, the value
+/// that holds the initial current when the reference equals it (0 for the
+/// default I0 = 0), so that a plant started in equilibrium stays there.
+fn initial_drive_integral(config: &PlantConfig) -> Vector3<f64> {
+    if config.actuation == Actuation::CurrentDrive {
+        config.drive.resistance.component_mul(&config.initial.i)
+    } else {
+        Vector3::zeros()
     }
 }
 
@@ -535,9 +761,10 @@ impl OdeSystem<9> for HeldInputs<'_> {
             // `z` is `p.state` here (Plant::step starts from it), and the
             // accelerations do not depend on the new inputs: the same bits
             // a full evaluation would give, for about a tenth of its work.
-            Some(qdd) if p.config.actuation == Actuation::Voltage => {
+            Some(qdd) if p.config.actuation != Actuation::Torque => {
                 let s = JointState::from_vector(z);
-                (p.assemble(&s, &qdd, &p.applied_input(t, self.inputs)), 0)
+                let applied = p.applied(t, &s, &p.drive_integral, self.inputs);
+                (p.assemble(&s, &qdd, &applied), 0)
             }
             _ => (self.rhs(t, z), 1),
         }
@@ -548,12 +775,61 @@ impl OdeSystem<9> for HeldInputs<'_> {
     }
 
     fn rhs_and_linearization(&self, t: f64, z: &StateVector) -> (StateVector, StiffPart) {
-        let p = self.plant;
         let s = JointState::from_vector(z);
+        self.rhs_and_linearization_at(t, &s, &self.plant.drive_integral)
+    }
+
+    /// `(g I - J) u = r` by elimination: the position rows give
+    /// `u_q = (r_q + u_qd) / g` and the current rows `u_I` in terms of
+    /// `u_qd`, which leaves
+    /// `(g M + K/g + diag(Phi + Kt Kb'/a)) u_qd = M r_qd - K r_q/g + Kt r_I/a`
+    /// with `K = dG/dq`, `a = g + R/L`, `Kb' = Kb/(r L)`: the mass matrix's
+    /// scalar + 2x2 structure, changed in place.
+    fn solve(&self, lin: &StiffPart, g: f64, r: &StateVector) -> StateVector {
+        let d = &self.plant.derived;
+        // The current rows per joint: `a u_I + Kb' u_qd = r_I`, coupled to
+        // the velocity rows through Kt. Torque mode integrates no current
+        // (no coupling, a = g). The drives feed the back EMF forward, so
+        // unsaturated their current does not depend on the speed (Kb' = 0);
+        // the current loop adds its proportional gain to R (its integrator
+        // is left out of J: DriveHeldInputs).
+        let (inv_a, kt, kb) = match self.plant.config.actuation {
+            Actuation::Voltage => (
+                d.resistance_per_inductance.map(|rl| 1.0 / (g + rl)),
+                d.torque_per_amp,
+                d.emf_per_inductance,
+            ),
+            Actuation::Torque => (Vector3::repeat(1.0 / g), Vector3::zeros(), Vector3::zeros()),
+            Actuation::VoltageDrive => (
+                d.resistance_per_inductance.map(|rl| 1.0 / (g + rl)),
+                d.torque_per_amp,
+                Vector3::zeros(),
+            ),
+            Actuation::CurrentDrive => (
+                Vector3::from_fn(|i, _| {
+                    1.0 / (g + d.resistance_per_inductance[i] + d.drive_kp[i] * d.inv_inductance[i])
+                }),
+                d.torque_per_amp,
+                Vector3::zeros(),
+            ),
+        };
+        solve_stiff(lin, g, r, &inv_a, &kt, &kb)
+    }
+}
+
+impl HeldInputs<'_> {
+    /// The RHS and the stiff part of J at `s` with the drive integral `xi`.
+    fn rhs_and_linearization_at(
+        &self,
+        t: f64,
+        s: &JointState,
+        xi: &Vector3<f64>,
+    ) -> (StateVector, StiffPart) {
+        let p = self.plant;
         let arm = &p.config.arm;
         let terms = arm.links.equation_terms(&s.q, &s.qd, arm.g);
         let (friction, slope) = arm.friction.torque_and_slope(&s.qd);
-        let dz = p.derivative_from(t, &s, self.inputs, &terms, &friction);
+        let dz = p.derivative_from(t, s, xi, self.inputs, &terms, &friction);
         let j = &p.derived.reflected_inertia;
         let m = &terms.mass;
         let (k22, k23, k33) = arm.links.gravity_gradient(&s.q, arm.g);
@@ -569,56 +845,100 @@ impl OdeSystem<9> for HeldInputs<'_> {
         };
         (dz, lin)
     }
+}
 
-    /// `(g I - J) u = r` by elimination: the position rows give
-    /// `u_q = (r_q + u_qd) / g` and the current rows `u_I` in terms of
-    /// `u_qd`, which leaves
-    /// `(g M + K/g + diag(Phi + Kt Kb'/a)) u_qd = M r_qd - K r_q/g + Kt r_I/a`
-    /// with `K = dG/dq`, `a = g + R/L`, `Kb' = Kb/(r L)`: the mass matrix's
-    /// scalar + 2x2 structure, changed in place.
-    fn solve(&self, lin: &StiffPart, g: f64, r: &StateVector) -> StateVector {
-        let d = &self.plant.derived;
-        let r_q = r.fixed_rows::<3>(0);
-        let r_v = r.fixed_rows::<3>(3);
-        let r_i = r.fixed_rows::<3>(6);
-        let m_rv = Vector3::new(
-            lin.m11 * r_v[0],
-            lin.m22 * r_v[1] + lin.m23 * r_v[2],
-            lin.m23 * r_v[1] + lin.m33 * r_v[2],
+/// `(g I - J) u = r` for [`HeldInputs::solve`], with the current rows'
+/// `1 / a`, the torque per ampere `kt` and the back-EMF coupling `kb`.
+fn solve_stiff(
+    lin: &StiffPart,
+    g: f64,
+    r: &StateVector,
+    inv_a: &Vector3<f64>,
+    kt: &Vector3<f64>,
+    kb: &Vector3<f64>,
+) -> StateVector {
+    let r_q = r.fixed_rows::<3>(0);
+    let r_v = r.fixed_rows::<3>(3);
+    let r_i = r.fixed_rows::<3>(6);
+    let m_rv = Vector3::new(
+        lin.m11 * r_v[0],
+        lin.m22 * r_v[1] + lin.m23 * r_v[2],
+        lin.m23 * r_v[1] + lin.m33 * r_v[2],
+    );
+    let inv_g = 1.0 / g;
+    let kt_a = kt.component_mul(inv_a);
+    let diag = lin.phi + kt_a.component_mul(kb);
+    let rhs = m_rv + kt_a.component_mul(&r_i);
+    let s11 = g * lin.m11 + diag[0];
+    let s22 = g * lin.m22 + lin.k22 * inv_g + diag[1];
+    let s33 = g * lin.m33 + lin.k33 * inv_g + diag[2];
+    let s23 = g * lin.m23 + lin.k23 * inv_g;
+    let rhs2 = rhs[1] - (lin.k22 * r_q[1] + lin.k23 * r_q[2]) * inv_g;
+    let rhs3 = rhs[2] - (lin.k23 * r_q[1] + lin.k33 * r_q[2]) * inv_g;
+    let inv_det = 1.0 / (s22 * s33 - s23 * s23);
+    let u_v = Vector3::new(
+        rhs[0] / s11,
+        (s33 * rhs2 - s23 * rhs3) * inv_det,
+        (s22 * rhs3 - s23 * rhs2) * inv_det,
+    );
+    let u_i = (r_i - kb.component_mul(&u_v)).component_mul(inv_a);
+    let mut u = StateVector::zeros();
+    u.fixed_rows_mut::<3>(0).copy_from(&((r_q + u_v) * inv_g));
+    u.fixed_rows_mut::<3>(3).copy_from(&u_v);
+    u.fixed_rows_mut::<3>(6).copy_from(&u_i);
+    u
+}
+
+/// The plant of actuation 3 over one communication step: the 9 states of
+/// [`HeldInputs`] and the current loops' integrators.
+struct DriveHeldInputs<'a>(HeldInputs<'a>);
+
+impl OdeSystem<12> for DriveHeldInputs<'_> {
+    type Linearization = StiffPart;
+
+    fn rhs(&self, t: f64, z: &DriveStateVector) -> DriveStateVector {
+        self.0.plant.drive_derivative(t, z, self.0.inputs)
+    }
+
+    fn rhs_at_start(&self, t: f64, z: &DriveStateVector) -> (DriveStateVector, u32) {
+        let p = self.0.plant;
+        match p.end_accel {
+            // As in HeldInputs: the accelerations depend on the state only.
+            Some(qdd) => {
+                let (s, xi) = split_drive_state(z);
+                let applied = p.applied(t, &s, &xi, self.0.inputs);
+                let dxi = p.drive_integral_rate(&s, &xi, &self.0.inputs.tau);
+                (join_drive_state(&p.assemble(&s, &qdd, &applied), &dxi), 0)
+            }
+            None => (self.rhs(t, z), 1),
+        }
+    }
+
+    fn rhs_at_end(&self, f: &DriveStateVector) {
+        self.0
+            .end_accel
+            .set(Some(f.fixed_rows::<3>(3).into_owned()));
+    }
+
+    fn rhs_and_linearization(&self, t: f64, z: &DriveStateVector) -> (DriveStateVector, StiffPart) {
+        let (s, xi) = split_drive_state(z);
+        let (dz, lin) = self.0.rhs_and_linearization_at(t, &s, &xi);
+        let dxi = self
+            .0
+            .plant
+            .drive_integral_rate(&s, &xi, &self.0.inputs.tau);
+        (join_drive_state(&dz, &dxi), lin)
+    }
+
+    /// The 9 states as in [`HeldInputs::solve`]; J is taken without the
+    /// integrators' couplings (a W-method keeps its order for any J, and
+    /// the integrators' own rows are zero there: `u_xi = r_xi / g`).
+    fn solve(&self, lin: &StiffPart, g: f64, r: &DriveStateVector) -> DriveStateVector {
+        let (head, xi) = (
+            r.fixed_rows::<9>(0).into_owned(),
+            r.fixed_rows::<3>(9).into_owned(),
         );
-        let inv_g = 1.0 / g;
-        // The current rows per joint: `a u_I + Kb' u_qd = r_I`, coupled to
-        // the velocity rows through Kt. Torque mode integrates no current
-        // (no coupling, a = g).
-        let (inv_a, kt, kb) = match self.plant.config.actuation {
-            Actuation::Voltage => (
-                d.resistance_per_inductance.map(|rl| 1.0 / (g + rl)),
-                d.torque_per_amp,
-                d.emf_per_inductance,
-            ),
-            Actuation::Torque => (Vector3::repeat(inv_g), Vector3::zeros(), Vector3::zeros()),
-        };
-        let kt_a = kt.component_mul(&inv_a);
-        let diag = lin.phi + kt_a.component_mul(&kb);
-        let rhs = m_rv + kt_a.component_mul(&r_i);
-        let s11 = g * lin.m11 + diag[0];
-        let s22 = g * lin.m22 + lin.k22 * inv_g + diag[1];
-        let s33 = g * lin.m33 + lin.k33 * inv_g + diag[2];
-        let s23 = g * lin.m23 + lin.k23 * inv_g;
-        let rhs2 = rhs[1] - (lin.k22 * r_q[1] + lin.k23 * r_q[2]) * inv_g;
-        let rhs3 = rhs[2] - (lin.k23 * r_q[1] + lin.k33 * r_q[2]) * inv_g;
-        let inv_det = 1.0 / (s22 * s33 - s23 * s23);
-        let u_v = Vector3::new(
-            rhs[0] / s11,
-            (s33 * rhs2 - s23 * rhs3) * inv_det,
-            (s22 * rhs3 - s23 * rhs2) * inv_det,
-        );
-        let u_i = (r_i - kb.component_mul(&u_v)).component_mul(&inv_a);
-        let mut u = StateVector::zeros();
-        u.fixed_rows_mut::<3>(0).copy_from(&((r_q + u_v) * inv_g));
-        u.fixed_rows_mut::<3>(3).copy_from(&u_v);
-        u.fixed_rows_mut::<3>(6).copy_from(&u_i);
-        u
+        join_drive_state(&self.0.solve(lin, g, &head), &(xi / g))
     }
 }
 
@@ -772,7 +1092,12 @@ mod tests {
                 false,
             ),
         ] {
-            for actuation in [Actuation::Voltage, Actuation::Torque] {
+            for actuation in [
+                Actuation::Voltage,
+                Actuation::Torque,
+                Actuation::CurrentDrive,
+                Actuation::VoltageDrive,
+            ] {
                 let mut config = PlantConfig {
                     actuation,
                     ..Default::default()
@@ -800,7 +1125,8 @@ mod tests {
                         "{method:?} {actuation:?} step {k}"
                     );
                 }
-                let shortcut = reuses && actuation == Actuation::Voltage;
+                // Every mode whose accelerations follow the state alone.
+                let shortcut = reuses && actuation != Actuation::Torque;
                 // The first step of either plant starts without kept data.
                 let expected = if shortcut { n_kept + 399 } else { n_kept };
                 assert_eq!(n_fresh, expected, "{method:?} {actuation:?}");
