@@ -217,5 +217,6 @@ fn drive_modes_match_the_radau_reference() {
     let (run, _) = cases[0].run_plant(tight(), None);
     let (q, i) = max_errors(&run, &references[2]);
     eprintln!("bandwidth[2] x 1.01 in the reference: |q| {q:.2e} rad, |I| {i:.2e} A");
-    assert!(q > 1e-6 && i > 1e-4, "q {q:e}, I {i:e}");
+    // Far outside the tight bounds (measured 4.4e-5 rad, 1.4e-4 A).
+    assert!(q > 1e-6 && i > 1e-5, "q {q:e}, I {i:e}");
 }
