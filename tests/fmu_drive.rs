@@ -12,6 +12,21 @@ fn vrs(fmu: &Fmu, base: &str) -> Vec<u32> {
     (1..=3).map(|i| fmu.vr(&format!("{base}[{i}]"))).collect()
 }
 
+/// Equal bits, or the first difference (the outputs run q, qd, I, u_motor
+/// per step).
+fn same_bits(a: &[f64], b: &[f64], what: &str) {
+    assert_eq!(a.len(), b.len(), "{what}");
+    if let Some(k) = (0..a.len()).find(|&k| a[k].to_bits() != b[k].to_bits()) {
+        panic!(
+            "{what}: output {} of step {} differs: {} vs {}",
+            k % 12,
+            k / 12,
+            a[k],
+            b[k]
+        );
+    }
+}
+
 /// An instance in `actuation` with no built-in disturbance, initialized.
 fn start(fmu: &Fmu, actuation: i32, name: &str) -> Slave {
     let mut s = fmu.instantiate(name);
@@ -116,18 +131,16 @@ fn current_drive_state_round_trips_bit_identically() {
     let first = run(&mut s, 100, 300);
     assert_eq!(s.set_fmu_state(saved), St::Ok);
     let again = run(&mut s, 100, 300);
-    assert_eq!(
-        first.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
-        again.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
-    );
+    same_bits(&first, &again, "after fmi2SetFMUstate");
     let mut other = start(&fmu, 3, "state3b");
     let (st, restored) = other.deserialize(&bytes);
     assert_eq!(st, St::Ok, "{}", other.log_text());
     assert_eq!(other.set_fmu_state(restored), St::Ok);
     let third = run(&mut other, 100, 300);
-    assert_eq!(
-        first.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
-        third.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+    same_bits(
+        &first,
+        &third,
+        "from the serialized state in another instance",
     );
     let (mut saved, mut restored) = (saved, restored);
     assert_eq!(s.free_fmu_state(&mut saved), St::Ok);
