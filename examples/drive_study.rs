@@ -110,6 +110,13 @@ impl Setting {
     }
 }
 
+/// The heading and column heads of a comparison table.
+fn header(title: &str, first: &str) {
+    println!("### {title}\n");
+    println!("| {first} | AFSMC | baseline, ideal torque | baseline, current drive 1 kHz | baseline, open-loop voltage | worst drive / AFSMC |");
+    println!("| --- | --- | --- | --- | --- | --- |");
+}
+
 fn scenarios() -> [Scenario; 2] {
     [Scenario::paper_default(), Scenario::harder()]
 }
@@ -150,12 +157,10 @@ fn main() {
     println!();
 
     for sc in scenarios() {
-        println!(
-            "### Supply limit, {} (disturbance 25 % of the supply)\n",
-            sc.name
+        header(
+            &format!("Supply limit, {} (disturbance 25 % of the supply)", sc.name),
+            "u_max (V)",
         );
-        println!("| u_max (V) | AFSMC | baseline, ideal torque | baseline, current drive 1 kHz | baseline, open-loop voltage | worst drive / AFSMC |");
-        println!("| --- | --- | --- | --- | --- | --- |");
         for u_max in [40.0, 30.0, 20.0, 15.0, 12.0, 10.0] {
             let (row, ratio) = Setting::new(u_max, sc).row();
             note(ratio, format!("{}, u_max = {u_max} V", sc.name));
@@ -165,9 +170,10 @@ fn main() {
     }
 
     for sc in scenarios() {
-        println!("### Disturbance size, {} (supply 40 V)\n", sc.name);
-        println!("| dist_fraction | AFSMC | baseline, ideal torque | baseline, current drive 1 kHz | baseline, open-loop voltage | worst drive / AFSMC |");
-        println!("| --- | --- | --- | --- | --- | --- |");
+        header(
+            &format!("Disturbance size, {} (supply 40 V)", sc.name),
+            "dist_fraction",
+        );
         for frac in [0.25, 0.5, 0.75, 1.0] {
             let (row, ratio) = Setting::new(
                 40.0,
@@ -184,12 +190,13 @@ fn main() {
     }
 
     for sc in scenarios() {
-        println!(
-            "### Both controllers' gains scaled alike, {} (supply 40 V)\n",
-            sc.name
+        header(
+            &format!(
+                "Both controllers' gains scaled alike, {} (supply 40 V)",
+                sc.name
+            ),
+            "gain scale",
         );
-        println!("| gain scale | AFSMC | baseline, ideal torque | baseline, current drive 1 kHz | baseline, open-loop voltage | worst drive / AFSMC |");
-        println!("| --- | --- | --- | --- | --- | --- |");
         for k in [0.25, 0.5, 1.0] {
             let mut s = Setting::new(40.0, sc);
             // Feedback and adaptation gains of each law, by the same factor.
@@ -208,12 +215,13 @@ fn main() {
     }
 
     for sc in scenarios() {
-        println!(
-            "### Drive nominal off the motor, {} (supply 40 V; drive_R, drive_L = factor x R, L)\n",
-            sc.name
+        header(
+            &format!(
+                "Drive nominal off the motor, {} (supply 40 V; drive_R, drive_L = factor x R, L)",
+                sc.name
+            ),
+            "factor",
         );
-        println!("| factor | AFSMC | baseline, ideal torque | baseline, current drive 1 kHz | baseline, open-loop voltage | worst drive / AFSMC |");
-        println!("| --- | --- | --- | --- | --- | --- |");
         for f in [0.5, 0.8, 1.25, 2.0] {
             let mut s = Setting::new(40.0, sc);
             s.drive.resistance *= f;

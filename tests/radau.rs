@@ -87,33 +87,58 @@ fn ci_window(case: OpenLoop) -> OpenLoop {
     }
 }
 
-#[test]
-fn open_loop_runs_match_the_radau_reference() {
-    let default = PlantConfig::default().integrator;
-    let cases: Vec<OpenLoop> = open_loop_cases().into_iter().map(ci_window).collect();
-    // The reference runs are independent processes: run them side by side.
-    let references: Vec<serde_json::Value> = std::thread::scope(|s| {
-        let handles: Vec<_> = cases
+/// A diverged run gives NaN, which must fail too.
+fn within(x: f64, bound: f64) -> bool {
+    x.is_finite() && x <= bound
+}
+
+/// The reference runs (tag, request) as independent processes, side by
+/// side.
+fn run_references(requests: &[(String, serde_json::Value)]) -> Vec<serde_json::Value> {
+    std::thread::scope(|s| {
+        let handles: Vec<_> = requests
             .iter()
-            .map(|c| {
-                s.spawn(move || {
-                    run_python(
-                        "radau_reference.py",
-                        &c.name.replace(' ', "_"),
-                        &c.reference_request(1e-9, 1e-10),
-                    )
-                })
-            })
+            .map(|(tag, r)| s.spawn(move || run_python("radau_reference.py", tag, r)))
             .collect();
         handles.into_iter().map(|h| h.join().unwrap()).collect()
-    });
+    })
+}
+
+/// The plant at the default and the tight settings against `reference`,
+/// with the bounds of every run (tight: 1e-8 rad and 1e-7 A; default:
+/// 1e-6 rad) added to `failures`: (q, I, RHS) of the default run, then of
+/// the tight one.
+fn default_and_tight(
+    case: &OpenLoop,
+    reference: &serde_json::Value,
+    failures: &mut Vec<String>,
+) -> ((f64, f64, u64), (f64, f64, u64)) {
+    assert_eq!(reference["q"].as_array().unwrap().len(), case.segments());
+    let (run_default, ev_default) = case.run_plant(PlantConfig::default().integrator, None);
+    let (run_tight, ev_tight) = case.run_plant(tight(), None);
+    let (qd, id) = max_errors(&run_default, reference);
+    let (qt, it) = max_errors(&run_tight, reference);
+    if !(within(qt, 1e-8) && within(it, 1e-7)) {
+        failures.push(format!("{}: tight q {qt:e}, I {it:e}", case.name));
+    }
+    if !within(qd, 1e-6) {
+        failures.push(format!("{}: default q {qd:e}", case.name));
+    }
+    ((qd, id, ev_default), (qt, it, ev_tight))
+}
+
+#[test]
+fn open_loop_runs_match_the_radau_reference() {
+    let cases: Vec<OpenLoop> = open_loop_cases().into_iter().map(ci_window).collect();
+    let requests: Vec<(String, serde_json::Value)> = cases
+        .iter()
+        .map(|c| (c.name.replace(' ', "_"), c.reference_request(1e-9, 1e-10)))
+        .collect();
+    let references = run_references(&requests);
     let mut failures = Vec::new();
     for (case, reference) in cases.iter().zip(&references) {
-        assert_eq!(reference["q"].as_array().unwrap().len(), case.segments());
-        let (run_default, ev_default) = case.run_plant(default, None);
-        let (run_tight, ev_tight) = case.run_plant(tight(), None);
-        let (qd, id) = max_errors(&run_default, reference);
-        let (qt, it) = max_errors(&run_tight, reference);
+        let ((qd, id, ev_default), (qt, it, ev_tight)) =
+            default_and_tight(case, reference, &mut failures);
         let (run_fast, ev_fast) = case.run_plant(fast(), None);
         let (qf, _) = max_errors(&run_fast, reference);
         let (run_rosw, ev_rosw) = case.run_plant(rosw(), None);
@@ -124,14 +149,6 @@ fn open_loop_runs_match_the_radau_reference() {
             "{:34} {:.1} s  default: |q| {qd:.2e} rad |I| {id:.2e} A ({ev_default} RHS) | tight: |q| {qt:.2e} |I| {it:.2e} ({ev_tight} RHS) | fast: |q| {qf:.2e} ({ev_fast} RHS) | rosw: |q| {qr:.2e} ({ev_rosw} RHS) | tsit5: |q| {qs:.2e} ({ev_tsit5} RHS) | Radau nfev {}",
             case.name, case.duration, reference["nfev"]
         );
-        // A diverged run gives NaN, which must fail too.
-        let within = |x: f64, b: f64| x.is_finite() && x <= b;
-        if !(within(qt, 1e-8) && within(it, 1e-7)) {
-            failures.push(format!("{}: tight q {qt:e}, I {it:e}", case.name));
-        }
-        if !within(qd, 1e-6) {
-            failures.push(format!("{}: default q {qd:e}", case.name));
-        }
         if !within(qf, 1e-6) {
             failures.push(format!("{}: fast q {qf:e}", case.name));
         }
@@ -172,7 +189,6 @@ fn radau_comparison_detects_a_one_percent_parameter_change() {
 /// current loop's bandwidth.
 #[test]
 fn drive_modes_match_the_radau_reference() {
-    let default = PlantConfig::default().integrator;
     let cases: Vec<OpenLoop> = drive_open_loop_cases().into_iter().map(ci_window).collect();
     let mut changed = OpenLoop {
         config: cases[0].config.clone(),
@@ -187,31 +203,15 @@ fn drive_modes_match_the_radau_reference() {
             changed.reference_request(1e-9, 1e-10),
         )])
         .collect();
-    let references: Vec<serde_json::Value> = std::thread::scope(|s| {
-        let handles: Vec<_> = requests
-            .iter()
-            .map(|(tag, r)| s.spawn(move || run_python("radau_reference.py", tag, r)))
-            .collect();
-        handles.into_iter().map(|h| h.join().unwrap()).collect()
-    });
+    let references = run_references(&requests);
     let mut failures = Vec::new();
     for (case, reference) in cases.iter().zip(&references) {
-        assert_eq!(reference["q"].as_array().unwrap().len(), case.segments());
-        let (run_default, ev_default) = case.run_plant(default, None);
-        let (run_tight, ev_tight) = case.run_plant(tight(), None);
-        let (qd, id) = max_errors(&run_default, reference);
-        let (qt, it) = max_errors(&run_tight, reference);
+        let ((qd, id, ev_default), (qt, it, ev_tight)) =
+            default_and_tight(case, reference, &mut failures);
         eprintln!(
             "{:42} {:.1} s  default: |q| {qd:.2e} rad |I| {id:.2e} A ({ev_default} RHS) | tight: |q| {qt:.2e} |I| {it:.2e} ({ev_tight} RHS) | Radau nfev {}",
             case.name, case.duration, reference["nfev"]
         );
-        let within = |x: f64, b: f64| x.is_finite() && x <= b;
-        if !(within(qt, 1e-8) && within(it, 1e-7)) {
-            failures.push(format!("{}: tight q {qt:e}, I {it:e}", case.name));
-        }
-        if !within(qd, 1e-6) {
-            failures.push(format!("{}: default q {qd:e}", case.name));
-        }
     }
     assert!(failures.is_empty(), "{failures:#?}");
     let (run, _) = cases[0].run_plant(tight(), None);

@@ -581,14 +581,8 @@ impl Plant {
         let mut z = self.state.to_vector();
         let mut h_next = self.h_next;
         let system = HeldInputs::new(self, inputs);
-        let stats = integrator::advance_system(
-            &self.config.integrator,
-            &system,
-            self.time,
-            h,
-            &mut z,
-            &mut h_next,
-        )?;
+        let (settings, t) = (&self.config.integrator, self.time);
+        let stats = integrator::advance_system(settings, &system, t, h, &mut z, &mut h_next)?;
         let end_accel = match self.config.actuation {
             // The accelerations follow the applied torque: nothing to keep.
             Actuation::Torque => None,
@@ -618,14 +612,8 @@ impl Plant {
         let mut z = join_drive_state(&self.state.to_vector(), &self.drive_integral);
         let mut h_next = self.h_next;
         let system = DriveHeldInputs(HeldInputs::new(self, inputs));
-        let stats = integrator::advance_system(
-            &self.config.integrator,
-            &system,
-            self.time,
-            h,
-            &mut z,
-            &mut h_next,
-        )?;
+        let (settings, t) = (&self.config.integrator, self.time);
+        let stats = integrator::advance_system(settings, &system, t, h, &mut z, &mut h_next)?;
         let end_accel = system.0.end_accel.get();
         let (state, xi) = split_drive_state(&z);
         self.state = state;
