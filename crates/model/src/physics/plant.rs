@@ -70,13 +70,6 @@ impl Actuation {
     pub fn takes_torque(self) -> bool {
         self != Actuation::Voltage
     }
-
-    /// Whether the motors' electrical equation is integrated, so that the
-    /// actuator channel (command limit, disturbances) is in volts: every
-    /// mode but the ideal torque drive.
-    pub fn drives_motors(self) -> bool {
-        self != Actuation::Torque
-    }
 }
 
 /// The 9-vector the integrator advances: (q, qd, I).
