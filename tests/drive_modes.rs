@@ -330,3 +330,59 @@ fn a_fast_current_drive_approaches_the_ideal_drive() {
     }
     assert!(window[2] < 1e-7, "{window:?}");
 }
+
+/// The drive rows of the experiment (README, docs/control.md; measured
+/// through the FMUs by `afsmc reproduce`, the same on this runner): the
+/// baseline through each drive within 20 % of the measured max |e| per
+/// axis, as tests/closed_loop.rs does for the other rows; and through the
+/// current drive its error does not depend on the voltage disturbance (the
+/// loop rejects it): the three scenarios within 1 % of each other.
+#[test]
+fn the_baseline_through_the_drives_tracks_as_measured() {
+    use afsmc::physics::Actuation;
+    let arm = ArmParams::paper_default();
+    let opts = RunOptions::default();
+    let run = |a, sc: &Scenario| {
+        let o = experiment::run_torque_on(sc, &arm, a, Default::default(), &opts);
+        assert!(o.failure.is_none(), "{a:?} {}: {:?}", sc.name, o.failure);
+        o.metrics.max_abs_error * 1e3
+    };
+    let scenarios = [
+        Scenario::paper_default(),
+        Scenario::harder(),
+        Scenario::undisturbed(),
+    ];
+    let measured = [
+        (
+            Actuation::CurrentDrive,
+            [
+                [1.037, 0.495, 2.424],
+                [1.037, 0.496, 2.424],
+                [1.038, 0.495, 2.425],
+            ],
+        ),
+        (
+            Actuation::VoltageDrive,
+            [
+                [1.404, 1.343, 2.161],
+                [1.842, 1.573, 1.718],
+                [1.045, 0.498, 2.441],
+            ],
+        ),
+    ];
+    for (a, rows) in measured {
+        let errors: Vec<_> = scenarios.iter().map(|sc| run(a, sc)).collect();
+        for ((sc, e), m) in scenarios.iter().zip(&errors).zip(rows) {
+            eprintln!("{a:?} {}: {:.3} {:.3} {:.3} mm", sc.name, e[0], e[1], e[2]);
+            for i in 0..3 {
+                assert!(e[i] <= 1.2 * m[i], "{a:?} {} axis {}: {e}", sc.name, i + 1);
+            }
+        }
+        if a == Actuation::CurrentDrive {
+            for e in &errors[..2] {
+                let spread = (e - errors[2]).component_div(&errors[2]).amax();
+                assert!(spread < 0.01, "{errors:?}");
+            }
+        }
+    }
+}
