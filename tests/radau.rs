@@ -14,16 +14,37 @@
 //! Bounds: at tight settings (DOPRI45 rtol = atol = 1e-12) the Rust run
 //! must agree within 1e-8 rad and 1e-7 A: both solvers are far below that,
 //! so only a difference in the equations can exceed it (a 1 % change of any
-//! one parameter shows as >= 1e-5). At the default settings q must meet
-//! issue 6's accuracy target, 1e-6 rad, and so must the benchmark setting
-//! of docs/performance.md (DOPRI45 rtol = atol = 1e-6, `fast()`), the
+//! one parameter shows as >= 1e-5). At the default settings (Tsit5, rtol =
+//! atol = 1e-8) q must stay within `DEFAULT_Q_BOUND`, 1e-8 rad: the
+//! requested tolerance as a bound on the global error (measured worst
+//! 5.0e-9 rad on the CI windows, torque mode; 7.3e-9 rad on the full runs,
+//! docs/physics.md 5.9), so a tenfold loss of accuracy fails. Issue 6's
+//! accuracy target, 1e-6 rad, is the bound of the benchmark setting of
+//! docs/performance.md (DOPRI45 rtol = atol = 1e-6, `fast()`), the
 //! Rosenbrock-W method at the setting docs/physics.md names (`rosw()`), and
 //! Tsitouras 5(4) at rtol = atol = 1e-6 (`tsit5()`).
+//!
+//! The drive modes (actuation 3 and 4) have their own two runs
+//! (`drive_open_loop_cases`) against the same reference, which integrates
+//! the drives' equations too (12 states with the current loops'
+//! integrators), under the same tight bounds and, at the default settings,
+//! `DRIVE_DEFAULT_Q_BOUND`.
 
 mod common;
 
 use afsmc::physics::{IntegratorSettings, Method, PlantConfig};
-use common::{max_errors, open_loop_cases, run_python, OpenLoop};
+use common::{drive_open_loop_cases, max_errors, open_loop_cases, run_python, OpenLoop};
+
+/// The bound on the q error of the default settings (see the header).
+const DEFAULT_Q_BOUND: f64 = 1e-8;
+
+/// The same for the drive runs, which drive the supply into its limit: the
+/// saturation is a kink in the right-hand side, across which the error
+/// estimate of the default tolerance under-reads the global error
+/// (measured 5.7e-8 rad on the CI window, open-loop drive; 4.4e-9 rad with
+/// the current drive). About twice the worst measured, so that a loss of
+/// accuracy beyond that fails.
+const DRIVE_DEFAULT_Q_BOUND: f64 = 1e-7;
 
 fn tight() -> IntegratorSettings {
     IntegratorSettings {
@@ -82,33 +103,59 @@ fn ci_window(case: OpenLoop) -> OpenLoop {
     }
 }
 
-#[test]
-fn open_loop_runs_match_the_radau_reference() {
-    let default = PlantConfig::default().integrator;
-    let cases: Vec<OpenLoop> = open_loop_cases().into_iter().map(ci_window).collect();
-    // The reference runs are independent processes: run them side by side.
-    let references: Vec<serde_json::Value> = std::thread::scope(|s| {
-        let handles: Vec<_> = cases
+/// A diverged run gives NaN, which must fail too.
+fn within(x: f64, bound: f64) -> bool {
+    x.is_finite() && x <= bound
+}
+
+/// The reference runs (tag, request) as independent processes, side by
+/// side.
+fn run_references(requests: &[(String, serde_json::Value)]) -> Vec<serde_json::Value> {
+    std::thread::scope(|s| {
+        let handles: Vec<_> = requests
             .iter()
-            .map(|c| {
-                s.spawn(move || {
-                    run_python(
-                        "radau_reference.py",
-                        &c.name.replace(' ', "_"),
-                        &c.reference_request(1e-9, 1e-10),
-                    )
-                })
-            })
+            .map(|(tag, r)| s.spawn(move || run_python("radau_reference.py", tag, r)))
             .collect();
         handles.into_iter().map(|h| h.join().unwrap()).collect()
-    });
+    })
+}
+
+/// The plant at the default and the tight settings against `reference`,
+/// with the bounds of every run (tight: 1e-8 rad and 1e-7 A; default:
+/// `default_q_bound`) added to `failures`: (q, I, RHS) of the default run,
+/// then of the tight one.
+fn default_and_tight(
+    case: &OpenLoop,
+    reference: &serde_json::Value,
+    default_q_bound: f64,
+    failures: &mut Vec<String>,
+) -> ((f64, f64, u64), (f64, f64, u64)) {
+    assert_eq!(reference["q"].as_array().unwrap().len(), case.segments());
+    let (run_default, ev_default) = case.run_plant(PlantConfig::default().integrator, None);
+    let (run_tight, ev_tight) = case.run_plant(tight(), None);
+    let (qd, id) = max_errors(&run_default, reference);
+    let (qt, it) = max_errors(&run_tight, reference);
+    if !(within(qt, 1e-8) && within(it, 1e-7)) {
+        failures.push(format!("{}: tight q {qt:e}, I {it:e}", case.name));
+    }
+    if !within(qd, default_q_bound) {
+        failures.push(format!("{}: default q {qd:e}", case.name));
+    }
+    ((qd, id, ev_default), (qt, it, ev_tight))
+}
+
+#[test]
+fn open_loop_runs_match_the_radau_reference() {
+    let cases: Vec<OpenLoop> = open_loop_cases().into_iter().map(ci_window).collect();
+    let requests: Vec<(String, serde_json::Value)> = cases
+        .iter()
+        .map(|c| (c.name.replace(' ', "_"), c.reference_request(1e-9, 1e-10)))
+        .collect();
+    let references = run_references(&requests);
     let mut failures = Vec::new();
     for (case, reference) in cases.iter().zip(&references) {
-        assert_eq!(reference["q"].as_array().unwrap().len(), case.segments());
-        let (run_default, ev_default) = case.run_plant(default, None);
-        let (run_tight, ev_tight) = case.run_plant(tight(), None);
-        let (qd, id) = max_errors(&run_default, reference);
-        let (qt, it) = max_errors(&run_tight, reference);
+        let ((qd, id, ev_default), (qt, it, ev_tight)) =
+            default_and_tight(case, reference, DEFAULT_Q_BOUND, &mut failures);
         let (run_fast, ev_fast) = case.run_plant(fast(), None);
         let (qf, _) = max_errors(&run_fast, reference);
         let (run_rosw, ev_rosw) = case.run_plant(rosw(), None);
@@ -119,14 +166,6 @@ fn open_loop_runs_match_the_radau_reference() {
             "{:34} {:.1} s  default: |q| {qd:.2e} rad |I| {id:.2e} A ({ev_default} RHS) | tight: |q| {qt:.2e} |I| {it:.2e} ({ev_tight} RHS) | fast: |q| {qf:.2e} ({ev_fast} RHS) | rosw: |q| {qr:.2e} ({ev_rosw} RHS) | tsit5: |q| {qs:.2e} ({ev_tsit5} RHS) | Radau nfev {}",
             case.name, case.duration, reference["nfev"]
         );
-        // A diverged run gives NaN, which must fail too.
-        let within = |x: f64, b: f64| x.is_finite() && x <= b;
-        if !(within(qt, 1e-8) && within(it, 1e-7)) {
-            failures.push(format!("{}: tight q {qt:e}, I {it:e}", case.name));
-        }
-        if !within(qd, 1e-6) {
-            failures.push(format!("{}: default q {qd:e}", case.name));
-        }
         if !within(qf, 1e-6) {
             failures.push(format!("{}: fast q {qf:e}", case.name));
         }
@@ -158,4 +197,43 @@ fn radau_comparison_detects_a_one_percent_parameter_change() {
     let (run, _) = case.run_plant(tight(), None);
     let (q, i) = max_errors(&run, &reference);
     assert!(q > 1e-5 && i > 1e-4, "q {q:e}, I {i:e}");
+}
+
+/// The drive modes against the reference: the PI current drive (with its
+/// integrators and anti-windup) and the open-loop voltage drive, both into
+/// the supply limit, at the tight and the default settings with the same
+/// bounds as the other runs; and the comparison sees a 1 % change of the
+/// current loop's bandwidth.
+#[test]
+fn drive_modes_match_the_radau_reference() {
+    let cases: Vec<OpenLoop> = drive_open_loop_cases().into_iter().map(ci_window).collect();
+    let mut changed = OpenLoop {
+        config: cases[0].config.clone(),
+        ..cases[0]
+    };
+    changed.config.drive.bandwidth[1] *= 1.01;
+    let requests: Vec<(String, serde_json::Value)> = cases
+        .iter()
+        .map(|c| (c.name.replace(' ', "_"), c.reference_request(1e-9, 1e-10)))
+        .chain([(
+            "bandwidth_changed".to_owned(),
+            changed.reference_request(1e-9, 1e-10),
+        )])
+        .collect();
+    let references = run_references(&requests);
+    let mut failures = Vec::new();
+    for (case, reference) in cases.iter().zip(&references) {
+        let ((qd, id, ev_default), (qt, it, ev_tight)) =
+            default_and_tight(case, reference, DRIVE_DEFAULT_Q_BOUND, &mut failures);
+        eprintln!(
+            "{:42} {:.1} s  default: |q| {qd:.2e} rad |I| {id:.2e} A ({ev_default} RHS) | tight: |q| {qt:.2e} |I| {it:.2e} ({ev_tight} RHS) | Radau nfev {}",
+            case.name, case.duration, reference["nfev"]
+        );
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+    let (run, _) = cases[0].run_plant(tight(), None);
+    let (q, i) = max_errors(&run, &references[2]);
+    eprintln!("bandwidth[2] x 1.01 in the reference: |q| {q:.2e} rad, |I| {i:.2e} A");
+    // Far outside the tight bounds (measured 4.4e-5 rad, 1.4e-4 A).
+    assert!(q > 1e-6 && i > 1e-5, "q {q:e}, I {i:e}");
 }
