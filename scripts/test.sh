@@ -3,6 +3,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
+# Debian's Rust 1.96, the mingw and aarch64 cross gcc, Wine and qemu-user:
+# the win64 and aarch64-linux binaries and tests/cross_platform.rs.
+scripts/setup-cross.sh
 export AFSMC_PYTHON="$PWD/.venv/bin/python"
 
 cargo fmt --all -- --check

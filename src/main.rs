@@ -38,9 +38,13 @@ struct Cli {
 enum Cmd {
     /// Build the FMU libraries, write build/<Id>.fmu and the two SSPs.
     Package {
-        /// Use the libraries already in target/release.
+        /// Use the libraries already built (target/release, target/cross).
         #[arg(long)]
         no_build: bool,
+        /// Only these platforms (linux64, win64, aarch64-linux; repeatable).
+        /// Default: every platform whose toolchain is installed.
+        #[arg(long = "platform")]
+        platforms: Vec<String>,
     },
     /// Write modelDescription/<Id>/modelDescription.xml (or check them).
     ModelDescriptions {
@@ -158,11 +162,32 @@ fn simulate(a: SimulateArgs) -> Result<(), String> {
     Ok(())
 }
 
-fn package(root: &Path, no_build: bool) -> Result<(), String> {
-    if !no_build {
-        afsmc::package::build_libraries(root)?;
+fn package(root: &Path, no_build: bool, names: &[String]) -> Result<(), String> {
+    use afsmc::package::{platform, PLATFORMS};
+    let mut wanted = Vec::new();
+    for n in names {
+        wanted.push(platform(n).ok_or(format!(
+            "unknown platform `{n}` (linux64, win64, aarch64-linux)"
+        ))?);
     }
-    for p in afsmc::package::write_archives(root)? {
+    if wanted.is_empty() {
+        wanted = PLATFORMS.iter().collect();
+        if no_build {
+            // Those already built.
+            wanted.retain(|p| {
+                let dir = p.artifact_dir(root);
+                afsmc::package::all()
+                    .iter()
+                    .all(|f| dir.join(p.library_file(f.id)).is_file())
+            });
+        }
+    }
+    let platforms = if no_build {
+        wanted
+    } else {
+        afsmc::package::build_platforms(root, &wanted)?
+    };
+    for p in afsmc::package::write_archives(root, &platforms)? {
         println!("wrote {}", p.display());
     }
     afsmc::package::write_model_descriptions(root).map_err(|e| e.to_string())?;
@@ -186,7 +211,7 @@ fn reproduce_cmd(
 ) -> Result<(), String> {
     let wall = std::time::Instant::now();
     if !no_package {
-        package(root, false)?;
+        package(root, false, &[])?;
     }
     let reports = reproduce::run(&ReproduceOptions {
         build_dir: root.join("build"),
@@ -225,7 +250,10 @@ fn main() -> ExitCode {
         .root
         .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")));
     let result = match cli.command {
-        Cmd::Package { no_build } => package(&root, no_build),
+        Cmd::Package {
+            no_build,
+            platforms,
+        } => package(&root, no_build, &platforms),
         Cmd::ModelDescriptions { check: false } => afsmc::package::write_model_descriptions(&root)
             .map(|ps| ps.iter().for_each(|p| println!("wrote {}", p.display())))
             .map_err(|e| e.to_string()),

@@ -1,10 +1,19 @@
 //! Packaging: the FMU archives (`build/<Id>.fmu`) and the committed
 //! `modelDescription/<Id>/modelDescription.xml` files.
 //!
-//! An archive holds `modelDescription.xml`, `binaries/linux64/<Id>.so` (the
-//! cdylib `lib<Id>.so` renamed) and `documentation/index.html` (the model's
-//! description and its interface table, generated from the same variable
-//! table as the XML).
+//! An archive holds `modelDescription.xml`, one library per platform
+//! (`binaries/linux64/<Id>.so`, `binaries/win64/<Id>.dll`,
+//! `binaries/aarch64-linux/<Id>.so`, see [`PLATFORMS`]) and
+//! `documentation/index.html` (the model's description and its interface
+//! table, generated from the same variable table as the XML).
+//!
+//! linux64 is built by the normal toolchain. win64 and aarch64-linux are
+//! cross-built by Debian's Rust 1.96 (`rustc-web`, `cargo-web`, with the
+//! standard library built from `rust-web-src` by `-Zbuild-std`, since no
+//! prebuilt std of those targets can be fetched here) and the cross gcc as
+//! linker; `scripts/setup-cross.sh` installs them. A platform whose
+//! toolchain is missing is left out with a message naming what is missing
+//! (docs/fmi.md, section "Platforms").
 
 use crate::fmi::variables::Kind;
 use crate::fmi::{xml, FmuModel, ModelInfo, Table};
@@ -131,6 +140,200 @@ pub fn target_dir(root: &Path) -> PathBuf {
         .unwrap_or_else(|| root.join("target"))
 }
 
+/// A platform of the archives.
+pub struct Platform {
+    /// The folder under `binaries/` (FMI 2.0.5 section 2.3: `linux64`,
+    /// `win64`; for other platforms the FMI 3.0 platform tuple).
+    pub dir: &'static str,
+    /// The Rust target of a cross build; `None`: the normal build.
+    pub target: Option<&'static str>,
+    /// The cdylib's file name around the library name.
+    pub prefix: &'static str,
+    pub suffix: &'static str,
+    /// The cross linker (cargo's `CARGO_TARGET_<T>_LINKER`) and the Debian
+    /// package that has it.
+    linker: Option<(&'static str, &'static str, &'static str)>,
+}
+
+/// Every platform, in packaging order. win64 is built for
+/// `x86_64-win7-windows-gnu`, not `x86_64-pc-windows-gnu`: the latter's std
+/// imports `ProcessPrng` from bcryptprimitives.dll, which Wine 8.0 (Debian
+/// bookworm's, the tests' Windows) lacks; the win7 target's std takes its
+/// randomness from ADVAPI32 instead, so the DLL that is tested under Wine
+/// is the one shipped, unchanged, and it also loads on Windows 7 and 8.
+pub const PLATFORMS: [Platform; 3] = [
+    Platform {
+        dir: "linux64",
+        target: None,
+        prefix: "lib",
+        suffix: "so",
+        linker: None,
+    },
+    Platform {
+        dir: "win64",
+        target: Some("x86_64-win7-windows-gnu"),
+        prefix: "",
+        suffix: "dll",
+        linker: Some((
+            "CARGO_TARGET_X86_64_WIN7_WINDOWS_GNU_LINKER",
+            "x86_64-w64-mingw32-gcc",
+            "gcc-mingw-w64-x86-64",
+        )),
+    },
+    Platform {
+        dir: "aarch64-linux",
+        target: Some("aarch64-unknown-linux-gnu"),
+        prefix: "lib",
+        suffix: "so",
+        linker: Some((
+            "CARGO_TARGET_AARCH64_UNKNOWN_LINUX_GNU_LINKER",
+            "aarch64-linux-gnu-gcc",
+            "gcc-aarch64-linux-gnu",
+        )),
+    },
+];
+
+/// The platform named `dir`.
+pub fn platform(dir: &str) -> Option<&'static Platform> {
+    PLATFORMS.iter().find(|p| p.dir == dir)
+}
+
+/// Debian's Rust 1.96 (packages cargo-web, rustc-web), called by full path
+/// because rustup's toolchain comes first on PATH.
+const CROSS_CARGO: &str = "/usr/bin/cargo";
+const CROSS_RUSTC: &str = "/usr/bin/rustc";
+
+fn on_path(program: &str) -> bool {
+    std::env::var_os("PATH")
+        .map(|paths| std::env::split_paths(&paths).any(|d| d.join(program).is_file()))
+        .unwrap_or(false)
+}
+
+impl Platform {
+    /// The library `<prefix><name>.<suffix>` as cargo writes it.
+    pub fn library_file(&self, name: &str) -> String {
+        format!("{}{name}.{}", self.prefix, self.suffix)
+    }
+
+    /// Where cargo puts this platform's release artifacts.
+    pub fn artifact_dir(&self, root: &Path) -> PathBuf {
+        match self.target {
+            None => target_dir(root).join("release"),
+            Some(t) => cross_target_dir(root).join(t).join("release"),
+        }
+    }
+
+    /// What this platform's build lacks on this machine (empty: nothing).
+    pub fn missing(&self) -> Vec<String> {
+        let (Some(target), Some((_, linker, package))) = (self.target, self.linker) else {
+            return Vec::new();
+        };
+        let mut missing = Vec::new();
+        for (tool, package) in [(CROSS_CARGO, "cargo-web"), (CROSS_RUSTC, "rustc-web")] {
+            if !Path::new(tool).is_file() {
+                missing.push(format!("{tool} (Debian package {package})"));
+            }
+        }
+        if let Ok(out) = Command::new(CROSS_RUSTC).arg("--print=sysroot").output() {
+            let sysroot = String::from_utf8_lossy(&out.stdout).trim().to_owned();
+            let src = Path::new(&sysroot).join("lib/rustlib/src/rust/library");
+            if !src.join("Cargo.lock").is_file() {
+                missing.push(format!(
+                    "the standard library's sources in {} (Debian package rust-web-src)",
+                    src.display()
+                ));
+            }
+            let targets = Command::new(CROSS_RUSTC)
+                .arg("--print=target-list")
+                .output()
+                .map(|o| String::from_utf8_lossy(&o.stdout).into_owned())
+                .unwrap_or_default();
+            if !targets.lines().any(|l| l == target) {
+                missing.push(format!("target {target} in {CROSS_RUSTC}"));
+            }
+        }
+        if !on_path(linker) {
+            missing.push(format!("{linker} (Debian package {package})"));
+        }
+        missing
+    }
+}
+
+/// The cross builds' own cargo target directory (`<target>/cross`): they
+/// use another compiler, whose build scripts and proc macros would
+/// otherwise replace the normal build's in `target/release`.
+pub fn cross_target_dir(root: &Path) -> PathBuf {
+    target_dir(root).join("cross")
+}
+
+/// Builds `packages` in release mode for a cross platform with Debian's
+/// Rust and `-Zbuild-std` (RUSTC_BOOTSTRAP=1 admits the flag on a stable
+/// compiler). Returns the artifact directory.
+pub fn cross_build(root: &Path, p: &Platform, packages: &[&str]) -> Result<PathBuf, String> {
+    let (Some(target), Some((linker_var, linker, _))) = (p.target, p.linker) else {
+        return Err(format!("{} is not a cross platform", p.dir));
+    };
+    let missing = p.missing();
+    if !missing.is_empty() {
+        return Err(format!(
+            "{}: cannot cross-build, missing {}; `bash scripts/setup-cross.sh` installs them",
+            p.dir,
+            missing.join(", ")
+        ));
+    }
+    let mut cmd = Command::new(CROSS_CARGO);
+    cmd.current_dir(root)
+        .env("RUSTC_BOOTSTRAP", "1")
+        .env("RUSTC", CROSS_RUSTC)
+        .env("CARGO_TARGET_DIR", cross_target_dir(root))
+        .env(linker_var, linker)
+        // Set by an outer `cargo run`; they name the other toolchain.
+        .env_remove("RUSTUP_TOOLCHAIN")
+        .env_remove("CARGO")
+        .args(["build", "--release", "--locked", "--target", target])
+        .arg("-Zbuild-std=std,panic_unwind");
+    for pkg in packages {
+        cmd.args(["-p", pkg]);
+    }
+    let status = cmd
+        .status()
+        .map_err(|e| format!("cannot run {CROSS_CARGO}: {e}"))?;
+    if !status.success() {
+        return Err(format!("{}: cross build failed ({status})", p.dir));
+    }
+    Ok(p.artifact_dir(root))
+}
+
+/// Builds the FMU libraries of every platform in `platforms` whose
+/// toolchain is installed; returns the platforms built. A missing
+/// toolchain is reported on stderr, with what to install.
+pub fn build_platforms(
+    root: &Path,
+    platforms: &[&'static Platform],
+) -> Result<Vec<&'static Platform>, String> {
+    let mut built = Vec::new();
+    let packages: Vec<&str> = all().iter().map(|f| f.package).collect();
+    for p in platforms {
+        if p.target.is_none() {
+            build_libraries(root)?;
+            built.push(*p);
+            continue;
+        }
+        let missing = p.missing();
+        if !missing.is_empty() {
+            eprintln!(
+                "package: no {} binaries: missing {}; `bash scripts/setup-cross.sh` installs them",
+                p.dir,
+                missing.join(", ")
+            );
+            continue;
+        }
+        cross_build(root, p, &packages)?;
+        built.push(*p);
+    }
+    Ok(built)
+}
+
 /// Builds the cdylibs in release mode with cargo.
 pub fn build_libraries(root: &Path) -> Result<(), String> {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
@@ -148,16 +351,20 @@ pub fn build_libraries(root: &Path) -> Result<(), String> {
     Ok(())
 }
 
-/// Writes `build/<Id>.fmu` for every FMU from the built libraries.
-pub fn write_archives(root: &Path) -> Result<Vec<PathBuf>, String> {
+/// Writes `build/<Id>.fmu` for every FMU with the built libraries of
+/// `platforms`.
+pub fn write_archives(root: &Path, platforms: &[&Platform]) -> Result<Vec<PathBuf>, String> {
     let out_dir = root.join("build");
     std::fs::create_dir_all(&out_dir).map_err(|e| e.to_string())?;
-    let lib_dir = target_dir(root).join("release");
     let mut written = Vec::new();
     for f in all() {
-        let lib = lib_dir.join(format!("lib{}.so", f.id));
-        let so = std::fs::read(&lib)
-            .map_err(|e| format!("{}: {e} (build the libraries first)", lib.display()))?;
+        let mut libs = Vec::new();
+        for p in platforms {
+            let lib = p.artifact_dir(root).join(p.library_file(f.id));
+            let bytes = std::fs::read(&lib)
+                .map_err(|e| format!("{}: {e} (build the libraries first)", lib.display()))?;
+            libs.push((format!("binaries/{}/{}.{}", p.dir, f.id, p.suffix), bytes));
+        }
         let (info, table) = ((f.info)(), (f.table)());
         let guid = xml::guid(&info, &table);
         let path = out_dir.join(format!("{}.fmu", f.id));
@@ -173,7 +380,9 @@ pub fn write_archives(root: &Path) -> Result<Vec<PathBuf>, String> {
             "modelDescription.xml",
             xml::model_description(&info, &table).as_bytes(),
         )?;
-        put(&format!("binaries/linux64/{}.so", f.id), &so)?;
+        for (name, bytes) in &libs {
+            put(name, bytes)?;
+        }
         put(
             "documentation/index.html",
             documentation(&info, &table, &guid).as_bytes(),

@@ -161,8 +161,19 @@ pub fn fmu_path(id: &str) -> std::path::PathBuf {
     root.join("build").join(format!("{id}.fmu"))
 }
 
-/// Unpacks `fmu` (its modelDescription.xml and binaries/linux64/<Id>.so)
-/// into a fresh directory under `scratch` and loads the library.
+/// The archive's binaries folder and library suffix of the platform this
+/// code is built for (FMI 2.0.5 section 2.3: linux64, win64, and the FMI
+/// 3.0 platform tuple for the others).
+#[cfg(all(target_os = "linux", target_arch = "x86_64"))]
+pub const PLATFORM: (&str, &str) = ("linux64", "so");
+#[cfg(all(target_os = "windows", target_arch = "x86_64"))]
+pub const PLATFORM: (&str, &str) = ("win64", "dll");
+#[cfg(all(target_os = "linux", target_arch = "aarch64"))]
+pub const PLATFORM: (&str, &str) = ("aarch64-linux", "so");
+
+/// Unpacks `fmu` (its modelDescription.xml and this platform's
+/// `binaries/<platform>/<Id>.<so|dll>`) into a fresh directory under
+/// `scratch` and loads the library.
 pub fn load_fmu(fmu: &Path, scratch: &Path) -> Result<Loaded, String> {
     let file = std::fs::File::open(fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
     let mut zip = zip::ZipArchive::new(file).map_err(|e| format!("{}: {e}", fmu.display()))?;
@@ -181,10 +192,11 @@ pub fn load_fmu(fmu: &Path, scratch: &Path) -> Result<Loaded, String> {
     };
     let guid = attr("guid")?;
     let id = attr("modelIdentifier")?;
-    let so = read(&format!("binaries/linux64/{id}.so"))?;
+    let (platform, suffix) = PLATFORM;
+    let so = read(&format!("binaries/{platform}/{id}.{suffix}"))?;
     let dir = scratch.join(format!("{id}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
-    let so_path = dir.join(format!("{id}.so"));
+    let so_path = dir.join(format!("{id}.{suffix}"));
     std::fs::write(&so_path, so).map_err(|e| e.to_string())?;
     // SAFETY: our own FMU library; its initialisers have no preconditions.
     let lib = unsafe { libloading::Library::new(&so_path) }.map_err(|e| e.to_string())?;
@@ -493,7 +505,13 @@ pub struct Soak {
     pub max_abs_u: f64,
     /// (simulated time, RSS bytes) samples.
     pub rss: Vec<(f64, u64)>,
+    /// With `trace`: X, q, I, u, e at every step, [`TRACE_WIDTH`] values
+    /// a step.
+    pub trace: Vec<f64>,
 }
+
+/// Values a step in [`Soak::trace`].
+pub const TRACE_WIDTH: usize = 15;
 
 /// The AfsmcController + ArmPlant loop through the C API, Gauss-Seidel at
 /// `h` (controller first on the plant's outputs, then the plant on the
@@ -506,6 +524,19 @@ pub fn closed_loop(
     h: f64,
     samples: usize,
     tail: f64,
+) -> Result<Soak, String> {
+    closed_loop_traced(plant, ctrl, seconds, h, samples, tail, false)
+}
+
+/// [`closed_loop`], recording every signal in [`Soak::trace`] if `trace`.
+pub fn closed_loop_traced(
+    plant: &Loaded,
+    ctrl: &Loaded,
+    seconds: f64,
+    h: f64,
+    samples: usize,
+    tail: f64,
+    trace: bool,
 ) -> Result<Soak, String> {
     let p = Inst::new(&plant.api, &plant.guid, "plant", false)?;
     let c = Inst::new(&ctrl.api, &ctrl.guid, "controller", false)?;
@@ -539,6 +570,11 @@ pub fn closed_loop(
                 out.max_abs_e_tail[a] = out.max_abs_e_tail[a].max(e[a].abs());
             }
             out.max_abs_u = out.max_abs_u.max(u[a].abs());
+        }
+        if trace {
+            for v in [&x, &q, &i, &u, &e] {
+                out.trace.extend_from_slice(v);
+            }
         }
         if k % every == 0 {
             out.rss.push((t, rss_bytes()));

@@ -44,6 +44,21 @@ def test_fmpy_validate(name):
 
 
 @pytest.mark.parametrize("name", FMUS)
+def test_fmpy_info_lists_the_platforms(name):
+    # fmpy names linux64 and win64; it does not look for aarch64-linux
+    # (tests/cross_platform.rs checks that binary).
+    proc = subprocess.run(
+        [str(BIN / "fmpy"), "info", str(fmu_path(name))],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert proc.returncode == 0, proc.stderr
+    line = next((l for l in proc.stdout.splitlines() if l.strip().startswith("Platforms")), "")
+    assert "linux64" in line and "win64" in line, proc.stdout
+
+
+@pytest.mark.parametrize("name", FMUS)
 def test_fmutool_check(name):
     proc = subprocess.run(
         [str(BIN / "fmutool"), "-input", str(fmu_path(name)), "-check"],

@@ -19,6 +19,7 @@
 
 use super::fuzzy::{dot_factored, update_factored, FuzzyApproximator, FuzzySets};
 use crate::physics::lanes::exp_lanes;
+use crate::physics::math;
 use crate::physics::params::positive;
 use crate::physics::{Geometry, ParamError};
 use nalgebra::{SMatrix, Vector3};
@@ -74,7 +75,7 @@ impl Anchored {
             a.slope[l] = iv * delta;
             for (j, w) in a.weight.iter_mut().enumerate() {
                 let k = j as f64 - MID as f64;
-                w[l] = (-0.5 * iv * delta * delta * k * k).exp();
+                w[l] = math::exp(-0.5 * iv * delta * delta * k * k);
             }
         }
         // Sets so narrow that a neighbour's weight is not a normal number

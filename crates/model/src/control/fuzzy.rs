@@ -12,6 +12,7 @@
 //! well defined (never 0/0) for inputs far outside the centres: the nearest
 //! set then wins, as the limit of the exact formula does.
 
+use crate::physics::math;
 use nalgebra::SVector;
 use std::fmt;
 
@@ -31,7 +32,7 @@ impl FuzzySets<2, 5> {
     pub(crate) fn direct_weights(&self, z: [f64; 2]) -> [f64; 25] {
         let mu = |k: usize, j: usize| {
             let d = (z[k] - self.centres[k][j]) / self.widths[k][j];
-            (-0.5 * d * d).exp()
+            math::exp(-0.5 * d * d)
         };
         let w: [f64; 25] = std::array::from_fn(|r| mu(0, r % 5) * mu(1, r / 5));
         let total: f64 = w.iter().sum();
@@ -118,7 +119,7 @@ impl UniformGrid {
             return None;
         }
         let iv = 1.0 / (widths[0] * widths[0]);
-        let q = (-iv * delta * delta).exp();
+        let q = math::exp(-iv * delta * delta);
         Some(UniformGrid {
             c0,
             delta,
@@ -157,7 +158,7 @@ impl UniformGrid {
         let up = b + 1 < NS;
         let down = b > 0;
         let r_up = if up {
-            (self.iv_delta * d_b - self.half_iv_delta2).exp()
+            math::exp(self.iv_delta * d_b - self.half_iv_delta2)
         } else {
             0.0
         };
@@ -166,7 +167,7 @@ impl UniformGrid {
         } else if up && self.q_normal {
             self.q / r_up
         } else {
-            (-self.iv_delta * d_b - self.half_iv_delta2).exp()
+            math::exp(-self.iv_delta * d_b - self.half_iv_delta2)
         };
         // Upwards: mu_{j+1} = mu_j r_j, r_{j+1} = r_j q; downwards the
         // mirror image. Constant trip counts, so the loops unroll.
@@ -286,7 +287,7 @@ impl<const NI: usize, const NS: usize, const NR: usize> FuzzyApproximator<NI, NS
                 *l = -0.5 * d * d * self.inv_var[k][j];
                 best = best.max(*l);
             }
-            log_mu.map(|l| (l - best).exp())
+            log_mu.map(|l| math::exp(l - best))
         };
         let inv = 1.0 / mu.iter().sum::<f64>();
         for m in mu.iter_mut() {

@@ -9,6 +9,7 @@
 //! dphi_k)` with `phi_2 = q2`, `phi_3 = q2 + q3`, so `D` has no 1-2 or 1-3
 //! coupling. `C` is the Christoffel form, so `Ddot - 2 C` is skew-symmetric.
 
+use super::math;
 use super::params::LinkParams;
 use super::trig::sin_cos_lanes;
 use nalgebra::{Matrix3, Vector3};
@@ -146,8 +147,8 @@ impl LinkParams {
     pub fn gravity_gradient(&self, q: &Vector3<f64>, g: f64) -> (f64, f64, f64) {
         let (a2, lc2, lc3) = (self.a2, self.lc[1], self.lc[2]);
         let (m2, m3) = (self.m[1], self.m[2]);
-        let s2 = q[1].sin();
-        let s23 = (q[1] + q[2]).sin();
+        let s2 = math::sin(q[1]);
+        let s23 = math::sin(q[1] + q[2]);
         let k33 = -g * m3 * lc3 * s23;
         (-g * (m2 * lc2 + m3 * a2) * s2 + k33, k33, k33)
     }
@@ -157,7 +158,7 @@ impl LinkParams {
     pub fn energies(&self, q: &Vector3<f64>, qd: &Vector3<f64>, g: f64) -> (f64, f64) {
         let t = self.rigid_body_terms(q, qd, g);
         let kinetic = 0.5 * qd.dot(&(t.mass * qd));
-        let (s2, s23) = (q[1].sin(), (q[1] + q[2]).sin());
+        let (s2, s23) = (math::sin(q[1]), math::sin(q[1] + q[2]));
         let potential = g
             * (self.m[0] * self.lc[0]
                 + self.m[1] * (self.d1 + self.lc[1] * s2)

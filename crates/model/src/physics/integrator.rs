@@ -27,6 +27,7 @@
 //!
 //! The state is a fixed-size vector: nothing here allocates.
 
+use super::math;
 use nalgebra::SVector;
 use std::fmt;
 
@@ -707,7 +708,7 @@ fn drive<const N: usize>(
         let factor = if err == 0.0 {
             5.0
         } else {
-            (0.9 * err.powf(-1.0 / order)).clamp(0.2, 5.0)
+            (0.9 * math::powf(err, -1.0 / order)).clamp(0.2, 5.0)
         };
         just_rejected = err > 1.0;
         if err <= 1.0 {

@@ -10,6 +10,7 @@
 //! d1 + a2 s2 + a3 s23)`. Singular where `sin q3 = 0` (arm stretched or
 //! folded) or `rho = 0` (wrist on the base axis).
 
+use super::math;
 use super::trig::sin_cos_lanes;
 use nalgebra::{Matrix3, Vector3};
 use std::fmt;
@@ -101,9 +102,9 @@ impl Geometry {
 
     /// Jacobian J = dF/dq.
     pub fn jacobian(&self, q: &Vector3<f64>) -> Matrix3<f64> {
-        let (s1, c1) = q[0].sin_cos();
-        let (s2, c2) = q[1].sin_cos();
-        let (s23, c23) = (q[1] + q[2]).sin_cos();
+        let (s1, c1) = math::sin_cos(q[0]);
+        let (s2, c2) = math::sin_cos(q[1]);
+        let (s23, c23) = math::sin_cos(q[1] + q[2]);
         let (a2, a3) = (self.a2, self.a3);
         let rho = a2 * c2 + a3 * c23;
         let sig2 = -a2 * s2 - a3 * s23; // d rho / d q2
@@ -123,9 +124,9 @@ impl Geometry {
 
     /// Time derivative of the Jacobian along the motion, dJ/dt (q, qd).
     pub fn jacobian_dot(&self, q: &Vector3<f64>, qd: &Vector3<f64>) -> Matrix3<f64> {
-        let (s1, c1) = q[0].sin_cos();
-        let (s2, c2) = q[1].sin_cos();
-        let (s23, c23) = (q[1] + q[2]).sin_cos();
+        let (s1, c1) = math::sin_cos(q[0]);
+        let (s2, c2) = math::sin_cos(q[1]);
+        let (s23, c23) = math::sin_cos(q[1] + q[2]);
         let (a2, a3) = (self.a2, self.a3);
         let (w1, w2, w23) = (qd[0], qd[1], qd[1] + qd[2]);
         let rho = a2 * c2 + a3 * c23;
@@ -151,8 +152,8 @@ impl Geometry {
     /// Determinant of J in closed form, `-a2 a3 sin(q3) rho`; its sign tells
     /// the elbow branch. Zero exactly at the singularities.
     pub fn jacobian_det(&self, q: &Vector3<f64>) -> f64 {
-        let rho = self.a2 * q[1].cos() + self.a3 * (q[1] + q[2]).cos();
-        -self.a2 * self.a3 * q[2].sin() * rho
+        let rho = self.a2 * math::cos(q[1]) + self.a3 * math::cos(q[1] + q[2]);
+        -self.a2 * self.a3 * math::sin(q[2]) * rho
     }
 
     /// Solves `J(q) v = w`, refusing configurations within `SINGULAR_TOL`
@@ -233,14 +234,14 @@ impl Geometry {
         if !q.iter().all(|x| x.is_finite()) {
             return Err(KinematicsError::NotFinite);
         }
-        let s3 = q[2].sin();
+        let s3 = math::sin(q[2]);
         if s3.abs() < SINGULAR_TOL {
             return Err(KinematicsError::Singular {
                 what: "elbow stretched or folded, sin(q3) = 0",
                 measure: s3,
             });
         }
-        let rho = self.a2 * q[1].cos() + self.a3 * (q[1] + q[2]).cos();
+        let rho = self.a2 * math::cos(q[1]) + self.a3 * math::cos(q[1] + q[2]);
         if rho.abs() < SINGULAR_TOL * (self.a2 + self.a3) {
             return Err(KinematicsError::Singular {
                 what: "wrist on the base axis, rho = 0",
@@ -254,9 +255,9 @@ impl Geometry {
     /// atan2(y, x)`, `rho > 0`) with the chosen elbow.
     pub fn inverse(&self, x: &Vector3<f64>, elbow: Elbow) -> Result<Vector3<f64>, KinematicsError> {
         let k = self.inverse_core(x, elbow)?;
-        let q3 = k.s3.atan2(k.cos3);
-        let q2 = k.h.atan2(k.rho) - k.big_b.atan2(k.big_a);
-        let q1 = x[1].atan2(x[0]);
+        let q3 = math::atan2(k.s3, k.cos3);
+        let q2 = math::atan2(k.h, k.rho) - math::atan2(k.big_b, k.big_a);
+        let q1 = math::atan2(x[1], x[0]);
         Ok(Vector3::new(q1, q2, q3))
     }
 
@@ -282,15 +283,15 @@ impl Geometry {
         let k = self.inverse_core(x, elbow)?;
         let (rho, h) = (k.rho, k.h);
         let (big_a, big_b) = (k.big_a, k.big_b);
-        let q3 = k.s3.atan2(k.cos3);
+        let q3 = math::atan2(k.s3, k.cos3);
         let num_s2 = h * big_a - rho * big_b;
         let num_c2 = rho * big_a + h * big_b;
         let q2 = if num_c2 > 0.0 {
-            num_s2.atan2(num_c2)
+            math::atan2(num_s2, num_c2)
         } else {
-            h.atan2(rho) - big_b.atan2(big_a)
+            math::atan2(h, rho) - math::atan2(big_b, big_a)
         };
-        let q1 = x[1].atan2(x[0]);
+        let q1 = math::atan2(x[1], x[0]);
         // (cos3, s3) has unit norm to rounding (s3 is computed from cos3);
         // the pairs of phi and psi are normalised by their lengths.
         let inv_r = 1.0 / (k.dist2 * (big_a * big_a + big_b * big_b)).sqrt();
@@ -315,7 +316,7 @@ impl Geometry {
             return Err(KinematicsError::NotFinite);
         }
         let (a2, a3) = (self.a2, self.a3);
-        let rho = x[0].hypot(x[1]);
+        let rho = math::hypot(x[0], x[1]);
         if rho < SINGULAR_TOL * (a2 + a3) {
             return Err(KinematicsError::Singular {
                 what: "target on the base axis, q1 undefined",

@@ -7,6 +7,7 @@ pub mod dynamics;
 pub mod integrator;
 pub mod kinematics;
 pub mod lanes;
+pub mod math;
 pub mod params;
 pub mod plant;
 pub mod trig;

@@ -60,7 +60,7 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     // Written so that NaN also takes libm.
     let fast = x.abs() <= FAST_LIMIT;
     if !fast {
-        return x.sin_cos();
+        return super::math::sin_cos(x);
     }
     let (sin_r, cos_r, quadrant) = reduced(x);
     match quadrant {

@@ -1,0 +1,80 @@
+//! afsmc-xhost: the importer of tests/cross_platform.rs, built for
+//! linux64, win64 (run under Wine) and aarch64-linux (run under
+//! qemu-user). It unpacks this platform's binary from each packaged FMU
+//! and loads it as any master does (dlopen / LoadLibrary), then
+//! 1. runs tests/fmi_host's life cycle on each FMU: the state machine,
+//!    refused calls (wrong GUID, unknown value reference, NaN, corrupt
+//!    state bytes), FMU state get/set and the serialize round trip;
+//! 2. runs each FMU alone for 2 s at 1 ms with its default inputs;
+//! 3. runs the 10 s AfsmcController + ArmPlant closed loop (Gauss-Seidel,
+//!    1 ms) and records every signal at every step.
+//!
+//! The numbers of 2 and 3 are written as the bit patterns of the doubles
+//! (one record a line), so that the test compares platforms bit for bit.
+//!
+//! ```text
+//! afsmc-xhost OUT BUILD_DIR
+//! ```
+use std::fmt::Write as _;
+use std::path::Path;
+
+#[path = "../../../tests/fmi_host/mod.rs"]
+mod fmi_host;
+
+const IDS: [&str; 3] = ["ArmPlant", "AfsmcController", "TorqueAfsmcController"];
+
+fn hex(out: &mut String, tag: &str, k: usize, v: &[f64]) {
+    let _ = write!(out, "{tag} {k}");
+    for x in v {
+        let _ = write!(out, " {:016x}", x.to_bits());
+    }
+    out.push('\n');
+}
+
+fn run(out_path: &Path, build: &Path) -> Result<(), String> {
+    let scratch = std::env::temp_dir().join("afsmc-xhost");
+    let mut loaded = Vec::new();
+    for id in IDS {
+        let f = fmi_host::load_fmu(&build.join(format!("{id}.fmu")), &scratch)?;
+        fmi_host::life_cycle(&f, 50).map_err(|e| format!("{id}: life cycle: {e}"))?;
+        loaded.push(f);
+    }
+    let mut out = String::new();
+    for f in &loaded {
+        let inst = fmi_host::Inst::new(&f.api, &f.guid, "alone", false)?;
+        inst.init(0.0)?;
+        let all: Vec<u32> = (0..f.n_real).collect();
+        let mut v = vec![0.0; all.len()];
+        for k in 0..2000 {
+            inst.step(k as f64 * 1e-3, 1e-3)?;
+            if k % 100 == 99 {
+                inst.get(&all, &mut v)?;
+                hex(&mut out, &f.id, k + 1, &v);
+            }
+        }
+    }
+    let soak = fmi_host::closed_loop_traced(&loaded[0], &loaded[1], 10.0, 1e-3, 1, 0.0, true)?;
+    for (k, rec) in soak.trace.chunks(fmi_host::TRACE_WIDTH).enumerate() {
+        hex(&mut out, "loop", k, rec);
+    }
+    std::fs::write(out_path, out).map_err(|e| format!("{}: {e}", out_path.display()))?;
+    println!(
+        "afsmc-xhost {}: life cycles OK, {} closed-loop steps, max |e| = {:?}",
+        fmi_host::PLATFORM.0,
+        soak.steps,
+        soak.max_abs_e
+    );
+    Ok(())
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    if args.len() != 3 {
+        eprintln!("usage: afsmc-xhost OUT BUILD_DIR");
+        std::process::exit(2);
+    }
+    if let Err(e) = run(Path::new(&args[1]), Path::new(&args[2])) {
+        eprintln!("afsmc-xhost {}: {e}", fmi_host::PLATFORM.0);
+        std::process::exit(1);
+    }
+}

@@ -1,0 +1,353 @@
+//! The archives' three platforms (docs/fmi.md, section "Platforms"): each
+//! `build/<Id>.fmu` carries `binaries/linux64/<Id>.so`,
+//! `binaries/win64/<Id>.dll` and `binaries/aarch64-linux/<Id>.so`; every
+//! binary exports exactly the linux64 library's 34 `fmi2*` functions and
+//! needs only what a plain Windows or Debian installation has, and none of
+//! them takes a maths function from the C library; a real importer
+//! (crates/xhost) built for each platform runs the cross-platform checks
+//! on its own binaries (win64 under Wine, aarch64 under qemu-user) and gets
+//! the linux64 numbers bit for bit.
+//!
+//! Needs `bash scripts/setup-cross.sh` and `scripts/package.sh` first
+//! (scripts/test.sh runs both).
+
+use afsmc::package::{self, Platform, PLATFORMS};
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const IDS: [&str; 3] = ["ArmPlant", "AfsmcController", "TorqueAfsmcController"];
+
+/// C library functions the model must not call (crates/model's
+/// physics::math): their results differ between glibc, mingw and the x87
+/// settings. Not `fmod` (f64 `%`, `rem_euclid`): its result is exact, the
+/// same bits from every correct implementation.
+const C_MATHS: [&str; 23] = [
+    "sin", "cos", "tan", "sincos", "asin", "acos", "atan", "atan2", "sinh", "cosh", "tanh", "exp",
+    "exp2", "expm1", "log", "log1p", "log2", "log10", "pow", "hypot", "cbrt", "fma", "sqrt",
+];
+
+/// The DLLs a win64 binary may import: parts of every Windows since 7.
+const WINDOWS_SYSTEM: [&str; 7] = [
+    "ADVAPI32.dll",
+    "KERNEL32.dll",
+    "msvcrt.dll",
+    "ntdll.dll",
+    "USERENV.dll",
+    "WS2_32.dll",
+    "bcrypt.dll",
+];
+
+/// The shared libraries a Linux binary may need: glibc's and GCC's
+/// runtime, on every Debian installation.
+const LINUX_SYSTEM: [&str; 5] = [
+    "libc.so.6",
+    "libm.so.6",
+    "libgcc_s.so.1",
+    "ld-linux-x86-64.so.2",
+    "ld-linux-aarch64.so.1",
+];
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn scratch() -> PathBuf {
+    let d = package::cross_target_dir(root()).join("test");
+    std::fs::create_dir_all(&d).expect("scratch directory");
+    d
+}
+
+/// The binary of `id` for `p`, unpacked from `build/<id>.fmu` into the
+/// scratch directory.
+fn unpacked(id: &str, p: &Platform) -> PathBuf {
+    let fmu = root().join("build").join(format!("{id}.fmu"));
+    let file = std::fs::File::open(&fmu)
+        .unwrap_or_else(|e| panic!("{}: {e} (run scripts/package.sh)", fmu.display()));
+    let mut zip = zip::ZipArchive::new(file).expect("a zip archive");
+    let name = format!("binaries/{}/{id}.{}", p.dir, p.suffix);
+    let mut entry = zip.by_name(&name).unwrap_or_else(|e| {
+        panic!(
+            "{}: no {name} ({e}); `bash scripts/setup-cross.sh` then scripts/package.sh",
+            fmu.display()
+        )
+    });
+    let out = scratch().join(p.dir).join(format!("{id}.{}", p.suffix));
+    std::fs::create_dir_all(out.parent().expect("parent")).expect("mkdir");
+    let mut bytes = Vec::new();
+    std::io::Read::read_to_end(&mut entry, &mut bytes).expect("read entry");
+    std::fs::write(&out, bytes).expect("write binary");
+    out
+}
+
+fn run(program: &str, args: &[&str], file: &Path) -> String {
+    let out = Command::new(program)
+        .args(args)
+        .arg(file)
+        .output()
+        .unwrap_or_else(|e| panic!("run {program}: {e}"));
+    assert!(
+        out.status.success(),
+        "{program} {}: {}",
+        file.display(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// The binary's exported functions, what it imports (libraries,
+/// functions), and every name in its symbol table (the FMU libraries keep
+/// their symbols: Cargo.toml's release profile strips only debug
+/// information), where a statically linked C function shows.
+struct Linkage {
+    exports: BTreeSet<String>,
+    libraries: BTreeSet<String>,
+    functions: BTreeSet<String>,
+    symbols: BTreeSet<String>,
+}
+
+fn nm_tool(p: &Platform) -> &'static str {
+    match p.dir {
+        "win64" => "x86_64-w64-mingw32-nm",
+        "aarch64-linux" => "aarch64-linux-gnu-nm",
+        _ => "nm",
+    }
+}
+
+fn linkage(file: &Path, p: &Platform) -> Linkage {
+    let symbols = run(nm_tool(p), &["--format=posix"], file)
+        .lines()
+        .filter_map(|l| Some(l.split_whitespace().next()?.split('@').next()?.to_owned()))
+        .collect();
+    if p.suffix == "dll" {
+        let mut l = pe_linkage(&run("x86_64-w64-mingw32-objdump", &["-p"], file));
+        l.symbols = symbols;
+        return l;
+    }
+    let nm = nm_tool(p);
+    let dynamic = |flag: &str| -> BTreeSet<String> {
+        run(nm, &["-D", flag, "--format=posix"], file)
+            .lines()
+            .filter_map(|l| {
+                let mut it = l.split_whitespace();
+                let name = it.next()?;
+                let kind = it.next()?;
+                (flag == "--undefined-only" || matches!(kind, "T" | "t" | "D" | "d" | "B" | "b"))
+                    .then(|| name.split('@').next().unwrap_or(name).to_owned())
+            })
+            .collect()
+    };
+    let libraries = run("readelf", &["-d"], file)
+        .lines()
+        .filter(|l| l.contains("(NEEDED)"))
+        .filter_map(|l| Some(l.split('[').nth(1)?.trim_end_matches(']').to_owned()))
+        .collect();
+    Linkage {
+        exports: dynamic("--defined-only"),
+        libraries,
+        functions: dynamic("--undefined-only"),
+        symbols,
+    }
+}
+
+/// Export and import tables from `objdump -p` of a PE file.
+fn pe_linkage(text: &str) -> Linkage {
+    let mut l = Linkage {
+        exports: BTreeSet::new(),
+        libraries: BTreeSet::new(),
+        functions: BTreeSet::new(),
+        symbols: BTreeSet::new(),
+    };
+    let mut in_exports = false;
+    for line in text.lines() {
+        let t = line.trim();
+        if t.starts_with("[Ordinal/Name Pointer] Table") {
+            in_exports = true;
+        } else if in_exports && t.starts_with('[') {
+            if let Some(name) = t.split(']').nth(1) {
+                l.exports.insert(name.trim().to_owned());
+            }
+        } else if in_exports && t.is_empty() {
+            in_exports = false;
+        }
+        if let Some(dll) = t.strip_prefix("DLL Name: ") {
+            l.libraries.insert(dll.to_owned());
+        }
+        // Import lines: "<hint-rva> <hint> <name>" under each DLL.
+        let parts: Vec<&str> = t.split_whitespace().collect();
+        if parts.len() == 3
+            && parts[0].chars().all(|c| c.is_ascii_hexdigit())
+            && parts[1].chars().all(|c| c.is_ascii_digit())
+        {
+            l.functions.insert(parts[2].to_owned());
+        }
+    }
+    l
+}
+
+#[test]
+fn every_archive_carries_every_platform() {
+    for id in IDS {
+        for p in &PLATFORMS {
+            let f = unpacked(id, p);
+            assert!(
+                std::fs::metadata(&f).expect("unpacked").len() > 100_000,
+                "{}: too small for an FMU library",
+                f.display()
+            );
+        }
+    }
+}
+
+#[test]
+fn every_binary_exports_the_fmi2_functions_and_imports_only_system_libraries() {
+    for id in IDS {
+        let native = linkage(&unpacked(id, &PLATFORMS[0]), &PLATFORMS[0]);
+        assert_eq!(
+            native.exports.len(),
+            34,
+            "{id} linux64: {:?}",
+            native.exports
+        );
+        assert!(native.exports.iter().all(|s| s.starts_with("fmi2")));
+        for p in &PLATFORMS {
+            let l = linkage(&unpacked(id, p), p);
+            assert_eq!(l.exports, native.exports, "{id} {}: exports", p.dir);
+            let allowed: &[&str] = if p.suffix == "dll" {
+                &WINDOWS_SYSTEM
+            } else {
+                &LINUX_SYSTEM
+            };
+            for lib in &l.libraries {
+                assert!(
+                    allowed.contains(&lib.as_str()),
+                    "{id} {}: needs {lib}, not part of a plain installation",
+                    p.dir
+                );
+            }
+            assert!(l.symbols.len() > 100, "{id} {}: no symbol table", p.dir);
+            let maths: BTreeSet<&String> = l
+                .functions
+                .iter()
+                .chain(&l.symbols)
+                .filter(|f| C_MATHS.contains(&f.as_str()))
+                .collect();
+            assert!(
+                maths.is_empty(),
+                "{id} {}: imports the C library's {maths:?} (use physics::math)",
+                p.dir
+            );
+        }
+    }
+}
+
+/// The host binary for `p`: built natively by cargo, or by the same cross
+/// recipe as the FMU libraries.
+fn host(p: &Platform) -> PathBuf {
+    let dir = match p.target {
+        None => {
+            let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+            let ok = Command::new(cargo)
+                .current_dir(root())
+                .args(["build", "--release", "-p", "afsmc-xhost"])
+                .status()
+                .expect("run cargo");
+            assert!(ok.success(), "cargo build -p afsmc-xhost failed");
+            p.artifact_dir(root())
+        }
+        Some(_) => {
+            package::cross_build(root(), p, &["afsmc-xhost"]).unwrap_or_else(|e| panic!("{e}"))
+        }
+    };
+    dir.join(format!(
+        "afsmc-xhost{}",
+        if p.suffix == "dll" { ".exe" } else { "" }
+    ))
+}
+
+/// Runs the host of `p` on build/ and returns what it wrote.
+fn run_host(p: &Platform) -> String {
+    let exe = host(p);
+    let out = scratch().join(format!("xhost-{}.txt", p.dir));
+    let build = root().join("build");
+    // Wine sees the Unix file system as drive Z:.
+    let win = |q: &Path| format!("Z:{}", q.display()).replace('/', "\\");
+    let mut cmd = match p.dir {
+        "linux64" => Command::new(&exe),
+        "win64" => {
+            let mut c = Command::new("/usr/lib/wine/wine64");
+            c.arg(&exe)
+                .env("WINEPREFIX", scratch().join("wineprefix"))
+                .env("WINEDEBUG", "-all")
+                // No Mono or Gecko installer at the prefix's creation.
+                .env("WINEDLLOVERRIDES", "mscoree,mshtml=");
+            c
+        }
+        _ => {
+            let mut c = Command::new("qemu-aarch64");
+            c.args(["-L", "/usr/aarch64-linux-gnu"]).arg(&exe);
+            c
+        }
+    };
+    if p.dir == "win64" {
+        cmd.arg(win(&out)).arg(win(&build));
+    } else {
+        cmd.arg(&out).arg(&build);
+    }
+    let res = cmd
+        .output()
+        .unwrap_or_else(|e| panic!("run the {} host: {e}", p.dir));
+    assert!(
+        res.status.success(),
+        "{} host failed ({}): {}{}",
+        p.dir,
+        res.status,
+        String::from_utf8_lossy(&res.stdout),
+        String::from_utf8_lossy(&res.stderr)
+    );
+    std::fs::read_to_string(&out).expect("host output")
+}
+
+/// The records of a host's output: (tag, values).
+fn records(text: &str) -> Vec<(String, Vec<f64>)> {
+    text.lines()
+        .map(|l| {
+            let mut it = l.split_whitespace();
+            let tag = format!("{} {}", it.next().unwrap_or(""), it.next().unwrap_or(""));
+            let v = it
+                .map(|h| f64::from_bits(u64::from_str_radix(h, 16).expect("hex")))
+                .collect();
+            (tag, v)
+        })
+        .collect()
+}
+
+#[test]
+fn hosts_on_every_platform_pass_and_get_the_linux64_bits() {
+    let native = run_host(&PLATFORMS[0]);
+    let want = records(&native);
+    // 3 FMUs x 20 records alone, 10 000 closed-loop steps.
+    assert_eq!(want.len(), 60 + 10_000);
+    for p in &PLATFORMS[1..] {
+        let got = records(&run_host(p));
+        assert_eq!(got.len(), want.len(), "{}: number of records", p.dir);
+        let mut differing = 0;
+        let mut worst = (0.0f64, String::new());
+        for ((tw, vw), (tg, vg)) in want.iter().zip(&got) {
+            assert_eq!(tw, tg, "{}: record order", p.dir);
+            for (a, b) in vw.iter().zip(vg) {
+                if a.to_bits() != b.to_bits() {
+                    differing += 1;
+                    if (a - b).abs() >= worst.0 {
+                        worst = ((a - b).abs(), tw.clone());
+                    }
+                }
+            }
+        }
+        assert_eq!(
+            differing, 0,
+            "{}: {differing} values differ from linux64, the largest by {:e} at `{}`",
+            p.dir, worst.0, worst.1
+        );
+    }
+}
