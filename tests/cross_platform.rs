@@ -20,11 +20,12 @@ const IDS: [&str; 3] = ["ArmPlant", "AfsmcController", "TorqueAfsmcController"];
 
 /// C library functions the model must not call (crates/model's
 /// physics::math): their results differ between glibc, mingw and the x87
-/// settings. Not `fmod` (f64 `%`, `rem_euclid`): its result is exact, the
-/// same bits from every correct implementation.
-const C_MATHS: [&str; 23] = [
+/// settings (`fmod`, exact in a correct implementation, is msvcrt's on
+/// Windows: not checked here, so not used either).
+const C_MATHS: [&str; 24] = [
     "sin", "cos", "tan", "sincos", "asin", "acos", "atan", "atan2", "sinh", "cosh", "tanh", "exp",
-    "exp2", "expm1", "log", "log1p", "log2", "log10", "pow", "hypot", "cbrt", "fma", "sqrt",
+    "exp2", "expm1", "log", "log1p", "log2", "log10", "pow", "hypot", "cbrt", "fmod", "fma",
+    "sqrt",
 ];
 
 /// The DLLs a win64 binary may import: parts of every Windows since 7.

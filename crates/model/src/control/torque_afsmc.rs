@@ -24,6 +24,7 @@ pub use super::bank::{AxisFuzzy as JointFuzzy, Theta, FUZZY_RULES, FUZZY_SETS};
 use super::fuzzy::FuzzySets;
 use super::trajectory::{RefSample, ReferenceKind, ReferenceParams};
 use super::{check_finite, check_step, check_time, ControlError};
+use crate::physics::math;
 use crate::physics::params::{each, non_negative, positive};
 use crate::physics::{Elbow, Geometry, ParamError};
 use nalgebra::Vector3;
@@ -285,7 +286,7 @@ impl TorqueAfsmc {
         let wrapped = if (0.0..TAU).contains(&shifted) {
             shifted
         } else {
-            shifted.rem_euclid(TAU)
+            math::rem_euclid(shifted, TAU)
         };
         e[0] = wrapped - PI;
         let edot = inputs.qd - qd_d;

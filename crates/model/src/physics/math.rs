@@ -61,6 +61,18 @@ pub fn powf(x: f64, y: f64) -> f64 {
     libm::pow(x, y)
 }
 
+/// `x.rem_euclid(y)` (std's formula) on libm's `fmod`: f64 `%` calls the
+/// C library's (msvcrt's on Windows).
+#[inline]
+pub fn rem_euclid(x: f64, y: f64) -> f64 {
+    let r = libm::fmod(x, y);
+    if r < 0.0 {
+        r + y.abs()
+    } else {
+        r
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
