@@ -32,7 +32,7 @@ fn main() {
     let torque = load("TorqueAfsmcController");
 
     let t0 = Instant::now();
-    let soak = fmi_host::closed_loop(&plant, &ctrl, seconds, 1e-3, 24, 10.0)
+    let soak = fmi_host::closed_loop(&plant, &ctrl, seconds, 1e-3, 24, 10.0, false)
         .unwrap_or_else(|e| panic!("closed loop: {e}"));
     println!(
         "closed loop: {seconds} s simulated, {} steps, {:.1} s wall",

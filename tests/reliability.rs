@@ -75,7 +75,7 @@ fn life_cycle_of_every_fmu_answers_as_specified() {
 fn closed_loop_soak_stays_finite_with_flat_memory() {
     let plant = load("ArmPlant");
     let ctrl = load("AfsmcController");
-    let s = fmi_host::closed_loop(&plant, &ctrl, 120.0, 1e-3, 12, 10.0).unwrap();
+    let s = fmi_host::closed_loop(&plant, &ctrl, 120.0, 1e-3, 12, 10.0, false).unwrap();
     assert_eq!(s.steps, 120_000);
     // After the first sample (libraries loaded, first allocations done)
     // the resident set must not grow: the step path allocates nothing.

@@ -516,20 +516,9 @@ pub const TRACE_WIDTH: usize = 15;
 /// The AfsmcController + ArmPlant loop through the C API, Gauss-Seidel at
 /// `h` (controller first on the plant's outputs, then the plant on the
 /// command), for `seconds` of simulated time. Every output is checked
-/// finite at every step; RSS is sampled `samples` times.
+/// finite at every step; RSS is sampled `samples` times; with `trace`,
+/// every signal is recorded in [`Soak::trace`].
 pub fn closed_loop(
-    plant: &Loaded,
-    ctrl: &Loaded,
-    seconds: f64,
-    h: f64,
-    samples: usize,
-    tail: f64,
-) -> Result<Soak, String> {
-    closed_loop_traced(plant, ctrl, seconds, h, samples, tail, false)
-}
-
-/// [`closed_loop`], recording every signal in [`Soak::trace`] if `trace`.
-pub fn closed_loop_traced(
     plant: &Loaded,
     ctrl: &Loaded,
     seconds: f64,

@@ -53,7 +53,7 @@ fn run(out_path: &Path, build: &Path) -> Result<(), String> {
             }
         }
     }
-    let soak = fmi_host::closed_loop_traced(&loaded[0], &loaded[1], 10.0, 1e-3, 1, 0.0, true)?;
+    let soak = fmi_host::closed_loop(&loaded[0], &loaded[1], 10.0, 1e-3, 1, 0.0, true)?;
     for (k, rec) in soak.trace.chunks(fmi_host::TRACE_WIDTH).enumerate() {
         hex(&mut out, "loop", k, rec);
     }
