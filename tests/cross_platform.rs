@@ -77,7 +77,15 @@ fn unpacked(id: &str, p: &Platform) -> PathBuf {
     std::fs::create_dir_all(out.parent().expect("parent")).expect("mkdir");
     let mut bytes = Vec::new();
     std::io::Read::read_to_end(&mut entry, &mut bytes).expect("read entry");
-    std::fs::write(&out, bytes).expect("write binary");
+    // Written aside and renamed: tests running at the same time unpack the
+    // same file, and none may read it half written.
+    let part = out.with_extension(format!(
+        "{}.{:?}.part",
+        std::process::id(),
+        std::thread::current().id()
+    ));
+    std::fs::write(&part, bytes).expect("write binary");
+    std::fs::rename(&part, &out).expect("rename binary");
     out
 }
 
