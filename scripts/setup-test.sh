@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Prepares a fresh Debian machine for the test command (scripts/test.sh):
-# what the main command needs (scripts/setup-main.sh), and the test tools:
-# Debian packages, clippy and rustfmt, cargo-nextest, cargo-fuzz, and a
-# Python virtual environment with the pinned reference and validation tools.
+# what the main command needs (scripts/setup-main.sh), the cross toolchains
+# (scripts/setup-cross.sh), and the test tools: Debian packages, clippy and
+# rustfmt, cargo-nextest, cargo-fuzz, and a Python virtual environment with
+# the pinned reference and validation tools.
 # Idempotent and quick when everything is already there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -11,6 +12,10 @@ cd "$(dirname "$0")/.."
 # apt run: zip/unzip for packaging checks, binutils (nm) for the
 # exported-symbol test, valgrind for the memory checks.
 scripts/setup-main.sh zip unzip binutils valgrind
+
+# Debian's Rust 1.96, the mingw and aarch64 cross gcc, Wine and qemu-user:
+# the win64 and aarch64-linux binaries and tests/cross_platform.rs.
+scripts/setup-cross.sh
 
 # Rust tools.
 rustup component list --installed 2>/dev/null | grep -q '^clippy' || rustup component add clippy rustfmt
