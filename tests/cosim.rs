@@ -17,9 +17,9 @@
 use std::path::{Path, PathBuf};
 
 use afsmc::control::{AfsmcParams, TorqueAfsmcParams};
-use afsmc::experiment::{run_torque, run_voltage, RunOptions, Scenario};
+use afsmc::experiment::{run_torque_on, run_voltage, RunOptions, Scenario};
 use afsmc::master::{self, Order, Parameter, Results, SimOptions, System};
-use afsmc::physics::ArmParams;
+use afsmc::physics::{Actuation, ArmParams};
 use afsmc::reproduce;
 use afsmc::ssp::{self, loops, loops::LoopKind, SspValue};
 use nalgebra::Vector3;
@@ -145,10 +145,24 @@ fn table_through_the_fmus_is_bit_identical_to_the_native_runner(kind: LoopKind) 
                 run_voltage(&s, &arm, AfsmcParams::default(), &native_opts()),
                 "controller.u",
             ),
-            LoopKind::Torque => (
-                run_torque(&s, &arm, TorqueAfsmcParams::default(), &native_opts()),
-                "controller.tau",
-            ),
+            LoopKind::Torque | LoopKind::TorqueCurrentDrive | LoopKind::TorqueVoltageDrive => {
+                let actuation = match kind {
+                    LoopKind::Torque => Actuation::Torque,
+                    LoopKind::TorqueCurrentDrive => Actuation::CurrentDrive,
+                    _ => Actuation::VoltageDrive,
+                };
+                assert_eq!(actuation.code(), kind.actuation());
+                (
+                    run_torque_on(
+                        &s,
+                        &arm,
+                        actuation,
+                        TorqueAfsmcParams::default(),
+                        &native_opts(),
+                    ),
+                    "controller.tau",
+                )
+            }
         };
         assert!(native.failure.is_none(), "{}: {:?}", s.name, native.failure);
         if let Some(d) = first_bit_difference(&r, &native.trace, command) {
@@ -178,6 +192,16 @@ fn voltage_table_through_the_fmus_is_bit_identical_to_the_native_runner() {
 #[test]
 fn torque_table_through_the_fmus_is_bit_identical_to_the_native_runner() {
     table_through_the_fmus_is_bit_identical_to_the_native_runner(LoopKind::Torque);
+}
+
+#[test]
+fn current_drive_table_through_the_fmus_is_bit_identical_to_the_native_runner() {
+    table_through_the_fmus_is_bit_identical_to_the_native_runner(LoopKind::TorqueCurrentDrive);
+}
+
+#[test]
+fn voltage_drive_table_through_the_fmus_is_bit_identical_to_the_native_runner() {
+    table_through_the_fmus_is_bit_identical_to_the_native_runner(LoopKind::TorqueVoltageDrive);
 }
 
 #[test]

@@ -136,7 +136,11 @@ fn modes_1_2_hashes() -> BTreeMap<String, String> {
 /// Actuation 1 and 2 give the same bits as before the drive modes were
 /// added: `tests/data/modes_1_2_bits.json` was written by this function on
 /// the commit before them (`AFSMC_WRITE_GOLDEN=1` rewrites it; never do
-/// that to make this pass).
+/// that to make this pass). Rewritten once since, at the merge of the
+/// platforms work, whose libm functions (physics::math) move these runs in
+/// the last bits: with `math` put back on the platform's functions, the
+/// merged tree gave the first file's hashes exactly (docs/fmi.md,
+/// "Platforms").
 #[test]
 fn voltage_and_torque_modes_are_bit_identical_to_before_the_drive_modes() {
     let now = modes_1_2_hashes();
