@@ -16,6 +16,7 @@ mod recorded_loops;
 
 use afsmc::control::{Afsmc, AfsmcParams, TorqueAfsmc, TorqueAfsmcParams};
 use afsmc::fmi::ctypes as c;
+use afsmc::fmi::declare::{Handle, Real3};
 use afsmc::fmi::state::Func;
 use afsmc::fmi::{ffi, FmuModel};
 use afsmc::fmus::{afsmc_controller, torque_afsmc_controller};
@@ -101,6 +102,12 @@ fn instantiate_free<M: FmuModel>(c_: &mut Criterion, name: &str) {
     });
 }
 
+/// The three value references of a vector output.
+fn outputs(at: Handle<Real3>) -> [u32; 3] {
+    let first = at.vr() as u32;
+    [first, first + 1, first + 2]
+}
+
 /// Value references `base..base + 3` for each base, in order.
 fn vrs(bases: &[usize]) -> Vec<u32> {
     bases
@@ -134,10 +141,10 @@ fn bench(c_: &mut Criterion) {
     cycle::<AfsmcController>(
         c_,
         "AfsmcController set X, q, I + doStep + get u",
-        &vrs(&[ac::X, ac::Q, ac::I]),
+        &vrs(&[ac::POSITION.vr(), ac::JOINT_POSITION.vr(), ac::CURRENT.vr()]),
         &voltage,
         Some(&commands),
-        [ac::U as u32, ac::U as u32 + 1, ac::U as u32 + 2],
+        outputs(ac::VOLTAGE),
     );
     use torque_afsmc_controller as tc;
     let inputs = recorded_loops::record_torque_loop();
@@ -152,10 +159,10 @@ fn bench(c_: &mut Criterion) {
     cycle::<TorqueAfsmcController>(
         c_,
         "TorqueAfsmcController set q, qd + doStep + get tau",
-        &vrs(&[tc::Q, tc::QD]),
+        &vrs(&[tc::JOINT_POSITION.vr(), tc::JOINT_VELOCITY.vr()]),
         &torque,
         Some(&commands),
-        [tc::TAU as u32, tc::TAU as u32 + 1, tc::TAU as u32 + 2],
+        outputs(tc::TORQUE),
     );
     instantiate_free::<ArmPlant>(c_, "ArmPlant instantiate + free");
     instantiate_free::<AfsmcController>(c_, "AfsmcController instantiate + free");

@@ -22,8 +22,8 @@
 use afsmc::control::{
     Afsmc, AfsmcInputs, AfsmcParams, TorqueAfsmc, TorqueAfsmcInputs, TorqueAfsmcParams,
 };
-use afsmc::fmus::arm_plant::default_q0;
 use afsmc::physics::actuator::DisturbanceProfile;
+use afsmc::physics::default_q0;
 use afsmc::physics::plant::{Actuation, Plant, PlantConfig, PlantInputs};
 use nalgebra::Vector3;
 

@@ -6,6 +6,8 @@
 //!
 //! - [`variables`], [`units`]: the variable table, one per FMU, that drives
 //!   get/set, the XML and the GUID;
+//! - [`declare`]: one declaration per variable ([`variables!`]), from which
+//!   the value references, the table and typed handles follow;
 //! - [`state`]: the standard's table of allowed calls per state;
 //! - [`instance`]: the safe implementation of every call;
 //! - [`shared`]: what the instances of one model share read-only (table,
@@ -15,6 +17,7 @@
 //!   state byte format, resource URI parsing, modelDescription.xml and GUID.
 
 pub mod ctypes;
+pub mod declare;
 pub mod export;
 pub mod ffi;
 pub mod instance;

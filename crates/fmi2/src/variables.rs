@@ -235,28 +235,13 @@ impl Variable {
     }
 }
 
-/// The values of every variable of one instance, indexed by value reference.
+/// The values of every variable of one instance, indexed by value reference
+/// (or by the typed handles of [`declare`](crate::declare)).
 /// Allocated once at instantiation; nothing in a step resizes it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Values {
     pub real: Vec<f64>,
     pub int: Vec<i32>,
-}
-
-impl Values {
-    /// Three consecutive Reals (a vector variable of the model).
-    // Inline: the adapters' generic code is instantiated in the FMU crates,
-    // which do not inline across crates otherwise.
-    #[inline]
-    pub fn real3(&self, first: usize) -> [f64; 3] {
-        // One range check for the three (a step reads ten of these).
-        let r = &self.real[first..first + 3];
-        [r[0], r[1], r[2]]
-    }
-    #[inline]
-    pub fn set_real3(&mut self, first: usize, v: &[f64; 3]) {
-        self.real[first..first + 3].copy_from_slice(v);
-    }
 }
 
 /// All variables of an FMU in ScalarVariable order (the XML's index order,

@@ -17,78 +17,133 @@
 
 use super::common;
 use crate::Vec3Values;
+use afsmc_fmi2::declare::{var, Int, Real, Real3};
 use afsmc_fmi2::units::*;
-use afsmc_fmi2::{indexed, FmuModel, ModelError, ModelInfo, Table, Values, Variable};
+use afsmc_fmi2::{indexed, FmuModel, ModelError, ModelInfo, Table, Values};
 use afsmc_model::physics::{
-    Actuation, ArmParams, DisturbanceProfile, DriveParams, Elbow, FrictionModel,
+    default_q0, Actuation, ArmParams, DisturbanceProfile, DriveParams, FrictionModel,
     IntegratorSettings, JointState, Method, Plant, PlantConfig, PlantInputs, PlantSnapshot,
 };
 use nalgebra::Vector3;
 
-// Real value references (the order of the table below).
-pub const U: usize = 0;
-pub const TAU: usize = 3;
-pub const D_U: usize = 6;
-pub const D_TAU: usize = 9;
-pub const X: usize = 12;
-pub const Q: usize = 15;
-pub const QD: usize = 18;
-pub const I: usize = 21;
-pub const D1: usize = 24;
-pub const A2: usize = 25;
-pub const A3: usize = 26;
-pub const M: usize = 27;
-pub const LC: usize = 30;
-pub const IXX: usize = 33;
-pub const IYY: usize = 36;
-pub const IZZ: usize = 39;
-pub const R: usize = 42;
-pub const L: usize = 45;
-pub const KB: usize = 48;
-pub const KM: usize = 51;
-pub const JM: usize = 54;
-pub const BM: usize = 57;
-pub const GEAR: usize = 60;
-pub const FV: usize = 63;
-pub const FC: usize = 66;
-pub const V_EPS: usize = 69;
-pub const G: usize = 70;
-pub const U_MAX: usize = 71;
-pub const Q0: usize = 72;
-pub const QD0: usize = 75;
-pub const I0: usize = 78;
-pub const DIST_FRACTION: usize = 81;
-pub const RTOL: usize = 82;
-pub const ATOL: usize = 83;
-pub const H_MAX: usize = 84;
-pub const TAU_MAX: usize = 85;
-pub const U_MOTOR: usize = 88;
-pub const DRIVE_BANDWIDTH: usize = 91;
-pub const DRIVE_R: usize = 94;
-pub const DRIVE_L: usize = 97;
-pub const N_REAL: usize = 100;
-// Integer value references.
-pub const ACTUATION: usize = 0;
-pub const DIST_PROFILE: usize = 1;
-pub const FRICTION_MODEL: usize = 2;
-pub const INTEGRATOR: usize = 3;
-pub const RK4_SUBSTEPS: usize = 4;
-pub const MAX_STEPS: usize = 5;
+/// Element `i` of each of the vector rows `names`: what element `i` of a
+/// per-joint output is computed from.
+fn elements(names: &[&str], i: usize) -> Vec<String> {
+    names.iter().map(|n| indexed(n, i)).collect()
+}
 
-/// The design brief's default initial state: elbow-up inverse kinematics of
-/// the reference path's start Xd(0) = (0.7, 0, 0.3) m, plus
-/// (0.05, -0.05, 0.05) rad, so that the initial transient shows.
-pub fn default_q0() -> Vector3<f64> {
-    let arm = ArmParams::paper_default();
-    let geo = afsmc_model::physics::Geometry {
-        d1: arm.links.d1,
-        a2: arm.links.a2,
-        a3: arm.links.a3,
-    };
-    let q = geo
-        .inverse(&Vector3::new(0.7, 0.0, 0.3), Elbow::Up)
-        .expect("Xd(0) is inside the default arm's reach");
-    q + Vector3::new(0.05, -0.05, 0.05)
+afsmc_fmi2::variables! {
+    fn variables() {
+        let arm = ArmParams::paper_default();
+        let (links, motors, friction) = (&arm.links, &arm.motors, &arm.friction);
+    }
+    VOLTAGE: Real3 = var("u", "Motor voltage command (voltage mode; saturated at u_max by the plant), joint")
+        .unit(&VOLT).nominal(10.0).input([0.0; 3]);
+    TORQUE: Real3 = var("tau",
+        "Joint torque command (actuation 2, saturated at tau_max; 3 and 4, through the drive), joint")
+        .unit(&NEWTON_METRE).nominal(10.0).input([0.0; 3]);
+    VOLTAGE_DISTURBANCE: Real3 = var("d_u",
+        "External voltage disturbance added after saturation (actuation 1, 3 and 4), motor")
+        .unit(&VOLT).input([0.0; 3]);
+    TORQUE_DISTURBANCE: Real3 = var("d_tau",
+        "External torque disturbance added after saturation (torque mode), joint")
+        .unit(&NEWTON_METRE).input([0.0; 3]);
+    POSITION: Real3 = var("X", "End-effector position in the base frame, axis")
+        .unit(&METRE).nominal(0.5).output()
+        .initial_dependencies(|_| ["d1", "a2", "a3", "q0[1]", "q0[2]", "q0[3]"].map(String::from).into());
+    JOINT_POSITION: Real3 = var("q", "Joint position, joint").unit(&RAD).output()
+        .initial_dependencies(|i| elements(&["q0"], i));
+    JOINT_VELOCITY: Real3 = var("qd", "Joint velocity, joint").unit(&RAD_PER_SECOND).output()
+        .initial_dependencies(|i| elements(&["qd0"], i));
+    CURRENT: Real3 = var("I", "Motor current, motor").unit(&AMPERE).output()
+        .initial_dependencies(|i| elements(&["I0"], i));
+    LINK1_OFFSET: Real = var("d1", "Link 1 offset along z0 (DH d1)").unit(&METRE).above(0.0).parameter(links.d1);
+    LINK2_LENGTH: Real = var("a2", "Link 2 length (DH a2)").unit(&METRE).above(0.0).parameter(links.a2);
+    LINK3_LENGTH: Real = var("a3", "Link 3 length (DH a3)").unit(&METRE).above(0.0).parameter(links.a3);
+    MASS: Real3 = var("m", "Mass of link").unit(&KG).above(0.0).parameter(links.m);
+    MASS_CENTRE: Real3 = var("lc", "Centre of mass distance from joint along the link, link")
+        .unit(&METRE).min(0.0).parameter(links.lc);
+    INERTIA_XX: Real3 = var("Ixx", "Principal inertia about x of DH frame at the centre of mass, link")
+        .unit(&KG_M2).min(0.0).parameter(links.ixx);
+    INERTIA_YY: Real3 = var("Iyy", "Principal inertia about y of DH frame at the centre of mass, link")
+        .unit(&KG_M2).min(0.0).parameter(links.iyy);
+    INERTIA_ZZ: Real3 = var("Izz", "Principal inertia about z of DH frame at the centre of mass, link")
+        .unit(&KG_M2).min(0.0).parameter(links.izz);
+    RESISTANCE: Real3 = var("R", "Armature resistance, motor").unit(&OHM).above(0.0).parameter(motors.resistance);
+    INDUCTANCE: Real3 = var("L", "Armature inductance, motor").unit(&HENRY).above(0.0).parameter(motors.inductance);
+    BACK_EMF: Real3 = var("Kb", "Back-EMF constant (motor side), motor")
+        .unit(&V_S_PER_RAD).above(0.0).parameter(motors.kb);
+    TORQUE_CONSTANT: Real3 = var("Km", "Torque constant (motor side), motor")
+        .unit(&NM_PER_A).above(0.0).parameter(motors.km);
+    ROTOR_INERTIA: Real3 = var("Jm", "Rotor inertia (motor side), motor")
+        .unit(&KG_M2).min(0.0).parameter(motors.jm);
+    ROTOR_DAMPING: Real3 = var("Bm", "Rotor viscous damping (motor side), motor")
+        .unit(&NM_S_PER_RAD).min(0.0).parameter(motors.bm);
+    GEAR: Real3 = var("r", "Gear ratio qd / thetad_m (dimensionless, at most 1), joint")
+        .above(0.0).max(1.0).parameter(motors.gear);
+    VISCOUS_FRICTION: Real3 = var("Fv", "Viscous friction coefficient (joint side), joint")
+        .unit(&NM_S_PER_RAD).min(0.0).parameter(friction.fv);
+    COULOMB_FRICTION: Real3 = var("Fc", "Coulomb friction level (joint side), joint")
+        .unit(&NEWTON_METRE).min(0.0).parameter(friction.fc);
+    COULOMB_SCALE: Real = var("v_eps", "Velocity scale of the regularised Coulomb sign function")
+        .unit(&RAD_PER_SECOND).above(0.0).parameter(friction.v_eps);
+    GRAVITY: Real = var("g", "Gravity along -z0").unit(&METRE_PER_SECOND2).min(0.0).parameter(arm.g);
+    VOLTAGE_LIMIT: Real = var("u_max", "Supply limit: the plant applies sat(u, u_max)")
+        .unit(&VOLT).above(0.0).parameter(arm.u_max);
+    INITIAL_POSITION: Real3 = var("q0", "Initial joint position, joint").unit(&RAD).parameter(default_q0());
+    INITIAL_VELOCITY: Real3 = var("qd0", "Initial joint velocity, joint").unit(&RAD_PER_SECOND).parameter([0.0; 3]);
+    INITIAL_CURRENT: Real3 = var("I0", "Initial motor current, motor").unit(&AMPERE).parameter([0.0; 3]);
+    DISTURBANCE_FRACTION: Real = var("dist_fraction",
+        "Peak of the built-in disturbance as a fraction of u_max (actuation 1, 3, 4) or tau_max (actuation 2), dimensionless")
+        .min(0.0).parameter(0.25);
+    RELATIVE_TOLERANCE: Real = var("rtol",
+        "Relative error tolerance of the adaptive integrators (integrator = 2 to 5), dimensionless")
+        .above(0.0).parameter(1e-8);
+    ABSOLUTE_TOLERANCE: Real = var("atol",
+        "Absolute error tolerance of the adaptive integrators (integrator = 2 to 5), in the units of each state (dimensionless number)")
+        .above(0.0).parameter(1e-8);
+    MAX_STEP: Real = var("h_max", "Largest internal step of the adaptive integrator")
+        .unit(&SECOND).above(0.0).parameter(1e-3);
+    TORQUE_LIMIT: Real3 = var("tau_max", "Torque limit of the ideal drive of torque mode, (Km/r) u_max / R, joint")
+        .unit(&NEWTON_METRE).calculated_parameter(|i| [elements(&["Km", "r", "R"], i), vec!["u_max".into()]].concat());
+    MOTOR_VOLTAGE: Real3 = var("u_motor",
+        "Voltage at the motor terminals after saturation and disturbance, at the end of the \
+         last step (actuation 2: R I + (Kb/r) qd, the voltage the reported current would need, \
+         for plotting only), motor")
+        .unit(&VOLT).output()
+        .initial_dependencies(|i| elements(&["R", "I0", "Kb", "r", "qd0"], i));
+    DRIVE_BANDWIDTH: Real3 = var("drive_bandwidth",
+        "Current-loop bandwidth of the PI drive of actuation 3 (Kp = 2 pi bandwidth drive_L, \
+         Ki = 2 pi bandwidth drive_R: pole-zero cancellation), motor")
+        .unit(&HERTZ).above(0.0).parameter([1000.0; 3]);
+    DRIVE_RESISTANCE: Real3 = var("drive_R",
+        "The drive's nominal armature resistance (actuation 3: PI tuning; 4: the inverse model \
+         drive_R r tau / Km + Kb qd / r), motor")
+        .unit(&OHM).above(0.0).parameter(motors.resistance);
+    DRIVE_INDUCTANCE: Real3 = var("drive_L", "The drive's nominal armature inductance (actuation 3: PI tuning), motor")
+        .unit(&HENRY).above(0.0).parameter(motors.inductance);
+    ACTUATION: Int = var("actuation",
+        "Actuation mode: 1 = motor voltages u (the paper), 2 = joint torques tau through an \
+         ideal current drive (baseline), 3 = tau through a PI current loop per motor \
+         (I_ref = r tau / Km, saturated at u_max, back-calculation anti-windup), 4 = tau through the open-loop \
+         voltage drive drive_R r tau / Km + Kb qd / r saturated at u_max; in 1, 3 and 4 the \
+         disturbances are volts")
+        .min(1.0).max(4.0).parameter(1);
+    DISTURBANCE_PROFILE: Int = var("dist_profile",
+        "Built-in disturbance: 0 = none, 1 = smooth pulses (one joint at a time, from t = 2.5 s), 2 = 0.5 Hz sinusoid on every joint")
+        .min(0.0).max(2.0).parameter(1);
+    FRICTION_MODEL: Int = var("friction_model",
+        "Coulomb sign regularisation: 1 = Fc tanh(qd / v_eps), 2 = Fc clamp(qd / v_eps, -1, 1)")
+        .min(1.0).max(2.0).parameter(friction.model.code());
+    INTEGRATOR: Int = var("integrator",
+        "Integrator: 1 = RK4 with rk4_substeps fixed sub-steps, 2 = Dormand-Prince 5(4), \
+                 3 = Bogacki-Shampine 3(2), 4 = Rosenbrock-W ROS34PW2 (linearly implicit: for stiff \
+                 friction, small v_eps), 5 = Tsitouras 5(4); 2 to 5 with rtol, atol, h_max")
+        .min(1.0).max(5.0).parameter(5);
+    RK4_SUBSTEPS: Int = var("rk4_substeps", "RK4 sub-steps per communication step (integrator = 1)")
+        .min(1.0).max(1e6).parameter(4);
+    MAX_STEPS: Int = var("max_steps", "Most internal steps of the adaptive integrator per communication step")
+        .min(1.0).max(1e9).parameter(100_000);
 }
 
 /// The running plant.
@@ -97,74 +152,78 @@ pub struct ArmPlant {
 }
 
 fn config_from(v: &Values) -> Result<PlantConfig, ModelError> {
-    let ints = &v.int;
-    let actuation = Actuation::from_code(ints[ACTUATION])
+    let actuation = Actuation::from_code(v[ACTUATION])
         .ok_or_else(|| ModelError::on("actuation", "unknown code"))?;
-    let disturbance = DisturbanceProfile::from_code(ints[DIST_PROFILE])
+    let disturbance = DisturbanceProfile::from_code(v[DISTURBANCE_PROFILE])
         .ok_or_else(|| ModelError::on("dist_profile", "unknown code"))?;
-    let friction_model = FrictionModel::from_code(ints[FRICTION_MODEL])
+    let friction_model = FrictionModel::from_code(v[FRICTION_MODEL])
         .ok_or_else(|| ModelError::on("friction_model", "unknown code"))?;
     // A negative sub-step count becomes 0, which validation refuses by name.
-    let substeps = u32::try_from(ints[RK4_SUBSTEPS]).unwrap_or(0);
-    let method = Method::from_code(ints[INTEGRATOR], substeps, v.real[RTOL], v.real[ATOL])
-        .ok_or_else(|| ModelError::on("integrator", "unknown code"))?;
+    let substeps = u32::try_from(v[RK4_SUBSTEPS]).unwrap_or(0);
+    let method = Method::from_code(
+        v[INTEGRATOR],
+        substeps,
+        v[RELATIVE_TOLERANCE],
+        v[ABSOLUTE_TOLERANCE],
+    )
+    .ok_or_else(|| ModelError::on("integrator", "unknown code"))?;
     let mut arm = ArmParams::paper_default();
-    arm.links.d1 = v.real[D1];
-    arm.links.a2 = v.real[A2];
-    arm.links.a3 = v.real[A3];
-    arm.links.m = v.vec3(M);
-    arm.links.lc = v.vec3(LC);
-    arm.links.ixx = v.vec3(IXX);
-    arm.links.iyy = v.vec3(IYY);
-    arm.links.izz = v.vec3(IZZ);
-    arm.motors.resistance = v.vec3(R);
-    arm.motors.inductance = v.vec3(L);
-    arm.motors.kb = v.vec3(KB);
-    arm.motors.km = v.vec3(KM);
-    arm.motors.jm = v.vec3(JM);
-    arm.motors.bm = v.vec3(BM);
+    arm.links.d1 = v[LINK1_OFFSET];
+    arm.links.a2 = v[LINK2_LENGTH];
+    arm.links.a3 = v[LINK3_LENGTH];
+    arm.links.m = v.vec3(MASS);
+    arm.links.lc = v.vec3(MASS_CENTRE);
+    arm.links.ixx = v.vec3(INERTIA_XX);
+    arm.links.iyy = v.vec3(INERTIA_YY);
+    arm.links.izz = v.vec3(INERTIA_ZZ);
+    arm.motors.resistance = v.vec3(RESISTANCE);
+    arm.motors.inductance = v.vec3(INDUCTANCE);
+    arm.motors.kb = v.vec3(BACK_EMF);
+    arm.motors.km = v.vec3(TORQUE_CONSTANT);
+    arm.motors.jm = v.vec3(ROTOR_INERTIA);
+    arm.motors.bm = v.vec3(ROTOR_DAMPING);
     arm.motors.gear = v.vec3(GEAR);
-    arm.friction.fv = v.vec3(FV);
-    arm.friction.fc = v.vec3(FC);
+    arm.friction.fv = v.vec3(VISCOUS_FRICTION);
+    arm.friction.fc = v.vec3(COULOMB_FRICTION);
     arm.friction.model = friction_model;
-    arm.friction.v_eps = v.real[V_EPS];
-    arm.g = v.real[G];
-    arm.u_max = v.real[U_MAX];
+    arm.friction.v_eps = v[COULOMB_SCALE];
+    arm.g = v[GRAVITY];
+    arm.u_max = v[VOLTAGE_LIMIT];
     Ok(PlantConfig {
         arm,
         actuation,
         drive: DriveParams {
             bandwidth: v.vec3(DRIVE_BANDWIDTH),
-            resistance: v.vec3(DRIVE_R),
-            inductance: v.vec3(DRIVE_L),
+            resistance: v.vec3(DRIVE_RESISTANCE),
+            inductance: v.vec3(DRIVE_INDUCTANCE),
         },
         disturbance,
-        dist_fraction: v.real[DIST_FRACTION],
+        dist_fraction: v[DISTURBANCE_FRACTION],
         integrator: IntegratorSettings {
             method,
-            h_max: v.real[H_MAX],
-            max_steps: u32::try_from(ints[MAX_STEPS]).unwrap_or(0),
+            h_max: v[MAX_STEP],
+            max_steps: u32::try_from(v[MAX_STEPS]).unwrap_or(0),
         },
         initial: JointState {
-            q: v.vec3(Q0),
-            qd: v.vec3(QD0),
-            i: v.vec3(I0),
+            q: v.vec3(INITIAL_POSITION),
+            qd: v.vec3(INITIAL_VELOCITY),
+            i: v.vec3(INITIAL_CURRENT),
         },
     })
 }
 
 /// `u_motor` before the first step: `R I0 + (Kb/r) qd0`.
 fn initial_u_motor(v: &Values) -> Vector3<f64> {
-    Vector3::from_fn(|i, _| {
-        v.real[R + i] * v.real[I0 + i] + v.real[KB + i] / v.real[GEAR + i] * v.real[QD0 + i]
-    })
+    let (resistance, current) = (v.vec3(RESISTANCE), v.vec3(INITIAL_CURRENT));
+    let (back_emf, gear, speed) = (v.vec3(BACK_EMF), v.vec3(GEAR), v.vec3(INITIAL_VELOCITY));
+    Vector3::from_fn(|i, _| resistance[i] * current[i] + back_emf[i] / gear[i] * speed[i])
 }
 
 fn write_state(v: &mut Values, x: &Vector3<f64>, s: &JointState) {
-    v.set_vec3(X, x);
-    v.set_vec3(Q, &s.q);
-    v.set_vec3(QD, &s.qd);
-    v.set_vec3(I, &s.i);
+    v.set_vec3(POSITION, x);
+    v.set_vec3(JOINT_POSITION, &s.q);
+    v.set_vec3(JOINT_VELOCITY, &s.qd);
+    v.set_vec3(CURRENT, &s.i);
 }
 
 impl FmuModel for ArmPlant {
@@ -183,349 +242,19 @@ impl FmuModel for ArmPlant {
     }
 
     fn table() -> Table {
-        let d = ArmParams::paper_default();
-        let (l, mo, f) = (&d.links, &d.motors, &d.friction);
-        let q0 = default_q0();
-        let mut t = Table::new();
-        common::real3(
-            &mut t,
-            U,
-            "u",
-            "Motor voltage command (voltage mode; saturated at u_max by the plant), joint",
-            |v, _| v.unit(&VOLT).nominal(10.0).input(0.0),
-        );
-        common::real3(
-            &mut t,
-            TAU,
-            "tau",
-            "Joint torque command (actuation 2, saturated at tau_max; 3 and 4, through the drive), joint",
-            |v, _| v.unit(&NEWTON_METRE).nominal(10.0).input(0.0),
-        );
-        common::real3(
-            &mut t,
-            D_U,
-            "d_u",
-            "External voltage disturbance added after saturation (actuation 1, 3 and 4), motor",
-            |v, _| v.unit(&VOLT).input(0.0),
-        );
-        common::real3(
-            &mut t,
-            D_TAU,
-            "d_tau",
-            "External torque disturbance added after saturation (torque mode), joint",
-            |v, _| v.unit(&NEWTON_METRE).input(0.0),
-        );
-        let geo_deps = |i: usize| {
-            let mut v: Vec<String> = vec!["d1".into(), "a2".into(), "a3".into()];
-            v.extend((0..3).map(|k| indexed("q0", k)));
-            let _ = i;
-            v
-        };
-        common::real3(
-            &mut t,
-            X,
-            "X",
-            "End-effector position in the base frame, axis",
-            |v, i| v.unit(&METRE).nominal(0.5).output(geo_deps(i)),
-        );
-        common::real3(&mut t, Q, "q", "Joint position, joint", |v, i| {
-            v.unit(&RAD).output([indexed("q0", i)])
-        });
-        common::real3(&mut t, QD, "qd", "Joint velocity, joint", |v, i| {
-            v.unit(&RAD_PER_SECOND).output([indexed("qd0", i)])
-        });
-        common::real3(&mut t, I, "I", "Motor current, motor", |v, i| {
-            v.unit(&AMPERE).output([indexed("I0", i)])
-        });
-        common::positive(
-            &mut t,
-            D1,
-            "d1",
-            "Link 1 offset along z0 (DH d1)",
-            &METRE,
-            l.d1,
-        );
-        common::positive(&mut t, A2, "a2", "Link 2 length (DH a2)", &METRE, l.a2);
-        common::positive(&mut t, A3, "a3", "Link 3 length (DH a3)", &METRE, l.a3);
-        common::positive3(&mut t, M, "m", "Mass of link", &KG, &l.m);
-        common::nonnegative3(
-            &mut t,
-            LC,
-            "lc",
-            "Centre of mass distance from joint along the link, link",
-            &METRE,
-            &l.lc,
-        );
-        common::nonnegative3(
-            &mut t,
-            IXX,
-            "Ixx",
-            "Principal inertia about x of DH frame at the centre of mass, link",
-            &KG_M2,
-            &l.ixx,
-        );
-        common::nonnegative3(
-            &mut t,
-            IYY,
-            "Iyy",
-            "Principal inertia about y of DH frame at the centre of mass, link",
-            &KG_M2,
-            &l.iyy,
-        );
-        common::nonnegative3(
-            &mut t,
-            IZZ,
-            "Izz",
-            "Principal inertia about z of DH frame at the centre of mass, link",
-            &KG_M2,
-            &l.izz,
-        );
-        common::positive3(
-            &mut t,
-            R,
-            "R",
-            "Armature resistance, motor",
-            &OHM,
-            &mo.resistance,
-        );
-        common::positive3(
-            &mut t,
-            L,
-            "L",
-            "Armature inductance, motor",
-            &HENRY,
-            &mo.inductance,
-        );
-        common::positive3(
-            &mut t,
-            KB,
-            "Kb",
-            "Back-EMF constant (motor side), motor",
-            &V_S_PER_RAD,
-            &mo.kb,
-        );
-        common::positive3(
-            &mut t,
-            KM,
-            "Km",
-            "Torque constant (motor side), motor",
-            &NM_PER_A,
-            &mo.km,
-        );
-        common::nonnegative3(
-            &mut t,
-            JM,
-            "Jm",
-            "Rotor inertia (motor side), motor",
-            &KG_M2,
-            &mo.jm,
-        );
-        common::nonnegative3(
-            &mut t,
-            BM,
-            "Bm",
-            "Rotor viscous damping (motor side), motor",
-            &NM_S_PER_RAD,
-            &mo.bm,
-        );
-        common::real3(
-            &mut t,
-            GEAR,
-            "r",
-            "Gear ratio qd / thetad_m (dimensionless, at most 1), joint",
-            |v, i| v.above(0.0).max(1.0).parameter(mo.gear[i]),
-        );
-        common::nonnegative3(
-            &mut t,
-            FV,
-            "Fv",
-            "Viscous friction coefficient (joint side), joint",
-            &NM_S_PER_RAD,
-            &f.fv,
-        );
-        common::nonnegative3(
-            &mut t,
-            FC,
-            "Fc",
-            "Coulomb friction level (joint side), joint",
-            &NEWTON_METRE,
-            &f.fc,
-        );
-        common::positive(
-            &mut t,
-            V_EPS,
-            "v_eps",
-            "Velocity scale of the regularised Coulomb sign function",
-            &RAD_PER_SECOND,
-            f.v_eps,
-        );
-        common::nonnegative(&mut t, G, "g", "Gravity along -z0", &METRE_PER_SECOND2, d.g);
-        common::positive(
-            &mut t,
-            U_MAX,
-            "u_max",
-            "Supply limit: the plant applies sat(u, u_max)",
-            &VOLT,
-            d.u_max,
-        );
-        common::real3(&mut t, Q0, "q0", "Initial joint position, joint", |v, i| {
-            v.unit(&RAD).parameter(q0[i])
-        });
-        common::real3(
-            &mut t,
-            QD0,
-            "qd0",
-            "Initial joint velocity, joint",
-            |v, _| v.unit(&RAD_PER_SECOND).parameter(0.0),
-        );
-        common::real3(&mut t, I0, "I0", "Initial motor current, motor", |v, _| {
-            v.unit(&AMPERE).parameter(0.0)
-        });
-        t.push_at(
-            DIST_FRACTION,
-            Variable::real(
-                "dist_fraction",
-                "Peak of the built-in disturbance as a fraction of u_max (actuation 1, 3, 4) or tau_max (actuation 2), dimensionless",
-            )
-            .min(0.0)
-            .parameter(0.25),
-        );
-        t.push_at(
-            RTOL,
-            Variable::real("rtol", "Relative error tolerance of the adaptive integrators (integrator = 2 to 5), dimensionless")
-                .above(0.0)
-                .parameter(1e-8),
-        );
-        t.push_at(
-            ATOL,
-            Variable::real(
-                "atol",
-                "Absolute error tolerance of the adaptive integrators (integrator = 2 to 5), in the units of each state (dimensionless number)",
-            )
-            .above(0.0)
-            .parameter(1e-8),
-        );
-        common::positive(
-            &mut t,
-            H_MAX,
-            "h_max",
-            "Largest internal step of the adaptive integrator",
-            &SECOND,
-            1e-3,
-        );
-        common::real3(
-            &mut t,
-            TAU_MAX,
-            "tau_max",
-            "Torque limit of the ideal drive of torque mode, (Km/r) u_max / R, joint",
-            |v, i| {
-                v.unit(&NEWTON_METRE).calculated_parameter([
-                    indexed("Km", i),
-                    indexed("r", i),
-                    indexed("R", i),
-                    "u_max".into(),
-                ])
-            },
-        );
-        common::real3(
-            &mut t,
-            U_MOTOR,
-            "u_motor",
-            "Voltage at the motor terminals after saturation and disturbance, at the end of the \
-             last step (actuation 2: R I + (Kb/r) qd, the voltage the reported current would need, \
-             for plotting only), motor",
-            |v, i| {
-                v.unit(&VOLT).output([
-                    indexed("R", i),
-                    indexed("I0", i),
-                    indexed("Kb", i),
-                    indexed("r", i),
-                    indexed("qd0", i),
-                ])
-            },
-        );
-        common::real3(
-            &mut t,
-            DRIVE_BANDWIDTH,
-            "drive_bandwidth",
-            "Current-loop bandwidth of the PI drive of actuation 3 (Kp = 2 pi bandwidth drive_L, \
-             Ki = 2 pi bandwidth drive_R: pole-zero cancellation), motor",
-            |v, _| v.unit(&HERTZ).above(0.0).parameter(1000.0),
-        );
-        common::positive3(
-            &mut t,
-            DRIVE_R,
-            "drive_R",
-            "The drive's nominal armature resistance (actuation 3: PI tuning; 4: the inverse model \
-             drive_R r tau / Km + Kb qd / r), motor",
-            &OHM,
-            &mo.resistance,
-        );
-        common::positive3(
-            &mut t,
-            DRIVE_L,
-            "drive_L",
-            "The drive's nominal armature inductance (actuation 3: PI tuning), motor",
-            &HENRY,
-            &mo.inductance,
-        );
-        common::integer(
-            &mut t,
-            ACTUATION,
-            "actuation",
-            "Actuation mode: 1 = motor voltages u (the paper), 2 = joint torques tau through an \
-             ideal current drive (baseline), 3 = tau through a PI current loop per motor \
-             (I_ref = r tau / Km, saturated at u_max, back-calculation anti-windup), 4 = tau through the open-loop \
-             voltage drive drive_R r tau / Km + Kb qd / r saturated at u_max; in 1, 3 and 4 the \
-             disturbances are volts",
-            1.0,
-            4.0,
-            1.0,
-        );
-        common::integer(&mut t, DIST_PROFILE, "dist_profile", "Built-in disturbance: 0 = none, 1 = smooth pulses (one joint at a time, from t = 2.5 s), 2 = 0.5 Hz sinusoid on every joint", 0.0, 2.0, 1.0);
-        common::integer(
-            &mut t,
-            FRICTION_MODEL,
-            "friction_model",
-            "Coulomb sign regularisation: 1 = Fc tanh(qd / v_eps), 2 = Fc clamp(qd / v_eps, -1, 1)",
-            1.0,
-            2.0,
-            f.model.code() as f64,
-        );
-        common::integer(&mut t, INTEGRATOR, "integrator", "Integrator: 1 = RK4 with rk4_substeps fixed sub-steps, 2 = Dormand-Prince 5(4), \
-                 3 = Bogacki-Shampine 3(2), 4 = Rosenbrock-W ROS34PW2 (linearly implicit: for stiff \
-                 friction, small v_eps), 5 = Tsitouras 5(4); 2 to 5 with rtol, atol, h_max", 1.0, 5.0, 5.0);
-        common::integer(
-            &mut t,
-            RK4_SUBSTEPS,
-            "rk4_substeps",
-            "RK4 sub-steps per communication step (integrator = 1)",
-            1.0,
-            1e6,
-            4.0,
-        );
-        common::integer(
-            &mut t,
-            MAX_STEPS,
-            "max_steps",
-            "Most internal steps of the adaptive integrator per communication step",
-            1.0,
-            1e9,
-            100_000.0,
-        );
-        t
+        variables()
     }
 
     fn initial_outputs(v: &mut Values, _t0: f64) -> Result<(), ModelError> {
         let geo = afsmc_model::physics::Geometry {
-            d1: v.real[D1],
-            a2: v.real[A2],
-            a3: v.real[A3],
+            d1: v[LINK1_OFFSET],
+            a2: v[LINK2_LENGTH],
+            a3: v[LINK3_LENGTH],
         };
         let s = JointState {
-            q: v.vec3(Q0),
-            qd: v.vec3(QD0),
-            i: v.vec3(I0),
+            q: v.vec3(INITIAL_POSITION),
+            qd: v.vec3(INITIAL_VELOCITY),
+            i: v.vec3(INITIAL_CURRENT),
         };
         write_state(v, &geo.forward(&s.q), &s);
         let u_motor = initial_u_motor(v);
@@ -535,17 +264,17 @@ impl FmuModel for ArmPlant {
                 "is not finite: r must be > 0 and R, I0, Kb, qd0 finite",
             ));
         }
-        v.set_vec3(U_MOTOR, &u_motor);
-        let tau_max = Vector3::from_fn(|i, _| {
-            v.real[KM + i] / v.real[GEAR + i] * v.real[U_MAX] / v.real[R + i]
-        });
+        v.set_vec3(MOTOR_VOLTAGE, &u_motor);
+        let (torque_constant, gear) = (v.vec3(TORQUE_CONSTANT), v.vec3(GEAR));
+        let (limit, resistance) = (v[VOLTAGE_LIMIT], v.vec3(RESISTANCE));
+        let tau_max = Vector3::from_fn(|i, _| torque_constant[i] / gear[i] * limit / resistance[i]);
         if let Some(i) = tau_max.iter().position(|x| !x.is_finite()) {
             return Err(ModelError::on(
                 indexed("tau_max", i),
                 "is not finite: R and r must be > 0",
             ));
         }
-        v.set_vec3(TAU_MAX, &tau_max);
+        v.set_vec3(TORQUE_LIMIT, &tau_max);
         Ok(())
     }
 
@@ -553,18 +282,18 @@ impl FmuModel for ArmPlant {
         let cfg = config_from(v)?;
         let mut plant = Plant::new(cfg).map_err(crate::param_error)?;
         plant.reset(t0);
-        v.set_vec3(TAU_MAX, &plant.config().arm.tau_max());
+        v.set_vec3(TORQUE_LIMIT, &plant.config().arm.tau_max());
         write_state(v, &plant.position(), plant.state());
-        v.set_vec3(U_MOTOR, &initial_u_motor(v));
+        v.set_vec3(MOTOR_VOLTAGE, &initial_u_motor(v));
         Ok(ArmPlant { plant })
     }
 
     fn do_step(&mut self, v: &mut Values, _t: f64, h: f64) -> Result<(), ModelError> {
         let inputs = PlantInputs {
-            u: v.vec3(U),
-            tau: v.vec3(TAU),
-            d_u: v.vec3(D_U),
-            d_tau: v.vec3(D_TAU),
+            u: v.vec3(VOLTAGE),
+            tau: v.vec3(TORQUE),
+            d_u: v.vec3(VOLTAGE_DISTURBANCE),
+            d_tau: v.vec3(TORQUE_DISTURBANCE),
         };
         self.plant
             .step(&inputs, h)
@@ -577,7 +306,7 @@ impl FmuModel for ArmPlant {
             ));
         }
         write_state(v, &x, self.plant.state());
-        v.set_vec3(U_MOTOR, &self.plant.terminal_voltage(&inputs));
+        v.set_vec3(MOTOR_VOLTAGE, &self.plant.terminal_voltage(&inputs));
         Ok(())
     }
 
@@ -620,14 +349,14 @@ mod tests {
     fn table_is_legal_and_matches_the_constants() {
         let t = ArmPlant::table();
         assert!(t.lint().is_empty(), "{:#?}", t.lint());
-        assert_eq!(t.reals.len(), N_REAL);
-        assert_eq!(t.ints.len(), MAX_STEPS + 1);
+        assert_eq!(t.reals.len(), REAL_COUNT);
+        assert_eq!(t.ints.len(), MAX_STEPS.vr() + 1);
         for (vr, name) in [
-            (U, "u[1]"),
-            (X + 2, "X[3]"),
-            (I0 + 1, "I0[2]"),
-            (TAU_MAX, "tau_max[1]"),
-            (H_MAX, "h_max"),
+            (VOLTAGE.vr(), "u[1]"),
+            (POSITION.element(2).vr(), "X[3]"),
+            (INITIAL_CURRENT.element(1).vr(), "I0[2]"),
+            (TORQUE_LIMIT.vr(), "tau_max[1]"),
+            (MAX_STEP.vr(), "h_max"),
         ] {
             assert_eq!(t.real(vr).unwrap().name, name);
         }
@@ -643,16 +372,16 @@ mod tests {
         want.disturbance = DisturbanceProfile::SmoothPulses;
         assert_eq!(cfg, want);
         let m = ArmPlant::start(&mut v, 0.0).unwrap();
-        assert_eq!(v.vec3(Q), default_q0());
-        assert_eq!(v.vec3(X), m.plant.position());
-        assert!((v.real[TAU_MAX] - 137.93).abs() < 0.01);
+        assert_eq!(v.vec3(JOINT_POSITION), default_q0());
+        assert_eq!(v.vec3(POSITION), m.plant.position());
+        assert!((v[TORQUE_LIMIT.element(0)] - 137.93).abs() < 0.01);
     }
 
     #[test]
     fn impossible_parameter_set_is_refused_by_name() {
         let t = ArmPlant::table();
         let mut v = t.start_values();
-        v.real[M + 1] = 0.0;
+        v[MASS.element(1)] = 0.0;
         let e = ArmPlant::start(&mut v, 0.0).err().unwrap();
         assert_eq!(e.variable.as_deref(), Some("m[2]"));
     }
@@ -663,7 +392,7 @@ mod tests {
         let mut v = t.start_values();
         let mut fmu = ArmPlant::start(&mut v, 0.0).unwrap();
         let mut direct = Plant::new(config_from(&v).unwrap()).unwrap();
-        v.set_vec3(U, &Vector3::new(3.0, 10.0, -4.0));
+        v.set_vec3(VOLTAGE, &Vector3::new(3.0, 10.0, -4.0));
         let inputs = PlantInputs {
             u: Vector3::new(3.0, 10.0, -4.0),
             ..Default::default()
@@ -672,8 +401,8 @@ mod tests {
             fmu.do_step(&mut v, k as f64 * 1e-3, 1e-3).unwrap();
             direct.step(&inputs, 1e-3).unwrap();
         }
-        assert_eq!(v.vec3(Q), direct.state().q);
-        assert_eq!(v.vec3(I), direct.state().i);
+        assert_eq!(v.vec3(JOINT_POSITION), direct.state().q);
+        assert_eq!(v.vec3(CURRENT), direct.state().i);
         let mut s = vec![0.0; ArmPlant::STATE_LEN];
         fmu.save(&mut s);
         let mut other = ArmPlant::start(&mut t.start_values(), 0.0).unwrap();

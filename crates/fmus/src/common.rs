@@ -1,171 +1,19 @@
-//! What the three variable tables share: the shapes of their variables
-//! (vectors of three, parameters >= 0 or > 0, integer codes), the model info, and
-//! the variables both controllers declare alike (the reference selection,
-//! the trajectories' parameters, the external reference inputs, the nominal
-//! links), and the list of knowns their initial outputs depend on.
+//! What the variable tables share: the model info, the rows the
+//! controllers declare alike (the external reference inputs, the Xd
+//! output, the `anti_windup` and `reference` switches) and the two blocks
+//! declared once for every controller, the reference trajectory
+//! ([`ReferenceTrajectory`]) and the nominal geometry ([`NominalGeometry`]),
+//! each used for its rows in the table and for reading them back.
 
-use super::arm_plant::default_q0;
 use crate::Vec3Values;
+use afsmc_fmi2::declare::{var, Decl, Handle, Int, Real3, Shape};
 use afsmc_fmi2::units::*;
-use afsmc_fmi2::variables::Causality;
-use afsmc_fmi2::{indexed, ModelError, ModelInfo, Table, Values, Variable};
+use afsmc_fmi2::variables::{Causality, Kind};
+use afsmc_fmi2::{ModelError, ModelInfo, Table, Values};
 use afsmc_model::control::{PathParams, QuinticParams, ReferenceKind, ReferenceParams};
-use afsmc_model::physics::{ArmParams, Geometry};
-use nalgebra::Vector3;
+use afsmc_model::physics::{default_x0, Geometry};
 
-/// Number of Real reference parameters starting at the `base` value reference.
-pub const REFERENCE_REALS: usize = 15;
-
-/// `path_centre[3]`, `path_amplitude[3]`, `path_period`, `p2p_start[3]`,
-/// `p2p_end[3]`, `p2p_t0`, `p2p_duration`, from `base`.
-pub fn push_reference_reals(t: &mut Table, base: usize) {
-    let p = PathParams::default();
-    let q = QuinticParams::default();
-    real3(
-        t,
-        base,
-        "path_centre",
-        "Centre of the closed reference path, axis",
-        |v, i| v.unit(&METRE).parameter(p.centre[i]),
-    );
-    real3(
-        t,
-        base + 3,
-        "path_amplitude",
-        "Amplitude of the path Xd = c + (A1 cos wt, A2 sin wt, A3 sin 2wt), axis",
-        |v, i| v.unit(&METRE).parameter(p.amplitude[i]),
-    );
-    positive(
-        t,
-        base + 6,
-        "path_period",
-        "Period 2 pi / w of the reference path",
-        &SECOND,
-        p.period,
-    );
-    real3(
-        t,
-        base + 7,
-        "p2p_start",
-        "Start of the quintic point-to-point move, axis",
-        |v, i| v.unit(&METRE).parameter(q.start[i]),
-    );
-    real3(
-        t,
-        base + 10,
-        "p2p_end",
-        "End of the quintic point-to-point move, axis",
-        |v, i| v.unit(&METRE).parameter(q.end[i]),
-    );
-    t.push_at(
-        base + 13,
-        Variable::real("p2p_t0", "Start time of the quintic move")
-            .unit(&SECOND)
-            .parameter(q.t0),
-    );
-    positive(
-        t,
-        base + 14,
-        "p2p_duration",
-        "Duration of the quintic move",
-        &SECOND,
-        q.duration,
-    );
-}
-
-/// `v` bounded below by 0: inclusive (`min`), or exclusive (`above`) for a
-/// quantity the model divides by or needs strictly positive.
-fn from_zero(v: Variable, strict: bool) -> Variable {
-    if strict {
-        v.above(0.0)
-    } else {
-        v.min(0.0)
-    }
-}
-
-fn scalar(
-    t: &mut Table,
-    vr: usize,
-    name: &str,
-    desc: &str,
-    unit: &'static Unit,
-    start: f64,
-    strict: bool,
-) {
-    t.push_at(
-        vr,
-        from_zero(Variable::real(name, desc).unit(unit), strict).parameter(start),
-    );
-}
-
-fn triple(
-    t: &mut Table,
-    vr: usize,
-    base: &str,
-    desc: &str,
-    unit: &'static Unit,
-    start: &Vector3<f64>,
-    strict: bool,
-) {
-    real3(t, vr, base, desc, |v, i| {
-        from_zero(v.unit(unit), strict).parameter(start[i])
-    });
-}
-
-/// A Real parameter `name` >= 0 in `unit` at `vr`: the shape of most
-/// parameters of the three tables.
-pub fn nonnegative(
-    t: &mut Table,
-    vr: usize,
-    name: &str,
-    desc: &str,
-    unit: &'static Unit,
-    start: f64,
-) {
-    scalar(t, vr, name, desc, unit, start, false);
-}
-
-/// Three of them, `base[1..3]` at `vr`, described as `desc i`.
-pub fn nonnegative3(
-    t: &mut Table,
-    vr: usize,
-    base: &str,
-    desc: &str,
-    unit: &'static Unit,
-    start: &Vector3<f64>,
-) {
-    triple(t, vr, base, desc, unit, start, false);
-}
-
-/// A Real parameter `name` > 0 (an exclusive min, `Variable::above`).
-pub fn positive(t: &mut Table, vr: usize, name: &str, desc: &str, unit: &'static Unit, start: f64) {
-    scalar(t, vr, name, desc, unit, start, true);
-}
-
-/// Three of them, `base[1..3]` at `vr`, each > 0.
-pub fn positive3(
-    t: &mut Table,
-    vr: usize,
-    base: &str,
-    desc: &str,
-    unit: &'static Unit,
-    start: &Vector3<f64>,
-) {
-    triple(t, vr, base, desc, unit, start, true);
-}
-
-/// An Integer parameter (a code or a count) in `[lo, hi]`.
-pub fn integer(t: &mut Table, vr: usize, name: &str, desc: &str, lo: f64, hi: f64, start: f64) {
-    t.push_at(
-        vr,
-        Variable::integer(name, desc)
-            .min(lo)
-            .max(hi)
-            .parameter(start),
-    );
-}
-
-/// The ModelInfo fields the three FMUs share (author, version, default
+/// The ModelInfo fields the FMUs share (author, version, default
 /// experiment: 10 s at a 1 ms communication step).
 pub fn model_info(
     name: &'static str,
@@ -183,126 +31,165 @@ pub fn model_info(
     }
 }
 
-/// X of the plant's default initial configuration: the start value of the
-/// controllers' position inputs.
-pub fn default_x0() -> Vector3<f64> {
-    let arm = ArmParams::paper_default();
-    Geometry {
-        d1: arm.links.d1,
-        a2: arm.links.a2,
-        a3: arm.links.a3,
+/// The rows of the reference trajectory's parameters, declared once.
+pub mod trajectory {
+    use afsmc_fmi2::declare::{var, Real, Real3};
+    use afsmc_fmi2::units::*;
+    use afsmc_model::control::{PathParams, QuinticParams};
+
+    afsmc_fmi2::variables! {
+        pub fn variables() {
+            let path = PathParams::default();
+            let quintic = QuinticParams::default();
+        }
+        PATH_CENTRE: Real3 = var("path_centre", "Centre of the closed reference path, axis")
+            .unit(&METRE).parameter(path.centre);
+        PATH_AMPLITUDE: Real3 = var("path_amplitude",
+            "Amplitude of the path Xd = c + (A1 cos wt, A2 sin wt, A3 sin 2wt), axis")
+            .unit(&METRE).parameter(path.amplitude);
+        PATH_PERIOD: Real = var("path_period", "Period 2 pi / w of the reference path")
+            .unit(&SECOND).above(0.0).parameter(path.period);
+        P2P_START: Real3 = var("p2p_start", "Start of the quintic point-to-point move, axis")
+            .unit(&METRE).parameter(quintic.start);
+        P2P_END: Real3 = var("p2p_end", "End of the quintic point-to-point move, axis")
+            .unit(&METRE).parameter(quintic.end);
+        P2P_T0: Real = var("p2p_t0", "Start time of the quintic move")
+            .unit(&SECOND).parameter(quintic.t0);
+        P2P_DURATION: Real = var("p2p_duration", "Duration of the quintic move")
+            .unit(&SECOND).above(0.0).parameter(quintic.duration);
     }
-    .forward(&default_q0())
 }
 
-/// The external reference inputs of both controllers (reference = 3):
-/// `Xd_in[3]` at `vr`, `Xd_dot_in[3]` at `vr + 3`, at rest at `default_x0`.
-pub fn push_reference_inputs(t: &mut Table, vr: usize) {
-    let x0 = default_x0();
-    real3(
-        t,
-        vr,
-        "Xd_in",
-        "External reference position (reference = 3), axis",
-        |v, i| v.unit(&METRE).input(x0[i]),
-    );
-    real3(
-        t,
-        vr + 3,
+/// The reference trajectory's parameters (`path_*`, `p2p_*`): a block of
+/// [`trajectory`]'s rows.
+pub enum ReferenceTrajectory {}
+
+impl Shape for ReferenceTrajectory {
+    const KIND: Kind = Kind::Real;
+    const LEN: usize = trajectory::REAL_COUNT;
+}
+
+/// The reference trajectory's rows, for a controller's table.
+pub fn reference_trajectory() -> Decl<ReferenceTrajectory> {
+    Decl::of(trajectory::variables().variables)
+}
+
+/// The rows of the nominal link geometry of a controller's kinematics,
+/// declared once.
+pub mod nominal {
+    use afsmc_fmi2::declare::{var, Real};
+    use afsmc_fmi2::units::*;
+    use afsmc_model::physics::ArmParams;
+
+    afsmc_fmi2::variables! {
+        pub fn variables() {
+            let arm = ArmParams::paper_default().geometry();
+        }
+        D1_HAT: Real = var("d1_hat", "Nominal link 1 offset").unit(&METRE).above(0.0).parameter(arm.d1);
+        A2_HAT: Real = var("a2_hat", "Nominal link 2 length").unit(&METRE).above(0.0).parameter(arm.a2);
+        A3_HAT: Real = var("a3_hat", "Nominal link 3 length").unit(&METRE).above(0.0).parameter(arm.a3);
+    }
+}
+
+/// `d1_hat`, `a2_hat`, `a3_hat`: a block of [`nominal`]'s rows, starting at
+/// the default arm's geometry.
+pub enum NominalGeometry {}
+
+impl Shape for NominalGeometry {
+    const KIND: Kind = Kind::Real;
+    const LEN: usize = nominal::REAL_COUNT;
+}
+
+/// The nominal geometry's rows, for a controller's table.
+pub fn nominal_geometry() -> Decl<NominalGeometry> {
+    Decl::of(nominal::variables().variables)
+}
+
+/// The nominal geometry held in `v` at `at`.
+pub fn geometry_from(v: &Values, at: Handle<NominalGeometry>) -> Geometry {
+    Geometry {
+        d1: v[at.field(nominal::D1_HAT)],
+        a2: v[at.field(nominal::A2_HAT)],
+        a3: v[at.field(nominal::A3_HAT)],
+    }
+}
+
+/// The reference the parameters in `v` select: the trajectory block at
+/// `at`, the source code at `kind`.
+pub fn reference_from(
+    v: &Values,
+    at: Handle<ReferenceTrajectory>,
+    kind: Handle<Int>,
+) -> Result<ReferenceParams, ModelError> {
+    use trajectory::*;
+    let kind = ReferenceKind::from_code(v[kind])
+        .ok_or_else(|| ModelError::on("reference", "unknown code"))?;
+    Ok(ReferenceParams {
+        kind,
+        path: PathParams {
+            centre: v.vec3(at.field(PATH_CENTRE)),
+            amplitude: v.vec3(at.field(PATH_AMPLITUDE)),
+            period: v[at.field(PATH_PERIOD)],
+        },
+        quintic: QuinticParams {
+            start: v.vec3(at.field(P2P_START)),
+            end: v.vec3(at.field(P2P_END)),
+            t0: v[at.field(P2P_T0)],
+            duration: v[at.field(P2P_DURATION)],
+        },
+    })
+}
+
+/// `Xd_in[1..3]`: the external reference position (reference = 3), at rest
+/// at the plant's default initial position.
+pub fn reference_position_input() -> Decl<Real3> {
+    var("Xd_in", "External reference position (reference = 3), axis")
+        .unit(&METRE)
+        .input(default_x0())
+}
+
+/// `Xd_dot_in[1..3]`: the external reference velocity.
+pub fn reference_velocity_input() -> Decl<Real3> {
+    var(
         "Xd_dot_in",
         "External reference velocity (reference = 3), axis",
-        |v, _| v.unit(&METRE_PER_SECOND).input(0.0),
-    );
+    )
+    .unit(&METRE_PER_SECOND)
+    .input([0.0; 3])
 }
 
-/// The Xd output both controllers publish.
-pub fn push_reference_output(t: &mut Table, vr: usize) {
-    let none: [&str; 0] = [];
-    real3(t, vr, "Xd", "Reference position at t, axis", |v, _| {
-        v.unit(&METRE).output(none)
-    });
+/// `Xd[1..3]`: the reference position every controller publishes.
+pub fn reference_output() -> Decl<Real3> {
+    var("Xd", "Reference position at t, axis")
+        .unit(&METRE)
+        .output()
 }
 
-/// d1_hat, a2_hat, a3_hat at `vr..vr + 3`: the nominal link geometry both
-/// controllers use for their kinematics.
-pub fn push_nominal_links(t: &mut Table, vr: usize, d1: f64, a2: f64, a3: f64) {
-    positive(t, vr, "d1_hat", "Nominal link 1 offset", &METRE, d1);
-    positive(t, vr + 1, "a2_hat", "Nominal link 2 length", &METRE, a2);
-    positive(t, vr + 2, "a3_hat", "Nominal link 3 length", &METRE, a3);
-}
-
-/// The two Integers both controllers end their tables with: `anti_windup`
-/// at `vr`, `reference` at `vr + 1`.
-pub fn push_common_integers(t: &mut Table, vr: usize, anti_windup: bool) {
-    t.push_at(vr, anti_windup_integer(anti_windup));
-    t.push_at(vr + 1, reference_integer());
-}
-
-/// Pushes the three Real variables `base[1..3]` at `vr`, described as
-/// `desc i`, each finished by `make` (unit, causality, start).
-pub fn real3(
-    t: &mut Table,
-    vr: usize,
-    base: &str,
-    desc: &str,
-    make: impl Fn(Variable, usize) -> Variable,
-) {
-    t.push3(vr, |i| {
-        make(
-            Variable::real(indexed(base, i), format!("{desc} {}", i + 1)),
-            i,
-        )
-    });
-}
-
-/// The `anti_windup` switch both controllers share.
-pub fn anti_windup_integer(default: bool) -> Variable {
-    Variable::integer(
+/// The `anti_windup` switch of the controllers.
+pub fn anti_windup(default: bool) -> Decl<Int> {
+    var(
         "anti_windup",
         "1 = freeze the integrators while the command saturates, 0 = never",
     )
     .min(0.0)
     .max(1.0)
-    .parameter(if default { 1.0 } else { 0.0 })
+    .parameter(i32::from(default))
 }
 
-/// The `reference` Integer parameter.
-pub fn reference_integer() -> Variable {
-    Variable::integer(
+/// The `reference` source code of the controllers.
+pub fn reference_selection() -> Decl<Int> {
+    var(
         "reference",
         "Reference source: 1 = closed path (path_*), 2 = quintic point-to-point move (p2p_*), 3 = external (Xd_in inputs)",
     )
     .min(1.0)
     .max(3.0)
-    .parameter(1.0)
+    .parameter(1)
 }
 
-pub fn reference_from(
-    v: &Values,
-    base: usize,
-    kind_vr: usize,
-) -> Result<ReferenceParams, ModelError> {
-    let kind = ReferenceKind::from_code(v.int[kind_vr])
-        .ok_or_else(|| ModelError::on("reference", "unknown code"))?;
-    Ok(ReferenceParams {
-        kind,
-        path: PathParams {
-            centre: v.vec3(base),
-            amplitude: v.vec3(base + 3),
-            period: v.real[base + 6],
-        },
-        quintic: QuinticParams {
-            start: v.vec3(base + 7),
-            end: v.vec3(base + 10),
-            t0: v.real[base + 13],
-            duration: v.real[base + 14],
-        },
-    })
-}
-
-/// Names of every input and every parameter declared so far: what a
-/// controller's initial outputs depend on (the command in Initialization
-/// Mode is computed from the initial inputs and all parameters).
+/// Names of every input and every parameter of `t`: what a controller's
+/// initial outputs depend on (the command in Initialization Mode is
+/// computed from the initial inputs and all parameters).
 pub fn knowns(t: &Table) -> Vec<String> {
     t.variables
         .iter()

@@ -12,26 +12,27 @@ pub use afsmc_controller::AfsmcController;
 pub use arm_plant::ArmPlant;
 pub use torque_afsmc_controller::TorqueAfsmcController;
 
+use afsmc_fmi2::declare::{Handle, Real3};
 use afsmc_fmi2::{ModelError, Values};
 use afsmc_model::physics::ParamError;
 use nalgebra::Vector3;
 
-/// The models' vectors in the layer's values: three consecutive Reals (the
-/// layer knows plain arrays, the models nalgebra's fixed-size vectors).
+/// The models' vectors in the layer's values: a [`Real3`] row (the layer
+/// knows plain arrays, the models nalgebra's fixed-size vectors).
 pub trait Vec3Values {
-    fn vec3(&self, first: usize) -> Vector3<f64>;
-    fn set_vec3(&mut self, first: usize, v: &Vector3<f64>);
+    fn vec3(&self, at: Handle<Real3>) -> Vector3<f64>;
+    fn set_vec3(&mut self, at: Handle<Real3>, v: &Vector3<f64>);
 }
 
 impl Vec3Values for Values {
     // Inline: the adapters' generic code is instantiated in the FMU crates.
     #[inline]
-    fn vec3(&self, first: usize) -> Vector3<f64> {
-        Vector3::from(self.real3(first))
+    fn vec3(&self, at: Handle<Real3>) -> Vector3<f64> {
+        Vector3::from(self[at])
     }
     #[inline]
-    fn set_vec3(&mut self, first: usize, v: &Vector3<f64>) {
-        self.set_real3(first, &(*v).into());
+    fn set_vec3(&mut self, at: Handle<Real3>, v: &Vector3<f64>) {
+        self[at] = (*v).into();
     }
 }
 

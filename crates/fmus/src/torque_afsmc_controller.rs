@@ -10,10 +10,10 @@
 //! parameters, inputs, outputs and state map onto the law. Input start
 //! values: the plant's default initial configuration at rest.
 
-use super::arm_plant::default_q0;
-use super::common::{self, REFERENCE_REALS};
+use super::common::{self, NominalGeometry, ReferenceTrajectory};
 use super::sampled::{self, Sampled, SampledLaw};
 use crate::Vec3Values;
+use afsmc_fmi2::declare::{var, Int, Real, Real3};
 use afsmc_fmi2::units::*;
 #[cfg(test)]
 use afsmc_fmi2::FmuModel;
@@ -21,35 +21,52 @@ use afsmc_fmi2::{ModelError, ModelInfo, Table, Values};
 use afsmc_model::control::{
     ControlError, TorqueAfsmc, TorqueAfsmcInputs, TorqueAfsmcOutputs, TorqueAfsmcParams,
 };
-use afsmc_model::physics::Elbow;
+use afsmc_model::physics::{default_q0, Elbow};
 
-pub const Q: usize = 0;
-pub const QD: usize = 3;
-pub const XD_IN: usize = 6;
-pub const XD_DOT_IN: usize = 9;
-pub const XD_DDOT_IN: usize = 12;
-pub const TAU: usize = 15;
-pub const XD: usize = 18;
-pub const Q_D: usize = 21;
-pub const S: usize = 24;
-pub const LAMBDA: usize = 27;
-pub const K_D: usize = 30;
-pub const W: usize = 33;
-pub const PHI: usize = 36;
-pub const GAMMA_THETA: usize = 39;
-pub const TAU_MAX: usize = 42;
-pub const D1_HAT: usize = 45;
-pub const A2_HAT: usize = 46;
-pub const A3_HAT: usize = 47;
-pub const THETA_MAX: usize = 48;
-pub const SPAN_E: usize = 49;
-pub const SPAN_EDOT: usize = 50;
-pub const SIGMA: usize = 51;
-pub const REFERENCE_BASE: usize = 52;
-pub const N_REAL: usize = REFERENCE_BASE + REFERENCE_REALS;
-pub const ELBOW: usize = 0;
-pub const ANTI_WINDUP: usize = 1;
-pub const REFERENCE: usize = 2;
+afsmc_fmi2::variables! {
+    fn variables() {
+        let d = TorqueAfsmcParams::default();
+    }
+    JOINT_POSITION: Real3 = var("q", "Measured joint position, joint").unit(&RAD).input(default_q0());
+    JOINT_VELOCITY: Real3 = var("qd", "Measured joint velocity, joint").unit(&RAD_PER_SECOND).input([0.0; 3]);
+    REFERENCE_POSITION: Real3 = common::reference_position_input();
+    REFERENCE_VELOCITY: Real3 = common::reference_velocity_input();
+    REFERENCE_ACCELERATION: Real3 = var("Xd_ddot_in", "External reference acceleration (reference = 3), axis")
+        .unit(&METRE_PER_SECOND2).input([0.0; 3]);
+    TORQUE: Real3 = var("tau", "Joint torque command for [t, t + h], clamped to tau_max, joint")
+        .unit(&NEWTON_METRE).nominal(10.0).output();
+    REFERENCE_OUT: Real3 = common::reference_output();
+    DESIRED_JOINTS: Real3 = var("q_d", "Desired joint position IK(Xd) at t, joint").unit(&RAD).output();
+    SLIDING: Real3 = var("s", "Sliding variable edot + 2 Lambda e + Lambda^2 integral(e), joint")
+        .unit(&RAD_PER_SECOND).output();
+    BANDWIDTH: Real3 = var("Lambda", "Bandwidth of the sliding surface, joint")
+        .unit(&PER_SECOND).min(0.0).parameter(d.lambda);
+    FEEDBACK_GAIN: Real3 = var("K_D", "Sliding-variable feedback gain, joint")
+        .unit(&NM_S_PER_RAD).min(0.0).parameter(d.k_d);
+    SWITCHING_GAIN: Real3 = var("W", "Robust switching gain, joint")
+        .unit(&NEWTON_METRE).min(0.0).parameter(d.w);
+    BOUNDARY_LAYER: Real3 = var("Phi", "Boundary-layer width of sat(s / Phi), joint")
+        .unit(&RAD_PER_SECOND).above(0.0).parameter(d.phi);
+    ADAPTATION_RATE: Real3 = var("gamma_theta", "Fuzzy adaptation rate: theta' = -gamma_theta s xi, joint")
+        .unit(&NM_PER_RAD).min(0.0).parameter(d.gamma_theta);
+    TORQUE_LIMIT: Real3 = var("tau_max", "Command limit, joint")
+        .unit(&NEWTON_METRE).above(0.0).parameter(d.tau_max);
+    GEOMETRY: NominalGeometry = common::nominal_geometry();
+    THETA_MAX: Real = var("theta_max", "Bound of every fuzzy consequent")
+        .unit(&NEWTON_METRE).min(0.0).parameter(d.theta_max);
+    SPAN_ERROR: Real = var("fuzzy_span_e", "Outermost centre of the fuzzy sets on e")
+        .unit(&RAD).above(0.0).parameter(d.fuzzy_span_e);
+    SPAN_ERROR_RATE: Real = var("fuzzy_span_edot", "Outermost centre of the fuzzy sets on edot")
+        .unit(&RAD_PER_SECOND).above(0.0).parameter(d.fuzzy_span_edot);
+    LEAKAGE: Real = var("sigma", "Sigma-modification leakage rate of the fuzzy consequents (0 = none)")
+        .unit(&PER_SECOND).min(0.0).parameter(d.sigma);
+    TRAJECTORY: ReferenceTrajectory = common::reference_trajectory();
+    ELBOW: Int = var("elbow",
+        "Inverse-kinematics branch of q_d: 1 = elbow up (matches the plant's default), 2 = elbow down")
+        .min(1.0).max(2.0).parameter(d.elbow.code());
+    ANTI_WINDUP: Int = common::anti_windup(d.anti_windup);
+    REFERENCE: Int = common::reference_selection();
+}
 
 const THETA_LEN: usize = 25 * 3;
 
@@ -58,44 +75,45 @@ pub type TorqueAfsmcController = Sampled<TorqueAfsmc>;
 
 fn params_from(v: &Values) -> Result<TorqueAfsmcParams, ModelError> {
     let elbow =
-        Elbow::from_code(v.int[ELBOW]).ok_or_else(|| ModelError::on("elbow", "unknown code"))?;
+        Elbow::from_code(v[ELBOW]).ok_or_else(|| ModelError::on("elbow", "unknown code"))?;
+    let geometry = common::geometry_from(v, GEOMETRY);
     Ok(TorqueAfsmcParams {
-        lambda: v.vec3(LAMBDA),
-        k_d: v.vec3(K_D),
-        w: v.vec3(W),
-        phi: v.vec3(PHI),
-        gamma_theta: v.vec3(GAMMA_THETA),
-        tau_max: v.vec3(TAU_MAX),
-        d1_hat: v.real[D1_HAT],
-        a2_hat: v.real[A2_HAT],
-        a3_hat: v.real[A3_HAT],
+        lambda: v.vec3(BANDWIDTH),
+        k_d: v.vec3(FEEDBACK_GAIN),
+        w: v.vec3(SWITCHING_GAIN),
+        phi: v.vec3(BOUNDARY_LAYER),
+        gamma_theta: v.vec3(ADAPTATION_RATE),
+        tau_max: v.vec3(TORQUE_LIMIT),
+        d1_hat: geometry.d1,
+        a2_hat: geometry.a2,
+        a3_hat: geometry.a3,
         elbow,
-        theta_max: v.real[THETA_MAX],
-        sigma: v.real[SIGMA],
-        fuzzy_span_e: v.real[SPAN_E],
-        fuzzy_span_edot: v.real[SPAN_EDOT],
-        anti_windup: v.int[ANTI_WINDUP] != 0,
-        reference: common::reference_from(v, REFERENCE_BASE, REFERENCE)?,
+        theta_max: v[THETA_MAX],
+        sigma: v[LEAKAGE],
+        fuzzy_span_e: v[SPAN_ERROR],
+        fuzzy_span_edot: v[SPAN_ERROR_RATE],
+        anti_windup: v[ANTI_WINDUP] != 0,
+        reference: common::reference_from(v, TRAJECTORY, REFERENCE)?,
     })
 }
 
 #[inline]
 fn inputs_from(v: &Values) -> TorqueAfsmcInputs {
     TorqueAfsmcInputs {
-        q: v.vec3(Q),
-        qd: v.vec3(QD),
-        xd_in: v.vec3(XD_IN),
-        xd_dot_in: v.vec3(XD_DOT_IN),
-        xd_ddot_in: v.vec3(XD_DDOT_IN),
+        q: v.vec3(JOINT_POSITION),
+        qd: v.vec3(JOINT_VELOCITY),
+        xd_in: v.vec3(REFERENCE_POSITION),
+        xd_dot_in: v.vec3(REFERENCE_VELOCITY),
+        xd_ddot_in: v.vec3(REFERENCE_ACCELERATION),
     }
 }
 
 #[inline]
 fn write_outputs(v: &mut Values, o: &TorqueAfsmcOutputs) {
-    v.set_vec3(TAU, &o.tau);
-    v.set_vec3(XD, &o.xd);
-    v.set_vec3(Q_D, &o.q_d);
-    v.set_vec3(S, &o.s);
+    v.set_vec3(TORQUE, &o.tau);
+    v.set_vec3(REFERENCE_OUT, &o.xd);
+    v.set_vec3(DESIRED_JOINTS, &o.q_d);
+    v.set_vec3(SLIDING, &o.s);
 }
 
 impl SampledLaw for TorqueAfsmc {
@@ -116,143 +134,7 @@ impl SampledLaw for TorqueAfsmc {
     }
 
     fn table() -> Table {
-        let d = TorqueAfsmcParams::default();
-        let q0 = default_q0();
-        let mut t = Table::new();
-        common::real3(&mut t, Q, "q", "Measured joint position, joint", |v, i| {
-            v.unit(&RAD).input(q0[i])
-        });
-        common::real3(
-            &mut t,
-            QD,
-            "qd",
-            "Measured joint velocity, joint",
-            |v, _| v.unit(&RAD_PER_SECOND).input(0.0),
-        );
-        common::push_reference_inputs(&mut t, XD_IN);
-        common::real3(
-            &mut t,
-            XD_DDOT_IN,
-            "Xd_ddot_in",
-            "External reference acceleration (reference = 3), axis",
-            |v, _| v.unit(&METRE_PER_SECOND2).input(0.0),
-        );
-        let none: [&str; 0] = [];
-        common::real3(
-            &mut t,
-            TAU,
-            "tau",
-            "Joint torque command for [t, t + h], clamped to tau_max, joint",
-            |v, _| v.unit(&NEWTON_METRE).nominal(10.0).output(none),
-        );
-        common::push_reference_output(&mut t, XD);
-        common::real3(
-            &mut t,
-            Q_D,
-            "q_d",
-            "Desired joint position IK(Xd) at t, joint",
-            |v, _| v.unit(&RAD).output(none),
-        );
-        common::real3(
-            &mut t,
-            S,
-            "s",
-            "Sliding variable edot + 2 Lambda e + Lambda^2 integral(e), joint",
-            |v, _| v.unit(&RAD_PER_SECOND).output(none),
-        );
-        common::nonnegative3(
-            &mut t,
-            LAMBDA,
-            "Lambda",
-            "Bandwidth of the sliding surface, joint",
-            &PER_SECOND,
-            &d.lambda,
-        );
-        common::nonnegative3(
-            &mut t,
-            K_D,
-            "K_D",
-            "Sliding-variable feedback gain, joint",
-            &NM_S_PER_RAD,
-            &d.k_d,
-        );
-        common::nonnegative3(
-            &mut t,
-            W,
-            "W",
-            "Robust switching gain, joint",
-            &NEWTON_METRE,
-            &d.w,
-        );
-        common::positive3(
-            &mut t,
-            PHI,
-            "Phi",
-            "Boundary-layer width of sat(s / Phi), joint",
-            &RAD_PER_SECOND,
-            &d.phi,
-        );
-        common::nonnegative3(
-            &mut t,
-            GAMMA_THETA,
-            "gamma_theta",
-            "Fuzzy adaptation rate: theta' = -gamma_theta s xi, joint",
-            &NM_PER_RAD,
-            &d.gamma_theta,
-        );
-        common::positive3(
-            &mut t,
-            TAU_MAX,
-            "tau_max",
-            "Command limit, joint",
-            &NEWTON_METRE,
-            &d.tau_max,
-        );
-        common::push_nominal_links(&mut t, D1_HAT, d.d1_hat, d.a2_hat, d.a3_hat);
-        common::nonnegative(
-            &mut t,
-            THETA_MAX,
-            "theta_max",
-            "Bound of every fuzzy consequent",
-            &NEWTON_METRE,
-            d.theta_max,
-        );
-        common::positive(
-            &mut t,
-            SPAN_E,
-            "fuzzy_span_e",
-            "Outermost centre of the fuzzy sets on e",
-            &RAD,
-            d.fuzzy_span_e,
-        );
-        common::positive(
-            &mut t,
-            SPAN_EDOT,
-            "fuzzy_span_edot",
-            "Outermost centre of the fuzzy sets on edot",
-            &RAD_PER_SECOND,
-            d.fuzzy_span_edot,
-        );
-        common::nonnegative(
-            &mut t,
-            SIGMA,
-            "sigma",
-            "Sigma-modification leakage rate of the fuzzy consequents (0 = none)",
-            &PER_SECOND,
-            d.sigma,
-        );
-        common::push_reference_reals(&mut t, REFERENCE_BASE);
-        common::integer(
-            &mut t,
-            ELBOW,
-            "elbow",
-            "Inverse-kinematics branch of q_d: 1 = elbow up (matches the plant's default), 2 = elbow down",
-            1.0,
-            2.0,
-            d.elbow.code() as f64,
-        );
-        common::push_common_integers(&mut t, ANTI_WINDUP, d.anti_windup);
-        t
+        variables()
     }
 
     #[inline]
@@ -314,7 +196,7 @@ mod tests {
     fn table_is_legal_and_defaults_round_trip() {
         let t = TorqueAfsmcController::table();
         assert!(t.lint().is_empty(), "{:#?}", t.lint());
-        assert_eq!(t.reals.len(), N_REAL);
+        assert_eq!(t.reals.len(), REAL_COUNT);
         assert_eq!(
             params_from(&t.start_values()).unwrap(),
             TorqueAfsmcParams::default()
@@ -331,7 +213,7 @@ mod tests {
         for k in 0..10 {
             let tk = k as f64 * 1e-3;
             fmu.do_step(&mut v, tk, 1e-3).unwrap();
-            assert_eq!(v.vec3(TAU), direct.step(tk, 1e-3, &inputs).unwrap().tau);
+            assert_eq!(v.vec3(TORQUE), direct.step(tk, 1e-3, &inputs).unwrap().tau);
         }
         let mut s = vec![0.0; TorqueAfsmcController::STATE_LEN];
         fmu.save(&mut s);

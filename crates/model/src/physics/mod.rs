@@ -15,7 +15,10 @@ pub mod trig;
 pub use actuator::{tanh_via_exp, DisturbanceProfile, DriveParams};
 pub use integrator::{IntegrationError, IntegratorSettings, Method, OdeSystem, StepStats};
 pub use kinematics::{Elbow, Geometry, JointTrig, KinematicsError};
-pub use params::{ArmParams, FrictionModel, FrictionParams, LinkParams, MotorParams, ParamError};
+pub use params::{
+    default_q0, default_x0, ArmParams, FrictionModel, FrictionParams, LinkParams, MotorParams,
+    ParamError,
+};
 pub use plant::{
     Actuation, DriveStateVector, JointState, Plant, PlantConfig, PlantInputs, PlantSnapshot,
 };

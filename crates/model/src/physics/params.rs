@@ -162,7 +162,41 @@ pub(crate) fn each(
     Ok(())
 }
 
+/// The start of the reference path of the experiment, Xd(0) (m).
+pub const PATH_START: [f64; 3] = [0.7, 0.0, 0.3];
+
+/// The offset of the default initial joint position from the inverse
+/// kinematics of [`PATH_START`] (rad), so that the initial transient shows.
+pub const INITIAL_OFFSET: [f64; 3] = [0.05, -0.05, 0.05];
+
+/// The design brief's default initial joint position (section 2): the
+/// elbow-up inverse kinematics of [`PATH_START`] on the default arm, plus
+/// [`INITIAL_OFFSET`]. The plant starts there, and the controllers' position
+/// inputs start there too, so that a command in Initialization Mode is
+/// finite rather than singular at q = 0.
+pub fn default_q0() -> Vector3<f64> {
+    let q = ArmParams::paper_default()
+        .geometry()
+        .inverse(&Vector3::from(PATH_START), super::Elbow::Up)
+        .expect("Xd(0) is inside the default arm's reach");
+    q + Vector3::from(INITIAL_OFFSET)
+}
+
+/// The end-effector position at [`default_q0`] on the default arm.
+pub fn default_x0() -> Vector3<f64> {
+    ArmParams::paper_default().geometry().forward(&default_q0())
+}
+
 impl ArmParams {
+    /// The link geometry of the kinematics.
+    pub fn geometry(&self) -> super::Geometry {
+        super::Geometry {
+            d1: self.links.d1,
+            a2: self.links.a2,
+            a3: self.links.a3,
+        }
+    }
+
     /// The default arm of the design brief (section 2): the paper's motors
     /// (Table 2 read in SI units, Km = Kb) and friction (eq. 37), and chosen
     /// links: 0.5 m, (3, 3, 2) kg solid cylinders of radius 0.05 m.
