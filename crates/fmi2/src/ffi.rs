@@ -39,7 +39,10 @@ fn panic_text(p: &(dyn Any + Send)) -> String {
     }
 }
 
-/// Runs `body` on the instance `comp` under `catch_unwind`.
+/// Runs `body` on the instance `comp` under `catch_unwind`, behind the one
+/// gate of the state machine: `body` runs only when 4_2 allows `f` in the
+/// instance's state ([`Instance::gate`]); otherwise the call is refused
+/// with fmi2Error before any argument is looked at.
 ///
 /// # Safety
 /// `comp` must be NULL or a pointer returned by [`instantiate`] for the same
@@ -61,7 +64,11 @@ unsafe fn with<M: FmuModel>(
     // SAFETY: as above; the master calls one instance from one thread at a
     // time (2_1), so this is the only reference to it during the call.
     let inst = unsafe { &mut *(comp as *mut Instance<M>) };
-    match catch_unwind(AssertUnwindSafe(|| body(&mut *inst))) {
+    let gated = |inst: &mut Instance<M>| match inst.gate(f) {
+        Ok(()) => body(inst),
+        Err(refused) => refused,
+    };
+    match catch_unwind(AssertUnwindSafe(|| gated(&mut *inst))) {
         Ok(s) => s,
         Err(p) => {
             let what = panic_text(p.as_ref());
@@ -584,14 +591,9 @@ pub unsafe fn set_fmu_state<M: FmuModel>(comp: c::fmi2Component, state: c::fmi2F
     unsafe {
         with::<M>(comp, Func::SetFMUstate, |i| match state_ref(state) {
             Some(b) => i.set_fmu_state(&b.saved),
-            None => {
-                if let Err(s) = i.check(Func::SetFMUstate) {
-                    return s;
-                }
-                i.fail(c::fmi2Error, || {
-                    "fmi2SetFMUstate: FMUstate is NULL or not a state of this FMU".into()
-                })
-            }
+            None => i.fail(c::fmi2Error, || {
+                "fmi2SetFMUstate: FMUstate is NULL or not a state of this FMU".into()
+            }),
         })
     }
 }
@@ -605,9 +607,6 @@ pub unsafe fn free_fmu_state<M: FmuModel>(
     // SAFETY: see `with`, `state_ref`; the handle came from Box::into_raw.
     unsafe {
         with::<M>(comp, Func::FreeFMUstate, |i| {
-            if let Err(s) = i.check(Func::FreeFMUstate) {
-                return s;
-            }
             if state.is_null() || (*state).is_null() {
                 return c::fmi2OK; // 2_1: a null pointer is ignored
             }
@@ -637,9 +636,6 @@ pub unsafe fn serialized_size<M: FmuModel>(
     unsafe {
         with::<M>(comp, Func::SerializedFMUstateSize, |i| {
             let Some(b) = state_ref(state) else {
-                if let Err(s) = i.check(Func::SerializedFMUstateSize) {
-                    return s;
-                }
                 return i.fail(c::fmi2Error, || {
                     "fmi2SerializedFMUstateSize: not a state of this FMU".into()
                 });
@@ -670,9 +666,6 @@ pub unsafe fn serialize<M: FmuModel>(
     unsafe {
         with::<M>(comp, Func::SerializeFMUstate, |i| {
             let Some(b) = state_ref(state) else {
-                if let Err(s) = i.check(Func::SerializeFMUstate) {
-                    return s;
-                }
                 return i.fail(c::fmi2Error, || {
                     "fmi2SerializeFMUstate: not a state of this FMU".into()
                 });
@@ -717,9 +710,6 @@ pub unsafe fn deserialize<M: FmuModel>(
             // fmi2GetFMUstate (the standard's Reference FMUs read it so);
             // replacing the handle would leak the master's state.
             if !(*state).is_null() && state_ref(*state).is_none() {
-                if let Err(s) = i.check(Func::DeSerializeFMUstate) {
-                    return s;
-                }
                 return i.fail(c::fmi2Error, || {
                     "fmi2DeSerializeFMUstate: *FMUstate is not a state of this FMU".into()
                 });

@@ -1,0 +1,214 @@
+//! One FMU instance: the safe implementation of every FMI 2.0 co-simulation
+//! call, on Rust types, split by concern: the life cycle
+//! (`life_cycle.rs`), get/set (`get_set.rs`), the FMU state
+//! (`fmu_state.rs`) and the status queries, logging and refusals
+//! (`status.rs`). `ffi.rs` turns C arguments into these calls.
+//!
+//! Rules every method follows:
+//! - the state table of `state.rs` has been checked before it runs, once,
+//!   by [`Instance::gate`], which the C boundary (`ffi::with`) calls with
+//!   the function being called: no method checks it again or can forget it;
+//! - every refusal is logged under the category of its status, naming the
+//!   variable when there is one;
+//! - fmi2Error moves the instance to the error state and fmi2Fatal to the
+//!   fatal state (4_2's state machine: "any function returning fmi2Error");
+//!   fmi2Discard leaves the state as it was;
+//! - a set is all-or-nothing: if any element of the batch is refused,
+//!   nothing is stored.
+
+use crate::ctypes as c;
+use crate::logging::{Category, Logger};
+use crate::model::{FmuModel, ModelInfo};
+use crate::shared::{Consts, Shared};
+use crate::state::{Func, State};
+use crate::variables::{Table, Values};
+use crate::xml;
+use std::path::PathBuf;
+
+pub type Status = c::fmi2Status;
+
+/// Marks a live instance, so that a pointer that is not one of ours (or a
+/// freed one, while its memory is still mapped) is most likely refused.
+pub const MAGIC: u64 = 0x4146_534d_4346_4d55; // "AFSMCFMU"
+
+/// Relative tolerance of the communication-point and stop-time checks: a
+/// master that accumulates t += h differs from the FMU's t by rounding only.
+pub const TIME_TOLERANCE: f64 = 1e-9;
+
+#[repr(C)]
+pub struct Instance<M: FmuModel> {
+    /// First field, at offset 0, so `ffi` can check it through a raw pointer.
+    pub(crate) magic: u64,
+    pub logger: Logger,
+    /// Table, info, GUID, start values and set rules, shared read-only by
+    /// every instance of the model (`shared.rs`).
+    consts: Shared,
+    pub resource_dir: Option<PathBuf>,
+    pub state: State,
+    pub values: Values,
+    model: Option<M>,
+    setup_done: bool,
+    start_time: f64,
+    stop_time: Option<f64>,
+    time: f64,
+    last_successful_time: f64,
+    /// A set happened in Initialization Mode since outputs were computed.
+    init_dirty: bool,
+    /// The Real outputs' values before the step under way, in the order of
+    /// `consts.outputs` (restored if the step fails: never NaN outputs).
+    outputs_before: Vec<f64>,
+}
+
+/// Length of a GUID as `xml::guid` writes it: `{8-4-4-4-12}` hex digits.
+const GUID_LEN: usize = 38;
+
+/// The model's GUID, computed once per model and process: it is a hash of
+/// the XML written from `info` and `table`, which are constants of the
+/// binary, so the value never changes, and computing it at every
+/// fmi2Instantiate cost more than a whole 10 s run's doSteps
+/// (docs/performance.md). The memo lives in static memory and holds no heap
+/// pointer, so a master that dlcloses the library loses nothing (a heap
+/// cache leaked one block per load, found by tests/reliability.rs). It is
+/// keyed by the model type: a process can hold several models (tests, fuzz
+/// targets); past `SLOTS` of them the GUID is computed without the memo.
+fn own_guid<M: FmuModel>(info: &ModelInfo, table: &Table) -> String {
+    use std::any::TypeId;
+    use std::sync::Mutex;
+    const SLOTS: usize = 8;
+    type Slot = Option<(TypeId, [u8; GUID_LEN])>;
+    static MEMO: Mutex<[Slot; SLOTS]> = Mutex::new([None; SLOTS]);
+    let id = TypeId::of::<M>();
+    // A poisoned lock still holds complete entries (each is written whole).
+    let mut memo = MEMO.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((_, g)) = memo.iter().flatten().find(|(t, _)| *t == id) {
+        return String::from_utf8_lossy(g).into_owned();
+    }
+    let g = xml::guid(info, table);
+    if let (Ok(bytes), Some(free)) = (
+        <[u8; GUID_LEN]>::try_from(g.as_bytes()),
+        memo.iter_mut().find(|s| s.is_none()),
+    ) {
+        *free = Some((id, bytes));
+    }
+    g
+}
+
+mod fmu_state;
+mod get_set;
+mod life_cycle;
+mod status;
+
+pub(crate) fn time_tol(t: f64) -> f64 {
+    TIME_TOLERANCE * t.abs().max(1.0)
+}
+
+impl<M: FmuModel> Instance<M> {
+    /// The checks of fmi2Instantiate that need the model (GUID); the C
+    /// arguments were checked by `ffi::instantiate`.
+    pub fn new(
+        logger: Logger,
+        guid: &str,
+        resource_location: Option<&str>,
+    ) -> Result<Box<Self>, (Logger, String)> {
+        let consts = Shared::of::<M>(|| {
+            let (info, table) = (M::info(), M::table());
+            let guid = own_guid::<M>(&info, &table);
+            Consts::build(info, table, guid)
+        });
+        let own = &consts.guid;
+        if guid != own {
+            return Err((
+                logger,
+                format!(
+                    "GUID {guid:?} does not match this {} binary's {own:?}: the modelDescription.xml \
+                     and the library are from different builds",
+                    consts.info.model_identifier
+                ),
+            ));
+        }
+        let resource_dir = match resource_location {
+            None => None,
+            Some(uri) => match super::uri::resource_dir(uri) {
+                Ok(p) => Some(p),
+                Err(e) => {
+                    // The FMUs read no resources, so this is not fatal.
+                    logger.log(c::fmi2Warning, Category::StatusWarning, || {
+                        format!("{e}; ignored (this FMU needs no resources)")
+                    });
+                    None
+                }
+            },
+        };
+        let outputs_before = vec![0.0; consts.outputs.len()];
+        Ok(Box::new(Instance {
+            magic: MAGIC,
+            logger,
+            values: consts.start_values.clone(),
+            consts,
+            resource_dir,
+            state: State::Instantiated,
+            model: None,
+            setup_done: false,
+            start_time: 0.0,
+            stop_time: None,
+            time: 0.0,
+            last_successful_time: 0.0,
+            init_dirty: true,
+            outputs_before,
+        }))
+    }
+
+    /// The model's description, shared by its instances.
+    pub fn info(&self) -> &ModelInfo {
+        &self.consts.info
+    }
+    pub fn table(&self) -> &Table {
+        &self.consts.table
+    }
+    pub fn guid(&self) -> &str {
+        &self.consts.guid
+    }
+    /// Whether two instances read one shared copy of the constants.
+    pub fn shares_constants_with(&self, other: &Instance<M>) -> bool {
+        Shared::same(&self.consts, &other.consts)
+    }
+
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Logs `msg` and returns `status`, moving to the error or fatal state.
+    pub fn fail(&mut self, status: Status, msg: impl FnOnce() -> String) -> Status {
+        self.logger.log(status, Category::for_status(status), msg);
+        match status {
+            c::fmi2Error if self.state != State::Fatal => self.state = State::Error,
+            c::fmi2Fatal => self.state = State::Fatal,
+            _ => {}
+        }
+        status
+    }
+
+    fn event(&self, msg: impl FnOnce() -> String) {
+        self.logger.log(c::fmi2OK, Category::Events, msg);
+    }
+
+    /// The one state-machine check of every entry point, driven by the
+    /// function being called (as Reference-FMUs' `BEGIN_FUNCTION`): the C
+    /// boundary calls it before the call's own code, which then runs only
+    /// in the states 4_2 allows for `f`.
+    #[inline]
+    pub(crate) fn gate(&mut self, f: Func) -> Result<(), Status> {
+        if f.allows(self.state) {
+            Ok(())
+        } else {
+            let s = self.state;
+            Err(self.fail(c::fmi2Error, || {
+                format!(
+                    "{} is not allowed in state {} (FMI 2.0, 4_2 state table)",
+                    f.c_name(),
+                    s.name()
+                )
+            }))
+        }
+    }
+}
