@@ -7,7 +7,6 @@
 mod layer_host;
 
 use afsmc::fmi::{ffi, FmuModel};
-use afsmc::fmus::{AfsmcController, ArmPlant, TorqueAfsmcController};
 use layer_host::{initialize, Host};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicIsize, Ordering};
@@ -60,9 +59,10 @@ fn measure<M: FmuModel>(name: &str) {
 }
 
 fn main() {
-    measure::<ArmPlant>("ArmPlant");
-    measure::<AfsmcController>("AfsmcController");
-    measure::<TorqueAfsmcController>("TorqueAfsmcController");
+    macro_rules! each {
+        ($($fmu:ident),+) => { $(measure::<afsmc::fmus::$fmu>(stringify!($fmu));)+ };
+    }
+    afsmc::fmus::for_each_fmu!(each);
     println!(
         "size_of: Plant {} B, Afsmc {} B, TorqueAfsmc {} B",
         std::mem::size_of::<afsmc::physics::Plant>(),

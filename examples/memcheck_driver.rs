@@ -18,7 +18,7 @@ fn main() {
     let steps: usize = args.next().map_or(20, |a| a.parse().expect("steps"));
     let scratch = std::env::temp_dir().join("afsmc-memcheck");
     let mut failed = false;
-    for id in ["ArmPlant", "AfsmcController", "TorqueAfsmcController"] {
+    for &id in afsmc::fmus::NAMES {
         let f = fmi_host::load_fmu(&fmi_host::fmu_path(id), &scratch).unwrap_or_else(|e| {
             eprintln!("{id}: cannot load: {e}");
             std::process::exit(1)

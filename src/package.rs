@@ -24,16 +24,16 @@ use std::process::Command;
 /// One FMU of the project: its model identifier, cargo package and model.
 pub struct Fmu {
     pub id: &'static str,
-    pub package: &'static str,
+    pub package: String,
     pub info: fn() -> ModelInfo,
     pub table: fn() -> Table,
 }
 
 impl Fmu {
-    const fn of<M: FmuModel>(id: &'static str, package: &'static str) -> Fmu {
+    fn of<M: FmuModel>(id: &'static str) -> Fmu {
         Fmu {
             id,
-            package,
+            package: crate::fmus::package_of(id),
             info: M::info,
             table: M::table,
         }
@@ -46,16 +46,32 @@ impl Fmu {
     }
 }
 
-/// Every FMU, in packaging order.
+macro_rules! fmus {
+    ($($fmu:ident),+) => {
+        vec![$(Fmu::of::<crate::fmus::$fmu>(stringify!($fmu))),+]
+    };
+}
+
+/// Every FMU of the one list ([`for_each_fmu!`](crate::fmus::for_each_fmu)),
+/// in its order.
 pub fn all() -> Vec<Fmu> {
-    vec![
-        Fmu::of::<crate::fmus::ArmPlant>("ArmPlant", "fmu-arm-plant"),
-        Fmu::of::<crate::fmus::AfsmcController>("AfsmcController", "fmu-afsmc-controller"),
-        Fmu::of::<crate::fmus::TorqueAfsmcController>(
-            "TorqueAfsmcController",
-            "fmu-torque-afsmc-controller",
-        ),
-    ]
+    crate::fmus::for_each_fmu!(fmus)
+}
+
+/// The FMU libraries ship without debug information (it was 8 MB of each
+/// 8.6 MB library, docs/performance.md); symbols stay, so profiles still
+/// name functions. One profile override per FMU of the list, passed to
+/// cargo as `--config` so that Cargo.toml need not repeat the list.
+fn strip_debuginfo_args() -> Vec<String> {
+    all()
+        .iter()
+        .flat_map(|f| {
+            [
+                "--config".to_owned(),
+                format!("profile.release.package.{}.strip=\"debuginfo\"", f.package),
+            ]
+        })
+        .collect()
 }
 
 /// Path of the committed XML of `id` under the repository root.
@@ -269,7 +285,7 @@ pub fn cross_target_dir(root: &Path) -> PathBuf {
 /// Builds `packages` in release mode for a cross platform with Debian's
 /// Rust and `-Zbuild-std` (RUSTC_BOOTSTRAP=1 admits the flag on a stable
 /// compiler). Returns the artifact directory.
-pub fn cross_build(root: &Path, p: &Platform, packages: &[&str]) -> Result<PathBuf, String> {
+pub fn cross_build(root: &Path, p: &Platform, packages: &[String]) -> Result<PathBuf, String> {
     let (Some(target), Some((linker_var, linker, _))) = (p.target, p.linker) else {
         return Err(format!("{} is not a cross platform", p.dir));
     };
@@ -291,7 +307,8 @@ pub fn cross_build(root: &Path, p: &Platform, packages: &[&str]) -> Result<PathB
         .env_remove("RUSTUP_TOOLCHAIN")
         .env_remove("CARGO")
         .args(["build", "--release", "--locked", "--target", target])
-        .arg("-Zbuild-std=std,panic_unwind");
+        .arg("-Zbuild-std=std,panic_unwind")
+        .args(strip_debuginfo_args());
     for pkg in packages {
         cmd.args(["-p", pkg]);
     }
@@ -312,7 +329,7 @@ pub fn build_platforms(
     platforms: &[&'static Platform],
 ) -> Result<Vec<&'static Platform>, String> {
     let mut built = Vec::new();
-    let packages: Vec<&str> = all().iter().map(|f| f.package).collect();
+    let packages: Vec<String> = all().into_iter().map(|f| f.package).collect();
     for p in platforms {
         if p.target.is_none() {
             build_libraries(root)?;
@@ -338,9 +355,11 @@ pub fn build_platforms(
 pub fn build_libraries(root: &Path) -> Result<(), String> {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let mut cmd = Command::new(cargo);
-    cmd.current_dir(root).args(["build", "--release"]);
+    cmd.current_dir(root)
+        .args(["build", "--release"])
+        .args(strip_debuginfo_args());
     for f in all() {
-        cmd.args(["-p", f.package]);
+        cmd.args(["-p", &f.package]);
     }
     let status = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
     if !status.success() {

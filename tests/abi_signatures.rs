@@ -6,18 +6,16 @@
 //! `afsmc::fmi::ctypes`, so the build also fails if any alias of ctypes
 //! differs from the standard's. (Not a normal dependency: see Cargo.toml.)
 
-mod plant {
-    afsmc::export_fmu!(afsmc::fmus::ArmPlant, check_against = fmi_sys::fmi2);
+/// Every FMU of the one list, each in a module of its name.
+macro_rules! checked {
+    ($($fmu:ident),+) => {$(
+        #[allow(non_snake_case)]
+        mod $fmu {
+            afsmc::export_fmu!(afsmc::fmus::$fmu, check_against = fmi_sys::fmi2);
+        }
+    )+};
 }
-mod controller {
-    afsmc::export_fmu!(afsmc::fmus::AfsmcController, check_against = fmi_sys::fmi2);
-}
-mod baseline {
-    afsmc::export_fmu!(
-        afsmc::fmus::TorqueAfsmcController,
-        check_against = fmi_sys::fmi2
-    );
-}
+afsmc::fmus::for_each_fmu!(checked);
 
 use afsmc::fmi::ctypes as ours;
 use fmi_sys::fmi2 as std_h;

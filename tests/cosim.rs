@@ -149,7 +149,9 @@ fn table_through_the_fmus_is_bit_identical_to_the_native_runner(kind: LoopKind) 
                 run_torque(&s, &arm, TorqueAfsmcParams::default(), &native_opts()),
                 "controller.tau",
             ),
-            other => panic!("{other:?}: the drive loops have no native runner (tests/drive_modes.rs)"),
+            other => {
+                panic!("{other:?}: the drive loops have no native runner (tests/drive_modes.rs)")
+            }
         };
         assert!(native.failure.is_none(), "{}: {:?}", s.name, native.failure);
         if let Some(d) = first_bit_difference(&r, &native.trace, command) {

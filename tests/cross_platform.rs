@@ -16,7 +16,8 @@ use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-const IDS: [&str; 3] = ["ArmPlant", "AfsmcController", "TorqueAfsmcController"];
+/// Every FMU of the one list (`afsmc_fmus::for_each_fmu!`).
+const IDS: &[&str] = afsmc::fmus::NAMES;
 
 /// C library functions the model must not call (crates/model's
 /// physics::math): their results differ between glibc, mingw and the x87
@@ -196,7 +197,7 @@ fn pe_linkage(text: &str) -> Linkage {
 
 #[test]
 fn every_archive_carries_every_platform() {
-    for id in IDS {
+    for &id in IDS {
         for p in &PLATFORMS {
             let f = unpacked(id, p);
             assert!(
@@ -210,7 +211,7 @@ fn every_archive_carries_every_platform() {
 
 #[test]
 fn every_binary_exports_the_fmi2_functions_and_imports_only_system_libraries() {
-    for id in IDS {
+    for &id in IDS {
         let native = linkage(&unpacked(id, &PLATFORMS[0]), &PLATFORMS[0]);
         assert_eq!(
             native.exports.len(),
@@ -265,7 +266,7 @@ fn host(p: &Platform) -> PathBuf {
             p.artifact_dir(root())
         }
         Some(_) => {
-            package::cross_build(root(), p, &["afsmc-xhost"]).unwrap_or_else(|e| panic!("{e}"))
+            package::cross_build(root(), p, &["afsmc-xhost".to_owned()]).unwrap_or_else(|e| panic!("{e}"))
         }
     };
     dir.join(format!(

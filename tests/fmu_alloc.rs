@@ -187,17 +187,4 @@ fn do_step_allocates_nothing(fmu: &Fmu) {
     );
 }
 
-#[test]
-fn plant_do_step_allocates_nothing() {
-    do_step_allocates_nothing(&Fmu::load("ArmPlant"));
-}
-
-#[test]
-fn afsmc_do_step_allocates_nothing() {
-    do_step_allocates_nothing(&Fmu::load("AfsmcController"));
-}
-
-#[test]
-fn torque_do_step_allocates_nothing() {
-    do_step_allocates_nothing(&Fmu::load("TorqueAfsmcController"));
-}
+afsmc::fmus::for_each_fmu!(per_fmu, do_step_allocates_nothing);

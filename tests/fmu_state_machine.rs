@@ -445,29 +445,30 @@ fn allowed_calls_work(fmu: &Fmu, state: State) {
 }
 
 macro_rules! state_tests {
-    ($($fmu:ident => $name:literal),+ $(,)?) => { $(
+    ($($fmu:ident),+ $(,)?) => { $(
+        #[allow(non_snake_case)]
         mod $fmu {
             use super::*;
-            #[test] fn forbidden_in_instantiated() { forbidden_calls_answer_error(&Fmu::load($name), State::Instantiated); }
-            #[test] fn forbidden_in_initialization_mode() { forbidden_calls_answer_error(&Fmu::load($name), State::InitMode); }
-            #[test] fn forbidden_in_step_complete() { forbidden_calls_answer_error(&Fmu::load($name), State::StepComplete); }
-            #[test] fn forbidden_in_terminated() { forbidden_calls_answer_error(&Fmu::load($name), State::Terminated); }
-            #[test] fn forbidden_in_error() { forbidden_calls_answer_error(&Fmu::load($name), State::Error); }
+            #[test] fn forbidden_in_instantiated() { forbidden_calls_answer_error(&Fmu::load(stringify!($fmu)), State::Instantiated); }
+            #[test] fn forbidden_in_initialization_mode() { forbidden_calls_answer_error(&Fmu::load(stringify!($fmu)), State::InitMode); }
+            #[test] fn forbidden_in_step_complete() { forbidden_calls_answer_error(&Fmu::load(stringify!($fmu)), State::StepComplete); }
+            #[test] fn forbidden_in_terminated() { forbidden_calls_answer_error(&Fmu::load(stringify!($fmu)), State::Terminated); }
+            #[test] fn forbidden_in_error() { forbidden_calls_answer_error(&Fmu::load(stringify!($fmu)), State::Error); }
             #[test] fn allowed_in_every_state() {
-                let f = Fmu::load($name);
+                let f = Fmu::load(stringify!($fmu));
                 for s in [State::Instantiated, State::InitMode, State::StepComplete, State::Terminated, State::Error] {
                     allowed_calls_work(&f, s);
                 }
             }
-            #[test] fn initialization_mode_reads_are_harmless() { super::initialization_mode_reads_are_harmless(&Fmu::load($name)); }
-            #[test] fn happy_path() { super::happy_path(&Fmu::load($name)); }
-            #[test] fn get_after_set_without_step_answers_the_current_outputs() { get_after_set(&Fmu::load($name)); }
-            #[test] fn enter_initialization_needs_setup_experiment() { enter_without_setup(&Fmu::load($name)); }
+            #[test] fn initialization_mode_reads_are_harmless() { super::initialization_mode_reads_are_harmless(&Fmu::load(stringify!($fmu))); }
+            #[test] fn happy_path() { super::happy_path(&Fmu::load(stringify!($fmu))); }
+            #[test] fn get_after_set_without_step_answers_the_current_outputs() { get_after_set(&Fmu::load(stringify!($fmu))); }
+            #[test] fn enter_initialization_needs_setup_experiment() { enter_without_setup(&Fmu::load(stringify!($fmu))); }
         }
     )+ };
 }
 
-state_tests!(plant => "ArmPlant", afsmc => "AfsmcController", torque => "TorqueAfsmcController");
+afsmc::fmus::for_each_fmu!(state_tests);
 
 /// The sequence of 4.2.5's pseudocode, with every optional step a master
 /// may take: debug logging, start values, initial outputs, variable step
@@ -687,15 +688,4 @@ fn unsupported_optional_calls(fmu: &Fmu) {
     }
 }
 
-#[test]
-fn plant_unsupported_optional_calls() {
-    unsupported_optional_calls(&Fmu::load("ArmPlant"));
-}
-#[test]
-fn afsmc_unsupported_optional_calls() {
-    unsupported_optional_calls(&Fmu::load("AfsmcController"));
-}
-#[test]
-fn torque_unsupported_optional_calls() {
-    unsupported_optional_calls(&Fmu::load("TorqueAfsmcController"));
-}
+afsmc::fmus::for_each_fmu!(per_fmu, unsupported_optional_calls);

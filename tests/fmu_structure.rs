@@ -74,12 +74,6 @@ fn for_each_fmu(mut f: impl FnMut(&Fmu)) {
     }
 }
 
-macro_rules! per_fmu {
-    ($check:ident: $($test:ident => $name:literal),+ $(,)?) => {
-        $( #[test] fn $test() { $check(&Fmu::load($name)); } )+
-    };
-}
-
 // ------------------------------------------------------------ the archive
 
 fn archive_layout(fmu: &Fmu) {
@@ -166,11 +160,7 @@ fn archive_layout(fmu: &Fmu) {
     );
 }
 
-per_fmu!(archive_layout:
-    plant_archive_layout => "ArmPlant",
-    afsmc_archive_layout => "AfsmcController",
-    torque_archive_layout => "TorqueAfsmcController",
-);
+afsmc::fmus::for_each_fmu!(per_fmu, archive_layout);
 
 // -------------------------------------------------------- exported symbols
 
@@ -238,11 +228,7 @@ fn exported_symbols(fmu: &Fmu) {
     );
 }
 
-per_fmu!(exported_symbols:
-    plant_exports_exactly_the_fmi_functions => "ArmPlant",
-    afsmc_exports_exactly_the_fmi_functions => "AfsmcController",
-    torque_exports_exactly_the_fmi_functions => "TorqueAfsmcController",
-);
+afsmc::fmus::for_each_fmu!(per_fmu, exported_symbols);
 
 fn version_and_platform(fmu: &Fmu) {
     // SAFETY: both functions take no argument and return a static string.
@@ -265,11 +251,7 @@ fn version_and_platform(fmu: &Fmu) {
     );
 }
 
-per_fmu!(version_and_platform:
-    plant_version_and_types_platform => "ArmPlant",
-    afsmc_version_and_types_platform => "AfsmcController",
-    torque_version_and_types_platform => "TorqueAfsmcController",
-);
+afsmc::fmus::for_each_fmu!(per_fmu, version_and_platform);
 
 // -------------------------------------------------------- model description
 
@@ -425,11 +407,7 @@ fn model_description_rules(fmu: &Fmu) {
     }
 }
 
-per_fmu!(model_description_rules:
-    plant_model_description_rules => "ArmPlant",
-    afsmc_model_description_rules => "AfsmcController",
-    torque_model_description_rules => "TorqueAfsmcController",
-);
+afsmc::fmus::for_each_fmu!(per_fmu, model_description_rules);
 
 /// The controllers compute their first command from the initial inputs in
 /// Initialization Mode (DESIGN section 7): the command's InitialUnknown
@@ -549,11 +527,7 @@ fn instantiate_rules(fmu: &Fmu) {
     }
 }
 
-per_fmu!(instantiate_rules:
-    plant_instantiate_accepts_and_refuses => "ArmPlant",
-    afsmc_instantiate_accepts_and_refuses => "AfsmcController",
-    torque_instantiate_accepts_and_refuses => "TorqueAfsmcController",
-);
+afsmc::fmus::for_each_fmu!(per_fmu, instantiate_rules);
 
 /// The GUID is a hash of the interface: the three FMUs differ.
 #[test]

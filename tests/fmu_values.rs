@@ -579,28 +579,29 @@ fn threads_match_sequential(fmu: Fmu) {
 }
 
 macro_rules! value_tests {
-    ($($fmu:ident => $name:literal),+ $(,)?) => { $(
+    ($($fmu:ident),+ $(,)?) => { $(
+        #[allow(non_snake_case)]
         mod $fmu {
             use super::*;
-            #[test] fn non_finite_inputs_are_discarded() { non_finite_inputs(&Fmu::load($name)); }
-            #[test] fn batch_with_a_bad_value_stores_nothing() { batch_with_bad_value(&Fmu::load($name)); }
-            #[test] fn parameters_outside_bounds_are_discarded() { parameters_outside_bounds(&Fmu::load($name)); }
-            #[test] fn unknown_value_reference_is_an_error() { unknown_value_reference(&Fmu::load($name)); }
-            #[test] fn set_on_constant_or_calculated_is_an_error() { set_constant_or_calculated(&Fmu::load($name)); }
-            #[test] fn fixed_parameter_after_init_is_an_error() { parameters_after_init(&Fmu::load($name)); }
-            #[test] fn bad_do_step_arguments_are_errors() { bad_do_steps(&Fmu::load($name)); }
-            #[test] fn reset_then_rerun_is_identical() { reset_reruns_identically(&Fmu::load($name)); }
-            #[test] fn state_moves_between_instances_bit_identically() { state_moves_between_instances(&Fmu::load($name)); }
-            #[test] fn state_carries_parameters() { super::state_carries_parameters(&Fmu::load($name)); }
-            #[test] fn bad_serialized_bytes_are_refused() { bad_serialized_bytes(&Fmu::load($name)); }
-            #[test] fn threads_match_sequential_runs() { threads_match_sequential(Fmu::load($name)); }
-            #[test] fn logging_is_percent_safe() { percent_safe_logging(&Fmu::load($name)); }
-            #[test] fn debug_logging_is_filtered_by_category() { debug_logging_filters(&Fmu::load($name)); }
+            #[test] fn non_finite_inputs_are_discarded() { non_finite_inputs(&Fmu::load(stringify!($fmu))); }
+            #[test] fn batch_with_a_bad_value_stores_nothing() { batch_with_bad_value(&Fmu::load(stringify!($fmu))); }
+            #[test] fn parameters_outside_bounds_are_discarded() { parameters_outside_bounds(&Fmu::load(stringify!($fmu))); }
+            #[test] fn unknown_value_reference_is_an_error() { unknown_value_reference(&Fmu::load(stringify!($fmu))); }
+            #[test] fn set_on_constant_or_calculated_is_an_error() { set_constant_or_calculated(&Fmu::load(stringify!($fmu))); }
+            #[test] fn fixed_parameter_after_init_is_an_error() { parameters_after_init(&Fmu::load(stringify!($fmu))); }
+            #[test] fn bad_do_step_arguments_are_errors() { bad_do_steps(&Fmu::load(stringify!($fmu))); }
+            #[test] fn reset_then_rerun_is_identical() { reset_reruns_identically(&Fmu::load(stringify!($fmu))); }
+            #[test] fn state_moves_between_instances_bit_identically() { state_moves_between_instances(&Fmu::load(stringify!($fmu))); }
+            #[test] fn state_carries_parameters() { super::state_carries_parameters(&Fmu::load(stringify!($fmu))); }
+            #[test] fn bad_serialized_bytes_are_refused() { bad_serialized_bytes(&Fmu::load(stringify!($fmu))); }
+            #[test] fn threads_match_sequential_runs() { threads_match_sequential(Fmu::load(stringify!($fmu))); }
+            #[test] fn logging_is_percent_safe() { percent_safe_logging(&Fmu::load(stringify!($fmu))); }
+            #[test] fn debug_logging_is_filtered_by_category() { debug_logging_filters(&Fmu::load(stringify!($fmu))); }
         }
     )+ };
 }
 
-value_tests!(plant => "ArmPlant", afsmc => "AfsmcController", torque => "TorqueAfsmcController");
+afsmc::fmus::for_each_fmu!(value_tests);
 
 // ------------------------------------------------------ a state blowing up
 

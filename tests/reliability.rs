@@ -57,12 +57,16 @@ fn memcheck_finds_no_invalid_access_and_no_definite_leak() {
         err.contains("definitely lost: 0 bytes") || err.contains("no leaks are possible"),
         "{err}"
     );
-    assert_eq!(stdout.matches("life cycles").count(), 3, "{stdout}");
+    assert_eq!(
+        stdout.matches("life cycles").count(),
+        afsmc::fmus::NAMES.len(),
+        "{stdout}"
+    );
 }
 
 #[test]
 fn life_cycle_of_every_fmu_answers_as_specified() {
-    for id in ["ArmPlant", "AfsmcController", "TorqueAfsmcController"] {
+    for &id in afsmc::fmus::NAMES {
         let f = load(id);
         fmi_host::life_cycle(&f, 50).unwrap_or_else(|e| panic!("{id}: {e}"));
     }
@@ -100,7 +104,7 @@ fn closed_loop_soak_stays_finite_with_flat_memory() {
 
 #[test]
 fn instantiate_free_cycles_do_not_grow_memory() {
-    for id in ["ArmPlant", "AfsmcController", "TorqueAfsmcController"] {
+    for &id in afsmc::fmus::NAMES {
         let f = load(id);
         let rss = fmi_host::instantiate_free(&f, 3000, 50, 10).unwrap();
         // The first tenth warms the allocator up; a leak of one instance

@@ -21,16 +21,24 @@ use afsmc_fmi2::FmuModel;
 use fmi_host::{callbacks, Api, Capture};
 use std::ffi::{c_void, CString};
 
-/// The FMU functions of each model, compiled in.
-pub mod arm {
-    afsmc_fmi2::export_fmu!(@fns afsmc_fmus::ArmPlant, afsmc_fmi2::ctypes, [allow(dead_code)]);
+/// The FMU functions of each model of the one list
+/// (`afsmc_fmus::for_each_fmu!`), compiled in, one module each; and
+/// [`compiled_in`], which lists them in the list's order.
+macro_rules! compiled {
+    ($($fmu:ident),+) => {
+        $(
+            #[allow(non_snake_case)]
+            pub mod $fmu {
+                afsmc_fmi2::export_fmu!(@fns afsmc_fmus::$fmu, afsmc_fmi2::ctypes, [allow(dead_code)]);
+            }
+        )+
+        /// Every model of the one list, compiled in.
+        pub fn compiled_in() -> Vec<Target> {
+            vec![$(target_of::<afsmc_fmus::$fmu>(host_api!(crate::$fmu))),+]
+        }
+    };
 }
-pub mod ctrl {
-    afsmc_fmi2::export_fmu!(@fns afsmc_fmus::AfsmcController, afsmc_fmi2::ctypes, [allow(dead_code)]);
-}
-pub mod torque {
-    afsmc_fmi2::export_fmu!(@fns afsmc_fmus::TorqueAfsmcController, afsmc_fmi2::ctypes, [allow(dead_code)]);
-}
+afsmc_fmus::for_each_fmu!(compiled);
 
 /// One FMU as the harness sees it.
 pub struct Target {
@@ -51,15 +59,6 @@ fn target_of<M: FmuModel>(api: Api) -> Target {
     }
 }
 
-/// The three models, compiled in (ArmPlant, AfsmcController,
-/// TorqueAfsmcController).
-pub fn compiled_in() -> [Target; 3] {
-    [
-        target_of::<afsmc_fmus::ArmPlant>(host_api!(crate::arm)),
-        target_of::<afsmc_fmus::AfsmcController>(host_api!(crate::ctrl)),
-        target_of::<afsmc_fmus::TorqueAfsmcController>(host_api!(crate::torque)),
-    ]
-}
 
 /// The fuzzer's bytes as a stream of choices; zeros when exhausted.
 pub struct Bytes<'a> {

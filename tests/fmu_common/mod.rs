@@ -29,8 +29,27 @@ pub use fmi_rs::model_description::fmi2::{
     Causality, Initial, ModelDescription, ScalarVariable, Variability, VariableType,
 };
 
-/// The three FMUs of the project, by model name.
-pub const FMUS: [&str; 3] = ["ArmPlant", "AfsmcController", "TorqueAfsmcController"];
+/// The FMUs of the project, by model name: the one list
+/// (`afsmc_fmus::for_each_fmu!`).
+pub const FMUS: &[&str] = afsmc::fmus::NAMES;
+
+/// `afsmc::fmus::for_each_fmu!(per_fmu, check)` writes the tests
+/// `check::ArmPlant`, `check::AfsmcController`, ...: `check(&Fmu::load(..))`
+/// for every FMU of the one list.
+#[macro_export]
+macro_rules! per_fmu {
+    ($check:ident; $($fmu:ident),+) => {
+        mod $check {
+            $(
+                #[test]
+                #[allow(non_snake_case)]
+                fn $fmu() {
+                    super::$check(&super::fmu_common::Fmu::load(stringify!($fmu)));
+                }
+            )+
+        }
+    };
+}
 
 /// `build/<name>.fmu` of this checkout; panics with the command that
 /// produces it when it is missing.

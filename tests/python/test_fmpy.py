@@ -24,7 +24,10 @@ import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 BUILD = ROOT / "build"
-FMUS = ["ArmPlant", "AfsmcController", "TorqueAfsmcController"]
+# Every FMU of the one list (afsmc_fmus::for_each_fmu!): each has its
+# generated modelDescription/<Name>/modelDescription.xml, checked against the
+# list by tests/model_descriptions.rs.
+FMUS = sorted(p.parent.name for p in (ROOT / "modelDescription").glob("*/modelDescription.xml"))
 BIN = pathlib.Path(sys.executable).parent
 
 

@@ -12,6 +12,58 @@ pub use afsmc_controller::AfsmcController;
 pub use arm_plant::ArmPlant;
 pub use torque_afsmc_controller::TorqueAfsmcController;
 
+/// The one list of the project's FMUs: `for_each_fmu!(callback)` expands
+/// to `callback! { ArmPlant, AfsmcController, ... }`, each name a type of
+/// this crate and a model identifier; `for_each_fmu!(callback, extra)` to
+/// `callback! { extra; ArmPlant, ... }`. The packager, the model descriptions,
+/// the conformance suite, the fuzz targets and the reliability drivers
+/// iterate it; the workspace takes every crate under `fmus/`, and a test
+/// checks that those are this list. Adding an FMU enrols it everywhere by
+/// one line here (docs/fmi.md, "Adding an FMU").
+///
+/// Conventions the list relies on (checked by `tests/model_descriptions.rs`):
+/// the cdylib of `FooBar` is the package `fmu-foo-bar` in `fmus/foo_bar`,
+/// whose library is named `FooBar`.
+#[macro_export]
+macro_rules! for_each_fmu {
+    ($callback:ident) => {
+        $callback! { ArmPlant, AfsmcController, TorqueAfsmcController }
+    };
+    ($callback:ident, $extra:ident) => {
+        $callback! { $extra; ArmPlant, AfsmcController, TorqueAfsmcController }
+    };
+}
+
+macro_rules! names {
+    ($($fmu:ident),+) => {
+        /// The model identifiers of [`for_each_fmu!`], in its order.
+        pub const NAMES: &[&str] = &[$(stringify!($fmu)),+];
+    };
+}
+for_each_fmu!(names);
+
+/// `FooBar` as `foo_bar` (with `separator` '_') or `foo-bar` ('-').
+pub fn split_words(model_identifier: &str, separator: char) -> String {
+    let mut out = String::new();
+    for (i, ch) in model_identifier.chars().enumerate() {
+        if ch.is_uppercase() && i > 0 {
+            out.push(separator);
+        }
+        out.extend(ch.to_lowercase());
+    }
+    out
+}
+
+/// The cargo package of an FMU's cdylib: `fmu-foo-bar` for `FooBar`.
+pub fn package_of(model_identifier: &str) -> String {
+    format!("fmu-{}", split_words(model_identifier, '-'))
+}
+
+/// The folder of an FMU's cdylib crate: `fmus/foo_bar` for `FooBar`.
+pub fn crate_dir_of(model_identifier: &str) -> String {
+    format!("fmus/{}", split_words(model_identifier, '_'))
+}
+
 use afsmc_fmi2::declare::{Handle, Real3};
 use afsmc_fmi2::{ModelError, Values};
 use afsmc_model::physics::ParamError;
@@ -47,16 +99,26 @@ mod tests {
     use afsmc_fmi2::shared::check_set_rules;
     use afsmc_fmi2::FmuModel;
 
+    macro_rules! tables {
+        ($($fmu:ident),+) => { [$((stringify!($fmu), $fmu::table())),+] };
+    }
+
     #[test]
     fn set_rules_agree_with_every_table() {
-        for (name, table) in [
-            ("ArmPlant", ArmPlant::table()),
-            ("AfsmcController", AfsmcController::table()),
-            ("TorqueAfsmcController", TorqueAfsmcController::table()),
-        ] {
+        for (name, table) in for_each_fmu!(tables) {
             if let Err(e) = check_set_rules(&table) {
                 panic!("{name}: {e}");
             }
         }
+    }
+
+    #[test]
+    fn names_follow_the_conventions() {
+        assert_eq!(NAMES[0], "ArmPlant");
+        assert_eq!(
+            package_of("TorqueAfsmcController"),
+            "fmu-torque-afsmc-controller"
+        );
+        assert_eq!(crate_dir_of("AfsmcController"), "fmus/afsmc_controller");
     }
 }

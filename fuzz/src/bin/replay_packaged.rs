@@ -32,7 +32,7 @@ fn main() {
         files(Path::new(&a), &mut list);
     }
     let scratch = std::env::temp_dir().join("afsmc-replay");
-    let loaded: Vec<fmi_host::Loaded> = ["ArmPlant", "AfsmcController", "TorqueAfsmcController"]
+    let loaded: Vec<fmi_host::Loaded> = afsmc_fmus::NAMES
         .iter()
         .map(|id| fmi_host::load_fmu(&fmi_host::fmu_path(id), &scratch).expect("load"))
         .collect();
