@@ -19,6 +19,7 @@ REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BUILD = os.path.join(REPO, "build")
 VOLTAGE_SSP = os.path.join(BUILD, "AfsmcLoop.ssp")
 TORQUE_SSP = os.path.join(BUILD, "TorqueLoop.ssp")
+JOINT_PID_SSP = os.path.join(BUILD, "JointPidLoop.ssp")
 OUT = os.path.join(REPO, "out")
 
 

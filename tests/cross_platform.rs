@@ -265,9 +265,8 @@ fn host(p: &Platform) -> PathBuf {
             assert!(ok.success(), "cargo build -p afsmc-xhost failed");
             p.artifact_dir(root())
         }
-        Some(_) => {
-            package::cross_build(root(), p, &["afsmc-xhost".to_owned()]).unwrap_or_else(|e| panic!("{e}"))
-        }
+        Some(_) => package::cross_build(root(), p, &["afsmc-xhost".to_owned()])
+            .unwrap_or_else(|e| panic!("{e}")),
     };
     dir.join(format!(
         "afsmc-xhost{}",

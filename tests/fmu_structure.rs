@@ -139,7 +139,7 @@ fn archive_layout(fmu: &Fmu) {
         fmu.name
     );
     // The committed copy of the generated XML is what is packaged (stale
-    // copies would mislead reviewers; DESIGN section 8).
+    // copies would mislead reviewers; docs/fmi.md, "Interfaces").
     let committed = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("modelDescription")
         .join(&fmu.name)
@@ -393,7 +393,7 @@ fn model_description_rules(fmu: &Fmu) {
         fmu.name
     );
 
-    // DESIGN section 7: sampled-data outputs, no direct feed-through at a
+    // docs/fmi.md, "Co-simulation semantics per FMU": sampled-data outputs, no direct feed-through at a
     // communication point (dependencies present and empty).
     for u in &md.outputs {
         let v = &md.modelVariables[u.index as usize - 1];
@@ -410,7 +410,7 @@ fn model_description_rules(fmu: &Fmu) {
 afsmc::fmus::for_each_fmu!(per_fmu, model_description_rules);
 
 /// The controllers compute their first command from the initial inputs in
-/// Initialization Mode (DESIGN section 7): the command's InitialUnknown
+/// Initialization Mode (docs/fmi.md, "Co-simulation semantics per FMU"): the command's InitialUnknown
 /// depends on inputs.
 fn controller_initial_unknowns_depend_on_inputs(fmu: &Fmu, command: &str) {
     let md = &fmu.md;
@@ -441,6 +441,11 @@ fn afsmc_initial_command_depends_on_inputs() {
 #[test]
 fn torque_initial_command_depends_on_inputs() {
     controller_initial_unknowns_depend_on_inputs(&Fmu::load("TorqueAfsmcController"), "tau[1]");
+}
+
+#[test]
+fn joint_pid_initial_command_depends_on_inputs() {
+    controller_initial_unknowns_depend_on_inputs(&Fmu::load("JointPidController"), "u[1]");
 }
 
 // ---------------------------------------------------------- instantiation

@@ -3,7 +3,7 @@
 //! baseline through the ideal drive, the PI current drive and the open-loop
 //! voltage drive on the same motors), each run from its SSP in the Rust
 //! co-simulation master (Gauss-Seidel unless told otherwise); the table of
-//! DESIGN section 5 beside the paper's numbers, one CSV per run and PNG
+//! docs/control.md ("Results") beside the paper's numbers, one CSV per run and PNG
 //! plots in the spirit of the paper's Figures 2-11.
 //!
 //! What is measured and how:
@@ -79,6 +79,7 @@ fn loop_slug(k: LoopKind) -> &'static str {
         LoopKind::Torque => "torque",
         LoopKind::TorqueCurrentDrive => "torque_current_drive",
         LoopKind::TorqueVoltageDrive => "torque_voltage_drive",
+        LoopKind::JointPid => "joint_pid",
     }
 }
 
@@ -89,6 +90,7 @@ pub fn loop_label(k: LoopKind) -> &'static str {
         LoopKind::Torque => "torque baseline, ideal torque",
         LoopKind::TorqueCurrentDrive => "torque baseline, current drive",
         LoopKind::TorqueVoltageDrive => "torque baseline, open-loop voltage",
+        LoopKind::JointPid => "joint PID, voltage",
     }
 }
 
@@ -120,10 +122,10 @@ pub fn recorded(kind: LoopKind) -> Vec<String> {
         }
     };
     add("plant", &["X", "q", "qd", "I", "u_motor"]);
-    if kind.is_torque() {
-        add("controller", &["tau", "Xd", "q_d", "s"]);
-    } else {
-        add("controller", &["u", "Xd", "e", "S", "P"]);
+    match kind {
+        LoopKind::Voltage => add("controller", &["u", "Xd", "e", "S", "P"]),
+        LoopKind::JointPid => add("controller", &["u", "Xd", "q_d", "e"]),
+        _ => add("controller", &["tau", "Xd", "q_d", "s"]),
     }
     v
 }
@@ -181,7 +183,7 @@ pub fn scenario_parameters(
             format!("{:?}", z0.i[i]),
         ));
     }
-    if kind.is_torque() {
+    if kind.is_joint_space() {
         out.push(p(
             "controller",
             "elbow".into(),
@@ -272,16 +274,25 @@ fn pct(x: f64) -> String {
     format!("{:.2}", x * 100.0)
 }
 
-/// The table of DESIGN section 5 (markdown).
+/// The results table of docs/control.md (markdown).
 pub fn table(reports: &[RunReport]) -> String {
     let mut t = String::new();
     t.push_str("| loop | scenario | max abs e x, y, z (mm), t >= 2 s | ratio to peak-to-peak x, y, z (%) | paper max abs e (mm) | paper ratio (%) |\n");
     t.push_str("| --- | --- | --- | --- | --- | --- |\n");
     for r in reports {
-        let (pe, pr) = if r.kind.is_torque() {
-            PAPER_TORQUE
-        } else {
-            PAPER_VOLTAGE
+        // The paper has no joint PID: its columns say so.
+        let paper = match r.kind {
+            LoopKind::Voltage => Some(PAPER_VOLTAGE),
+            LoopKind::JointPid => None,
+            _ => Some(PAPER_TORQUE),
+        };
+        let figures = |f: fn(f64) -> String, pick_ratio: bool| {
+            paper
+                .as_ref()
+                .map_or("n/a (not in the paper)".to_owned(), |(error, ratio)| {
+                    let which = if pick_ratio { ratio } else { error };
+                    which.iter().map(|&x| f(x)).collect::<Vec<_>>().join(", ")
+                })
         };
         let m = &r.metrics;
         let _ = writeln!(
@@ -297,8 +308,8 @@ pub fn table(reports: &[RunReport]) -> String {
                 .map(|i| pct(m.ratio[i]))
                 .collect::<Vec<_>>()
                 .join(", "),
-            pe.iter().map(|&x| mm(x)).collect::<Vec<_>>().join(", "),
-            pr.iter().map(|&x| pct(x)).collect::<Vec<_>>().join(", "),
+            figures(mm, false),
+            figures(pct, true),
         );
     }
     t

@@ -1,6 +1,7 @@
-//! The project's closed loops as SSP systems (variable names: DESIGN
-//! section 6): the voltage AFSMC, and the torque baseline on each of the
-//! plant's three torque drives.
+//! The project's closed loops as SSP systems (variable names: README,
+//! "The FMUs' interfaces"): the voltage AFSMC, the torque baseline on each of the
+//! plant's three torque drives, and the joint PID on the voltage-driven
+//! plant.
 
 use std::path::{Path, PathBuf};
 
@@ -11,10 +12,12 @@ use crate::master::{Component, Connection, Parameter, System};
 pub const ARM_PLANT_FMU: &str = "ArmPlant.fmu";
 pub const AFSMC_CONTROLLER_FMU: &str = "AfsmcController.fmu";
 pub const TORQUE_CONTROLLER_FMU: &str = "TorqueAfsmcController.fmu";
+pub const JOINT_PID_CONTROLLER_FMU: &str = "JointPidController.fmu";
 pub const AFSMC_LOOP_SSP: &str = "AfsmcLoop.ssp";
 pub const TORQUE_LOOP_SSP: &str = "TorqueLoop.ssp";
 pub const TORQUE_CURRENT_DRIVE_LOOP_SSP: &str = "TorqueCurrentDriveLoop.ssp";
 pub const TORQUE_VOLTAGE_DRIVE_LOOP_SSP: &str = "TorqueVoltageDriveLoop.ssp";
+pub const JOINT_PID_LOOP_SSP: &str = "JointPidLoop.ssp";
 
 /// Which closed loop.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -31,35 +34,48 @@ pub enum LoopKind {
     /// The same controller through the open-loop voltage drive on the
     /// motors (actuation = 4).
     TorqueVoltageDrive,
+    /// JointPidController (voltage output, joint feedback q, qd) + ArmPlant
+    /// in voltage mode (actuation = 1): the industrial default.
+    JointPid,
 }
 
 impl LoopKind {
     /// Every loop, in the order of the experiment's table.
-    pub const ALL: [LoopKind; 4] = [
+    pub const ALL: [LoopKind; 5] = [
         LoopKind::Voltage,
         LoopKind::Torque,
         LoopKind::TorqueCurrentDrive,
         LoopKind::TorqueVoltageDrive,
+        LoopKind::JointPid,
     ];
 
     /// Whether the torque baseline is the controller.
     pub fn is_torque(self) -> bool {
+        matches!(
+            self,
+            LoopKind::Torque | LoopKind::TorqueCurrentDrive | LoopKind::TorqueVoltageDrive
+        )
+    }
+
+    /// Whether the controller works in joint space (it has an `elbow`
+    /// parameter for the inverse kinematics of its set point).
+    pub fn is_joint_space(self) -> bool {
         self != LoopKind::Voltage
     }
 
     /// `(plant output, controller input)` and `(controller output, plant
     /// input)` variable base names; each has components [1..3].
     fn wiring(self) -> (&'static [&'static str], &'static str) {
-        if self.is_torque() {
-            (&["q", "qd"], "tau")
-        } else {
-            (&["X", "q", "I"], "u")
+        match self {
+            LoopKind::Voltage => (&["X", "q", "I"], "u"),
+            LoopKind::JointPid => (&["q", "qd"], "u"),
+            _ => (&["q", "qd"], "tau"),
         }
     }
 
     pub fn actuation(self) -> i32 {
         match self {
-            LoopKind::Voltage => 1,
+            LoopKind::Voltage | LoopKind::JointPid => 1,
             LoopKind::Torque => 2,
             LoopKind::TorqueCurrentDrive => 3,
             LoopKind::TorqueVoltageDrive => 4,
@@ -67,10 +83,10 @@ impl LoopKind {
     }
 
     pub fn controller_fmu(self) -> &'static str {
-        if self.is_torque() {
-            TORQUE_CONTROLLER_FMU
-        } else {
-            AFSMC_CONTROLLER_FMU
+        match self {
+            LoopKind::Voltage => AFSMC_CONTROLLER_FMU,
+            LoopKind::JointPid => JOINT_PID_CONTROLLER_FMU,
+            _ => TORQUE_CONTROLLER_FMU,
         }
     }
 
@@ -80,6 +96,7 @@ impl LoopKind {
             LoopKind::Torque => TORQUE_LOOP_SSP,
             LoopKind::TorqueCurrentDrive => TORQUE_CURRENT_DRIVE_LOOP_SSP,
             LoopKind::TorqueVoltageDrive => TORQUE_VOLTAGE_DRIVE_LOOP_SSP,
+            LoopKind::JointPid => JOINT_PID_LOOP_SSP,
         }
     }
 
@@ -174,7 +191,8 @@ pub fn system(
 }
 
 /// Writes every loop's SSP (`AfsmcLoop.ssp`, `TorqueLoop.ssp`,
-/// `TorqueCurrentDriveLoop.ssp`, `TorqueVoltageDriveLoop.ssp`) into
+/// `TorqueCurrentDriveLoop.ssp`, `TorqueVoltageDriveLoop.ssp`,
+/// `JointPidLoop.ssp`) into
 /// `build_dir` from the FMUs there; returns their paths.
 pub fn write_all(build_dir: &Path, stop_time: f64) -> std::io::Result<Vec<PathBuf>> {
     let plant = build_dir.join(ARM_PLANT_FMU);

@@ -39,6 +39,9 @@ import libcosim_manual  # noqa: E402
 import libcosim_ssp  # noqa: E402
 
 VOLTAGE, TORQUE = cosim_common.VOLTAGE_SSP, cosim_common.TORQUE_SSP
+JOINT_PID = cosim_common.JOINT_PID_SSP
+# The loops every master runs alike: the paper's two and the joint PID.
+LOOPS, LOOP_IDS = [VOLTAGE, TORQUE, JOINT_PID], ["voltage", "torque", "joint_pid"]
 X = [f"plant.X[{i}]" for i in (1, 2, 3)]
 STOP = 3.0
 
@@ -71,7 +74,7 @@ def identical(a, b, names=X):
 
 @pytest.fixture(scope="module", autouse=True)
 def fmus_exist():
-    for p in (VOLTAGE, TORQUE):
+    for p in LOOPS:
         assert os.path.isfile(p), f"{p} is missing: run scripts/package.sh"
 
 
@@ -79,7 +82,7 @@ def test_ssps_are_valid_ssp_1_0_with_end_elements():
     import zipfile
     from fmpy.ssp.ssd import read_ssd
 
-    for p in (VOLTAGE, TORQUE):
+    for p in LOOPS:
         ssd = read_ssd(p, validate=True)  # SSP 1.0 XSD
         assert [e.name for e in ssd.system.elements] == ["controller", "plant"]
         with zipfile.ZipFile(p) as z:
@@ -93,7 +96,7 @@ def test_ssps_are_valid_ssp_1_0_with_end_elements():
         assert bound["actuation"] == ("2" if p == TORQUE else "1")
 
 
-@pytest.mark.parametrize("ssp", [VOLTAGE, TORQUE], ids=["voltage", "torque"])
+@pytest.mark.parametrize("ssp", LOOPS, ids=LOOP_IDS)
 @pytest.mark.parametrize("order", ["gauss-seidel", "jacobi"])
 def test_fmpy_fmu2slave_master_equals_the_rust_master(order, ssp, tmp_path):
     t_r, r = rust(ssp, order, tmp_path)
@@ -102,7 +105,7 @@ def test_fmpy_fmu2slave_master_equals_the_rust_master(order, ssp, tmp_path):
     assert identical(r, f), f"max |X_rust - X_fmpy| = {gap(r, f):.3e} m"
 
 
-@pytest.mark.parametrize("ssp", [VOLTAGE, TORQUE], ids=["voltage", "torque"])
+@pytest.mark.parametrize("ssp", LOOPS, ids=LOOP_IDS)
 def test_libcosim_from_ssp_equals_the_rust_jacobi_master(ssp, tmp_path):
     t_r, r = rust(ssp, "jacobi", tmp_path)
     t_l, lc = libcosim_ssp.run(ssp, stop=STOP)
@@ -132,7 +135,7 @@ def test_controller_parameters_reach_libcosim_and_the_rust_master_alike(tmp_path
     assert gap(lc, default) > 1e-6  # the parameter changed the loop
 
 
-@pytest.mark.parametrize("ssp", [VOLTAGE, TORQUE], ids=["voltage", "torque"])
+@pytest.mark.parametrize("ssp", LOOPS, ids=LOOP_IDS)
 def test_fmucontainer_fmu_equals_the_rust_jacobi_master(ssp, tmp_path):
     t_r, r = rust(ssp, "jacobi", tmp_path)
     t_c, c = fmucontainer_loop.run(ssp, stop=STOP)

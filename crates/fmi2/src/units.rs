@@ -74,6 +74,14 @@ pub static V_S_PER_RAD: Unit = unit(
     [1, 2, -2, -1, 0, 0, 0, -1],
     &[du("mV.s/rad", 1e3)],
 );
+/// Proportional gain of a voltage-output joint controller.
+pub static V_PER_RAD: Unit = unit("V/rad", [1, 2, -3, -1, 0, 0, 0, -1], &[du("mV/rad", 1e3)]);
+/// Integral gain of a voltage-output joint controller.
+pub static V_PER_RAD_S: Unit = unit(
+    "V/(rad.s)",
+    [1, 2, -4, -1, 0, 0, 0, -1],
+    &[du("mV/(rad.s)", 1e3)],
+);
 /// Torque constant.
 pub static NM_PER_A: Unit = unit("N.m/A", [1, 2, -2, -1, 0, 0, 0, 0], &[du("mN.m/A", 1e3)]);
 /// The catalog the XML writer draws from (only the units a table uses are
@@ -100,6 +108,8 @@ pub static ALL: &[&Unit] = &[
     &NM_S_PER_RAD,
     &V_S_PER_RAD,
     &NM_PER_A,
+    &V_PER_RAD,
+    &V_PER_RAD_S,
 ];
 
 #[cfg(test)]
@@ -124,6 +134,11 @@ mod tests {
         assert_eq!(
             add(NM_S_PER_RAD.exponents, RAD_PER_SECOND.exponents),
             NEWTON_METRE.exponents
+        );
+        assert_eq!(add(V_PER_RAD.exponents, RAD.exponents), VOLT.exponents);
+        assert_eq!(
+            add(V_PER_RAD_S.exponents, SECOND.exponents),
+            V_PER_RAD.exponents
         );
         // Power balance of a motor: V.s/rad * rad/s = V.
         assert_eq!(

@@ -5,11 +5,13 @@
 pub mod afsmc_controller;
 pub mod arm_plant;
 pub mod common;
+pub mod joint_pid_controller;
 pub mod sampled;
 pub mod torque_afsmc_controller;
 
 pub use afsmc_controller::AfsmcController;
 pub use arm_plant::ArmPlant;
+pub use joint_pid_controller::JointPidController;
 pub use torque_afsmc_controller::TorqueAfsmcController;
 
 /// The one list of the project's FMUs: `for_each_fmu!(callback)` expands
@@ -27,10 +29,10 @@ pub use torque_afsmc_controller::TorqueAfsmcController;
 #[macro_export]
 macro_rules! for_each_fmu {
     ($callback:ident) => {
-        $callback! { ArmPlant, AfsmcController, TorqueAfsmcController }
+        $callback! { ArmPlant, AfsmcController, TorqueAfsmcController, JointPidController }
     };
     ($callback:ident, $extra:ident) => {
-        $callback! { $extra; ArmPlant, AfsmcController, TorqueAfsmcController }
+        $callback! { $extra; ArmPlant, AfsmcController, TorqueAfsmcController, JointPidController }
     };
 }
 

@@ -1,9 +1,11 @@
 //! The control laws, as plain Rust (nothing here knows of FMI):
 //!
 //! - [`afsmc`]: the paper's voltage-based, workspace, decentralised
-//!   adaptive fuzzy sliding-mode controller (design brief section 3);
-//! - [`torque_afsmc`]: the torque-based joint-space baseline (section 4, a
+//!   adaptive fuzzy sliding-mode controller (docs/control.md);
+//! - [`torque_afsmc`]: the torque-based joint-space baseline (a
 //!   reconstruction);
+//! - [`joint_pid`]: a decentralised joint-space PID with voltage output,
+//!   the industrial default (its tuning rule in its docs);
 //! - [`fuzzy`]: the singleton-consequent fuzzy approximator both use;
 //! - `bank` (crate-private): what both controllers share, written once: the
 //!   three per-axis approximators with their evaluation (memberships of the
@@ -21,6 +23,7 @@
 pub mod afsmc;
 mod bank;
 pub mod fuzzy;
+pub mod joint_pid;
 pub mod torque_afsmc;
 pub mod trajectory;
 
@@ -29,6 +32,7 @@ pub use afsmc::{
     Variant,
 };
 pub use fuzzy::{FuzzyApproximator, FuzzyError, FuzzySets};
+pub use joint_pid::{JointPid, JointPidInputs, JointPidOutputs, JointPidParams};
 pub use torque_afsmc::{
     TorqueAfsmc, TorqueAfsmcInputs, TorqueAfsmcOutputs, TorqueAfsmcParams, TorqueAfsmcSnapshot,
 };
