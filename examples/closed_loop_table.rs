@@ -1,4 +1,4 @@
-//! The experiment's table (design brief section 5): both controllers on the
+//! The experiment's table (docs/control.md, "The experiment"): both controllers on the
 //! Rust plant, undisturbed, default (pulses) and harder (sinusoid)
 //! disturbance, max |e| per workspace axis for t >= 2 s and its ratio to the
 //! reference's peak-to-peak, beside the paper's figures.

@@ -1,4 +1,4 @@
-//! What limits the voltage AFSMC on this plant (design brief section 3):
+//! What limits the voltage AFSMC on this plant (docs/control.md):
 //! the linearised inner (current/velocity) loop per joint, then closed-loop
 //! sweeps on the Rust plant over the nominal resistance R_hat/R, the error
 //! gain alpha, the fuzzy adaptation rate gamma1, the control period and the

@@ -1,5 +1,5 @@
-//! The paper's experiment (its section 5, reconstructed in the design brief
-//! section 5) as code: scenario definitions shared by everything that runs
+//! The paper's experiment (its section 5, reconstructed in docs/control.md,
+//! "The experiment") as code: scenario definitions shared by everything that runs
 //! it (this module's closed-loop runner on the Rust plant, and later the FMU
 //! master), the runner, and the metrics.
 //!
@@ -659,7 +659,7 @@ pub fn metrics_of(transient: f64, samples: impl IntoIterator<Item = RecordedSamp
     tally.finish(false)
 }
 
-/// The paper's reported figures (design brief section 5): max error (m) and
+/// The paper's reported figures (docs/control.md, "The experiment"): max error (m) and
 /// ratio per workspace axis, voltage AFSMC and torque baseline.
 pub const PAPER_VOLTAGE: ([f64; 3], [f64; 3]) = ([0.82e-3, 1.4e-3, 2.1e-3], [0.013, 0.0054, 0.012]);
 pub const PAPER_TORQUE: ([f64; 3], [f64; 3]) = ([0.058, 0.045, 0.049], [0.14, 0.15, 0.02]);

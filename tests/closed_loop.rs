@@ -1,5 +1,5 @@
 //! Closed-loop tracking of both controllers on the Rust plant (issue 3),
-//! the experiment of design brief section 5. Bounds are the values measured
+//! the experiment of docs/control.md. Bounds are the values measured
 //! with `cargo run --release --example closed_loop_table` (recorded beside
 //! each) plus a 20 % margin, so that a regression in the law, the plant or
 //! the runner fails, while an immaterial numerical change (the runner pins

@@ -1,4 +1,4 @@
-//! The drive modes of ArmPlant (actuation 3 and 4, DESIGN section 4.1) on
+//! The drive modes of ArmPlant (actuation 3 and 4, docs/control.md, "The baseline on the voltage-driven motors") on
 //! the Rust plant, and the guarantee that adding them changed nothing in
 //! actuation 1 and 2.
 

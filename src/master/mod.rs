@@ -12,7 +12,7 @@
 //!   this very step. For the loops here the order is controller, then plant:
 //!   plant outputs at t -> controller doStep(t) -> its command -> plant
 //!   doStep(t). Since the controllers' command is computed at the start of
-//!   their step (DESIGN section 7), this loop has no extra delay.
+//!   their step (docs/fmi.md, "Co-simulation semantics per FMU"), this loop has no extra delay.
 //! - [`Order::Jacobi`]: every input is set from the outputs at t, then every
 //!   component steps. The plant then integrates [t, t+h] with the command
 //!   the controller produced one step earlier: one step of delay, what

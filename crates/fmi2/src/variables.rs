@@ -167,7 +167,7 @@ impl Variable {
         self
     }
     /// An output, calculated in Initialization Mode from `init_deps`, with
-    /// no direct feed-through at communication points (DESIGN section 7).
+    /// no direct feed-through at communication points (docs/fmi.md, "Co-simulation semantics per FMU").
     pub fn output<S: Into<String>>(mut self, init_deps: impl IntoIterator<Item = S>) -> Self {
         self.causality = Causality::Output;
         self.initial = Some(Initial::Calculated);

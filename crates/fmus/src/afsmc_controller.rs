@@ -1,8 +1,8 @@
 //! AfsmcController: the adapter between the FMI layer and
 //! [`afsmc_model::control::Afsmc`] (the paper's voltage AFSMC).
 //!
-//! The sampled-data adapter is [`Sampled`] (`sampled.rs`, DESIGN section
-//! 7); this file says what is the voltage AFSMC's own: its variable table,
+//! The sampled-data adapter is [`Sampled`] (`sampled.rs`, docs/fmi.md,
+//! "Co-simulation semantics per FMU"); this file says what is the voltage AFSMC's own: its variable table,
 //! how its parameters, inputs, outputs and state map onto
 //! [`afsmc_model::control::Afsmc`]. Its position inputs start at the plant's
 //! default initial configuration (q0, X(q0), I = 0), so that the command in

@@ -1,5 +1,5 @@
 //! ArmPlant: the adapter between the FMI layer and [`afsmc_model::physics`].
-//! The variable table below is the FMU's public interface (DESIGN section 6)
+//! The variable table below is the FMU's public interface (README, "The FMUs' interfaces")
 //! and drives runtime get/set, modelDescription.xml and the GUID.
 //!
 //! Semantics: the plant integrates its ODE over [t, t + h] with the inputs

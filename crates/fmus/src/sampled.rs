@@ -1,5 +1,5 @@
-//! The sampled-data controller adapter both controller FMUs share
-//! (DESIGN section 7): [`Sampled`] is the [`FmuModel`], a [`SampledLaw`]
+//! The sampled-data controller adapter the controller FMUs share
+//! (docs/fmi.md, "Co-simulation semantics per FMU"): [`Sampled`] is the [`FmuModel`], a [`SampledLaw`]
 //! says only what differs between the controllers (identity, variable
 //! table, how the law is built from the parameters, which values are its
 //! inputs and outputs, and its state vector).

@@ -1,5 +1,5 @@
 //! The paper's controller: voltage-based, workspace, decentralised adaptive
-//! fuzzy sliding-mode control (design brief section 3; paper eqs. 11-29 with
+//! fuzzy sliding-mode control (docs/control.md; paper eqs. 11-29 with
 //! the signs re-derived there).
 //!
 //! Nominal task-space model `Xdot = G1 u - F1 + d`, `G1 = J^(q) r^ Kb^-1`,

@@ -3,7 +3,7 @@
 //! manipulators". **This is a reconstruction**: the paper's text was not
 //! available; it follows its abstract (adaptive fuzzy approximation of the
 //! unknown dynamics plus an integral sliding surface, torque output, joint
-//! space) as set out in the design brief, section 4:
+//! space) as docs/control.md sets it out ("The torque baseline"):
 //! ```text
 //! q_d = IK(X_d),  qd_d = J^-1 Xd_dot,  qdd_d = J^-1 (Xd_ddot - Jdot qd_d)   (J, Jdot at q_d)
 //! e = q - q_d,  s = edot + 2 Lambda e + Lambda^2 int(e)

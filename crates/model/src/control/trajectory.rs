@@ -1,5 +1,5 @@
-//! Workspace references: the reconstructed closed path of the design brief
-//! (section 5), a quintic point-to-point move, and an external reference
+//! Workspace references: the reconstructed closed path of docs/control.md
+//! ("The experiment"), a quintic point-to-point move, and an external reference
 //! taken from inputs. Each yields position, velocity and acceleration.
 
 use crate::physics::trig::sin_cos;

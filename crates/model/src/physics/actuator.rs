@@ -8,7 +8,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 /// The drive between a joint torque command and a motor's terminals
-/// (design brief section 4.1), per motor: its nominal armature resistance
+/// (docs/control.md, "The baseline on the voltage-driven motors"), per motor: its nominal armature resistance
 /// and inductance and, for the current-controlled drive of actuation 3, the
 /// current loop's bandwidth.
 ///
@@ -120,7 +120,7 @@ pub fn tanh_via_exp(x: f64) -> f64 {
 /// Built-in external disturbance profiles, each with unit peak; the plant
 /// scales them by `dist_fraction` times the actuator limit (u_max in voltage
 /// mode, tau_max in torque mode). The paper's Figure 4 did not survive, so
-/// both are reconstructions (design brief, section 5).
+/// both are reconstructions (docs/control.md, "The experiment").
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum DisturbanceProfile {
     /// No built-in disturbance.

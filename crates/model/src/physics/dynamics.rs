@@ -2,7 +2,7 @@
 //! `D(q) qdd + C(q, qd) qd + G(q) = tau`.
 //!
 //! Derived from the kinetic and potential energy with the inertia convention
-//! of the design brief (centre of mass `lc_i` from joint i along the link;
+//! of docs/physics.md, section 1 (centre of mass `lc_i` from joint i along the link;
 //! diagonal inertia about it in DH frame i). Link 1 rotates about its own
 //! axis, so only `Iyy_1` enters and `m_1` does no work; the angular velocity
 //! of link k (k = 2, 3) in its frame is `(sin(phi_k) qd1, cos(phi_k) qd1,

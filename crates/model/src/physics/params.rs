@@ -9,8 +9,8 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
-/// Geometry and mass properties of the three links (DH table of section 2 of
-/// the design brief).
+/// Geometry and mass properties of the three links (DH table: docs/physics.md,
+/// section 1).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct LinkParams {
     /// Height of joint 2 above the base (DH d of joint 1), m.
@@ -169,7 +169,7 @@ pub const PATH_START: [f64; 3] = [0.7, 0.0, 0.3];
 /// kinematics of [`PATH_START`] (rad), so that the initial transient shows.
 pub const INITIAL_OFFSET: [f64; 3] = [0.05, -0.05, 0.05];
 
-/// The design brief's default initial joint position (section 2): the
+/// The default initial joint position (docs/physics.md): the
 /// elbow-up inverse kinematics of [`PATH_START`] on the default arm, plus
 /// [`INITIAL_OFFSET`]. The plant starts there, and the controllers' position
 /// inputs start there too, so that a command in Initialization Mode is
@@ -197,7 +197,7 @@ impl ArmParams {
         }
     }
 
-    /// The default arm of the design brief (section 2): the paper's motors
+    /// The default arm (docs/physics.md): the paper's motors
     /// (Table 2 read in SI units, Km = Kb) and friction (eq. 37), and chosen
     /// links: 0.5 m, (3, 3, 2) kg solid cylinders of radius 0.05 m.
     pub fn paper_default() -> Self {

@@ -100,8 +100,8 @@ impl JointState {
     }
 }
 
-/// Everything that configures a plant. `Default` is the design brief's
-/// default arm at rest at q = 0; experiments set `initial`.
+/// Everything that configures a plant. `Default` is the default arm
+/// (docs/physics.md) at rest at q = 0; experiments set `initial`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlantConfig {
     pub arm: ArmParams,
