@@ -1,5 +1,5 @@
-//! The paper's experiment (its section 5, reconstructed in the design brief
-//! section 5) as code: scenario definitions shared by everything that runs
+//! The paper's experiment (its section 5, reconstructed in docs/control.md,
+//! "The experiment") as code: scenario definitions shared by everything that runs
 //! it (this module's closed-loop runner on the Rust plant, and later the FMU
 //! master), the runner, and the metrics.
 //!
@@ -10,8 +10,8 @@
 //! noise, a one-step measurement delay) model what a real loop adds.
 
 use crate::control::{
-    Afsmc, AfsmcInputs, AfsmcParams, ReferenceParams, TorqueAfsmc, TorqueAfsmcInputs,
-    TorqueAfsmcParams,
+    Afsmc, AfsmcInputs, AfsmcParams, JointPid, JointPidInputs, JointPidParams, ReferenceParams,
+    TorqueAfsmc, TorqueAfsmcInputs, TorqueAfsmcParams,
 };
 use crate::physics::{
     Actuation, ArmParams, DisturbanceProfile, DriveParams, Elbow, Geometry, IntegratorSettings,
@@ -621,6 +621,46 @@ pub fn run_torque_on(
     })
 }
 
+/// The joint PID (voltage output, joint feedback) on the voltage-driven
+/// plant `arm`. The scenario's reference and elbow replace the params'.
+pub fn run_joint_pid(
+    scenario: &Scenario,
+    arm: &ArmParams,
+    params: JointPidParams,
+    opts: &RunOptions,
+) -> RunOutcome {
+    let params = JointPidParams {
+        reference: scenario.reference,
+        elbow: scenario.elbow,
+        ..params
+    };
+    let mut ctrl = match JointPid::new(params) {
+        Ok(c) => c,
+        Err(e) => return failed_outcome(e.to_string()),
+    };
+    run_loop(scenario, arm, Actuation::Voltage, opts, |t, h, m| {
+        let out = ctrl
+            .step(
+                t,
+                h,
+                &JointPidInputs {
+                    q: m.q,
+                    qd: m.qd,
+                    ..Default::default()
+                },
+            )
+            .map_err(|e| e.to_string())?;
+        Ok(ControlStep {
+            command: out.u,
+            xd: out.xd,
+            s: out.e,
+            p: Vector3::zeros(),
+            saturated: out.saturated,
+            max_theta: 0.0,
+        })
+    })
+}
+
 fn failed_outcome(msg: String) -> RunOutcome {
     RunOutcome {
         metrics: Tally::new(0.0).finish(true),
@@ -659,7 +699,7 @@ pub fn metrics_of(transient: f64, samples: impl IntoIterator<Item = RecordedSamp
     tally.finish(false)
 }
 
-/// The paper's reported figures (design brief section 5): max error (m) and
+/// The paper's reported figures (docs/control.md, "The experiment"): max error (m) and
 /// ratio per workspace axis, voltage AFSMC and torque baseline.
 pub const PAPER_VOLTAGE: ([f64; 3], [f64; 3]) = ([0.82e-3, 1.4e-3, 2.1e-3], [0.013, 0.0054, 0.012]);
 pub const PAPER_TORQUE: ([f64; 3], [f64; 3]) = ([0.058, 0.045, 0.049], [0.14, 0.15, 0.02]);

@@ -16,8 +16,8 @@
 
 use std::path::{Path, PathBuf};
 
-use afsmc::control::{AfsmcParams, TorqueAfsmcParams};
-use afsmc::experiment::{run_torque_on, run_voltage, RunOptions, Scenario};
+use afsmc::control::{AfsmcParams, JointPidParams, TorqueAfsmcParams};
+use afsmc::experiment::{run_joint_pid, run_torque_on, run_voltage, RunOptions, Scenario};
 use afsmc::master::{self, Order, Parameter, Results, SimOptions, System};
 use afsmc::physics::{Actuation, ArmParams};
 use afsmc::reproduce;
@@ -163,6 +163,10 @@ fn table_through_the_fmus_is_bit_identical_to_the_native_runner(kind: LoopKind) 
                     "controller.tau",
                 )
             }
+            LoopKind::JointPid => (
+                run_joint_pid(&s, &arm, JointPidParams::default(), &native_opts()),
+                "controller.u",
+            ),
         };
         assert!(native.failure.is_none(), "{}: {:?}", s.name, native.failure);
         if let Some(d) = first_bit_difference(&r, &native.trace, command) {
@@ -202,6 +206,11 @@ fn current_drive_table_through_the_fmus_is_bit_identical_to_the_native_runner() 
 #[test]
 fn voltage_drive_table_through_the_fmus_is_bit_identical_to_the_native_runner() {
     table_through_the_fmus_is_bit_identical_to_the_native_runner(LoopKind::TorqueVoltageDrive);
+}
+
+#[test]
+fn joint_pid_table_through_the_fmus_is_bit_identical_to_the_native_runner() {
+    table_through_the_fmus_is_bit_identical_to_the_native_runner(LoopKind::JointPid);
 }
 
 #[test]
