@@ -117,7 +117,7 @@ fn vrs(bases: &[usize]) -> Vec<u32> {
 }
 
 fn bench(c_: &mut Criterion) {
-    // The plant driven with constant voltages from the brief's initial
+    // The plant driven with constant voltages from the experiment's initial
     // state (the arm moves and the disturbance pulses come and go as t
     // advances over the samples).
     cycle::<ArmPlant>(

@@ -2,7 +2,7 @@
 //! the linearised inner (current/velocity) loop per joint, then closed-loop
 //! sweeps on the Rust plant over the nominal resistance R_hat/R, the error
 //! gain alpha, the fuzzy adaptation rate gamma1, the control period and the
-//! variant. Every run: 10 s of the brief's path, metrics for t >= 2 s.
+//! variant. Every run: 10 s of the experiment's path, metrics for t >= 2 s.
 //!
 //! `cargo run --release --example voltage_loop_study` (about a minute).
 //! The tables it prints are in docs/control.md.

@@ -3,7 +3,7 @@
 //! it (this module's closed-loop runner on the Rust plant, and later the FMU
 //! master), the runner, and the metrics.
 //!
-//! The runner is a Gauss-Seidel sampled-data loop (brief section 7): at each
+//! The runner is a Gauss-Seidel sampled-data loop (docs/control.md, "Sampled-data semantics and API"): at each
 //! t_k the controller reads the plant's outputs at t_k, computes the command
 //! held over [t_k, t_k + h] and advances its integrators, then the plant
 //! integrates over the same interval. Optional perturbations (measurement
@@ -43,9 +43,9 @@ pub struct Scenario {
 }
 
 impl Scenario {
-    /// The default experiment: the brief's path, raised-cosine pulses of
-    /// 25 % of the actuator limit, offset (0.05, -0.05, 0.05) rad, 10 s at
-    /// 1 ms, metrics after 2 s.
+    /// The default experiment (docs/control.md, "The experiment"): the
+    /// path, raised-cosine pulses of 25 % of the actuator limit, offset
+    /// (0.05, -0.05, 0.05) rad, 10 s at 1 ms, metrics after 2 s.
     pub fn paper_default() -> Self {
         Scenario {
             name: "default (pulses)",
@@ -709,7 +709,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn initial_state_is_the_brief_one() {
+    fn initial_state_is_the_documented_one() {
         let s = Scenario::paper_default();
         let arm = ArmParams::paper_default();
         let z = s.initial_state(&geometry_of(&arm)).unwrap();

@@ -111,7 +111,7 @@ fn modes_1_2_hashes() -> BTreeMap<String, String> {
     ] {
         let mut p = Plant::new(PlantConfig {
             actuation,
-            initial: common::brief_initial(),
+            initial: common::experiment_initial(),
             ..Default::default()
         })
         .unwrap();
@@ -187,7 +187,7 @@ fn current_step_response_matches_the_designed_bandwidth() {
         let mut config = PlantConfig {
             actuation: Actuation::CurrentDrive,
             disturbance: DisturbanceProfile::None,
-            initial: common::brief_initial(),
+            initial: common::experiment_initial(),
             integrator: tight(),
             ..Default::default()
         };

@@ -237,9 +237,9 @@ pub fn max_errors(run: &[afsmc::physics::JointState], reference: &serde_json::Va
     (eq, ei)
 }
 
-/// The brief's initial state for the path of section 5: elbow-up IK of
+/// The experiment's initial state (docs/control.md, "The experiment"): elbow-up IK of
 /// Xd(0) plus (0.05, -0.05, 0.05) rad, at rest, no current.
-pub fn brief_initial() -> afsmc::physics::JointState {
+pub fn experiment_initial() -> afsmc::physics::JointState {
     afsmc::physics::JointState {
         q: Vector3::new(0.0, 0.4771, -1.5108) + Vector3::new(0.05, -0.05, 0.05),
         qd: Vector3::zeros(),
@@ -256,7 +256,7 @@ pub fn open_loop_cases() -> Vec<OpenLoop> {
     use std::f64::consts::PI;
     let voltage = |dist| PlantConfig {
         disturbance: dist,
-        initial: brief_initial(),
+        initial: experiment_initial(),
         ..Default::default()
     };
     vec![
@@ -355,7 +355,7 @@ pub fn drive_open_loop_cases() -> Vec<OpenLoop> {
     let drive = |actuation, dist| PlantConfig {
         actuation,
         disturbance: dist,
-        initial: brief_initial(),
+        initial: experiment_initial(),
         ..Default::default()
     };
     vec![

@@ -429,18 +429,18 @@ mod tests {
         fn demo() {
             let half = 0.5;
         }
-        U: Real3 = var("u", "Voltage, motor").unit(&VOLT).input([0.0; 3]);
+        VOLTAGE: Real3 = var("u", "Voltage, motor").unit(&VOLT).input([0.0; 3]);
         MODE: Int = var("mode", "1 or 2").min(1.0).max(2.0).parameter(2);
         GAIN: Real = var("k", "Gain, dimensionless").min(0.0).parameter(half);
         CIRCLE: Circle = Decl::of(block::variables().variables);
         LEVEL: Int = var("level", "A count").min(0.0).max(9.0).parameter(3);
-        X: Real3 = var("X", "Position, axis").unit(&METRE).output();
+        POSITION: Real3 = var("X", "Position, axis").unit(&METRE).output();
     }
 
     #[test]
     fn value_references_follow_the_rows() {
         assert_eq!(
-            (U.vr(), GAIN.vr(), CIRCLE.vr(), X.vr()),
+            (VOLTAGE.vr(), GAIN.vr(), CIRCLE.vr(), POSITION.vr()),
             (0, 3, 4, 8),
             "Reals in row order"
         );
@@ -449,9 +449,9 @@ mod tests {
         let t = demo();
         assert!(t.lint().is_empty(), "{:?}", t.lint());
         assert_eq!(t.reals.len(), REAL_COUNT);
-        assert_eq!(t.real(U.element(2).vr()).unwrap().name, "u[3]");
+        assert_eq!(t.real(VOLTAGE.element(2).vr()).unwrap().name, "u[3]");
         assert_eq!(
-            t.real(U.element(2).vr()).unwrap().description,
+            t.real(VOLTAGE.element(2).vr()).unwrap().description,
             "Voltage, motor 3"
         );
         assert_eq!(
@@ -466,14 +466,14 @@ mod tests {
         let v = t.start_values();
         assert_eq!(v[CIRCLE.field(block::CENTRE)], [1.0, 2.0, 3.0]);
         assert_eq!((v[GAIN], v[MODE], v[LEVEL]), (0.5, 2, 3));
-        assert_eq!(U.vrs(), 0..3);
+        assert_eq!(VOLTAGE.vrs(), 0..3);
     }
 
     #[test]
     fn handles_write_their_values() {
         let mut v = demo().start_values();
-        v[X] = [4.0, 5.0, 6.0];
-        v[X.element(0)] = -1.0;
+        v[POSITION] = [4.0, 5.0, 6.0];
+        v[POSITION.element(0)] = -1.0;
         v[MODE] = 1;
         assert_eq!(&v.real[8..11], &[-1.0, 5.0, 6.0]);
         assert_eq!(v.int, vec![1, 3]);

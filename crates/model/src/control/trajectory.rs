@@ -47,7 +47,7 @@ impl ReferenceKind {
 
 /// `Xd = c + (A1 cos wt, A2 sin wt, A3 sin 2wt)`, `w = 2 pi / period`.
 /// Default: c = (0.5, 0, 0.3) m, A = (0.2, 0.2, 0.1) m, period 10 s (the
-/// brief's reconstruction of the paper's Figures 2-3).
+/// reconstruction of the paper's Figures 2-3 in docs/control.md, "The experiment").
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PathParams {
     /// FMI `path_centre[i]`, m.

@@ -490,7 +490,7 @@ mod tests {
         assert!(worst_q2 <= 2e-15, "{worst_q2:e}");
     }
 
-    const G: Geometry = Geometry {
+    const GEOMETRY: Geometry = Geometry {
         d1: 0.5,
         a2: 0.5,
         a3: 0.5,
@@ -509,14 +509,14 @@ mod tests {
     }
 
     #[test]
-    fn brief_initial_configuration() {
+    fn documented_initial_configuration() {
         let x0 = Vector3::new(0.7, 0.0, 0.3);
-        let q = G.inverse(&x0, Elbow::Up).unwrap();
+        let q = GEOMETRY.inverse(&x0, Elbow::Up).unwrap();
         assert!(
             (q - Vector3::new(0.0, 0.4771, -1.5108)).amax() < 1e-4,
             "{q}"
         );
-        assert!((G.forward(&q) - x0).amax() < 1e-14);
+        assert!((GEOMETRY.forward(&q) - x0).amax() < 1e-14);
     }
 
     #[test]
@@ -524,17 +524,17 @@ mod tests {
         let mut seed = 1;
         for _ in 0..200 {
             let q = random_q(&mut seed);
-            let j = G.jacobian(&q);
+            let j = GEOMETRY.jacobian(&q);
             let h = 1e-6;
             for k in 0..3 {
                 let mut qp = q;
                 let mut qm = q;
                 qp[k] += h;
                 qm[k] -= h;
-                let col = (G.forward(&qp) - G.forward(&qm)) / (2.0 * h);
+                let col = (GEOMETRY.forward(&qp) - GEOMETRY.forward(&qm)) / (2.0 * h);
                 assert!((col - j.column(k)).amax() < 1e-9, "column {k} at {q}");
             }
-            assert!((j.determinant() - G.jacobian_det(&q)).abs() < 1e-12);
+            assert!((j.determinant() - GEOMETRY.jacobian_det(&q)).abs() < 1e-12);
         }
     }
 
@@ -545,8 +545,9 @@ mod tests {
             let q = random_q(&mut seed);
             let qd = random_q(&mut seed);
             let h = 1e-6;
-            let num = (G.jacobian(&(q + qd * h)) - G.jacobian(&(q - qd * h))) / (2.0 * h);
-            assert!((num - G.jacobian_dot(&q, &qd)).amax() < 1e-8);
+            let num =
+                (GEOMETRY.jacobian(&(q + qd * h)) - GEOMETRY.jacobian(&(q - qd * h))) / (2.0 * h);
+            assert!((num - GEOMETRY.jacobian_dot(&q, &qd)).amax() < 1e-8);
         }
     }
 
@@ -556,14 +557,17 @@ mod tests {
         let mut checked = 0;
         while checked < 500 {
             let q = random_q(&mut seed);
-            let x = G.forward(&q);
+            let x = GEOMETRY.forward(&q);
             let rho = x[0].hypot(x[1]);
             if q[2].sin().abs() < 1e-3 || rho < 1e-3 {
                 continue;
             }
             for elbow in [Elbow::Up, Elbow::Down] {
-                let qi = G.inverse(&x, elbow).unwrap();
-                assert!((G.forward(&qi) - x).amax() < 1e-12, "{elbow:?} at {x}");
+                let qi = GEOMETRY.inverse(&x, elbow).unwrap();
+                assert!(
+                    (GEOMETRY.forward(&qi) - x).amax() < 1e-12,
+                    "{elbow:?} at {x}"
+                );
                 assert_eq!(qi[2] < 0.0, elbow == Elbow::Up);
             }
             checked += 1;
@@ -572,25 +576,25 @@ mod tests {
 
     #[test]
     fn unreachable_and_singular_are_reported() {
-        let far = G.inverse(&Vector3::new(2.0, 0.0, 0.5), Elbow::Up);
+        let far = GEOMETRY.inverse(&Vector3::new(2.0, 0.0, 0.5), Elbow::Up);
         assert!(
             matches!(far, Err(KinematicsError::Unreachable { .. })),
             "{far:?}"
         );
-        let axis = G.inverse(&Vector3::new(0.0, 0.0, 1.0), Elbow::Up);
+        let axis = GEOMETRY.inverse(&Vector3::new(0.0, 0.0, 1.0), Elbow::Up);
         assert!(matches!(axis, Err(KinematicsError::Singular { .. })));
         let stretched = Vector3::new(0.3, 0.2, 0.0);
         assert!(matches!(
-            G.jacobian_inverse(&stretched),
+            GEOMETRY.jacobian_inverse(&stretched),
             Err(KinematicsError::Singular { .. })
         ));
         assert!(matches!(
-            G.inverse(&Vector3::new(f64::NAN, 0.0, 0.0), Elbow::Up),
+            GEOMETRY.inverse(&Vector3::new(f64::NAN, 0.0, 0.0), Elbow::Up),
             Err(KinematicsError::NotFinite)
         ));
         let ok = Vector3::new(0.1, 0.4, -1.2);
         let w = Vector3::new(0.1, -0.2, 0.3);
-        let v = G.solve_jacobian(&ok, &w).unwrap();
-        assert!((G.jacobian(&ok) * v - w).amax() < 1e-12);
+        let v = GEOMETRY.solve_jacobian(&ok, &w).unwrap();
+        assert!((GEOMETRY.jacobian(&ok) * v - w).amax() < 1e-12);
     }
 }

@@ -51,7 +51,7 @@ pub fn exp_lane(x: f64) -> f64 {
     let k = kf - SHIFT;
     let r = (x - k * LN2_HI) - k * LN2_LO;
     // Horner from the highest power: 1/13!, ..., 1/1!, 1.
-    const C: [f64; 14] = [
+    const EXP_TAYLOR: [f64; 14] = [
         1.0 / 6_227_020_800.0,
         1.0 / 479_001_600.0,
         1.0 / 39_916_800.0,
@@ -67,8 +67,8 @@ pub fn exp_lane(x: f64) -> f64 {
         1.0,
         1.0,
     ];
-    let mut p = C[0];
-    for c in &C[1..] {
+    let mut p = EXP_TAYLOR[0];
+    for c in &EXP_TAYLOR[1..] {
         p = p * r + c;
     }
     // The low bits of kf hold k (two's complement); k + 1023 in [2, 2046]

@@ -315,10 +315,10 @@ mod tests {
     use super::*;
 
     #[test]
-    fn default_is_valid_and_tau_max_matches_brief() {
+    fn default_is_valid_and_tau_max_is_the_documented_one() {
         let p = ArmParams::paper_default();
         p.validate().unwrap();
-        // Brief: about 138 N m.
+        // docs/physics.md: 137.9 N m.
         assert!((p.tau_max()[0] - 0.35 / 0.05 * 40.0 / 2.03).abs() < 1e-12);
         assert!((p.tau_max()[0] - 137.93).abs() < 0.01);
     }

@@ -12,8 +12,8 @@
 //! `(Km/r) I`, the electrical equation is not integrated, and the reported
 //! current is `I = r sat(tau) / Km`.
 //!
-//! The drive modes (a torque command on the voltage-driven motors, brief
-//! section 4.1; [`DriveParams`]): the voltage equation above with the
+//! The drive modes (a torque command on the voltage-driven motors,
+//! docs/physics.md section 8; [`DriveParams`]): the voltage equation above with the
 //! terminal voltage set by a drive instead of the input `u`, the same
 //! saturation and the same voltage disturbances. Current-controlled drive:
 //! `u = sat(Kp (I_ref - I) + xi + (Kb/r) qd, u_max) + d_u + d_builtin(t)`,

@@ -30,7 +30,7 @@ const TWO_OVER_PI: f64 = std::f64::consts::FRAC_2_PI;
 const ROUNDER: f64 = 6_755_399_441_055_744.0;
 
 /// `(-1)^n / (2n+1)!` for n = 1..=8 and `(-1)^n / (2n)!` for n = 1..=9.
-const S: [f64; 8] = [
+const SIN_TAYLOR: [f64; 8] = [
     -1.0 / 6.0,
     1.0 / 120.0,
     -1.0 / 5040.0,
@@ -40,7 +40,7 @@ const S: [f64; 8] = [
     -1.0 / 1_307_674_368_000.0,
     1.0 / 355_687_428_096_000.0,
 ];
-const C: [f64; 9] = [
+const COS_TAYLOR: [f64; 9] = [
     -1.0 / 2.0,
     1.0 / 24.0,
     -1.0 / 720.0,
@@ -111,14 +111,14 @@ fn reduced(x: f64) -> (f64, f64, u64) {
     let k = shifted - ROUNDER;
     let r = (x - k * PIO2_HEAD) - k * PIO2_TAIL;
     let r2 = r * r;
-    let mut ps = S[7];
-    for c in S[..7].iter().rev() {
+    let mut ps = SIN_TAYLOR[7];
+    for c in SIN_TAYLOR[..7].iter().rev() {
         ps = ps * r2 + c;
     }
     // sin r has the sign of r on [-pi/4, pi/4]; copysign keeps sin(-0) = -0.
     let sin_r = (r + r * r2 * ps).copysign(r);
-    let mut pc = C[8];
-    for c in C[..8].iter().rev() {
+    let mut pc = COS_TAYLOR[8];
+    for c in COS_TAYLOR[..8].iter().rev() {
         pc = pc * r2 + c;
     }
     (sin_r, 1.0 + r2 * pc, quadrant)
