@@ -4,7 +4,8 @@
 //!   writes build/ArmPlant.fmu, build/AfsmcController.fmu,
 //!   build/TorqueAfsmcController.fmu, then the SSPs that embed them;
 //! - `afsmc model-descriptions [--check]`: writes (or checks) the committed
-//!   modelDescription/<Id>/modelDescription.xml files;
+//!   modelDescription/<Id>/modelDescription.xml files (FMI 2.0) and
+//!   modelDescription/fmi3/<Id>/modelDescription.xml (FMI 3.0);
 //! - `afsmc ssp`: writes build/AfsmcLoop.ssp, build/TorqueLoop.ssp and the drive loops;
 //! - `afsmc simulate`: runs an SSP (or a pair of FMUs) in the Rust
 //!   co-simulation master and writes a CSV;
@@ -46,7 +47,7 @@ enum Cmd {
         #[arg(long = "platform")]
         platforms: Vec<String>,
     },
-    /// Write modelDescription/<Id>/modelDescription.xml (or check them).
+    /// Write modelDescription/<Id>/modelDescription.xml and modelDescription/fmi3/<Id>/modelDescription.xml (or check them).
     ModelDescriptions {
         /// Fail if a committed file differs from the generated one.
         #[arg(long)]
@@ -304,13 +305,10 @@ fn main() -> ExitCode {
             .map(|ps| ps.iter().for_each(|p| println!("wrote {}", p.display())))
             .map_err(|e| e.to_string()),
         Cmd::ModelDescriptions { check: true } => {
-            let stale: Vec<String> = afsmc::package::all()
-                .iter()
-                .filter(|f| {
-                    std::fs::read_to_string(afsmc::package::committed_xml(&root, f.id)).ok()
-                        != Some(f.model_description())
-                })
-                .map(|f| f.id.to_owned())
+            let stale: Vec<String> = afsmc::package::committed_model_descriptions(&root)
+                .into_iter()
+                .filter(|(p, text)| std::fs::read_to_string(p).ok().as_ref() != Some(text))
+                .map(|(p, _)| p.display().to_string())
                 .collect();
             if stale.is_empty() {
                 Ok(())

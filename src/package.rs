@@ -44,6 +44,14 @@ impl Fmu {
     pub fn guid(&self) -> String {
         xml::guid(&(self.info)(), &(self.table)())
     }
+    /// The FMI 3.0 modelDescription.xml of the same model and table
+    /// (`afsmc_fmi3`, issue 15).
+    pub fn model_description3(&self) -> String {
+        afsmc_fmi3::xml::model_description(&(self.info)(), &(self.table)())
+    }
+    pub fn instantiation_token(&self) -> String {
+        afsmc_fmi3::xml::instantiation_token(&(self.info)(), &(self.table)())
+    }
 }
 
 macro_rules! fmus {
@@ -81,13 +89,35 @@ pub fn committed_xml(root: &Path, id: &str) -> PathBuf {
         .join("modelDescription.xml")
 }
 
-/// Writes every `modelDescription/<Id>/modelDescription.xml`.
+/// Path of the committed FMI 3.0 XML of `id` under the repository root.
+pub fn committed_xml3(root: &Path, id: &str) -> PathBuf {
+    root.join("modelDescription")
+        .join("fmi3")
+        .join(id)
+        .join("modelDescription.xml")
+}
+
+/// Every committed XML with what it must hold: the FMI 2.0
+/// `modelDescription/<Id>/modelDescription.xml` and the FMI 3.0
+/// `modelDescription/fmi3/<Id>/modelDescription.xml` of each FMU.
+pub fn committed_model_descriptions(root: &Path) -> Vec<(PathBuf, String)> {
+    all()
+        .iter()
+        .flat_map(|f| {
+            [
+                (committed_xml(root, f.id), f.model_description()),
+                (committed_xml3(root, f.id), f.model_description3()),
+            ]
+        })
+        .collect()
+}
+
+/// Writes every committed XML (FMI 2.0 and FMI 3.0).
 pub fn write_model_descriptions(root: &Path) -> std::io::Result<Vec<PathBuf>> {
     let mut written = Vec::new();
-    for f in all() {
-        let p = committed_xml(root, f.id);
+    for (p, text) in committed_model_descriptions(root) {
         std::fs::create_dir_all(p.parent().expect("has a parent"))?;
-        std::fs::write(&p, f.model_description())?;
+        std::fs::write(&p, text)?;
         written.push(p);
     }
     Ok(written)

@@ -1,4 +1,5 @@
-//! The committed modelDescription/<Id>/modelDescription.xml files are the
+//! The committed modelDescription/<Id>/modelDescription.xml files (FMI 2.0)
+//! and modelDescription/fmi3/<Id>/modelDescription.xml (FMI 3.0) are the
 //! generated ones: fails when an interface change was not re-generated
 //! (`cargo run --release --bin afsmc -- model-descriptions`).
 
@@ -17,6 +18,34 @@ fn committed_model_descriptions_are_current() {
             path.display()
         );
         assert!(committed.contains(&format!("guid=\"{}\"", f.guid())));
+        let path = afsmc::package::committed_xml3(root, f.id);
+        let committed =
+            std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        assert!(
+            committed == f.model_description3(),
+            "{} is stale: run `cargo run --release --bin afsmc -- model-descriptions`",
+            path.display()
+        );
+        let token = f.instantiation_token();
+        assert!(committed.contains(&format!("instantiationToken=\"{token}\"")));
+        assert_ne!(token, f.guid(), "{}: the two versions' tokens differ", f.id);
+    }
+}
+
+/// Every table lays out as FMI 3.0 variables: each `base[1..3]` is one
+/// array (rows alike but for start value and description).
+#[test]
+fn every_table_lays_out_as_fmi3_arrays() {
+    for f in afsmc::package::all() {
+        let table = (f.table)();
+        let layout = afsmc_fmi3::Layout::of(&table).unwrap_or_else(|e| panic!("{}: {e}", f.id));
+        let elements: usize = layout.vars.iter().map(|v| v.rows.len()).sum();
+        assert_eq!(elements, table.variables.len(), "{}", f.id);
+        assert!(
+            layout.vars.iter().any(|v| v.dimension == Some(3)),
+            "{}",
+            f.id
+        );
     }
 }
 

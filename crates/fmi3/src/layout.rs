@@ -16,6 +16,9 @@
 //! - Each variable keeps the FMI 2.0 value references of its elements, so
 //!   a get or set of an array is a copy from or into the same
 //!   [`afsmc_fmi2::Values`] the FMI 2.0 layer uses.
+//! - An array depends on every variable that one of its elements depends
+//!   on (`providesPerElementDependencies="false"`): `q[k]` on `q0[k]`
+//!   makes `q` depend on `q0`.
 //! - An array's description is its rows' common text: "Joint position,
 //!   joint 1" .. "joint 3" becomes "Joint position, per joint".
 
@@ -64,8 +67,7 @@ fn same_but_start(a: &Variable, b: &Variable) -> bool {
         && a.min_exclusive == b.min_exclusive
         && a.max == b.max
         && a.nominal == b.nominal
-        && a.initial_dependencies == b.initial_dependencies
-        && a.output_dependencies == b.output_dependencies
+        && a.initial_dependencies.is_some() == b.initial_dependencies.is_some()
         && a.start.is_some() == b.start.is_some()
 }
 
@@ -138,7 +140,7 @@ impl Layout {
                         if !ok {
                             return Err(format!(
                                 "{}: not followed by {base}[{}] of the same kind, causality, \
-                                 variability, initial, unit, bounds and dependencies",
+                                 variability, initial, unit and bounds",
                                 vs[i].name,
                                 k + 1
                             ));

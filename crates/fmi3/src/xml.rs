@@ -11,7 +11,7 @@
 use crate::layout::{Layout, TIME_VR};
 use afsmc_fmi2::logging::CATEGORIES;
 use afsmc_fmi2::units::{Unit, BASE_NAMES};
-use afsmc_fmi2::variables::{Causality, Initial, Kind};
+use afsmc_fmi2::variables::{Causality, Initial, Kind, Variable};
 use afsmc_fmi2::{ModelInfo, Table};
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
@@ -198,9 +198,13 @@ fn write(info: &ModelInfo, table: &Table, layout: &Layout, token: &str) -> Strin
     }
     ev(Event::End(BytesEnd::new("ModelVariables")));
 
-    let deps = |names: &[String]| {
-        let mut vrs: Vec<u32> = names
+    // The variables any element of `v` depends on, by `which` of its rows'
+    // dependency lists.
+    let deps = |v: &crate::layout::Var3, which: fn(&Variable) -> &[String]| {
+        let mut vrs: Vec<u32> = v
+            .rows
             .iter()
+            .flat_map(|&r| which(&table.variables[r]))
             .map(|n| {
                 layout
                     .holding(table, n)
@@ -216,7 +220,7 @@ fn write(info: &ModelInfo, table: &Table, layout: &Layout, token: &str) -> Strin
     for v in &layout.vars {
         let row = layout.row(table, v);
         if row.causality == Causality::Output {
-            let (vr, d) = (v.vr.to_string(), deps(&row.output_dependencies));
+            let (vr, d) = (v.vr.to_string(), deps(v, |r| &r.output_dependencies));
             ev(Event::Empty(BytesStart::new("Output").with_attributes([
                 ("valueReference", vr.as_str()),
                 ("dependencies", d.as_str()),
@@ -232,7 +236,7 @@ fn write(info: &ModelInfo, table: &Table, layout: &Layout, token: &str) -> Strin
             || row.causality == Causality::CalculatedParameter;
         if unknown {
             let vr = v.vr.to_string();
-            let d = deps(row.initial_dependencies.as_deref().unwrap_or(&[]));
+            let d = deps(v, |r| r.initial_dependencies.as_deref().unwrap_or(&[]));
             ev(Event::Empty(
                 BytesStart::new("InitialUnknown").with_attributes([
                     ("valueReference", vr.as_str()),
@@ -308,7 +312,7 @@ mod tests {
         t.push3(4, |i| {
             Variable::real(indexed("y", i), "output")
                 .unit(&units::METRE)
-                .output(["u[1]", "k"])
+                .output([indexed("u", i), "k".into()])
         });
         t.push(
             Variable::integer("mode", "1 = a, 2 = b")
