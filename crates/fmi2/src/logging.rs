@@ -95,10 +95,32 @@ pub fn escape_hash(msg: &str) -> String {
 /// The importer's logger with the instance's name, environment and the
 /// enabled categories.
 pub struct Logger {
-    callback: sys::fmi2CallbackLogger,
+    callback: Callback,
     environment: sys::fmi2ComponentEnvironment,
     instance_name: CString,
     enabled: u8,
+}
+
+/// `fmi3LogMessageCallback` of the FMI 3.0.2 headers (`fmi3Status` is a C
+/// enum, `unsigned int` as bindgen reads it, with the values of `fmi2Status`): the FMI 3.0 layer
+/// (`afsmc-fmi3`) logs through this same [`Logger`].
+pub type Fmi3LogMessageCallback = Option<
+    unsafe extern "C" fn(
+        instance_environment: *mut std::ffi::c_void,
+        status: std::ffi::c_uint,
+        category: *const c_char,
+        message: *const c_char,
+    ),
+>;
+
+/// Which standard's logger the importer gave.
+#[derive(Clone, Copy)]
+enum Callback {
+    /// `fmi2CallbackLogger`: instance name and a printf format.
+    Fmi2(sys::fmi2CallbackLogger),
+    /// `fmi3LogMessageCallback`: the message itself, no instance name (the
+    /// importer knows the instance by its environment pointer).
+    Fmi3(Fmi3LogMessageCallback),
 }
 
 // SAFETY: the logger callback and its environment pointer belong to the
@@ -116,7 +138,24 @@ impl Logger {
         logging_on: bool,
     ) -> Self {
         Logger {
-            callback,
+            callback: Callback::Fmi2(callback),
+            environment,
+            instance_name,
+            enabled: if logging_on { 0x3f } else { ERRORS },
+        }
+    }
+
+    /// A logger that calls an FMI 3.0 `logMessage` callback; the same
+    /// categories, the same enabling rules and the same `#` escape (3.0.2,
+    /// 2_3: "`#` is an escape character").
+    pub fn new_fmi3(
+        callback: Fmi3LogMessageCallback,
+        environment: *mut std::ffi::c_void,
+        instance_name: CString,
+        logging_on: bool,
+    ) -> Self {
+        Logger {
+            callback: Callback::Fmi3(callback),
             environment,
             instance_name,
             enabled: if logging_on { 0x3f } else { ERRORS },
@@ -158,23 +197,41 @@ impl Logger {
         if !self.enabled(category) {
             return;
         }
-        let Some(cb) = self.callback else { return };
+        let (Callback::Fmi2(Some(_)) | Callback::Fmi3(Some(_))) = self.callback else {
+            return;
+        };
         let text = escape_hash(&msg());
         // An interior NUL cannot be passed through C; replace it.
         let text = CString::new(text.replace('\0', "\\0")).unwrap_or_default();
-        // SAFETY: `cb` is the importer's logger, valid for the instance's
-        // lifetime (2_1: the callbacks must not change until terminate); all
-        // strings are NUL-terminated and live across the call; the format
-        // "%s" consumes exactly the one `*const c_char` argument passed.
-        unsafe {
-            cb(
-                self.environment,
-                self.instance_name.as_ptr(),
-                status,
-                category.name_c().as_ptr(),
-                c"%s".as_ptr(),
-                text.as_ptr() as *const c_char,
-            );
+        match self.callback {
+            // SAFETY: `cb` is the importer's logger, valid for the
+            // instance's lifetime (2_1: the callbacks must not change until
+            // terminate); all strings are NUL-terminated and live across
+            // the call; the format "%s" consumes exactly the one
+            // `*const c_char` argument passed.
+            Callback::Fmi2(Some(cb)) => unsafe {
+                cb(
+                    self.environment,
+                    self.instance_name.as_ptr(),
+                    status,
+                    category.name_c().as_ptr(),
+                    c"%s".as_ptr(),
+                    text.as_ptr() as *const c_char,
+                );
+            },
+            // SAFETY: `cb` is the importer's FMI 3.0 logger, valid for the
+            // instance's lifetime (3.0.2, 2_3: passed to fmi3Instantiate*);
+            // both strings are NUL-terminated and live across the call;
+            // `status` is one of fmi2Status's values, which are fmi3Status's.
+            Callback::Fmi3(Some(cb)) => unsafe {
+                cb(
+                    self.environment,
+                    status,
+                    category.name_c().as_ptr(),
+                    text.as_ptr(),
+                );
+            },
+            Callback::Fmi2(None) | Callback::Fmi3(None) => {}
         }
     }
 }
@@ -289,6 +346,52 @@ mod tests {
         l.set(true, &[Category::All]);
         l.log(sys::fmi2OK, Category::Events, || "event".into());
         assert_eq!((cap.count, cap.category()), (3, "logEvents".into()));
+    }
+
+    /// What an FMI 3.0 logger received: (status, category, message).
+    type Seen = Vec<(u32, String, String)>;
+
+    unsafe extern "C" fn fmi3_logger(
+        env: *mut std::ffi::c_void,
+        status: std::ffi::c_uint,
+        category: *const c_char,
+        message: *const c_char,
+    ) {
+        use std::ffi::CStr;
+        // SAFETY: `env` is the `Seen` of the test below, alive and not
+        // otherwise borrowed during the call; the strings are the
+        // NUL-terminated ones `Logger::log` passes.
+        unsafe {
+            let seen = &mut *(env as *mut Seen);
+            seen.push((
+                status,
+                CStr::from_ptr(category).to_string_lossy().into_owned(),
+                CStr::from_ptr(message).to_string_lossy().into_owned(),
+            ));
+        }
+    }
+
+    #[test]
+    fn the_fmi3_callback_gets_the_message_itself_under_the_same_rules() {
+        let mut seen: Seen = Vec::new();
+        let env = &mut seen as *mut Seen as *mut std::ffi::c_void;
+        let mut l = Logger::new_fmi3(Some(fmi3_logger), env, c"plant".into(), false);
+        l.log(sys::fmi2Discard, Category::StatusDiscard, || {
+            "dropped".into()
+        });
+        l.log(sys::fmi2Error, Category::StatusError, || {
+            "100% #1 %s".into()
+        });
+        l.set(true, &[Category::Events]);
+        l.log(sys::fmi2OK, Category::Events, || "event".into());
+        assert_eq!(l.instance_name(), "plant");
+        assert_eq!(
+            seen,
+            [
+                (3, "logStatusError".into(), "100% ##1 %s".into()),
+                (0, "logEvents".into(), "event".into())
+            ]
+        );
     }
 
     #[test]
