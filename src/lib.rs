@@ -20,6 +20,8 @@
 //! - `ssp` (feature `master`): SSP 1.0 system descriptions of the loops.
 //! - `reproduce` (feature `master`): the paper's experiment through the
 //!   FMUs in the master: table, CSV files and plots.
+//! - `sweep` (feature `master`): studies (parameter sweeps, Monte Carlo)
+//!   from a TOML spec, on every core (`afsmc sweep`) or on Dask.
 
 pub use afsmc_fmi2 as fmi;
 pub use afsmc_fmi2::export_fmu;
@@ -34,3 +36,5 @@ pub mod package;
 pub mod reproduce;
 #[cfg(feature = "master")]
 pub mod ssp;
+#[cfg(feature = "master")]
+pub mod sweep;

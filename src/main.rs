@@ -8,6 +8,9 @@
 //! - `afsmc ssp`: writes build/AfsmcLoop.ssp, build/TorqueLoop.ssp and the drive loops;
 //! - `afsmc simulate`: runs an SSP (or a pair of FMUs) in the Rust
 //!   co-simulation master and writes a CSV;
+//! - `afsmc sweep SPEC -o DIR [-j N] [--only RUN]`: runs a study (a TOML
+//!   spec: grid and Monte Carlo draws) through the FMUs on N threads and
+//!   writes runs.csv, summary.md and plots (src/sweep, docs/studies.md);
 //! - `afsmc reproduce`: packages what it needs, runs every scenario of the
 //!   experiment through the FMUs, prints the table beside the paper's
 //!   numbers and writes CSVs and plots.
@@ -60,6 +63,8 @@ enum Cmd {
     },
     /// Run a closed loop in the Rust master, from an SSP or a pair of FMUs.
     Simulate(SimulateArgs),
+    /// Run a study (parameter sweep, Monte Carlo) from a TOML spec, on every core.
+    Sweep(SweepArgs),
     /// Reproduce the paper's experiment through the FMUs in the Rust master.
     Reproduce {
         /// Output folder for the CSVs, plots and table.md.
@@ -139,6 +144,73 @@ struct SimulateArgs {
     output: PathBuf,
     #[command(flatten)]
     log: LogArgs,
+}
+
+#[derive(Args)]
+struct SweepArgs {
+    /// The study spec (TOML; docs/studies.md).
+    spec: PathBuf,
+    /// Output folder: runs.csv, summary.md, the PNG plots (with --only, run_<RUN>.csv).
+    #[arg(long, short = 'o', default_value = "out/sweep")]
+    out: PathBuf,
+    /// Runs at a time (threads); default: every core.
+    #[arg(long, short = 'j')]
+    jobs: Option<usize>,
+    /// Re-run this one run alone and write its full trace, DIR/run_<RUN>.csv.
+    #[arg(long)]
+    only: Option<usize>,
+    /// Skip the PNG plots.
+    #[arg(long)]
+    no_plots: bool,
+    /// No progress bar.
+    #[arg(long, short = 'q')]
+    quiet: bool,
+}
+
+fn sweep(a: SweepArgs) -> Result<(), String> {
+    use afsmc::sweep::{self, report, Runner, Spec};
+    let shown = a.spec.display().to_string();
+    let at = |e: afsmc::sweep::SpecError| {
+        if e.line == 0 {
+            e.message
+        } else {
+            format!("{shown}:{}: {}", e.line, e.message)
+        }
+    };
+    let spec = Spec::read(&a.spec).map_err(at)?;
+    let runner = Runner::new(spec).map_err(at)?;
+    writable_dir(&a.out)?;
+    let wall = std::time::Instant::now();
+    if let Some(r) = a.only {
+        if r >= runner.len() {
+            return Err(format!(
+                "--only {r}: the study has runs 0 to {}",
+                runner.len().saturating_sub(1)
+            ));
+        }
+        let row = runner.run(r);
+        println!("{}\n{}", report::header(&runner), report::line(&row));
+        let path = a.out.join(format!("run_{r}.csv"));
+        let res = runner.trace(r)?;
+        res.write_csv(&path)
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        eprintln!("run {r}: {} -> {}", row.status, path.display());
+        return Ok(());
+    }
+    let jobs = a.jobs.unwrap_or_else(sweep::default_jobs).max(1);
+    let runs: Vec<usize> = (0..runner.len()).collect();
+    let rows = sweep::execute(&runner, &runs, jobs, !a.quiet);
+    let secs = wall.elapsed().as_secs_f64();
+    let summary = report::write_all(&runner, &rows, &a.out, a.no_plots)?;
+    print!("{summary}");
+    let failed = rows.iter().filter(|r| r.metrics.is_none()).count();
+    println!(
+        "\n{} runs ({failed} failed) on {jobs} threads in {secs:.2} s: {:.1} runs/s -> {}/runs.csv",
+        rows.len(),
+        rows.len() as f64 / secs,
+        a.out.display()
+    );
+    Ok(())
 }
 
 /// Creates `dir` and checks that a file can be written in it, so that a
@@ -322,6 +394,7 @@ fn main() -> ExitCode {
         }
         Cmd::Ssp { stop } => write_ssps(&root, stop),
         Cmd::Simulate(a) => simulate(a),
+        Cmd::Sweep(a) => sweep(a),
         Cmd::Reproduce {
             out,
             order,

@@ -144,3 +144,111 @@ pub fn figure(path: &Path, title: &str, x_label: &str, panels: &[Panel]) -> Resu
     root.present().map_err(|e| err(&e))?;
     Ok(())
 }
+
+/// One panel of a grid of small charts: title, x label and the samples
+/// (for [`histograms`], `y` is empty and `x` is binned).
+pub struct Small {
+    pub title: String,
+    pub x_label: String,
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+}
+
+fn small_grid(
+    path: &Path,
+    title: &str,
+    panels: &[Small],
+    mut draw: impl FnMut(&DrawingArea<BitMapBackend, plotters::coord::Shift>, &Small) -> Result<(), String>,
+) -> Result<(), String> {
+    ensure_font()?;
+    let cols = 2usize;
+    let rows = panels.len().div_ceil(cols).max(1);
+    let root = BitMapBackend::new(path, (1000, 260 * rows as u32 + 50)).into_drawing_area();
+    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    root.fill(&WHITE).map_err(|e| err(&e))?;
+    let root = root
+        .titled(title, ("sans-serif", 22))
+        .map_err(|e| err(&e))?;
+    for (area, p) in root.split_evenly((rows, cols)).iter().zip(panels) {
+        draw(area, p)?;
+    }
+    root.present().map_err(|e| err(&e))?;
+    Ok(())
+}
+
+/// Histograms of each panel's `x` (30 bins over its range), two panels a
+/// row, into a PNG at `path`. Non-finite samples are left out.
+pub fn histograms(path: &Path, title: &str, panels: &[Small]) -> Result<(), String> {
+    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    small_grid(path, title, panels, |area, p| {
+        let xs: Vec<f64> = p.x.iter().copied().filter(|v| v.is_finite()).collect();
+        let (x0, x1) = range(xs.iter().copied());
+        let bins = 30usize;
+        let w = (x1 - x0) / bins as f64;
+        let mut counts = vec![0u32; bins];
+        for v in &xs {
+            let b = (((v - x0) / w) as usize).min(bins - 1);
+            counts[b] += 1;
+        }
+        let top = f64::from(counts.iter().copied().max().unwrap_or(1).max(1)) * 1.05;
+        let mut chart = ChartBuilder::on(area)
+            .caption(&p.title, ("sans-serif", 16))
+            .margin(8)
+            .x_label_area_size(34)
+            .y_label_area_size(50)
+            .build_cartesian_2d(x0..x1, 0.0..top)
+            .map_err(|e| err(&e))?;
+        chart
+            .configure_mesh()
+            .x_desc(&p.x_label)
+            .y_desc("runs")
+            .label_style(("sans-serif", 13))
+            .x_label_formatter(&|v| tick(*v, x1 - x0))
+            .y_label_formatter(&|v| format!("{v:.0}"))
+            .draw()
+            .map_err(|e| err(&e))?;
+        let c = COLOURS[0];
+        chart
+            .draw_series(counts.iter().enumerate().map(|(k, &n)| {
+                let a = x0 + k as f64 * w;
+                Rectangle::new([(a, 0.0), (a + w, f64::from(n))], c.mix(0.7).filled())
+            }))
+            .map_err(|e| err(&e))?;
+        Ok(())
+    })
+}
+
+/// Scatter plots of `y` against `x`, two panels a row, into a PNG at `path`.
+pub fn scatters(path: &Path, title: &str, panels: &[Small]) -> Result<(), String> {
+    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    small_grid(path, title, panels, |area, p| {
+        let pts: Vec<(f64, f64)> =
+            p.x.iter()
+                .zip(&p.y)
+                .map(|(&x, &y)| (x, y))
+                .filter(|(x, y)| x.is_finite() && y.is_finite())
+                .collect();
+        let (x0, x1) = range(pts.iter().map(|p| p.0));
+        let (y0, y1) = range(pts.iter().map(|p| p.1));
+        let mut chart = ChartBuilder::on(area)
+            .caption(&p.title, ("sans-serif", 16))
+            .margin(8)
+            .x_label_area_size(34)
+            .y_label_area_size(70)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(|e| err(&e))?;
+        chart
+            .configure_mesh()
+            .x_desc(&p.x_label)
+            .label_style(("sans-serif", 13))
+            .x_label_formatter(&|v| tick(*v, x1 - x0))
+            .y_label_formatter(&|v| tick(*v, y1 - y0))
+            .draw()
+            .map_err(|e| err(&e))?;
+        let c = COLOURS[1];
+        chart
+            .draw_series(pts.iter().map(|&pt| Circle::new(pt, 2, c.filled())))
+            .map_err(|e| err(&e))?;
+        Ok(())
+    })
+}
