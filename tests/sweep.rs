@@ -174,7 +174,7 @@ t_from = 0.1
 #[test]
 fn bad_specs_are_refused_naming_the_key_and_the_line() {
     let ssp = root().join("build/AfsmcLoop.ssp");
-    let head = format!("system = \"{}\"\nstop = 1.0\n", ssp.display());
+    let head = format!("system = \"{}\"\nstop = 3.0\n", ssp.display());
     // (the spec after `head`, the line of the fault, what the message says)
     let table: &[(&str, usize, &str)] = &[
         ("[grid]\n\"plant.mass[3]\" = [1.0]\n", 4, "`plant` declares no variable `mass[3]`"),
@@ -197,9 +197,9 @@ fn bad_specs_are_refused_naming_the_key_and_the_line() {
         ("runs = 2.5\n", 3, "`runs` must be an integer, not a float"),
         ("seed = -1\n", 3, "`seed` must be >= 0"),
         ("step = 0.0\n", 3, "`step` must be > 0"),
-        ("step = 0.3\n", 3, "not a whole number of steps"),
-        ("start = 2.0\n", 2, "must be after `start`"),
-        ("[metrics]\nt_from = 1.0\n", 4, "`t_from` (1) must be in [start, stop)"),
+        ("step = 0.7\n", 3, "not a whole number of steps"),
+        ("start = 5.0\n", 2, "`stop` (3) must be after `start` (5)"),
+        ("[metrics]\nt_from = 3.0\n", 4, "`t_from` (3) must be in [start, stop) = [0, 3)"),
         ("[metrics]\nt_to = 1.0\n", 4, "unknown key `metrics.t_to`"),
         ("duration = 3.0\n", 3, "unknown key `duration`"),
         ("order = \"euler\"\n", 3, "unknown order `euler`"),

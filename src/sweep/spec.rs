@@ -579,8 +579,9 @@ impl Spec {
         }
         let n = ((spec.stop - spec.start) / spec.step).round();
         if (spec.start + n * spec.step - spec.stop).abs() > 1e-9 * spec.stop.abs().max(1.0) {
+            let step_line = line_of_key("step");
             return Err(SpecError {
-                line: line_of_key("stop"),
+                line: if step_line > 0 { step_line } else { line_of_key("stop") },
                 message: format!(
                     "`stop` ({}) is not a whole number of steps ({}) from `start` ({})",
                     spec.stop, spec.step, spec.start

@@ -1,0 +1,217 @@
+//! `afsmc._native`: the project's Rust master and study runner for Python.
+//!
+//! - `simulate(system=None, *, plant=None, controller=None, torque=False,
+//!   params=None, start=None, stop=None, step=1e-3, order="gauss-seidel",
+//!   record=None)` runs a loop in the Rust master (as `afsmc simulate`) and
+//!   returns a dict of numpy arrays: `time` and one per recorded column.
+//! - `Study(spec_path)` or `Study.from_text(text, base, files=None)`: a
+//!   checked study spec (as `afsmc sweep`'s); `run(indices)` runs those
+//!   runs in this process and returns their rows as tuples `(run, values,
+//!   status, metrics or None, wall_s)`; `write(out_dir, rows)` writes
+//!   runs.csv, summary.md and the plots from rows gathered anywhere. The
+//!   Dask executor (`python -m afsmc.sweep`) is these calls on workers.
+//!
+//! The runs release the GIL, so threads of one worker run in parallel.
+
+use std::path::{Path, PathBuf};
+
+use numpy::{IntoPyArray, PyArray1};
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use afsmc::master::{self, LogOptions, Order, Parameter, SimOptions};
+use afsmc::ssp::{self, loops};
+use afsmc::sweep::{self, report, RunRow, Runner, Spec, SpecError};
+
+fn spec_err(shown: &str, e: SpecError) -> PyErr {
+    if e.line == 0 {
+        PyValueError::new_err(e.message)
+    } else {
+        PyValueError::new_err(format!("{shown}:{}: {}", e.line, e.message))
+    }
+}
+
+/// Runs a closed loop in the Rust master and returns `{"time": array,
+/// "<instance>.<variable>": array, ...}`.
+#[pyfunction]
+#[pyo3(signature = (system=None, *, plant=None, controller=None, torque=false, params=None,
+                    start=None, stop=None, step=1e-3, order="gauss-seidel", record=None))]
+#[allow(clippy::too_many_arguments)]
+fn simulate<'py>(
+    py: Python<'py>,
+    system: Option<PathBuf>,
+    plant: Option<PathBuf>,
+    controller: Option<PathBuf>,
+    torque: bool,
+    params: Option<Vec<(String, String)>>,
+    start: Option<f64>,
+    stop: Option<f64>,
+    step: f64,
+    order: &str,
+    record: Option<Vec<String>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let order: Order = order.parse().map_err(PyValueError::new_err)?;
+    let _keep;
+    let mut sys = match (system, plant, controller) {
+        (Some(p), None, None) => {
+            let l = ssp::load(&p)
+                .map_err(|e| PyValueError::new_err(format!("{}: {e}", p.display())))?;
+            let s = l.system.clone();
+            _keep = Some(l);
+            s
+        }
+        (None, Some(p), Some(c)) => {
+            _keep = None;
+            let kind = if torque {
+                loops::LoopKind::Torque
+            } else {
+                loops::LoopKind::Voltage
+            };
+            loops::master_system(kind, p, c)
+        }
+        _ => {
+            return Err(PyValueError::new_err(
+                "give a system (.ssp) or plant= and controller=",
+            ))
+        }
+    };
+    for (k, v) in params.unwrap_or_default() {
+        sys.set_parameter(
+            Parameter::parse(&format!("{k}={v}")).map_err(PyValueError::new_err)?,
+        );
+    }
+    let opts = SimOptions {
+        start: start.or(sys.start_time).unwrap_or(0.0),
+        stop: stop.or(sys.stop_time).unwrap_or(10.0),
+        step,
+        order,
+        record,
+        progress: false,
+        log: LogOptions::default(),
+    };
+    let res = py
+        .allow_threads(|| master::simulate(&sys, &opts))
+        .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+    let out = PyDict::new(py);
+    let n = res.columns.len();
+    out.set_item("time", res.time.clone().into_pyarray(py))?;
+    for (j, c) in res.columns.iter().enumerate() {
+        let col: Vec<f64> = res.values.iter().skip(j).step_by(n.max(1)).copied().collect();
+        out.set_item(c, PyArray1::from_vec(py, col))?;
+    }
+    Ok(out)
+}
+
+type Row = (usize, Vec<f64>, String, Option<Vec<f64>>, f64);
+
+fn to_py(r: RunRow) -> Row {
+    (
+        r.run,
+        r.values,
+        r.status,
+        r.metrics.map(|m| m.to_vec()),
+        r.wall_s,
+    )
+}
+
+fn from_py(r: Row) -> PyResult<RunRow> {
+    let metrics = match r.3 {
+        None => None,
+        Some(m) => Some(
+            <[f64; 8]>::try_from(m.as_slice())
+                .map_err(|_| PyValueError::new_err("a row has 8 metrics"))?,
+        ),
+    };
+    Ok(RunRow {
+        run: r.0,
+        values: r.1,
+        status: r.2,
+        metrics,
+        wall_s: r.4,
+    })
+}
+
+/// A checked study spec, ready to run any of its runs.
+#[pyclass(frozen)]
+struct Study {
+    runner: Runner,
+}
+
+#[pymethods]
+impl Study {
+    /// Reads and checks the spec at `path` (relative paths from its folder).
+    #[new]
+    fn new(path: PathBuf) -> PyResult<Self> {
+        let shown = path.display().to_string();
+        let spec = Spec::read(&path).map_err(|e| spec_err(&shown, e))?;
+        let runner = Runner::new(spec).map_err(|e| spec_err(&shown, e))?;
+        Ok(Self { runner })
+    }
+
+    /// A spec from its text; relative paths from `base`; `files` replaces
+    /// the system's files (the copies a worker received), in the order of
+    /// `files()`.
+    #[staticmethod]
+    #[pyo3(signature = (text, base, files=None))]
+    fn from_text(text: &str, base: PathBuf, files: Option<Vec<PathBuf>>) -> PyResult<Self> {
+        let mut spec = Spec::parse(text, &base).map_err(|e| spec_err("spec", e))?;
+        if let Some(f) = files {
+            spec = spec.with_files(&f).map_err(PyValueError::new_err)?;
+        }
+        let runner = Runner::new(spec).map_err(|e| spec_err("spec", e))?;
+        Ok(Self { runner })
+    }
+
+    /// The number of runs.
+    #[getter]
+    fn n_runs(&self) -> usize {
+        self.runner.len()
+    }
+
+    /// The files the system needs (an SSP, or the plant and controller FMUs).
+    fn files(&self) -> Vec<PathBuf> {
+        self.runner.spec.files()
+    }
+
+    /// The varied values' column names (grid keys, then random keys).
+    fn value_columns(&self) -> Vec<String> {
+        self.runner.value_columns()
+    }
+
+    /// Runs `indices` on `jobs` threads of this process (GIL released);
+    /// rows in run order.
+    #[pyo3(signature = (indices, jobs=1))]
+    fn run(&self, py: Python<'_>, indices: Vec<usize>, jobs: usize) -> PyResult<Vec<Row>> {
+        if let Some(&bad) = indices.iter().find(|&&r| r >= self.runner.len()) {
+            return Err(PyValueError::new_err(format!(
+                "run {bad}: the study has {} runs",
+                self.runner.len()
+            )));
+        }
+        let rows = py.allow_threads(|| sweep::execute(&self.runner, &indices, jobs, false));
+        Ok(rows.into_iter().map(to_py).collect())
+    }
+
+    /// The header of runs.csv.
+    fn header(&self) -> String {
+        report::header(&self.runner)
+    }
+
+    /// Writes runs.csv, summary.md and (unless `no_plots`) the plots from
+    /// `rows` (any order); returns the summary table.
+    #[pyo3(signature = (out_dir, rows, no_plots=false))]
+    fn write(&self, py: Python<'_>, out_dir: PathBuf, rows: Vec<Row>, no_plots: bool) -> PyResult<String> {
+        let mut rows: Vec<RunRow> = rows.into_iter().map(from_py).collect::<PyResult<_>>()?;
+        rows.sort_by_key(|r| r.run);
+        py.allow_threads(|| report::write_all(&self.runner, &rows, Path::new(&out_dir), no_plots))
+            .map_err(PyRuntimeError::new_err)
+    }
+}
+
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_class::<Study>()?;
+    Ok(())
+}
