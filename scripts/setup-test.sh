@@ -34,3 +34,12 @@ if [ ! -x .venv/bin/python ] || [ "$(cat "$stamp" 2>/dev/null)" != "$want" ]; th
   .venv/bin/pip install -q --disable-pip-version-check -r "$req"
   echo "$want" > "$stamp"
 fi
+
+# The project's Python package `afsmc` (crates/py: the Rust master and the
+# study runner through PyO3, and the Dask executor python -m afsmc.sweep),
+# built by maturin from this checkout and installed into .venv every time,
+# since its Rust source changes with the checkout (incremental: a few
+# seconds when nothing changed).
+rm -rf target/wheels/afsmc-*.whl
+.venv/bin/maturin build --quiet --release -m crates/py/Cargo.toml -i .venv/bin/python -o target/wheels
+.venv/bin/pip install -q --disable-pip-version-check --force-reinstall --no-deps target/wheels/afsmc-*.whl

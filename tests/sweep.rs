@@ -79,11 +79,7 @@ fn one_and_two_threads_write_the_same_runs_and_a_run_reruns_alone() {
             j,
             "-q",
         ]);
-        assert!(
-            o.status.success(),
-            "{}",
-            String::from_utf8_lossy(&o.stderr)
-        );
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         let out = String::from_utf8_lossy(&o.stdout);
         assert!(
             out.contains("| controller.alpha[1] = 10.0 | 3 | 0 | e_max_x (mm) |"),
@@ -104,7 +100,12 @@ fn one_and_two_threads_write_the_same_runs_and_a_run_reruns_alone() {
     // The draws differ from run to run and the grid value follows the run.
     assert_ne!(lines[1].split(',').nth(2), lines[2].split(',').nth(2));
     assert!(lines[4].starts_with("3,20.0,"), "{}", lines[4]);
-    for f in ["summary.md", "histograms.png", "vs_plant.m_3.png", "vs_controller.alpha_1.png"] {
+    for f in [
+        "summary.md",
+        "histograms.png",
+        "vs_plant.m_3.png",
+        "vs_controller.alpha_1.png",
+    ] {
         assert!(d1.join(f).is_file(), "{f} missing");
     }
 
@@ -145,7 +146,13 @@ t_from = 0.1
 "#,
     );
     let d = tmp("failing");
-    let o = afsmc(&["sweep", spec.to_str().unwrap(), "-o", d.to_str().unwrap(), "-q"]);
+    let o = afsmc(&[
+        "sweep",
+        spec.to_str().unwrap(),
+        "-o",
+        d.to_str().unwrap(),
+        "-q",
+    ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let csv = std::fs::read_to_string(d.join("runs.csv")).unwrap();
     let rows: Vec<&str> = csv.lines().skip(1).collect();
@@ -177,29 +184,85 @@ fn bad_specs_are_refused_naming_the_key_and_the_line() {
     let head = format!("system = \"{}\"\nstop = 3.0\n", ssp.display());
     // (the spec after `head`, the line of the fault, what the message says)
     let table: &[(&str, usize, &str)] = &[
-        ("[grid]\n\"plant.mass[3]\" = [1.0]\n", 4, "`plant` declares no variable `mass[3]`"),
+        (
+            "[grid]\n\"plant.mass[3]\" = [1.0]\n",
+            4,
+            "`plant` declares no variable `mass[3]`",
+        ),
         ("[fixed]\n\"arm.m[3]\" = 1.0\n", 4, "no instance `arm`"),
         ("[fixed]\n\"plant.X[1]\" = 1.0\n", 4, "`X[1]` is an output"),
-        ("[random]\n\"plant.m[3]\" = { uniform = [2.4, 1.6] }\n", 4, "is empty"),
-        ("[random]\n\"plant.m[3]\" = { uniform = [-1.0, 2.0] }\n", 4, "outside the declared range [0, inf]"),
-        ("[random]\n\"plant.R[1]\" = { normal = [2.0, -0.1] }\n", 4, "standard deviation must be >= 0"),
-        ("[random]\n\"plant.R[1]\" = { gauss = [2.0, 0.1] }\n", 4, "unknown distribution `gauss`"),
+        (
+            "[random]\n\"plant.m[3]\" = { uniform = [2.4, 1.6] }\n",
+            4,
+            "is empty",
+        ),
+        (
+            "[random]\n\"plant.m[3]\" = { uniform = [-1.0, 2.0] }\n",
+            4,
+            "outside the declared range [0, inf]",
+        ),
+        (
+            "[random]\n\"plant.R[1]\" = { normal = [2.0, -0.1] }\n",
+            4,
+            "standard deviation must be >= 0",
+        ),
+        (
+            "[random]\n\"plant.R[1]\" = { gauss = [2.0, 0.1] }\n",
+            4,
+            "unknown distribution `gauss`",
+        ),
         ("[random]\n\"plant.R[1]\" = 2.0\n", 4, "a draw is one of"),
-        ("[random]\n\"plant.dist_profile\" = { uniform = [0, 2] }\n", 4, "`dist_profile` is a Integer"),
-        ("[fixed]\n\"plant.dist_profile\" = 1.5\n", 4, "an Integer takes an integer, not 1.5"),
-        ("[fixed]\n\"plant.dist_profile\" = \"two\"\n", 4, "a fixed value is a number or a boolean, not a string"),
-        ("[fixed]\n\"plant.m[3]\" = true\n", 4, "a Real takes a number, not a boolean"),
-        ("[grid]\n\"controller.alpha[1]\" = []\n", 4, "a grid is a non-empty array"),
-        ("[grid]\n\"controller.alpha[1]\" = [1.0, \"x\"]\n", 4, "a grid is a non-empty array of numbers"),
-        ("[grid]\n\"controller.alpha[1]\" = [1.0]\n[fixed]\n\"controller.alpha[1]\" = 2.0\n", 6, "bound twice (first on line 4)"),
-        ("[grid]\nalpha = [1.0]\n", 4, "expected \"instance.variable\""),
+        (
+            "[random]\n\"plant.dist_profile\" = { uniform = [0, 2] }\n",
+            4,
+            "`dist_profile` is a Integer",
+        ),
+        (
+            "[fixed]\n\"plant.dist_profile\" = 1.5\n",
+            4,
+            "an Integer takes an integer, not 1.5",
+        ),
+        (
+            "[fixed]\n\"plant.dist_profile\" = \"two\"\n",
+            4,
+            "a fixed value is a number or a boolean, not a string",
+        ),
+        (
+            "[fixed]\n\"plant.m[3]\" = true\n",
+            4,
+            "a Real takes a number, not a boolean",
+        ),
+        (
+            "[grid]\n\"controller.alpha[1]\" = []\n",
+            4,
+            "a grid is a non-empty array",
+        ),
+        (
+            "[grid]\n\"controller.alpha[1]\" = [1.0, \"x\"]\n",
+            4,
+            "a grid is a non-empty array of numbers",
+        ),
+        (
+            "[grid]\n\"controller.alpha[1]\" = [1.0]\n[fixed]\n\"controller.alpha[1]\" = 2.0\n",
+            6,
+            "bound twice (first on line 4)",
+        ),
+        (
+            "[grid]\nalpha = [1.0]\n",
+            4,
+            "expected \"instance.variable\"",
+        ),
         ("runs = 0\n", 3, "`runs` must be >= 1"),
         ("runs = 2.5\n", 3, "`runs` must be an integer, not a float"),
         ("seed = -1\n", 3, "`seed` must be >= 0"),
         ("step = 0.0\n", 3, "`step` must be > 0"),
         ("step = 0.7\n", 3, "not a whole number of steps"),
         ("start = 5.0\n", 2, "`stop` (3) must be after `start` (5)"),
-        ("[metrics]\nt_from = 3.0\n", 4, "`t_from` (3) must be in [start, stop) = [0, 3)"),
+        (
+            "[metrics]\nt_from = 3.0\n",
+            4,
+            "`t_from` (3) must be in [start, stop) = [0, 3)",
+        ),
         ("[metrics]\nt_to = 1.0\n", 4, "unknown key `metrics.t_to`"),
         ("duration = 3.0\n", 3, "unknown key `duration`"),
         ("order = \"euler\"\n", 3, "unknown order `euler`"),
@@ -213,17 +276,26 @@ fn bad_specs_are_refused_naming_the_key_and_the_line() {
             .and_then(Runner::new)
             .err()
             .unwrap_or_else(|| panic!("accepted:\n{text}"));
-        assert!(e.message.contains(what), "{text}\n-> {e}\n(wanted `{what}`)");
+        assert!(
+            e.message.contains(what),
+            "{text}\n-> {e}\n(wanted `{what}`)"
+        );
         assert_eq!(e.line, *line, "{text}\n-> {e}");
     }
     // The command line names the file and the line, and runs nothing.
-    let spec = write_spec("bad.toml", &format!("{head}[grid]\n\"plant.mass[3]\" = [1.0]\n"));
+    let spec = write_spec(
+        "bad.toml",
+        &format!("{head}[grid]\n\"plant.mass[3]\" = [1.0]\n"),
+    );
     let d = tmp("bad");
     let o = afsmc(&["sweep", spec.to_str().unwrap(), "-o", d.to_str().unwrap()]);
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
-        err.contains(&format!("{}:4: `plant.mass[3]`: `plant` declares no variable `mass[3]`", spec.display())),
+        err.contains(&format!(
+            "{}:4: `plant.mass[3]`: `plant` declares no variable `mass[3]`",
+            spec.display()
+        )),
         "{err}"
     );
     assert!(!d.join("runs.csv").exists());
@@ -242,7 +314,10 @@ fn bad_specs_are_refused_naming_the_key_and_the_line() {
 fn a_study_run_has_the_metrics_of_afsmc_reproduce() {
     let arm = afsmc::physics::ArmParams::paper_default();
     let scenario = Scenario::paper_default();
-    for (kind, ssp) in [(LoopKind::Voltage, "AfsmcLoop.ssp"), (LoopKind::Torque, "TorqueLoop.ssp")] {
+    for (kind, ssp) in [
+        (LoopKind::Voltage, "AfsmcLoop.ssp"),
+        (LoopKind::Torque, "TorqueLoop.ssp"),
+    ] {
         let path = root().join("build").join(ssp);
         let (_, m) = reproduce::run_one(
             &path,
@@ -261,11 +336,16 @@ fn a_study_run_has_the_metrics_of_afsmc_reproduce() {
             scenario.transient
         );
         for p in reproduce::scenario_parameters(&scenario, kind, &arm).unwrap() {
-            text.push_str(&format!("\"{}.{}\" = {}\n", p.component, p.variable, p.value));
+            text.push_str(&format!(
+                "\"{}.{}\" = {}\n",
+                p.component, p.variable, p.value
+            ));
         }
         let runner = Runner::new(Spec::parse(&text, Path::new(".")).unwrap()).unwrap();
         let rows = sweep::execute(&runner, &[0], 1, false);
-        let got = rows[0].metrics.unwrap_or_else(|| panic!("{}", rows[0].status));
+        let got = rows[0]
+            .metrics
+            .unwrap_or_else(|| panic!("{}", rows[0].status));
         let want = [
             m.max_abs_error[0],
             m.max_abs_error[1],

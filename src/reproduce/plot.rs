@@ -158,7 +158,10 @@ fn small_grid(
     path: &Path,
     title: &str,
     panels: &[Small],
-    mut draw: impl FnMut(&DrawingArea<BitMapBackend, plotters::coord::Shift>, &Small) -> Result<(), String>,
+    mut draw: impl FnMut(
+        &DrawingArea<BitMapBackend, plotters::coord::Shift>,
+        &Small,
+    ) -> Result<(), String>,
 ) -> Result<(), String> {
     ensure_font()?;
     let cols = 2usize;

@@ -256,7 +256,8 @@ fn param(k: &Key, value: String) -> Parameter {
 pub fn execute(runner: &Runner, runs: &[usize], jobs: usize, progress: bool) -> Vec<RunRow> {
     use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
     let bar = if progress {
-        let b = ProgressBar::with_draw_target(Some(runs.len() as u64), ProgressDrawTarget::stderr());
+        let b =
+            ProgressBar::with_draw_target(Some(runs.len() as u64), ProgressDrawTarget::stderr());
         if let Ok(style) = ProgressStyle::with_template(
             "[{bar:40}] {pos}/{len} runs, {msg}, {per_sec} {elapsed_precise} eta {eta}",
         ) {

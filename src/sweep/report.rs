@@ -107,7 +107,10 @@ pub fn summary(runner: &Runner, rows: &[RunRow]) -> String {
             let mut v: Vec<f64> = ok.iter().map(|x| x[m]).collect();
             v.sort_by(f64::total_cmp);
             let (a, b) = if m == 0 {
-                (label.clone(), format!("{} | {}", ok.len(), these.len() - ok.len()))
+                (
+                    label.clone(),
+                    format!("{} | {}", ok.len(), these.len() - ok.len()),
+                )
             } else {
                 (String::new(), " | ".to_owned())
             };

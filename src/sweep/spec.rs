@@ -196,7 +196,11 @@ fn table<'t, 'i>(
         DeValue::Table(t) => Ok(t),
         other => ctx.err(
             key.span(),
-            format!("`{}` must be a table, not {}", key.get_ref(), type_name(other)),
+            format!(
+                "`{}` must be a table, not {}",
+                key.get_ref(),
+                type_name(other)
+            ),
         ),
     }
 }
@@ -225,12 +229,7 @@ fn finite(ctx: &Ctx, span: std::ops::Range<usize>, what: &str, x: f64) -> Result
     }
 }
 
-fn pair(
-    ctx: &Ctx,
-    key: &str,
-    kind: &str,
-    v: &Spanned<DeValue>,
-) -> Result<(f64, f64), SpecError> {
+fn pair(ctx: &Ctx, key: &str, kind: &str, v: &Spanned<DeValue>) -> Result<(f64, f64), SpecError> {
     if let DeValue::Array(a) = v.get_ref() {
         if a.len() == 2 {
             if let (Some(x), Some(y)) = (number(a[0].get_ref()), number(a[1].get_ref())) {
@@ -279,7 +278,11 @@ impl Spec {
             DeValue::String(s) => Ok(base.join(s.as_ref())),
             other => ctx.err(
                 key.span(),
-                format!("`{}` must be a path (a string), not {}", key.get_ref(), type_name(other)),
+                format!(
+                    "`{}` must be a path (a string), not {}",
+                    key.get_ref(),
+                    type_name(other)
+                ),
             ),
         };
         let mut spec = Spec {
@@ -581,7 +584,11 @@ impl Spec {
         if (spec.start + n * spec.step - spec.stop).abs() > 1e-9 * spec.stop.abs().max(1.0) {
             let step_line = line_of_key("step");
             return Err(SpecError {
-                line: if step_line > 0 { step_line } else { line_of_key("stop") },
+                line: if step_line > 0 {
+                    step_line
+                } else {
+                    line_of_key("stop")
+                },
                 message: format!(
                     "`stop` ({}) is not a whole number of steps ({}) from `start` ({})",
                     spec.stop, spec.step, spec.start
@@ -858,9 +865,9 @@ impl Spec {
                 ("Real", Scalar::Bool(_)) => {
                     Err(err(k, "a Real takes a number, not a boolean".into()))
                 }
-                ("Integer", Scalar::Float(x)) if x.fract() != 0.0 || x.abs() >= 2.0e9 => Err(
-                    err(k, format!("an Integer takes an integer, not {x}")),
-                ),
+                ("Integer", Scalar::Float(x)) if x.fract() != 0.0 || x.abs() >= 2.0e9 => {
+                    Err(err(k, format!("an Integer takes an integer, not {x}")))
+                }
                 ("Integer", Scalar::Int(i)) if i32::try_from(i).is_err() => {
                     Err(err(k, format!("{i} does not fit an Integer (32 bits)")))
                 }

@@ -77,9 +77,7 @@ fn simulate<'py>(
         }
     };
     for (k, v) in params.unwrap_or_default() {
-        sys.set_parameter(
-            Parameter::parse(&format!("{k}={v}")).map_err(PyValueError::new_err)?,
-        );
+        sys.set_parameter(Parameter::parse(&format!("{k}={v}")).map_err(PyValueError::new_err)?);
     }
     let opts = SimOptions {
         start: start.or(sys.start_time).unwrap_or(0.0),
@@ -97,7 +95,13 @@ fn simulate<'py>(
     let n = res.columns.len();
     out.set_item("time", res.time.clone().into_pyarray(py))?;
     for (j, c) in res.columns.iter().enumerate() {
-        let col: Vec<f64> = res.values.iter().skip(j).step_by(n.max(1)).copied().collect();
+        let col: Vec<f64> = res
+            .values
+            .iter()
+            .skip(j)
+            .step_by(n.max(1))
+            .copied()
+            .collect();
         out.set_item(c, PyArray1::from_vec(py, col))?;
     }
     Ok(out)
@@ -201,7 +205,13 @@ impl Study {
     /// Writes runs.csv, summary.md and (unless `no_plots`) the plots from
     /// `rows` (any order); returns the summary table.
     #[pyo3(signature = (out_dir, rows, no_plots=false))]
-    fn write(&self, py: Python<'_>, out_dir: PathBuf, rows: Vec<Row>, no_plots: bool) -> PyResult<String> {
+    fn write(
+        &self,
+        py: Python<'_>,
+        out_dir: PathBuf,
+        rows: Vec<Row>,
+        no_plots: bool,
+    ) -> PyResult<String> {
         let mut rows: Vec<RunRow> = rows.into_iter().map(from_py).collect::<PyResult<_>>()?;
         rows.sort_by_key(|r| r.run);
         py.allow_threads(|| report::write_all(&self.runner, &rows, Path::new(&out_dir), no_plots))

@@ -25,6 +25,13 @@ from ._native import Study
 _CACHE = {}
 
 
+class Files:
+    """The system's files as (name, sha256, bytes), sent to every worker once."""
+
+    def __init__(self, items):
+        self.items = items
+
+
 def _materialise(files):
     """Writes the received files under the worker's temporary folder (once
     per content) and returns their paths."""
@@ -47,6 +54,7 @@ def run_chunk(indices, spec_text, files):
 
     The checked study is kept per worker process, keyed by the spec's text
     and the files' digests, so a worker loads the system once."""
+    files = files.items
     key = (spec_text, tuple(d for _, d, _ in files))
     study = _CACHE.get(key)
     if study is None:
@@ -76,7 +84,7 @@ def run_study(spec, out, client, chunk=None, no_plots=False, progress=True):
     workers = max(1, len(client.scheduler_info().get("workers", {})))
     size = chunk or max(1, math.ceil(n / (4 * workers)))
     t0 = time.perf_counter()
-    shipped = client.scatter(files, broadcast=True)
+    [shipped] = client.scatter([Files(files)], broadcast=True)
     futures = client.map(run_chunk, chunks(n, size), spec_text=text, files=shipped, pure=False)
     rows, failed = [], 0
     for fut in as_completed(futures):
@@ -133,4 +141,8 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    # Run from the package module, not __main__, so that the workers find
+    # run_chunk by its name (afsmc.sweep.run_chunk) in their own install.
+    from afsmc.sweep import main as _main
+
+    sys.exit(_main())
