@@ -359,3 +359,76 @@ fn a_study_run_has_the_metrics_of_afsmc_reproduce() {
         assert_eq!(got, want, "{kind:?}");
     }
 }
+
+/// The FMU libraries carry nothing of the tools: no PyO3, numpy, TOML
+/// parser or `afsmc` crate anywhere among their dependencies (the Python
+/// module is crates/py, the sweep is in the tools crate).
+#[test]
+fn the_fmu_libraries_depend_on_neither_python_nor_the_sweep() {
+    let out = Command::new(env!("CARGO"))
+        .args([
+            "metadata",
+            "--format-version",
+            "1",
+            "--offline",
+            "--manifest-path",
+        ])
+        .arg(root().join("Cargo.toml"))
+        .output()
+        .expect("cargo metadata");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let meta: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let nodes = meta["resolve"]["nodes"].as_array().unwrap();
+    let name_of = |id: &str| -> String {
+        meta["packages"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|p| p["id"] == id)
+            .map(|p| p["name"].as_str().unwrap().to_owned())
+            .unwrap()
+    };
+    let mut checked = 0;
+    for fmu in [
+        "fmu-arm-plant",
+        "fmu-afsmc-controller",
+        "fmu-torque-afsmc-controller",
+    ] {
+        let start = nodes
+            .iter()
+            .find(|n| name_of(n["id"].as_str().unwrap()) == fmu)
+            .unwrap_or_else(|| panic!("{fmu} is not in the workspace"));
+        let mut todo = vec![start["id"].as_str().unwrap().to_owned()];
+        let mut seen = std::collections::HashSet::new();
+        while let Some(id) = todo.pop() {
+            if !seen.insert(id.clone()) {
+                continue;
+            }
+            let node = nodes.iter().find(|n| n["id"] == id.as_str()).unwrap();
+            for d in node["deps"].as_array().unwrap() {
+                // Normal dependencies only (build scripts and tests aside).
+                let normal = d["dep_kinds"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .any(|k| k["kind"].is_null());
+                if normal {
+                    todo.push(d["pkg"].as_str().unwrap().to_owned());
+                }
+            }
+        }
+        for id in &seen {
+            let n = name_of(id);
+            assert!(
+                !["afsmc", "afsmc-py", "pyo3", "numpy", "toml"].contains(&n.as_str()),
+                "{fmu} depends on {n}"
+            );
+        }
+        checked += seen.len();
+    }
+    assert!(checked > 3);
+}
