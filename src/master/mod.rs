@@ -50,8 +50,10 @@ mod system;
 
 pub use messages::{FmuMessage, LogOptions, MessageStatus};
 pub use results::{Results, Timing};
-pub use slave::{Slave, Value, VarInfo, VarType, STATUS_CATEGORIES};
-pub use system::{simulate, Component, Connection, Order, Parameter, SimOptions, System};
+pub use slave::{Imports, Slave, Value, VarInfo, VarType, STATUS_CATEGORIES};
+pub use system::{
+    simulate, simulate_with, Component, Connection, Order, Parameter, SimOptions, System,
+};
 
 /// An FMI call that failed, with what the FMU logged during it.
 #[derive(Debug, Clone, PartialEq)]

@@ -4,7 +4,8 @@
 //! references.
 
 use std::collections::HashMap;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use ::fmi::fmi2::import::Fmi2Import;
 use ::fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
@@ -94,7 +95,7 @@ impl Value {
 pub struct Slave {
     name: String,
     instance: InstanceCS,
-    import: Fmi2Import,
+    import: Arc<Fmi2Import>,
     vars: Vec<VarInfo>,
     by_name: HashMap<String, usize>,
     /// Simulated time of the current call, printed with its messages: the
@@ -113,12 +114,66 @@ fn reason(func: &str, text: &str) -> String {
         .to_owned()
 }
 
+/// FMUs imported once for many instances: each archive unpacked and its
+/// model description parsed once, and its library kept loaded, so that a
+/// study's runs (each with fresh instances) do not pay the import again.
+/// [`super::simulate`] imports afresh for every run; a study keeps one
+/// `Imports` per thread ([`super::simulate_with`]), so that no library is
+/// shared between threads.
+#[derive(Default)]
+pub struct Imports {
+    map: HashMap<PathBuf, Imported>,
+}
+
+/// Field order matters: the library handle is closed before the import's
+/// drop deletes the unpacked archive.
+struct Imported {
+    /// A handle on the library that keeps it loaded between instances
+    /// (None if the model description names no co-simulation library).
+    _keep: Option<::fmi::fmi2::binding::Fmi2Binding>,
+    import: Arc<Fmi2Import>,
+}
+
+impl Imports {
+    /// The import of `fmu`, unpacked on first use.
+    pub fn get(&mut self, fmu: &Path) -> Result<Arc<Fmi2Import>, MasterError> {
+        if let Some(i) = self.map.get(fmu) {
+            return Ok(i.import.clone());
+        }
+        let import: Fmi2Import = ::fmi::import::from_path(fmu)
+            .map_err(|e| MasterError::Fmi(format!("cannot import {}: {e}", fmu.display())))?;
+        let keep = import
+            .model_description()
+            .co_simulation
+            .as_ref()
+            .and_then(|cs| import.binding(&cs.model_identifier).ok());
+        let import = Arc::new(import);
+        self.map.insert(
+            fmu.to_owned(),
+            Imported {
+                _keep: keep,
+                import: import.clone(),
+            },
+        );
+        Ok(import)
+    }
+}
+
 impl Slave {
     /// Unpacks `fmu` and instantiates it as `instance_name`.
     pub fn load(fmu: &Path, instance_name: &str) -> Result<Self, MasterError> {
+        Self::load_from(&mut Imports::default(), fmu, instance_name)
+    }
+
+    /// Instantiates `fmu` as `instance_name` from its import in `imports`
+    /// (importing it on first use).
+    pub fn load_from(
+        imports: &mut Imports,
+        fmu: &Path,
+        instance_name: &str,
+    ) -> Result<Self, MasterError> {
         messages::install();
-        let import: Fmi2Import = ::fmi::import::from_path(fmu)
-            .map_err(|e| MasterError::Fmi(format!("cannot import {}: {e}", fmu.display())))?;
+        let import = imports.get(fmu)?;
         let instantiated = import.instantiate_cs(instance_name, false, false);
         // fmi2Instantiate's refusals come through the logger too.
         let logged = messages::take();

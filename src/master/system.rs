@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use super::slave::{Slave, Value, VarType};
+use super::slave::{Imports, Slave, Value, VarType};
 use super::{LogOptions, MasterError, Results, Timing};
 
 /// One FMU instance of a system.
@@ -188,6 +188,16 @@ fn read_pos(reads: &mut Reads, vr: u32) -> usize {
 /// Loads every FMU of `system`, runs it as `opts` says and returns the
 /// recorded trajectories.
 pub fn simulate(system: &System, opts: &SimOptions) -> Result<Results, MasterError> {
+    simulate_with(system, opts, &mut Imports::default())
+}
+
+/// [`simulate`] with fresh instances of FMUs imported once in `imports`
+/// (a study's runs, one after the other on one thread).
+pub fn simulate_with(
+    system: &System,
+    opts: &SimOptions,
+    imports: &mut Imports,
+) -> Result<Results, MasterError> {
     if opts.step.is_nan() || opts.step <= 0.0 || opts.stop.is_nan() || opts.stop <= opts.start {
         return Err(MasterError::System(format!(
             "need step > 0 and stop > start (step {}, start {}, stop {})",
@@ -212,7 +222,7 @@ pub fn simulate(system: &System, opts: &SimOptions) -> Result<Results, MasterErr
                 c.name
             )));
         }
-        slaves.push(Slave::load(&c.fmu, &c.name)?);
+        slaves.push(Slave::load_from(imports, &c.fmu, &c.name)?);
     }
     // A category no FMU of the system declares is a typo: say so rather
     // than run silently.

@@ -7,11 +7,15 @@
 //!
 //! Reproducibility: the draws of run `r` come from a generator seeded with
 //! (`seed`, `r`) alone ([`Rng::for_run`]), never from the order in which
-//! threads or workers pick runs, and every run is a fresh instance of the
+//! threads or workers pick runs, and every run has fresh instances of the
 //! FMUs, so a run's row is the same whoever runs it, in whatever order:
 //! `afsmc sweep -j 1`, `-j 8` and the Dask executor (python/afsmc) write the
 //! same runs.csv apart from the `wall_s` column, and `--only RUN` re-runs
 //! one row alone.
+//!
+//! Each thread imports the FMUs once (unpacks the archives, parses the
+//! model descriptions, keeps the libraries loaded: [`Imports`]) and
+//! instantiates them afresh for every run.
 //!
 //! A run that fails (an FMI call refused, a panic) is recorded with the
 //! failing call and the FMU's message in `status`, and the study goes on.
@@ -33,7 +37,7 @@ pub use rng::Rng;
 pub use spec::{Dist, Key, Scalar, Source, Spec, SpecError};
 
 use crate::experiment::{self, RecordedSample};
-use crate::master::{self, LogOptions, Parameter, Results, SimOptions, System};
+use crate::master::{self, Imports, LogOptions, Parameter, Results, SimOptions, System};
 
 /// The metrics of a run, in runs.csv's order.
 pub const METRICS: [&str; 8] = [
@@ -159,11 +163,21 @@ impl Runner {
     /// Runs run `r` and computes its row. Never panics: a failure is the
     /// row's status.
     pub fn run(&self, r: usize) -> RunRow {
+        self.run_with(r, &mut Imports::default())
+    }
+
+    /// [`Runner::run`] with fresh instances of the FMUs imported once in
+    /// `imports` (one per thread: [`execute`]).
+    pub fn run_with(&self, r: usize, imports: &mut Imports) -> RunRow {
         let wall = std::time::Instant::now();
         let values = self.values(r);
         let out = std::panic::catch_unwind(AssertUnwindSafe(|| {
-            let res = master::simulate(&self.system(r), &self.options(Some(self.metric_columns())))
-                .map_err(|e| e.to_string())?;
+            let res = master::simulate_with(
+                &self.system(r),
+                &self.options(Some(self.metric_columns())),
+                imports,
+            )
+            .map_err(|e| e.to_string())?;
             Ok::<_, String>(self.metrics(&res))
         }))
         .unwrap_or_else(|p| {
@@ -273,16 +287,21 @@ pub fn execute(runner: &Runner, runs: &[usize], jobs: usize, progress: bool) -> 
     let rows = Mutex::new(Vec::with_capacity(runs.len()));
     std::thread::scope(|s| {
         for _ in 0..jobs.max(1).min(runs.len().max(1)) {
-            s.spawn(|| loop {
-                let i = next.fetch_add(1, Ordering::Relaxed);
-                let Some(&r) = runs.get(i) else { break };
-                let row = runner.run(r);
-                if row.metrics.is_none() {
-                    let f = failed.fetch_add(1, Ordering::Relaxed) + 1;
-                    bar.set_message(format!("{f} failed"));
+            s.spawn(|| {
+                // Each thread imports the FMUs once for its runs; no
+                // library is shared between threads.
+                let mut imports = Imports::default();
+                loop {
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(&r) = runs.get(i) else { break };
+                    let row = runner.run_with(r, &mut imports);
+                    if row.metrics.is_none() {
+                        let f = failed.fetch_add(1, Ordering::Relaxed) + 1;
+                        bar.set_message(format!("{f} failed"));
+                    }
+                    rows.lock().unwrap_or_else(|e| e.into_inner()).push(row);
+                    bar.inc(1);
                 }
-                rows.lock().unwrap_or_else(|e| e.into_inner()).push(row);
-                bar.inc(1);
             });
         }
     });
