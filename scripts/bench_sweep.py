@@ -11,7 +11,9 @@ into .venv). Prints a markdown table: for each executor the time of the
 runs as the command reports it (from the first run started to the last row
 back, Dask's upload of the files included) and the whole command's wall
 time (process start, LocalCluster start-up, writing runs.csv), runs/s,
-the scaling against -j 1 and Dask's overhead per run against `-j 2`; and
+the scaling against -j 1, Dask's overhead per run against `-j 2`, and
+the CPU time (user + system) of the whole command's process tree per run,
+which a loaded machine inflates less than the wall time; and
 checks that the three runs.csv are identical but for wall_s. The load
 average of the machine is printed with it: the figures are only
 comparable on an otherwise idle machine.
@@ -19,6 +21,7 @@ comparable on an otherwise idle machine.
 import argparse
 import os
 import re
+import resource
 import subprocess
 import sys
 import tempfile
@@ -43,14 +46,21 @@ t_from = 2.0
 """
 
 
+def cpu_children():
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
 def run(cmd):
+    c0 = cpu_children()
     t0 = time.perf_counter()
     p = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True)
     wall = time.perf_counter() - t0
+    cpu = cpu_children() - c0
     if p.returncode != 0:
         sys.exit(f"{' '.join(cmd)} failed:\n{p.stderr}")
     m = re.search(r"(\d+) runs \((\d+) failed\) on .* in ([0-9.]+) s", p.stdout)
-    return float(m.group(3)), wall
+    return float(m.group(3)), wall, cpu
 
 
 def without_wall(path):
@@ -79,22 +89,22 @@ def main():
         best = None
         for k in range(a.repeat):
             out = os.path.join(tmp, f"{len(results)}-{k}")
-            t, wall = run(cmd(out))
+            t, wall, cpu = run(cmd(out))
             if best is None or t < best[0]:
-                best = (t, wall, out)
+                best = (t, wall, cpu, out)
         results.append((name, *best))
     load1 = os.getloadavg()
-    tables = [without_wall(os.path.join(o, "runs.csv")) for _, _, _, o in results]
+    tables = [without_wall(os.path.join(o, "runs.csv")) for *_, o in results]
     same = all(t == tables[0] for t in tables)
     n = a.runs
     t1, t2 = results[0][1], results[1][1]
     print(f"{n} runs of the 10 s voltage loop; load average {load0[0]:.2f} before, {load1[0]:.2f} after; "
           f"{os.cpu_count()} cores\n")
-    print("| executor | runs (s) | runs/s | x -j 1 | whole command (s) | per run vs -j 2 |")
-    print("| --- | --- | --- | --- | --- | --- |")
-    for name, t, wall, _ in results:
+    print("| executor | runs (s) | runs/s | x -j 1 | whole command (s) | time per run vs -j 2 | CPU per run (ms, whole command) |")
+    print("| --- | --- | --- | --- | --- | --- | --- |")
+    for name, t, wall, cpu, _ in results:
         over = "" if name.endswith("-j 1") or name.endswith("-j 2") else f"{(t / t2 - 1) * 100:+.1f} % ({(t - t2) / n * 1e3:+.2f} ms)"
-        print(f"| {name} | {t:.2f} | {n / t:.1f} | {t1 / t:.2f} | {wall:.2f} | {over} |")
+        print(f"| {name} | {t:.2f} | {n / t:.1f} | {t1 / t:.2f} | {wall:.2f} | {over} | {cpu / n * 1e3:.1f} |")
     print(f"\nruns.csv identical but for wall_s: {'yes' if same else 'NO'}")
     return 0 if same else 1
 

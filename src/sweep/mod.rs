@@ -268,6 +268,19 @@ fn param(k: &Key, value: String) -> Parameter {
 /// Runs `runs` on `jobs` threads; the rows come back in run order. With
 /// `progress`, a bar on stderr counts the runs done and failed and the rate.
 pub fn execute(runner: &Runner, runs: &[usize], jobs: usize, progress: bool) -> Vec<RunRow> {
+    execute_pooled(runner, runs, jobs, progress, &Mutex::new(Vec::new()))
+}
+
+/// [`execute`] with the threads' [`Imports`] taken from `pool` and given
+/// back at the end, so that calls one after the other (a Dask worker's
+/// chunks) import the FMUs once.
+pub fn execute_pooled(
+    runner: &Runner,
+    runs: &[usize],
+    jobs: usize,
+    progress: bool,
+    pool: &Mutex<Vec<Imports>>,
+) -> Vec<RunRow> {
     use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
     let bar = if progress {
         let b =
@@ -290,7 +303,11 @@ pub fn execute(runner: &Runner, runs: &[usize], jobs: usize, progress: bool) -> 
             s.spawn(|| {
                 // Each thread imports the FMUs once for its runs; no
                 // library is shared between threads.
-                let mut imports = Imports::default();
+                let mut imports = pool
+                    .lock()
+                    .unwrap_or_else(|e| e.into_inner())
+                    .pop()
+                    .unwrap_or_default();
                 loop {
                     let i = next.fetch_add(1, Ordering::Relaxed);
                     let Some(&r) = runs.get(i) else { break };
@@ -302,6 +319,7 @@ pub fn execute(runner: &Runner, runs: &[usize], jobs: usize, progress: bool) -> 
                     rows.lock().unwrap_or_else(|e| e.into_inner()).push(row);
                     bar.inc(1);
                 }
+                pool.lock().unwrap_or_else(|e| e.into_inner()).push(imports);
             });
         }
     });

@@ -140,6 +140,17 @@ fn from_py(r: Row) -> PyResult<RunRow> {
 #[pyclass(frozen)]
 struct Study {
     runner: Runner,
+    /// The FMUs imported by earlier `run` calls (a worker's chunks).
+    imports: std::sync::Mutex<Vec<afsmc::master::Imports>>,
+}
+
+impl Study {
+    fn of(runner: Runner) -> Self {
+        Self {
+            runner,
+            imports: std::sync::Mutex::new(Vec::new()),
+        }
+    }
 }
 
 #[pymethods]
@@ -150,7 +161,7 @@ impl Study {
         let shown = path.display().to_string();
         let spec = Spec::read(&path).map_err(|e| spec_err(&shown, e))?;
         let runner = Runner::new(spec).map_err(|e| spec_err(&shown, e))?;
-        Ok(Self { runner })
+        Ok(Self::of(runner))
     }
 
     /// A spec from its text; relative paths from `base`; `files` replaces
@@ -164,7 +175,7 @@ impl Study {
             spec = spec.with_files(&f).map_err(PyValueError::new_err)?;
         }
         let runner = Runner::new(spec).map_err(|e| spec_err("spec", e))?;
-        Ok(Self { runner })
+        Ok(Self::of(runner))
     }
 
     /// The number of runs.
@@ -193,7 +204,9 @@ impl Study {
                 self.runner.len()
             )));
         }
-        let rows = py.allow_threads(|| sweep::execute(&self.runner, &indices, jobs, false));
+        let rows = py.allow_threads(|| {
+            sweep::execute_pooled(&self.runner, &indices, jobs, false, &self.imports)
+        });
         Ok(rows.into_iter().map(to_py).collect())
     }
 
