@@ -189,7 +189,11 @@ fn sweep(a: SweepArgs) -> Result<(), String> {
             ));
         }
         let row = runner.run(r);
-        println!("{}\n{}", report::header(&runner), report::line(&row));
+        println!(
+            "{}\n{}",
+            report::header(&runner),
+            report::line(&runner, &row)
+        );
         let path = a.out.join(format!("run_{r}.csv"));
         let res = runner.trace(r)?;
         res.write_csv(&path)

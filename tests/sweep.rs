@@ -138,7 +138,9 @@ fn a_failing_draw_is_recorded_and_the_study_goes_on() {
 system = "build/AfsmcLoop.ssp"
 stop = 0.2
 seed = 3
-runs = 8
+runs = 4
+[grid]
+"plant.dist_profile" = [1, 2]
 [random]
 "plant.m[1]" = { normal = [0.2, 1.0] }
 [metrics]
@@ -158,8 +160,10 @@ t_from = 0.1
     let rows: Vec<&str> = csv.lines().skip(1).collect();
     assert_eq!(rows.len(), 8);
     let (mut ok, mut failed) = (0, 0);
-    for r in &rows {
-        let m: f64 = r.split(',').nth(1).unwrap().parse().unwrap();
+    for (k, r) in rows.iter().enumerate() {
+        // An Integer grid key is written as an integer.
+        assert!(r.starts_with(&format!("{k},{},", 1 + k / 4)), "{r}");
+        let m: f64 = r.split(',').nth(2).unwrap().parse().unwrap();
         if m > 0.0 {
             assert!(r.contains(",ok,"), "{r}");
             ok += 1;

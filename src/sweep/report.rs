@@ -6,7 +6,7 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use super::{RunRow, Runner, METRICS};
+use super::{RunRow, Runner, Scalar, METRICS};
 use crate::reproduce::plot::{self, Small};
 
 /// A CSV field: quoted when it holds a comma, a quote or a line break.
@@ -33,10 +33,22 @@ pub fn header(runner: &Runner) -> String {
     h.join(",")
 }
 
-/// One line of runs.csv (without the line break).
-pub fn line(row: &RunRow) -> String {
+/// One line of runs.csv (without the line break). A grid key given as
+/// integers (or booleans) in the spec is written as an integer.
+pub fn line(runner: &Runner, row: &RunRow) -> String {
+    let grid = &runner.spec.grid;
     let mut l = vec![row.run.to_string()];
-    l.extend(row.values.iter().map(|&x| num(x)));
+    l.extend(
+        row.values
+            .iter()
+            .enumerate()
+            .map(|(j, &x)| match grid.get(j).map(|(_, v)| v[0]) {
+                Some(Scalar::Int(_)) | Some(Scalar::Bool(_)) if x.fract() == 0.0 => {
+                    format!("{}", x as i64)
+                }
+                _ => num(x),
+            }),
+    );
     l.push(field(&row.status));
     match &row.metrics {
         Some(m) => l.extend(m.iter().map(|&x| num(x))),
@@ -53,7 +65,7 @@ pub fn write_runs(runner: &Runner, rows: &[RunRow], dir: &Path) -> std::io::Resu
     let mut w = std::io::BufWriter::new(std::fs::File::create(&path)?);
     writeln!(w, "{}", header(runner))?;
     for r in rows {
-        writeln!(w, "{}", line(r))?;
+        writeln!(w, "{}", line(runner, r))?;
     }
     w.flush()?;
     Ok(path)
