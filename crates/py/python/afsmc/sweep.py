@@ -14,6 +14,7 @@ come back to the client, which writes the same files as ``afsmc sweep``
 
 import argparse
 import hashlib
+import importlib
 import math
 import os
 import sys
@@ -83,6 +84,11 @@ def run_study(spec, out, client, chunk=None, no_plots=False, progress=True):
     n = study.n_runs
     workers = max(1, len(client.scheduler_info().get("workers", {})))
     size = chunk or max(1, math.ceil(n / (4 * workers)))
+    # The workers import this module (and with it the Rust extension and
+    # numpy) before the clock starts, as `afsmc sweep`'s clock starts after
+    # its process has loaded; the upload of the files and the loading of
+    # the system on each worker are timed.
+    client.run(importlib.import_module, "afsmc.sweep")
     t0 = time.perf_counter()
     [shipped] = client.scatter([Files(files)], broadcast=True)
     futures = client.map(run_chunk, chunks(n, size), spec_text=text, files=shipped, pure=False)
