@@ -65,14 +65,13 @@ def test_simulate_returns_the_masters_numbers_as_numpy_arrays(tmp_path):
 
 
 def test_dask_local_cluster_writes_the_table_of_afsmc_sweep(tmp_path):
-    from distributed import Client, LocalCluster
+    from distributed import Client
 
     spec = tmp_path / "study.toml"
     spec.write_text(SPEC)
     threads = tmp_path / "threads"
     out = cli("sweep", str(spec), "-o", str(threads), "-j", "2", "-q", "--no-plots")
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                      dashboard_address=None) as cluster, Client(cluster) as client:
+    with afsmc_sweep.local_cluster(2) as cluster, Client(cluster) as client:
         dask_dir = tmp_path / "dask"
         summary, rows, _ = afsmc_sweep.run_study(str(spec), str(dask_dir), client, chunk=3,
                                                  no_plots=True, progress=False)

@@ -109,6 +109,24 @@ def run_study(spec, out, client, chunk=None, no_plots=False, progress=True):
     return summary, rows, secs
 
 
+def local_cluster(n):
+    """A LocalCluster of ``n`` single-threaded worker processes for studies.
+
+    Dask's nannies set ``MALLOC_TRIM_THRESHOLD_`` in the workers'
+    environment, which also fixes glibc's mmap threshold: every run's
+    result buffers (about 0.8 MB) are then mapped and unmapped afresh, 40
+    times the page faults of ``afsmc sweep`` (docs/performance.md, section
+    6). The workers here keep glibc's defaults."""
+    import dask
+    from distributed import LocalCluster
+
+    env = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}) or {})
+    env.pop("MALLOC_TRIM_THRESHOLD_", None)
+    with dask.config.set({"distributed.nanny.pre-spawn-environ": env}):
+        return LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                            dashboard_address=None)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="python -m afsmc.sweep", description=__doc__.split("\n\n")[0])
     ap.add_argument("spec", help="the study spec (TOML), as for `afsmc sweep`")
@@ -125,11 +143,10 @@ def main(argv=None):
     except ValueError as e:
         print(f"afsmc.sweep: {e}", file=sys.stderr)
         return 1
-    from distributed import Client, LocalCluster
+    from distributed import Client
 
     if a.local is not None:
-        cluster = LocalCluster(n_workers=a.local, threads_per_worker=1, processes=True,
-                               dashboard_address=None)
+        cluster = local_cluster(a.local)
         client = Client(cluster)
     else:
         cluster, client = None, Client(a.scheduler)
