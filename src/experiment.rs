@@ -1,17 +1,17 @@
-//! The paper's experiment (its section 5, reconstructed in the design brief
-//! section 5) as code: scenario definitions shared by everything that runs
+//! The paper's experiment (its section 5, reconstructed in docs/control.md,
+//! "The experiment") as code: scenario definitions shared by everything that runs
 //! it (this module's closed-loop runner on the Rust plant, and later the FMU
 //! master), the runner, and the metrics.
 //!
-//! The runner is a Gauss-Seidel sampled-data loop (brief section 7): at each
+//! The runner is a Gauss-Seidel sampled-data loop (docs/control.md, "Sampled-data semantics and API"): at each
 //! t_k the controller reads the plant's outputs at t_k, computes the command
 //! held over [t_k, t_k + h] and advances its integrators, then the plant
 //! integrates over the same interval. Optional perturbations (measurement
 //! noise, a one-step measurement delay) model what a real loop adds.
 
 use crate::control::{
-    Afsmc, AfsmcInputs, AfsmcParams, ReferenceParams, TorqueAfsmc, TorqueAfsmcInputs,
-    TorqueAfsmcParams,
+    Afsmc, AfsmcInputs, AfsmcParams, JointPid, JointPidInputs, JointPidParams, ReferenceParams,
+    TorqueAfsmc, TorqueAfsmcInputs, TorqueAfsmcParams,
 };
 use crate::physics::{
     Actuation, ArmParams, DisturbanceProfile, DriveParams, Elbow, Geometry, IntegratorSettings,
@@ -43,9 +43,9 @@ pub struct Scenario {
 }
 
 impl Scenario {
-    /// The default experiment: the brief's path, raised-cosine pulses of
-    /// 25 % of the actuator limit, offset (0.05, -0.05, 0.05) rad, 10 s at
-    /// 1 ms, metrics after 2 s.
+    /// The default experiment (docs/control.md, "The experiment"): the
+    /// path, raised-cosine pulses of 25 % of the actuator limit, offset
+    /// (0.05, -0.05, 0.05) rad, 10 s at 1 ms, metrics after 2 s.
     pub fn paper_default() -> Self {
         Scenario {
             name: "default (pulses)",
@@ -621,6 +621,46 @@ pub fn run_torque_on(
     })
 }
 
+/// The joint PID (voltage output, joint feedback) on the voltage-driven
+/// plant `arm`. The scenario's reference and elbow replace the params'.
+pub fn run_joint_pid(
+    scenario: &Scenario,
+    arm: &ArmParams,
+    params: JointPidParams,
+    opts: &RunOptions,
+) -> RunOutcome {
+    let params = JointPidParams {
+        reference: scenario.reference,
+        elbow: scenario.elbow,
+        ..params
+    };
+    let mut ctrl = match JointPid::new(params) {
+        Ok(c) => c,
+        Err(e) => return failed_outcome(e.to_string()),
+    };
+    run_loop(scenario, arm, Actuation::Voltage, opts, |t, h, m| {
+        let out = ctrl
+            .step(
+                t,
+                h,
+                &JointPidInputs {
+                    q: m.q,
+                    qd: m.qd,
+                    ..Default::default()
+                },
+            )
+            .map_err(|e| e.to_string())?;
+        Ok(ControlStep {
+            command: out.u,
+            xd: out.xd,
+            s: out.e,
+            p: Vector3::zeros(),
+            saturated: out.saturated,
+            max_theta: 0.0,
+        })
+    })
+}
+
 fn failed_outcome(msg: String) -> RunOutcome {
     RunOutcome {
         metrics: Tally::new(0.0).finish(true),
@@ -659,7 +699,7 @@ pub fn metrics_of(transient: f64, samples: impl IntoIterator<Item = RecordedSamp
     tally.finish(false)
 }
 
-/// The paper's reported figures (design brief section 5): max error (m) and
+/// The paper's reported figures (docs/control.md, "The experiment"): max error (m) and
 /// ratio per workspace axis, voltage AFSMC and torque baseline.
 pub const PAPER_VOLTAGE: ([f64; 3], [f64; 3]) = ([0.82e-3, 1.4e-3, 2.1e-3], [0.013, 0.0054, 0.012]);
 pub const PAPER_TORQUE: ([f64; 3], [f64; 3]) = ([0.058, 0.045, 0.049], [0.14, 0.15, 0.02]);
@@ -669,7 +709,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn initial_state_is_the_brief_one() {
+    fn initial_state_is_the_documented_one() {
         let s = Scenario::paper_default();
         let arm = ArmParams::paper_default();
         let z = s.initial_state(&geometry_of(&arm)).unwrap();

@@ -1,4 +1,4 @@
-//! The drive modes of ArmPlant (actuation 3 and 4, DESIGN section 4.1) on
+//! The drive modes of ArmPlant (actuation 3 and 4, docs/control.md, "The baseline on the voltage-driven motors") on
 //! the Rust plant, and the guarantee that adding them changed nothing in
 //! actuation 1 and 2.
 
@@ -111,7 +111,7 @@ fn modes_1_2_hashes() -> BTreeMap<String, String> {
     ] {
         let mut p = Plant::new(PlantConfig {
             actuation,
-            initial: common::brief_initial(),
+            initial: common::experiment_initial(),
             ..Default::default()
         })
         .unwrap();
@@ -187,7 +187,7 @@ fn current_step_response_matches_the_designed_bandwidth() {
         let mut config = PlantConfig {
             actuation: Actuation::CurrentDrive,
             disturbance: DisturbanceProfile::None,
-            initial: common::brief_initial(),
+            initial: common::experiment_initial(),
             integrator: tight(),
             ..Default::default()
         };

@@ -74,12 +74,6 @@ fn for_each_fmu(mut f: impl FnMut(&Fmu)) {
     }
 }
 
-macro_rules! per_fmu {
-    ($check:ident: $($test:ident => $name:literal),+ $(,)?) => {
-        $( #[test] fn $test() { $check(&Fmu::load($name)); } )+
-    };
-}
-
 // ------------------------------------------------------------ the archive
 
 fn archive_layout(fmu: &Fmu) {
@@ -145,7 +139,7 @@ fn archive_layout(fmu: &Fmu) {
         fmu.name
     );
     // The committed copy of the generated XML is what is packaged (stale
-    // copies would mislead reviewers; DESIGN section 8).
+    // copies would mislead reviewers; docs/fmi.md, "Interfaces").
     let committed = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("modelDescription")
         .join(&fmu.name)
@@ -166,11 +160,7 @@ fn archive_layout(fmu: &Fmu) {
     );
 }
 
-per_fmu!(archive_layout:
-    plant_archive_layout => "ArmPlant",
-    afsmc_archive_layout => "AfsmcController",
-    torque_archive_layout => "TorqueAfsmcController",
-);
+afsmc::fmus::for_each_fmu!(per_fmu, archive_layout);
 
 // -------------------------------------------------------- exported symbols
 
@@ -238,11 +228,7 @@ fn exported_symbols(fmu: &Fmu) {
     );
 }
 
-per_fmu!(exported_symbols:
-    plant_exports_exactly_the_fmi_functions => "ArmPlant",
-    afsmc_exports_exactly_the_fmi_functions => "AfsmcController",
-    torque_exports_exactly_the_fmi_functions => "TorqueAfsmcController",
-);
+afsmc::fmus::for_each_fmu!(per_fmu, exported_symbols);
 
 fn version_and_platform(fmu: &Fmu) {
     // SAFETY: both functions take no argument and return a static string.
@@ -265,11 +251,7 @@ fn version_and_platform(fmu: &Fmu) {
     );
 }
 
-per_fmu!(version_and_platform:
-    plant_version_and_types_platform => "ArmPlant",
-    afsmc_version_and_types_platform => "AfsmcController",
-    torque_version_and_types_platform => "TorqueAfsmcController",
-);
+afsmc::fmus::for_each_fmu!(per_fmu, version_and_platform);
 
 // -------------------------------------------------------- model description
 
@@ -411,7 +393,7 @@ fn model_description_rules(fmu: &Fmu) {
         fmu.name
     );
 
-    // DESIGN section 7: sampled-data outputs, no direct feed-through at a
+    // docs/fmi.md, "Co-simulation semantics per FMU": sampled-data outputs, no direct feed-through at a
     // communication point (dependencies present and empty).
     for u in &md.outputs {
         let v = &md.modelVariables[u.index as usize - 1];
@@ -425,14 +407,10 @@ fn model_description_rules(fmu: &Fmu) {
     }
 }
 
-per_fmu!(model_description_rules:
-    plant_model_description_rules => "ArmPlant",
-    afsmc_model_description_rules => "AfsmcController",
-    torque_model_description_rules => "TorqueAfsmcController",
-);
+afsmc::fmus::for_each_fmu!(per_fmu, model_description_rules);
 
 /// The controllers compute their first command from the initial inputs in
-/// Initialization Mode (DESIGN section 7): the command's InitialUnknown
+/// Initialization Mode (docs/fmi.md, "Co-simulation semantics per FMU"): the command's InitialUnknown
 /// depends on inputs.
 fn controller_initial_unknowns_depend_on_inputs(fmu: &Fmu, command: &str) {
     let md = &fmu.md;
@@ -463,6 +441,11 @@ fn afsmc_initial_command_depends_on_inputs() {
 #[test]
 fn torque_initial_command_depends_on_inputs() {
     controller_initial_unknowns_depend_on_inputs(&Fmu::load("TorqueAfsmcController"), "tau[1]");
+}
+
+#[test]
+fn joint_pid_initial_command_depends_on_inputs() {
+    controller_initial_unknowns_depend_on_inputs(&Fmu::load("JointPidController"), "u[1]");
 }
 
 // ---------------------------------------------------------- instantiation
@@ -549,11 +532,7 @@ fn instantiate_rules(fmu: &Fmu) {
     }
 }
 
-per_fmu!(instantiate_rules:
-    plant_instantiate_accepts_and_refuses => "ArmPlant",
-    afsmc_instantiate_accepts_and_refuses => "AfsmcController",
-    torque_instantiate_accepts_and_refuses => "TorqueAfsmcController",
-);
+afsmc::fmus::for_each_fmu!(per_fmu, instantiate_rules);
 
 /// The GUID is a hash of the interface: the three FMUs differ.
 #[test]

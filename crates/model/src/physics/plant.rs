@@ -12,8 +12,8 @@
 //! `(Km/r) I`, the electrical equation is not integrated, and the reported
 //! current is `I = r sat(tau) / Km`.
 //!
-//! The drive modes (a torque command on the voltage-driven motors, brief
-//! section 4.1; [`DriveParams`]): the voltage equation above with the
+//! The drive modes (a torque command on the voltage-driven motors,
+//! docs/physics.md section 8; [`DriveParams`]): the voltage equation above with the
 //! terminal voltage set by a drive instead of the input `u`, the same
 //! saturation and the same voltage disturbances. Current-controlled drive:
 //! `u = sat(Kp (I_ref - I) + xi + (Kb/r) qd, u_max) + d_u + d_builtin(t)`,
@@ -100,8 +100,8 @@ impl JointState {
     }
 }
 
-/// Everything that configures a plant. `Default` is the design brief's
-/// default arm at rest at q = 0; experiments set `initial`.
+/// Everything that configures a plant. `Default` is the default arm
+/// (docs/physics.md) at rest at q = 0; experiments set `initial`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlantConfig {
     pub arm: ArmParams,
