@@ -396,15 +396,23 @@ fn the_fmu_libraries_depend_on_neither_python_nor_the_sweep() {
             .map(|p| p["name"].as_str().unwrap().to_owned())
             .unwrap()
     };
+    // Every FMU library: the workspace's packages under fmus/.
+    let fmus: Vec<String> = meta["packages"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|p| {
+            let m = p["manifest_path"].as_str().unwrap();
+            m.contains("/fmus/") && !m.contains("/crates/fmus/")
+        })
+        .map(|p| p["name"].as_str().unwrap().to_owned())
+        .collect();
+    assert!(fmus.len() >= 3, "{fmus:?}");
     let mut checked = 0;
-    for fmu in [
-        "fmu-arm-plant",
-        "fmu-afsmc-controller",
-        "fmu-torque-afsmc-controller",
-    ] {
+    for fmu in &fmus {
         let start = nodes
             .iter()
-            .find(|n| name_of(n["id"].as_str().unwrap()) == fmu)
+            .find(|n| name_of(n["id"].as_str().unwrap()) == *fmu)
             .unwrap_or_else(|| panic!("{fmu} is not in the workspace"));
         let mut todo = vec![start["id"].as_str().unwrap().to_owned()];
         let mut seen = std::collections::HashSet::new();
