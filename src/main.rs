@@ -166,6 +166,8 @@ struct SweepArgs {
     /// No progress bar.
     #[arg(long, short = 'q')]
     quiet: bool,
+    #[command(flatten)]
+    log: LogArgs,
 }
 
 fn sweep(a: SweepArgs) -> Result<(), String> {
@@ -179,7 +181,9 @@ fn sweep(a: SweepArgs) -> Result<(), String> {
         }
     };
     let spec = Spec::read(&a.spec).map_err(at)?;
-    let runner = Runner::new(spec).map_err(at)?;
+    let runner = Runner::new(spec)
+        .map_err(at)?
+        .with_log(a.log.options().categories);
     writable_dir(&a.out)?;
     let wall = std::time::Instant::now();
     if let Some(r) = a.only {
@@ -204,7 +208,8 @@ fn sweep(a: SweepArgs) -> Result<(), String> {
     }
     let jobs = a.jobs.unwrap_or_else(sweep::default_jobs).max(1);
     let runs: Vec<usize> = (0..runner.len()).collect();
-    let rows = sweep::execute(&runner, &runs, jobs, !a.quiet);
+    // The progress bar would overwrite the log lines.
+    let rows = sweep::execute(&runner, &runs, jobs, !a.quiet && a.log.log.is_none());
     let secs = wall.elapsed().as_secs_f64();
     let summary = report::write_all(&runner, &rows, &a.out, a.no_plots)?;
     print!("{summary}");

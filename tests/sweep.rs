@@ -444,3 +444,43 @@ fn the_fmu_libraries_depend_on_neither_python_nor_the_sweep() {
     }
     assert!(checked > 3);
 }
+
+/// `afsmc sweep --log`: what the FMUs log, each line labelled with its run
+/// and instance (issue 16's `--log` in every command that runs a system).
+#[test]
+fn log_lines_name_the_run_and_the_instance() {
+    let spec = write_spec(
+        "log.toml",
+        r#"
+system = "build/AfsmcLoop.ssp"
+stop = 0.01
+seed = 1
+runs = 2
+[random]
+"plant.m[3]" = { uniform = [1.6, 2.4] }
+[metrics]
+t_from = 0.0
+"#,
+    );
+    let d = tmp("log");
+    let args = ["sweep", spec.to_str().unwrap(), "-o", d.to_str().unwrap()];
+    let quiet = afsmc(&[&args[..], &["-q", "--no-plots", "-j", "1"]].concat());
+    assert!(
+        quiet.status.success(),
+        "{}",
+        String::from_utf8_lossy(&quiet.stderr)
+    );
+    assert!(
+        !String::from_utf8_lossy(&quiet.stderr).contains(" t="),
+        "unasked FMU messages"
+    );
+    let logged = afsmc(&[&args[..], &["--no-plots", "-j", "2", "--log", "logEvents"]].concat());
+    let err = String::from_utf8_lossy(&logged.stderr);
+    assert!(logged.status.success(), "{err}");
+    for run in 0..2 {
+        let w = format!(
+            "afsmc: run {run}: plant t=0: fmi2ExitInitializationMode: initialized at t = 0"
+        );
+        assert!(err.contains(&w), "no `{w}` in:\n{err}");
+    }
+}

@@ -63,6 +63,8 @@ pub struct Runner {
     loaded: spec::Loaded,
     /// The system with the fixed bindings.
     base: System,
+    /// `--log`'s categories (`None`: only failing calls' messages).
+    log: Option<Vec<String>>,
 }
 
 impl Runner {
@@ -85,7 +87,19 @@ impl Runner {
         for (k, s) in &spec.fixed {
             base.set_parameter(param(k, s.text()));
         }
-        Ok(Self { spec, loaded, base })
+        Ok(Self {
+            spec,
+            loaded,
+            base,
+            log: None,
+        })
+    }
+
+    /// Switches these FMU log categories on in every run and prints what
+    /// the FMUs log, each line labelled with its run (`afsmc sweep --log`).
+    pub fn with_log(mut self, categories: Option<Vec<String>>) -> Self {
+        self.log = categories;
+        self
     }
 
     /// The number of runs.
@@ -126,7 +140,7 @@ impl Runner {
         s
     }
 
-    fn options(&self, record: Option<Vec<String>>) -> SimOptions {
+    fn options(&self, r: usize, record: Option<Vec<String>>) -> SimOptions {
         SimOptions {
             start: self.spec.start,
             stop: self.spec.stop,
@@ -134,7 +148,10 @@ impl Runner {
             order: self.spec.order,
             record,
             progress: false,
-            log: LogOptions::default(),
+            log: LogOptions {
+                categories: self.log.clone(),
+                label: Some(format!("run {r}")),
+            },
         }
     }
 
@@ -174,7 +191,7 @@ impl Runner {
         let out = std::panic::catch_unwind(AssertUnwindSafe(|| {
             let res = master::simulate_with(
                 &self.system(r),
-                &self.options(Some(self.metric_columns())),
+                &self.options(r, Some(self.metric_columns())),
                 imports,
             )
             .map_err(|e| e.to_string())?;
@@ -203,7 +220,7 @@ impl Runner {
 
     /// Run `r` with every Real output recorded (`--only RUN`).
     pub fn trace(&self, r: usize) -> Result<Results, String> {
-        master::simulate(&self.system(r), &self.options(None)).map_err(|e| e.to_string())
+        master::simulate(&self.system(r), &self.options(r, None)).map_err(|e| e.to_string())
     }
 
     /// The metrics from the recorded columns: the experiment module's
