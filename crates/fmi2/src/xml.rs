@@ -63,65 +63,7 @@ fn write(info: &ModelInfo, table: &Table, guid: &str) -> String {
     }
     ev(Event::Empty(cs));
 
-    // Units in first-use order.
-    let mut units: Vec<&Unit> = Vec::new();
-    for v in &table.variables {
-        if let Some(u) = v.unit {
-            if !units.iter().any(|w| w.name == u.name) {
-                units.push(u);
-            }
-        }
-    }
-    if !units.is_empty() {
-        ev(Event::Start(BytesStart::new("UnitDefinitions")));
-        for u in &units {
-            ev(Event::Start(
-                BytesStart::new("Unit").with_attributes([("name", u.name)]),
-            ));
-            let mut b = BytesStart::new("BaseUnit");
-            let exps: Vec<(usize, String)> = u
-                .exponents
-                .iter()
-                .enumerate()
-                .filter(|(_, e)| **e != 0)
-                .map(|(k, e)| (k, e.to_string()))
-                .collect();
-            for (k, e) in &exps {
-                b.push_attribute((BASE_NAMES[*k], e.as_str()));
-            }
-            ev(Event::Empty(b));
-            for d in u.display {
-                let (f, o) = (num(d.factor), num(d.offset));
-                let mut du = BytesStart::new("DisplayUnit");
-                du.push_attribute(("name", d.name));
-                du.push_attribute(("factor", f.as_str()));
-                if d.offset != 0.0 {
-                    du.push_attribute(("offset", o.as_str()));
-                }
-                ev(Event::Empty(du));
-            }
-            ev(Event::End(BytesEnd::new("Unit")));
-        }
-        ev(Event::End(BytesEnd::new("UnitDefinitions")));
-    }
-
-    ev(Event::Start(BytesStart::new("LogCategories")));
-    for (name, desc) in CATEGORIES {
-        ev(Event::Empty(
-            BytesStart::new("Category").with_attributes([("name", name), ("description", desc)]),
-        ));
-    }
-    ev(Event::End(BytesEnd::new("LogCategories")));
-
-    let (t0, t1, h) = info.default_experiment;
-    let (t0, t1, h) = (num(t0), num(t1), num(h));
-    ev(Event::Empty(
-        BytesStart::new("DefaultExperiment").with_attributes([
-            ("startTime", t0.as_str()),
-            ("stopTime", t1.as_str()),
-            ("stepSize", h.as_str()),
-        ]),
-    ));
+    write_units_categories_experiment(&mut ev, info, table);
 
     ev(Event::Start(BytesStart::new("ModelVariables")));
     for (i, v) in table.variables.iter().enumerate() {
@@ -246,6 +188,76 @@ fn write(info: &ModelInfo, table: &Table, guid: &str) -> String {
     let mut s = String::from_utf8(w.into_inner()).expect("quick-xml writes UTF-8");
     s.push('\n');
     s
+}
+
+/// What both versions' `modelDescription.xml` write alike between the
+/// capability flags and `ModelVariables`: `UnitDefinitions` (in first-use
+/// order), `LogCategories` and `DefaultExperiment`. The FMI 3.0 layer
+/// (afsmc-fmi3) calls it too.
+pub fn write_units_categories_experiment(
+    ev: &mut dyn FnMut(Event<'_>),
+    info: &ModelInfo,
+    table: &Table,
+) {
+    // Units in first-use order.
+    let mut units: Vec<&Unit> = Vec::new();
+    for v in &table.variables {
+        if let Some(u) = v.unit {
+            if !units.iter().any(|w| w.name == u.name) {
+                units.push(u);
+            }
+        }
+    }
+    if !units.is_empty() {
+        ev(Event::Start(BytesStart::new("UnitDefinitions")));
+        for u in &units {
+            ev(Event::Start(
+                BytesStart::new("Unit").with_attributes([("name", u.name)]),
+            ));
+            let mut b = BytesStart::new("BaseUnit");
+            let exps: Vec<(usize, String)> = u
+                .exponents
+                .iter()
+                .enumerate()
+                .filter(|(_, e)| **e != 0)
+                .map(|(k, e)| (k, e.to_string()))
+                .collect();
+            for (k, e) in &exps {
+                b.push_attribute((BASE_NAMES[*k], e.as_str()));
+            }
+            ev(Event::Empty(b));
+            for d in u.display {
+                let (f, o) = (num(d.factor), num(d.offset));
+                let mut du = BytesStart::new("DisplayUnit");
+                du.push_attribute(("name", d.name));
+                du.push_attribute(("factor", f.as_str()));
+                if d.offset != 0.0 {
+                    du.push_attribute(("offset", o.as_str()));
+                }
+                ev(Event::Empty(du));
+            }
+            ev(Event::End(BytesEnd::new("Unit")));
+        }
+        ev(Event::End(BytesEnd::new("UnitDefinitions")));
+    }
+
+    ev(Event::Start(BytesStart::new("LogCategories")));
+    for (name, desc) in CATEGORIES {
+        ev(Event::Empty(
+            BytesStart::new("Category").with_attributes([("name", name), ("description", desc)]),
+        ));
+    }
+    ev(Event::End(BytesEnd::new("LogCategories")));
+
+    let (t0, t1, h) = info.default_experiment;
+    let (t0, t1, h) = (num(t0), num(t1), num(h));
+    ev(Event::Empty(
+        BytesStart::new("DefaultExperiment").with_attributes([
+            ("startTime", t0.as_str()),
+            ("stopTime", t1.as_str()),
+            ("stepSize", h.as_str()),
+        ]),
+    ));
 }
 
 /// The GUID of an interface (see the module docs).

@@ -9,10 +9,8 @@
 //! experiment are the FMI 2.0 layer's, written once there.
 
 use crate::layout::{Layout, TIME_VR};
-use afsmc_fmi2::logging::CATEGORIES;
-use afsmc_fmi2::units::{Unit, BASE_NAMES};
 use afsmc_fmi2::variables::{Causality, Initial, Kind, Variable};
-use afsmc_fmi2::{ModelInfo, Table};
+use afsmc_fmi2::{xml, ModelInfo, Table};
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
 use sha2::{Digest, Sha256};
@@ -70,65 +68,8 @@ fn write(info: &ModelInfo, table: &Table, layout: &Layout, token: &str) -> Strin
     }
     ev(Event::Empty(cs));
 
-    // Units in first-use order, as in the FMI 2.0 XML.
-    let mut units: Vec<&Unit> = Vec::new();
-    for v in &table.variables {
-        if let Some(u) = v.unit {
-            if !units.iter().any(|w| w.name == u.name) {
-                units.push(u);
-            }
-        }
-    }
-    if !units.is_empty() {
-        ev(Event::Start(BytesStart::new("UnitDefinitions")));
-        for u in &units {
-            ev(Event::Start(
-                BytesStart::new("Unit").with_attributes([("name", u.name)]),
-            ));
-            let mut b = BytesStart::new("BaseUnit");
-            let exps: Vec<(usize, String)> = u
-                .exponents
-                .iter()
-                .enumerate()
-                .filter(|(_, e)| **e != 0)
-                .map(|(k, e)| (k, e.to_string()))
-                .collect();
-            for (k, e) in &exps {
-                b.push_attribute((BASE_NAMES[*k], e.as_str()));
-            }
-            ev(Event::Empty(b));
-            for d in u.display {
-                let (f, o) = (num(d.factor), num(d.offset));
-                let mut du = BytesStart::new("DisplayUnit");
-                du.push_attribute(("name", d.name));
-                du.push_attribute(("factor", f.as_str()));
-                if d.offset != 0.0 {
-                    du.push_attribute(("offset", o.as_str()));
-                }
-                ev(Event::Empty(du));
-            }
-            ev(Event::End(BytesEnd::new("Unit")));
-        }
-        ev(Event::End(BytesEnd::new("UnitDefinitions")));
-    }
-
-    ev(Event::Start(BytesStart::new("LogCategories")));
-    for (name, desc) in CATEGORIES {
-        ev(Event::Empty(
-            BytesStart::new("Category").with_attributes([("name", name), ("description", desc)]),
-        ));
-    }
-    ev(Event::End(BytesEnd::new("LogCategories")));
-
-    let (t0, t1, h) = info.default_experiment;
-    let (t0, t1, h) = (num(t0), num(t1), num(h));
-    ev(Event::Empty(
-        BytesStart::new("DefaultExperiment").with_attributes([
-            ("startTime", t0.as_str()),
-            ("stopTime", t1.as_str()),
-            ("stepSize", h.as_str()),
-        ]),
-    ));
+    // As in the FMI 2.0 XML, from the same code.
+    xml::write_units_categories_experiment(&mut ev, info, table);
 
     ev(Event::Start(BytesStart::new("ModelVariables")));
     let time_vr = TIME_VR.to_string();
@@ -283,6 +224,7 @@ pub fn model_description(info: &ModelInfo, table: &Table) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use afsmc_fmi2::logging::CATEGORIES;
     use afsmc_fmi2::units;
     use afsmc_fmi2::variables::{indexed, Variable};
 
