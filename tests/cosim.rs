@@ -146,12 +146,7 @@ fn table_through_the_fmus_is_bit_identical_to_the_native_runner(kind: LoopKind) 
                 "controller.u",
             ),
             LoopKind::Torque | LoopKind::TorqueCurrentDrive | LoopKind::TorqueVoltageDrive => {
-                let actuation = match kind {
-                    LoopKind::Torque => Actuation::Torque,
-                    LoopKind::TorqueCurrentDrive => Actuation::CurrentDrive,
-                    _ => Actuation::VoltageDrive,
-                };
-                assert_eq!(actuation.code(), kind.actuation());
+                let actuation = Actuation::from_code(kind.actuation()).unwrap();
                 (
                     run_torque_on(
                         &s,
