@@ -177,7 +177,7 @@ impl Var {
     }
 }
 
-fn parse_vars(xml: &str) -> Vec<Var> {
+pub fn parse_vars(xml: &str) -> Vec<Var> {
     let doc = roxmltree::Document::parse(xml).expect("modelDescription.xml parses");
     let mv = doc
         .root_element()
