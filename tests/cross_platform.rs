@@ -8,6 +8,14 @@
 //! on its own binaries (win64 under Wine, aarch64 under qemu-user) and gets
 //! the linux64 numbers bit for bit.
 //!
+//! The FMI 3.0 archives `build/fmi3/<Id>.fmu` (issue 15) carry the same
+//! three platforms under FMI 3.0's platform tuples (`x86_64-linux`,
+//! `x86_64-windows`, `aarch64-linux`); every one of their binaries exports
+//! exactly the 75 functions of the standard's `fmi3FunctionTypes.h`
+//! (common, Model Exchange, Co-Simulation and Scheduled Execution: a
+//! library exports them all, 2_5), nothing else, and has the same import
+//! rules as the FMI 2.0 ones.
+//!
 //! Needs `bash scripts/setup-cross.sh` and `scripts/package.sh` first
 //! (scripts/test.sh runs both).
 
@@ -88,6 +96,82 @@ fn unpacked(id: &str, p: &Platform) -> PathBuf {
     std::fs::write(&part, bytes).expect("write binary");
     std::fs::rename(&part, &out).expect("rename binary");
     out
+}
+
+/// The FMI 3.0 platform tuple (2_5) of an FMI 2.0 platform folder.
+fn fmi3_dir(p: &Platform) -> &'static str {
+    match p.dir {
+        "linux64" => "x86_64-linux",
+        "win64" => "x86_64-windows",
+        "aarch64-linux" => "aarch64-linux",
+        other => panic!("no FMI 3.0 tuple for {other}"),
+    }
+}
+
+/// The binary of `id` for `p`, unpacked from `build/fmi3/<id>.fmu`.
+fn unpacked3(id: &str, p: &Platform) -> PathBuf {
+    let fmu = root().join("build").join("fmi3").join(format!("{id}.fmu"));
+    let file = std::fs::File::open(&fmu)
+        .unwrap_or_else(|e| panic!("{}: {e} (run scripts/package.sh)", fmu.display()));
+    let mut zip = zip::ZipArchive::new(file).expect("a zip archive");
+    let name = format!("binaries/{}/{id}.{}", fmi3_dir(p), p.suffix);
+    let mut entry = zip.by_name(&name).unwrap_or_else(|e| {
+        panic!(
+            "{}: no {name} ({e}); `bash scripts/setup-cross.sh` then scripts/package.sh",
+            fmu.display()
+        )
+    });
+    let out = scratch()
+        .join("fmi3")
+        .join(fmi3_dir(p))
+        .join(format!("{id}.{}", p.suffix));
+    std::fs::create_dir_all(out.parent().expect("parent")).expect("mkdir");
+    let mut bytes = Vec::new();
+    std::io::Read::read_to_end(&mut entry, &mut bytes).expect("read entry");
+    let part = out.with_extension(format!(
+        "{}.{:?}.part",
+        std::process::id(),
+        std::thread::current().id()
+    ));
+    std::fs::write(&part, bytes).expect("write binary");
+    std::fs::rename(&part, &out).expect("rename binary");
+    out
+}
+
+/// Writes `FMI3_FUNCTIONS`, and a function that names each as a field of
+/// fmi-sys's `Fmi3Binding` (bindgen of the standard's fmi3Functions.h):
+/// a name that is not a function of the header does not compile.
+macro_rules! fmi3_functions {
+    ($($f:ident)*) => {
+        /// Every function of fmi3FunctionTypes.h (FMI 3.0.2), in its order.
+        const FMI3_FUNCTIONS: &[&str] = &[$(stringify!($f)),*];
+        #[allow(dead_code)]
+        fn every_name_is_a_function_of_the_header(b: &fmi_sys::fmi3::Fmi3Binding) {
+            $(let _ = &b.$f;)*
+        }
+    };
+}
+
+fmi3_functions! {
+    fmi3GetVersion fmi3SetDebugLogging fmi3InstantiateModelExchange fmi3InstantiateCoSimulation
+    fmi3InstantiateScheduledExecution fmi3FreeInstance fmi3EnterInitializationMode
+    fmi3ExitInitializationMode fmi3EnterEventMode fmi3Terminate fmi3Reset fmi3GetFloat32
+    fmi3GetFloat64 fmi3GetInt8 fmi3GetUInt8 fmi3GetInt16 fmi3GetUInt16 fmi3GetInt32
+    fmi3GetUInt32 fmi3GetInt64 fmi3GetUInt64 fmi3GetBoolean fmi3GetString fmi3GetBinary
+    fmi3GetClock fmi3SetFloat32 fmi3SetFloat64 fmi3SetInt8 fmi3SetUInt8 fmi3SetInt16
+    fmi3SetUInt16 fmi3SetInt32 fmi3SetUInt32 fmi3SetInt64 fmi3SetUInt64 fmi3SetBoolean
+    fmi3SetString fmi3SetBinary fmi3SetClock fmi3GetNumberOfVariableDependencies
+    fmi3GetVariableDependencies fmi3GetFMUState fmi3SetFMUState fmi3FreeFMUState
+    fmi3SerializedFMUStateSize fmi3SerializeFMUState fmi3DeserializeFMUState
+    fmi3GetDirectionalDerivative fmi3GetAdjointDerivative fmi3EnterConfigurationMode
+    fmi3ExitConfigurationMode fmi3GetIntervalDecimal fmi3GetIntervalFraction
+    fmi3GetShiftDecimal fmi3GetShiftFraction fmi3SetIntervalDecimal fmi3SetIntervalFraction
+    fmi3SetShiftDecimal fmi3SetShiftFraction fmi3EvaluateDiscreteStates
+    fmi3UpdateDiscreteStates fmi3EnterContinuousTimeMode fmi3CompletedIntegratorStep
+    fmi3SetTime fmi3SetContinuousStates fmi3GetContinuousStateDerivatives
+    fmi3GetEventIndicators fmi3GetContinuousStates fmi3GetNominalsOfContinuousStates
+    fmi3GetNumberOfEventIndicators fmi3GetNumberOfContinuousStates fmi3EnterStepMode
+    fmi3GetOutputDerivatives fmi3DoStep fmi3ActivateModelPartition
 }
 
 fn run(program: &str, args: &[&str], file: &Path) -> String {
@@ -247,6 +331,66 @@ fn every_binary_exports_the_fmi2_functions_and_imports_only_system_libraries() {
                 "{id} {}: imports the C library's {maths:?} (use physics::math)",
                 p.dir
             );
+        }
+    }
+}
+
+/// Checks the import rules of one binary (system libraries only, no C
+/// maths function, a symbol table).
+fn check_imports(what: &str, p: &Platform, l: &Linkage) {
+    let allowed: &[&str] = if p.suffix == "dll" {
+        &WINDOWS_SYSTEM
+    } else {
+        &LINUX_SYSTEM
+    };
+    for lib in &l.libraries {
+        assert!(
+            allowed.contains(&lib.as_str()),
+            "{what}: needs {lib}, not part of a plain installation"
+        );
+    }
+    assert!(l.symbols.len() > 100, "{what}: no symbol table");
+    let maths: BTreeSet<&String> = l
+        .functions
+        .iter()
+        .chain(&l.symbols)
+        .filter(|f| C_MATHS.contains(&f.as_str()))
+        .collect();
+    assert!(
+        maths.is_empty(),
+        "{what}: imports the C library's {maths:?} (use physics::math)"
+    );
+}
+
+#[test]
+fn every_fmi3_archive_carries_every_platform() {
+    for &id in IDS {
+        for p in &PLATFORMS {
+            let f = unpacked3(id, p);
+            assert!(
+                std::fs::metadata(&f).expect("unpacked").len() > 100_000,
+                "{}: too small for an FMU library",
+                f.display()
+            );
+        }
+    }
+}
+
+#[test]
+fn every_fmi3_binary_exports_exactly_the_fmi3_functions_and_imports_only_system_libraries() {
+    let want: BTreeSet<String> = FMI3_FUNCTIONS.iter().map(|s| s.to_string()).collect();
+    assert_eq!(want.len(), 75, "fmi3FunctionTypes.h declares 75 functions");
+    for &id in IDS {
+        for p in &PLATFORMS {
+            let what = format!("{id} FMI 3.0 {}", fmi3_dir(p));
+            let l = linkage(&unpacked3(id, p), p);
+            let missing: Vec<&String> = want.difference(&l.exports).collect();
+            let extra: Vec<&String> = l.exports.difference(&want).collect();
+            assert!(
+                missing.is_empty() && extra.is_empty(),
+                "{what}: exports differ from fmi3FunctionTypes.h: missing {missing:?}, extra {extra:?}"
+            );
+            check_imports(&what, p, &l);
         }
     }
 }
