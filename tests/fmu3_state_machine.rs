@@ -244,9 +244,9 @@ fn absent_functions() -> Vec<(&'static str, Call)> {
         c("fmi3UpdateDiscreteStates", |_, r| {
             r.s.update_discrete_states()
         }),
-        // No structural parameter: Configuration Mode has nothing to
-        // configure ("the FMU must have at least one structural
-        // parameter", 2_3); nor can it be left without being entered.
+        // No structural parameter: "fmi3EnterConfigurationMode must not
+        // be called if the FMU contains no structural parameter" (2_3);
+        // nor can Configuration Mode be left without being entered.
         c("fmi3EnterConfigurationMode", |_, r| {
             r.s.enter_configuration_mode()
         }),

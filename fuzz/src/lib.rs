@@ -16,6 +16,9 @@
 #[allow(clippy::not_unsafe_ptr_arg_deref)]
 pub mod fmi_host;
 
+/// The FMI 3.0 calls (issue 15): [`fmi3::run_calls3`].
+pub mod fmi3;
+
 use afsmc_fmi2::ctypes::*;
 use afsmc_fmi2::FmuModel;
 use fmi_host::{callbacks, Api, Capture};

@@ -1,0 +1,666 @@
+//! The FMI 3.0 side of the fuzz harness (issue 15): random sequences of
+//! `fmi3*` calls with random arguments, the FMI 3.0 twin of
+//! [`crate::run_calls`]. The same interpreter runs on the FMU functions
+//! compiled into the fuzz target (`fmi3_calls`, coverage-guided) and on the
+//! packaged libraries of `build/fmi3/<Id>.fmu` by dlopen
+//! (`replay_packaged fmi3_calls`).
+//!
+//! What every answer must satisfy, whatever came before:
+//! - a status of the standard's enumeration, never fmi3Fatal (a caught
+//!   panic);
+//! - the functions of the interfaces and capabilities the FMUs declare
+//!   absent (Model Exchange, Scheduled Execution, clocks, event mode,
+//!   derivatives, configuration mode) answer fmi3Error;
+//! - a get that answers fmi3OK wrote only finite values where the harness
+//!   asked for the right number of values of the right type, and answers
+//!   fmi3Error for a wrong count;
+//! - after an fmi3Error the instance is in Terminated (2_3): the next
+//!   doStep answers fmi3Error until fmi3Reset or fmi3SetFMUState.
+
+#![allow(non_camel_case_types, non_upper_case_globals)]
+
+use crate::Bytes;
+use std::ffi::{c_void, CStr, CString};
+
+/// The standard's C types (fmi3PlatformTypes.h, fmi3FunctionTypes.h).
+pub mod c3 {
+    use std::ffi::{c_char, c_uint, c_void};
+    pub type fmi3Instance = *mut c_void;
+    pub type fmi3InstanceEnvironment = *mut c_void;
+    pub type fmi3FMUState = *mut c_void;
+    pub type fmi3ValueReference = u32;
+    pub type fmi3Float64 = f64;
+    pub type fmi3Boolean = bool;
+    pub type fmi3String = *const c_char;
+    pub type fmi3Byte = u8;
+    pub type fmi3Status = c_uint;
+    pub const fmi3OK: fmi3Status = 0;
+    pub const fmi3Warning: fmi3Status = 1;
+    pub const fmi3Discard: fmi3Status = 2;
+    pub const fmi3Error: fmi3Status = 3;
+    pub const fmi3Fatal: fmi3Status = 4;
+    pub type fmi3LogMessageCallback = Option<
+        unsafe extern "C" fn(fmi3InstanceEnvironment, fmi3Status, fmi3String, fmi3String),
+    >;
+    pub type fmi3IntermediateUpdateCallback = Option<
+        unsafe extern "C" fn(
+            fmi3InstanceEnvironment,
+            fmi3Float64,
+            fmi3Boolean,
+            fmi3Boolean,
+            fmi3Boolean,
+            fmi3Boolean,
+            *mut fmi3Boolean,
+            *mut fmi3Float64,
+        ),
+    >;
+}
+use c3::*;
+
+macro_rules! api3_struct {
+    ($d:tt $($field:ident : $sym:ident : fn($($arg:ty),*) $(-> $ret:ty)?;)*) => {
+        /// The FMI 3.0 functions of one FMU the harness calls.
+        #[derive(Clone, Copy)]
+        pub struct Api3 {
+            $(pub $field: unsafe extern "C" fn($($arg),*) $(-> $ret)?,)*
+        }
+        impl Api3 {
+            /// Resolves every function in `lib`.
+            ///
+            /// # Safety
+            /// `lib` must be an FMI 3.0 library whose functions have the
+            /// standard's signatures.
+            pub unsafe fn from_library(lib: &libloading::Library) -> Result<Api3, libloading::Error> {
+                Ok(Api3 {
+                    // SAFETY: by the contract above.
+                    $($field: unsafe { *lib.get(concat!(stringify!($sym), "\0").as_bytes())? },)*
+                })
+            }
+        }
+        /// An `Api3` of functions written into module `$m`.
+        #[macro_export]
+        macro_rules! host_api3 {
+            ($d m:path) => {{
+                use $d m as m;
+                $crate::fmi3::Api3 { $($field: m::$sym,)* }
+            }};
+        }
+    };
+}
+
+type Vr = *const fmi3ValueReference;
+
+api3_struct! { $
+    instantiate_cs: fmi3InstantiateCoSimulation: fn(fmi3String, fmi3String, fmi3String, fmi3Boolean, fmi3Boolean, fmi3Boolean, fmi3Boolean, Vr, usize, fmi3InstanceEnvironment, fmi3LogMessageCallback, fmi3IntermediateUpdateCallback) -> fmi3Instance;
+    free_instance: fmi3FreeInstance: fn(fmi3Instance);
+    set_debug_logging: fmi3SetDebugLogging: fn(fmi3Instance, fmi3Boolean, usize, *const fmi3String) -> fmi3Status;
+    enter_initialization_mode: fmi3EnterInitializationMode: fn(fmi3Instance, fmi3Boolean, fmi3Float64, fmi3Float64, fmi3Boolean, fmi3Float64) -> fmi3Status;
+    exit_initialization_mode: fmi3ExitInitializationMode: fn(fmi3Instance) -> fmi3Status;
+    enter_event_mode: fmi3EnterEventMode: fn(fmi3Instance) -> fmi3Status;
+    enter_step_mode: fmi3EnterStepMode: fn(fmi3Instance) -> fmi3Status;
+    enter_configuration_mode: fmi3EnterConfigurationMode: fn(fmi3Instance) -> fmi3Status;
+    exit_configuration_mode: fmi3ExitConfigurationMode: fn(fmi3Instance) -> fmi3Status;
+    enter_continuous_time_mode: fmi3EnterContinuousTimeMode: fn(fmi3Instance) -> fmi3Status;
+    evaluate_discrete_states: fmi3EvaluateDiscreteStates: fn(fmi3Instance) -> fmi3Status;
+    set_time: fmi3SetTime: fn(fmi3Instance, fmi3Float64) -> fmi3Status;
+    activate_model_partition: fmi3ActivateModelPartition: fn(fmi3Instance, fmi3ValueReference, fmi3Float64) -> fmi3Status;
+    terminate: fmi3Terminate: fn(fmi3Instance) -> fmi3Status;
+    reset: fmi3Reset: fn(fmi3Instance) -> fmi3Status;
+    get_float64: fmi3GetFloat64: fn(fmi3Instance, Vr, usize, *mut f64, usize) -> fmi3Status;
+    set_float64: fmi3SetFloat64: fn(fmi3Instance, Vr, usize, *const f64, usize) -> fmi3Status;
+    get_float32: fmi3GetFloat32: fn(fmi3Instance, Vr, usize, *mut f32, usize) -> fmi3Status;
+    set_float32: fmi3SetFloat32: fn(fmi3Instance, Vr, usize, *const f32, usize) -> fmi3Status;
+    get_int32: fmi3GetInt32: fn(fmi3Instance, Vr, usize, *mut i32, usize) -> fmi3Status;
+    set_int32: fmi3SetInt32: fn(fmi3Instance, Vr, usize, *const i32, usize) -> fmi3Status;
+    get_int64: fmi3GetInt64: fn(fmi3Instance, Vr, usize, *mut i64, usize) -> fmi3Status;
+    set_uint8: fmi3SetUInt8: fn(fmi3Instance, Vr, usize, *const u8, usize) -> fmi3Status;
+    get_boolean: fmi3GetBoolean: fn(fmi3Instance, Vr, usize, *mut bool, usize) -> fmi3Status;
+    set_boolean: fmi3SetBoolean: fn(fmi3Instance, Vr, usize, *const bool, usize) -> fmi3Status;
+    get_string: fmi3GetString: fn(fmi3Instance, Vr, usize, *mut fmi3String, usize) -> fmi3Status;
+    set_string: fmi3SetString: fn(fmi3Instance, Vr, usize, *const fmi3String, usize) -> fmi3Status;
+    get_binary: fmi3GetBinary: fn(fmi3Instance, Vr, usize, *mut usize, *mut *const u8, usize) -> fmi3Status;
+    set_binary: fmi3SetBinary: fn(fmi3Instance, Vr, usize, *const usize, *const *const u8, usize) -> fmi3Status;
+    get_clock: fmi3GetClock: fn(fmi3Instance, Vr, usize, *mut bool) -> fmi3Status;
+    get_fmu_state: fmi3GetFMUState: fn(fmi3Instance, *mut fmi3FMUState) -> fmi3Status;
+    set_fmu_state: fmi3SetFMUState: fn(fmi3Instance, fmi3FMUState) -> fmi3Status;
+    free_fmu_state: fmi3FreeFMUState: fn(fmi3Instance, *mut fmi3FMUState) -> fmi3Status;
+    serialized_size: fmi3SerializedFMUStateSize: fn(fmi3Instance, fmi3FMUState, *mut usize) -> fmi3Status;
+    serialize: fmi3SerializeFMUState: fn(fmi3Instance, fmi3FMUState, *mut fmi3Byte, usize) -> fmi3Status;
+    deserialize: fmi3DeserializeFMUState: fn(fmi3Instance, *const fmi3Byte, usize, *mut fmi3FMUState) -> fmi3Status;
+    get_directional_derivative: fmi3GetDirectionalDerivative: fn(fmi3Instance, Vr, usize, Vr, usize, *const f64, usize, *mut f64, usize) -> fmi3Status;
+    get_output_derivatives: fmi3GetOutputDerivatives: fn(fmi3Instance, Vr, usize, *const i32, *mut f64, usize) -> fmi3Status;
+    do_step: fmi3DoStep: fn(fmi3Instance, f64, f64, fmi3Boolean, *mut bool, *mut bool, *mut bool, *mut f64) -> fmi3Status;
+}
+
+/// One FMI 3.0 variable as the harness sees it.
+#[derive(Clone, Copy, Debug)]
+pub struct Var {
+    /// Float64 (else Int32).
+    pub real: bool,
+    pub len: usize,
+}
+
+/// One FMI 3.0 FMU as the harness sees it.
+pub struct Target3 {
+    pub api: Api3,
+    pub token: CString,
+    /// Indexed by value reference (0 = time).
+    pub vars: Vec<Var>,
+}
+
+impl Target3 {
+    /// The variables of an FMI 2.0 table in FMI 3.0 layout (afsmc_fmi3::Layout).
+    pub fn new<M: afsmc_fmi2::FmuModel>(api: Api3) -> Target3 {
+        let (info, table) = (M::info(), M::table());
+        let layout = afsmc_fmi3::Layout::of(&table).expect("layout");
+        let mut vars = vec![Var { real: true, len: 1 }];
+        for v in &layout.vars {
+            vars.push(Var {
+                real: layout.row(&table, v).kind == afsmc_fmi2::variables::Kind::Real,
+                len: v.dimension.unwrap_or(1),
+            });
+        }
+        Target3 {
+            api,
+            token: CString::new(afsmc_fmi3::xml::instantiation_token(&info, &table)).unwrap(),
+            vars,
+        }
+    }
+    fn n(&self) -> u32 {
+        self.vars.len() as u32
+    }
+    /// Total values of `vrs`, or None when one is unknown.
+    fn total(&self, vrs: &[u32], real: bool) -> Option<usize> {
+        vrs.iter()
+            .map(|&vr| {
+                self.vars
+                    .get(vr as usize)
+                    .filter(|v| v.real == real)
+                    .map(|v| v.len)
+            })
+            .sum()
+    }
+}
+
+/// The logger: counts and checks that every message is a C string.
+unsafe extern "C" fn logger(
+    env: fmi3InstanceEnvironment,
+    status: fmi3Status,
+    category: fmi3String,
+    message: fmi3String,
+) {
+    assert!(status <= fmi3Fatal, "logged with status {status}");
+    assert!(!category.is_null() && !message.is_null(), "NULL category or message");
+    // SAFETY: the FMU passes NUL-terminated strings (checked non-NULL).
+    let (c, m) = unsafe { (CStr::from_ptr(category), CStr::from_ptr(message)) };
+    std::hint::black_box((c.to_bytes().len(), m.to_bytes().len()));
+    if !env.is_null() {
+        // SAFETY: the environment is the slot's counter, alive as long as
+        // the instance.
+        unsafe { *(env as *mut usize) += 1 };
+    }
+}
+
+fn status(s: fmi3Status, what: &str) -> fmi3Status {
+    assert!(s <= fmi3Error, "{what} answered status {s}");
+    s
+}
+
+struct Slot {
+    c: fmi3Instance,
+    logs: Box<usize>,
+    t: f64,
+    states: Vec<fmi3FMUState>,
+    /// Known to be in Terminated after an error (None: unknown).
+    terminated: Option<bool>,
+}
+
+const CATEGORIES: [&CStr; 8] = [
+    c"logEvents",
+    c"logStatusWarning",
+    c"logStatusDiscard",
+    c"logStatusError",
+    c"logStatusFatal",
+    c"logAll",
+    c"",
+    c"noSuchCategory",
+];
+
+fn instantiate(t: &Target3, b: &mut Bytes, slots: &mut Vec<Slot>) {
+    let good = b.u8() % 8 != 0;
+    let token = if good {
+        t.token.clone()
+    } else {
+        CString::new("{00000000-0000-0000-0000-000000000000}").unwrap()
+    };
+    let logging = b.u8() % 2 == 0;
+    let event_mode = b.u8() % 4 == 0;
+    let mut logs = Box::new(0usize);
+    let env = &mut *logs as *mut usize as *mut c_void;
+    // SAFETY: strings NUL-terminated and alive through the call; the
+    // environment outlives the instance (kept in the slot).
+    let c = unsafe {
+        (t.api.instantiate_cs)(
+            c"fuzz".as_ptr(),
+            token.as_ptr(),
+            std::ptr::null(),
+            false,
+            logging,
+            event_mode,
+            false,
+            std::ptr::null(),
+            0,
+            env,
+            Some(logger),
+            None,
+        )
+    };
+    if good {
+        assert!(!c.is_null(), "instantiation with the right token refused");
+        slots.push(Slot {
+            c,
+            logs,
+            t: 0.0,
+            states: Vec::new(),
+            terminated: Some(false),
+        });
+    } else {
+        assert!(c.is_null(), "instantiation with a wrong token accepted");
+    }
+}
+
+fn free_slot(api: &Api3, mut s: Slot) {
+    // SAFETY: live states of this live instance, freed once.
+    unsafe {
+        for st in s.states.iter_mut() {
+            (api.free_fmu_state)(s.c, st);
+        }
+        (api.free_instance)(s.c);
+    }
+    std::hint::black_box(*s.logs);
+}
+
+/// Interprets `data` as FMI 3.0 calls on `t`, checking every answer (see
+/// the module docs). Only pointers the standard allows are passed: no
+/// freed or foreign handle, arrays as long as the sizes given (the sizes
+/// themselves are free, the FMU must compare them).
+pub fn run_calls3(t: &Target3, data: &[u8]) {
+    let api = &t.api;
+    let mut b = Bytes::new(data);
+    let mut slots: Vec<Slot> = Vec::new();
+    let mut ops = 0;
+    while !b.done() && ops < 400 {
+        ops += 1;
+        let op = b.u8() % 24;
+        if op == 0 || slots.is_empty() {
+            if slots.len() < 3 {
+                instantiate(t, &mut b, &mut slots);
+            }
+            continue;
+        }
+        let k = b.u8() as usize % slots.len();
+        let s = &mut slots[k];
+        let c = s.c;
+        // An answer of fmi3Error: the instance is in Terminated now.
+        let note = |r: fmi3Status, s: &mut Slot| {
+            if r == fmi3Error {
+                s.terminated = Some(true);
+            }
+            r
+        };
+        // SAFETY (every call below): `c` is a live instance of `api`'s
+        // library, every array pointer points to as many elements as the
+        // length passed, every state handle is live and of this instance.
+        unsafe {
+            match op {
+                1 => free_slot(api, slots.swap_remove(k)),
+                2 => {
+                    let tol_def = b.u8() % 2 == 0;
+                    let tol = b.real();
+                    let start = if b.u8() % 4 == 0 { b.real() } else { 0.0 };
+                    let stop_def = b.u8() % 2 == 0;
+                    let stop = if b.u8() % 2 == 0 { b.real() } else { start + 1.0 };
+                    let r = status(
+                        (api.enter_initialization_mode)(c, tol_def, tol, start, stop_def, stop),
+                        "fmi3EnterInitializationMode",
+                    );
+                    if r == fmi3OK {
+                        s.t = start;
+                    }
+                    note(r, s);
+                }
+                3 => {
+                    let r = status((api.exit_initialization_mode)(c), "exit");
+                    note(r, s);
+                }
+                4 => {
+                    let r = status((api.terminate)(c), "terminate");
+                    note(r, s);
+                }
+                5 => {
+                    if status((api.reset)(c), "reset") == fmi3OK {
+                        s.t = 0.0;
+                        s.terminated = Some(false);
+                    }
+                }
+                6 => {
+                    let n = b.u8() as usize % 5;
+                    let vr: Vec<u32> = (0..n).map(|_| b.vr(t.n())).collect();
+                    let right = t.total(&vr, true);
+                    let nv = match (right, b.u8() % 4) {
+                        (Some(x), 0..=2) => x,
+                        _ => b.u8() as usize % 16,
+                    };
+                    let mut v = vec![0.0; nv];
+                    let r = status((api.get_float64)(c, vr.as_ptr(), n, v.as_mut_ptr(), nv), "fmi3GetFloat64");
+                    if r == fmi3OK {
+                        assert_eq!(Some(nv), right, "fmi3GetFloat64 OK with nValues {nv}: {vr:?}");
+                        assert!(v.iter().all(|x| x.is_finite()), "fmi3GetFloat64 OK with a non-finite value: {vr:?} -> {v:?}");
+                    }
+                    note(r, s);
+                }
+                7 => {
+                    let n = b.u8() as usize % 5;
+                    let vr: Vec<u32> = (0..n).map(|_| b.vr(t.n())).collect();
+                    let right = t.total(&vr, true);
+                    let nv = match (right, b.u8() % 4) {
+                        (Some(x), 0..=2) => x,
+                        _ => b.u8() as usize % 16,
+                    };
+                    let v: Vec<f64> = (0..nv).map(|_| b.real()).collect();
+                    let r = status((api.set_float64)(c, vr.as_ptr(), n, v.as_ptr(), nv), "fmi3SetFloat64");
+                    if r == fmi3OK {
+                        assert_eq!(Some(nv), right, "fmi3SetFloat64 OK with nValues {nv}: {vr:?}");
+                    }
+                    note(r, s);
+                }
+                8 => {
+                    let n = b.u8() as usize % 4;
+                    let vr: Vec<u32> = (0..n).map(|_| b.vr(t.n())).collect();
+                    let right = t.total(&vr, false);
+                    let nv = match (right, b.u8() % 4) {
+                        (Some(x), 0..=2) => x,
+                        _ => b.u8() as usize % 8,
+                    };
+                    let mut v = vec![0i32; nv];
+                    let r = status((api.get_int32)(c, vr.as_ptr(), n, v.as_mut_ptr(), nv), "fmi3GetInt32");
+                    if r == fmi3OK {
+                        assert_eq!(Some(nv), right, "fmi3GetInt32 OK with nValues {nv}");
+                    }
+                    note(r, s);
+                    let w: Vec<i32> = (0..nv)
+                        .map(|_| if b.u8() % 4 == 0 { b.u32() as i32 } else { b.u8() as i32 % 7 - 1 })
+                        .collect();
+                    if s.terminated != Some(true) {
+                        let r = status((api.set_int32)(c, vr.as_ptr(), n, w.as_ptr(), nv), "fmi3SetInt32");
+                        if r == fmi3OK {
+                            assert_eq!(Some(nv), right, "fmi3SetInt32 OK with nValues {nv}");
+                        }
+                        note(r, s);
+                    }
+                }
+                9 => {
+                    // Types the FMUs have no variable of: OK only for an
+                    // empty list.
+                    let n = b.u8() as usize % 3;
+                    let vr: Vec<u32> = (0..n).map(|_| b.vr(t.n())).collect();
+                    let mut f = vec![0f32; n];
+                    let mut i = vec![0i64; n];
+                    let mut bo = vec![false; n];
+                    let mut sp: Vec<fmi3String> = vec![std::ptr::null(); n];
+                    let mut sz = vec![0usize; n];
+                    let mut bp: Vec<*const u8> = vec![std::ptr::null(); n];
+                    let strs: Vec<fmi3String> = (0..n).map(|_| c"text".as_ptr()).collect();
+                    let bytes = [1u8, 2, 3];
+                    let bins: Vec<*const u8> = (0..n).map(|_| bytes.as_ptr()).collect();
+                    let sizes = vec![3usize; n];
+                    let u8s = vec![1u8; n];
+                    let rs = [
+                        status((api.get_float32)(c, vr.as_ptr(), n, f.as_mut_ptr(), n), "getF32"),
+                        status((api.set_float32)(c, vr.as_ptr(), n, f.as_ptr(), n), "setF32"),
+                        status((api.get_int64)(c, vr.as_ptr(), n, i.as_mut_ptr(), n), "getI64"),
+                        status((api.set_uint8)(c, vr.as_ptr(), n, u8s.as_ptr(), n), "setU8"),
+                        status((api.get_boolean)(c, vr.as_ptr(), n, bo.as_mut_ptr(), n), "getB"),
+                        status((api.set_boolean)(c, vr.as_ptr(), n, bo.as_ptr(), n), "setB"),
+                        status((api.get_string)(c, vr.as_ptr(), n, sp.as_mut_ptr(), n), "getS"),
+                        status((api.set_string)(c, vr.as_ptr(), n, strs.as_ptr(), n), "setS"),
+                        status((api.get_binary)(c, vr.as_ptr(), n, sz.as_mut_ptr(), bp.as_mut_ptr(), n), "getBin"),
+                        status((api.set_binary)(c, vr.as_ptr(), n, sizes.as_ptr(), bins.as_ptr(), n), "setBin"),
+                    ];
+                    for r in rs {
+                        if n > 0 {
+                            assert_ne!(r, fmi3OK, "a typed call of a type without variables answered OK for {vr:?}");
+                        }
+                        note(r, s);
+                    }
+                }
+                10 => {
+                    let at = match b.u8() % 6 {
+                        0 => b.real(),
+                        1 => s.t + 1e-6,
+                        _ => s.t,
+                    };
+                    let h = b.step();
+                    let (mut e, mut term, mut early, mut last) = (true, true, true, f64::NAN);
+                    let was_terminated = s.terminated;
+                    let r = status((api.do_step)(c, at, h, b.u8() % 2 == 0, &mut e, &mut term, &mut early, &mut last), "fmi3DoStep");
+                    if was_terminated == Some(true) {
+                        assert_eq!(r, fmi3Error, "fmi3DoStep answered {r} in Terminated (after an fmi3Error)");
+                    }
+                    if r == fmi3OK {
+                        assert!(!e && !early, "doStep OK with eventHandlingNeeded/earlyReturn");
+                        assert_eq!(last, at + h, "lastSuccessfulTime");
+                        s.t = at + h;
+                    }
+                    note(r, s);
+                }
+                11 => {
+                    let n = 1 + b.u8() as usize % 64;
+                    let h = if b.u8() % 2 == 0 { 1e-3 } else { 1e-2 };
+                    let (mut e, mut term, mut early, mut last) = (false, false, false, 0.0);
+                    for _ in 0..n {
+                        let r = status((api.do_step)(c, s.t, h, true, &mut e, &mut term, &mut early, &mut last), "fmi3DoStep");
+                        if r != fmi3OK {
+                            note(r, s);
+                            break;
+                        }
+                        s.t += h;
+                    }
+                }
+                12 => {
+                    let reuse = !s.states.is_empty() && b.u8() % 2 == 0;
+                    if reuse {
+                        let j = b.u8() as usize % s.states.len();
+                        let mut h = s.states[j];
+                        let r = status((api.get_fmu_state)(c, &mut h), "getState");
+                        assert_eq!(h, s.states[j], "fmi3GetFMUState replaced a given handle");
+                        note(r, s);
+                    } else if s.states.len() < 4 {
+                        let mut h: fmi3FMUState = std::ptr::null_mut();
+                        let r = status((api.get_fmu_state)(c, &mut h), "getState");
+                        if r == fmi3OK {
+                            assert!(!h.is_null());
+                            s.states.push(h);
+                        }
+                        note(r, s);
+                    }
+                }
+                13 => {
+                    if !s.states.is_empty() {
+                        let j = b.u8() as usize % s.states.len();
+                        if status((api.set_fmu_state)(c, s.states[j]), "setState") == fmi3OK {
+                            let mut tv = [0.0];
+                            s.terminated = None;
+                            if (api.get_float64)(c, [0u32].as_ptr(), 1, tv.as_mut_ptr(), 1) == fmi3OK {
+                                s.t = tv[0];
+                            }
+                        }
+                    } else {
+                        let r = status((api.set_fmu_state)(c, std::ptr::null_mut()), "setState(NULL)");
+                        assert_eq!(r, fmi3Error, "fmi3SetFMUState(NULL)");
+                        note(r, s);
+                    }
+                }
+                14 => {
+                    if !s.states.is_empty() {
+                        let j = b.u8() as usize % s.states.len();
+                        let mut st = s.states.swap_remove(j);
+                        status((api.free_fmu_state)(c, &mut st), "freeState");
+                        assert!(st.is_null(), "fmi3FreeFMUState left the pointer");
+                    } else {
+                        let mut st: fmi3FMUState = std::ptr::null_mut();
+                        status((api.free_fmu_state)(c, &mut st), "freeState(NULL)");
+                    }
+                }
+                15 => {
+                    if !s.states.is_empty() {
+                        let j = b.u8() as usize % s.states.len();
+                        let mut n = 0usize;
+                        if status((api.serialized_size)(c, s.states[j], &mut n), "size") == fmi3OK {
+                            let mut buf = vec![0u8; n];
+                            let r = status((api.serialize)(c, s.states[j], buf.as_mut_ptr(), n), "serialize");
+                            assert_eq!(r, fmi3OK, "fmi3SerializeFMUState with the size it gave");
+                            // Flip a byte, or not.
+                            let flip = b.u8() % 3 == 0;
+                            if flip && n > 0 {
+                                let at = b.u16() as usize % n;
+                                buf[at] ^= 1 << (b.u8() % 8);
+                            }
+                            let mut h: fmi3FMUState = std::ptr::null_mut();
+                            let r = status((api.deserialize)(c, buf.as_ptr(), n, &mut h), "deserialize");
+                            if flip {
+                                assert_eq!(r, fmi3Error, "corrupted serialized state accepted");
+                                assert!(h.is_null());
+                            } else {
+                                assert_eq!(r, fmi3OK, "its own serialized state refused");
+                            }
+                            if r == fmi3OK {
+                                if s.states.len() < 4 {
+                                    s.states.push(h);
+                                } else {
+                                    (api.free_fmu_state)(c, &mut h);
+                                }
+                            }
+                            note(r, s);
+                        }
+                    }
+                }
+                16 => {
+                    let n = b.u8() as usize;
+                    let bytes: Vec<u8> = (0..n).map(|_| b.u8()).collect();
+                    let mut h: fmi3FMUState = std::ptr::null_mut();
+                    let r = status((api.deserialize)(c, bytes.as_ptr(), n, &mut h), "deserialize");
+                    if r == fmi3OK {
+                        s.states.push(h);
+                    }
+                    note(r, s);
+                }
+                17 => {
+                    let on = b.u8() % 2 == 0;
+                    let n = b.u8() as usize % 4;
+                    let cats: Vec<fmi3String> = (0..n)
+                        .map(|_| CATEGORIES[b.u8() as usize % CATEGORIES.len()].as_ptr())
+                        .collect();
+                    let r = status((api.set_debug_logging)(c, on, n, cats.as_ptr()), "debugLogging");
+                    note(r, s);
+                }
+                18 => {
+                    // Absent interfaces and capabilities: always fmi3Error.
+                    let which = b.u8() % 10;
+                    let vr = [b.vr(t.n()), 1];
+                    let mut out = [0.0; 8];
+                    let seed = [1.0; 8];
+                    let mut clk = [false; 2];
+                    let r = match which {
+                        0 => (api.enter_event_mode)(c),
+                        1 => (api.enter_step_mode)(c),
+                        2 => (api.enter_configuration_mode)(c),
+                        3 => (api.exit_configuration_mode)(c),
+                        4 => (api.enter_continuous_time_mode)(c),
+                        5 => (api.evaluate_discrete_states)(c),
+                        6 => (api.set_time)(c, b.real()),
+                        7 => (api.activate_model_partition)(c, vr[0], b.real()),
+                        8 => (api.get_clock)(c, vr.as_ptr(), 2, clk.as_mut_ptr()),
+                        _ => {
+                            let r1 = (api.get_directional_derivative)(c, vr.as_ptr(), 1, vr.as_ptr(), 1, seed.as_ptr(), 3, out.as_mut_ptr(), 3);
+                            assert_eq!(r1, fmi3Error, "fmi3GetDirectionalDerivative answered {r1}");
+                            (api.get_output_derivatives)(c, vr.as_ptr(), 1, [1i32].as_ptr(), out.as_mut_ptr(), 3)
+                        }
+                    };
+                    assert_eq!(r, fmi3Error, "absent function {which} answered {r}");
+                    note(r, s);
+                }
+                19 => {
+                    // NULL arrays with non-zero lengths: refused.
+                    let n = 1 + b.u8() as usize % 4;
+                    let vr = [1u32; 4];
+                    let r = (api.get_float64)(c, std::ptr::null(), n, std::ptr::null_mut(), 3 * n);
+                    assert_eq!(r, fmi3Error, "fmi3GetFloat64 with NULL arrays");
+                    let r = (api.set_float64)(c, vr.as_ptr(), n, std::ptr::null(), 3 * n);
+                    assert_eq!(r, fmi3Error, "fmi3SetFloat64 with NULL values");
+                    note(r, s);
+                }
+                _ => {
+                    // Nominal work: set the inputs the harness knows to
+                    // nothing special, step once.
+                    let (mut e, mut term, mut early, mut last) = (false, false, false, 0.0);
+                    let r = status((api.do_step)(c, s.t, 1e-3, true, &mut e, &mut term, &mut early, &mut last), "fmi3DoStep");
+                    if r == fmi3OK {
+                        s.t += 1e-3;
+                    }
+                    note(r, s);
+                }
+            }
+        }
+    }
+    for s in slots {
+        free_slot(api, s);
+    }
+}
+
+/// A library of `build/fmi3/<Id>.fmu` loaded by dlopen, and its target.
+pub struct Loaded3 {
+    _lib: libloading::Library,
+    pub target: Target3,
+}
+
+/// Unpacks `binaries/x86_64-linux/<id>.so` of `fmu` into `scratch` and
+/// loads it; the variables are those of the compiled-in model `M` (the
+/// caller checks that the archive's token is the model's).
+pub fn load3<M: afsmc_fmi2::FmuModel>(
+    fmu: &std::path::Path,
+    id: &str,
+    scratch: &std::path::Path,
+) -> Result<Loaded3, String> {
+    let file = std::fs::File::open(fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
+    let mut zip = zip::ZipArchive::new(file).map_err(|e| e.to_string())?;
+    let mut entry = zip
+        .by_name(&format!("binaries/x86_64-linux/{id}.so"))
+        .map_err(|e| e.to_string())?;
+    let mut bytes = Vec::new();
+    std::io::Read::read_to_end(&mut entry, &mut bytes).map_err(|e| e.to_string())?;
+    drop(entry);
+    let mut xml = String::new();
+    std::io::Read::read_to_string(
+        &mut zip.by_name("modelDescription.xml").map_err(|e| e.to_string())?,
+        &mut xml,
+    )
+    .map_err(|e| e.to_string())?;
+    std::fs::create_dir_all(scratch).map_err(|e| e.to_string())?;
+    let path = scratch.join(format!("{id}-fmi3.so"));
+    std::fs::write(&path, bytes).map_err(|e| e.to_string())?;
+    // SAFETY: an FMI 3.0 FMU library; its initialisers are Rust's.
+    let lib = unsafe { libloading::Library::new(&path) }.map_err(|e| e.to_string())?;
+    // SAFETY: the library exports the standard's functions (checked by
+    // tests/cross_platform.rs and tests/fmu3_*.rs).
+    let api = unsafe { Api3::from_library(&lib) }.map_err(|e| e.to_string())?;
+    let target = Target3::new::<M>(api);
+    let token = target.token.to_str().unwrap_or("");
+    if !xml.contains(&format!("instantiationToken=\"{token}\"")) {
+        return Err(format!(
+            "{}: stale (its token is not the compiled-in model's): rebuild with scripts/package.sh",
+            fmu.display()
+        ));
+    }
+    Ok(Loaded3 { _lib: lib, target })
+}
