@@ -75,7 +75,7 @@ fn reach(fmu: &Fmu3, state: State) -> Reached {
 /// One FMI call made on a reached instance.
 type Call = Box<dyn Fn(&Fmu3, &mut Reached) -> St>;
 
-fn first<'a>(fmu: &'a Fmu3, pred: impl Fn(&Var) -> bool) -> Option<&'a Var> {
+fn first(fmu: &Fmu3, pred: impl Fn(&Var) -> bool) -> Option<&Var> {
     fmu.vars.iter().find(|v| pred(v))
 }
 fn output_f64(fmu: &Fmu3) -> &Var {
