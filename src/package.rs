@@ -1,11 +1,17 @@
-//! Packaging: the FMU archives (`build/<Id>.fmu`) and the committed
-//! `modelDescription/<Id>/modelDescription.xml` files.
+//! Packaging: the FMU archives (`build/<Id>.fmu` for FMI 2.0,
+//! `build/fmi3/<Id>.fmu` for FMI 3.0) and the committed
+//! `modelDescription/<Id>/modelDescription.xml` and
+//! `modelDescription/fmi3/<Id>/modelDescription.xml` files.
 //!
 //! An archive holds `modelDescription.xml`, one library per platform
 //! (`binaries/linux64/<Id>.so`, `binaries/win64/<Id>.dll`,
 //! `binaries/aarch64-linux/<Id>.so`, see [`PLATFORMS`]) and
 //! `documentation/index.html` (the model's description and its interface
-//! table, generated from the same variable table as the XML).
+//! table, generated from the same variable table as the XML). An FMI 3.0
+//! archive holds the FMI 3.0 library of each platform under FMI 3.0's
+//! platform tuple (`binaries/x86_64-linux/<Id>.so`,
+//! `binaries/x86_64-windows/<Id>.dll`, `binaries/aarch64-linux/<Id>.so`,
+//! 2_5), built from `fmus3/*` by the same cargo invocation.
 //!
 //! linux64 is built by the normal toolchain. win64 and aarch64-linux are
 //! cross-built by Debian's Rust 1.96 (`rustc-web`, `cargo-web`, with the
@@ -25,6 +31,8 @@ use std::process::Command;
 pub struct Fmu {
     pub id: &'static str,
     pub package: String,
+    /// The cargo package of the FMI 3.0 library (`fmus3/*`).
+    pub package3: String,
     pub info: fn() -> ModelInfo,
     pub table: fn() -> Table,
 }
@@ -34,6 +42,7 @@ impl Fmu {
         Fmu {
             id,
             package: crate::fmus::package_of(id),
+            package3: crate::fmus::package3_of(id),
             info: M::info,
             table: M::table,
         }
@@ -72,11 +81,12 @@ pub fn all() -> Vec<Fmu> {
 /// cargo as `--config` so that Cargo.toml need not repeat the list.
 fn strip_debuginfo_args() -> Vec<String> {
     all()
-        .iter()
-        .flat_map(|f| {
+        .into_iter()
+        .flat_map(|f| [f.package, f.package3])
+        .flat_map(|package| {
             [
                 "--config".to_owned(),
-                format!("profile.release.package.{}.strip=\"debuginfo\"", f.package),
+                format!("profile.release.package.{package}.strip=\"debuginfo\""),
             ]
         })
         .collect()
@@ -130,8 +140,14 @@ fn html_escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-/// documentation/index.html: description and interface table.
-pub fn documentation(info: &ModelInfo, table: &Table, guid: &str) -> String {
+/// documentation/index.html: the model's description, a line on the
+/// interface, and a table with one row per variable.
+fn documentation_page(
+    info: &ModelInfo,
+    interface: &str,
+    header: &[&str],
+    rows: &[Vec<String>],
+) -> String {
     let mut h = String::new();
     h.push_str("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">");
     h.push_str(&format!("<title>{}</title>", html_escape(info.model_name)));
@@ -142,41 +158,137 @@ pub fn documentation(info: &ModelInfo, table: &Table, guid: &str) -> String {
         html_escape(info.description),
         html_escape(info.documentation)
     ));
-    h.push_str(&format!(
-        "<p>FMI 2.0 Co-Simulation, model identifier <code>{}</code>, GUID <code>{}</code>, version {}. \
-         Default experiment {} s to {} s, step {} s. Variable-step communication, FMU state get/set/serialize; \
-         no directional derivatives, no input interpolation.</p>\n",
-        info.model_identifier, guid, info.version, info.default_experiment.0, info.default_experiment.1, info.default_experiment.2
-    ));
-    h.push_str("<table><tr><th>index</th><th>name</th><th>type</th><th>vr</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>min</th><th>max</th><th>description</th></tr>\n");
-    let (mut nr, mut ni) = (0, 0);
-    let opt = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_default();
-    for (i, v) in table.variables.iter().enumerate() {
-        let (ty, vr) = match v.kind {
-            Kind::Real => {
-                nr += 1;
-                ("Real", nr - 1)
-            }
-            Kind::Integer => {
-                ni += 1;
-                ("Integer", ni - 1)
-            }
-        };
-        h.push_str(&format!(
-            "<tr><td>{}</td><td><code>{}</code></td><td>{ty}</td><td>{vr}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-            i + 1,
-            html_escape(&v.name),
-            v.causality.as_str(),
-            v.variability.as_str(),
-            v.unit.map(|u| u.name).unwrap_or(""),
-            opt(v.start),
-            opt(v.min),
-            opt(v.max),
-            html_escape(&v.description)
-        ));
+    h.push_str(&format!("<p>{interface}</p>\n"));
+    h.push_str("<table><tr>");
+    for c in header {
+        h.push_str(&format!("<th>{c}</th>"));
+    }
+    h.push_str("</tr>\n");
+    for r in rows {
+        h.push_str("<tr>");
+        for cell in r {
+            h.push_str(&format!("<td>{cell}</td>"));
+        }
+        h.push_str("</tr>\n");
     }
     h.push_str("</table>\n</body></html>\n");
     h
+}
+
+fn opt(x: Option<f64>) -> String {
+    x.map(|v| v.to_string()).unwrap_or_default()
+}
+
+/// documentation/index.html of the FMI 2.0 archive.
+pub fn documentation(info: &ModelInfo, table: &Table, guid: &str) -> String {
+    let interface = format!(
+        "FMI 2.0 Co-Simulation, model identifier <code>{}</code>, GUID <code>{}</code>, version {}. \
+         Default experiment {} s to {} s, step {} s. Variable-step communication, FMU state get/set/serialize; \
+         no directional derivatives, no input interpolation.",
+        info.model_identifier, guid, info.version, info.default_experiment.0, info.default_experiment.1, info.default_experiment.2
+    );
+    let (mut nr, mut ni) = (0, 0);
+    let rows: Vec<Vec<String>> = table
+        .variables
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            let (ty, vr) = match v.kind {
+                Kind::Real => {
+                    nr += 1;
+                    ("Real", nr - 1)
+                }
+                Kind::Integer => {
+                    ni += 1;
+                    ("Integer", ni - 1)
+                }
+            };
+            vec![
+                (i + 1).to_string(),
+                format!("<code>{}</code>", html_escape(&v.name)),
+                ty.to_owned(),
+                vr.to_string(),
+                v.causality.as_str().to_owned(),
+                v.variability.as_str().to_owned(),
+                v.unit.map(|u| u.name).unwrap_or("").to_owned(),
+                opt(v.start),
+                opt(v.min),
+                opt(v.max),
+                html_escape(&v.description),
+            ]
+        })
+        .collect();
+    let header = [
+        "index",
+        "name",
+        "type",
+        "vr",
+        "causality",
+        "variability",
+        "unit",
+        "start",
+        "min",
+        "max",
+        "description",
+    ];
+    documentation_page(info, &interface, &header, &rows)
+}
+
+/// documentation/index.html of the FMI 3.0 archive: the same table laid
+/// out as FMI 3.0 variables (arrays of dimension 3, `time` first).
+pub fn documentation3(info: &ModelInfo, table: &Table, token: &str) -> Result<String, String> {
+    let layout = afsmc_fmi3::Layout::of(table)?;
+    let interface = format!(
+        "FMI 3.0 Co-Simulation, model identifier <code>{}</code>, instantiation token <code>{}</code>, version {}. \
+         Default experiment {} s to {} s, step {} s. Variable-step communication, FMU state get/set/serialize; \
+         no event mode, no clocks, no directional or adjoint derivatives, no intermediate update. \
+         Value reference {} is <code>time</code>, the independent variable.",
+        info.model_identifier, token, info.version, info.default_experiment.0, info.default_experiment.1,
+        info.default_experiment.2, afsmc_fmi3::layout::TIME_VR
+    );
+    let rows: Vec<Vec<String>> = layout
+        .vars
+        .iter()
+        .map(|v| {
+            let first = layout.row(table, v);
+            let starts: Vec<String> = v
+                .rows
+                .iter()
+                .map(|&r| opt(table.variables[r].start))
+                .collect();
+            vec![
+                format!("<code>{}</code>", html_escape(&v.name)),
+                match first.kind {
+                    Kind::Real => "Float64",
+                    Kind::Integer => "Int32",
+                }
+                .to_owned(),
+                v.dimension.map(|d| d.to_string()).unwrap_or_default(),
+                v.vr.to_string(),
+                first.causality.as_str().to_owned(),
+                first.variability.as_str().to_owned(),
+                first.unit.map(|u| u.name).unwrap_or("").to_owned(),
+                starts.join(" "),
+                opt(first.min),
+                opt(first.max),
+                html_escape(&v.description),
+            ]
+        })
+        .collect();
+    let header = [
+        "name",
+        "type",
+        "dimension",
+        "vr",
+        "causality",
+        "variability",
+        "unit",
+        "start",
+        "min",
+        "max",
+        "description",
+    ];
+    Ok(documentation_page(info, &interface, &header, &rows))
 }
 
 /// The cargo target directory (CARGO_TARGET_DIR or `<root>/target`).
@@ -191,6 +303,9 @@ pub struct Platform {
     /// The folder under `binaries/` (FMI 2.0.5 section 2.3: `linux64`,
     /// `win64`; for other platforms the FMI 3.0 platform tuple).
     pub dir: &'static str,
+    /// The folder under `binaries/` of an FMI 3.0 archive: the platform
+    /// tuple of 3.0.2, 2_5.
+    pub dir3: &'static str,
     /// The Rust target of a cross build; `None`: the normal build.
     pub target: Option<&'static str>,
     /// The cdylib's file name around the library name.
@@ -210,6 +325,7 @@ pub struct Platform {
 pub const PLATFORMS: [Platform; 3] = [
     Platform {
         dir: "linux64",
+        dir3: "x86_64-linux",
         target: None,
         prefix: "lib",
         suffix: "so",
@@ -217,6 +333,7 @@ pub const PLATFORMS: [Platform; 3] = [
     },
     Platform {
         dir: "win64",
+        dir3: "x86_64-windows",
         target: Some("x86_64-win7-windows-gnu"),
         prefix: "",
         suffix: "dll",
@@ -228,6 +345,7 @@ pub const PLATFORMS: [Platform; 3] = [
     },
     Platform {
         dir: "aarch64-linux",
+        dir3: "aarch64-linux",
         target: Some("aarch64-unknown-linux-gnu"),
         prefix: "lib",
         suffix: "so",
@@ -359,7 +477,10 @@ pub fn build_platforms(
     platforms: &[&'static Platform],
 ) -> Result<Vec<&'static Platform>, String> {
     let mut built = Vec::new();
-    let packages: Vec<String> = all().into_iter().map(|f| f.package).collect();
+    let packages: Vec<String> = all()
+        .into_iter()
+        .flat_map(|f| [f.package, f.package3])
+        .collect();
     for p in platforms {
         if p.target.is_none() {
             build_libraries(root)?;
@@ -389,7 +510,7 @@ pub fn build_libraries(root: &Path) -> Result<(), String> {
         .args(["build", "--release"])
         .args(strip_debuginfo_args());
     for f in all() {
-        cmd.args(["-p", &f.package]);
+        cmd.args(["-p", &f.package, "-p", &f.package3]);
     }
     let status = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
     if !status.success() {
@@ -400,44 +521,73 @@ pub fn build_libraries(root: &Path) -> Result<(), String> {
     Ok(())
 }
 
-/// Writes `build/<Id>.fmu` for every FMU with the built libraries of
-/// `platforms`.
+/// Writes `build/<Id>.fmu` (FMI 2.0) and `build/fmi3/<Id>.fmu` (FMI 3.0)
+/// for every FMU with the built libraries of `platforms`.
 pub fn write_archives(root: &Path, platforms: &[&Platform]) -> Result<Vec<PathBuf>, String> {
     let out_dir = root.join("build");
-    std::fs::create_dir_all(&out_dir).map_err(|e| e.to_string())?;
     let mut written = Vec::new();
     for f in all() {
-        let mut libs = Vec::new();
-        for p in platforms {
-            let lib = p.artifact_dir(root).join(p.library_file(f.id));
-            let bytes = std::fs::read(&lib)
-                .map_err(|e| format!("{}: {e} (build the libraries first)", lib.display()))?;
-            libs.push((format!("binaries/{}/{}.{}", p.dir, f.id, p.suffix), bytes));
-        }
         let (info, table) = ((f.info)(), (f.table)());
         let guid = xml::guid(&info, &table);
-        let path = out_dir.join(format!("{}.fmu", f.id));
-        let file = std::fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let mut z = zip::ZipWriter::new(file);
-        let opts = zip::write::SimpleFileOptions::default()
-            .compression_method(zip::CompressionMethod::Deflated);
-        let mut put = |name: &str, data: &[u8]| -> Result<(), String> {
-            z.start_file(name, opts).map_err(|e| e.to_string())?;
-            z.write_all(data).map_err(|e| e.to_string())
-        };
-        put(
-            "modelDescription.xml",
-            xml::model_description(&info, &table).as_bytes(),
-        )?;
-        for (name, bytes) in &libs {
-            put(name, bytes)?;
-        }
-        put(
-            "documentation/index.html",
-            documentation(&info, &table, &guid).as_bytes(),
-        )?;
-        z.finish().map_err(|e| e.to_string())?;
-        written.push(path);
+        written.push(write_archive(
+            &out_dir.join(format!("{}.fmu", f.id)),
+            &xml::model_description(&info, &table),
+            &documentation(&info, &table, &guid),
+            platforms
+                .iter()
+                .map(|p| (p, f.id.to_owned(), p.dir))
+                .collect(),
+            root,
+            f.id,
+        )?);
+        let token = afsmc_fmi3::xml::instantiation_token(&info, &table);
+        written.push(write_archive(
+            &out_dir.join("fmi3").join(format!("{}.fmu", f.id)),
+            &afsmc_fmi3::xml::model_description(&info, &table),
+            &documentation3(&info, &table, &token)?,
+            platforms
+                .iter()
+                .map(|p| (p, crate::fmus::library3_of(f.id), p.dir3))
+                .collect(),
+            root,
+            f.id,
+        )?);
     }
     Ok(written)
+}
+
+/// One archive: the XML, each platform's library (the cdylib named
+/// `library`, stored as `binaries/<dir>/<Id>.<suffix>`) and the
+/// documentation.
+fn write_archive(
+    path: &Path,
+    model_description: &str,
+    documentation: &str,
+    libraries: Vec<(&&Platform, String, &str)>,
+    root: &Path,
+    id: &str,
+) -> Result<PathBuf, String> {
+    let mut libs = Vec::new();
+    for (p, library, dir) in libraries {
+        let lib = p.artifact_dir(root).join(p.library_file(&library));
+        let bytes = std::fs::read(&lib)
+            .map_err(|e| format!("{}: {e} (build the libraries first)", lib.display()))?;
+        libs.push((format!("binaries/{dir}/{id}.{}", p.suffix), bytes));
+    }
+    std::fs::create_dir_all(path.parent().expect("under build/")).map_err(|e| e.to_string())?;
+    let file = std::fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut z = zip::ZipWriter::new(file);
+    let opts = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated);
+    let mut put = |name: &str, data: &[u8]| -> Result<(), String> {
+        z.start_file(name, opts).map_err(|e| e.to_string())?;
+        z.write_all(data).map_err(|e| e.to_string())
+    };
+    put("modelDescription.xml", model_description.as_bytes())?;
+    for (name, bytes) in &libs {
+        put(name, bytes)?;
+    }
+    put("documentation/index.html", documentation.as_bytes())?;
+    z.finish().map_err(|e| e.to_string())?;
+    Ok(path.to_owned())
 }

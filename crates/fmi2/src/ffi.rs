@@ -21,15 +21,17 @@ use std::any::Any;
 use std::ffi::{c_char, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-/// A heap-allocated FMU state handed to the master as `fmi2FMUstate`.
+/// A heap-allocated FMU state handed to the master as `fmi2FMUstate` (and,
+/// by the FMI 3.0 layer, as `fmi3FMUState`).
 #[repr(C)]
-struct StateBox {
+pub struct StateBox {
     magic: u64,
-    saved: Saved,
+    pub saved: Saved,
 }
 const STATE_MAGIC: u64 = 0x4146_534d_4353_5441; // "AFSMCSTA"
 
-fn panic_text(p: &(dyn Any + Send)) -> String {
+/// The text of a caught panic.
+pub fn panic_text(p: &(dyn Any + Send)) -> String {
     if let Some(s) = p.downcast_ref::<&str>() {
         (*s).to_owned()
     } else if let Some(s) = p.downcast_ref::<String>() {
@@ -82,7 +84,7 @@ unsafe fn with<M: FmuModel>(
 ///
 /// # Safety
 /// A non-NULL `p` must point to `n` readable `T` valid for the call.
-unsafe fn slice_in<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
+pub unsafe fn slice_in<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
     if n == 0 {
         Some(&[])
     } else if p.is_null() {
@@ -98,7 +100,7 @@ unsafe fn slice_in<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
 /// # Safety
 /// A non-NULL `p` must point to `n` writable `T` valid for the call and not
 /// aliased by the other arguments.
-unsafe fn slice_out<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
+pub unsafe fn slice_out<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
     if n == 0 {
         Some(&mut [])
     } else if p.is_null() {
@@ -119,7 +121,7 @@ fn null_arg<M: FmuModel>(inst: &mut Instance<M>, f: Func, what: &str, n: usize) 
 
 /// # Safety
 /// `p` NULL or a NUL-terminated string valid for the call.
-unsafe fn str_arg<'a>(p: *const c_char) -> Option<Result<&'a str, std::str::Utf8Error>> {
+pub unsafe fn str_arg<'a>(p: *const c_char) -> Option<Result<&'a str, std::str::Utf8Error>> {
     if p.is_null() {
         None
     } else {
@@ -534,7 +536,7 @@ pub unsafe fn get_string_status<M: FmuModel>(
 ///
 /// # Safety
 /// `s` NULL or a handle returned by this library and not freed.
-unsafe fn state_ref<'a>(s: c::fmi2FMUstate) -> Option<&'a mut StateBox> {
+pub unsafe fn state_ref<'a>(s: c::fmi2FMUstate) -> Option<&'a mut StateBox> {
     if s.is_null() {
         return None;
     }
@@ -544,6 +546,57 @@ unsafe fn state_ref<'a>(s: c::fmi2FMUstate) -> Option<&'a mut StateBox> {
             return None;
         }
         Some(&mut *(s as *mut StateBox))
+    }
+}
+
+/// A state handle that this library did not make (or already freed).
+#[derive(Debug)]
+pub struct ForeignState;
+
+/// Stores `saved` in the handle slot `*slot`: a new handle when it is
+/// NULL, else the live handle is overwritten (the standard's Reference FMUs
+/// read a non-NULL `*FMUstate` so; replacing it would leak the master's
+/// state). `Err` when `*slot` is not a handle of this library.
+///
+/// # Safety
+/// `slot` non-NULL and writable; `*slot` NULL or a handle of this library.
+pub unsafe fn store_state(slot: *mut c::fmi2FMUstate, saved: Saved) -> Result<(), ForeignState> {
+    // SAFETY: by the contract above.
+    unsafe {
+        if (*slot).is_null() {
+            let b = Box::new(StateBox {
+                magic: STATE_MAGIC,
+                saved,
+            });
+            *slot = Box::into_raw(b) as c::fmi2FMUstate;
+            return Ok(());
+        }
+        match state_ref(*slot) {
+            Some(b) => {
+                b.saved = saved;
+                Ok(())
+            }
+            None => Err(ForeignState),
+        }
+    }
+}
+
+/// Frees the handle `*slot` and sets it to NULL; a NULL `slot` or `*slot`
+/// is ignored (2_1). `Err` when it is not a handle of this library.
+///
+/// # Safety
+/// `slot` NULL or writable; `*slot` NULL or a handle of this library.
+pub unsafe fn release_state(slot: *mut c::fmi2FMUstate) -> Result<(), ForeignState> {
+    // SAFETY: by the contract above; the handle came from Box::into_raw.
+    unsafe {
+        if slot.is_null() || (*slot).is_null() {
+            return Ok(());
+        }
+        let b = state_ref(*slot).ok_or(ForeignState)?;
+        b.magic = 0;
+        drop(Box::from_raw(b as *mut StateBox));
+        *slot = std::ptr::null_mut();
+        Ok(())
     }
 }
 
@@ -563,20 +616,9 @@ pub unsafe fn get_fmu_state<M: FmuModel>(
                 Ok(s) => s,
                 Err(st) => return st,
             };
-            if (*state).is_null() {
-                let b = Box::new(StateBox {
-                    magic: STATE_MAGIC,
-                    saved,
-                });
-                *state = Box::into_raw(b) as c::fmi2FMUstate;
-                return c::fmi2OK;
-            }
-            match state_ref(*state) {
-                Some(b) => {
-                    b.saved = saved;
-                    c::fmi2OK
-                }
-                None => i.fail(c::fmi2Error, || {
+            match store_state(state, saved) {
+                Ok(()) => c::fmi2OK,
+                Err(ForeignState) => i.fail(c::fmi2Error, || {
                     "fmi2GetFMUstate: *FMUstate is not a state of this FMU".into()
                 }),
             }
@@ -606,21 +648,11 @@ pub unsafe fn free_fmu_state<M: FmuModel>(
 ) -> Status {
     // SAFETY: see `with`, `state_ref`; the handle came from Box::into_raw.
     unsafe {
-        with::<M>(comp, Func::FreeFMUstate, |i| {
-            if state.is_null() || (*state).is_null() {
-                return c::fmi2OK; // 2_1: a null pointer is ignored
-            }
-            match state_ref(*state) {
-                Some(b) => {
-                    b.magic = 0;
-                    drop(Box::from_raw(b as *mut StateBox));
-                    *state = std::ptr::null_mut();
-                    c::fmi2OK
-                }
-                None => i.fail(c::fmi2Error, || {
-                    "fmi2FreeFMUstate: not a state of this FMU".into()
-                }),
-            }
+        with::<M>(comp, Func::FreeFMUstate, |i| match release_state(state) {
+            Ok(()) => c::fmi2OK,
+            Err(ForeignState) => i.fail(c::fmi2Error, || {
+                "fmi2FreeFMUstate: not a state of this FMU".into()
+            }),
         })
     }
 }
@@ -707,26 +739,17 @@ pub unsafe fn deserialize<M: FmuModel>(
                 return null_arg(i, Func::DeSerializeFMUstate, "serializedState", size);
             };
             // A non-NULL *FMUstate is a live state to overwrite, as in
-            // fmi2GetFMUstate (the standard's Reference FMUs read it so);
-            // replacing the handle would leak the master's state.
+            // fmi2GetFMUstate; a foreign one is refused before parsing.
             if !(*state).is_null() && state_ref(*state).is_none() {
                 return i.fail(c::fmi2Error, || {
                     "fmi2DeSerializeFMUstate: *FMUstate is not a state of this FMU".into()
                 });
             }
             match i.deserialize(input) {
-                Ok(saved) => {
-                    if let Some(b) = state_ref(*state) {
-                        b.saved = *saved;
-                    } else {
-                        let b = Box::new(StateBox {
-                            magic: STATE_MAGIC,
-                            saved: *saved,
-                        });
-                        *state = Box::into_raw(b) as c::fmi2FMUstate;
-                    }
-                    c::fmi2OK
-                }
+                Ok(saved) => match store_state(state, *saved) {
+                    Ok(()) => c::fmi2OK,
+                    Err(ForeignState) => c::fmi2Error, // checked above
+                },
                 Err(s) => s,
             }
         })

@@ -3,7 +3,7 @@
 //! own about a model: the model trait ([`afsmc_fmi2::FmuModel`]) and the
 //! variable table ([`afsmc_fmi2::Table`], written by `variables!`) are the
 //! FMI 2.0 layer's, so one declaration per variable drives both XMLs.
-//! Design and what is not built yet: `docs/fmi3.md`.
+//! Design: `docs/fmi3.md`.
 //!
 //! - [`state`]: the FMI 3.0 state machine of a Co-Simulation FMU without
 //!   event mode (3.0.2, 2_3 and 4_2) as one table, one bit mask per
@@ -12,8 +12,16 @@
 //!   become one `Float64`/`Int32` array of dimension 3, one value reference
 //!   per variable, `time` as the independent variable;
 //! - [`xml`]: `modelDescription.xml` (fmiVersion 3.0) and the
-//!   instantiation token, derived like the FMI 2.0 GUID.
+//!   instantiation token, derived like the FMI 2.0 GUID;
+//! - [`instance`]: one instance in safe Rust, which drives the FMI 2.0
+//!   layer's instance of the same model;
+//! - [`ffi`], [`export`], [`ctypes`]: the C boundary (all `unsafe` lives
+//!   there); a cdylib invokes [`export_fmu3!`] once.
 
+pub mod ctypes;
+pub mod export;
+pub mod ffi;
+pub mod instance;
 pub mod layout;
 pub mod state;
 pub mod xml;

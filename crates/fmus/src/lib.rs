@@ -66,6 +66,23 @@ pub fn crate_dir_of(model_identifier: &str) -> String {
     format!("fmus/{}", split_words(model_identifier, '_'))
 }
 
+/// The cargo package of an FMU's FMI 3.0 cdylib: `fmu3-foo-bar`.
+pub fn package3_of(model_identifier: &str) -> String {
+    format!("fmu3-{}", split_words(model_identifier, '-'))
+}
+
+/// The folder of an FMU's FMI 3.0 cdylib crate: `fmus3/foo_bar`.
+pub fn crate_dir3_of(model_identifier: &str) -> String {
+    format!("fmus3/{}", split_words(model_identifier, '_'))
+}
+
+/// The library name of an FMU's FMI 3.0 cdylib, `FooBar_fmi3` (a
+/// workspace cannot hold two libraries named `FooBar`); the packager names
+/// it `FooBar` in the archive, as FMI 3.0 requires (2_5).
+pub fn library3_of(model_identifier: &str) -> String {
+    format!("{model_identifier}_fmi3")
+}
+
 use afsmc_fmi2::declare::{Handle, Real3};
 use afsmc_fmi2::{ModelError, Values};
 use afsmc_model::physics::ParamError;
@@ -122,5 +139,7 @@ mod tests {
             "fmu-torque-afsmc-controller"
         );
         assert_eq!(crate_dir_of("AfsmcController"), "fmus/afsmc_controller");
+        assert_eq!(package3_of("ArmPlant"), "fmu3-arm-plant");
+        assert_eq!(crate_dir3_of("ArmPlant"), "fmus3/arm_plant");
     }
 }

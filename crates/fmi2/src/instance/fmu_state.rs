@@ -5,7 +5,7 @@ use super::{Instance, Status};
 use crate::ctypes as c;
 use crate::model::FmuModel;
 use crate::snapshot::Saved;
-use crate::state::State;
+use crate::state::{Func, State};
 use crate::variables::Causality;
 
 impl<M: FmuModel> Instance<M> {
@@ -83,8 +83,9 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn set_fmu_state(&mut self, s: &Saved) -> Status {
+        let f = self.call(Func::SetFMUstate);
         if let Err(e) = self.admissible(s) {
-            return self.fail(c::fmi2Error, || format!("fmi2SetFMUstate: {e}"));
+            return self.fail(c::fmi2Error, || format!("{f}: {e}"));
         }
         let mut values = s.values.clone();
         let model = match &s.model {
@@ -94,7 +95,7 @@ impl<M: FmuModel> Instance<M> {
                     M::start(&mut values, s.start_time).and_then(|mut m| m.load(state).map(|()| m));
                 match built {
                     Ok(m) => Some(m),
-                    Err(e) => return self.fail(c::fmi2Error, || format!("fmi2SetFMUstate: {e}")),
+                    Err(e) => return self.fail(c::fmi2Error, || format!("{f}: {e}")),
                 }
             }
         };
@@ -118,7 +119,10 @@ impl<M: FmuModel> Instance<M> {
     pub fn serialize(&mut self, s: &Saved, out: &mut [u8]) -> Status {
         match s.serialize(self.consts.info.model_identifier, &self.consts.guid, out) {
             Ok(()) => c::fmi2OK,
-            Err(e) => self.fail(c::fmi2Error, || format!("fmi2SerializeFMUstate: {e}")),
+            Err(e) => {
+                let f = self.call(Func::SerializeFMUstate);
+                self.fail(c::fmi2Error, || format!("{f}: {e}"))
+            }
         }
     }
 
@@ -134,7 +138,10 @@ impl<M: FmuModel> Instance<M> {
         .and_then(|s| self.admissible(&s).map(|()| s));
         match parsed {
             Ok(s) => Ok(Box::new(s)),
-            Err(e) => Err(self.fail(c::fmi2Error, || format!("fmi2DeSerializeFMUstate: {e}"))),
+            Err(e) => {
+                let f = self.call(Func::DeSerializeFMUstate);
+                Err(self.fail(c::fmi2Error, || format!("{f}: {e}")))
+            }
         }
     }
 }

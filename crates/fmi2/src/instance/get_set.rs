@@ -30,11 +30,9 @@ impl<M: FmuModel> Instance<M> {
     }
 
     fn unknown_vr(&mut self, f: Func, kind: Kind, vr: u32) -> Status {
+        let f = self.call(f);
         self.fail(c::fmi2Error, || {
-            format!(
-                "{}: unknown value reference {vr} (no {kind:?} variable has it)",
-                f.c_name()
-            )
+            format!("{f}: unknown value reference {vr} (no {kind:?} variable has it)")
         })
     }
 
@@ -50,8 +48,9 @@ impl<M: FmuModel> Instance<M> {
     fn refresh_initial(&mut self, f: Func) -> Result<(), Status> {
         if self.state == State::InitializationMode && self.init_dirty {
             if let Err(e) = M::initial_outputs(&mut self.values, self.start_time) {
+                let f = self.call(f);
                 return Err(self.fail(c::fmi2Error, || {
-                    format!("{}: cannot compute initial outputs: {e}", f.c_name())
+                    format!("{f}: cannot compute initial outputs: {e}")
                 }));
             }
             self.init_dirty = false;
@@ -196,18 +195,17 @@ impl<M: FmuModel> Instance<M> {
                 return self.unknown_vr(f, kind, vr);
             };
             if let Err(e) = self.settable(v) {
-                return self.fail(c::fmi2Error, || format!("{}: {e}", f.c_name()));
+                let f = self.call(f);
+                return self.fail(c::fmi2Error, || format!("{f}: {e}"));
             }
             if let Err(e) = v.check(vals(k)) {
                 discard.get_or_insert(e);
             }
         }
         if let Some(e) = discard {
+            let f = self.call(f);
             return self.fail(c::fmi2Discard, || {
-                format!(
-                    "{}: {e}; refused, nothing of this call was stored",
-                    f.c_name()
-                )
+                format!("{f}: {e}; refused, nothing of this call was stored")
             });
         }
         for (k, &vr) in vrs.iter().enumerate() {
@@ -237,11 +235,10 @@ impl<M: FmuModel> Instance<M> {
         match vrs.first() {
             None => c::fmi2OK,
             Some(vr) => {
-                let vr = *vr;
+                let (vr, f) = (*vr, self.call(f));
                 self.fail(c::fmi2Error, || {
                     format!(
-                        "{}: unknown value reference {vr} (this FMU has no {type_name} variables)",
-                        f.c_name()
+                        "{f}: unknown value reference {vr} (this FMU has no {type_name} variables)"
                     )
                 })
             }

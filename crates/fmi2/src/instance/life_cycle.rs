@@ -4,7 +4,7 @@
 use super::{time_tol, Instance, Status};
 use crate::ctypes as c;
 use crate::model::FmuModel;
-use crate::state::State;
+use crate::state::{Func, State};
 
 impl<M: FmuModel> Instance<M> {
     pub fn setup_experiment(
@@ -13,15 +13,16 @@ impl<M: FmuModel> Instance<M> {
         start: f64,
         stop: Option<f64>,
     ) -> Status {
+        let f = self.call(Func::SetupExperiment);
         if !start.is_finite() {
             return self.fail(c::fmi2Error, || {
-                format!("fmi2SetupExperiment: startTime {start} is not finite")
+                format!("{f}: startTime {start} is not finite")
             });
         }
         if let Some(stop) = stop {
             if !(stop.is_finite() && stop >= start) {
                 return self.fail(c::fmi2Error, || {
-                    format!("fmi2SetupExperiment: stopTime {stop} is not a finite time >= startTime {start}")
+                    format!("{f}: stopTime {stop} is not a finite time >= startTime {start}")
                 });
             }
         }
@@ -49,18 +50,17 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn exit_initialization_mode(&mut self) -> Status {
+        let f = self.call(Func::ExitInitializationMode);
         match M::start(&mut self.values, self.start_time) {
             Ok(m) => self.model = Some(m),
             Err(e) => {
                 return self.fail(c::fmi2Error, || {
-                    format!("fmi2ExitInitializationMode: impossible parameter set: {e}")
+                    format!("{f}: impossible parameter set: {e}")
                 })
             }
         }
         if let Some(bad) = self.nonfinite_output().map(str::to_owned) {
-            return self.fail(c::fmi2Error, || {
-                format!("fmi2ExitInitializationMode: output {bad} is not finite")
-            });
+            return self.fail(c::fmi2Error, || format!("{f}: output {bad} is not finite"));
         }
         self.state = State::StepComplete;
         self.time = self.start_time;
@@ -124,39 +124,36 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn do_step(&mut self, t: f64, h: f64, _no_set_prior: bool) -> Status {
+        let f = self.call(Func::DoStep);
         if !(h.is_finite() && h > 0.0) {
             return self.fail(c::fmi2Error, || {
-                format!("fmi2DoStep: communicationStepSize {h} must be finite and > 0")
+                format!("{f}: communicationStepSize {h} must be finite and > 0")
             });
         }
         if !t.is_finite() || (t - self.time).abs() > time_tol(self.time) {
             let now = self.time;
             return self.fail(c::fmi2Error, || {
-                format!(
-                    "fmi2DoStep: currentCommunicationPoint {t} does not match the FMU's time {now}"
-                )
+                format!("{f}: currentCommunicationPoint {t} does not match the FMU's time {now}")
             });
         }
         let end = t + h;
         if let Some(stop) = self.stop_time {
             if end > stop + time_tol(stop) {
                 return self.fail(c::fmi2Error, || {
-                    format!("fmi2DoStep: step to {end} passes the stop time {stop}")
+                    format!("{f}: step to {end} passes the stop time {stop}")
                 });
             }
         }
         self.snapshot_outputs(false);
         let Some(model) = self.model.as_mut() else {
-            return self.fail(c::fmi2Error, || {
-                "fmi2DoStep: no running model (internal)".into()
-            });
+            return self.fail(c::fmi2Error, || format!("{f}: no running model (internal)"));
         };
         let result = model.do_step(&mut self.values, t, h);
         let failure: Option<String> = match result {
-            Err(e) => Some(format!("fmi2DoStep from t = {t}: {e}")),
+            Err(e) => Some(format!("{f} from t = {t}: {e}")),
             Ok(()) => self
                 .nonfinite_output()
-                .map(|n| format!("fmi2DoStep from t = {t}: output {n} became non-finite")),
+                .map(|n| format!("{f} from t = {t}: output {n} became non-finite")),
         };
         if let Some(msg) = failure {
             self.snapshot_outputs(true);

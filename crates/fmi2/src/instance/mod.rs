@@ -57,40 +57,64 @@ pub struct Instance<M: FmuModel> {
     /// The Real outputs' values before the step under way, in the order of
     /// `consts.outputs` (restored if the step fails: never NaN outputs).
     outputs_before: Vec<f64>,
+    /// The C name of a call as the importer knows it: [`Func::c_name`] for
+    /// FMI 2.0; the FMI 3.0 layer, which drives this same instance, names
+    /// its own functions (`fmi3DoStep`, `fmi3SetFloat64`), so that every
+    /// message names the function the importer called.
+    call_name: fn(Func) -> &'static str,
 }
 
-/// Length of a GUID as `xml::guid` writes it: `{8-4-4-4-12}` hex digits.
+/// Length of a GUID as `xml::guid` writes it (and of an FMI 3.0
+/// instantiation token): `{8-4-4-4-12}` hex digits.
 const GUID_LEN: usize = 38;
 
-/// The model's GUID, computed once per model and process: it is a hash of
-/// the XML written from `info` and `table`, which are constants of the
-/// binary, so the value never changes, and computing it at every
-/// fmi2Instantiate cost more than a whole 10 s run's doSteps
-/// (docs/performance.md). The memo lives in static memory and holds no heap
-/// pointer, so a master that dlcloses the library loses nothing (a heap
-/// cache leaked one block per load, found by tests/reliability.rs). It is
-/// keyed by the model type: a process can hold several models (tests, fuzz
-/// targets); past `SLOTS` of them the GUID is computed without the memo.
-fn own_guid<M: FmuModel>(info: &ModelInfo, table: &Table) -> String {
+/// Which identity of a model [`memoized_identity`] holds.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Identity {
+    /// The FMI 2.0 GUID.
+    Guid,
+    /// The FMI 3.0 instantiation token.
+    Token,
+}
+
+/// A model's GUID or instantiation token, computed once per model and
+/// process: it is a hash of the XML written from the model's info and
+/// table, which are constants of the binary, so the value never changes,
+/// and computing it at every instantiation cost more than a whole 10 s
+/// run's doSteps (docs/performance.md). The memo lives in static memory and
+/// holds no heap pointer, so a master that dlcloses the library loses
+/// nothing (a heap cache leaked one block per load, found by
+/// tests/reliability.rs). It is keyed by the model type and the identity: a
+/// process can hold several models (tests, fuzz targets); past `SLOTS` of
+/// them the value is computed without the memo.
+pub fn memoized_identity<M: 'static>(which: Identity, compute: impl FnOnce() -> String) -> String {
     use std::any::TypeId;
     use std::sync::Mutex;
     const SLOTS: usize = 8;
-    type Slot = Option<(TypeId, [u8; GUID_LEN])>;
+    type Slot = Option<(TypeId, Identity, [u8; GUID_LEN])>;
     static MEMO: Mutex<[Slot; SLOTS]> = Mutex::new([None; SLOTS]);
     let id = TypeId::of::<M>();
     // A poisoned lock still holds complete entries (each is written whole).
     let mut memo = MEMO.lock().unwrap_or_else(|e| e.into_inner());
-    if let Some((_, g)) = memo.iter().flatten().find(|(t, _)| *t == id) {
+    if let Some((_, _, g)) = memo
+        .iter()
+        .flatten()
+        .find(|(t, w, _)| *t == id && *w == which)
+    {
         return String::from_utf8_lossy(g).into_owned();
     }
-    let g = xml::guid(info, table);
+    let g = compute();
     if let (Ok(bytes), Some(free)) = (
         <[u8; GUID_LEN]>::try_from(g.as_bytes()),
         memo.iter_mut().find(|s| s.is_none()),
     ) {
-        *free = Some((id, bytes));
+        *free = Some((id, which, bytes));
     }
     g
+}
+
+fn own_guid<M: FmuModel>(info: &ModelInfo, table: &Table) -> String {
+    memoized_identity::<M>(Identity::Guid, || xml::guid(info, table))
 }
 
 mod fmu_state;
@@ -110,11 +134,7 @@ impl<M: FmuModel> Instance<M> {
         guid: &str,
         resource_location: Option<&str>,
     ) -> Result<Box<Self>, (Logger, String)> {
-        let consts = Shared::of::<M>(|| {
-            let (info, table) = (M::info(), M::table());
-            let guid = own_guid::<M>(&info, &table);
-            Consts::build(info, table, guid)
-        });
+        let consts = Self::constants();
         let own = &consts.guid;
         if guid != own {
             return Err((
@@ -139,8 +159,37 @@ impl<M: FmuModel> Instance<M> {
                 }
             },
         };
+        Ok(Self::open(logger, consts, resource_dir, Func::c_name))
+    }
+
+    /// An instance of the model with its identity already checked by the
+    /// caller: the FMI 3.0 layer compares the instantiation token and
+    /// passes FMI 3.0's `resourcePath` (a path, not a URI) and its own
+    /// function names.
+    pub fn open_checked(
+        logger: Logger,
+        resource_dir: Option<PathBuf>,
+        call_name: fn(Func) -> &'static str,
+    ) -> Box<Self> {
+        Self::open(logger, Self::constants(), resource_dir, call_name)
+    }
+
+    fn constants() -> Shared {
+        Shared::of::<M>(|| {
+            let (info, table) = (M::info(), M::table());
+            let guid = own_guid::<M>(&info, &table);
+            Consts::build(info, table, guid)
+        })
+    }
+
+    fn open(
+        logger: Logger,
+        consts: Shared,
+        resource_dir: Option<PathBuf>,
+        call_name: fn(Func) -> &'static str,
+    ) -> Box<Self> {
         let outputs_before = vec![0.0; consts.outputs.len()];
-        Ok(Box::new(Instance {
+        Box::new(Instance {
             magic: MAGIC,
             logger,
             values: consts.start_values.clone(),
@@ -155,7 +204,14 @@ impl<M: FmuModel> Instance<M> {
             last_successful_time: 0.0,
             init_dirty: true,
             outputs_before,
-        }))
+            call_name,
+        })
+    }
+
+    /// The C name of `f` in the importer's standard.
+    #[inline]
+    pub fn call(&self, f: Func) -> &'static str {
+        (self.call_name)(f)
     }
 
     /// The model's description, shared by its instances.

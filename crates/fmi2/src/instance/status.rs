@@ -14,10 +14,9 @@ impl<M: FmuModel> Instance<M> {
                 Some(c) => cats.push(c),
                 None => {
                     let n = name.to_string();
+                    let f = self.call(Func::SetDebugLogging);
                     return self.fail(c::fmi2Error, || {
-                        format!(
-                            "fmi2SetDebugLogging: unknown log category {n:?} (see LogCategories)"
-                        )
+                        format!("{f}: unknown log category {n:?} (see LogCategories)")
                     });
                 }
             }
@@ -30,9 +29,8 @@ impl<M: FmuModel> Instance<M> {
     /// fmi2GetRealOutputDerivatives, fmi2CancelStep: state check, then
     /// "not supported" as fmi2Error (capability flags are false).
     pub fn unsupported(&mut self, f: Func, why: &str) -> Status {
-        self.fail(c::fmi2Error, || {
-            format!("{} is not supported: {why}", f.c_name())
-        })
+        let f = self.call(f);
+        self.fail(c::fmi2Error, || format!("{f} is not supported: {why}"))
     }
 
     fn cannot_provide(&mut self, f: Func, kind: c::fmi2StatusKind) -> Status {

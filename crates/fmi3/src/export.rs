@@ -1,0 +1,1198 @@
+//! [`export_fmu3!`](crate::export_fmu3): the one macro that writes every
+//! `extern "C"` function of `fmi3FunctionTypes.h` (3.0.2) for a model type:
+//! the common and Co-Simulation functions, and the Model Exchange and
+//! Scheduled Execution ones, which answer fmi3Error with a message (their
+//! interfaces are absent; 2_5 asks a binary to export what it declares,
+//! and every importer that resolves all names finds them). Each function
+//! is a one-line call into [`super::ffi`].
+//!
+//! `export_fmu3!(Model)` exports them unprefixed (`#[no_mangle]`).
+//! `export_fmu3!(Model, check_against = fmi_sys::fmi3)` writes the same
+//! functions, not exported, in terms of the given module's C types, and
+//! checks each against the standard's function typedef
+//! (`const _: fmi3DoStepTYPE = fmi3DoStep;`); `tests/abi_signatures.rs`
+//! does this with the bindgen output of the standard headers.
+
+#[macro_export]
+macro_rules! export_fmu3 {
+    ($model:ty) => {
+        $crate::export_fmu3!(@fns $model, $crate::ctypes, [no_mangle]);
+    };
+    ($model:ty, check_against = $t:path) => {
+        $crate::export_fmu3!(@fns $model, $t, [allow(dead_code)]);
+        $crate::export_fmu3!(@check $t);
+    };
+    (@check $t:path) => {
+        const _: () = {
+            use $t as t;
+            const _: t::fmi3GetVersionTYPE = fmi3GetVersion;
+            const _: t::fmi3SetDebugLoggingTYPE = fmi3SetDebugLogging;
+            const _: t::fmi3InstantiateModelExchangeTYPE = fmi3InstantiateModelExchange;
+            const _: t::fmi3InstantiateCoSimulationTYPE = fmi3InstantiateCoSimulation;
+            const _: t::fmi3InstantiateScheduledExecutionTYPE = fmi3InstantiateScheduledExecution;
+            const _: t::fmi3FreeInstanceTYPE = fmi3FreeInstance;
+            const _: t::fmi3EnterInitializationModeTYPE = fmi3EnterInitializationMode;
+            const _: t::fmi3ExitInitializationModeTYPE = fmi3ExitInitializationMode;
+            const _: t::fmi3EnterEventModeTYPE = fmi3EnterEventMode;
+            const _: t::fmi3TerminateTYPE = fmi3Terminate;
+            const _: t::fmi3ResetTYPE = fmi3Reset;
+            const _: t::fmi3GetFloat32TYPE = fmi3GetFloat32;
+            const _: t::fmi3GetFloat64TYPE = fmi3GetFloat64;
+            const _: t::fmi3GetInt8TYPE = fmi3GetInt8;
+            const _: t::fmi3GetUInt8TYPE = fmi3GetUInt8;
+            const _: t::fmi3GetInt16TYPE = fmi3GetInt16;
+            const _: t::fmi3GetUInt16TYPE = fmi3GetUInt16;
+            const _: t::fmi3GetInt32TYPE = fmi3GetInt32;
+            const _: t::fmi3GetUInt32TYPE = fmi3GetUInt32;
+            const _: t::fmi3GetInt64TYPE = fmi3GetInt64;
+            const _: t::fmi3GetUInt64TYPE = fmi3GetUInt64;
+            const _: t::fmi3GetBooleanTYPE = fmi3GetBoolean;
+            const _: t::fmi3GetStringTYPE = fmi3GetString;
+            const _: t::fmi3GetBinaryTYPE = fmi3GetBinary;
+            const _: t::fmi3GetClockTYPE = fmi3GetClock;
+            const _: t::fmi3SetFloat32TYPE = fmi3SetFloat32;
+            const _: t::fmi3SetFloat64TYPE = fmi3SetFloat64;
+            const _: t::fmi3SetInt8TYPE = fmi3SetInt8;
+            const _: t::fmi3SetUInt8TYPE = fmi3SetUInt8;
+            const _: t::fmi3SetInt16TYPE = fmi3SetInt16;
+            const _: t::fmi3SetUInt16TYPE = fmi3SetUInt16;
+            const _: t::fmi3SetInt32TYPE = fmi3SetInt32;
+            const _: t::fmi3SetUInt32TYPE = fmi3SetUInt32;
+            const _: t::fmi3SetInt64TYPE = fmi3SetInt64;
+            const _: t::fmi3SetUInt64TYPE = fmi3SetUInt64;
+            const _: t::fmi3SetBooleanTYPE = fmi3SetBoolean;
+            const _: t::fmi3SetStringTYPE = fmi3SetString;
+            const _: t::fmi3SetBinaryTYPE = fmi3SetBinary;
+            const _: t::fmi3SetClockTYPE = fmi3SetClock;
+            const _: t::fmi3GetNumberOfVariableDependenciesTYPE = fmi3GetNumberOfVariableDependencies;
+            const _: t::fmi3GetVariableDependenciesTYPE = fmi3GetVariableDependencies;
+            const _: t::fmi3GetFMUStateTYPE = fmi3GetFMUState;
+            const _: t::fmi3SetFMUStateTYPE = fmi3SetFMUState;
+            const _: t::fmi3FreeFMUStateTYPE = fmi3FreeFMUState;
+            const _: t::fmi3SerializedFMUStateSizeTYPE = fmi3SerializedFMUStateSize;
+            const _: t::fmi3SerializeFMUStateTYPE = fmi3SerializeFMUState;
+            const _: t::fmi3DeserializeFMUStateTYPE = fmi3DeserializeFMUState;
+            const _: t::fmi3GetDirectionalDerivativeTYPE = fmi3GetDirectionalDerivative;
+            const _: t::fmi3GetAdjointDerivativeTYPE = fmi3GetAdjointDerivative;
+            const _: t::fmi3EnterConfigurationModeTYPE = fmi3EnterConfigurationMode;
+            const _: t::fmi3ExitConfigurationModeTYPE = fmi3ExitConfigurationMode;
+            const _: t::fmi3GetIntervalDecimalTYPE = fmi3GetIntervalDecimal;
+            const _: t::fmi3GetIntervalFractionTYPE = fmi3GetIntervalFraction;
+            const _: t::fmi3GetShiftDecimalTYPE = fmi3GetShiftDecimal;
+            const _: t::fmi3GetShiftFractionTYPE = fmi3GetShiftFraction;
+            const _: t::fmi3SetIntervalDecimalTYPE = fmi3SetIntervalDecimal;
+            const _: t::fmi3SetIntervalFractionTYPE = fmi3SetIntervalFraction;
+            const _: t::fmi3SetShiftDecimalTYPE = fmi3SetShiftDecimal;
+            const _: t::fmi3SetShiftFractionTYPE = fmi3SetShiftFraction;
+            const _: t::fmi3EvaluateDiscreteStatesTYPE = fmi3EvaluateDiscreteStates;
+            const _: t::fmi3UpdateDiscreteStatesTYPE = fmi3UpdateDiscreteStates;
+            const _: t::fmi3EnterContinuousTimeModeTYPE = fmi3EnterContinuousTimeMode;
+            const _: t::fmi3CompletedIntegratorStepTYPE = fmi3CompletedIntegratorStep;
+            const _: t::fmi3SetTimeTYPE = fmi3SetTime;
+            const _: t::fmi3SetContinuousStatesTYPE = fmi3SetContinuousStates;
+            const _: t::fmi3GetContinuousStateDerivativesTYPE = fmi3GetContinuousStateDerivatives;
+            const _: t::fmi3GetEventIndicatorsTYPE = fmi3GetEventIndicators;
+            const _: t::fmi3GetContinuousStatesTYPE = fmi3GetContinuousStates;
+            const _: t::fmi3GetNominalsOfContinuousStatesTYPE = fmi3GetNominalsOfContinuousStates;
+            const _: t::fmi3GetNumberOfEventIndicatorsTYPE = fmi3GetNumberOfEventIndicators;
+            const _: t::fmi3GetNumberOfContinuousStatesTYPE = fmi3GetNumberOfContinuousStates;
+            const _: t::fmi3EnterStepModeTYPE = fmi3EnterStepMode;
+            const _: t::fmi3GetOutputDerivativesTYPE = fmi3GetOutputDerivatives;
+            const _: t::fmi3DoStepTYPE = fmi3DoStep;
+            const _: t::fmi3ActivateModelPartitionTYPE = fmi3ActivateModelPartition;
+        };
+    };
+    (@fns $model:ty, $t:path, [$($attr:meta)*]) => {
+        #[allow(unused_imports)]
+        use $t as __t;
+        use $crate::ffi as __ffi;
+        use $crate::instance::Instance as __Instance;
+        use $crate::state::{Func as __Func, Ty as __Ty};
+        const __NO_CLOCKS: &str = "this FMU declares no clocks";
+        const __NO_PER_ELEMENT: &str = "providesPerElementDependencies=false";
+        const __NO_EVENT_MODE: &str = "this FMU has no event mode (hasEventMode=false)";
+        const __NO_ME: &str = "this FMU implements Co-Simulation only (no <ModelExchange>)";
+        const __NO_SE: &str = "this FMU implements Co-Simulation only (no <ScheduledExecution>)";
+
+        /// fmi3GetVersion: "3.0".
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub extern "C" fn fmi3GetVersion() -> *const ::std::ffi::c_char {
+            __ffi::get_version()
+        }
+        /// fmi3SetDebugLogging.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3SetDebugLogging(
+            instance: __t::fmi3Instance,
+            loggingOn: __t::fmi3Boolean,
+            nCategories: usize,
+            categories: *const __t::fmi3String,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::set_debug_logging::<$model>(instance, loggingOn, nCategories, categories) }
+        }
+        /// fmi3InstantiateModelExchange: absent interface, NULL with a message.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub extern "C" fn fmi3InstantiateModelExchange(
+            _instanceName: __t::fmi3String,
+            _instantiationToken: __t::fmi3String,
+            _resourcePath: __t::fmi3String,
+            _visible: __t::fmi3Boolean,
+            _loggingOn: __t::fmi3Boolean,
+            instanceEnvironment: __t::fmi3InstanceEnvironment,
+            logMessage: __t::fmi3LogMessageCallback,
+        ) -> __t::fmi3Instance {
+            __ffi::instantiate_absent("fmi3InstantiateModelExchange", instanceEnvironment, logMessage)
+        }
+        /// fmi3InstantiateCoSimulation.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
+            instanceName: __t::fmi3String,
+            instantiationToken: __t::fmi3String,
+            resourcePath: __t::fmi3String,
+            _visible: __t::fmi3Boolean,
+            loggingOn: __t::fmi3Boolean,
+            eventModeUsed: __t::fmi3Boolean,
+            _earlyReturnAllowed: __t::fmi3Boolean,
+            _requiredIntermediateVariables: *const __t::fmi3ValueReference,
+            nRequiredIntermediateVariables: usize,
+            instanceEnvironment: __t::fmi3InstanceEnvironment,
+            logMessage: __t::fmi3LogMessageCallback,
+            _intermediateUpdate: __t::fmi3IntermediateUpdateCallback,
+        ) -> __t::fmi3Instance {
+            // SAFETY: forwarded; strings are checked in ffi (the early-return flag is
+            // ignored: this FMU never returns early).
+            unsafe { __ffi::instantiate_cs::<$model>(
+                    instanceName,
+                    instantiationToken,
+                    resourcePath,
+                    loggingOn,
+                    eventModeUsed,
+                    nRequiredIntermediateVariables,
+                    instanceEnvironment,
+                    logMessage,
+                ) }
+        }
+        /// fmi3InstantiateScheduledExecution: absent interface, NULL with a message.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub extern "C" fn fmi3InstantiateScheduledExecution(
+            _instanceName: __t::fmi3String,
+            _instantiationToken: __t::fmi3String,
+            _resourcePath: __t::fmi3String,
+            _visible: __t::fmi3Boolean,
+            _loggingOn: __t::fmi3Boolean,
+            instanceEnvironment: __t::fmi3InstanceEnvironment,
+            logMessage: __t::fmi3LogMessageCallback,
+            _clockUpdate: __t::fmi3ClockUpdateCallback,
+            _lockPreemption: __t::fmi3LockPreemptionCallback,
+            _unlockPreemption: __t::fmi3UnlockPreemptionCallback,
+        ) -> __t::fmi3Instance {
+            __ffi::instantiate_absent("fmi3InstantiateScheduledExecution", instanceEnvironment, logMessage)
+        }
+        /// fmi3FreeInstance.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3FreeInstance(
+            instance: __t::fmi3Instance,
+        ) -> () {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::free_instance::<$model>(instance) }
+        }
+        /// fmi3EnterInitializationMode.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3EnterInitializationMode(
+            instance: __t::fmi3Instance,
+            toleranceDefined: __t::fmi3Boolean,
+            tolerance: __t::fmi3Float64,
+            startTime: __t::fmi3Float64,
+            stopTimeDefined: __t::fmi3Boolean,
+            stopTime: __t::fmi3Float64,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::enter_initialization_mode::<$model>(instance, toleranceDefined, tolerance, startTime, stopTimeDefined, stopTime) }
+        }
+        /// fmi3ExitInitializationMode.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3ExitInitializationMode(
+            instance: __t::fmi3Instance,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::simple::<$model>(instance, __Func::ExitInitializationMode) }
+        }
+        /// fmi3EnterEventMode.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3EnterEventMode(
+            instance: __t::fmi3Instance,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::simple::<$model>(instance, __Func::EnterEventMode) }
+        }
+        /// fmi3Terminate.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3Terminate(
+            instance: __t::fmi3Instance,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::simple::<$model>(instance, __Func::Terminate) }
+        }
+        /// fmi3Reset.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3Reset(
+            instance: __t::fmi3Instance,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::simple::<$model>(instance, __Func::Reset) }
+        }
+        /// fmi3GetFloat32: no Float32 variables.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3GetFloat32(
+            instance: __t::fmi3Instance,
+            valueReferences: *const __t::fmi3ValueReference,
+            nValueReferences: usize,
+            values: *mut __t::fmi3Float32,
+            nValues: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::no_variables::<$model>(instance, __Func::Get(__Ty::Float32), __Ty::Float32, valueReferences, nValueReferences, values.is_null(), nValues) }
+        }
+        /// fmi3GetFloat64.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3GetFloat64(
+            instance: __t::fmi3Instance,
+            valueReferences: *const __t::fmi3ValueReference,
+            nValueReferences: usize,
+            values: *mut __t::fmi3Float64,
+            nValues: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::get::<$model, _>(instance, __Ty::Float64, valueReferences, nValueReferences, values, nValues, __Instance::<$model>::get_float64) }
+        }
+        /// fmi3GetInt8: no Int8 variables.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3GetInt8(
+            instance: __t::fmi3Instance,
+            valueReferences: *const __t::fmi3ValueReference,
+            nValueReferences: usize,
+            values: *mut __t::fmi3Int8,
+            nValues: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::no_variables::<$model>(instance, __Func::Get(__Ty::Int8), __Ty::Int8, valueReferences, nValueReferences, values.is_null(), nValues) }
+        }
+        /// fmi3GetUInt8: no UInt8 variables.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3GetUInt8(
+            instance: __t::fmi3Instance,
+            valueReferences: *const __t::fmi3ValueReference,
+            nValueReferences: usize,
+            values: *mut __t::fmi3UInt8,
+            nValues: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::no_variables::<$model>(instance, __Func::Get(__Ty::UInt8), __Ty::UInt8, valueReferences, nValueReferences, values.is_null(), nValues) }
+        }
+        /// fmi3GetInt16: no Int16 variables.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3GetInt16(
+            instance: __t::fmi3Instance,
+            valueReferences: *const __t::fmi3ValueReference,
+            nValueReferences: usize,
+            values: *mut __t::fmi3Int16,
+            nValues: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::no_variables::<$model>(instance, __Func::Get(__Ty::Int16), __Ty::Int16, valueReferences, nValueReferences, values.is_null(), nValues) }
+        }
+        /// fmi3GetUInt16: no UInt16 variables.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3GetUInt16(
+            instance: __t::fmi3Instance,
+            valueReferences: *const __t::fmi3ValueReference,
+            nValueReferences: usize,
+            values: *mut __t::fmi3UInt16,
+            nValues: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::no_variables::<$model>(instance, __Func::Get(__Ty::UInt16), __Ty::UInt16, valueReferences, nValueReferences, values.is_null(), nValues) }
+        }
+        /// fmi3GetInt32.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3GetInt32(
+            instance: __t::fmi3Instance,
+            valueReferences: *const __t::fmi3ValueReference,
+            nValueReferences: usize,
+            values: *mut __t::fmi3Int32,
+            nValues: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::get::<$model, _>(instance, __Ty::Int32, valueReferences, nValueReferences, values, nValues, __Instance::<$model>::get_int32) }
+        }
+        /// fmi3GetUInt32: no UInt32 variables.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3GetUInt32(
+            instance: __t::fmi3Instance,
+            valueReferences: *const __t::fmi3ValueReference,
+            nValueReferences: usize,
+            values: *mut __t::fmi3UInt32,
+            nValues: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::no_variables::<$model>(instance, __Func::Get(__Ty::UInt32), __Ty::UInt32, valueReferences, nValueReferences, values.is_null(), nValues) }
+        }
+        /// fmi3GetInt64: no Int64 variables.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3GetInt64(
+            instance: __t::fmi3Instance,
+            valueReferences: *const __t::fmi3ValueReference,
+            nValueReferences: usize,
+            values: *mut __t::fmi3Int64,
+            nValues: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::no_variables::<$model>(instance, __Func::Get(__Ty::Int64), __Ty::Int64, valueReferences, nValueReferences, values.is_null(), nValues) }
+        }
+        /// fmi3GetUInt64: no UInt64 variables.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3GetUInt64(
+            instance: __t::fmi3Instance,
+            valueReferences: *const __t::fmi3ValueReference,
+            nValueReferences: usize,
+            values: *mut __t::fmi3UInt64,
+            nValues: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::no_variables::<$model>(instance, __Func::Get(__Ty::UInt64), __Ty::UInt64, valueReferences, nValueReferences, values.is_null(), nValues) }
+        }
+        /// fmi3GetBoolean: no Boolean variables.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3GetBoolean(
+            instance: __t::fmi3Instance,
+            valueReferences: *const __t::fmi3ValueReference,
+            nValueReferences: usize,
+            values: *mut __t::fmi3Boolean,
+            nValues: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::no_variables::<$model>(instance, __Func::Get(__Ty::Boolean), __Ty::Boolean, valueReferences, nValueReferences, values.is_null(), nValues) }
+        }
+        /// fmi3GetString: no String variables.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3GetString(
+            instance: __t::fmi3Instance,
+            valueReferences: *const __t::fmi3ValueReference,
+            nValueReferences: usize,
+            values: *mut __t::fmi3String,
+            nValues: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::no_variables::<$model>(instance, __Func::Get(__Ty::String), __Ty::String, valueReferences, nValueReferences, values.is_null(), nValues) }
+        }
+        /// fmi3GetBinary: no Binary variables.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3GetBinary(
+            instance: __t::fmi3Instance,
+            valueReferences: *const __t::fmi3ValueReference,
+            nValueReferences: usize,
+            _valueSizes: *mut usize,
+            values: *mut __t::fmi3Binary,
+            nValues: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::no_variables::<$model>(instance, __Func::Get(__Ty::Binary), __Ty::Binary, valueReferences, nValueReferences, values.is_null(), nValues) }
+        }
+        /// fmi3GetClock: no clocks.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3GetClock(
+            instance: __t::fmi3Instance,
+            _valueReferences: *const __t::fmi3ValueReference,
+            _nValueReferences: usize,
+            _values: *mut __t::fmi3Clock,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::absent::<$model>(instance, "fmi3GetClock", __NO_CLOCKS) }
+        }
+        /// fmi3SetFloat32: no Float32 variables.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3SetFloat32(
+            instance: __t::fmi3Instance,
+            valueReferences: *const __t::fmi3ValueReference,
+            nValueReferences: usize,
+            values: *const __t::fmi3Float32,
+            nValues: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::no_variables::<$model>(instance, __Func::Set(__Ty::Float32), __Ty::Float32, valueReferences, nValueReferences, values.is_null(), nValues) }
+        }
+        /// fmi3SetFloat64.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3SetFloat64(
+            instance: __t::fmi3Instance,
+            valueReferences: *const __t::fmi3ValueReference,
+            nValueReferences: usize,
+            values: *const __t::fmi3Float64,
+            nValues: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::set::<$model, _>(instance, __Ty::Float64, valueReferences, nValueReferences, values, nValues, __Instance::<$model>::set_float64) }
+        }
+        /// fmi3SetInt8: no Int8 variables.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3SetInt8(
+            instance: __t::fmi3Instance,
+            valueReferences: *const __t::fmi3ValueReference,
+            nValueReferences: usize,
+            values: *const __t::fmi3Int8,
+            nValues: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::no_variables::<$model>(instance, __Func::Set(__Ty::Int8), __Ty::Int8, valueReferences, nValueReferences, values.is_null(), nValues) }
+        }
+        /// fmi3SetUInt8: no UInt8 variables.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3SetUInt8(
+            instance: __t::fmi3Instance,
+            valueReferences: *const __t::fmi3ValueReference,
+            nValueReferences: usize,
+            values: *const __t::fmi3UInt8,
+            nValues: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::no_variables::<$model>(instance, __Func::Set(__Ty::UInt8), __Ty::UInt8, valueReferences, nValueReferences, values.is_null(), nValues) }
+        }
+        /// fmi3SetInt16: no Int16 variables.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3SetInt16(
+            instance: __t::fmi3Instance,
+            valueReferences: *const __t::fmi3ValueReference,
+            nValueReferences: usize,
+            values: *const __t::fmi3Int16,
+            nValues: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::no_variables::<$model>(instance, __Func::Set(__Ty::Int16), __Ty::Int16, valueReferences, nValueReferences, values.is_null(), nValues) }
+        }
+        /// fmi3SetUInt16: no UInt16 variables.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3SetUInt16(
+            instance: __t::fmi3Instance,
+            valueReferences: *const __t::fmi3ValueReference,
+            nValueReferences: usize,
+            values: *const __t::fmi3UInt16,
+            nValues: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::no_variables::<$model>(instance, __Func::Set(__Ty::UInt16), __Ty::UInt16, valueReferences, nValueReferences, values.is_null(), nValues) }
+        }
+        /// fmi3SetInt32.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3SetInt32(
+            instance: __t::fmi3Instance,
+            valueReferences: *const __t::fmi3ValueReference,
+            nValueReferences: usize,
+            values: *const __t::fmi3Int32,
+            nValues: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::set::<$model, _>(instance, __Ty::Int32, valueReferences, nValueReferences, values, nValues, __Instance::<$model>::set_int32) }
+        }
+        /// fmi3SetUInt32: no UInt32 variables.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3SetUInt32(
+            instance: __t::fmi3Instance,
+            valueReferences: *const __t::fmi3ValueReference,
+            nValueReferences: usize,
+            values: *const __t::fmi3UInt32,
+            nValues: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::no_variables::<$model>(instance, __Func::Set(__Ty::UInt32), __Ty::UInt32, valueReferences, nValueReferences, values.is_null(), nValues) }
+        }
+        /// fmi3SetInt64: no Int64 variables.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3SetInt64(
+            instance: __t::fmi3Instance,
+            valueReferences: *const __t::fmi3ValueReference,
+            nValueReferences: usize,
+            values: *const __t::fmi3Int64,
+            nValues: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::no_variables::<$model>(instance, __Func::Set(__Ty::Int64), __Ty::Int64, valueReferences, nValueReferences, values.is_null(), nValues) }
+        }
+        /// fmi3SetUInt64: no UInt64 variables.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3SetUInt64(
+            instance: __t::fmi3Instance,
+            valueReferences: *const __t::fmi3ValueReference,
+            nValueReferences: usize,
+            values: *const __t::fmi3UInt64,
+            nValues: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::no_variables::<$model>(instance, __Func::Set(__Ty::UInt64), __Ty::UInt64, valueReferences, nValueReferences, values.is_null(), nValues) }
+        }
+        /// fmi3SetBoolean: no Boolean variables.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3SetBoolean(
+            instance: __t::fmi3Instance,
+            valueReferences: *const __t::fmi3ValueReference,
+            nValueReferences: usize,
+            values: *const __t::fmi3Boolean,
+            nValues: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::no_variables::<$model>(instance, __Func::Set(__Ty::Boolean), __Ty::Boolean, valueReferences, nValueReferences, values.is_null(), nValues) }
+        }
+        /// fmi3SetString: no String variables.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3SetString(
+            instance: __t::fmi3Instance,
+            valueReferences: *const __t::fmi3ValueReference,
+            nValueReferences: usize,
+            values: *const __t::fmi3String,
+            nValues: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::no_variables::<$model>(instance, __Func::Set(__Ty::String), __Ty::String, valueReferences, nValueReferences, values.is_null(), nValues) }
+        }
+        /// fmi3SetBinary: no Binary variables.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3SetBinary(
+            instance: __t::fmi3Instance,
+            valueReferences: *const __t::fmi3ValueReference,
+            nValueReferences: usize,
+            _valueSizes: *const usize,
+            values: *const __t::fmi3Binary,
+            nValues: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::no_variables::<$model>(instance, __Func::Set(__Ty::Binary), __Ty::Binary, valueReferences, nValueReferences, values.is_null(), nValues) }
+        }
+        /// fmi3SetClock: no clocks.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3SetClock(
+            instance: __t::fmi3Instance,
+            _valueReferences: *const __t::fmi3ValueReference,
+            _nValueReferences: usize,
+            _values: *const __t::fmi3Clock,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::absent::<$model>(instance, "fmi3SetClock", __NO_CLOCKS) }
+        }
+        /// fmi3GetNumberOfVariableDependencies: not provided.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
+            instance: __t::fmi3Instance,
+            _valueReference: __t::fmi3ValueReference,
+            _nDependencies: *mut usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::absent::<$model>(instance, "fmi3GetNumberOfVariableDependencies", __NO_PER_ELEMENT) }
+        }
+        /// fmi3GetVariableDependencies: not provided.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3GetVariableDependencies(
+            instance: __t::fmi3Instance,
+            _dependent: __t::fmi3ValueReference,
+            _elementIndicesOfDependent: *mut usize,
+            _independents: *mut __t::fmi3ValueReference,
+            _elementIndicesOfIndependents: *mut usize,
+            _dependencyKinds: *mut __t::fmi3DependencyKind,
+            _nDependencies: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::absent::<$model>(instance, "fmi3GetVariableDependencies", __NO_PER_ELEMENT) }
+        }
+        /// fmi3GetFMUState.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3GetFMUState(
+            instance: __t::fmi3Instance,
+            FMUState: *mut __t::fmi3FMUState,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::get_fmu_state::<$model>(instance, FMUState) }
+        }
+        /// fmi3SetFMUState.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3SetFMUState(
+            instance: __t::fmi3Instance,
+            FMUState: __t::fmi3FMUState,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::set_fmu_state::<$model>(instance, FMUState) }
+        }
+        /// fmi3FreeFMUState.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3FreeFMUState(
+            instance: __t::fmi3Instance,
+            FMUState: *mut __t::fmi3FMUState,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::free_fmu_state::<$model>(instance, FMUState) }
+        }
+        /// fmi3SerializedFMUStateSize.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
+            instance: __t::fmi3Instance,
+            FMUState: __t::fmi3FMUState,
+            size: *mut usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::serialized_size::<$model>(instance, FMUState, size) }
+        }
+        /// fmi3SerializeFMUState.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3SerializeFMUState(
+            instance: __t::fmi3Instance,
+            FMUState: __t::fmi3FMUState,
+            serializedState: *mut __t::fmi3Byte,
+            size: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::serialize::<$model>(instance, FMUState, serializedState, size) }
+        }
+        /// fmi3DeserializeFMUState.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3DeserializeFMUState(
+            instance: __t::fmi3Instance,
+            serializedState: *const __t::fmi3Byte,
+            size: usize,
+            FMUState: *mut __t::fmi3FMUState,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::deserialize::<$model>(instance, serializedState, size, FMUState) }
+        }
+        /// fmi3GetDirectionalDerivative: not provided.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
+            instance: __t::fmi3Instance,
+            _unknowns: *const __t::fmi3ValueReference,
+            _nUnknowns: usize,
+            _knowns: *const __t::fmi3ValueReference,
+            _nKnowns: usize,
+            _seed: *const __t::fmi3Float64,
+            _nSeed: usize,
+            _sensitivity: *mut __t::fmi3Float64,
+            _nSensitivity: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded; the arrays are not read.
+            unsafe { __ffi::unsupported::<$model>(instance, __Func::GetDirectionalDerivative, "providesDirectionalDerivatives=false") }
+        }
+        /// fmi3GetAdjointDerivative: not provided.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3GetAdjointDerivative(
+            instance: __t::fmi3Instance,
+            _unknowns: *const __t::fmi3ValueReference,
+            _nUnknowns: usize,
+            _knowns: *const __t::fmi3ValueReference,
+            _nKnowns: usize,
+            _seed: *const __t::fmi3Float64,
+            _nSeed: usize,
+            _sensitivity: *mut __t::fmi3Float64,
+            _nSensitivity: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded; the arrays are not read.
+            unsafe { __ffi::unsupported::<$model>(instance, __Func::GetAdjointDerivative, "providesAdjointDerivatives=false") }
+        }
+        /// fmi3EnterConfigurationMode: no structural parameters.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3EnterConfigurationMode(
+            instance: __t::fmi3Instance,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::simple::<$model>(instance, __Func::EnterConfigurationMode) }
+        }
+        /// fmi3ExitConfigurationMode: no structural parameters.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3ExitConfigurationMode(
+            instance: __t::fmi3Instance,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::simple::<$model>(instance, __Func::ExitConfigurationMode) }
+        }
+        /// fmi3GetIntervalDecimal: no clocks.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3GetIntervalDecimal(
+            instance: __t::fmi3Instance,
+            _valueReferences: *const __t::fmi3ValueReference,
+            _nValueReferences: usize,
+            _intervals: *mut __t::fmi3Float64,
+            _qualifiers: *mut __t::fmi3IntervalQualifier,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::absent::<$model>(instance, "fmi3GetIntervalDecimal", __NO_CLOCKS) }
+        }
+        /// fmi3GetIntervalFraction: no clocks.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3GetIntervalFraction(
+            instance: __t::fmi3Instance,
+            _valueReferences: *const __t::fmi3ValueReference,
+            _nValueReferences: usize,
+            _counters: *mut __t::fmi3UInt64,
+            _resolutions: *mut __t::fmi3UInt64,
+            _qualifiers: *mut __t::fmi3IntervalQualifier,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::absent::<$model>(instance, "fmi3GetIntervalFraction", __NO_CLOCKS) }
+        }
+        /// fmi3GetShiftDecimal: no clocks.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3GetShiftDecimal(
+            instance: __t::fmi3Instance,
+            _valueReferences: *const __t::fmi3ValueReference,
+            _nValueReferences: usize,
+            _shifts: *mut __t::fmi3Float64,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::absent::<$model>(instance, "fmi3GetShiftDecimal", __NO_CLOCKS) }
+        }
+        /// fmi3GetShiftFraction: no clocks.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3GetShiftFraction(
+            instance: __t::fmi3Instance,
+            _valueReferences: *const __t::fmi3ValueReference,
+            _nValueReferences: usize,
+            _counters: *mut __t::fmi3UInt64,
+            _resolutions: *mut __t::fmi3UInt64,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::absent::<$model>(instance, "fmi3GetShiftFraction", __NO_CLOCKS) }
+        }
+        /// fmi3SetIntervalDecimal: no clocks.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3SetIntervalDecimal(
+            instance: __t::fmi3Instance,
+            _valueReferences: *const __t::fmi3ValueReference,
+            _nValueReferences: usize,
+            _intervals: *const __t::fmi3Float64,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::absent::<$model>(instance, "fmi3SetIntervalDecimal", __NO_CLOCKS) }
+        }
+        /// fmi3SetIntervalFraction: no clocks.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3SetIntervalFraction(
+            instance: __t::fmi3Instance,
+            _valueReferences: *const __t::fmi3ValueReference,
+            _nValueReferences: usize,
+            _counters: *const __t::fmi3UInt64,
+            _resolutions: *const __t::fmi3UInt64,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::absent::<$model>(instance, "fmi3SetIntervalFraction", __NO_CLOCKS) }
+        }
+        /// fmi3SetShiftDecimal: no clocks.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3SetShiftDecimal(
+            instance: __t::fmi3Instance,
+            _valueReferences: *const __t::fmi3ValueReference,
+            _nValueReferences: usize,
+            _shifts: *const __t::fmi3Float64,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::absent::<$model>(instance, "fmi3SetShiftDecimal", __NO_CLOCKS) }
+        }
+        /// fmi3SetShiftFraction: no clocks.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3SetShiftFraction(
+            instance: __t::fmi3Instance,
+            _valueReferences: *const __t::fmi3ValueReference,
+            _nValueReferences: usize,
+            _counters: *const __t::fmi3UInt64,
+            _resolutions: *const __t::fmi3UInt64,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::absent::<$model>(instance, "fmi3SetShiftFraction", __NO_CLOCKS) }
+        }
+        /// fmi3EvaluateDiscreteStates: no event mode.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3EvaluateDiscreteStates(
+            instance: __t::fmi3Instance,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::simple::<$model>(instance, __Func::EvaluateDiscreteStates) }
+        }
+        /// fmi3UpdateDiscreteStates: no event mode.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
+            instance: __t::fmi3Instance,
+            _discreteStatesNeedUpdate: *mut __t::fmi3Boolean,
+            _terminateSimulation: *mut __t::fmi3Boolean,
+            _nominalsOfContinuousStatesChanged: *mut __t::fmi3Boolean,
+            _valuesOfContinuousStatesChanged: *mut __t::fmi3Boolean,
+            _nextEventTimeDefined: *mut __t::fmi3Boolean,
+            _nextEventTime: *mut __t::fmi3Float64,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded; the outputs are not written.
+            unsafe { __ffi::unsupported::<$model>(instance, __Func::UpdateDiscreteStates, __NO_EVENT_MODE) }
+        }
+        /// fmi3EnterContinuousTimeMode: Model Exchange is absent.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(
+            instance: __t::fmi3Instance,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::absent::<$model>(instance, "fmi3EnterContinuousTimeMode", __NO_ME) }
+        }
+        /// fmi3CompletedIntegratorStep: Model Exchange is absent.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
+            instance: __t::fmi3Instance,
+            _noSetFMUStatePriorToCurrentPoint: __t::fmi3Boolean,
+            _enterEventMode: *mut __t::fmi3Boolean,
+            _terminateSimulation: *mut __t::fmi3Boolean,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::absent::<$model>(instance, "fmi3CompletedIntegratorStep", __NO_ME) }
+        }
+        /// fmi3SetTime: Model Exchange is absent.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3SetTime(
+            instance: __t::fmi3Instance,
+            _time: __t::fmi3Float64,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::absent::<$model>(instance, "fmi3SetTime", __NO_ME) }
+        }
+        /// fmi3SetContinuousStates: Model Exchange is absent.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3SetContinuousStates(
+            instance: __t::fmi3Instance,
+            _continuousStates: *const __t::fmi3Float64,
+            _nContinuousStates: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::absent::<$model>(instance, "fmi3SetContinuousStates", __NO_ME) }
+        }
+        /// fmi3GetContinuousStateDerivatives: Model Exchange is absent.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
+            instance: __t::fmi3Instance,
+            _derivatives: *mut __t::fmi3Float64,
+            _nContinuousStates: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::absent::<$model>(instance, "fmi3GetContinuousStateDerivatives", __NO_ME) }
+        }
+        /// fmi3GetEventIndicators: Model Exchange is absent.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3GetEventIndicators(
+            instance: __t::fmi3Instance,
+            _eventIndicators: *mut __t::fmi3Float64,
+            _nEventIndicators: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::absent::<$model>(instance, "fmi3GetEventIndicators", __NO_ME) }
+        }
+        /// fmi3GetContinuousStates: Model Exchange is absent.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3GetContinuousStates(
+            instance: __t::fmi3Instance,
+            _continuousStates: *mut __t::fmi3Float64,
+            _nContinuousStates: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::absent::<$model>(instance, "fmi3GetContinuousStates", __NO_ME) }
+        }
+        /// fmi3GetNominalsOfContinuousStates: Model Exchange is absent.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
+            instance: __t::fmi3Instance,
+            _nominals: *mut __t::fmi3Float64,
+            _nContinuousStates: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::absent::<$model>(instance, "fmi3GetNominalsOfContinuousStates", __NO_ME) }
+        }
+        /// fmi3GetNumberOfEventIndicators: Model Exchange is absent.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
+            instance: __t::fmi3Instance,
+            _nEventIndicators: *mut usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::absent::<$model>(instance, "fmi3GetNumberOfEventIndicators", __NO_ME) }
+        }
+        /// fmi3GetNumberOfContinuousStates: Model Exchange is absent.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
+            instance: __t::fmi3Instance,
+            _nContinuousStates: *mut usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::absent::<$model>(instance, "fmi3GetNumberOfContinuousStates", __NO_ME) }
+        }
+        /// fmi3EnterStepMode: only from Event Mode, never reached.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3EnterStepMode(
+            instance: __t::fmi3Instance,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::simple::<$model>(instance, __Func::EnterStepMode) }
+        }
+        /// fmi3GetOutputDerivatives: not provided.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3GetOutputDerivatives(
+            instance: __t::fmi3Instance,
+            valueReferences: *const __t::fmi3ValueReference,
+            nValueReferences: usize,
+            _orders: *const __t::fmi3Int32,
+            _values: *mut __t::fmi3Float64,
+            _nValues: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded; the arrays are not touched.
+            unsafe { __ffi::unsupported::<$model>(instance, __Func::GetOutputDerivatives, "maxOutputDerivativeOrder=0") }
+        }
+        /// fmi3DoStep.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3DoStep(
+            instance: __t::fmi3Instance,
+            currentCommunicationPoint: __t::fmi3Float64,
+            communicationStepSize: __t::fmi3Float64,
+            noSetFMUStatePriorToCurrentPoint: __t::fmi3Boolean,
+            eventHandlingNeeded: *mut __t::fmi3Boolean,
+            terminateSimulation: *mut __t::fmi3Boolean,
+            earlyReturn: *mut __t::fmi3Boolean,
+            lastSuccessfulTime: *mut __t::fmi3Float64,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::do_step::<$model>(
+                    instance,
+                    currentCommunicationPoint,
+                    communicationStepSize,
+                    noSetFMUStatePriorToCurrentPoint,
+                    eventHandlingNeeded,
+                    terminateSimulation,
+                    earlyReturn,
+                    lastSuccessfulTime,
+                ) }
+        }
+        /// fmi3ActivateModelPartition: Scheduled Execution is absent.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3ActivateModelPartition(
+            instance: __t::fmi3Instance,
+            _clockReference: __t::fmi3ValueReference,
+            _activationTime: __t::fmi3Float64,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::absent::<$model>(instance, "fmi3ActivateModelPartition", __NO_SE) }
+        }
+    };
+}

@@ -1,0 +1,5 @@
+//! The ArmPlant FMU library for FMI 3.0: every fmi3* function for
+//! [`afsmc_fmus::ArmPlant`], written by the export macro.
+#![allow(non_snake_case)]
+
+afsmc_fmi3::export_fmu3!(afsmc_fmus::ArmPlant);
