@@ -711,14 +711,58 @@ fn foreign_serialized_bytes_are_refused() {
     refused(&ctrl, &serialized(&plant), "ArmPlant's");
     refused(&ctrl, &serialized(&torque), "TorqueAfsmcController's");
     refused(&torque, &serialized(&ctrl), "AfsmcController's");
+}
+
+/// The FMI 2.0 FMU's serialized state of the same model (same code, same
+/// variables, another identity: GUID instead of instantiation token). The
+/// standard promises nothing across versions; the FMUs accept it (the FMI
+/// 3.0 instance drives the FMI 2.0 one, and its state format names the
+/// model by the FMI 2.0 GUID). Either answer is checked: refused with an
+/// error naming the function, or accepted and then continued exactly as
+/// the FMI 2.0 instance continues (same outputs, bit for bit).
+#[test]
+fn fmi2_serialized_state_of_the_same_model_is_refused_or_continues_identically() {
     for &id in FMUS {
         let f3 = Fmu3::load(id);
-        refused(&f3, &fmi2_serialized(id), &format!("the FMI 2.0 {id}'s"));
+        let (bytes, want) = fmi2_serialized(id);
+        let mut s = f3.instantiate("from-fmi2");
+        s.init(0.0);
+        let from = s.logs().len();
+        let (st, mut p) = s.deserialize(&bytes);
+        match st {
+            St::Error => {
+                assert!(
+                    error_names(&s, from, "fmi3DeserializeFMUState"),
+                    "{id}: refused without a message: {}",
+                    s.log_text()
+                );
+                eprintln!("{id}: the FMI 2.0 state is refused");
+            }
+            St::Ok => {
+                assert_eq!(s.set_fmu_state(p), St::Ok, "{id}: {}", s.log_text());
+                assert_eq!(s.free_fmu_state(&mut p), St::Ok);
+                let sc = Scenario3::new(&f3);
+                let mut got = Vec::new();
+                for k in 5..15 {
+                    assert_eq!(s.do_step(k as f64 * H, H), St::Ok, "{id}: {}", s.log_text());
+                    got.push(sc.read(&mut s));
+                }
+                assert_bit_identical(
+                    &got,
+                    &want,
+                    &format!("{id}: FMI 2.0 state continued in FMI 3.0"),
+                );
+                eprintln!("{id}: the FMI 2.0 state is accepted and continues bit for bit");
+            }
+            other => panic!("{id}: fmi3DeserializeFMUState of FMI 2.0 bytes answered {other:?}"),
+        }
     }
 }
 
-/// A state of the FMI 2.0 FMU `build/<id>.fmu`, serialized after 5 steps.
-fn fmi2_serialized(id: &str) -> Vec<u8> {
+/// A state of the FMI 2.0 FMU `build/<id>.fmu` (inputs at their start
+/// values), serialized after 5 steps, and its Real outputs (in the XML's
+/// order: the FMI 3.0 arrays' elements in order) after each of 10 more.
+fn fmi2_serialized(id: &str) -> (Vec<u8>, Vec<Vec<f64>>) {
     use fmi::fmi2::binding as b2;
     use fmi::fmi2::import::Fmi2Import;
     use fmi::traits::FmiImport;
@@ -769,8 +813,31 @@ fn fmi2_serialized(id: &str) -> Vec<u8> {
             0
         );
         bd.fmi2FreeFMUstate(c, &mut st);
+        let outs: Vec<u32> = doc
+            .descendants()
+            .filter(|n| {
+                n.has_tag_name("ScalarVariable") && n.attribute("causality") == Some("output")
+            })
+            .filter(|n| n.children().any(|c| c.has_tag_name("Real")))
+            .map(|n| {
+                n.attribute("valueReference")
+                    .expect("vr")
+                    .parse()
+                    .expect("vr")
+            })
+            .collect();
+        let mut after = Vec::new();
+        for k in 5..15 {
+            assert_eq!(bd.fmi2DoStep(c, k as f64 * H, H, 1), 0);
+            let mut v = vec![0.0; outs.len()];
+            assert_eq!(
+                bd.fmi2GetReal(c, outs.as_ptr(), outs.len(), v.as_mut_ptr()),
+                0
+            );
+            after.push(v);
+        }
         bd.fmi2FreeInstance(c);
-        buf
+        (buf, after)
     }
 }
 

@@ -231,6 +231,70 @@ pub fn parse_vars(xml: &str) -> Vec<Var> {
 
 // ------------------------------------------------------------- the import
 
+/// The `fmi` crate's FMI 3.0 import of the archive at `path`: unpacked as
+/// `fmi::import::from_path` does, and the model description handed to
+/// `Fmi3Import::new` as the crate's schema can read it.
+///
+/// fmi-schema 0.8.0 (the crate's XML schema) refuses unknown attributes and
+/// does not know several the FMI 3.0 schema has: `unit`, `displayUnit`,
+/// `nominal` of a `<Float64>` (it has them only on type definitions) and
+/// `A`, `K` of `<BaseUnit>` (spelt `a`, `k`, `fmi3/unit.rs`), so it rejects
+/// these valid descriptions ("unknown field \"unit\" in element
+/// \"FmiFloat64\""). The crate's copy gets each attribute it names in such
+/// an error removed, one error at a time (nothing else is touched, and any
+/// other error fails the load); the archive, and the XML the tests read
+/// (`Fmu3::xml`, `Fmu3::vars`), stay as packaged. What was removed is
+/// returned beside the import.
+pub fn import(path: &Path) -> (Fmi3Import, Vec<String>) {
+    use fmi::schema::traits::FmiModelDescription;
+    let file = std::fs::File::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut zip = zip::ZipArchive::new(file).expect("a zip archive");
+    let dir = tempfile::Builder::new()
+        .prefix("fmu3-")
+        .tempdir()
+        .expect("temporary directory");
+    zip.extract(dir.path()).expect("unpack the archive");
+    let mut xml = std::fs::read_to_string(dir.path().join("modelDescription.xml"))
+        .expect("modelDescription.xml in the archive");
+    let mut removed = Vec::new();
+    for _ in 0..32 {
+        let e = match fmi::fmi3::schema::Fmi3ModelDescription::deserialize(&xml) {
+            Ok(_) => {
+                let import = <Fmi3Import as FmiImport>::new(dir, &xml).unwrap_or_else(|e| {
+                    panic!("the fmi crate cannot import {}: {e}", path.display())
+                });
+                return (import, removed);
+            }
+            Err(e) => e.to_string(),
+        };
+        let field = |s: &str| -> Option<(String, String)> {
+            let rest = s.split("unknown field \"").nth(1)?;
+            let (attr, rest) = rest.split_once('"')?;
+            let elem = rest.split("in element \"").nth(1)?.split('"').next()?;
+            Some((attr.to_owned(), elem.trim_start_matches("Fmi").to_owned()))
+        };
+        let (attr, elem) = field(&e)
+            .unwrap_or_else(|| panic!("the fmi crate cannot read {}: {e}", path.display()));
+        let doc = roxmltree::Document::parse(&xml).expect("XML");
+        let ranges: Vec<std::ops::Range<usize>> = doc
+            .descendants()
+            .filter(|n| n.has_tag_name(elem.as_str()))
+            .filter_map(|n| n.attributes().find(|a| a.name() == attr).map(|a| a.range()))
+            .collect();
+        assert!(!ranges.is_empty(), "{e}: no such attribute in the XML");
+        let mut out = String::with_capacity(xml.len());
+        let mut at = 0;
+        for r in ranges {
+            out.push_str(&xml[at..r.start]);
+            at = r.end;
+        }
+        out.push_str(&xml[at..]);
+        removed.push(format!("{elem}@{attr}"));
+        xml = out;
+    }
+    panic!("{}: the fmi crate's schema keeps refusing", path.display());
+}
+
 /// One packaged FMI 3.0 FMU: unpacked by the `fmi` crate, its library
 /// loaded, its variables read.
 pub struct Fmu3 {
@@ -254,8 +318,7 @@ unsafe impl Sync for Fmu3 {}
 impl Fmu3 {
     pub fn load(name: &str) -> Fmu3 {
         let path = fmu3_path(name);
-        let import: Fmi3Import = fmi::import::from_path(&path)
-            .unwrap_or_else(|e| panic!("the fmi crate cannot import {}: {e}", path.display()));
+        let (import, _) = import(&path);
         let xml = std::fs::read_to_string(import.archive_path().join("modelDescription.xml"))
             .expect("modelDescription.xml in the unpacked archive");
         let doc = roxmltree::Document::parse(&xml).expect("XML");
