@@ -162,12 +162,17 @@ fn life_cycle(
         out.extend(bytes.iter().map(|x| *x as f64));
     }
     drop(bd); // dlclose
+    let maps = std::fs::read_to_string("/proc/self/maps").expect("maps");
+    if maps.contains(lib.to_str().expect("path")) {
+        return Err(format!("{} still mapped after dlclose", lib.display()));
+    }
     Ok(out)
 }
 
-/// 200 loads and unloads of each library, a life cycle each: every load
-/// answers as the first did, bit for bit (no state survives an unload),
-/// and the resident set does not grow.
+/// 200 loads and unloads of each library, a life cycle each: the library
+/// is really unmapped after each dlclose (no NODELETE, /proc/self/maps),
+/// every load answers as the first did, bit for bit (no state survives an
+/// unload), and the resident set does not grow.
 #[test]
 fn repeated_load_unload_is_identical_with_flat_memory() {
     for &id in FMUS {
