@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # Fuzzing of the FMI C API (docs/reliability.md).
 #
-#   scripts/fuzz.sh smoke [seconds]   bounded run of each target (default 45 s)
+#   scripts/fuzz.sh smoke [seconds]   bounded run of each target (default 45 s;
+#                                     fmi3_calls, the FMI 3.0 calls, half of it)
 #                                     from the committed seeds, then the corpus
 #                                     replayed through the packaged libraries
-#                                     (build/*.fmu); part of scripts/test.sh
+#                                     (build/*.fmu, build/fmi3/*.fmu); part of
+#                                     scripts/test.sh
 #   scripts/fuzz.sh campaign SECONDS  long run of each target on the
 #                                     persistent corpus fuzz/corpus/<target>
 #   scripts/fuzz.sh replay            replay fuzz/seeds and fuzz/corpus through
@@ -19,7 +21,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 export RUSTC_BOOTSTRAP=1
 mode=${1:-smoke}
-targets=(fmi_calls deserialize)
+targets=(fmi_calls deserialize fmi3_calls)
 bin=fuzz/target/x86_64-unknown-linux-gnu/release
 
 build() {
@@ -50,9 +52,13 @@ case "$mode" in
         exit 1
       fi
       mkdir -p "$work/corpus/$t" "$work/artifacts/$t"
+      # The FMI 3.0 target shares the FMI 2.0 one's machinery (the same
+      # export layer underneath): half the time keeps CI's smoke run short.
+      t_secs=$secs
+      if [ "$t" = fmi3_calls ]; then t_secs=$(( secs / 2 > 5 ? secs / 2 : 5 )); fi
       # -timeout: a single input running 10 s is a finding (a hang).
       status=0
-      "$bin/$t" -max_total_time="$secs" -timeout=10 -rss_limit_mb=4096 \
+      "$bin/$t" -max_total_time="$t_secs" -timeout=10 -rss_limit_mb=4096 \
         -print_final_stats=1 -artifact_prefix="$work/artifacts/$t/" \
         "$work/corpus/$t" "fuzz/seeds/$t" >"$work/$t.log" 2>&1 || status=$?
       grep -E '^(#[0-9]+[[:space:]]+DONE|stat::number_of_executed_units|==[0-9]+==ERROR|SUMMARY)' "$work/$t.log" || true
@@ -71,7 +77,7 @@ case "$mode" in
       fi
     done
     replay "$work/corpus" fuzz/seeds
-    echo "fuzz: smoke run of ${targets[*]} (${secs} s each) found nothing"
+    echo "fuzz: smoke run of ${targets[*]} (${secs} s each, fmi3_calls half) found nothing"
     ;;
   campaign)
     secs=${2:?seconds}

@@ -110,7 +110,11 @@ fn fmi3_dir(p: &Platform) -> &'static str {
 
 /// The binary of `id` for `p`, unpacked from `build/fmi3/<id>.fmu`.
 fn unpacked3(id: &str, p: &Platform) -> PathBuf {
-    let fmu = root().join("build").join("fmi3").join(format!("{id}.fmu"));
+    // $AFSMC_FMU3_DIR: a deliberately broken build (docs/conformance.md).
+    let dir = std::env::var_os("AFSMC_FMU3_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root().join("build").join("fmi3"));
+    let fmu = dir.join(format!("{id}.fmu"));
     let file = std::fs::File::open(&fmu)
         .unwrap_or_else(|e| panic!("{}: {e} (run scripts/package.sh)", fmu.display()));
     let mut zip = zip::ZipArchive::new(file).expect("a zip archive");

@@ -17,45 +17,10 @@
 //! - after an fmi3Error the instance is in Terminated (2_3): the next
 //!   doStep answers fmi3Error until fmi3Reset or fmi3SetFMUState.
 
-#![allow(non_camel_case_types, non_upper_case_globals)]
-
 use crate::Bytes;
 use std::ffi::{c_void, CStr, CString};
 
-/// The standard's C types (fmi3PlatformTypes.h, fmi3FunctionTypes.h).
-pub mod c3 {
-    use std::ffi::{c_char, c_uint, c_void};
-    pub type fmi3Instance = *mut c_void;
-    pub type fmi3InstanceEnvironment = *mut c_void;
-    pub type fmi3FMUState = *mut c_void;
-    pub type fmi3ValueReference = u32;
-    pub type fmi3Float64 = f64;
-    pub type fmi3Boolean = bool;
-    pub type fmi3String = *const c_char;
-    pub type fmi3Byte = u8;
-    pub type fmi3Status = c_uint;
-    pub const fmi3OK: fmi3Status = 0;
-    pub const fmi3Warning: fmi3Status = 1;
-    pub const fmi3Discard: fmi3Status = 2;
-    pub const fmi3Error: fmi3Status = 3;
-    pub const fmi3Fatal: fmi3Status = 4;
-    pub type fmi3LogMessageCallback = Option<
-        unsafe extern "C" fn(fmi3InstanceEnvironment, fmi3Status, fmi3String, fmi3String),
-    >;
-    pub type fmi3IntermediateUpdateCallback = Option<
-        unsafe extern "C" fn(
-            fmi3InstanceEnvironment,
-            fmi3Float64,
-            fmi3Boolean,
-            fmi3Boolean,
-            fmi3Boolean,
-            fmi3Boolean,
-            *mut fmi3Boolean,
-            *mut fmi3Float64,
-        ),
-    >;
-}
-use c3::*;
+use afsmc_fmi3::ctypes::*;
 
 macro_rules! api3_struct {
     ($d:tt $($field:ident : $sym:ident : fn($($arg:ty),*) $(-> $ret:ty)?;)*) => {
@@ -618,6 +583,25 @@ pub fn run_calls3(t: &Target3, data: &[u8]) {
     }
 }
 
+/// The FMI 3.0 functions of each model of the one list, compiled in (not
+/// exported: `export_fmu3!(@fns ..)` as the cdylibs in fmus3/ write them),
+/// one module each; and [`compiled_in3`].
+macro_rules! compiled3 {
+    ($($fmu:ident),+) => {
+        $(
+            #[allow(non_snake_case)]
+            pub mod $fmu {
+                afsmc_fmi3::export_fmu3!(@fns afsmc_fmus::$fmu, afsmc_fmi3::ctypes, [allow(dead_code)]);
+            }
+        )+
+        /// Every model of the one list, compiled in, in the list's order.
+        pub fn compiled_in3() -> Vec<Target3> {
+            vec![$(Target3::new::<afsmc_fmus::$fmu>(host_api3!(crate::fmi3::$fmu))),+]
+        }
+    };
+}
+afsmc_fmus::for_each_fmu!(compiled3);
+
 /// A library of `build/fmi3/<Id>.fmu` loaded by dlopen, and its target.
 pub struct Loaded3 {
     _lib: libloading::Library,
@@ -663,4 +647,22 @@ pub fn load3<M: afsmc_fmi2::FmuModel>(
         ));
     }
     Ok(Loaded3 { _lib: lib, target })
+}
+
+/// `build/fmi3/<id>.fmu` of the checkout.
+pub fn fmu3_path(id: &str) -> std::path::PathBuf {
+    let fmi2 = crate::fmi_host::fmu_path(id);
+    let build = fmi2.parent().expect("build/");
+    build.join("fmi3").join(format!("{id}.fmu"))
+}
+
+/// Every FMI 3.0 archive of the one list, loaded by dlopen, in the list's
+/// order (the variables from the compiled-in models, the tokens compared).
+pub fn packaged3(scratch: &std::path::Path) -> Result<Vec<Loaded3>, String> {
+    macro_rules! each {
+        ($($fmu:ident),+) => {
+            vec![$(load3::<afsmc_fmus::$fmu>(&fmu3_path(stringify!($fmu)), stringify!($fmu), scratch)?),+]
+        };
+    }
+    Ok(afsmc_fmus::for_each_fmu!(each))
 }

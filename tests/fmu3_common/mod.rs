@@ -48,13 +48,20 @@ macro_rules! per_fmu3 {
     };
 }
 
-/// `build/fmi3/<name>.fmu` of this checkout; panics with the command that
-/// produces it when it is missing.
+/// The folder of the FMI 3.0 archives: `build/fmi3` of this checkout, or
+/// `$AFSMC_FMU3_DIR` (how a deliberately broken build is run through the
+/// suite, docs/conformance.md).
+pub fn fmu3_dir() -> PathBuf {
+    match std::env::var_os("AFSMC_FMU3_DIR") {
+        Some(d) => PathBuf::from(d),
+        None => Path::new(env!("CARGO_MANIFEST_DIR")).join("build").join("fmi3"),
+    }
+}
+
+/// `build/fmi3/<name>.fmu` of this checkout (see [`fmu3_dir`]); panics
+/// with the command that produces it when it is missing.
 pub fn fmu3_path(name: &str) -> PathBuf {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("build")
-        .join("fmi3")
-        .join(format!("{name}.fmu"));
+    let path = fmu3_dir().join(format!("{name}.fmu"));
     assert!(
         path.is_file(),
         "{} is missing: package the FMUs first with `scripts/package.sh` \

@@ -2,7 +2,9 @@
 //! libraries (build/*.fmu, loaded with dlopen), with the interpreter the
 //! fuzz targets use. Runs without libFuzzer, so also under valgrind:
 //!
-//! replay_packaged fmi_calls|deserialize <file or directory>...
+//! replay_packaged fmi_calls|deserialize|fmi3_calls <file or directory>...
+//!
+//! (fmi3_calls: through build/fmi3/*.fmu.)
 //!
 //! A failed check panics (non-zero exit) and names the file.
 
@@ -32,6 +34,28 @@ fn main() {
         files(Path::new(&a), &mut list);
     }
     let scratch = std::env::temp_dir().join("afsmc-replay");
+    if which == "fmi3_calls" {
+        let loaded = afsmc_fuzz::fmi3::packaged3(&scratch).expect("load build/fmi3/*.fmu");
+        for f in &list {
+            let data = std::fs::read(f).unwrap();
+            let Some((&k, rest)) = data.split_first() else {
+                continue;
+            };
+            let t = &loaded[k as usize % loaded.len()].target;
+            let r = std::panic::catch_unwind(|| afsmc_fuzz::fmi3::run_calls3(t, rest));
+            if r.is_err() {
+                eprintln!("replay_packaged: FAILED on {}", f.display());
+                std::process::exit(1);
+            }
+        }
+        println!(
+            "replay_packaged fmi3_calls: {} inputs through the packaged FMI 3.0 libraries, no failure",
+            list.len()
+        );
+        drop(loaded);
+        let _ = std::fs::remove_dir_all(&scratch);
+        return;
+    }
     let loaded: Vec<fmi_host::Loaded> = afsmc_fmus::NAMES
         .iter()
         .map(|id| fmi_host::load_fmu(&fmi_host::fmu_path(id), &scratch).expect("load"))
