@@ -345,7 +345,8 @@ fn reference(fmu: &Fmu3) -> Vec<Vec<f64>> {
 }
 
 /// Each call answers fmi3Error with an error message naming it, leaves
-/// the instance in Terminated (a doStep is refused, a get still works),
+/// the instance in Terminated (doStep, enter and exit initialization are
+/// refused, a get still works),
 /// and fmi3Reset then a rerun reproduce a fresh instance bit for bit.
 fn calls_answer_error(fmu: &Fmu3, state: State, calls: Vec<(&'static str, Call)>) {
     let want = reference(fmu);
@@ -367,12 +368,24 @@ fn calls_answer_error(fmu: &Fmu3, state: State, calls: Vec<(&'static str, Call)>
                 r.s.logs_since(before)
             ));
         }
-        // Terminated: no doStep, but gets (2_3, Terminated).
-        let from = r.s.logs().len();
-        if r.s.do_step(r.t, H) != St::Error || !error_names(&r.s, from, "fmi3DoStep") {
-            failures.push(format!(
-                "after {name}: not in Terminated (fmi3DoStep not refused)"
-            ));
+        // Terminated (2_3): neither fmi3DoStep (Step Mode's) nor
+        // fmi3EnterInitializationMode (Instantiated's) nor
+        // fmi3ExitInitializationMode (Initialization Mode's) is allowed,
+        // gets are. Each refusal names its function.
+        let probes: [(&str, fn(&mut Reached) -> St); 3] = [
+            ("fmi3DoStep", |r| r.s.do_step(r.t, H)),
+            ("fmi3EnterInitializationMode", |r| {
+                r.s.enter_init(None, 0.0, None)
+            }),
+            ("fmi3ExitInitializationMode", |r| r.s.exit_init()),
+        ];
+        for (probe, call) in probes {
+            let from = r.s.logs().len();
+            if call(&mut r) != St::Error || !error_names(&r.s, from, probe) {
+                failures.push(format!(
+                    "after {name}: not in Terminated ({probe} not refused)"
+                ));
+            }
         }
         let (st, v) = r.s.get_f64(&sc.outputs, sc.n_outputs);
         if st != St::Ok || v.len() != sc.n_outputs {
@@ -672,9 +685,25 @@ fn instantiation_refusals(fmu: &Fmu3) {
     );
     let mut o = Options::new(fmu, "token");
     o.token = "{00000000-0000-0000-0000-000000000000}".into();
+    let (s, logs) = fmu.instantiate_logged(&o);
+    assert!(s.is_none(), "{}: a wrong token was accepted", fmu.name);
     assert!(
-        fmu.instantiate_with(&o).is_none(),
-        "{}: a wrong token was accepted",
+        logs.iter()
+            .any(|r| r.status == St::Error && r.message.contains("instantiationToken")),
+        "{}: a wrong token refused without a message naming it: {logs:?}",
+        fmu.name
+    );
+    // eventModeUsed = true where hasEventMode="false" (4_4: the FMU
+    // "forces" eventModeUsed = false): the FMUs refuse the instance, saying
+    // why.
+    let mut o = Options::new(fmu, "eventmode");
+    o.event_mode_used = true;
+    let (s, logs) = fmu.instantiate_logged(&o);
+    assert!(s.is_none(), "{}: eventModeUsed = true accepted", fmu.name);
+    assert!(
+        logs.iter()
+            .any(|r| r.status == St::Error && r.message.contains("eventModeUsed")),
+        "{}: eventModeUsed = true refused without a message naming it: {logs:?}",
         fmu.name
     );
     // The right token, resourcePath NULL (allowed: no resources needed).

@@ -220,7 +220,10 @@ fn instantiate(t: &Target3, b: &mut Bytes, slots: &mut Vec<Slot>) {
             None,
         )
     };
-    if good {
+    if good && event_mode {
+        // hasEventMode="false": the FMUs refuse eventModeUsed = true.
+        assert!(c.is_null(), "eventModeUsed = true accepted");
+    } else if good {
         assert!(!c.is_null(), "instantiation with the right token refused");
         slots.push(Slot {
             c,

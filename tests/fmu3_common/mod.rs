@@ -54,7 +54,9 @@ macro_rules! per_fmu3 {
 pub fn fmu3_dir() -> PathBuf {
     match std::env::var_os("AFSMC_FMU3_DIR") {
         Some(d) => PathBuf::from(d),
-        None => Path::new(env!("CARGO_MANIFEST_DIR")).join("build").join("fmi3"),
+        None => Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("build")
+            .join("fmi3"),
     }
 }
 
@@ -415,6 +417,11 @@ impl Fmu3 {
     }
 
     pub fn instantiate_with(&self, o: &Options) -> Option<Slave3> {
+        self.instantiate_logged(o).0
+    }
+
+    /// `instantiate_with`, and what the FMU logged when it refused.
+    pub fn instantiate_logged(&self, o: &Options) -> (Option<Slave3>, Vec<LogRecord>) {
         let log = Box::new(Log::default());
         let name = CString::new(o.name.clone()).expect("instance name without NUL");
         let token = CString::new(o.token.clone()).expect("token without NUL");
@@ -446,15 +453,21 @@ impl Fmu3 {
             )
         };
         if c.is_null() {
-            None
+            let records = log
+                .records
+                .lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .clone();
+            (None, records)
         } else {
-            Some(Slave3 {
+            let s = Slave3 {
                 binding: Arc::clone(&self.binding),
                 c,
                 name: o.name.clone(),
                 log,
                 freed: false,
-            })
+            };
+            (Some(s), Vec::new())
         }
     }
 }
