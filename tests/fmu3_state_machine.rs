@@ -74,6 +74,8 @@ fn reach(fmu: &Fmu3, state: State) -> Reached {
 
 /// One FMI call made on a reached instance.
 type Call = Box<dyn Fn(&Fmu3, &mut Reached) -> St>;
+/// A call that tells whether an instance is in Terminated.
+type Probe = fn(&mut Reached) -> St;
 
 fn first(fmu: &Fmu3, pred: impl Fn(&Var) -> bool) -> Option<&Var> {
     fmu.vars.iter().find(|v| pred(v))
@@ -372,7 +374,7 @@ fn calls_answer_error(fmu: &Fmu3, state: State, calls: Vec<(&'static str, Call)>
         // fmi3EnterInitializationMode (Instantiated's) nor
         // fmi3ExitInitializationMode (Initialization Mode's) is allowed,
         // gets are. Each refusal names its function.
-        let probes: [(&str, fn(&mut Reached) -> St); 3] = [
+        let probes: [(&str, Probe); 3] = [
             ("fmi3DoStep", |r| r.s.do_step(r.t, H)),
             ("fmi3EnterInitializationMode", |r| {
                 r.s.enter_init(None, 0.0, None)
