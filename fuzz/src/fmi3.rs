@@ -155,7 +155,10 @@ unsafe extern "C" fn logger(
     message: fmi3String,
 ) {
     assert!(status <= fmi3Fatal, "logged with status {status}");
-    assert!(!category.is_null() && !message.is_null(), "NULL category or message");
+    assert!(
+        !category.is_null() && !message.is_null(),
+        "NULL category or message"
+    );
     // SAFETY: the FMU passes NUL-terminated strings (checked non-NULL).
     let (c, m) = unsafe { (CStr::from_ptr(category), CStr::from_ptr(message)) };
     std::hint::black_box((c.to_bytes().len(), m.to_bytes().len()));
@@ -192,14 +195,14 @@ const CATEGORIES: [&CStr; 8] = [
 ];
 
 fn instantiate(t: &Target3, b: &mut Bytes, slots: &mut Vec<Slot>) {
-    let good = b.u8() % 8 != 0;
+    let good = !b.u8().is_multiple_of(8);
     let token = if good {
         t.token.clone()
     } else {
         CString::new("{00000000-0000-0000-0000-000000000000}").unwrap()
     };
-    let logging = b.u8() % 2 == 0;
-    let event_mode = b.u8() % 4 == 0;
+    let logging = b.u8().is_multiple_of(2);
+    let event_mode = b.u8().is_multiple_of(4);
     let mut logs = Box::new(0usize);
     let env = &mut *logs as *mut usize as *mut c_void;
     // SAFETY: strings NUL-terminated and alive through the call; the
@@ -283,11 +286,19 @@ pub fn run_calls3(t: &Target3, data: &[u8]) {
             match op {
                 1 => free_slot(api, slots.swap_remove(k)),
                 2 => {
-                    let tol_def = b.u8() % 2 == 0;
+                    let tol_def = b.u8().is_multiple_of(2);
                     let tol = b.real();
-                    let start = if b.u8() % 4 == 0 { b.real() } else { 0.0 };
-                    let stop_def = b.u8() % 2 == 0;
-                    let stop = if b.u8() % 2 == 0 { b.real() } else { start + 1.0 };
+                    let start = if b.u8().is_multiple_of(4) {
+                        b.real()
+                    } else {
+                        0.0
+                    };
+                    let stop_def = b.u8().is_multiple_of(2);
+                    let stop = if b.u8().is_multiple_of(2) {
+                        b.real()
+                    } else {
+                        start + 1.0
+                    };
                     let r = status(
                         (api.enter_initialization_mode)(c, tol_def, tol, start, stop_def, stop),
                         "fmi3EnterInitializationMode",
@@ -320,10 +331,20 @@ pub fn run_calls3(t: &Target3, data: &[u8]) {
                         _ => b.u8() as usize % 16,
                     };
                     let mut v = vec![0.0; nv];
-                    let r = status((api.get_float64)(c, vr.as_ptr(), n, v.as_mut_ptr(), nv), "fmi3GetFloat64");
+                    let r = status(
+                        (api.get_float64)(c, vr.as_ptr(), n, v.as_mut_ptr(), nv),
+                        "fmi3GetFloat64",
+                    );
                     if r == fmi3OK {
-                        assert_eq!(Some(nv), right, "fmi3GetFloat64 OK with nValues {nv}: {vr:?}");
-                        assert!(v.iter().all(|x| x.is_finite()), "fmi3GetFloat64 OK with a non-finite value: {vr:?} -> {v:?}");
+                        assert_eq!(
+                            Some(nv),
+                            right,
+                            "fmi3GetFloat64 OK with nValues {nv}: {vr:?}"
+                        );
+                        assert!(
+                            v.iter().all(|x| x.is_finite()),
+                            "fmi3GetFloat64 OK with a non-finite value: {vr:?} -> {v:?}"
+                        );
                     }
                     note(r, s);
                 }
@@ -336,9 +357,16 @@ pub fn run_calls3(t: &Target3, data: &[u8]) {
                         _ => b.u8() as usize % 16,
                     };
                     let v: Vec<f64> = (0..nv).map(|_| b.real()).collect();
-                    let r = status((api.set_float64)(c, vr.as_ptr(), n, v.as_ptr(), nv), "fmi3SetFloat64");
+                    let r = status(
+                        (api.set_float64)(c, vr.as_ptr(), n, v.as_ptr(), nv),
+                        "fmi3SetFloat64",
+                    );
                     if r == fmi3OK {
-                        assert_eq!(Some(nv), right, "fmi3SetFloat64 OK with nValues {nv}: {vr:?}");
+                        assert_eq!(
+                            Some(nv),
+                            right,
+                            "fmi3SetFloat64 OK with nValues {nv}: {vr:?}"
+                        );
                     }
                     note(r, s);
                 }
@@ -351,16 +379,28 @@ pub fn run_calls3(t: &Target3, data: &[u8]) {
                         _ => b.u8() as usize % 8,
                     };
                     let mut v = vec![0i32; nv];
-                    let r = status((api.get_int32)(c, vr.as_ptr(), n, v.as_mut_ptr(), nv), "fmi3GetInt32");
+                    let r = status(
+                        (api.get_int32)(c, vr.as_ptr(), n, v.as_mut_ptr(), nv),
+                        "fmi3GetInt32",
+                    );
                     if r == fmi3OK {
                         assert_eq!(Some(nv), right, "fmi3GetInt32 OK with nValues {nv}");
                     }
                     note(r, s);
                     let w: Vec<i32> = (0..nv)
-                        .map(|_| if b.u8() % 4 == 0 { b.u32() as i32 } else { b.u8() as i32 % 7 - 1 })
+                        .map(|_| {
+                            if b.u8().is_multiple_of(4) {
+                                b.u32() as i32
+                            } else {
+                                b.u8() as i32 % 7 - 1
+                            }
+                        })
                         .collect();
                     if s.terminated != Some(true) {
-                        let r = status((api.set_int32)(c, vr.as_ptr(), n, w.as_ptr(), nv), "fmi3SetInt32");
+                        let r = status(
+                            (api.set_int32)(c, vr.as_ptr(), n, w.as_ptr(), nv),
+                            "fmi3SetInt32",
+                        );
                         if r == fmi3OK {
                             assert_eq!(Some(nv), right, "fmi3SetInt32 OK with nValues {nv}");
                         }
@@ -384,20 +424,54 @@ pub fn run_calls3(t: &Target3, data: &[u8]) {
                     let sizes = vec![3usize; n];
                     let u8s = vec![1u8; n];
                     let rs = [
-                        status((api.get_float32)(c, vr.as_ptr(), n, f.as_mut_ptr(), n), "getF32"),
-                        status((api.set_float32)(c, vr.as_ptr(), n, f.as_ptr(), n), "setF32"),
-                        status((api.get_int64)(c, vr.as_ptr(), n, i.as_mut_ptr(), n), "getI64"),
+                        status(
+                            (api.get_float32)(c, vr.as_ptr(), n, f.as_mut_ptr(), n),
+                            "getF32",
+                        ),
+                        status(
+                            (api.set_float32)(c, vr.as_ptr(), n, f.as_ptr(), n),
+                            "setF32",
+                        ),
+                        status(
+                            (api.get_int64)(c, vr.as_ptr(), n, i.as_mut_ptr(), n),
+                            "getI64",
+                        ),
                         status((api.set_uint8)(c, vr.as_ptr(), n, u8s.as_ptr(), n), "setU8"),
-                        status((api.get_boolean)(c, vr.as_ptr(), n, bo.as_mut_ptr(), n), "getB"),
+                        status(
+                            (api.get_boolean)(c, vr.as_ptr(), n, bo.as_mut_ptr(), n),
+                            "getB",
+                        ),
                         status((api.set_boolean)(c, vr.as_ptr(), n, bo.as_ptr(), n), "setB"),
-                        status((api.get_string)(c, vr.as_ptr(), n, sp.as_mut_ptr(), n), "getS"),
-                        status((api.set_string)(c, vr.as_ptr(), n, strs.as_ptr(), n), "setS"),
-                        status((api.get_binary)(c, vr.as_ptr(), n, sz.as_mut_ptr(), bp.as_mut_ptr(), n), "getBin"),
-                        status((api.set_binary)(c, vr.as_ptr(), n, sizes.as_ptr(), bins.as_ptr(), n), "setBin"),
+                        status(
+                            (api.get_string)(c, vr.as_ptr(), n, sp.as_mut_ptr(), n),
+                            "getS",
+                        ),
+                        status(
+                            (api.set_string)(c, vr.as_ptr(), n, strs.as_ptr(), n),
+                            "setS",
+                        ),
+                        status(
+                            (api.get_binary)(
+                                c,
+                                vr.as_ptr(),
+                                n,
+                                sz.as_mut_ptr(),
+                                bp.as_mut_ptr(),
+                                n,
+                            ),
+                            "getBin",
+                        ),
+                        status(
+                            (api.set_binary)(c, vr.as_ptr(), n, sizes.as_ptr(), bins.as_ptr(), n),
+                            "setBin",
+                        ),
                     ];
                     for r in rs {
                         if n > 0 {
-                            assert_ne!(r, fmi3OK, "a typed call of a type without variables answered OK for {vr:?}");
+                            assert_ne!(
+                                r, fmi3OK,
+                                "a typed call of a type without variables answered OK for {vr:?}"
+                            );
                         }
                         note(r, s);
                     }
@@ -411,12 +485,30 @@ pub fn run_calls3(t: &Target3, data: &[u8]) {
                     let h = b.step();
                     let (mut e, mut term, mut early, mut last) = (true, true, true, f64::NAN);
                     let was_terminated = s.terminated;
-                    let r = status((api.do_step)(c, at, h, b.u8() % 2 == 0, &mut e, &mut term, &mut early, &mut last), "fmi3DoStep");
+                    let r = status(
+                        (api.do_step)(
+                            c,
+                            at,
+                            h,
+                            b.u8().is_multiple_of(2),
+                            &mut e,
+                            &mut term,
+                            &mut early,
+                            &mut last,
+                        ),
+                        "fmi3DoStep",
+                    );
                     if was_terminated == Some(true) {
-                        assert_eq!(r, fmi3Error, "fmi3DoStep answered {r} in Terminated (after an fmi3Error)");
+                        assert_eq!(
+                            r, fmi3Error,
+                            "fmi3DoStep answered {r} in Terminated (after an fmi3Error)"
+                        );
                     }
                     if r == fmi3OK {
-                        assert!(!e && !early, "doStep OK with eventHandlingNeeded/earlyReturn");
+                        assert!(
+                            !e && !early,
+                            "doStep OK with eventHandlingNeeded/earlyReturn"
+                        );
                         assert_eq!(last, at + h, "lastSuccessfulTime");
                         s.t = at + h;
                     }
@@ -424,10 +516,15 @@ pub fn run_calls3(t: &Target3, data: &[u8]) {
                 }
                 11 => {
                     let n = 1 + b.u8() as usize % 64;
-                    let h = if b.u8() % 2 == 0 { 1e-3 } else { 1e-2 };
+                    let h = if b.u8().is_multiple_of(2) { 1e-3 } else { 1e-2 };
                     let (mut e, mut term, mut early, mut last) = (false, false, false, 0.0);
                     for _ in 0..n {
-                        let r = status((api.do_step)(c, s.t, h, true, &mut e, &mut term, &mut early, &mut last), "fmi3DoStep");
+                        let r = status(
+                            (api.do_step)(
+                                c, s.t, h, true, &mut e, &mut term, &mut early, &mut last,
+                            ),
+                            "fmi3DoStep",
+                        );
                         if r != fmi3OK {
                             note(r, s);
                             break;
@@ -436,7 +533,7 @@ pub fn run_calls3(t: &Target3, data: &[u8]) {
                     }
                 }
                 12 => {
-                    let reuse = !s.states.is_empty() && b.u8() % 2 == 0;
+                    let reuse = !s.states.is_empty() && b.u8().is_multiple_of(2);
                     if reuse {
                         let j = b.u8() as usize % s.states.len();
                         let mut h = s.states[j];
@@ -459,12 +556,17 @@ pub fn run_calls3(t: &Target3, data: &[u8]) {
                         if status((api.set_fmu_state)(c, s.states[j]), "setState") == fmi3OK {
                             let mut tv = [0.0];
                             s.terminated = None;
-                            if (api.get_float64)(c, [0u32].as_ptr(), 1, tv.as_mut_ptr(), 1) == fmi3OK {
+                            if (api.get_float64)(c, [0u32].as_ptr(), 1, tv.as_mut_ptr(), 1)
+                                == fmi3OK
+                            {
                                 s.t = tv[0];
                             }
                         }
                     } else {
-                        let r = status((api.set_fmu_state)(c, std::ptr::null_mut()), "setState(NULL)");
+                        let r = status(
+                            (api.set_fmu_state)(c, std::ptr::null_mut()),
+                            "setState(NULL)",
+                        );
                         assert_eq!(r, fmi3Error, "fmi3SetFMUState(NULL)");
                         note(r, s);
                     }
@@ -486,16 +588,22 @@ pub fn run_calls3(t: &Target3, data: &[u8]) {
                         let mut n = 0usize;
                         if status((api.serialized_size)(c, s.states[j], &mut n), "size") == fmi3OK {
                             let mut buf = vec![0u8; n];
-                            let r = status((api.serialize)(c, s.states[j], buf.as_mut_ptr(), n), "serialize");
+                            let r = status(
+                                (api.serialize)(c, s.states[j], buf.as_mut_ptr(), n),
+                                "serialize",
+                            );
                             assert_eq!(r, fmi3OK, "fmi3SerializeFMUState with the size it gave");
                             // Flip a byte, or not.
-                            let flip = b.u8() % 3 == 0;
+                            let flip = b.u8().is_multiple_of(3);
                             if flip && n > 0 {
                                 let at = b.u16() as usize % n;
                                 buf[at] ^= 1 << (b.u8() % 8);
                             }
                             let mut h: fmi3FMUState = std::ptr::null_mut();
-                            let r = status((api.deserialize)(c, buf.as_ptr(), n, &mut h), "deserialize");
+                            let r = status(
+                                (api.deserialize)(c, buf.as_ptr(), n, &mut h),
+                                "deserialize",
+                            );
                             if flip {
                                 assert_eq!(r, fmi3Error, "corrupted serialized state accepted");
                                 assert!(h.is_null());
@@ -517,19 +625,25 @@ pub fn run_calls3(t: &Target3, data: &[u8]) {
                     let n = b.u8() as usize;
                     let bytes: Vec<u8> = (0..n).map(|_| b.u8()).collect();
                     let mut h: fmi3FMUState = std::ptr::null_mut();
-                    let r = status((api.deserialize)(c, bytes.as_ptr(), n, &mut h), "deserialize");
+                    let r = status(
+                        (api.deserialize)(c, bytes.as_ptr(), n, &mut h),
+                        "deserialize",
+                    );
                     if r == fmi3OK {
                         s.states.push(h);
                     }
                     note(r, s);
                 }
                 17 => {
-                    let on = b.u8() % 2 == 0;
+                    let on = b.u8().is_multiple_of(2);
                     let n = b.u8() as usize % 4;
                     let cats: Vec<fmi3String> = (0..n)
                         .map(|_| CATEGORIES[b.u8() as usize % CATEGORIES.len()].as_ptr())
                         .collect();
-                    let r = status((api.set_debug_logging)(c, on, n, cats.as_ptr()), "debugLogging");
+                    let r = status(
+                        (api.set_debug_logging)(c, on, n, cats.as_ptr()),
+                        "debugLogging",
+                    );
                     note(r, s);
                 }
                 18 => {
@@ -550,9 +664,26 @@ pub fn run_calls3(t: &Target3, data: &[u8]) {
                         7 => (api.activate_model_partition)(c, vr[0], b.real()),
                         8 => (api.get_clock)(c, vr.as_ptr(), 2, clk.as_mut_ptr()),
                         _ => {
-                            let r1 = (api.get_directional_derivative)(c, vr.as_ptr(), 1, vr.as_ptr(), 1, seed.as_ptr(), 3, out.as_mut_ptr(), 3);
+                            let r1 = (api.get_directional_derivative)(
+                                c,
+                                vr.as_ptr(),
+                                1,
+                                vr.as_ptr(),
+                                1,
+                                seed.as_ptr(),
+                                3,
+                                out.as_mut_ptr(),
+                                3,
+                            );
                             assert_eq!(r1, fmi3Error, "fmi3GetDirectionalDerivative answered {r1}");
-                            (api.get_output_derivatives)(c, vr.as_ptr(), 1, [1i32].as_ptr(), out.as_mut_ptr(), 3)
+                            (api.get_output_derivatives)(
+                                c,
+                                vr.as_ptr(),
+                                1,
+                                [1i32].as_ptr(),
+                                out.as_mut_ptr(),
+                                3,
+                            )
                         }
                     };
                     assert_eq!(r, fmi3Error, "absent function {which} answered {r}");
@@ -572,7 +703,10 @@ pub fn run_calls3(t: &Target3, data: &[u8]) {
                     // Nominal work: set the inputs the harness knows to
                     // nothing special, step once.
                     let (mut e, mut term, mut early, mut last) = (false, false, false, 0.0);
-                    let r = status((api.do_step)(c, s.t, 1e-3, true, &mut e, &mut term, &mut early, &mut last), "fmi3DoStep");
+                    let r = status(
+                        (api.do_step)(c, s.t, 1e-3, true, &mut e, &mut term, &mut early, &mut last),
+                        "fmi3DoStep",
+                    );
                     if r == fmi3OK {
                         s.t += 1e-3;
                     }
@@ -629,7 +763,9 @@ pub fn load3<M: afsmc_fmi2::FmuModel>(
     drop(entry);
     let mut xml = String::new();
     std::io::Read::read_to_string(
-        &mut zip.by_name("modelDescription.xml").map_err(|e| e.to_string())?,
+        &mut zip
+            .by_name("modelDescription.xml")
+            .map_err(|e| e.to_string())?,
         &mut xml,
     )
     .map_err(|e| e.to_string())?;

@@ -62,7 +62,6 @@ fn target_of<M: FmuModel>(api: Api) -> Target {
     }
 }
 
-
 /// The fuzzer's bytes as a stream of choices; zeros when exhausted.
 pub struct Bytes<'a> {
     d: &'a [u8],
