@@ -229,3 +229,58 @@ fn instantiate_free_cycles_do_not_grow_memory() {
         );
     }
 }
+
+/// The workload `memcheck_finds_no_invalid_access_and_no_definite_leak`
+/// runs under valgrind: two load / life cycle / unload rounds per FMU.
+/// Ignored by itself (it checks nothing the other tests do not).
+#[test]
+#[ignore = "the workload of the memcheck test, run by it under valgrind"]
+fn life_cycles_for_memcheck() {
+    for &id in FMUS {
+        let lib = unpack(id);
+        let (tok, outs, n) = description(id);
+        for _ in 0..2 {
+            life_cycle(&lib, &tok, &outs, n, 20).unwrap_or_else(|e| panic!("{id}: {e}"));
+        }
+    }
+}
+
+/// valgrind memcheck over the FMI 3.0 life cycles by dlopen (the FMI 3.0
+/// side of reliability.rs's memcheck test): no invalid read or write, no
+/// use of uninitialised memory, no definite leak.
+#[test]
+fn memcheck_finds_no_invalid_access_and_no_definite_leak() {
+    let exe = std::env::current_exe().expect("test binary");
+    let out = std::process::Command::new("valgrind")
+        .args([
+            "--tool=memcheck",
+            "--leak-check=full",
+            "--errors-for-leak-kinds=definite",
+            "--error-exitcode=99",
+        ])
+        .arg(&exe)
+        .args([
+            "--ignored",
+            "--exact",
+            "life_cycles_for_memcheck",
+            "--test-threads=1",
+        ])
+        .output()
+        .expect("valgrind is needed (scripts/setup-test.sh installs it)");
+    let err = String::from_utf8_lossy(&out.stderr);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "memcheck failed ({}):\n{stdout}\n{err}",
+        out.status
+    );
+    assert!(
+        stdout.contains("1 passed"),
+        "the workload did not run: {stdout}"
+    );
+    assert!(err.contains("ERROR SUMMARY: 0 errors"), "{err}");
+    assert!(
+        err.contains("definitely lost: 0 bytes") || err.contains("no leaks are possible"),
+        "{err}"
+    );
+}
