@@ -1,6 +1,6 @@
 //! Wang (2025), "Decentralised adaptive fuzzy sliding mode control for
 //! robotic arms using a voltage control approach in workspace", as FMI 2.0
-//! co-simulation components: the tools around the FMUs.
+//! and FMI 3.0 co-simulation components: the tools around the FMUs.
 //!
 //! The FMU libraries are built from three crates of their own (none of
 //! which knows of this one), re-exported here under short names:
@@ -8,6 +8,8 @@
 //!   laws, no FMI;
 //! - [`fmi`] (crate `afsmc_fmi2`): the FMI 2.0 co-simulation export layer,
 //!   which knows nothing of arms;
+//! - [`fmi3`] (crate `afsmc_fmi3`): the FMI 3.0 co-simulation export layer
+//!   over the same model trait and variable tables;
 //! - [`fmus`] (crate `afsmc_fmus`): the adapters, one variable table per FMU.
 //!
 //! This crate:
@@ -25,6 +27,8 @@
 
 pub use afsmc_fmi2 as fmi;
 pub use afsmc_fmi2::export_fmu;
+pub use afsmc_fmi3 as fmi3;
+pub use afsmc_fmi3::export_fmu3;
 pub use afsmc_fmus as fmus;
 pub use afsmc_model::{control, physics};
 

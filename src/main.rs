@@ -300,9 +300,12 @@ fn package(root: &Path, no_build: bool, names: &[String]) -> Result<(), String> 
             // Those already built.
             wanted.retain(|p| {
                 let dir = p.artifact_dir(root);
-                afsmc::package::all()
-                    .iter()
-                    .all(|f| dir.join(p.library_file(f.id)).is_file())
+                afsmc::package::all().iter().all(|f| {
+                    dir.join(p.library_file(f.id)).is_file()
+                        && dir
+                            .join(p.library_file(&afsmc::fmus::library3_of(f.id)))
+                            .is_file()
+                })
             });
         }
     }

@@ -64,27 +64,51 @@ fn every_table_is_legal() {
 #[test]
 fn the_fmu_crates_are_the_one_list() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let mut dirs: Vec<String> = std::fs::read_dir(root.join("fmus"))
-        .expect("fmus/")
-        .map(|e| format!("fmus/{}", e.unwrap().file_name().to_string_lossy()))
-        .collect();
-    dirs.sort();
-    let mut listed: Vec<String> = afsmc::fmus::NAMES
-        .iter()
-        .map(|id| afsmc::fmus::crate_dir_of(id))
-        .collect();
-    listed.sort();
-    assert_eq!(dirs, listed, "fmus/* and afsmc_fmus::for_each_fmu! differ");
-    for id in afsmc::fmus::NAMES {
-        let manifest = root.join(afsmc::fmus::crate_dir_of(id)).join("Cargo.toml");
-        let text = std::fs::read_to_string(&manifest).unwrap();
-        let package = format!("name = \"{}\"", afsmc::fmus::package_of(id));
-        let library = format!("name = \"{id}\"");
-        assert!(
-            text.contains(&package) && text.contains(&library),
-            "{}: wants {package} and [lib] {library}",
-            manifest.display()
+    // FMI 2.0 cdylibs in fmus/, FMI 3.0 ones in fmus3/: one crate of each
+    // per FMU of the list, with its package and library name.
+    type Naming = (
+        &'static str,
+        fn(&str) -> String,
+        fn(&str) -> String,
+        fn(&str) -> String,
+    );
+    let versions: [Naming; 2] = [
+        (
+            "fmus",
+            afsmc::fmus::crate_dir_of,
+            afsmc::fmus::package_of,
+            |id| id.to_owned(),
+        ),
+        (
+            "fmus3",
+            afsmc::fmus::crate_dir3_of,
+            afsmc::fmus::package3_of,
+            afsmc::fmus::library3_of,
+        ),
+    ];
+    for (folder, dir_of, package_of, library_of) in versions {
+        let mut dirs: Vec<String> = std::fs::read_dir(root.join(folder))
+            .expect(folder)
+            .map(|e| format!("{folder}/{}", e.unwrap().file_name().to_string_lossy()))
+            .collect();
+        dirs.sort();
+        let mut listed: Vec<String> = afsmc::fmus::NAMES.iter().map(|id| dir_of(id)).collect();
+        listed.sort();
+        assert_eq!(
+            dirs, listed,
+            "{folder}/* and afsmc_fmus::for_each_fmu! differ"
         );
+        for id in afsmc::fmus::NAMES {
+            let manifest = root.join(dir_of(id)).join("Cargo.toml");
+            let text = std::fs::read_to_string(&manifest).unwrap();
+            let package = format!("name = \"{}\"", package_of(id));
+            let library = format!("name = \"{}\"", library_of(id));
+            assert!(
+                text.contains(&package) && text.contains(&library),
+                "{}: wants {package} and [lib] {library}",
+                manifest.display()
+            );
+        }
     }
     let names: Vec<&str> = afsmc::package::all().iter().map(|f| f.id).collect();
     assert_eq!(names, afsmc::fmus::NAMES, "the packager iterates the list");

@@ -56,3 +56,157 @@ def test_fmi3_arrays_are_the_fmi2_vectors(name):
             assert not w.dimensions and str(w.start) == str(v.start), v.name
         seen.add(base)
     assert seen | {"time"} == set(by_name)
+
+
+# --- The FMI 3.0 FMUs (build/fmi3/<Name>.fmu, written by `afsmc package`) ---
+
+import os  # noqa: E402
+import subprocess  # noqa: E402
+import sys  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+sys.path.insert(0, str(ROOT / "examples"))
+BUILD3 = ROOT / "build" / "fmi3"
+BIN = pathlib.Path(sys.executable).parent
+
+
+def fmu3(name):
+    path = BUILD3 / f"{name}.fmu"
+    assert path.is_file(), f"{path} is missing: run `afsmc package` (scripts/test.sh does)"
+    return str(path)
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_fmi3_fmu_passes_fmpy_validate(name):
+    from fmpy.validation import validate_fmu
+
+    assert validate_fmu(fmu3(name)) == []
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_fmi3_archive_carries_the_fmi3_platforms(name):
+    """The binaries sit under FMI 3.0's platform tuples (3.0.2, 2_5), which
+    fmpy reads: `fmpy info` reports them by its own names, linux64 and
+    win64 (fmpy 0.3.32 does not report aarch64-linux)."""
+    import zipfile
+
+    with zipfile.ZipFile(fmu3(name)) as z:
+        binaries = sorted(n for n in z.namelist() if n.startswith("binaries/"))
+    assert binaries == [f"binaries/aarch64-linux/{name}.so", f"binaries/x86_64-linux/{name}.so",
+                        f"binaries/x86_64-windows/{name}.dll"]
+    proc = subprocess.run([str(BIN / "fmpy"), "info", fmu3(name)], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert "FMI Version        3.0" in proc.stdout, proc.stdout
+    line = next((l for l in proc.stdout.splitlines() if l.strip().startswith("Platforms")), "")
+    assert "linux64" in line and "win64" in line, proc.stdout
+
+
+def _as_fmi2_columns(result3):
+    """fmpy's FMI 3.0 result (array columns) as FMI 2.0 element columns."""
+    cols = {}
+    for name in result3.dtype.names:
+        a = np.asarray(result3[name])
+        if a.ndim == 2:
+            for k in range(a.shape[1]):
+                cols[f"{name}[{k + 1}]"] = a[:, k]
+        else:
+            cols[name] = a
+    return cols
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_fmi3_fmu_alone_in_simulate_fmu_equals_fmi2(name):
+    """Each FMU on its own (fmpy.simulate_fmu, default inputs, 0.5 s at the
+    default step): every output of the FMI 3.0 FMU equals the FMI 2.0 FMU's,
+    bit for bit (the models are the same code)."""
+    from fmpy import simulate_fmu
+
+    r3 = simulate_fmu(fmu3(name), stop_time=0.5)
+    r2 = simulate_fmu(str(ROOT / "build" / f"{name}.fmu"), stop_time=0.5)
+    cols3 = _as_fmi2_columns(r3)
+    assert set(cols3) == set(r2.dtype.names)
+    assert len(r3) == len(r2) > 100
+    for col in r2.dtype.names:
+        assert np.array_equal(cols3[col], r2[col]), f"{name}.{col}"
+    assert np.all(np.isfinite(np.asarray(r3["time"])))
+
+
+import cosim_common  # noqa: E402
+import fmpy_master  # noqa: E402
+import fmpy_master3  # noqa: E402
+
+LOOPS = {"voltage": cosim_common.VOLTAGE_SSP, "torque": cosim_common.TORQUE_SSP, "joint_pid": cosim_common.JOINT_PID_SSP}
+STOP = 2.0
+RECORD = [f"plant.X[{i}]" for i in (1, 2, 3)] + [f"plant.q[{i}]" for i in (1, 2, 3)]
+
+
+@pytest.mark.parametrize("order", ["gauss-seidel", "jacobi"])
+@pytest.mark.parametrize("loop", list(LOOPS))
+def test_fmu3slave_loop_equals_the_fmi2_loop(loop, order):
+    """The closed loop of FMI 3.0 FMUs in fmpy's FMU3Slave equals the same
+    loop of FMI 2.0 FMUs in FMU2Slave (examples/fmpy_master.py, which
+    tests/python/test_cosim.py gates against the Rust master) bit for bit."""
+    t2, c2 = fmpy_master.run(LOOPS[loop], stop=STOP, order=order, record=RECORD)
+    t3, c3 = fmpy_master3.run(LOOPS[loop], stop=STOP, order=order, record=RECORD)
+    assert np.array_equal(t2, t3)
+    for r in RECORD:
+        assert np.array_equal(c2[r], c3[r]), r
+    assert np.ptp(c3["plant.X[1]"]) > 1e-3  # the arm moved
+
+
+@pytest.mark.parametrize("versions", [{"plant": 2, "controller": 3}, {"plant": 3, "controller": 2}],
+                         ids=["fmi3_controller_on_fmi2_plant", "fmi2_controller_on_fmi3_plant"])
+@pytest.mark.parametrize("loop", ["voltage", "torque"])
+def test_mixed_version_loop_equals_the_fmi2_loop(loop, versions):
+    t2, c2 = fmpy_master.run(LOOPS[loop], stop=STOP, record=RECORD)
+    t3, c3 = fmpy_master3.run(LOOPS[loop], versions=versions, stop=STOP, record=RECORD)
+    assert np.array_equal(t2, t3)
+    for r in RECORD:
+        assert np.array_equal(c2[r], c3[r]), r
+
+
+def test_fmi3_refusals_reach_the_importer_with_the_fmi3_names():
+    """A refused parameter, an unknown value reference and a call in the
+    wrong state: each answers its status and logs a message that names the
+    FMI 3.0 function and the variable (fmpy FMU3Slave with a logMessage
+    callback). fmi3Error leaves the instance in Terminated (2_3)."""
+    import shutil
+
+    from fmpy import extract, read_model_description
+    from fmpy.fmi1 import FMICallException
+    from fmpy.fmi3 import FMU3Slave
+
+    path = fmu3("ArmPlant")
+    md = read_model_description(path)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    messages = []
+
+    def log(env, status, category, message):
+        messages.append(message.decode())
+
+    def status_of(call):
+        try:
+            call()
+        except FMICallException as e:
+            return e.status
+        return 0
+
+    d = extract(path)
+    s = FMU3Slave(guid=md.guid, unzipDirectory=d, modelIdentifier="ArmPlant", instanceName="plant")
+    try:
+        s.instantiate(loggingOn=True, logMessage=log)
+        assert status_of(lambda: s.setFloat64([vr["m"]], [2.0, 0.0, 1.0])) == 2  # fmi3Discard
+        assert any(m.startswith("fmi3SetFloat64: m[2] = 0") for m in messages), messages
+        assert list(s.getFloat64([vr["m"]], nValues=3)) != [2.0, 0.0, 1.0]  # nothing stored
+        assert status_of(lambda: s.getFloat64([9999], nValues=1)) == 3  # fmi3Error
+        assert "fmi3GetFloat64: unknown value reference 9999" in messages, messages
+        assert status_of(lambda: s.doStep(0.0, 1e-3)) == 3
+        assert "fmi3DoStep is not allowed in state Terminated (FMI 3.0, 2_3 state machine)" in messages, messages
+        s.reset()  # Terminated -> Instantiated
+        s.enterInitializationMode(startTime=0.0, stopTime=1.0)
+        s.exitInitializationMode()
+        s.doStep(0.0, 1e-3)
+    finally:
+        s.freeInstance()
+        shutil.rmtree(d, ignore_errors=True)
