@@ -210,3 +210,44 @@ def test_fmi3_refusals_reach_the_importer_with_the_fmi3_names():
     finally:
         s.freeInstance()
         shutil.rmtree(d, ignore_errors=True)
+
+
+def test_a_serialized_state_moves_between_the_fmi3_and_the_fmi2_fmu():
+    """Both versions serialize the FMI 2.0 instance's state with the model
+    identifier and the build's GUID (docs/fmi3.md): a state serialized by
+    the FMI 3.0 ArmPlant mid-run restores into the FMI 2.0 ArmPlant of the
+    same build, and both continue bit for bit alike."""
+    import shutil
+
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+    from fmpy.fmi3 import FMU3Slave
+
+    p2, p3 = str(ROOT / "build" / "ArmPlant.fmu"), fmu3("ArmPlant")
+    md2, md3 = read_model_description(p2), read_model_description(p3)
+    q2 = [next(v.valueReference for v in md2.modelVariables if v.name == f"q[{k}]") for k in (1, 2, 3)]
+    q3 = next(v.valueReference for v in md3.modelVariables if v.name == "q")
+    d2, d3 = extract(p2), extract(p3)
+    s3 = FMU3Slave(guid=md3.guid, unzipDirectory=d3, modelIdentifier="ArmPlant", instanceName="fmi3")
+    s2 = FMU2Slave(guid=md2.guid, unzipDirectory=d2, modelIdentifier="ArmPlant", instanceName="fmi2")
+    try:
+        s3.instantiate()
+        s3.enterInitializationMode(startTime=0.0, stopTime=1.0)
+        s3.exitInitializationMode()
+        h = 1e-3
+        for k in range(200):
+            s3.doStep(k * h, h)
+        blob = s3.serializeFMUState(s3.getFMUState())
+        s2.instantiate()
+        s2.setFMUstate(s2.deSerializeFMUstate(blob))
+        for k in range(200, 400):
+            s3.doStep(k * h, h)
+            s2.doStep(k * h, h)
+        a = list(s3.getFloat64([q3], nValues=3))
+        b = s2.getReal(q2)
+        assert a == b and a != [0.0, 0.0, 0.0], (a, b)
+    finally:
+        s3.freeInstance()
+        s2.freeInstance()
+        shutil.rmtree(d2, ignore_errors=True)
+        shutil.rmtree(d3, ignore_errors=True)
