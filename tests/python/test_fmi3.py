@@ -251,3 +251,37 @@ def test_a_serialized_state_moves_between_the_fmi3_and_the_fmi2_fmu():
         s2.freeInstance()
         shutil.rmtree(d2, ignore_errors=True)
         shutil.rmtree(d3, ignore_errors=True)
+
+
+def test_inputs_can_be_set_in_instantiated_in_fmi3_only():
+    """FMI 3.0 lets inputs be set in Instantiated (3.0.2, 2_3: "Inputs u,
+    parameters p ... are included here"); FMI 2.0 from Initialization Mode
+    on (4_2). The same model follows each version's rule, and the input set
+    before initialization is the one the first step uses."""
+    import shutil
+
+    from fmpy import extract, read_model_description
+    from fmpy.fmi1 import FMICallException
+    from fmpy.fmi2 import FMU2Slave
+    from fmpy.fmi3 import FMU3Slave
+
+    p2, p3 = str(ROOT / "build" / "ArmPlant.fmu"), fmu3("ArmPlant")
+    md2, md3 = read_model_description(p2), read_model_description(p3)
+    vr3 = {v.name: v.valueReference for v in md3.modelVariables}
+    u2 = next(v.valueReference for v in md2.modelVariables if v.name == "u[1]")
+    d2, d3 = extract(p2), extract(p3)
+    s3 = FMU3Slave(guid=md3.guid, unzipDirectory=d3, modelIdentifier="ArmPlant", instanceName="fmi3")
+    s2 = FMU2Slave(guid=md2.guid, unzipDirectory=d2, modelIdentifier="ArmPlant", instanceName="fmi2")
+    try:
+        s3.instantiate()
+        s3.setFloat64([vr3["u"]], [3.0, -2.0, 1.0])
+        s3.enterInitializationMode(startTime=0.0)
+        assert list(s3.getFloat64([vr3["u"]], nValues=3)) == [3.0, -2.0, 1.0]
+        s2.instantiate()
+        with pytest.raises(FMICallException):
+            s2.setReal([u2], [3.0])
+    finally:
+        s3.freeInstance()
+        s2.freeInstance()
+        shutil.rmtree(d2, ignore_errors=True)
+        shutil.rmtree(d3, ignore_errors=True)

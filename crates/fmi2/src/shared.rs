@@ -18,16 +18,32 @@ use std::any::TypeId;
 use std::ops::Range;
 use std::sync::{Arc, Mutex, MutexGuard};
 
-/// Whether `v` may be set in `state` (the per-variable conditions 1, 3, 6
-/// of the 4_2 state table; `state` is one of the states in which sets are
-/// allowed at all). The one definition used by the precomputed rules and by
-/// the refusal messages.
-pub fn settable_in(v: &Variable, state: State) -> bool {
+/// Which standard's rules of setting apply. They differ in one place: FMI
+/// 3.0 lets inputs be set in Instantiated ("Inputs u, parameters p and
+/// continuous-time states ... are included here", 3.0.2 2_3, state
+/// Instantiated), FMI 2.0 from Initialization Mode on (inputs have no
+/// initial attribute, 4_2). The FMI 3.0 layer drives this layer's instance
+/// with [`SetRules::Fmi3`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SetRules {
+    Fmi2,
+    Fmi3,
+}
+
+/// Whether `v` may be set in `state` under `rules` (the per-variable
+/// conditions 1, 3, 6 of the 4_2 state table, and FMI 3.0's inputs in
+/// Instantiated; `state` is one of the states in which sets are allowed at
+/// all). The one definition used by the precomputed rules and by the
+/// refusal messages.
+pub fn settable_in(v: &Variable, state: State, rules: SetRules) -> bool {
     if v.variability == Variability::Constant {
         return false;
     }
     match state {
-        State::Instantiated => matches!(v.initial, Some(Initial::Exact | Initial::Approx)),
+        State::Instantiated => {
+            matches!(v.initial, Some(Initial::Exact | Initial::Approx))
+                || (rules == SetRules::Fmi3 && v.causality == Causality::Input)
+        }
         State::InitializationMode => {
             v.initial == Some(Initial::Exact) || v.causality == Causality::Input
         }
@@ -38,23 +54,24 @@ pub fn settable_in(v: &Variable, state: State) -> bool {
     }
 }
 
-/// The states a set can be allowed in, as bits of [`SetRule::states`].
-pub const SET_STATES: [State; 3] = [
-    State::Instantiated,
-    State::InitializationMode,
-    State::StepComplete,
+/// The states a set can be allowed in, with the rules, as bits of
+/// [`SetRule::states`]: the rules differ only in Instantiated.
+pub const SET_STATES: [(State, SetRules); 4] = [
+    (State::Instantiated, SetRules::Fmi2),
+    (State::InitializationMode, SetRules::Fmi2),
+    (State::StepComplete, SetRules::Fmi2),
+    (State::Instantiated, SetRules::Fmi3),
 ];
 
-/// The bit of `state` in [`SetRule::states`]; 0 for states in which no set
-/// is allowed (the state check refuses those before any rule is read).
+/// Every bit of [`SET_STATES`].
+const ALL_SET_BITS: u8 = 0b1111;
+
+/// The bit of `state` under `rules` in [`SetRule::states`]: `1 << ` its
+/// position in [`SET_STATES`]; 0 for states in which no set is allowed
+/// (the state check refuses those before any rule is read).
 #[inline]
-pub fn set_bit(state: State) -> u8 {
-    match state {
-        State::Instantiated => 1,
-        State::InitializationMode => 2,
-        State::StepComplete => 4,
-        _ => 0,
-    }
+pub fn set_bit(state: State, rules: SetRules) -> u8 {
+    set_index(state, rules).map_or(0, |i| 1 << i)
 }
 
 /// What a set checks of one variable, without touching its strings.
@@ -73,9 +90,9 @@ pub struct SetRule {
 impl SetRule {
     pub fn of(v: &Variable) -> Self {
         let mut states = 0;
-        for s in SET_STATES {
-            if settable_in(v, s) {
-                states |= set_bit(s);
+        for (s, rules) in SET_STATES {
+            if settable_in(v, s, rules) {
+                states |= set_bit(s, rules);
             }
         }
         // A finite x is >= min exactly when it is >= max(min, f64::MIN)
@@ -147,14 +164,15 @@ impl SetRange {
     }
 }
 
-/// The position of `state` in [`SET_STATES`] (and in [`Consts`]' range
-/// lists); `None` where no set is allowed.
+/// The position of `state` under `rules` in [`SET_STATES`] (and in
+/// [`Consts`]' range lists); `None` where no set is allowed.
 #[inline]
-pub fn set_index(state: State) -> Option<usize> {
-    match state {
-        State::Instantiated => Some(0),
-        State::InitializationMode => Some(1),
-        State::StepComplete => Some(2),
+pub fn set_index(state: State, rules: SetRules) -> Option<usize> {
+    match (state, rules) {
+        (State::Instantiated, SetRules::Fmi2) => Some(0),
+        (State::InitializationMode, _) => Some(1),
+        (State::StepComplete, _) => Some(2),
+        (State::Instantiated, SetRules::Fmi3) => Some(3),
         _ => None,
     }
 }
@@ -167,8 +185,8 @@ pub struct Consts {
     pub guid: String,
     pub start_values: Values,
     /// Per state of [`SET_STATES`], per Real / Integer value reference.
-    pub real_ranges: [Vec<SetRange>; 3],
-    pub int_ranges: [Vec<SetRange>; 3],
+    pub real_ranges: [Vec<SetRange>; 4],
+    pub int_ranges: [Vec<SetRange>; 4],
     /// Value references of the Real outputs, ascending.
     pub outputs: Vec<usize>,
     /// The same as maximal runs of consecutive value references, so that
@@ -178,10 +196,10 @@ pub struct Consts {
 
 impl Consts {
     pub fn build(info: ModelInfo, table: Table, guid: String) -> Self {
-        let ranges = |vrs: &[usize]| -> [Vec<SetRange>; 3] {
-            SET_STATES.map(|st| {
+        let ranges = |vrs: &[usize]| -> [Vec<SetRange>; 4] {
+            SET_STATES.map(|(st, rules)| {
                 vrs.iter()
-                    .map(|&i| SetRange::of(&SetRule::of(&table.variables[i]), set_bit(st)))
+                    .map(|&i| SetRange::of(&SetRule::of(&table.variables[i]), set_bit(st, rules)))
                     .collect()
             })
         };
@@ -294,10 +312,10 @@ pub fn check_set_rules(table: &Table) -> Result<(), String> {
         for (vr, &i) in vrs.iter().enumerate() {
             let v = &t.variables[i];
             let r = SetRule::of(v);
-            for s in SET_STATES {
-                if (r.states & set_bit(s) != 0) != settable_in(v, s) {
+            for (s, rules) in SET_STATES {
+                if (r.states & set_bit(s, rules) != 0) != settable_in(v, s, rules) {
                     return Err(format!(
-                        "{kind} vr {vr} {}: state rule in {}",
+                        "{kind} vr {vr} {}: state rule in {} ({rules:?})",
                         v.name,
                         s.name()
                     ));
@@ -321,18 +339,21 @@ pub fn check_set_rules(table: &Table) -> Result<(), String> {
                 xs.extend([b, b + ulp, b - ulp, next_up(b), -next_up(-b)]);
             }
             // The range part of the rule, whatever the state bits.
-            let range = SetRule { states: 7, ..r };
+            let range = SetRule {
+                states: ALL_SET_BITS,
+                ..r
+            };
             for &x in &xs {
-                if range.accepts(7, x) != v.check(x).is_ok() {
+                if range.accepts(ALL_SET_BITS, x) != v.check(x).is_ok() {
                     return Err(format!("{kind} vr {vr} {}: range at {x}", v.name));
                 }
             }
             // The per-state ranges the set path reads give the rule's
             // verdict in every state.
-            for st in SET_STATES {
-                let sr = SetRange::of(&r, set_bit(st));
+            for (st, rules) in SET_STATES {
+                let sr = SetRange::of(&r, set_bit(st, rules));
                 for &x in &xs {
-                    if sr.accepts(x) != r.accepts(set_bit(st), x) {
+                    if sr.accepts(x) != r.accepts(set_bit(st, rules), x) {
                         return Err(format!(
                             "{kind} vr {vr} {}: state range in {} at {x}",
                             v.name,

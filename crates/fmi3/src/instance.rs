@@ -22,6 +22,7 @@ use crate::state::{Func, State, Ty};
 use crate::xml;
 use afsmc_fmi2::instance::{memoized_identity, Identity, Instance as Core, Status};
 use afsmc_fmi2::logging::{Category, Logger};
+use afsmc_fmi2::shared::SetRules;
 use afsmc_fmi2::snapshot::Saved;
 use afsmc_fmi2::state::{Func as Func2, State as State2};
 use afsmc_fmi2::variables::Kind;
@@ -149,7 +150,7 @@ impl<M: FmuModel> Instance<M> {
         // FMI 3.0's resourcePath is a path (2_3), not FMI 2.0's URI; the
         // FMUs read no resources, so it is only kept.
         let resource_dir = resource_path.map(PathBuf::from);
-        let core = Core::<M>::open_checked(logger, resource_dir, fmi3_name);
+        let core = Core::<M>::open_checked(logger, resource_dir, fmi3_name, SetRules::Fmi3);
         let layout = Layout::of(core.table()).map_err(|e| format!("variable table: {e}"))?;
         let slots = layout
             .vars

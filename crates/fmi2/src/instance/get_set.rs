@@ -113,7 +113,7 @@ impl<M: FmuModel> Instance<M> {
         if v.variability == Variability::Constant {
             return Err(format!("{} is a constant", v.name));
         }
-        if settable_in(v, self.state) {
+        if settable_in(v, self.state, self.set_rules) {
             return Ok(());
         }
         Err(match (self.state, v.causality) {
@@ -151,7 +151,7 @@ impl<M: FmuModel> Instance<M> {
         of: fn(&mut Values) -> &mut [T],
     ) -> Status {
         // The state check above leaves only states with ranges.
-        let Some(i) = set_index(self.state) else {
+        let Some(i) = set_index(self.state, self.set_rules) else {
             return self.set_values_checked(f, kind, vrs, |k| to_f64(vals[k]));
         };
         let ranges = match kind {

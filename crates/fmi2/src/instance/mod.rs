@@ -19,7 +19,7 @@
 use crate::ctypes as c;
 use crate::logging::{Category, Logger};
 use crate::model::{FmuModel, ModelInfo};
-use crate::shared::{Consts, Shared};
+use crate::shared::{Consts, SetRules, Shared};
 use crate::state::{Func, State};
 use crate::variables::{Table, Values};
 use crate::xml;
@@ -62,6 +62,9 @@ pub struct Instance<M: FmuModel> {
     /// its own functions (`fmi3DoStep`, `fmi3SetFloat64`), so that every
     /// message names the function the importer called.
     call_name: fn(Func) -> &'static str,
+    /// FMI 2.0's rules of setting, or FMI 3.0's for the FMI 3.0 layer
+    /// (inputs settable in Instantiated).
+    set_rules: SetRules,
 }
 
 /// Length of a GUID as `xml::guid` writes it (and of an FMI 3.0
@@ -159,19 +162,32 @@ impl<M: FmuModel> Instance<M> {
                 }
             },
         };
-        Ok(Self::open(logger, consts, resource_dir, Func::c_name))
+        Ok(Self::open(
+            logger,
+            consts,
+            resource_dir,
+            Func::c_name,
+            SetRules::Fmi2,
+        ))
     }
 
     /// An instance of the model with its identity already checked by the
     /// caller: the FMI 3.0 layer compares the instantiation token and
-    /// passes FMI 3.0's `resourcePath` (a path, not a URI) and its own
-    /// function names.
+    /// passes FMI 3.0's `resourcePath` (a path, not a URI), its own
+    /// function names and FMI 3.0's rules of setting.
     pub fn open_checked(
         logger: Logger,
         resource_dir: Option<PathBuf>,
         call_name: fn(Func) -> &'static str,
+        set_rules: SetRules,
     ) -> Box<Self> {
-        Self::open(logger, Self::constants(), resource_dir, call_name)
+        Self::open(
+            logger,
+            Self::constants(),
+            resource_dir,
+            call_name,
+            set_rules,
+        )
     }
 
     fn constants() -> Shared {
@@ -187,6 +203,7 @@ impl<M: FmuModel> Instance<M> {
         consts: Shared,
         resource_dir: Option<PathBuf>,
         call_name: fn(Func) -> &'static str,
+        set_rules: SetRules,
     ) -> Box<Self> {
         let outputs_before = vec![0.0; consts.outputs.len()];
         Box::new(Instance {
@@ -205,6 +222,7 @@ impl<M: FmuModel> Instance<M> {
             init_dirty: true,
             outputs_before,
             call_name,
+            set_rules,
         })
     }
 
