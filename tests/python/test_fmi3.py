@@ -60,7 +60,9 @@ def test_fmi3_arrays_are_the_fmi2_vectors(name):
 
 # --- The FMI 3.0 FMUs (build/fmi3/<Name>.fmu, written by `afsmc package`) ---
 
+import contextlib  # noqa: E402
 import os  # noqa: E402
+import shutil  # noqa: E402
 import subprocess  # noqa: E402
 import sys  # noqa: E402
 
@@ -134,21 +136,22 @@ def test_fmi3_fmu_alone_in_simulate_fmu_equals_fmi2(name):
 
 import cosim_common  # noqa: E402
 import fmpy_master  # noqa: E402
-import fmpy_master3  # noqa: E402
 
 LOOPS = {"voltage": cosim_common.VOLTAGE_SSP, "torque": cosim_common.TORQUE_SSP, "joint_pid": cosim_common.JOINT_PID_SSP}
 STOP = 2.0
 RECORD = [f"plant.X[{i}]" for i in (1, 2, 3)] + [f"plant.q[{i}]" for i in (1, 2, 3)]
+ALL3 = {"plant": 3, "controller": 3}
 
 
 @pytest.mark.parametrize("order", ["gauss-seidel", "jacobi"])
 @pytest.mark.parametrize("loop", list(LOOPS))
 def test_fmu3slave_loop_equals_the_fmi2_loop(loop, order):
     """The closed loop of FMI 3.0 FMUs in fmpy's FMU3Slave equals the same
-    loop of FMI 2.0 FMUs in FMU2Slave (examples/fmpy_master.py, which
-    tests/python/test_cosim.py gates against the Rust master) bit for bit."""
+    loop of FMI 2.0 FMUs in FMU2Slave (examples/fmpy_master.py runs both;
+    tests/python/test_cosim.py gates its FMI 2.0 loops against the Rust
+    master) bit for bit."""
     t2, c2 = fmpy_master.run(LOOPS[loop], stop=STOP, order=order, record=RECORD)
-    t3, c3 = fmpy_master3.run(LOOPS[loop], stop=STOP, order=order, record=RECORD)
+    t3, c3 = fmpy_master.run(LOOPS[loop], versions=ALL3, stop=STOP, order=order, record=RECORD)
     assert np.array_equal(t2, t3)
     for r in RECORD:
         assert np.array_equal(c2[r], c3[r]), r
@@ -160,7 +163,7 @@ def test_fmu3slave_loop_equals_the_fmi2_loop(loop, order):
 @pytest.mark.parametrize("loop", ["voltage", "torque"])
 def test_mixed_version_loop_equals_the_fmi2_loop(loop, versions):
     t2, c2 = fmpy_master.run(LOOPS[loop], stop=STOP, record=RECORD)
-    t3, c3 = fmpy_master3.run(LOOPS[loop], versions=versions, stop=STOP, record=RECORD)
+    t3, c3 = fmpy_master.run(LOOPS[loop], versions=versions, stop=STOP, record=RECORD)
     assert np.array_equal(t2, t3)
     for r in RECORD:
         assert np.array_equal(c2[r], c3[r]), r
@@ -171,7 +174,6 @@ def test_fmi3_refusals_reach_the_importer_with_the_fmi3_names():
     wrong state: each answers its status and logs a message that names the
     FMI 3.0 function and the variable (fmpy FMU3Slave with a logMessage
     callback). fmi3Error leaves the instance in Terminated (2_3)."""
-    import shutil
 
     from fmpy import extract, read_model_description
     from fmpy.fmi1 import FMICallException
@@ -212,76 +214,65 @@ def test_fmi3_refusals_reach_the_importer_with_the_fmi3_names():
         shutil.rmtree(d, ignore_errors=True)
 
 
-def test_a_serialized_state_moves_between_the_fmi3_and_the_fmi2_fmu():
-    """Both versions serialize the FMI 2.0 instance's state with the model
-    identifier and the build's GUID (docs/fmi3.md): a state serialized by
-    the FMI 3.0 ArmPlant mid-run restores into the FMI 2.0 ArmPlant of the
-    same build, and both continue bit for bit alike."""
-    import shutil
-
+@contextlib.contextmanager
+def arm_plants():
+    """The FMI 2.0 and the FMI 3.0 ArmPlant of this build, instantiated in
+    fmpy: (FMU2Slave, its model description, FMU3Slave, its description)."""
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave
     from fmpy.fmi3 import FMU3Slave
 
     p2, p3 = str(ROOT / "build" / "ArmPlant.fmu"), fmu3("ArmPlant")
     md2, md3 = read_model_description(p2), read_model_description(p3)
-    q2 = [next(v.valueReference for v in md2.modelVariables if v.name == f"q[{k}]") for k in (1, 2, 3)]
-    q3 = next(v.valueReference for v in md3.modelVariables if v.name == "q")
     d2, d3 = extract(p2), extract(p3)
-    s3 = FMU3Slave(guid=md3.guid, unzipDirectory=d3, modelIdentifier="ArmPlant", instanceName="fmi3")
     s2 = FMU2Slave(guid=md2.guid, unzipDirectory=d2, modelIdentifier="ArmPlant", instanceName="fmi2")
+    s3 = FMU3Slave(guid=md3.guid, unzipDirectory=d3, modelIdentifier="ArmPlant", instanceName="fmi3")
+    s2.instantiate()
+    s3.instantiate()
     try:
-        s3.instantiate()
+        yield s2, md2, s3, md3
+    finally:
+        s3.freeInstance()
+        s2.freeInstance()
+        shutil.rmtree(d2, ignore_errors=True)
+        shutil.rmtree(d3, ignore_errors=True)
+
+
+def vr_of(md, name):
+    return next(v.valueReference for v in md.modelVariables if v.name == name)
+
+
+def test_a_serialized_state_moves_between_the_fmi3_and_the_fmi2_fmu():
+    """Both versions serialize the FMI 2.0 instance's state with the model
+    identifier and the build's GUID (docs/fmi3.md): a state serialized by
+    the FMI 3.0 ArmPlant mid-run restores into the FMI 2.0 ArmPlant of the
+    same build, and both continue bit for bit alike."""
+    with arm_plants() as (s2, md2, s3, md3):
         s3.enterInitializationMode(startTime=0.0, stopTime=1.0)
         s3.exitInitializationMode()
         h = 1e-3
         for k in range(200):
             s3.doStep(k * h, h)
         blob = s3.serializeFMUState(s3.getFMUState())
-        s2.instantiate()
         s2.setFMUstate(s2.deSerializeFMUstate(blob))
         for k in range(200, 400):
             s3.doStep(k * h, h)
             s2.doStep(k * h, h)
-        a = list(s3.getFloat64([q3], nValues=3))
-        b = s2.getReal(q2)
+        a = list(s3.getFloat64([vr_of(md3, "q")], nValues=3))
+        b = s2.getReal([vr_of(md2, f"q[{k}]") for k in (1, 2, 3)])
         assert a == b and a != [0.0, 0.0, 0.0], (a, b)
-    finally:
-        s3.freeInstance()
-        s2.freeInstance()
-        shutil.rmtree(d2, ignore_errors=True)
-        shutil.rmtree(d3, ignore_errors=True)
 
 
 def test_inputs_can_be_set_in_instantiated_in_fmi3_only():
     """FMI 3.0 lets inputs be set in Instantiated (3.0.2, 2_3: "Inputs u,
     parameters p ... are included here"); FMI 2.0 from Initialization Mode
     on (4_2). The same model follows each version's rule, and the input set
-    before initialization is the one the first step uses."""
-    import shutil
-
-    from fmpy import extract, read_model_description
+    before initialization is the one initialization starts from."""
     from fmpy.fmi1 import FMICallException
-    from fmpy.fmi2 import FMU2Slave
-    from fmpy.fmi3 import FMU3Slave
 
-    p2, p3 = str(ROOT / "build" / "ArmPlant.fmu"), fmu3("ArmPlant")
-    md2, md3 = read_model_description(p2), read_model_description(p3)
-    vr3 = {v.name: v.valueReference for v in md3.modelVariables}
-    u2 = next(v.valueReference for v in md2.modelVariables if v.name == "u[1]")
-    d2, d3 = extract(p2), extract(p3)
-    s3 = FMU3Slave(guid=md3.guid, unzipDirectory=d3, modelIdentifier="ArmPlant", instanceName="fmi3")
-    s2 = FMU2Slave(guid=md2.guid, unzipDirectory=d2, modelIdentifier="ArmPlant", instanceName="fmi2")
-    try:
-        s3.instantiate()
-        s3.setFloat64([vr3["u"]], [3.0, -2.0, 1.0])
+    with arm_plants() as (s2, md2, s3, md3):
+        s3.setFloat64([vr_of(md3, "u")], [3.0, -2.0, 1.0])
         s3.enterInitializationMode(startTime=0.0)
-        assert list(s3.getFloat64([vr3["u"]], nValues=3)) == [3.0, -2.0, 1.0]
-        s2.instantiate()
+        assert list(s3.getFloat64([vr_of(md3, "u")], nValues=3)) == [3.0, -2.0, 1.0]
         with pytest.raises(FMICallException):
-            s2.setReal([u2], [3.0])
-    finally:
-        s3.freeInstance()
-        s2.freeInstance()
-        shutil.rmtree(d2, ignore_errors=True)
-        shutil.rmtree(d3, ignore_errors=True)
+            s2.setReal([vr_of(md2, "u[1]")], [3.0])
