@@ -505,9 +505,9 @@ fn allowed_calls_work(fmu: &Fmu3, state: State) {
             r.s.log_text()
         );
     }
-    // Sets: inputs in Initialization Mode and Step Mode (Instantiated:
-    // `inputs_can_be_set_in_instantiated`).
-    if matches!(state, State::InitMode | State::StepMode) {
+    // Sets: inputs everywhere but Terminated (Instantiated included: 2_3,
+    // see `inputs_can_be_set_in_instantiated`).
+    if state != State::Terminated {
         let i = input_f64(fmu);
         assert_eq!(
             r.s.set_f64(&[i.vr], &starts(i)),
@@ -762,11 +762,9 @@ macro_rules! state_tests {
                 for s in STATES { allowed_calls_work(&f, s); }
             }
             #[test] fn happy_path() { super::happy_path(&Fmu3::load(stringify!($fmu))); }
-            // Fails with the FMUs of 213f21f: the FMI 3.0 instance keeps
-            // the FMI 2.0 core's rule (docs/conformance.md, "FMI 3.0").
-            #[test]
-            #[ignore = "known deviation of 213f21f: inputs refused in Instantiated (FMI 2.0's rule); run with --run-ignored"]
-            fn inputs_can_be_set_in_instantiated() { super::inputs_can_be_set_in_instantiated(&Fmu3::load(stringify!($fmu))); }
+            // Failed with the FMUs of 213f21f (FMI 2.0's rule), passes
+            // since 959fa9d (docs/conformance.md, "FMI 3.0").
+            #[test] fn inputs_can_be_set_in_instantiated() { super::inputs_can_be_set_in_instantiated(&Fmu3::load(stringify!($fmu))); }
             #[test] fn instantiation_refusals() { super::instantiation_refusals(&Fmu3::load(stringify!($fmu))); }
         }
     )+ };
