@@ -483,8 +483,14 @@ fn records(text: &str) -> Vec<(String, Vec<f64>)> {
 fn hosts_on_every_platform_pass_and_get_the_linux64_bits() {
     let native = run_host(&PLATFORMS[0]);
     let want = records(&native);
-    // 3 FMUs x 20 records alone, 10 000 closed-loop steps.
-    assert_eq!(want.len(), 60 + 10_000);
+    // 3 FMUs x 20 records alone, 10 000 closed-loop steps, and the 4 FMI
+    // 3.0 FMUs x 20 records alone (tag `fmi3-<Id>`, crates/xhost/src/fmi3.rs).
+    assert_eq!(want.len(), 60 + 10_000 + 80);
+    assert_eq!(
+        want.iter().filter(|(t, _)| t.starts_with("fmi3-")).count(),
+        80,
+        "FMI 3.0 records"
+    );
     for p in &PLATFORMS[1..] {
         let got = records(&run_host(p));
         assert_eq!(got.len(), want.len(), "{}: number of records", p.dir);

@@ -9,7 +9,11 @@
 //! 3. runs the 10 s AfsmcController + ArmPlant closed loop (Gauss-Seidel,
 //!    1 ms) and records every signal at every step.
 //!
-//! The numbers of 2 and 3 are written as the bit patterns of the doubles
+//! 4. (issue 15) loads each `build/fmi3/<Id>.fmu`'s binary of this
+//!    platform, checks a few refusals and an FMU state round trip, and
+//!    runs each FMU alone for 2 s at 1 ms (src/fmi3.rs).
+//!
+//! The numbers of 2, 3 and 4 are written as the bit patterns of the doubles
 //! (one record a line), so that the test compares platforms bit for bit.
 //!
 //! ```text
@@ -21,7 +25,16 @@ use std::path::Path;
 #[path = "../../../tests/fmi_host/mod.rs"]
 mod fmi_host;
 
+mod fmi3;
+
 const IDS: [&str; 3] = ["ArmPlant", "AfsmcController", "TorqueAfsmcController"];
+/// The FMI 3.0 archives run by part 4.
+const FMI3_IDS: [&str; 4] = [
+    "ArmPlant",
+    "AfsmcController",
+    "TorqueAfsmcController",
+    "JointPidController",
+];
 
 fn hex(out: &mut String, tag: &str, k: usize, v: &[f64]) {
     let _ = write!(out, "{tag} {k}");
@@ -57,6 +70,7 @@ fn run(out_path: &Path, build: &Path) -> Result<(), String> {
     for (k, rec) in soak.trace.chunks(fmi_host::TRACE_WIDTH).enumerate() {
         hex(&mut out, "loop", k, rec);
     }
+    fmi3::run(&mut out, build, &FMI3_IDS)?;
     std::fs::write(out_path, out).map_err(|e| format!("{}: {e}", out_path.display()))?;
     println!(
         "afsmc-xhost {}: life cycles OK, {} closed-loop steps, max |e| = {:?}",
