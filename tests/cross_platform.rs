@@ -14,7 +14,9 @@
 //! exactly the 75 functions of the standard's `fmi3FunctionTypes.h`
 //! (common, Model Exchange, Co-Simulation and Scheduled Execution: a
 //! library exports them all, 2_5), nothing else, and has the same import
-//! rules as the FMI 2.0 ones.
+//! rules as the FMI 2.0 ones; the importer's FMI 3.0 part
+//! (crates/xhost/src/fmi3.rs) runs each platform's FMI 3.0 binaries and
+//! gets the x86_64-linux numbers bit for bit.
 //!
 //! Needs `bash scripts/setup-cross.sh` and `scripts/package.sh` first
 //! (scripts/test.sh runs both).
