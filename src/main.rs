@@ -20,7 +20,7 @@ use clap::{Args, Parser, Subcommand};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use afsmc::master::{self, LogOptions, Order, Parameter, SimOptions};
+use afsmc::master::{self, FmiVersion, LogOptions, Order, Parameter, SimOptions};
 use afsmc::reproduce::{self, ReproduceOptions};
 use afsmc::ssp::{self, loops};
 
@@ -80,9 +80,21 @@ enum Cmd {
         /// Skip the PNG plots.
         #[arg(long)]
         no_plots: bool,
+        /// The FMUs' FMI version: 2 (build/<Loop>.ssp, the default) or 3
+        /// (build/fmi3/<Loop>.ssp, the FMI 3.0 FMUs).
+        #[arg(long, default_value = "2", value_parser = parse_fmi)]
+        fmi: FmiVersion,
         #[command(flatten)]
         log: LogArgs,
     },
+}
+
+fn parse_fmi(s: &str) -> Result<FmiVersion, String> {
+    match s.trim() {
+        "2" | "2.0" => Ok(FmiVersion::Fmi2),
+        "3" | "3.0" => Ok(FmiVersion::Fmi3),
+        _ => Err(format!("`{s}`: the FMI version is 2 or 3")),
+    }
 }
 
 /// The FMUs' log, for every command that runs a system.
@@ -320,8 +332,21 @@ fn package(root: &Path, no_build: bool, names: &[String]) -> Result<(), String> 
 }
 
 fn write_ssps(root: &Path, stop: f64) -> Result<(), String> {
-    for p in loops::write_all(&root.join("build"), stop).map_err(|e| e.to_string())? {
+    let build = root.join("build");
+    for p in loops::write_all(&build, stop).map_err(|e| e.to_string())? {
         println!("wrote {}", p.display());
+    }
+    // The FMI 3.0 loops, from the FMI 3.0 FMUs of build/fmi3/.
+    let fmi3 = build.join(loops::FMI3_DIR);
+    if fmi3.join(loops::ARM_PLANT_FMU).is_file() {
+        for p in loops::write_all_fmi3(&build, stop).map_err(|e| e.to_string())? {
+            println!("wrote {}", p.display());
+        }
+    } else {
+        println!(
+            "no {}: the FMI 3.0 loops' SSPs are not written",
+            fmi3.join(loops::ARM_PLANT_FMU).display()
+        );
     }
     Ok(())
 }
@@ -332,6 +357,7 @@ fn reproduce_cmd(
     order: Order,
     no_package: bool,
     no_plots: bool,
+    fmi: FmiVersion,
     log: LogOptions,
 ) -> Result<(), String> {
     let wall = std::time::Instant::now();
@@ -346,10 +372,11 @@ fn reproduce_cmd(
         order,
         progress: true,
         no_plots,
+        fmi,
         log,
     })?;
     println!(
-        "\nThe paper's experiment through the FMUs (Rust master, {order}, step {} s):\n",
+        "\nThe paper's experiment through the {fmi} FMUs (Rust master, {order}, step {} s):\n",
         afsmc::experiment::Scenario::paper_default().control_period
     );
     print!("{}", reproduce::table(&reports));
@@ -407,8 +434,9 @@ fn main() -> ExitCode {
             order,
             no_package,
             no_plots,
+            fmi,
             log,
-        } => reproduce_cmd(&root, out, order, no_package, no_plots, log.options()),
+        } => reproduce_cmd(&root, out, order, no_package, no_plots, fmi, log.options()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

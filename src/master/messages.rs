@@ -1,11 +1,16 @@
 //! What the FMUs say: their logger messages, kept per call and reported
 //! with the call's status.
 //!
-//! The `fmi` crate gives every instance the logger callback of `fmi-sys`,
-//! which formats the message and hands it to the `log` facade (target: the
-//! instance name, module path `logger`, level from the status: Info = OK,
-//! Warn = Warning, Trace = Discard, Error = Error or Fatal; the category is
-//! dropped). [`install`] makes [`Collector`] the process's `log` logger, and
+//! The `fmi` crate gives every FMI 2.0 instance the logger callback of
+//! `fmi-sys`, which formats the message and hands it to the `log` facade
+//! (target: the instance name, module path `logger`, level from the
+//! status: Info = OK, Warn = Warning, Trace = Discard, Error = Error or
+//! Fatal; the category is dropped). Its FMI 3.0 callback does the same
+//! with module path `fmu`, the category as target, no instance name (FMI
+//! 3.0's callback has none) and Warn for both Warning and Discard: the
+//! collector takes the status from the category where it is one of the
+//! standard `logStatus*` ones, and the slave puts its own name on the
+//! message. [`install`] makes [`Collector`] the process's `log` logger, and
 //! the collector keeps those records in a per-thread list. The FMUs call the
 //! logger from inside the FMI call, on the caller's thread, so after a call
 //! the list holds exactly what that call logged, and [`take`] empties it
@@ -42,6 +47,17 @@ impl MessageStatus {
             log::Level::Warn => MessageStatus::Warning,
             log::Level::Trace => MessageStatus::Discard,
             log::Level::Info | log::Level::Debug => MessageStatus::Ok,
+        }
+    }
+
+    /// The status a message logged under one of the standard status
+    /// categories has (FMI 3.0 2_4: `logStatusWarning` .. `logStatusFatal`).
+    fn of_category(category: &str) -> Option<Self> {
+        match category {
+            "logStatusWarning" => Some(MessageStatus::Warning),
+            "logStatusDiscard" => Some(MessageStatus::Discard),
+            "logStatusError" | "logStatusFatal" => Some(MessageStatus::Error),
+            _ => None,
         }
     }
 
@@ -89,6 +105,19 @@ impl log::Log for Collector {
             let m = FmuMessage {
                 instance: record.target().to_owned(),
                 status: MessageStatus::of(record.level()),
+                text: record.args().to_string(),
+            };
+            PENDING.with(|p| p.borrow_mut().push(m));
+        } else if record.module_path() == Some("fmu") {
+            // The fmi crate's FMI 3.0 callback: the target is the
+            // category, there is no instance name (the slave that made
+            // the call fills in its own), and fmi3Discard comes at the
+            // level of a warning, so the standard status categories say
+            // the status where the FMU used them.
+            let m = FmuMessage {
+                instance: String::new(),
+                status: MessageStatus::of_category(record.target())
+                    .unwrap_or_else(|| MessageStatus::of(record.level())),
                 text: record.args().to_string(),
             };
             PENDING.with(|p| p.borrow_mut().push(m));
@@ -227,6 +256,34 @@ mod tests {
             ]
         );
         assert!(take().is_empty(), "taken once");
+    }
+
+    #[test]
+    fn fmi3_records_take_their_status_from_the_standard_categories() {
+        assert!(take().is_empty());
+        // What the fmi crate's FMI 3.0 callback passes: the category as
+        // target, Warn for fmi3Discard and fmi3Warning alike.
+        record(
+            log::Level::Warn,
+            "fmu",
+            "logStatusDiscard",
+            "m = 0: must be > 0",
+        );
+        record(log::Level::Warn, "fmu", "logStatusWarning", "slow");
+        record(log::Level::Info, "fmu", "logEvents", "initialized");
+        record(log::Level::Error, "fmu", "myCategory", "broken");
+        let got: Vec<(String, MessageStatus)> =
+            take().into_iter().map(|m| (m.instance, m.status)).collect();
+        let none = String::new();
+        assert_eq!(
+            got,
+            [
+                (none.clone(), MessageStatus::Discard),
+                (none.clone(), MessageStatus::Warning),
+                (none.clone(), MessageStatus::Ok),
+                (none, MessageStatus::Error),
+            ]
+        );
     }
 
     #[test]

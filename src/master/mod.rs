@@ -50,7 +50,10 @@ mod system;
 
 pub use messages::{FmuMessage, LogOptions, MessageStatus};
 pub use results::{Results, Timing};
-pub use slave::{Imports, Slave, Value, VarInfo, VarType, STATUS_CATEGORIES};
+pub use slave::{
+    Causality, Element, FmiVersion, Imports, Port, Slave, Value, VarInfo, VarType,
+    STATUS_CATEGORIES,
+};
 pub use system::{
     simulate, simulate_with, Component, Connection, Order, Parameter, SimOptions, System,
 };

@@ -1,24 +1,51 @@
-//! One FMU instance seen from the master: the archive is unpacked by the
-//! `fmi` crate, the shared library loaded and one Co-Simulation instance
-//! created; variables are addressed by name and resolved once to value
-//! references.
+//! One FMU instance seen from the master, FMI 2.0 or FMI 3.0: the archive
+//! is unpacked by the `fmi` crate, the shared library loaded and one
+//! Co-Simulation instance created; variables are addressed by name and
+//! resolved once to value references.
+//!
+//! The version is the archive's `fmiVersion` (read before unpacking), and
+//! the loop code above never asks for it: it sees variables, the scalar
+//! elements of ports ([`Port`]) and batches of value references whose
+//! values are one flat `f64` buffer.
+//!
+//! - FMI 2.0: every variable is a scalar (`len` 1). A name that is not a
+//!   variable but the base of `base[1]`, `base[2]`, ... (the structured
+//!   naming convention) is the port of those scalars, so that `q` names
+//!   `q[1..3]` as it does in FMI 3.0.
+//! - FMI 3.0: a variable with `<Dimension>`s is an array of `len` elements
+//!   (the product of its fixed dimensions), value reference of the whole
+//!   array. `q` is the whole array, `q[2]` its second element (1-based,
+//!   `q[i,j]` row-major for more dimensions). A get or set of a batch moves
+//!   every element of each array in it, in order (FMI 3.0.2, 2_2 "Getting
+//!   and Setting Variable Values"): a set of one element is a get of the
+//!   array, the element changed, and a set of the whole array.
+//!   Float64 is the master's Real, Int32 its Integer, Boolean its Boolean;
+//!   the other FMI 3.0 types are listed but never set, connected or
+//!   recorded.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use ::fmi::fmi2::import::Fmi2Import;
-use ::fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
-use ::fmi::fmi2::schema::{Causality, ScalarVariableElement};
+use ::fmi::fmi2::instance::{CoSimulation as _, Common as Common2, InstanceCS as Instance2};
+use ::fmi::fmi2::schema::{Causality as Causality2, ScalarVariableElement};
 use ::fmi::fmi2::{Fmi2Error, Fmi2Res};
+use ::fmi::fmi3::import::Fmi3Import;
+use ::fmi::fmi3::instance::InstanceCS as Instance3;
+use ::fmi::fmi3::schema::{
+    AbstractVariableTrait, ArrayableVariableTrait, Causality as Causality3, Dimension, Variable,
+};
+use ::fmi::fmi3::{CoSimulation as _, Common as Common3, Fmi3Error, Fmi3Model, Fmi3Res, GetSet};
 use ::fmi::traits::FmiImport;
 
 use super::messages::{self, FmuMessage, LogOptions};
 use super::{CallError, MasterError};
 
-/// The FMI 2.0 standard's status categories (2_2, LogCategories): the
-/// master switches on those an FMU declares, so that a failing call comes
-/// back with its reason even when nobody asked for the FMU's log.
+/// The standard's status categories (FMI 2.0 2_2 and FMI 3.0 2_4,
+/// LogCategories): the master switches on those an FMU declares, so that
+/// a failing call comes back with its reason even when nobody asked for
+/// the FMU's log.
 pub const STATUS_CATEGORIES: [&str; 4] = [
     "logStatusWarning",
     "logStatusDiscard",
@@ -26,23 +53,169 @@ pub const STATUS_CATEGORIES: [&str; 4] = [
     "logStatusFatal",
 ];
 
-/// The FMI 2.0 base type of a variable, as far as the master moves values.
+/// The FMI version of an archive, from its `fmiVersion`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FmiVersion {
+    Fmi2,
+    Fmi3,
+}
+
+impl FmiVersion {
+    /// Reads `fmiVersion` of `fmu`'s model description (without unpacking
+    /// the archive).
+    pub fn of_archive(fmu: &Path) -> Result<Self, MasterError> {
+        let md = ::fmi::import::peek_descr_path(fmu)
+            .map_err(|e| MasterError::Fmi(format!("cannot import {}: {e}", fmu.display())))?;
+        let v = md.fmi_version.trim();
+        if v.starts_with("2.") || v == "2" {
+            Ok(FmiVersion::Fmi2)
+        } else if v.starts_with("3.") || v == "3" {
+            Ok(FmiVersion::Fmi3)
+        } else {
+            Err(MasterError::Fmi(format!(
+                "cannot import {}: fmiVersion \"{v}\" (the master imports FMI 2.0 and FMI 3.0)",
+                fmu.display()
+            )))
+        }
+    }
+
+    /// `fmi2` or `fmi3`, the prefix of the C functions.
+    pub fn prefix(self) -> &'static str {
+        match self {
+            FmiVersion::Fmi2 => "fmi2",
+            FmiVersion::Fmi3 => "fmi3",
+        }
+    }
+}
+
+impl std::fmt::Display for FmiVersion {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            FmiVersion::Fmi2 => "FMI 2.0",
+            FmiVersion::Fmi3 => "FMI 3.0",
+        })
+    }
+}
+
+/// The base type of a variable, as far as the master moves values (FMI
+/// 2.0 Real, Integer, Boolean; FMI 3.0 Float64, Int32, Boolean).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum VarType {
     Real,
     Integer,
     Boolean,
-    /// Strings and enumerations: listed but never connected or recorded.
+    /// Strings, enumerations, the other FMI 3.0 types: listed but never
+    /// connected or recorded.
     Other,
 }
 
-/// What the master knows of one scalar variable.
+/// The causality of a variable, either version.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    Input,
+    Output,
+    Local,
+    Independent,
+    /// FMI 3.0 `structuralParameter`, `dependent`.
+    Other,
+}
+
+impl From<&Causality2> for Causality {
+    fn from(c: &Causality2) -> Self {
+        match c {
+            Causality2::Parameter => Causality::Parameter,
+            Causality2::CalculatedParameter => Causality::CalculatedParameter,
+            Causality2::Input => Causality::Input,
+            Causality2::Output => Causality::Output,
+            Causality2::Local => Causality::Local,
+            Causality2::Independent => Causality::Independent,
+        }
+    }
+}
+
+impl From<Causality3> for Causality {
+    fn from(c: Causality3) -> Self {
+        match c {
+            Causality3::Parameter => Causality::Parameter,
+            Causality3::CalculatedParameter => Causality::CalculatedParameter,
+            Causality3::Input => Causality::Input,
+            Causality3::Output => Causality::Output,
+            Causality3::Local => Causality::Local,
+            Causality3::Independent => Causality::Independent,
+            _ => Causality::Other,
+        }
+    }
+}
+
+/// What the master knows of one variable: a scalar, or an FMI 3.0 array
+/// of `len` elements.
 #[derive(Debug, Clone)]
 pub struct VarInfo {
     pub name: String,
     pub vr: u32,
     pub ty: VarType,
     pub causality: Causality,
+    /// The fixed dimensions of an FMI 3.0 array; empty for a scalar.
+    pub dims: Vec<usize>,
+    /// Number of scalar elements (1 for a scalar).
+    pub len: usize,
+}
+
+impl VarInfo {
+    /// The name of element `index` (0-based, row-major): the variable's
+    /// own for a scalar, `name[k]` (1-based) or `name[i,j]` for an array.
+    pub fn element_name(&self, index: usize) -> String {
+        if self.dims.is_empty() {
+            return self.name.clone();
+        }
+        let mut rest = index;
+        let mut ks = vec![0; self.dims.len()];
+        for (k, d) in ks.iter_mut().zip(&self.dims).rev() {
+            *k = rest % d + 1;
+            rest /= d;
+        }
+        let ks: Vec<String> = ks.iter().map(usize::to_string).collect();
+        format!("{}[{}]", self.name, ks.join(","))
+    }
+
+    /// The element `name[k]` / `name[i,j]` names (`inside` is what is
+    /// between the brackets), if it is one of this array's.
+    fn element_index(&self, inside: &str) -> Option<usize> {
+        let ks: Vec<usize> = inside
+            .split(',')
+            .map(|k| k.trim().parse::<usize>().ok())
+            .collect::<Option<_>>()?;
+        if self.dims.is_empty() || ks.len() != self.dims.len() {
+            return None;
+        }
+        let mut flat = 0;
+        for (&k, &d) in ks.iter().zip(&self.dims) {
+            if k == 0 || k > d {
+                return None;
+            }
+            flat = flat * d + (k - 1);
+        }
+        Some(flat)
+    }
+}
+
+/// One scalar element of a variable: `index` (0-based) of variable `var`
+/// (its position in [`Slave::variables`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Element {
+    pub var: usize,
+    pub index: usize,
+}
+
+/// What a name addresses: one or more scalar elements of one type, in
+/// order. `q[2]` is one element; `q` is the three elements of the FMI 3.0
+/// array, or the FMI 2.0 scalars `q[1]`, `q[2]`, `q[3]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Port {
+    pub ty: VarType,
+    pub elements: Vec<Element>,
 }
 
 /// A parameter or start value, typed as the FMU declares the variable.
@@ -79,6 +252,27 @@ impl Value {
         }
     }
 
+    /// Parses the value of a port of `n` elements: one value for one
+    /// element, else `n` values separated by spaces or commas (the layout
+    /// of an FMI 3.0 array's `start`), in element order.
+    pub fn parse_list(ty: VarType, n: usize, text: &str) -> Result<Vec<Self>, String> {
+        if n == 1 {
+            return Value::parse(ty, text).map(|v| vec![v]);
+        }
+        let items: Vec<&str> = text
+            .split(|c: char| c.is_whitespace() || c == ',')
+            .filter(|s| !s.is_empty())
+            .collect();
+        if items.len() != n {
+            return Err(format!(
+                "`{}`: {n} values expected (one per element), got {}",
+                text.trim(),
+                items.len()
+            ));
+        }
+        items.iter().map(|t| Value::parse(ty, t)).collect()
+    }
+
     pub fn as_f64(self) -> f64 {
         match self {
             Value::Real(x) => x,
@@ -86,21 +280,66 @@ impl Value {
             Value::Boolean(b) => f64::from(u8::from(b)),
         }
     }
+
+    fn shown(self) -> String {
+        match self {
+            Value::Real(x) => x.to_string(),
+            Value::Integer(i) => i.to_string(),
+            Value::Boolean(b) => b.to_string(),
+        }
+    }
+}
+
+/// The instance, either version. Dropped (fmi2FreeInstance,
+/// fmi3FreeInstance) before the import, whose drop deletes the unpacked
+/// archive.
+enum Instance {
+    V2(Instance2),
+    V3(Instance3),
+}
+
+#[derive(Clone)]
+enum Import {
+    V2(Arc<Fmi2Import>),
+    V3(Arc<Fmi3Import>),
+}
+
+/// A call's outcome without its version: `Ok(true)` for a warning,
+/// `Err(status)` for Discard, Error, Fatal (or why the call failed).
+type Outcome = Result<bool, String>;
+
+fn outcome2(r: Result<Fmi2Res, Fmi2Error>) -> Outcome {
+    match r {
+        Ok(res) => Ok(matches!(res, Fmi2Res::Warning)),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
+fn outcome3<T>(r: Result<T, Fmi3Error>, warned: impl FnOnce(&T) -> bool) -> Outcome {
+    match r {
+        Ok(res) => Ok(warned(&res)),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
+fn o3(r: Result<Fmi3Res, Fmi3Error>) -> Outcome {
+    outcome3(r, |res| matches!(res, Fmi3Res::Warning))
 }
 
 /// A loaded FMU with one Co-Simulation instance.
 ///
-/// Field order matters: the instance is dropped (fmi2FreeInstance) before
-/// the import, whose drop deletes the unpacked archive.
+/// Field order matters: the instance is dropped (fmi2FreeInstance,
+/// fmi3FreeInstance) before the import, whose drop deletes the unpacked
+/// archive.
 pub struct Slave {
     name: String,
-    instance: InstanceCS,
-    import: Arc<Fmi2Import>,
+    instance: Instance,
+    import: Import,
     vars: Vec<VarInfo>,
     by_name: HashMap<String, usize>,
     /// Simulated time of the current call, printed with its messages: the
     /// start time until the first step, a step's start `t` during its
-    /// fmi2DoStep and its end after it.
+    /// doStep and its end after it.
     time: f64,
     log: LogOptions,
 }
@@ -127,36 +366,149 @@ pub struct Imports {
 
 /// Field order matters: the library handle is closed before the import's
 /// drop deletes the unpacked archive.
-struct Imported {
-    /// A handle on the library that keeps it loaded between instances
-    /// (None if the model description names no co-simulation library).
-    _keep: Option<::fmi::fmi2::binding::Fmi2Binding>,
-    import: Arc<Fmi2Import>,
+enum Imported {
+    V2 {
+        /// A handle on the library that keeps it loaded between instances
+        /// (None if the model description names no co-simulation library).
+        _keep: Option<::fmi::fmi2::binding::Fmi2Binding>,
+        import: Arc<Fmi2Import>,
+    },
+    V3 {
+        _keep: Option<::fmi::fmi3::binding::Fmi3Binding>,
+        import: Arc<Fmi3Import>,
+    },
 }
 
 impl Imports {
-    /// The import of `fmu`, unpacked on first use.
-    pub fn get(&mut self, fmu: &Path) -> Result<Arc<Fmi2Import>, MasterError> {
+    /// The import of `fmu`, unpacked on first use; the version is the
+    /// archive's `fmiVersion`.
+    fn get(&mut self, fmu: &Path) -> Result<Import, MasterError> {
         if let Some(i) = self.map.get(fmu) {
-            return Ok(i.import.clone());
+            return Ok(match i {
+                Imported::V2 { import, .. } => Import::V2(import.clone()),
+                Imported::V3 { import, .. } => Import::V3(import.clone()),
+            });
         }
-        let import: Fmi2Import = ::fmi::import::from_path(fmu)
-            .map_err(|e| MasterError::Fmi(format!("cannot import {}: {e}", fmu.display())))?;
-        let keep = import
-            .model_description()
-            .co_simulation
-            .as_ref()
-            .and_then(|cs| import.binding(&cs.model_identifier).ok());
-        let import = Arc::new(import);
-        self.map.insert(
-            fmu.to_owned(),
-            Imported {
-                _keep: keep,
-                import: import.clone(),
-            },
-        );
+        let cannot =
+            |e: ::fmi::Error| MasterError::Fmi(format!("cannot import {}: {e}", fmu.display()));
+        let (imported, import) = match FmiVersion::of_archive(fmu)? {
+            FmiVersion::Fmi2 => {
+                let import: Fmi2Import = ::fmi::import::from_path(fmu).map_err(cannot)?;
+                let keep = import
+                    .model_description()
+                    .co_simulation
+                    .as_ref()
+                    .and_then(|cs| import.binding(&cs.model_identifier).ok());
+                let import = Arc::new(import);
+                (
+                    Imported::V2 {
+                        _keep: keep,
+                        import: import.clone(),
+                    },
+                    Import::V2(import),
+                )
+            }
+            FmiVersion::Fmi3 => {
+                let import: Fmi3Import = ::fmi::import::from_path(fmu).map_err(cannot)?;
+                let keep = import
+                    .model_description()
+                    .co_simulation
+                    .as_ref()
+                    .and_then(|cs| import.binding(&cs.model_identifier).ok());
+                let import = Arc::new(import);
+                (
+                    Imported::V3 {
+                        _keep: keep,
+                        import: import.clone(),
+                    },
+                    Import::V3(import),
+                )
+            }
+        };
+        self.map.insert(fmu.to_owned(), imported);
         Ok(import)
     }
+}
+
+/// The variables of an FMI 2.0 model description.
+fn variables2(import: &Fmi2Import) -> Vec<VarInfo> {
+    import
+        .model_description()
+        .get_model_variables()
+        .map(|v| VarInfo {
+            name: v.name.clone(),
+            vr: v.value_reference,
+            ty: match v.elem {
+                ScalarVariableElement::Real(_) => VarType::Real,
+                ScalarVariableElement::Integer(_) => VarType::Integer,
+                ScalarVariableElement::Boolean(_) => VarType::Boolean,
+                _ => VarType::Other,
+            },
+            causality: Causality::from(&v.causality),
+            dims: Vec::new(),
+            len: 1,
+        })
+        .collect()
+}
+
+/// The variables of an FMI 3.0 model description. An array whose size is
+/// given by a structural parameter (`<Dimension valueReference=..>`) is
+/// listed as `Other`: the master moves fixed-size arrays only.
+fn variables3(import: &Fmi3Import) -> Vec<VarInfo> {
+    fn info<V: ArrayableVariableTrait + ?Sized>(v: &V, ty: VarType) -> VarInfo {
+        let fixed: Option<Vec<usize>> = v
+            .dimensions()
+            .iter()
+            .map(|d| match d {
+                Dimension::Fixed(n) => usize::try_from(*n).ok(),
+                Dimension::Variable(_) => None,
+            })
+            .collect();
+        let (ty, dims) = match fixed {
+            Some(d) => (ty, d),
+            None => (VarType::Other, Vec::new()),
+        };
+        VarInfo {
+            name: v.name().to_owned(),
+            vr: v.value_reference(),
+            ty,
+            causality: Causality::from(v.causality()),
+            len: dims
+                .iter()
+                .product::<usize>()
+                .max(usize::from(dims.is_empty())),
+            dims,
+        }
+    }
+    import
+        .model_description()
+        .model_variables
+        .variables
+        .iter()
+        .map(|v| match v {
+            Variable::Float64(x) => info(x, VarType::Real),
+            Variable::Int32(x) => info(x, VarType::Integer),
+            Variable::Boolean(x) => info(x, VarType::Boolean),
+            Variable::Float32(x) => info(x, VarType::Other),
+            Variable::Int8(x) => info(x, VarType::Other),
+            Variable::UInt8(x) => info(x, VarType::Other),
+            Variable::Int16(x) => info(x, VarType::Other),
+            Variable::UInt16(x) => info(x, VarType::Other),
+            Variable::UInt32(x) => info(x, VarType::Other),
+            Variable::Int64(x) => info(x, VarType::Other),
+            Variable::UInt64(x) => info(x, VarType::Other),
+            Variable::String(x) => info(x, VarType::Other),
+            Variable::Binary(x) => info(x, VarType::Other),
+            Variable::Clock(x) => VarInfo {
+                name: x.name().to_owned(),
+                vr: x.value_reference(),
+                ty: VarType::Other,
+                causality: Causality::from(x.causality()),
+                dims: Vec::new(),
+                len: 1,
+            },
+        })
+        .collect()
 }
 
 impl Slave {
@@ -174,38 +526,42 @@ impl Slave {
     ) -> Result<Self, MasterError> {
         messages::install();
         let import = imports.get(fmu)?;
-        let instantiated = import.instantiate_cs(instance_name, false, false);
-        // fmi2Instantiate's refusals come through the logger too.
-        let logged = messages::take();
+        let (instantiated, func, vars) = match &import {
+            Import::V2(i) => (
+                i.instantiate_cs(instance_name, false, false)
+                    .map(Instance::V2),
+                "fmi2Instantiate",
+                variables2(i),
+            ),
+            // No event mode, no early return, no intermediate update: the
+            // loop is a fixed-step Co-Simulation master.
+            Import::V3(i) => (
+                i.instantiate_cs(instance_name, false, false, false, false, &[])
+                    .map(Instance::V3),
+                "fmi3InstantiateCoSimulation",
+                variables3(i),
+            ),
+        };
+        // The instantiation's refusals come through the logger too.
+        let mut logged = messages::take();
+        for m in &mut logged {
+            if m.instance.is_empty() {
+                m.instance = instance_name.to_owned();
+            }
+        }
         let instance = instantiated.map_err(|e| {
             MasterError::Call(CallError {
                 instance: instance_name.to_owned(),
-                call: "fmi2Instantiate".into(),
+                call: func.into(),
                 status: e.to_string(),
-                messages: logged
-                    .iter()
-                    .map(|m| reason("fmi2Instantiate", &m.text))
-                    .collect(),
+                messages: logged.iter().map(|m| reason(func, &m.text)).collect(),
             })
         })?;
-        let md = import.model_description();
-        let mut vars = Vec::new();
-        let mut by_name = HashMap::new();
-        for v in md.get_model_variables() {
-            let ty = match v.elem {
-                ScalarVariableElement::Real(_) => VarType::Real,
-                ScalarVariableElement::Integer(_) => VarType::Integer,
-                ScalarVariableElement::Boolean(_) => VarType::Boolean,
-                _ => VarType::Other,
-            };
-            by_name.insert(v.name.clone(), vars.len());
-            vars.push(VarInfo {
-                name: v.name.clone(),
-                vr: v.value_reference,
-                ty,
-                causality: v.causality.clone(),
-            });
-        }
+        let by_name = vars
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (v.name.clone(), i))
+            .collect();
         let slave = Self {
             name: instance_name.to_owned(),
             instance,
@@ -215,33 +571,49 @@ impl Slave {
             time: 0.0,
             log: LogOptions::default(),
         };
-        // A warning of a successful fmi2Instantiate (e.g. an ignored
+        // A warning of a successful instantiation (e.g. an ignored
         // resource location) is shown like any other.
-        slave.report("fmi2Instantiate", "fmi2Instantiate", false, &logged);
+        slave.report(func, func, false, &logged);
         Ok(slave)
+    }
+
+    /// The FMI version of this instance.
+    pub fn fmi_version(&self) -> FmiVersion {
+        match self.instance {
+            Instance::V2(_) => FmiVersion::Fmi2,
+            Instance::V3(_) => FmiVersion::Fmi3,
+        }
     }
 
     /// The log categories the model description declares.
     pub fn log_categories(&self) -> Vec<String> {
-        self.import
-            .model_description()
-            .log_categories
-            .iter()
-            .flat_map(|l| l.categories.iter().map(|c| c.name.clone()))
-            .collect()
+        match &self.import {
+            Import::V2(i) => i
+                .model_description()
+                .log_categories
+                .iter()
+                .flat_map(|l| l.categories.iter().map(|c| c.name.clone()))
+                .collect(),
+            Import::V3(i) => i
+                .model_description()
+                .log_categories
+                .iter()
+                .flat_map(|l| l.categories.iter().map(|c| c.name.clone()))
+                .collect(),
+        }
     }
 
     /// Switches on the FMU's status categories and those `log` asks for
-    /// (fmi2SetDebugLogging; every category for `all`); names this FMU does
-    /// not declare are left out (the system checks that some FMU declares
-    /// each). Messages are printed at simulated time `start` until
-    /// initialization.
+    /// (fmi2SetDebugLogging, fmi3SetDebugLogging; every category for
+    /// `all`); names this FMU does not declare are left out (the system
+    /// checks that some FMU declares each). Messages are printed at
+    /// simulated time `start` until initialization.
     pub fn set_logging(&mut self, log: &LogOptions, start: f64) -> Result<(), MasterError> {
         self.time = start;
         self.log = log.clone();
         let declared = self.log_categories();
-        let r = if log.all() {
-            Common::set_debug_logging(&mut self.instance, true, &[])
+        let on: Vec<&str> = if log.all() {
+            Vec::new()
         } else {
             let wanted = log.categories.iter().flatten().map(String::as_str);
             let on: Vec<&str> = STATUS_CATEGORIES
@@ -252,13 +624,36 @@ impl Slave {
             if on.is_empty() {
                 return Ok(());
             }
-            Common::set_debug_logging(&mut self.instance, true, &on)
+            on
         };
-        self.finish("fmi2SetDebugLogging", || "fmi2SetDebugLogging".into(), r)
+        let (func, r) = match &mut self.instance {
+            Instance::V2(i) => (
+                "fmi2SetDebugLogging",
+                outcome2(Common2::set_debug_logging(i, true, &on)),
+            ),
+            Instance::V3(i) => (
+                "fmi3SetDebugLogging",
+                o3(Common3::set_debug_logging(i, true, &on)),
+            ),
+        };
+        self.finish(func, || func.into(), r)
+    }
+
+    /// What the FMU logged since the last take, each message with this
+    /// instance's name where the callback gave none (FMI 3.0's).
+    #[inline]
+    fn take(&self) -> Vec<FmuMessage> {
+        let mut logged = messages::take();
+        for m in &mut logged {
+            if m.instance.is_empty() {
+                m.instance.clone_from(&self.name);
+            }
+        }
+        logged
     }
 
     /// The master's answer to the FMI call `call` (C function `func`) that
-    /// returned `r`, with what the FMU logged during it: an error for
+    /// came back as `r`, with what the FMU logged during it: an error for
     /// Discard, Error and Fatal, carrying the messages; for a success, the
     /// messages that report a problem (and, with `--log`, all of them) are
     /// printed and the run goes on. `call` is built only when needed, so a
@@ -268,18 +663,17 @@ impl Slave {
         &mut self,
         func: &str,
         call: impl FnOnce() -> String,
-        r: Result<Fmi2Res, Fmi2Error>,
+        r: Outcome,
     ) -> Result<(), MasterError> {
-        let logged = messages::take();
+        let logged = self.take();
         match r {
-            Err(e) => Err(MasterError::Call(CallError {
+            Err(status) => Err(MasterError::Call(CallError {
                 instance: self.name.clone(),
                 call: call(),
-                status: e.to_string(),
+                status,
                 messages: logged.iter().map(|m| reason(func, &m.text)).collect(),
             })),
-            Ok(res) => {
-                let warned = matches!(res, Fmi2Res::Warning);
+            Ok(warned) => {
                 if warned || !logged.is_empty() {
                     self.report(func, &call(), warned, &logged);
                 }
@@ -289,7 +683,7 @@ impl Slave {
     }
 
     /// Prints the messages of a successful call (`warned`: it returned
-    /// fmi2Warning).
+    /// fmi2Warning or fmi3Warning).
     #[cold]
     fn report(&self, func: &str, call: &str, warned: bool, logged: &[FmuMessage]) {
         let mut shown = false;
@@ -305,7 +699,10 @@ impl Slave {
             let m = FmuMessage {
                 instance: self.name.clone(),
                 status: messages::MessageStatus::Warning,
-                text: "returned fmi2Warning (the FMU logged no reason)".into(),
+                text: format!(
+                    "returned {}Warning (the FMU logged no reason)",
+                    self.fmi_version().prefix()
+                ),
             };
             self.log.print(self.time, call, &m);
         }
@@ -316,23 +713,89 @@ impl Slave {
     }
 
     pub fn model_identifier(&self) -> String {
-        self.import
-            .model_description()
-            .co_simulation
-            .as_ref()
-            .map(|cs| cs.model_identifier.clone())
-            .unwrap_or_default()
+        match &self.import {
+            Import::V2(i) => i
+                .model_description()
+                .co_simulation
+                .as_ref()
+                .map(|cs| cs.model_identifier.clone()),
+            Import::V3(i) => i
+                .model_description()
+                .co_simulation
+                .as_ref()
+                .map(|cs| cs.model_identifier.clone()),
+        }
+        .unwrap_or_default()
     }
 
+    /// The variables, in model-description order; an [`Element`]'s `var`
+    /// indexes this list.
     pub fn variables(&self) -> &[VarInfo] {
         &self.vars
     }
 
+    /// The variable named exactly `name`.
     pub fn var(&self, name: &str) -> Result<&VarInfo, MasterError> {
         self.by_name
             .get(name)
             .map(|&i| &self.vars[i])
-            .ok_or_else(|| MasterError::UnknownVariable(format!("{}.{name}", self.name)))
+            .ok_or_else(|| self.unknown(name))
+    }
+
+    fn unknown(&self, name: &str) -> MasterError {
+        MasterError::UnknownVariable(format!("{}.{name}", self.name))
+    }
+
+    /// The scalar elements `name` addresses: a variable (every element of
+    /// an FMI 3.0 array), an element `base[k]` of an FMI 3.0 array, or,
+    /// where no variable has the name, the scalars `name[1]`, `name[2]`,
+    /// ... of FMI 2.0's structured naming convention.
+    pub fn port(&self, name: &str) -> Result<Port, MasterError> {
+        if let Some(&i) = self.by_name.get(name) {
+            let v = &self.vars[i];
+            return Ok(Port {
+                ty: v.ty,
+                elements: (0..v.len).map(|index| Element { var: i, index }).collect(),
+            });
+        }
+        if let Some((base, inside)) = name.strip_suffix(']').and_then(|n| n.rsplit_once('[')) {
+            if let Some(&i) = self.by_name.get(base) {
+                let v = &self.vars[i];
+                return match v.element_index(inside) {
+                    Some(index) => Ok(Port {
+                        ty: v.ty,
+                        elements: vec![Element { var: i, index }],
+                    }),
+                    None => Err(self.unknown(name)),
+                };
+            }
+        }
+        let mut elements = Vec::new();
+        let mut ty = None;
+        for k in 1.. {
+            let Some(&i) = self.by_name.get(&format!("{name}[{k}]")) else {
+                break;
+            };
+            let v = &self.vars[i];
+            if v.len != 1 || ty.is_some_and(|t| t != v.ty) {
+                return Err(MasterError::Type(format!(
+                    "{}.{name}: the elements {name}[1], {name}[2], ... are not scalars of one type",
+                    self.name
+                )));
+            }
+            ty = Some(v.ty);
+            elements.push(Element { var: i, index: 0 });
+        }
+        match ty {
+            Some(ty) => Ok(Port { ty, elements }),
+            None => Err(self.unknown(name)),
+        }
+    }
+
+    /// The name of one element (`q[2]`): the column name of a recorded
+    /// value.
+    pub fn element_name(&self, e: Element) -> String {
+        self.vars[e.var].element_name(e.index)
     }
 
     /// The outputs of type Real, in model-description order.
@@ -342,77 +805,267 @@ impl Slave {
             .filter(|v| v.causality == Causality::Output && v.ty == VarType::Real)
     }
 
-    pub fn set(&mut self, var: &VarInfo, value: Value) -> Result<(), MasterError> {
-        let name = &self.name;
-        let (func, r) = match (var.ty, value) {
-            (VarType::Real, v) => (
-                "fmi2SetReal",
-                self.instance.set_real(&[var.vr], &[v.as_f64()]),
-            ),
+    /// Sets `values` (one per element of `port`, of its type). FMI 2.0:
+    /// one fmi2Set* call per element, as named. FMI 3.0: one fmi3Set*
+    /// call per variable; a part of an array is set as the array read
+    /// (fmi3Get*) with those elements changed, and the report names the
+    /// elements asked for.
+    pub fn set(&mut self, port: &Port, values: &[Value]) -> Result<(), MasterError> {
+        if values.len() != port.elements.len() {
+            return Err(MasterError::Type(format!(
+                "{}: {} values for {} elements",
+                self.name,
+                values.len(),
+                port.elements.len()
+            )));
+        }
+        for (e, v) in port.elements.iter().zip(values) {
+            let fits = matches!(
+                (port.ty, v),
+                (VarType::Real, _)
+                    | (VarType::Integer, Value::Integer(_))
+                    | (VarType::Boolean, Value::Boolean(_))
+            );
+            if !fits {
+                return Err(MasterError::Type(format!(
+                    "{}.{}: {v:?} does not fit a {:?}",
+                    self.name,
+                    self.element_name(*e),
+                    port.ty
+                )));
+            }
+        }
+        match self.instance {
+            Instance::V2(_) => {
+                for (e, v) in port.elements.iter().zip(values) {
+                    self.set2(e.var, *v)?;
+                }
+                Ok(())
+            }
+            Instance::V3(_) => {
+                // The variables in the order of their first element.
+                let mut order: Vec<usize> = Vec::new();
+                for e in &port.elements {
+                    if !order.contains(&e.var) {
+                        order.push(e.var);
+                    }
+                }
+                for var in order {
+                    let mine: Vec<(usize, Value)> = port
+                        .elements
+                        .iter()
+                        .zip(values)
+                        .filter(|(e, _)| e.var == var)
+                        .map(|(e, v)| (e.index, *v))
+                        .collect();
+                    self.set3(var, port.ty, &mine)?;
+                }
+                Ok(())
+            }
+        }
+    }
+
+    fn set2(&mut self, var: usize, value: Value) -> Result<(), MasterError> {
+        let Instance::V2(instance) = &mut self.instance else {
+            unreachable!("set2 on an FMI 2.0 instance only")
+        };
+        let v = &self.vars[var];
+        let (func, r) = match (v.ty, value) {
+            (VarType::Real, x) => ("fmi2SetReal", instance.set_real(&[v.vr], &[x.as_f64()])),
             (VarType::Integer, Value::Integer(i)) => {
-                ("fmi2SetInteger", self.instance.set_integer(&[var.vr], &[i]))
+                ("fmi2SetInteger", instance.set_integer(&[v.vr], &[i]))
             }
             (VarType::Boolean, Value::Boolean(b)) => (
                 "fmi2SetBoolean",
-                self.instance.set_boolean(&[var.vr], &[i32::from(b)]),
+                instance.set_boolean(&[v.vr], &[i32::from(b)]),
             ),
             _ => {
                 return Err(MasterError::Type(format!(
-                    "{name}.{}: {value:?} does not fit a {:?}",
-                    var.name, var.ty
+                    "{}.{}: {value:?} does not fit a {:?}",
+                    self.name, v.name, v.ty
                 )))
             }
         };
-        let shown = match value {
-            Value::Real(x) => x.to_string(),
-            Value::Integer(i) => i.to_string(),
-            Value::Boolean(b) => b.to_string(),
+        let call = format!("{func} {} = {}", v.name, value.shown());
+        self.finish(func, || call, outcome2(r))
+    }
+
+    /// Sets the elements `(index, value)` of FMI 3.0 variable `var`.
+    fn set3(
+        &mut self,
+        var: usize,
+        ty: VarType,
+        elems: &[(usize, Value)],
+    ) -> Result<(), MasterError> {
+        let v = self.vars[var].clone();
+        let whole = elems.len() == v.len && elems.iter().enumerate().all(|(k, (i, _))| *i == k);
+        let shown = if whole {
+            let vals: Vec<String> = elems.iter().map(|(_, x)| x.shown()).collect();
+            format!("{} = {}", v.name, vals.join(" "))
+        } else {
+            elems
+                .iter()
+                .map(|(i, x)| format!("{} = {}", v.element_name(*i), x.shown()))
+                .collect::<Vec<_>>()
+                .join(", ")
         };
-        self.finish(func, || format!("{func} {} = {shown}", var.name), r)
+        macro_rules! read_modify_write {
+            ($get:ident, $set:ident, $gname:literal, $sname:literal, $zero:expr, $conv:expr) => {{
+                let mut buf = vec![$zero; v.len];
+                if !whole {
+                    let Instance::V3(i) = &mut self.instance else {
+                        unreachable!()
+                    };
+                    let r = o3(i.$get(&[v.vr], &mut buf));
+                    let name = v.name.clone();
+                    self.finish($gname, || format!("{} {name}", $gname), r)?;
+                }
+                for (k, x) in elems {
+                    buf[*k] = $conv(*x);
+                }
+                let Instance::V3(i) = &mut self.instance else {
+                    unreachable!()
+                };
+                let r = o3(i.$set(&[v.vr], &buf));
+                self.finish($sname, || format!("{} {shown}", $sname), r)
+            }};
+        }
+        match ty {
+            VarType::Real => read_modify_write!(
+                get_float64,
+                set_float64,
+                "fmi3GetFloat64",
+                "fmi3SetFloat64",
+                0.0f64,
+                Value::as_f64
+            ),
+            VarType::Integer => read_modify_write!(
+                get_int32,
+                set_int32,
+                "fmi3GetInt32",
+                "fmi3SetInt32",
+                0i32,
+                |x: Value| match x {
+                    Value::Integer(i) => i,
+                    _ => 0,
+                }
+            ),
+            VarType::Boolean => read_modify_write!(
+                get_boolean,
+                set_boolean,
+                "fmi3GetBoolean",
+                "fmi3SetBoolean",
+                false,
+                |x: Value| matches!(x, Value::Boolean(true))
+            ),
+            VarType::Other => Err(MasterError::Type(format!(
+                "{}.{}: only Real, Integer and Boolean variables can be set",
+                self.name, v.name
+            ))),
+        }
     }
 
+    /// Sets the Real variables `vrs` (every element of each, in order)
+    /// from `values`.
     pub fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), MasterError> {
-        let r = self.instance.set_real(vrs, values);
-        self.finish("fmi2SetReal", || "fmi2SetReal".into(), r)
+        let (func, r) = match &mut self.instance {
+            Instance::V2(i) => ("fmi2SetReal", outcome2(i.set_real(vrs, values))),
+            Instance::V3(i) => ("fmi3SetFloat64", o3(i.set_float64(vrs, values))),
+        };
+        self.finish(func, || func.into(), r)
     }
 
+    /// Reads the Real variables `vrs` (every element of each, in order)
+    /// into `values`.
     pub fn get_reals(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), MasterError> {
-        let r = self.instance.get_real(vrs, values);
-        self.finish("fmi2GetReal", || "fmi2GetReal".into(), r)
+        let (func, r) = match &mut self.instance {
+            Instance::V2(i) => ("fmi2GetReal", outcome2(i.get_real(vrs, values))),
+            Instance::V3(i) => ("fmi3GetFloat64", o3(i.get_float64(vrs, values))),
+        };
+        self.finish(func, || func.into(), r)
     }
 
-    /// fmi2SetupExperiment (no tolerance: the FMUs' integrators have their
-    /// own) and fmi2EnterInitializationMode.
+    /// FMI 2.0: fmi2SetupExperiment (no tolerance: the FMUs' integrators
+    /// have their own) and fmi2EnterInitializationMode. FMI 3.0:
+    /// fmi3EnterInitializationMode with the same start and stop.
     pub fn enter_initialization(&mut self, start: f64, stop: f64) -> Result<(), MasterError> {
         self.time = start;
-        let r = Common::setup_experiment(&mut self.instance, None, start, Some(stop));
-        self.finish(
-            "fmi2SetupExperiment",
-            || format!("fmi2SetupExperiment(start {start}, stop {stop})"),
-            r,
-        )?;
-        let r = Common::enter_initialization_mode(&mut self.instance);
-        self.finish(
-            "fmi2EnterInitializationMode",
-            || "fmi2EnterInitializationMode".into(),
-            r,
-        )
+        match &mut self.instance {
+            Instance::V2(i) => {
+                let r = outcome2(Common2::setup_experiment(i, None, start, Some(stop)));
+                self.finish(
+                    "fmi2SetupExperiment",
+                    || format!("fmi2SetupExperiment(start {start}, stop {stop})"),
+                    r,
+                )?;
+                let Instance::V2(i) = &mut self.instance else {
+                    unreachable!()
+                };
+                let r = outcome2(Common2::enter_initialization_mode(i));
+                self.finish(
+                    "fmi2EnterInitializationMode",
+                    || "fmi2EnterInitializationMode".into(),
+                    r,
+                )
+            }
+            Instance::V3(i) => {
+                let r = o3(Common3::enter_initialization_mode(
+                    i,
+                    None,
+                    start,
+                    Some(stop),
+                ));
+                self.finish(
+                    "fmi3EnterInitializationMode",
+                    || format!("fmi3EnterInitializationMode(start {start}, stop {stop})"),
+                    r,
+                )
+            }
+        }
     }
 
     pub fn exit_initialization(&mut self) -> Result<(), MasterError> {
-        let r = Common::exit_initialization_mode(&mut self.instance);
-        self.finish(
-            "fmi2ExitInitializationMode",
-            || "fmi2ExitInitializationMode".into(),
-            r,
-        )
+        let (func, r) = match &mut self.instance {
+            Instance::V2(i) => (
+                "fmi2ExitInitializationMode",
+                outcome2(Common2::exit_initialization_mode(i)),
+            ),
+            // eventModeUsed = false: on to Step Mode.
+            Instance::V3(i) => (
+                "fmi3ExitInitializationMode",
+                o3(Common3::exit_initialization_mode(i)),
+            ),
+        };
+        self.finish(func, || func.into(), r)
     }
 
-    /// fmi2DoStep(t, h); its messages are printed at t.
+    /// doStep(t, h); its messages are printed at t. An FMI 3.0 FMU that
+    /// sets `terminateSimulation` ends the run as a failed call does.
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), MasterError> {
         self.time = t;
-        let r = self.instance.do_step(t, h, true);
-        self.finish("fmi2DoStep", || format!("fmi2DoStep at t = {t}"), r)
+        let (func, r) = match &mut self.instance {
+            Instance::V2(i) => ("fmi2DoStep", outcome2(i.do_step(t, h, true))),
+            Instance::V3(i) => {
+                let (mut event, mut terminate, mut early, mut last) = (false, false, false, t);
+                let r = i.do_step(
+                    t,
+                    h,
+                    true,
+                    &mut event,
+                    &mut terminate,
+                    &mut early,
+                    &mut last,
+                );
+                let r = match o3(r) {
+                    Ok(_) if terminate => {
+                        Err("the FMU asked to end the simulation (terminateSimulation)".into())
+                    }
+                    r => r,
+                };
+                ("fmi3DoStep", r)
+            }
+        };
+        self.finish(func, || format!("{func} at t = {t}"), r)
     }
 
     /// The communication point the next calls' messages are printed at
@@ -422,7 +1075,57 @@ impl Slave {
     }
 
     pub fn terminate(&mut self) -> Result<(), MasterError> {
-        let r = Common::terminate(&mut self.instance);
-        self.finish("fmi2Terminate", || "fmi2Terminate".into(), r)
+        let (func, r) = match &mut self.instance {
+            Instance::V2(i) => ("fmi2Terminate", outcome2(Common2::terminate(i))),
+            Instance::V3(i) => ("fmi3Terminate", o3(Common3::terminate(i))),
+        };
+        self.finish(func, || func.into(), r)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn array(name: &str, dims: &[usize]) -> VarInfo {
+        VarInfo {
+            name: name.into(),
+            vr: 1,
+            ty: VarType::Real,
+            causality: Causality::Output,
+            dims: dims.to_vec(),
+            len: dims.iter().product(),
+        }
+    }
+
+    #[test]
+    fn array_elements_are_named_one_based_row_major() {
+        let q = array("q", &[3]);
+        assert_eq!(
+            (0..3).map(|i| q.element_name(i)).collect::<Vec<_>>(),
+            ["q[1]", "q[2]", "q[3]"]
+        );
+        assert_eq!(q.element_index("2"), Some(1));
+        assert_eq!(q.element_index("0"), None);
+        assert_eq!(q.element_index("4"), None);
+        assert_eq!(q.element_index("1,1"), None);
+        let m = array("M", &[2, 3]);
+        assert_eq!(m.element_name(4), "M[2,2]");
+        assert_eq!(m.element_index("2,2"), Some(4));
+        let s = array("g", &[]);
+        assert_eq!(s.element_name(0), "g");
+    }
+
+    #[test]
+    fn a_port_value_is_one_value_per_element() {
+        assert_eq!(
+            Value::parse_list(VarType::Real, 3, "3 3, 2"),
+            Ok(vec![Value::Real(3.0), Value::Real(3.0), Value::Real(2.0)])
+        );
+        assert!(Value::parse_list(VarType::Real, 3, "3").is_err());
+        assert_eq!(
+            Value::parse_list(VarType::Integer, 1, "2"),
+            Ok(vec![Value::Integer(2)])
+        );
     }
 }

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use super::slave::{Imports, Slave, Value, VarType};
+use super::slave::{Causality, Element, Imports, Slave, Value, VarType};
 use super::{LogOptions, MasterError, Results, Timing};
 
 /// One FMU instance of a system.
@@ -152,37 +152,62 @@ impl Default for SimOptions {
     }
 }
 
-/// Per-slave batch of the value references read at each communication
-/// point; their latest values are the slave's range of one buffer shared
-/// by all slaves (`latest` in `simulate`), so that a connection source or a
-/// recorded column is one index into it.
-struct Reads {
+/// Per-slave batch of the variables read at each communication point
+/// (one get of `vrs`, every element of each variable, in order); their
+/// latest values are the slave's range of one buffer shared by all slaves
+/// (`latest` in `simulate`), so that a connection source or a recorded
+/// column is one index into it.
+#[derive(Default)]
+struct Batch {
+    /// Positions in the slave's variable list.
+    vars: Vec<usize>,
     vrs: Vec<u32>,
+    /// Where each variable's first element is in the batch's values.
+    offsets: Vec<usize>,
+    /// Number of values (elements) in the batch.
+    len: usize,
 }
 
-/// A connection resolved to its source's position in the slave's batch and,
-/// once every batch is known, in the shared buffer.
+impl Batch {
+    /// The position of element `e` in the batch's values, the variable
+    /// added to the batch if it is not in it yet. With FMI 2.0 scalars
+    /// (one element each) this is the position of the value reference.
+    fn pos(&mut self, slave: &Slave, e: Element) -> usize {
+        let i = match self.vars.iter().position(|&v| v == e.var) {
+            Some(i) => i,
+            None => {
+                let v = &slave.variables()[e.var];
+                self.vars.push(e.var);
+                self.vrs.push(v.vr);
+                self.offsets.push(self.len);
+                self.len += v.len;
+                self.vars.len() - 1
+            }
+        };
+        self.offsets[i] + e.index
+    }
+}
+
+/// A connection resolved to its source's position in the source slave's
+/// batch and, once every batch is known, in the shared buffer; `dst` is
+/// the position of the driven element in its slave's input values.
 struct Link {
     src_slave: usize,
     src_pos: usize,
     flat: usize,
+    dst: usize,
 }
 
-/// Per-slave input batch.
+/// Per-slave input batch: one set of `batch.vrs` from `vals`.
+#[derive(Default)]
 struct Inputs {
-    vrs: Vec<u32>,
+    batch: Batch,
     links: Vec<Link>,
     vals: Vec<f64>,
-}
-
-fn read_pos(reads: &mut Reads, vr: u32) -> usize {
-    match reads.vrs.iter().position(|&v| v == vr) {
-        Some(p) => p,
-        None => {
-            reads.vrs.push(vr);
-            reads.vrs.len() - 1
-        }
-    }
+    /// Whether each value is driven by a connection. An FMI 3.0 array is
+    /// set whole: its elements that no connection drives keep the values
+    /// read from the FMU in Initialization Mode.
+    driven: Vec<bool>,
 }
 
 /// Loads every FMU of `system`, runs it as `opts` says and returns the
@@ -248,74 +273,107 @@ pub fn simulate_with(
             .ok_or_else(|| MasterError::System(format!("no component named {name}")))
     };
 
-    // Parameters, in the Instantiated state.
+    // Parameters, in the Instantiated state. A name may address several
+    // elements (an FMI 3.0 array, FMI 2.0's `base[1..n]`): one value each.
     for p in &system.parameters {
         let k = index(&p.component)?;
-        let var = slaves[k].var(&p.variable)?.clone();
-        let value = Value::parse(var.ty, &p.value)
+        let port = slaves[k].port(&p.variable)?;
+        let values = Value::parse_list(port.ty, port.elements.len(), &p.value)
             .map_err(|e| MasterError::Type(format!("{}.{}: {e}", p.component, p.variable)))?;
-        slaves[k].set(&var, value)?;
+        slaves[k].set(&port, &values)?;
     }
 
-    let mut reads: Vec<Reads> = slaves.iter().map(|_| Reads { vrs: Vec::new() }).collect();
-    let mut inputs: Vec<Inputs> = slaves
-        .iter()
-        .map(|_| Inputs {
-            vrs: Vec::new(),
-            links: Vec::new(),
-            vals: Vec::new(),
-        })
-        .collect();
+    let mut reads: Vec<Batch> = slaves.iter().map(|_| Batch::default()).collect();
+    let mut inputs: Vec<Inputs> = slaves.iter().map(|_| Inputs::default()).collect();
     for c in &system.connections {
         let (ks, kd) = (index(&c.from_component)?, index(&c.to_component)?);
-        let src = slaves[ks].var(&c.from_var)?.clone();
-        let dst = slaves[kd].var(&c.to_var)?.clone();
+        let src = slaves[ks].port(&c.from_var)?;
+        let dst = slaves[kd].port(&c.to_var)?;
         if src.ty != VarType::Real || dst.ty != VarType::Real {
             return Err(MasterError::Type(format!(
                 "{}.{} -> {}.{}: only Real connections are supported",
                 c.from_component, c.from_var, c.to_component, c.to_var
             )));
         }
-        if inputs[kd].vrs.contains(&dst.vr) {
-            return Err(MasterError::System(format!(
-                "{}.{} is driven by two connections",
-                c.to_component, c.to_var
-            )));
-        }
-        let pos = read_pos(&mut reads[ks], src.vr);
-        inputs[kd].vrs.push(dst.vr);
-        inputs[kd].links.push(Link {
-            src_slave: ks,
-            src_pos: pos,
-            flat: 0,
-        });
-        inputs[kd].vals.push(0.0);
-    }
-
-    // Recorded columns: (slave, position in its read buffer).
-    let names: Vec<String> = match &opts.record {
-        Some(r) => r.clone(),
-        None => slaves
-            .iter()
-            .flat_map(|s| {
-                s.real_outputs()
-                    .map(move |v| format!("{}.{}", s.name(), v.name))
-            })
-            .collect(),
-    };
-    let mut columns = Vec::with_capacity(names.len());
-    for n in &names {
-        let (comp, var) = n
-            .split_once('.')
-            .ok_or_else(|| MasterError::System(format!("`{n}`: expected instance.variable")))?;
-        let k = index(comp)?;
-        let v = slaves[k].var(var)?.clone();
-        if v.ty != VarType::Real {
+        if src.elements.len() != dst.elements.len() {
             return Err(MasterError::Type(format!(
-                "{n}: only Real variables are recorded"
+                "{}.{} -> {}.{}: {} elements to {}",
+                c.from_component,
+                c.from_var,
+                c.to_component,
+                c.to_var,
+                src.elements.len(),
+                dst.elements.len()
             )));
         }
-        columns.push((k, read_pos(&mut reads[k], v.vr)));
+        for (&s, &d) in src.elements.iter().zip(&dst.elements) {
+            let inp = &mut inputs[kd];
+            let dpos = inp.batch.pos(&slaves[kd], d);
+            if inp.vals.len() < inp.batch.len {
+                inp.vals.resize(inp.batch.len, 0.0);
+                inp.driven.resize(inp.batch.len, false);
+            }
+            if inp.driven[dpos] {
+                return Err(MasterError::System(format!(
+                    "{}.{} is driven by two connections",
+                    c.to_component,
+                    slaves[kd].element_name(d)
+                )));
+            }
+            inp.driven[dpos] = true;
+            let pos = reads[ks].pos(&slaves[ks], s);
+            inp.links.push(Link {
+                src_slave: ks,
+                src_pos: pos,
+                flat: 0,
+                dst: dpos,
+            });
+        }
+    }
+    // Inputs whose batch has elements no connection drives (part of an
+    // FMI 3.0 array): read in Initialization Mode, before the first set.
+    let partial: Vec<bool> = inputs.iter().map(|i| i.driven.iter().any(|d| !d)).collect();
+
+    // Recorded columns: (slave, position in its read buffer), one per
+    // element, named `<instance>.<element>` (`plant.X[1]`, whatever the
+    // FMU's version).
+    let mut names = Vec::new();
+    let mut columns = Vec::new();
+    match &opts.record {
+        Some(r) => {
+            for n in r {
+                let (comp, var) = n.split_once('.').ok_or_else(|| {
+                    MasterError::System(format!("`{n}`: expected instance.variable"))
+                })?;
+                let k = index(comp)?;
+                let port = slaves[k].port(var)?;
+                if port.ty != VarType::Real {
+                    return Err(MasterError::Type(format!(
+                        "{n}: only Real variables are recorded"
+                    )));
+                }
+                for &e in &port.elements {
+                    names.push(format!("{comp}.{}", slaves[k].element_name(e)));
+                    columns.push((k, reads[k].pos(&slaves[k], e)));
+                }
+            }
+        }
+        None => {
+            for (k, s) in slaves.iter().enumerate() {
+                let outputs = s
+                    .variables()
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, v)| v.causality == Causality::Output && v.ty == VarType::Real);
+                for (i, v) in outputs {
+                    for index in 0..v.len {
+                        let e = Element { var: i, index };
+                        names.push(format!("{}.{}", s.name(), s.element_name(e)));
+                        columns.push((k, reads[k].pos(s, e)));
+                    }
+                }
+            }
+        }
     }
 
     // The latest values read, slave after slave.
@@ -323,7 +381,7 @@ pub fn simulate_with(
     let mut total = 0;
     for r in &reads {
         offset.push(total);
-        total += r.vrs.len();
+        total += r.len;
     }
     let mut latest = vec![0.0; total];
     for l in inputs.iter_mut().flat_map(|i| i.links.iter_mut()) {
@@ -332,11 +390,11 @@ pub fn simulate_with(
     let columns: Vec<usize> = columns.iter().map(|&(k, p)| offset[k] + p).collect();
 
     let read_all = |k: usize, slave: &mut Slave, latest: &mut [f64]| -> Result<(), MasterError> {
-        let vrs = &reads[k].vrs;
-        if vrs.is_empty() {
+        let r = &reads[k];
+        if r.vrs.is_empty() {
             Ok(())
         } else {
-            slave.get_reals(vrs, &mut latest[offset[k]..offset[k] + vrs.len()])
+            slave.get_reals(&r.vrs, &mut latest[offset[k]..offset[k] + r.len])
         }
     };
     let set_inputs = |k: usize,
@@ -344,13 +402,13 @@ pub fn simulate_with(
                       latest: &[f64],
                       inp: &mut Inputs|
      -> Result<(), MasterError> {
-        if inp.vrs.is_empty() {
+        if inp.batch.vrs.is_empty() {
             return Ok(());
         }
-        for (val, l) in inp.vals.iter_mut().zip(&inp.links) {
-            *val = latest[l.flat];
+        for l in &inp.links {
+            inp.vals[l.dst] = latest[l.flat];
         }
-        slaves[k].set_reals(&inp.vrs, &inp.vals)
+        slaves[k].set_reals(&inp.batch.vrs, &inp.vals)
     };
 
     // Every sample goes into storage reserved here: the step loop does not
@@ -370,6 +428,12 @@ pub fn simulate_with(
     let t_init = std::time::Instant::now();
     for s in slaves.iter_mut() {
         s.enter_initialization(opts.start, opts.stop)?;
+    }
+    for (k, s) in slaves.iter_mut().enumerate() {
+        if partial[k] {
+            let inp = &mut inputs[k];
+            s.get_reals(&inp.batch.vrs, &mut inp.vals)?;
+        }
     }
     for (k, s) in slaves.iter_mut().enumerate() {
         read_all(k, s, &mut latest)?;

@@ -24,9 +24,12 @@ use std::path::{Path, PathBuf};
 use nalgebra::Vector3;
 
 use crate::experiment::{self, Metrics, RecordedSample, Scenario, PAPER_TORQUE, PAPER_VOLTAGE};
-use crate::master::{self, LogOptions, Order, Parameter, Results, SimOptions};
+use crate::master::{self, FmiVersion, LogOptions, Order, Parameter, Results, SimOptions};
 use crate::physics::{Actuation, ArmParams, Geometry, Method, PlantConfig};
-use crate::ssp::{self, loops::LoopKind};
+use crate::ssp::{
+    self,
+    loops::{self, LoopKind},
+};
 
 use plot::{Panel, Series};
 
@@ -42,8 +45,19 @@ pub struct ReproduceOptions {
     pub progress: bool,
     /// Skip the PNG plots.
     pub no_plots: bool,
+    /// Which FMUs: FMI 2.0 (`build_dir/<Loop>.ssp`) or FMI 3.0
+    /// (`build_dir/fmi3/<Loop>.ssp`).
+    pub fmi: FmiVersion,
     /// The FMUs' log in every run (`--log`).
     pub log: LogOptions,
+}
+
+/// The SSP of loop `kind` with the FMUs of version `fmi` in `build_dir`.
+pub fn ssp_path(build_dir: &Path, kind: LoopKind, fmi: FmiVersion) -> PathBuf {
+    match fmi {
+        FmiVersion::Fmi2 => build_dir.join(kind.ssp_name()),
+        FmiVersion::Fmi3 => build_dir.join(loops::FMI3_DIR).join(kind.ssp_name()),
+    }
 }
 
 /// One run's outcome.
@@ -322,7 +336,14 @@ pub fn run(opts: &ReproduceOptions) -> Result<Vec<RunReport>, String> {
     std::fs::create_dir_all(&opts.out_dir).map_err(|e| e.to_string())?;
     let mut reports = Vec::new();
     for kind in LoopKind::ALL {
-        let ssp_path = opts.build_dir.join(kind.ssp_name());
+        let ssp_path = ssp_path(&opts.build_dir, kind, opts.fmi);
+        if !ssp_path.is_file() {
+            return Err(format!(
+                "{} is missing: run `afsmc package` first ({} FMUs)",
+                ssp_path.display(),
+                opts.fmi
+            ));
+        }
         for scenario in scenarios() {
             let wall = std::time::Instant::now();
             let (results, metrics) = run_one(

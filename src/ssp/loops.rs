@@ -2,6 +2,14 @@
 //! "The FMUs' interfaces"): the voltage AFSMC, the torque baseline on each of the
 //! plant's three torque drives, and the joint PID on the voltage-driven
 //! plant.
+//!
+//! Each loop is written twice: `build/<Loop>.ssp` with the FMI 2.0 FMUs
+//! of `build/`, connected element by element (`q[1]` -> `q[1]`, ...), and
+//! `build/fmi3/<Loop>.ssp` with the FMI 3.0 FMUs of `build/fmi3/`,
+//! connected array to array (`q` -> `q`): an SSP 1.0 connector names an
+//! FMU variable, and in FMI 3.0 the variable is the array (its elements
+//! have no variable of their own). Same system name, components, order,
+//! parameter bindings and default experiment.
 
 use std::path::{Path, PathBuf};
 
@@ -18,6 +26,20 @@ pub const TORQUE_LOOP_SSP: &str = "TorqueLoop.ssp";
 pub const TORQUE_CURRENT_DRIVE_LOOP_SSP: &str = "TorqueCurrentDriveLoop.ssp";
 pub const TORQUE_VOLTAGE_DRIVE_LOOP_SSP: &str = "TorqueVoltageDriveLoop.ssp";
 pub const JOINT_PID_LOOP_SSP: &str = "JointPidLoop.ssp";
+/// The folder of `build/` with the FMI 3.0 FMUs and their loops' SSPs
+/// (`build/fmi3/ArmPlant.fmu`, `build/fmi3/AfsmcLoop.ssp`, ...).
+pub const FMI3_DIR: &str = "fmi3";
+
+/// How a loop's ports are connected.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Wiring {
+    /// One connection per element, `q[1]` -> `q[1]` (FMI 2.0 scalars; the
+    /// master also resolves these names to FMI 3.0 array elements).
+    Elements,
+    /// One connection per port, `q` -> `q` (FMI 3.0 arrays; the master
+    /// also resolves `q` to FMI 2.0's `q[1..3]`).
+    Arrays,
+}
 
 /// Which closed loop.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -112,18 +134,27 @@ impl LoopKind {
 }
 
 /// The connections of a loop as `(start element, start connector, end
-/// element, end connector)`.
+/// element, end connector)`, element by element.
 pub fn connections(kind: LoopKind) -> Vec<(String, String, String, String)> {
+    connections_wired(kind, Wiring::Elements)
+}
+
+/// The connections of a loop, element by element or array to array.
+pub fn connections_wired(kind: LoopKind, wiring: Wiring) -> Vec<(String, String, String, String)> {
     let (feedback, command) = kind.wiring();
+    let names = |base: &str| -> Vec<String> {
+        match wiring {
+            Wiring::Elements => (1..=3).map(|i| format!("{base}[{i}]")).collect(),
+            Wiring::Arrays => vec![base.to_owned()],
+        }
+    };
     let mut c = Vec::new();
     for name in feedback {
-        for i in 1..=3 {
-            let v = format!("{name}[{i}]");
+        for v in names(name) {
             c.push(("plant".into(), v.clone(), "controller".into(), v));
         }
     }
-    for i in 1..=3 {
-        let v = format!("{command}[{i}]");
+    for v in names(command) {
         c.push(("controller".into(), v.clone(), "plant".into(), v));
     }
     c
@@ -139,7 +170,27 @@ pub fn system(
     stop_time: f64,
     extra: &[(&str, &str, SspValue)],
 ) -> SspSystem {
-    let conns = connections(kind);
+    system_wired(
+        kind,
+        plant_fmu,
+        controller_fmu,
+        stop_time,
+        extra,
+        Wiring::Elements,
+    )
+}
+
+/// [`system`] with the connections of `wiring` (`Arrays` for FMI 3.0
+/// FMUs).
+pub fn system_wired(
+    kind: LoopKind,
+    plant_fmu: &Path,
+    controller_fmu: &Path,
+    stop_time: f64,
+    extra: &[(&str, &str, SspValue)],
+    wiring: Wiring,
+) -> SspSystem {
+    let conns = connections_wired(kind, wiring);
     let connectors = |comp: &str| -> Vec<(String, Kind)> {
         conns
             .iter()
@@ -195,10 +246,21 @@ pub fn system(
 /// `JointPidLoop.ssp`) into
 /// `build_dir` from the FMUs there; returns their paths.
 pub fn write_all(build_dir: &Path, stop_time: f64) -> std::io::Result<Vec<PathBuf>> {
-    let plant = build_dir.join(ARM_PLANT_FMU);
+    write_loops(build_dir, stop_time, Wiring::Elements)
+}
+
+/// Writes every loop's SSP with the FMI 3.0 FMUs of `build_dir/fmi3/`
+/// into `build_dir/fmi3/` (`fmi3/AfsmcLoop.ssp`, ...), connected array to
+/// array; returns their paths.
+pub fn write_all_fmi3(build_dir: &Path, stop_time: f64) -> std::io::Result<Vec<PathBuf>> {
+    write_loops(&build_dir.join(FMI3_DIR), stop_time, Wiring::Arrays)
+}
+
+fn write_loops(dir: &Path, stop_time: f64, wiring: Wiring) -> std::io::Result<Vec<PathBuf>> {
+    let plant = dir.join(ARM_PLANT_FMU);
     let mut out = Vec::new();
     for kind in LoopKind::ALL {
-        let ctrl = build_dir.join(kind.controller_fmu());
+        let ctrl = dir.join(kind.controller_fmu());
         for f in [&plant, &ctrl] {
             if !f.is_file() {
                 return Err(std::io::Error::new(
@@ -207,8 +269,8 @@ pub fn write_all(build_dir: &Path, stop_time: f64) -> std::io::Result<Vec<PathBu
                 ));
             }
         }
-        let path = build_dir.join(kind.ssp_name());
-        system(kind, &plant, &ctrl, stop_time, &[]).write(&path)?;
+        let path = dir.join(kind.ssp_name());
+        system_wired(kind, &plant, &ctrl, stop_time, &[], wiring).write(&path)?;
         out.push(path);
     }
     Ok(out)
@@ -216,6 +278,8 @@ pub fn write_all(build_dir: &Path, stop_time: f64) -> std::io::Result<Vec<PathBu
 
 /// The same loop for the master without an SSP: two FMUs wired as
 /// [`connections`] says, controller first, the plant's `actuation` set.
+/// The element names fit FMI 2.0 and FMI 3.0 FMUs alike, so either (or
+/// one of each) may be given.
 pub fn master_system(kind: LoopKind, plant: PathBuf, controller: PathBuf) -> System {
     let mut s = System {
         name: kind.system_name().into(),

@@ -431,6 +431,34 @@ mod tests {
     }
 
     #[test]
+    fn fmi3_loops_connect_whole_arrays() {
+        let s = loops::system_wired(
+            LoopKind::Voltage,
+            Path::new("/x/fmi3/ArmPlant.fmu"),
+            Path::new("/x/fmi3/AfsmcController.fmu"),
+            10.0,
+            &[],
+            loops::Wiring::Arrays,
+        );
+        let xml = s.ssd_xml().unwrap();
+        assert!(xml.contains(
+            r#"<ssd:Connection startElement="plant" startConnector="q" endElement="controller" endConnector="q"/>"#
+        ));
+        assert!(
+            xml.contains(r#"<ssd:Connector name="u" kind="output"><ssc:Real/></ssd:Connector>"#)
+        );
+        let sys = parse_ssd(&xml, Path::new("/base")).unwrap();
+        assert_eq!(sys.name, "AfsmcLoop");
+        let c: Vec<(&str, &str)> = sys
+            .connections
+            .iter()
+            .map(|c| (c.from_var.as_str(), c.to_var.as_str()))
+            .collect();
+        assert_eq!(c, [("X", "X"), ("q", "q"), ("I", "I"), ("u", "u")]);
+        assert_eq!(sys.parameter("plant", "actuation"), Some("1"));
+    }
+
+    #[test]
     fn voltage_loop_wires_x_q_i_and_u() {
         let c = loops::connections(LoopKind::Voltage);
         assert_eq!(c.len(), 12);
