@@ -409,7 +409,7 @@ impl Imports {
                 )
             }
             FmiVersion::Fmi3 => {
-                let import: Fmi3Import = ::fmi::import::from_path(fmu).map_err(cannot)?;
+                let import = import3(fmu).map_err(cannot)?;
                 let keep = import
                     .model_description()
                     .co_simulation
@@ -428,6 +428,116 @@ impl Imports {
         self.map.insert(fmu.to_owned(), imported);
         Ok(import)
     }
+}
+
+/// Unpacks the FMI 3.0 archive `fmu` as `fmi::import::from_path` does and
+/// parses its model description, working around two bugs of fmi-schema
+/// 0.8.0 (the newest release), whose FMI 3.0 elements refuse attributes
+/// they do not declare:
+/// - `<BaseUnit>` reads the exponents of ampere and kelvin from `a` and
+///   `k`, where the FMI 3.0 schema (fmi3Unit.xsd) names them `A` and `K`
+///   ("unknown field "A" in element "BaseUnit"");
+/// - `<Float64>` and `<Float32>` lack `quantity`, `unit`, `displayUnit`,
+///   `relativeQuantity`, `unbounded` and `nominal` of fmi3Variable.xsd's
+///   RealVariableAttributes ("unknown field "unit" in element
+///   "FmiFloat64"").
+///
+/// So any FMI 3.0 model description with a unit on a variable, or an
+/// electric unit, fails to parse. The text is parsed as it is first; only
+/// if that fails is it parsed as [`for_fmi_schema_0_8`] rewrites it: the
+/// two exponents in lower case and those six attributes of the float
+/// variables left out, in the text handed to the parser only (the master
+/// reads no units or nominals; the unpacked file stays as it is). With a
+/// fixed fmi-schema the first parse succeeds and nothing is rewritten.
+fn import3(fmu: &Path) -> Result<Fmi3Import, ::fmi::Error> {
+    use ::fmi::fmi3::schema::Fmi3ModelDescription;
+    use ::fmi::schema::traits::FmiModelDescription;
+    let dir = tempfile::Builder::new().prefix("fmi-rs").tempdir()?;
+    let mut zip = zip::ZipArchive::new(std::fs::File::open(fmu)?)?;
+    zip.extract(dir.path())?;
+    let xml = std::fs::read_to_string(dir.path().join("modelDescription.xml"))?;
+    match Fmi3ModelDescription::deserialize(&xml) {
+        Ok(_) => Fmi3Import::new(dir, &xml),
+        Err(first) => {
+            let fixed = for_fmi_schema_0_8(&xml);
+            match Fmi3ModelDescription::deserialize(&fixed) {
+                Ok(_) if fixed != xml => Fmi3Import::new(dir, &fixed),
+                // The rewrite is not the cure: say what the text as it is
+                // gave.
+                _ => Err(first.into()),
+            }
+        }
+    }
+}
+
+/// The FMI 3.0 float attributes fmi-schema 0.8.0 does not declare.
+const FLOAT_ATTRIBUTES_UNKNOWN_TO_FMI_SCHEMA: [&str; 6] = [
+    "quantity",
+    "unit",
+    "displayUnit",
+    "relativeQuantity",
+    "unbounded",
+    "nominal",
+];
+
+/// `xml` as fmi-schema 0.8.0 reads it ([`import3`]): `A`, `K` of every
+/// `<BaseUnit>` as `a`, `k`; the attributes of
+/// [`FLOAT_ATTRIBUTES_UNKNOWN_TO_FMI_SCHEMA`] of every `<Float64>` and
+/// `<Float32>` left out. Everything else byte for byte.
+fn for_fmi_schema_0_8(xml: &str) -> String {
+    let mut out = String::with_capacity(xml.len());
+    let mut rest = xml;
+    while let Some(lt) = rest.find('<') {
+        out.push_str(&rest[..lt]);
+        rest = &rest[lt..];
+        let name_len = rest[1..]
+            .find(|c: char| c.is_whitespace() || c == '/' || c == '>')
+            .map_or(rest.len() - 1, |n| n);
+        let name = &rest[1..1 + name_len];
+        let float = name == "Float64" || name == "Float32";
+        if !(float || name == "BaseUnit") {
+            out.push_str(&rest[..1 + name_len]);
+            rest = &rest[1 + name_len..];
+            continue;
+        }
+        out.push('<');
+        out.push_str(name);
+        rest = &rest[1 + name_len..];
+        // Attributes up to the tag's end: `name="value"` or `name='value'`
+        // (a value holds no raw quote of its own kind).
+        loop {
+            let trimmed = rest.trim_start();
+            let ws = &rest[..rest.len() - trimmed.len()];
+            let Some(eq) = trimmed.find('=') else { break };
+            let key = trimmed[..eq].trim_end();
+            if key.is_empty() || key.contains(['>', '/', '<']) {
+                break;
+            }
+            let after = trimmed[eq + 1..].trim_start();
+            let Some(q) = after.chars().next().filter(|c| *c == '"' || *c == '\'') else {
+                break;
+            };
+            let Some(close) = after[1..].find(q) else {
+                break;
+            };
+            let value_len = close + 2;
+            let consumed = rest.len() - after.len() + value_len;
+            let value = &after[..value_len];
+            if float && FLOAT_ATTRIBUTES_UNKNOWN_TO_FMI_SCHEMA.contains(&key) {
+                // left out
+            } else if !float && (key == "A" || key == "K") {
+                out.push_str(ws);
+                out.push_str(&key.to_ascii_lowercase());
+                out.push('=');
+                out.push_str(value);
+            } else {
+                out.push_str(&rest[..consumed]);
+            }
+            rest = &rest[consumed..];
+        }
+    }
+    out.push_str(rest);
+    out
 }
 
 /// The variables of an FMI 2.0 model description.
@@ -1114,6 +1224,47 @@ mod tests {
         assert_eq!(m.element_index("2,2"), Some(4));
         let s = array("g", &[]);
         assert_eq!(s.element_name(0), "g");
+    }
+
+    #[test]
+    fn fmi_schema_0_8_is_handed_what_it_reads() {
+        let xml = r#"<Unit name="V"><BaseUnit kg="1" m="2" s="-3" A="-1"/><DisplayUnit name="A" factor="1"/></Unit><BaseUnit K='1'>
+<Float64 name="u" valueReference="1" description="a &gt; b, unit=&quot;V&quot;" unit="V" displayUnit="mV" nominal="10" start="0 0 0">
+  <Dimension start="3"/></Float64><Int32 name="K" unit="x" min="1"/><Float32 name="f" quantity="q"/>"#;
+        assert_eq!(
+            for_fmi_schema_0_8(xml),
+            r#"<Unit name="V"><BaseUnit kg="1" m="2" s="-3" a="-1"/><DisplayUnit name="A" factor="1"/></Unit><BaseUnit k='1'>
+<Float64 name="u" valueReference="1" description="a &gt; b, unit=&quot;V&quot;" start="0 0 0">
+  <Dimension start="3"/></Float64><Int32 name="K" unit="x" min="1"/><Float32 name="f"/>"#
+        );
+    }
+
+    /// The committed FMI 3.0 model descriptions: refused by fmi-schema
+    /// 0.8.0 as they are (if this fails, fmi-schema was fixed and the
+    /// workaround can go), read after the rewrite, with every variable.
+    #[test]
+    fn the_committed_fmi3_descriptions_parse_after_the_rewrite() {
+        use ::fmi::fmi3::schema::Fmi3ModelDescription;
+        use ::fmi::schema::traits::FmiModelDescription;
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("modelDescription/fmi3");
+        for id in [
+            "ArmPlant",
+            "AfsmcController",
+            "TorqueAfsmcController",
+            "JointPidController",
+        ] {
+            let xml = std::fs::read_to_string(root.join(id).join("modelDescription.xml")).unwrap();
+            assert!(Fmi3ModelDescription::deserialize(&xml).is_err(), "{id}");
+            let md = Fmi3ModelDescription::deserialize(&for_fmi_schema_0_8(&xml))
+                .unwrap_or_else(|e| panic!("{id}: {e}"));
+            assert_eq!(
+                md.model_variables.variables.len(),
+                xml.matches("valueReference=").count()
+                    - xml.matches("<Output ").count()
+                    - xml.matches("<InitialUnknown ").count(),
+                "{id}"
+            );
+        }
     }
 
     #[test]
