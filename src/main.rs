@@ -6,14 +6,15 @@
 //! - `afsmc model-descriptions [--check]`: writes (or checks) the committed
 //!   modelDescription/<Id>/modelDescription.xml files (FMI 2.0) and
 //!   modelDescription/fmi3/<Id>/modelDescription.xml (FMI 3.0);
-//! - `afsmc ssp`: writes build/AfsmcLoop.ssp, build/TorqueLoop.ssp and the drive loops;
-//! - `afsmc simulate`: runs an SSP (or a pair of FMUs) in the Rust
-//!   co-simulation master and writes a CSV;
+//! - `afsmc ssp`: writes build/AfsmcLoop.ssp, build/TorqueLoop.ssp and the drive loops,
+//!   and the same loops of the FMI 3.0 FMUs as build/fmi3/<Loop>.ssp;
+//! - `afsmc simulate`: runs an SSP (or a pair of FMUs), FMI 2.0, FMI 3.0
+//!   or mixed, in the Rust co-simulation master and writes a CSV;
 //! - `afsmc sweep SPEC -o DIR [-j N] [--only RUN]`: runs a study (a TOML
 //!   spec: grid and Monte Carlo draws) through the FMUs on N threads and
 //!   writes runs.csv, summary.md and plots (src/sweep, docs/studies.md);
-//! - `afsmc reproduce`: packages what it needs, runs every scenario of the
-//!   experiment through the FMUs, prints the table beside the paper's
+//! - `afsmc reproduce [--fmi 2|3]`: packages what it needs, runs every scenario of the
+//!   experiment through the FMUs (FMI 2.0 by default), prints the table beside the paper's
 //!   numbers and writes CSVs and plots.
 
 use clap::{Args, Parser, Subcommand};
@@ -56,7 +57,7 @@ enum Cmd {
         #[arg(long)]
         check: bool,
     },
-    /// Write every loop's SSP (build/AfsmcLoop.ssp, build/TorqueLoop.ssp, ...) from the packaged FMUs.
+    /// Write every loop's SSP (build/AfsmcLoop.ssp, build/TorqueLoop.ssp, ..., and build/fmi3/<Loop>.ssp) from the packaged FMUs.
     Ssp {
         /// DefaultExperiment stop time written into the SSPs (s).
         #[arg(long, default_value_t = 10.0)]

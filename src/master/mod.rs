@@ -1,9 +1,15 @@
-//! A fixed-step FMI 2.0 co-simulation master.
+//! A fixed-step FMI 2.0 and FMI 3.0 co-simulation master.
 //!
 //! It imports `.fmu` archives through the `fmi` crate (a real FMI importer:
-//! it unpacks the archive, loads `binaries/linux64/<id>.so` and calls the C
-//! API), sets parameters, connects Real outputs to Real inputs and steps all
-//! instances with one fixed communication step `h`.
+//! it unpacks the archive, loads `binaries/linux64/<id>.so`, or
+//! `binaries/x86_64-linux/<id>.so` for FMI 3.0, and calls the C API), sets
+//! parameters, connects Real outputs to Real inputs and steps all
+//! instances with one fixed communication step `h`. Each archive's
+//! `fmiVersion` chooses the version, and one system may mix them: the
+//! [`Slave`] hides the difference, and names resolve to the same scalar
+//! elements on both ([`Port`]: `q[2]` is FMI 2.0's scalar or element 2 of
+//! the FMI 3.0 array `q`; `q` is the FMI 3.0 array or FMI 2.0's
+//! `q[1..3]`).
 //!
 //! Two orders, chosen with [`Order`]:
 //! - [`Order::GaussSeidel`]: the components step one after the other in the
@@ -32,13 +38,14 @@
 //!
 //! The step loop allocates nothing: the value references and value buffers
 //! of every get and set are resolved into vectors before it, and each step
-//! is one fmi2SetReal per component with connected inputs, one fmi2DoStep
-//! and one fmi2GetReal per component with read outputs (connections and
-//! recorded columns share one batch).
+//! is one fmi2SetReal (fmi3SetFloat64) per component with connected
+//! inputs, one fmi2DoStep (fmi3DoStep) and one fmi2GetReal
+//! (fmi3GetFloat64) per component with read outputs (connections and
+//! recorded columns share one batch; an FMI 3.0 batch names whole arrays).
 //!
 //! Messages: every FMI call is followed by a look at what the FMU logged
-//! during it ([`messages`]). A call that fails (fmi2Discard, fmi2Error,
-//! fmi2Fatal) ends the run with [`MasterError::Call`], which names the
+//! during it ([`messages`]). A call that fails (Discard, Error, Fatal, in
+//! either version) ends the run with [`MasterError::Call`], which names the
 //! instance, the call and its status and carries the FMU's messages; a
 //! warning is printed to stderr and the run goes on; [`LogOptions`] turns on
 //! the FMUs' log categories and prints everything they log.

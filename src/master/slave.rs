@@ -293,9 +293,11 @@ impl Value {
 /// The instance, either version. Dropped (fmi2FreeInstance,
 /// fmi3FreeInstance) before the import, whose drop deletes the unpacked
 /// archive.
+/// Boxed: the two differ in size by a kilobyte (clippy's
+/// large_enum_variant), and a box costs one pointer per call.
 enum Instance {
-    V2(Instance2),
-    V3(Instance3),
+    V2(Box<Instance2>),
+    V3(Box<Instance3>),
 }
 
 #[derive(Clone)]
@@ -370,11 +372,11 @@ enum Imported {
     V2 {
         /// A handle on the library that keeps it loaded between instances
         /// (None if the model description names no co-simulation library).
-        _keep: Option<::fmi::fmi2::binding::Fmi2Binding>,
+        _keep: Option<Box<::fmi::fmi2::binding::Fmi2Binding>>,
         import: Arc<Fmi2Import>,
     },
     V3 {
-        _keep: Option<::fmi::fmi3::binding::Fmi3Binding>,
+        _keep: Option<Box<::fmi::fmi3::binding::Fmi3Binding>>,
         import: Arc<Fmi3Import>,
     },
 }
@@ -398,7 +400,8 @@ impl Imports {
                     .model_description()
                     .co_simulation
                     .as_ref()
-                    .and_then(|cs| import.binding(&cs.model_identifier).ok());
+                    .and_then(|cs| import.binding(&cs.model_identifier).ok())
+                    .map(Box::new);
                 let import = Arc::new(import);
                 (
                     Imported::V2 {
@@ -414,7 +417,8 @@ impl Imports {
                     .model_description()
                     .co_simulation
                     .as_ref()
-                    .and_then(|cs| import.binding(&cs.model_identifier).ok());
+                    .and_then(|cs| import.binding(&cs.model_identifier).ok())
+                    .map(Box::new);
                 let import = Arc::new(import);
                 (
                     Imported::V3 {
@@ -639,7 +643,7 @@ impl Slave {
         let (instantiated, func, vars) = match &import {
             Import::V2(i) => (
                 i.instantiate_cs(instance_name, false, false)
-                    .map(Instance::V2),
+                    .map(|x| Instance::V2(Box::new(x))),
                 "fmi2Instantiate",
                 variables2(i),
             ),
@@ -647,7 +651,7 @@ impl Slave {
             // loop is a fixed-step Co-Simulation master.
             Import::V3(i) => (
                 i.instantiate_cs(instance_name, false, false, false, false, &[])
-                    .map(Instance::V3),
+                    .map(|x| Instance::V3(Box::new(x))),
                 "fmi3InstantiateCoSimulation",
                 variables3(i),
             ),
@@ -739,11 +743,11 @@ impl Slave {
         let (func, r) = match &mut self.instance {
             Instance::V2(i) => (
                 "fmi2SetDebugLogging",
-                outcome2(Common2::set_debug_logging(i, true, &on)),
+                outcome2(Common2::set_debug_logging(&mut **i, true, &on)),
             ),
             Instance::V3(i) => (
                 "fmi3SetDebugLogging",
-                o3(Common3::set_debug_logging(i, true, &on)),
+                o3(Common3::set_debug_logging(&mut **i, true, &on)),
             ),
         };
         self.finish(func, || func.into(), r)
@@ -1102,7 +1106,7 @@ impl Slave {
         self.time = start;
         match &mut self.instance {
             Instance::V2(i) => {
-                let r = outcome2(Common2::setup_experiment(i, None, start, Some(stop)));
+                let r = outcome2(Common2::setup_experiment(&mut **i, None, start, Some(stop)));
                 self.finish(
                     "fmi2SetupExperiment",
                     || format!("fmi2SetupExperiment(start {start}, stop {stop})"),
@@ -1111,7 +1115,7 @@ impl Slave {
                 let Instance::V2(i) = &mut self.instance else {
                     unreachable!()
                 };
-                let r = outcome2(Common2::enter_initialization_mode(i));
+                let r = outcome2(Common2::enter_initialization_mode(&mut **i));
                 self.finish(
                     "fmi2EnterInitializationMode",
                     || "fmi2EnterInitializationMode".into(),
@@ -1120,7 +1124,7 @@ impl Slave {
             }
             Instance::V3(i) => {
                 let r = o3(Common3::enter_initialization_mode(
-                    i,
+                    &mut **i,
                     None,
                     start,
                     Some(stop),
@@ -1138,12 +1142,12 @@ impl Slave {
         let (func, r) = match &mut self.instance {
             Instance::V2(i) => (
                 "fmi2ExitInitializationMode",
-                outcome2(Common2::exit_initialization_mode(i)),
+                outcome2(Common2::exit_initialization_mode(&mut **i)),
             ),
             // eventModeUsed = false: on to Step Mode.
             Instance::V3(i) => (
                 "fmi3ExitInitializationMode",
-                o3(Common3::exit_initialization_mode(i)),
+                o3(Common3::exit_initialization_mode(&mut **i)),
             ),
         };
         self.finish(func, || func.into(), r)
@@ -1186,8 +1190,8 @@ impl Slave {
 
     pub fn terminate(&mut self) -> Result<(), MasterError> {
         let (func, r) = match &mut self.instance {
-            Instance::V2(i) => ("fmi2Terminate", outcome2(Common2::terminate(i))),
-            Instance::V3(i) => ("fmi3Terminate", o3(Common3::terminate(i))),
+            Instance::V2(i) => ("fmi2Terminate", outcome2(Common2::terminate(&mut **i))),
+            Instance::V3(i) => ("fmi3Terminate", o3(Common3::terminate(&mut **i))),
         };
         self.finish(func, || func.into(), r)
     }
