@@ -530,3 +530,79 @@ fn reproduce_through_the_fmi3_fmus_writes_the_fmi2_table() {
         stderr(&bad)
     );
 }
+
+/// A study (`afsmc sweep`) of the FMI 3.0 loop: its spec is checked
+/// against the FMI 3.0 model descriptions (array elements, Int32 ranges)
+/// and its runs are those of the same study of the FMI 2.0 loop.
+#[test]
+fn a_study_of_the_fmi3_loop_writes_the_runs_of_the_fmi2_study() {
+    let spec = |ssp: &Path, extra: &str| -> PathBuf {
+        let text = format!(
+            r#"system = "{}"
+stop = 1.0
+step = 1e-3
+seed = 7
+runs = 3
+[fixed]
+"plant.dist_profile" = 2
+{extra}
+[grid]
+"controller.alpha[1]" = [10.0, 20.0]
+[random]
+"plant.m[3]" = {{ uniform = [1.6, 2.4] }}
+"plant.R[1]" = {{ normal = [2.03, 0.1] }}
+[metrics]
+t_from = 0.5
+"#,
+            ssp.display()
+        );
+        let name = format!(
+            "study_{}.toml",
+            ssp.parent().unwrap().file_name().unwrap().to_string_lossy()
+        );
+        let p = tmp(&name);
+        std::fs::write(&p, text).unwrap();
+        p
+    };
+    let mut runs = Vec::new();
+    for fmi in [FmiVersion::Fmi2, FmiVersion::Fmi3] {
+        let ssp = ssp_of(LoopKind::Voltage, fmi);
+        let out = tmp(&format!("study_{}", fmi.prefix()));
+        let o = afsmc(&[
+            "sweep",
+            spec(&ssp, "").to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "-q",
+            "--no-plots",
+        ]);
+        assert!(o.status.success(), "{fmi}: {}", stderr(&o));
+        let csv = std::fs::read_to_string(out.join("runs.csv")).unwrap();
+        // Without the last column, the wall time.
+        let rows: Vec<String> = csv
+            .lines()
+            .map(|l| l.rsplit_once(',').unwrap().0.to_owned())
+            .collect();
+        assert_eq!(rows.len(), 1 + 6, "{fmi}");
+        assert!(
+            rows.iter().skip(1).all(|r| r.contains(",ok,")),
+            "{fmi}: {rows:?}"
+        );
+        runs.push(rows);
+    }
+    assert_eq!(runs[0], runs[1]);
+    let ssp = ssp_of(LoopKind::Voltage, FmiVersion::Fmi3);
+    let bad = afsmc(&[
+        "sweep",
+        spec(&ssp, "\"plant.integrator\" = 9").to_str().unwrap(),
+        "-o",
+        tmp("study_bad").to_str().unwrap(),
+        "-q",
+    ]);
+    assert!(!bad.status.success());
+    assert!(
+        stderr(&bad).contains("`plant.integrator`: value 9 is outside the declared range [1, 5]"),
+        "{}",
+        stderr(&bad)
+    );
+}

@@ -732,7 +732,29 @@ pub struct Declared {
     pub max: Option<f64>,
 }
 
-/// The variables of the model description inside `fmu`.
+/// The master's type name of an FMI 3.0 variable element (`Float64` ->
+/// `Real`, `Int32` -> `Integer`, ...), if the tag is one.
+fn fmi3_type(tag: &[u8]) -> Option<&'static str> {
+    Some(match tag {
+        b"Float64" | b"Float32" => "Real",
+        b"Int8" | b"UInt8" | b"Int16" | b"UInt16" | b"Int32" | b"UInt32" | b"Int64" | b"UInt64" => {
+            "Integer"
+        }
+        b"Boolean" => "Boolean",
+        b"String" => "String",
+        b"Binary" => "Binary",
+        b"Clock" => "Clock",
+        _ => return None,
+    })
+}
+
+/// The variables of the model description inside `fmu`. FMI 2.0: every
+/// `ScalarVariable`. FMI 3.0: every scalar variable, and every element
+/// `name[k]` of an array of fixed size (`name[i,j]` row-major), typed
+/// `Real` (Float64, Float32), `Integer` (the integer types), `Boolean`
+/// ..., as the master addresses them (src/master/slave.rs); the default
+/// variability of FMI 3.0 is `continuous` for floats, `discrete` for the
+/// others. A whole array is not listed: a study sets scalars.
 pub fn declared_variables(fmu: &Path) -> Result<HashMap<String, Declared>, String> {
     use quick_xml::events::Event;
     let file = std::fs::File::open(fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
@@ -745,6 +767,30 @@ pub fn declared_variables(fmu: &Path) -> Result<HashMap<String, Declared>, Strin
     let mut reader = quick_xml::Reader::from_str(&xml);
     let mut out = HashMap::new();
     let mut current: Option<(String, Declared)> = None;
+    // Whether the description is FMI 3.0 (its variable elements are
+    // named by type; FMI 2.0's `Boolean` and the like are children of a
+    // ScalarVariable or a SimpleType).
+    let mut is3 = false;
+    // An FMI 3.0 variable being read, with its dimensions so far.
+    let mut fmi3: Option<(String, Declared, Vec<usize>, Vec<u8>)> = None;
+    let finish3 = |out: &mut HashMap<String, Declared>,
+                   (name, d, dims, _): (String, Declared, Vec<usize>, Vec<u8>)| {
+        if dims.is_empty() {
+            out.insert(name, d);
+            return;
+        }
+        let n: usize = dims.iter().product();
+        for flat in 0..n {
+            let mut rest = flat;
+            let mut ks = vec![0; dims.len()];
+            for (k, m) in ks.iter_mut().zip(&dims).rev() {
+                *k = rest % m + 1;
+                rest /= m;
+            }
+            let ks: Vec<String> = ks.iter().map(usize::to_string).collect();
+            out.insert(format!("{name}[{}]", ks.join(",")), d.clone());
+        }
+    };
     let attr = |e: &quick_xml::events::BytesStart, k: &str| -> Option<String> {
         e.attributes()
             .flatten()
@@ -755,8 +801,48 @@ pub fn declared_variables(fmu: &Path) -> Result<HashMap<String, Declared>, Strin
         match reader.read_event() {
             Err(e) => return Err(format!("{}: modelDescription.xml: {e}", fmu.display())),
             Ok(Event::Eof) => break,
-            Ok(Event::Start(e)) | Ok(Event::Empty(e)) => {
+            Ok(ev @ (Event::Start(_) | Event::Empty(_))) => {
+                let (e, empty) = match &ev {
+                    Event::Start(e) => (e, false),
+                    Event::Empty(e) => (e, true),
+                    _ => unreachable!(),
+                };
                 let tag = e.local_name().as_ref().to_vec();
+                if tag == b"fmiModelDescription" {
+                    is3 = attr(e, "fmiVersion").is_some_and(|v| v.starts_with('3'));
+                }
+                if let (Some(ty), true) = (fmi3_type(&tag), is3) {
+                    let name = attr(e, "name").unwrap_or_default();
+                    let default_variability = if ty == "Real" {
+                        "continuous"
+                    } else {
+                        "discrete"
+                    };
+                    let d = Declared {
+                        causality: attr(e, "causality").unwrap_or("local".into()),
+                        variability: attr(e, "variability").unwrap_or(default_variability.into()),
+                        ty: ty.into(),
+                        min: attr(e, "min").and_then(|s| s.parse().ok()),
+                        max: attr(e, "max").and_then(|s| s.parse().ok()),
+                    };
+                    if empty {
+                        finish3(&mut out, (name, d, Vec::new(), tag));
+                    } else {
+                        fmi3 = Some((name, d, Vec::new(), tag));
+                    }
+                    continue;
+                }
+                if tag == b"Dimension" {
+                    if let Some((name, d, dims, _)) = fmi3.as_mut() {
+                        match attr(e, "start").and_then(|s| s.parse().ok()) {
+                            Some(n) => dims.push(n),
+                            // Sized by a structural parameter: the master
+                            // does not set such arrays.
+                            None => d.ty = format!("array of variable size ({name})"),
+                        }
+                    }
+                    continue;
+                }
                 if tag == b"ScalarVariable" {
                     if let Some((n, d)) = current.take() {
                         out.insert(n, d);
@@ -788,6 +874,15 @@ pub fn declared_variables(fmu: &Path) -> Result<HashMap<String, Declared>, Strin
             Ok(Event::End(e)) if e.local_name().as_ref() == b"ScalarVariable" => {
                 if let Some((n, d)) = current.take() {
                     out.insert(n, d);
+                }
+            }
+            Ok(Event::End(e))
+                if fmi3
+                    .as_ref()
+                    .is_some_and(|v| v.3 == e.local_name().as_ref()) =>
+            {
+                if let Some(v) = fmi3.take() {
+                    finish3(&mut out, v);
                 }
             }
             Ok(_) => {}
