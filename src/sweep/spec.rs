@@ -802,28 +802,28 @@ pub fn declared_variables(fmu: &Path) -> Result<HashMap<String, Declared>, Strin
             Err(e) => return Err(format!("{}: modelDescription.xml: {e}", fmu.display())),
             Ok(Event::Eof) => break,
             Ok(ev @ (Event::Start(_) | Event::Empty(_))) => {
-                let (e, empty) = match &ev {
+                let (e, empty) = match ev {
                     Event::Start(e) => (e, false),
                     Event::Empty(e) => (e, true),
                     _ => unreachable!(),
                 };
                 let tag = e.local_name().as_ref().to_vec();
                 if tag == b"fmiModelDescription" {
-                    is3 = attr(e, "fmiVersion").is_some_and(|v| v.starts_with('3'));
+                    is3 = attr(&e, "fmiVersion").is_some_and(|v| v.starts_with('3'));
                 }
                 if let (Some(ty), true) = (fmi3_type(&tag), is3) {
-                    let name = attr(e, "name").unwrap_or_default();
+                    let name = attr(&e, "name").unwrap_or_default();
                     let default_variability = if ty == "Real" {
                         "continuous"
                     } else {
                         "discrete"
                     };
                     let d = Declared {
-                        causality: attr(e, "causality").unwrap_or("local".into()),
-                        variability: attr(e, "variability").unwrap_or(default_variability.into()),
+                        causality: attr(&e, "causality").unwrap_or("local".into()),
+                        variability: attr(&e, "variability").unwrap_or(default_variability.into()),
                         ty: ty.into(),
-                        min: attr(e, "min").and_then(|s| s.parse().ok()),
-                        max: attr(e, "max").and_then(|s| s.parse().ok()),
+                        min: attr(&e, "min").and_then(|s| s.parse().ok()),
+                        max: attr(&e, "max").and_then(|s| s.parse().ok()),
                     };
                     if empty {
                         finish3(&mut out, (name, d, Vec::new(), tag));
@@ -834,7 +834,7 @@ pub fn declared_variables(fmu: &Path) -> Result<HashMap<String, Declared>, Strin
                 }
                 if tag == b"Dimension" {
                     if let Some((name, d, dims, _)) = fmi3.as_mut() {
-                        match attr(e, "start").and_then(|s| s.parse().ok()) {
+                        match attr(&e, "start").and_then(|s| s.parse().ok()) {
                             Some(n) => dims.push(n),
                             // Sized by a structural parameter: the master
                             // does not set such arrays.
