@@ -606,3 +606,53 @@ t_from = 0.5
         stderr(&bad)
     );
 }
+
+/// An FMI 3.0 input array of which a connection drives only some
+/// elements is set whole: its other elements keep what the FMU held
+/// (read in Initialization Mode), here a value set before initialization
+/// (FMI 3.0 allows inputs to be set in Instantiated, 2_3).
+#[test]
+fn undriven_elements_of_a_partly_connected_fmi3_input_keep_their_value() {
+    let loaded = ssp::load(&ssp_of(LoopKind::Voltage, FmiVersion::Fmi3)).unwrap();
+    let mut sys = loaded.system.clone();
+    sys.connections.push(master::Connection {
+        from_component: "controller".into(),
+        from_var: "e[1]".into(),
+        to_component: "plant".into(),
+        to_var: "d_u[1]".into(),
+    });
+    sys.set_parameter(Parameter::parse("plant.d_u[2]=0.25").unwrap());
+    let r = master::simulate(
+        &sys,
+        &SimOptions {
+            stop: 0.2,
+            record: Some(vec!["plant.d_u".into(), "controller.e[1]".into()]),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(
+        r.columns,
+        [
+            "plant.d_u[1]",
+            "plant.d_u[2]",
+            "plant.d_u[3]",
+            "controller.e[1]"
+        ]
+    );
+    for k in 0..r.time.len() {
+        let row = r.row(k);
+        assert_eq!(row[1], 0.25, "d_u[2] at row {k}");
+        assert_eq!(row[2], 0.0, "d_u[3] at row {k}");
+        if k > 0 {
+            // Gauss-Seidel: the plant's input over the step ending at t_k
+            // is the controller's output read at t_k.
+            assert_eq!(row[0].to_bits(), row[3].to_bits(), "d_u[1] at row {k}");
+        }
+    }
+    assert!(r
+        .column("controller.e[1]")
+        .unwrap()
+        .iter()
+        .any(|&e| e != 0.0));
+}
