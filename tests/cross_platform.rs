@@ -6,7 +6,10 @@
 //! them takes a maths function from the C library; a real importer
 //! (crates/xhost) built for each platform runs the cross-platform checks
 //! on its own binaries (win64 under Wine, aarch64 under qemu-user) and gets
-//! the linux64 numbers bit for bit.
+//! the linux64 numbers bit for bit. The host also runs the closed loop
+//! through the FMI 3.0 archives' library of its platform
+//! (`binaries/x86_64-linux`, `x86_64-windows`, `aarch64-linux` of
+//! `build/fmi3/`), which must equal the FMI 2.0 loop bit for bit.
 //!
 //! Needs `bash scripts/setup-cross.sh` and `scripts/package.sh` first
 //! (scripts/test.sh runs both).
@@ -335,10 +338,29 @@ fn records(text: &str) -> Vec<(String, Vec<f64>)> {
 fn hosts_on_every_platform_pass_and_get_the_linux64_bits() {
     let native = run_host(&PLATFORMS[0]);
     let want = records(&native);
-    // 3 FMUs x 20 records alone, 10 000 closed-loop steps.
-    assert_eq!(want.len(), 60 + 10_000);
-    for p in &PLATFORMS[1..] {
-        let got = records(&run_host(p));
+    // 3 FMUs x 20 records alone, 10 000 closed-loop steps through the FMI
+    // 2.0 libraries, 10 000 through the FMI 3.0 ones.
+    assert_eq!(want.len(), 60 + 2 * 10_000);
+    for p in &PLATFORMS {
+        let got = if p.target.is_none() {
+            want.clone()
+        } else {
+            records(&run_host(p))
+        };
+        let loop2 = got.iter().filter(|(t, _)| t.starts_with("loop "));
+        let loop3 = got.iter().filter(|(t, _)| t.starts_with("loop3 "));
+        let (mut n, mut same) = (0, 0);
+        for ((_, a), (_, b)) in loop2.zip(loop3) {
+            n += 1;
+            same += usize::from(a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits()));
+        }
+        assert_eq!(
+            (n, same),
+            (10_000, 10_000),
+            "{}: the FMI 3.0 loop differs from the FMI 2.0 loop in {} of its steps",
+            p.dir,
+            n - same
+        );
         assert_eq!(got.len(), want.len(), "{}: number of records", p.dir);
         let mut differing = 0;
         let mut worst = (0.0f64, String::new());

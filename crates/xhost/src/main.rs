@@ -7,7 +7,10 @@
 //!    state bytes), FMU state get/set and the serialize round trip;
 //! 2. runs each FMU alone for 2 s at 1 ms with its default inputs;
 //! 3. runs the 10 s AfsmcController + ArmPlant closed loop (Gauss-Seidel,
-//!    1 ms) and records every signal at every step.
+//!    1 ms) and records every signal at every step;
+//! 4. runs the same loop through the FMI 3.0 archives (`build/fmi3/`,
+//!    this platform's FMI 3.0 library, tests/fmi3_host) and records it the
+//!    same way: the test wants it equal to the FMI 2.0 loop, bit for bit.
 //!
 //! The numbers of 2 and 3 are written as the bit patterns of the doubles
 //! (one record a line), so that the test compares platforms bit for bit.
@@ -18,6 +21,8 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+#[path = "../../../tests/fmi3_host/mod.rs"]
+mod fmi3_host;
 #[path = "../../../tests/fmi_host/mod.rs"]
 mod fmi_host;
 
@@ -56,6 +61,13 @@ fn run(out_path: &Path, build: &Path) -> Result<(), String> {
     let soak = fmi_host::closed_loop(&loaded[0], &loaded[1], 10.0, 1e-3, 1, 0.0, true)?;
     for (k, rec) in soak.trace.chunks(fmi_host::TRACE_WIDTH).enumerate() {
         hex(&mut out, "loop", k, rec);
+    }
+    let plant3 = fmi3_host::load_fmu3(&build.join("fmi3").join("ArmPlant.fmu"), &scratch)?;
+    let ctrl3 = fmi3_host::load_fmu3(&build.join("fmi3").join("AfsmcController.fmu"), &scratch)?;
+    let trace3 = fmi3_host::closed_loop3(&plant3, &ctrl3, 10.0, 1e-3)
+        .map_err(|e| format!("FMI 3.0 loop: {e}"))?;
+    for (k, rec) in trace3.chunks(fmi3_host::TRACE_WIDTH3).enumerate() {
+        hex(&mut out, "loop3", k, rec);
     }
     std::fs::write(out_path, out).map_err(|e| format!("{}: {e}", out_path.display()))?;
     println!(
