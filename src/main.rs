@@ -29,7 +29,7 @@ use afsmc::ssp::{self, loops};
 #[command(
     name = "afsmc",
     version,
-    about = "Voltage-based AFSMC robot arm as FMI 2.0 co-simulation FMUs"
+    about = "Voltage-based AFSMC robot arm as FMI 2.0 and FMI 3.0 co-simulation FMUs"
 )]
 struct Cli {
     /// Repository root (default: this crate's directory).
