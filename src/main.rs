@@ -6,21 +6,22 @@
 //! - `afsmc model-descriptions [--check]`: writes (or checks) the committed
 //!   modelDescription/<Id>/modelDescription.xml files (FMI 2.0) and
 //!   modelDescription/fmi3/<Id>/modelDescription.xml (FMI 3.0);
-//! - `afsmc ssp`: writes build/AfsmcLoop.ssp, build/TorqueLoop.ssp and the drive loops;
-//! - `afsmc simulate`: runs an SSP (or a pair of FMUs) in the Rust
-//!   co-simulation master and writes a CSV;
+//! - `afsmc ssp`: writes build/AfsmcLoop.ssp, build/TorqueLoop.ssp and the drive loops,
+//!   and the same loops of the FMI 3.0 FMUs as build/fmi3/<Loop>.ssp;
+//! - `afsmc simulate`: runs an SSP (or a pair of FMUs), FMI 2.0, FMI 3.0
+//!   or mixed, in the Rust co-simulation master and writes a CSV;
 //! - `afsmc sweep SPEC -o DIR [-j N] [--only RUN]`: runs a study (a TOML
 //!   spec: grid and Monte Carlo draws) through the FMUs on N threads and
 //!   writes runs.csv, summary.md and plots (src/sweep, docs/studies.md);
-//! - `afsmc reproduce`: packages what it needs, runs every scenario of the
-//!   experiment through the FMUs, prints the table beside the paper's
+//! - `afsmc reproduce [--fmi 2|3]`: packages what it needs, runs every scenario of the
+//!   experiment through the FMUs (FMI 2.0 by default), prints the table beside the paper's
 //!   numbers and writes CSVs and plots.
 
 use clap::{Args, Parser, Subcommand};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use afsmc::master::{self, LogOptions, Order, Parameter, SimOptions};
+use afsmc::master::{self, FmiVersion, LogOptions, Order, Parameter, SimOptions};
 use afsmc::reproduce::{self, ReproduceOptions};
 use afsmc::ssp::{self, loops};
 
@@ -28,7 +29,7 @@ use afsmc::ssp::{self, loops};
 #[command(
     name = "afsmc",
     version,
-    about = "Voltage-based AFSMC robot arm as FMI 2.0 co-simulation FMUs"
+    about = "Voltage-based AFSMC robot arm as FMI 2.0 and FMI 3.0 co-simulation FMUs"
 )]
 struct Cli {
     /// Repository root (default: this crate's directory).
@@ -56,7 +57,7 @@ enum Cmd {
         #[arg(long)]
         check: bool,
     },
-    /// Write every loop's SSP (build/AfsmcLoop.ssp, build/TorqueLoop.ssp, ...) from the packaged FMUs.
+    /// Write every loop's SSP (build/AfsmcLoop.ssp, build/TorqueLoop.ssp, ..., and build/fmi3/<Loop>.ssp) from the packaged FMUs.
     Ssp {
         /// DefaultExperiment stop time written into the SSPs (s).
         #[arg(long, default_value_t = 10.0)]
@@ -80,9 +81,21 @@ enum Cmd {
         /// Skip the PNG plots.
         #[arg(long)]
         no_plots: bool,
+        /// The FMUs' FMI version: 2 (build/<Loop>.ssp, the default) or 3
+        /// (build/fmi3/<Loop>.ssp, the FMI 3.0 FMUs).
+        #[arg(long, default_value = "2", value_parser = parse_fmi)]
+        fmi: FmiVersion,
         #[command(flatten)]
         log: LogArgs,
     },
+}
+
+fn parse_fmi(s: &str) -> Result<FmiVersion, String> {
+    match s.trim() {
+        "2" | "2.0" => Ok(FmiVersion::Fmi2),
+        "3" | "3.0" => Ok(FmiVersion::Fmi3),
+        _ => Err(format!("`{s}`: the FMI version is 2 or 3")),
+    }
 }
 
 /// The FMUs' log, for every command that runs a system.
@@ -323,8 +336,21 @@ fn package(root: &Path, no_build: bool, names: &[String]) -> Result<(), String> 
 }
 
 fn write_ssps(root: &Path, stop: f64) -> Result<(), String> {
-    for p in loops::write_all(&root.join("build"), stop).map_err(|e| e.to_string())? {
+    let build = root.join("build");
+    for p in loops::write_all(&build, stop).map_err(|e| e.to_string())? {
         println!("wrote {}", p.display());
+    }
+    // The FMI 3.0 loops, from the FMI 3.0 FMUs of build/fmi3/.
+    let fmi3 = build.join(loops::FMI3_DIR);
+    if fmi3.join(loops::ARM_PLANT_FMU).is_file() {
+        for p in loops::write_all_fmi3(&build, stop).map_err(|e| e.to_string())? {
+            println!("wrote {}", p.display());
+        }
+    } else {
+        println!(
+            "no {}: the FMI 3.0 loops' SSPs are not written",
+            fmi3.join(loops::ARM_PLANT_FMU).display()
+        );
     }
     Ok(())
 }
@@ -335,6 +361,7 @@ fn reproduce_cmd(
     order: Order,
     no_package: bool,
     no_plots: bool,
+    fmi: FmiVersion,
     log: LogOptions,
 ) -> Result<(), String> {
     let wall = std::time::Instant::now();
@@ -349,10 +376,11 @@ fn reproduce_cmd(
         order,
         progress: true,
         no_plots,
+        fmi,
         log,
     })?;
     println!(
-        "\nThe paper's experiment through the FMUs (Rust master, {order}, step {} s):\n",
+        "\nThe paper's experiment through the {fmi} FMUs (Rust master, {order}, step {} s):\n",
         afsmc::experiment::Scenario::paper_default().control_period
     );
     print!("{}", reproduce::table(&reports));
@@ -410,8 +438,9 @@ fn main() -> ExitCode {
             order,
             no_package,
             no_plots,
+            fmi,
             log,
-        } => reproduce_cmd(&root, out, order, no_package, no_plots, log.options()),
+        } => reproduce_cmd(&root, out, order, no_package, no_plots, fmi, log.options()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -7,13 +7,16 @@
 //!    state bytes), FMU state get/set and the serialize round trip;
 //! 2. runs each FMU alone for 2 s at 1 ms with its default inputs;
 //! 3. runs the 10 s AfsmcController + ArmPlant closed loop (Gauss-Seidel,
-//!    1 ms) and records every signal at every step.
+//!    1 ms) and records every signal at every step;
+//! 4. runs the same loop through the FMI 3.0 archives (`build/fmi3/`,
+//!    this platform's FMI 3.0 library, tests/fmi3_host) and records it the
+//!    same way: the test wants it equal to the FMI 2.0 loop, bit for bit;
+//! 5. loads each `build/fmi3/<Id>.fmu`'s binary of this platform (its own
+//!    minimal FMI 3.0 binding, src/fmi3.rs), checks a wrong token, a wrong
+//!    nValues and doStep in Terminated are refused and a serialized state
+//!    continues bit for bit, and runs each FMU alone for 2 s at 1 ms.
 //!
-//! 4. (issue 15) loads each `build/fmi3/<Id>.fmu`'s binary of this
-//!    platform, checks a few refusals and an FMU state round trip, and
-//!    runs each FMU alone for 2 s at 1 ms (src/fmi3.rs).
-//!
-//! The numbers of 2, 3 and 4 are written as the bit patterns of the doubles
+//! The numbers of 2 to 5 are written as the bit patterns of the doubles
 //! (one record a line), so that the test compares platforms bit for bit.
 //!
 //! ```text
@@ -22,6 +25,8 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+#[path = "../../../tests/fmi3_host/mod.rs"]
+mod fmi3_host;
 #[path = "../../../tests/fmi_host/mod.rs"]
 mod fmi_host;
 
@@ -69,6 +74,13 @@ fn run(out_path: &Path, build: &Path) -> Result<(), String> {
     let soak = fmi_host::closed_loop(&loaded[0], &loaded[1], 10.0, 1e-3, 1, 0.0, true)?;
     for (k, rec) in soak.trace.chunks(fmi_host::TRACE_WIDTH).enumerate() {
         hex(&mut out, "loop", k, rec);
+    }
+    let plant3 = fmi3_host::load_fmu3(&build.join("fmi3").join("ArmPlant.fmu"), &scratch)?;
+    let ctrl3 = fmi3_host::load_fmu3(&build.join("fmi3").join("AfsmcController.fmu"), &scratch)?;
+    let trace3 = fmi3_host::closed_loop3(&plant3, &ctrl3, 10.0, 1e-3)
+        .map_err(|e| format!("FMI 3.0 loop: {e}"))?;
+    for (k, rec) in trace3.chunks(fmi3_host::TRACE_WIDTH3).enumerate() {
+        hex(&mut out, "loop3", k, rec);
     }
     fmi3::run(&mut out, build, &FMI3_IDS)?;
     std::fs::write(out_path, out).map_err(|e| format!("{}: {e}", out_path.display()))?;
