@@ -1,8 +1,8 @@
 //! A small FMI 3.0 importer by dlopen / LoadLibrary, with the standard's C
 //! types as `afsmc_fmi3::ctypes` writes them (checked against the headers
 //! by tests/abi_signatures3.rs) and no bindgen, so that it cross-builds:
-//! afsmc-xhost (crates/xhost) runs the FMI 3.0 closed loop with it under
-//! Wine and qemu-user for tests/cross_platform.rs.
+//! afsmc-xhost (crates/xhost) runs the FMI 3.0 checks and the closed loop
+//! with it under Wine and qemu-user for tests/cross_platform.rs.
 
 use afsmc_fmi3::ctypes::*;
 use std::ffi::{c_char, CStr, CString};
@@ -48,8 +48,14 @@ type DoStep = unsafe extern "C" fn(
     *mut f64,
 ) -> fmi3Status;
 type Free = unsafe extern "C" fn(fmi3Instance);
+type StateSlot = unsafe extern "C" fn(fmi3Instance, *mut fmi3FMUState) -> fmi3Status;
+type SetState = unsafe extern "C" fn(fmi3Instance, fmi3FMUState) -> fmi3Status;
+type StateSize = unsafe extern "C" fn(fmi3Instance, fmi3FMUState, *mut usize) -> fmi3Status;
+type Serialize = unsafe extern "C" fn(fmi3Instance, fmi3FMUState, *mut u8, usize) -> fmi3Status;
+type Deserialize =
+    unsafe extern "C" fn(fmi3Instance, *const u8, usize, *mut fmi3FMUState) -> fmi3Status;
 
-/// The functions the loop needs, resolved from the library.
+/// The functions the hosts call, resolved from the library.
 pub struct Api3 {
     instantiate: InstantiateCs,
     enter_init: EnterInit,
@@ -58,7 +64,24 @@ pub struct Api3 {
     set_f64: SetF64,
     do_step: DoStep,
     terminate: Simple,
+    reset: Simple,
     free: Free,
+    get_state: StateSlot,
+    set_state: SetState,
+    free_state: StateSlot,
+    state_size: StateSize,
+    serialize: Serialize,
+    deserialize: Deserialize,
+}
+
+/// A Float64 or Int32 variable of the XML.
+#[derive(Clone, Debug)]
+pub struct Var3 {
+    pub name: String,
+    pub vr: u32,
+    pub causality: String,
+    /// 3 for an array of dimension 3, else 1.
+    pub len: usize,
 }
 
 /// A packaged FMI 3.0 FMU opened for calls: its library stays loaded as
@@ -67,8 +90,8 @@ pub struct Loaded3 {
     pub api: Api3,
     pub token: CString,
     pub id: String,
-    /// (name, value reference) of every variable of the XML.
-    vars: Vec<(String, u32)>,
+    /// Every Float64 and Int32 variable of the XML.
+    pub vars: Vec<Var3>,
     _dir: PathBuf,
     _lib: libloading::Library,
 }
@@ -77,29 +100,56 @@ impl Loaded3 {
     pub fn vr(&self, name: &str) -> Result<u32, String> {
         self.vars
             .iter()
-            .find(|(n, _)| n == name)
-            .map(|&(_, vr)| vr)
+            .find(|v| v.name == name)
+            .map(|v| v.vr)
             .ok_or(format!("{}: no variable {name}", self.id))
+    }
+
+    /// The Float64 outputs: their value references and how many values
+    /// they hold together.
+    pub fn float64_outputs(&self) -> (Vec<u32>, usize) {
+        let outs: Vec<&Var3> = self
+            .vars
+            .iter()
+            .filter(|v| v.causality == "output")
+            .collect();
+        (
+            outs.iter().map(|v| v.vr).collect(),
+            outs.iter().map(|v| v.len).sum(),
+        )
     }
 }
 
-/// The (name, valueReference) of every Float64 and Int32 variable of the XML.
-fn variables(xml: &str) -> Vec<(String, u32)> {
+/// Every Float64 and Int32 variable of the XML (afsmc's layout: a
+/// variable's `<Dimension>` is its only child).
+fn variables(xml: &str) -> Vec<Var3> {
     let attr = |tag: &str, key: &str| -> Option<String> {
         let k = format!(" {key}=\"");
         let at = tag.find(&k)? + k.len();
         Some(tag[at..at + tag[at..].find('"')?].to_owned())
     };
     let mut out = Vec::new();
-    for open in ["<Float64 ", "<Int32 "] {
-        for (at, _) in xml.match_indices(open) {
-            let tag = &xml[at..];
-            let tag = &tag[..tag.find('>').unwrap_or(tag.len())];
-            if let (Some(n), Some(vr)) = (
-                attr(tag, "name"),
-                attr(tag, "valueReference").and_then(|v| v.parse().ok()),
-            ) {
-                out.push((n, vr));
+    for ty in ["Float64", "Int32"] {
+        for (at, _) in xml.match_indices(&format!("<{ty} ")) {
+            let rest = &xml[at..];
+            let tag = &rest[..rest.find('>').unwrap_or(rest.len())];
+            let body = if tag.ends_with('/') {
+                ""
+            } else {
+                &rest[..rest.find(&format!("</{ty}>")).unwrap_or(rest.len())]
+            };
+            let vr = attr(tag, "valueReference").and_then(|v| v.parse().ok());
+            if let (Some(name), Some(vr)) = (attr(tag, "name"), vr) {
+                out.push(Var3 {
+                    name,
+                    vr,
+                    causality: attr(tag, "causality").unwrap_or_else(|| "local".into()),
+                    len: if body.contains("<Dimension start=\"3\"") {
+                        3
+                    } else {
+                        1
+                    },
+                });
             }
         }
     }
@@ -137,38 +187,39 @@ pub fn load_fmu3(fmu: &Path, scratch: &Path) -> Result<Loaded3, String> {
     std::fs::write(&so_path, so).map_err(|e| e.to_string())?;
     // SAFETY: our own FMU library; its initialisers have no preconditions.
     let lib = unsafe { libloading::Library::new(&so_path) }.map_err(|e| e.to_string())?;
-    // SAFETY: the names are the standard's and the types its typedefs
-    // (tests/abi_signatures3.rs checks the library's against them).
-    let api = unsafe {
-        let sym = |name: &[u8]| {
-            lib.get::<unsafe extern "C" fn()>(name)
-                .map(|s| *s)
-                .map_err(|e| format!("{}: {e}", String::from_utf8_lossy(name)))
+    macro_rules! sym {
+        ($name:literal) => {
+            // SAFETY: the standard's name, looked up with the type of its
+            // typedef (tests/abi_signatures3.rs checks the library's
+            // functions against the headers' typedefs).
+            unsafe {
+                *lib.get(concat!($name, "\0").as_bytes())
+                    .map_err(|e| format!("{id}: {}: {e}", $name))?
+            }
         };
-        Api3 {
-            instantiate: std::mem::transmute::<unsafe extern "C" fn(), InstantiateCs>(sym(
-                b"fmi3InstantiateCoSimulation",
-            )?),
-            enter_init: std::mem::transmute::<unsafe extern "C" fn(), EnterInit>(sym(
-                b"fmi3EnterInitializationMode",
-            )?),
-            exit_init: std::mem::transmute::<unsafe extern "C" fn(), Simple>(sym(
-                b"fmi3ExitInitializationMode",
-            )?),
-            get_f64: std::mem::transmute::<unsafe extern "C" fn(), GetF64>(sym(b"fmi3GetFloat64")?),
-            set_f64: std::mem::transmute::<unsafe extern "C" fn(), SetF64>(sym(b"fmi3SetFloat64")?),
-            do_step: std::mem::transmute::<unsafe extern "C" fn(), DoStep>(sym(b"fmi3DoStep")?),
-            terminate: std::mem::transmute::<unsafe extern "C" fn(), Simple>(sym(
-                b"fmi3Terminate",
-            )?),
-            free: std::mem::transmute::<unsafe extern "C" fn(), Free>(sym(b"fmi3FreeInstance")?),
-        }
+    }
+    let api = Api3 {
+        instantiate: sym!("fmi3InstantiateCoSimulation"),
+        enter_init: sym!("fmi3EnterInitializationMode"),
+        exit_init: sym!("fmi3ExitInitializationMode"),
+        get_f64: sym!("fmi3GetFloat64"),
+        set_f64: sym!("fmi3SetFloat64"),
+        do_step: sym!("fmi3DoStep"),
+        terminate: sym!("fmi3Terminate"),
+        reset: sym!("fmi3Reset"),
+        free: sym!("fmi3FreeInstance"),
+        get_state: sym!("fmi3GetFMUState"),
+        set_state: sym!("fmi3SetFMUState"),
+        free_state: sym!("fmi3FreeFMUState"),
+        state_size: sym!("fmi3SerializedFMUStateSize"),
+        serialize: sym!("fmi3SerializeFMUState"),
+        deserialize: sym!("fmi3DeserializeFMUState"),
     };
     Ok(Loaded3 {
         api,
         token: CString::new(token).map_err(|e| e.to_string())?,
-        id,
         vars: variables(&xml),
+        id,
         _dir: dir,
         _lib: lib,
     })
@@ -181,22 +232,16 @@ unsafe extern "C" fn print_message(
     category: *const c_char,
     message: *const c_char,
 ) {
-    // SAFETY: NUL-terminated strings valid for the call (the standard's
-    // contract with the FMU).
     let text = |p: *const c_char| {
         if p.is_null() {
             String::new()
         } else {
+            // SAFETY: a NUL-terminated string valid for the call (the
+            // standard's contract with the FMU).
             unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
         }
     };
     eprintln!("[{status}] {}: {}", text(category), text(message));
-}
-
-/// One instance; freed on drop.
-pub struct Inst3<'a> {
-    api: &'a Api3,
-    inst: fmi3Instance,
 }
 
 fn check(s: fmi3Status, what: &str) -> Result<(), String> {
@@ -207,15 +252,33 @@ fn check(s: fmi3Status, what: &str) -> Result<(), String> {
     }
 }
 
+/// One instance; freed on drop.
+pub struct Inst3<'a> {
+    api: &'a Api3,
+    inst: fmi3Instance,
+}
+
 impl<'a> Inst3<'a> {
     pub fn new(f: &'a Loaded3, name: &str) -> Result<Inst3<'a>, String> {
+        Inst3::with_token(f, name, &f.token)?.ok_or(format!(
+            "{}: fmi3InstantiateCoSimulation returned NULL",
+            f.id
+        ))
+    }
+
+    /// An instance made with `token`; `None` when the FMU refuses it.
+    pub fn with_token(
+        f: &'a Loaded3,
+        name: &str,
+        token: &CStr,
+    ) -> Result<Option<Inst3<'a>>, String> {
         let name = CString::new(name).map_err(|e| e.to_string())?;
         // SAFETY: valid strings; a NULL resource path and no required
         // intermediate variables; the logger is a plain function.
         let inst = unsafe {
             (f.api.instantiate)(
                 name.as_ptr(),
-                f.token.as_ptr(),
+                token.as_ptr(),
                 std::ptr::null(),
                 false,
                 false,
@@ -228,13 +291,7 @@ impl<'a> Inst3<'a> {
                 None,
             )
         };
-        if inst.is_null() {
-            return Err(format!(
-                "{}: fmi3InstantiateCoSimulation returned NULL",
-                f.id
-            ));
-        }
-        Ok(Inst3 { api: &f.api, inst })
+        Ok((!inst.is_null()).then_some(Inst3 { api: &f.api, inst }))
     }
 
     pub fn init(&self, t0: f64) -> Result<(), String> {
@@ -251,44 +308,118 @@ impl<'a> Inst3<'a> {
         }
     }
 
-    /// The array `vr` of three elements.
-    pub fn get3(&self, vr: u32, out: &mut [f64; 3]) -> Result<(), String> {
-        // SAFETY: one reference, three values, as the arrays hold.
-        check(
-            unsafe { (self.api.get_f64)(self.inst, &vr, 1, out.as_mut_ptr(), 3) },
-            "fmi3GetFloat64",
-        )
+    /// fmi3GetFloat64 of `vrs` into `out`, whose length is `nValues`.
+    pub fn get_status(&self, vrs: &[u32], out: &mut [f64]) -> fmi3Status {
+        // SAFETY: both arrays of the lengths passed.
+        unsafe {
+            (self.api.get_f64)(
+                self.inst,
+                vrs.as_ptr(),
+                vrs.len(),
+                out.as_mut_ptr(),
+                out.len(),
+            )
+        }
     }
 
-    pub fn set3(&self, vr: u32, v: &[f64; 3]) -> Result<(), String> {
-        // SAFETY: as in `get3`.
-        check(
-            unsafe { (self.api.set_f64)(self.inst, &vr, 1, v.as_ptr(), 3) },
-            "fmi3SetFloat64",
-        )
+    pub fn get(&self, vrs: &[u32], out: &mut [f64]) -> Result<(), String> {
+        check(self.get_status(vrs, out), "fmi3GetFloat64")
+    }
+
+    pub fn set(&self, vrs: &[u32], v: &[f64]) -> Result<(), String> {
+        // SAFETY: both arrays of the lengths passed.
+        let s =
+            unsafe { (self.api.set_f64)(self.inst, vrs.as_ptr(), vrs.len(), v.as_ptr(), v.len()) };
+        check(s, "fmi3SetFloat64")
+    }
+
+    pub fn step_status(&self, t: f64, h: f64) -> fmi3Status {
+        let (mut event, mut term, mut early, mut last) = (false, false, false, 0.0);
+        // SAFETY: a live instance; the outputs are locals.
+        unsafe {
+            (self.api.do_step)(
+                self.inst, t, h, true, &mut event, &mut term, &mut early, &mut last,
+            )
+        }
     }
 
     pub fn step(&self, t: f64, h: f64) -> Result<(), String> {
-        let (mut event, mut term, mut early, mut last) = (false, false, false, 0.0);
-        // SAFETY: a live instance; the outputs are locals.
+        check(self.step_status(t, h), "fmi3DoStep")
+    }
+
+    pub fn reset(&self) -> Result<(), String> {
+        // SAFETY: a live instance.
+        check(unsafe { (self.api.reset)(self.inst) }, "fmi3Reset")
+    }
+
+    pub fn terminate(&self) -> Result<(), String> {
+        // SAFETY: a live instance.
+        check(unsafe { (self.api.terminate)(self.inst) }, "fmi3Terminate")
+    }
+
+    /// fmi3GetFMUState into a new handle.
+    pub fn get_state(&self) -> Result<fmi3FMUState, String> {
+        let mut state = std::ptr::null_mut();
+        // SAFETY: a live instance; the handle slot is a local, NULL.
         check(
-            unsafe {
-                (self.api.do_step)(
-                    self.inst, t, h, true, &mut event, &mut term, &mut early, &mut last,
-                )
-            },
-            "fmi3DoStep",
+            unsafe { (self.api.get_state)(self.inst, &mut state) },
+            "fmi3GetFMUState",
+        )?;
+        Ok(state)
+    }
+
+    pub fn set_state(&self, state: fmi3FMUState) -> Result<(), String> {
+        // SAFETY: a handle of this instance's library.
+        check(
+            unsafe { (self.api.set_state)(self.inst, state) },
+            "fmi3SetFMUState",
         )
+    }
+
+    pub fn free_state(&self, mut state: fmi3FMUState) -> Result<(), String> {
+        // SAFETY: a handle of this instance's library, not used afterwards.
+        check(
+            unsafe { (self.api.free_state)(self.inst, &mut state) },
+            "fmi3FreeFMUState",
+        )
+    }
+
+    /// The serialized bytes of `state`.
+    pub fn serialize(&self, state: fmi3FMUState) -> Result<Vec<u8>, String> {
+        let mut size = 0;
+        // SAFETY: a handle of this library; `size` a local; the buffer as
+        // long as the size passed.
+        unsafe {
+            check(
+                (self.api.state_size)(self.inst, state, &mut size),
+                "fmi3SerializedFMUStateSize",
+            )?;
+            let mut bytes = vec![0u8; size];
+            check(
+                (self.api.serialize)(self.inst, state, bytes.as_mut_ptr(), size),
+                "fmi3SerializeFMUState",
+            )?;
+            Ok(bytes)
+        }
+    }
+
+    /// A new handle holding the state of `bytes`.
+    pub fn deserialize(&self, bytes: &[u8]) -> Result<fmi3FMUState, String> {
+        let mut state = std::ptr::null_mut();
+        // SAFETY: the bytes as long as the length passed; the slot a local.
+        check(
+            unsafe { (self.api.deserialize)(self.inst, bytes.as_ptr(), bytes.len(), &mut state) },
+            "fmi3DeserializeFMUState",
+        )?;
+        Ok(state)
     }
 }
 
 impl Drop for Inst3<'_> {
     fn drop(&mut self) {
-        // SAFETY: a live instance, not used afterwards.
-        unsafe {
-            (self.api.terminate)(self.inst);
-            (self.api.free)(self.inst);
-        }
+        // SAFETY: a live instance, not used afterwards; fmi3FreeInstance is
+        // allowed in every state.
+        unsafe { (self.api.free)(self.inst) }
     }
 }
 
@@ -316,29 +447,24 @@ pub fn closed_loop3(
         plant.vr("I")?,
         plant.vr("u")?,
     );
-    let (cx, cq, ci, cu, ce) = (
-        ctrl.vr("X")?,
-        ctrl.vr("q")?,
-        ctrl.vr("I")?,
-        ctrl.vr("u")?,
-        ctrl.vr("e")?,
-    );
+    let (cx, cq, ci) = (ctrl.vr("X")?, ctrl.vr("q")?, ctrl.vr("I")?);
+    let (cu, ce) = (ctrl.vr("u")?, ctrl.vr("e")?);
     let n = (seconds / h).round() as u64;
     let mut trace = Vec::with_capacity(n as usize * TRACE_WIDTH3);
     let (mut x, mut q, mut i, mut u, mut e) = ([0.0; 3], [0.0; 3], [0.0; 3], [0.0; 3], [0.0; 3]);
     for k in 0..n {
         let t = k as f64 * h;
-        p.get3(px, &mut x)?;
-        p.get3(pq, &mut q)?;
-        p.get3(pi, &mut i)?;
-        c.set3(cx, &x)?;
-        c.set3(cq, &q)?;
-        c.set3(ci, &i)?;
+        p.get(&[px], &mut x)?;
+        p.get(&[pq], &mut q)?;
+        p.get(&[pi], &mut i)?;
+        c.set(&[cx], &x)?;
+        c.set(&[cq], &q)?;
+        c.set(&[ci], &i)?;
         c.step(t, h)
             .map_err(|m| format!("controller at t = {t}: {m}"))?;
-        c.get3(cu, &mut u)?;
-        c.get3(ce, &mut e)?;
-        p.set3(pu, &u)?;
+        c.get(&[cu], &mut u)?;
+        c.get(&[ce], &mut e)?;
+        p.set(&[pu], &u)?;
         p.step(t, h).map_err(|m| format!("plant at t = {t}: {m}"))?;
         for v in [&x, &q, &i, &u, &e] {
             trace.extend_from_slice(v);
