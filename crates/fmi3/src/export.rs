@@ -102,6 +102,48 @@ macro_rules! export_fmu3 {
             const _: t::fmi3ActivateModelPartitionTYPE = Some(fmi3ActivateModelPartition);
         };
     };
+    // A get or set of a variable type these FMUs have none of.
+    (@none $model:ty, [$($attr:meta)*], $name:ident, $kind:ident, $ty:ident, $values:ty $(, $sizes:ty)?) => {
+        #[doc = concat!("`", stringify!($name), "`: this FMU has no ", stringify!($ty), " variables.")]
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn $name(
+            instance: __t::fmi3Instance,
+            valueReferences: *const __t::fmi3ValueReference,
+            nValueReferences: usize,
+            $(_valueSizes: $sizes,)?
+            values: $values,
+            nValues: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded; `values` is only compared with NULL.
+            unsafe {
+                __ffi::no_variables::<$model>(
+                    instance,
+                    __Func::$kind(__Ty::$ty),
+                    __Ty::$ty,
+                    valueReferences,
+                    nValueReferences,
+                    values.is_null(),
+                    nValues,
+                )
+            }
+        }
+    };
+    // A function of an absent interface or capability: refused with `$why`
+    // before any state check, its other arguments untouched.
+    (@absent $model:ty, [$($attr:meta)*], $name:ident, $why:ident, ($($arg:ty),*)) => {
+        #[doc = concat!("`", stringify!($name), "`: not provided.")]
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3) for `instance`.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn $name(instance: __t::fmi3Instance, $(_: $arg),*) -> __t::fmi3Status {
+            // SAFETY: forwarded; the other arguments are not read.
+            unsafe { __ffi::absent::<$model>(instance, stringify!($name), $why) }
+        }
+    };
     (@fns $model:ty, $t:path, [$($attr:meta)*]) => {
         #[allow(unused_imports)]
         use $t as __t;
@@ -268,21 +310,7 @@ macro_rules! export_fmu3 {
             // SAFETY: forwarded unchanged; checked in ffi.
             unsafe { __ffi::simple::<$model>(instance, __Func::Reset) }
         }
-        /// fmi3GetFloat32: no Float32 variables.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3GetFloat32(
-            instance: __t::fmi3Instance,
-            valueReferences: *const __t::fmi3ValueReference,
-            nValueReferences: usize,
-            values: *mut __t::fmi3Float32,
-            nValues: usize,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::no_variables::<$model>(instance, __Func::Get(__Ty::Float32), __Ty::Float32, valueReferences, nValueReferences, values.is_null(), nValues) }
-        }
+        $crate::export_fmu3!(@none $model, [$($attr)*], fmi3GetFloat32, Get, Float32, *mut __t::fmi3Float32);
         /// fmi3GetFloat64.
         /// # Safety
         /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
@@ -298,66 +326,10 @@ macro_rules! export_fmu3 {
             // SAFETY: forwarded unchanged; checked in ffi.
             unsafe { __ffi::get::<$model, _>(instance, __Ty::Float64, valueReferences, nValueReferences, values, nValues, __Instance::<$model>::get_float64) }
         }
-        /// fmi3GetInt8: no Int8 variables.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3GetInt8(
-            instance: __t::fmi3Instance,
-            valueReferences: *const __t::fmi3ValueReference,
-            nValueReferences: usize,
-            values: *mut __t::fmi3Int8,
-            nValues: usize,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::no_variables::<$model>(instance, __Func::Get(__Ty::Int8), __Ty::Int8, valueReferences, nValueReferences, values.is_null(), nValues) }
-        }
-        /// fmi3GetUInt8: no UInt8 variables.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3GetUInt8(
-            instance: __t::fmi3Instance,
-            valueReferences: *const __t::fmi3ValueReference,
-            nValueReferences: usize,
-            values: *mut __t::fmi3UInt8,
-            nValues: usize,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::no_variables::<$model>(instance, __Func::Get(__Ty::UInt8), __Ty::UInt8, valueReferences, nValueReferences, values.is_null(), nValues) }
-        }
-        /// fmi3GetInt16: no Int16 variables.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3GetInt16(
-            instance: __t::fmi3Instance,
-            valueReferences: *const __t::fmi3ValueReference,
-            nValueReferences: usize,
-            values: *mut __t::fmi3Int16,
-            nValues: usize,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::no_variables::<$model>(instance, __Func::Get(__Ty::Int16), __Ty::Int16, valueReferences, nValueReferences, values.is_null(), nValues) }
-        }
-        /// fmi3GetUInt16: no UInt16 variables.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3GetUInt16(
-            instance: __t::fmi3Instance,
-            valueReferences: *const __t::fmi3ValueReference,
-            nValueReferences: usize,
-            values: *mut __t::fmi3UInt16,
-            nValues: usize,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::no_variables::<$model>(instance, __Func::Get(__Ty::UInt16), __Ty::UInt16, valueReferences, nValueReferences, values.is_null(), nValues) }
-        }
+        $crate::export_fmu3!(@none $model, [$($attr)*], fmi3GetInt8, Get, Int8, *mut __t::fmi3Int8);
+        $crate::export_fmu3!(@none $model, [$($attr)*], fmi3GetUInt8, Get, UInt8, *mut __t::fmi3UInt8);
+        $crate::export_fmu3!(@none $model, [$($attr)*], fmi3GetInt16, Get, Int16, *mut __t::fmi3Int16);
+        $crate::export_fmu3!(@none $model, [$($attr)*], fmi3GetUInt16, Get, UInt16, *mut __t::fmi3UInt16);
         /// fmi3GetInt32.
         /// # Safety
         /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
@@ -373,126 +345,14 @@ macro_rules! export_fmu3 {
             // SAFETY: forwarded unchanged; checked in ffi.
             unsafe { __ffi::get::<$model, _>(instance, __Ty::Int32, valueReferences, nValueReferences, values, nValues, __Instance::<$model>::get_int32) }
         }
-        /// fmi3GetUInt32: no UInt32 variables.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3GetUInt32(
-            instance: __t::fmi3Instance,
-            valueReferences: *const __t::fmi3ValueReference,
-            nValueReferences: usize,
-            values: *mut __t::fmi3UInt32,
-            nValues: usize,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::no_variables::<$model>(instance, __Func::Get(__Ty::UInt32), __Ty::UInt32, valueReferences, nValueReferences, values.is_null(), nValues) }
-        }
-        /// fmi3GetInt64: no Int64 variables.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3GetInt64(
-            instance: __t::fmi3Instance,
-            valueReferences: *const __t::fmi3ValueReference,
-            nValueReferences: usize,
-            values: *mut __t::fmi3Int64,
-            nValues: usize,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::no_variables::<$model>(instance, __Func::Get(__Ty::Int64), __Ty::Int64, valueReferences, nValueReferences, values.is_null(), nValues) }
-        }
-        /// fmi3GetUInt64: no UInt64 variables.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3GetUInt64(
-            instance: __t::fmi3Instance,
-            valueReferences: *const __t::fmi3ValueReference,
-            nValueReferences: usize,
-            values: *mut __t::fmi3UInt64,
-            nValues: usize,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::no_variables::<$model>(instance, __Func::Get(__Ty::UInt64), __Ty::UInt64, valueReferences, nValueReferences, values.is_null(), nValues) }
-        }
-        /// fmi3GetBoolean: no Boolean variables.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3GetBoolean(
-            instance: __t::fmi3Instance,
-            valueReferences: *const __t::fmi3ValueReference,
-            nValueReferences: usize,
-            values: *mut __t::fmi3Boolean,
-            nValues: usize,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::no_variables::<$model>(instance, __Func::Get(__Ty::Boolean), __Ty::Boolean, valueReferences, nValueReferences, values.is_null(), nValues) }
-        }
-        /// fmi3GetString: no String variables.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3GetString(
-            instance: __t::fmi3Instance,
-            valueReferences: *const __t::fmi3ValueReference,
-            nValueReferences: usize,
-            values: *mut __t::fmi3String,
-            nValues: usize,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::no_variables::<$model>(instance, __Func::Get(__Ty::String), __Ty::String, valueReferences, nValueReferences, values.is_null(), nValues) }
-        }
-        /// fmi3GetBinary: no Binary variables.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3GetBinary(
-            instance: __t::fmi3Instance,
-            valueReferences: *const __t::fmi3ValueReference,
-            nValueReferences: usize,
-            _valueSizes: *mut usize,
-            values: *mut __t::fmi3Binary,
-            nValues: usize,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::no_variables::<$model>(instance, __Func::Get(__Ty::Binary), __Ty::Binary, valueReferences, nValueReferences, values.is_null(), nValues) }
-        }
-        /// fmi3GetClock: no clocks.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3GetClock(
-            instance: __t::fmi3Instance,
-            _valueReferences: *const __t::fmi3ValueReference,
-            _nValueReferences: usize,
-            _values: *mut __t::fmi3Clock,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::absent::<$model>(instance, "fmi3GetClock", __NO_CLOCKS) }
-        }
-        /// fmi3SetFloat32: no Float32 variables.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3SetFloat32(
-            instance: __t::fmi3Instance,
-            valueReferences: *const __t::fmi3ValueReference,
-            nValueReferences: usize,
-            values: *const __t::fmi3Float32,
-            nValues: usize,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::no_variables::<$model>(instance, __Func::Set(__Ty::Float32), __Ty::Float32, valueReferences, nValueReferences, values.is_null(), nValues) }
-        }
+        $crate::export_fmu3!(@none $model, [$($attr)*], fmi3GetUInt32, Get, UInt32, *mut __t::fmi3UInt32);
+        $crate::export_fmu3!(@none $model, [$($attr)*], fmi3GetInt64, Get, Int64, *mut __t::fmi3Int64);
+        $crate::export_fmu3!(@none $model, [$($attr)*], fmi3GetUInt64, Get, UInt64, *mut __t::fmi3UInt64);
+        $crate::export_fmu3!(@none $model, [$($attr)*], fmi3GetBoolean, Get, Boolean, *mut __t::fmi3Boolean);
+        $crate::export_fmu3!(@none $model, [$($attr)*], fmi3GetString, Get, String, *mut __t::fmi3String);
+        $crate::export_fmu3!(@none $model, [$($attr)*], fmi3GetBinary, Get, Binary, *mut __t::fmi3Binary, *mut usize);
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3GetClock, __NO_CLOCKS, (*const __t::fmi3ValueReference, usize, *mut __t::fmi3Clock));
+        $crate::export_fmu3!(@none $model, [$($attr)*], fmi3SetFloat32, Set, Float32, *const __t::fmi3Float32);
         /// fmi3SetFloat64.
         /// # Safety
         /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
@@ -508,66 +368,10 @@ macro_rules! export_fmu3 {
             // SAFETY: forwarded unchanged; checked in ffi.
             unsafe { __ffi::set::<$model, _>(instance, __Ty::Float64, valueReferences, nValueReferences, values, nValues, __Instance::<$model>::set_float64) }
         }
-        /// fmi3SetInt8: no Int8 variables.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3SetInt8(
-            instance: __t::fmi3Instance,
-            valueReferences: *const __t::fmi3ValueReference,
-            nValueReferences: usize,
-            values: *const __t::fmi3Int8,
-            nValues: usize,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::no_variables::<$model>(instance, __Func::Set(__Ty::Int8), __Ty::Int8, valueReferences, nValueReferences, values.is_null(), nValues) }
-        }
-        /// fmi3SetUInt8: no UInt8 variables.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3SetUInt8(
-            instance: __t::fmi3Instance,
-            valueReferences: *const __t::fmi3ValueReference,
-            nValueReferences: usize,
-            values: *const __t::fmi3UInt8,
-            nValues: usize,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::no_variables::<$model>(instance, __Func::Set(__Ty::UInt8), __Ty::UInt8, valueReferences, nValueReferences, values.is_null(), nValues) }
-        }
-        /// fmi3SetInt16: no Int16 variables.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3SetInt16(
-            instance: __t::fmi3Instance,
-            valueReferences: *const __t::fmi3ValueReference,
-            nValueReferences: usize,
-            values: *const __t::fmi3Int16,
-            nValues: usize,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::no_variables::<$model>(instance, __Func::Set(__Ty::Int16), __Ty::Int16, valueReferences, nValueReferences, values.is_null(), nValues) }
-        }
-        /// fmi3SetUInt16: no UInt16 variables.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3SetUInt16(
-            instance: __t::fmi3Instance,
-            valueReferences: *const __t::fmi3ValueReference,
-            nValueReferences: usize,
-            values: *const __t::fmi3UInt16,
-            nValues: usize,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::no_variables::<$model>(instance, __Func::Set(__Ty::UInt16), __Ty::UInt16, valueReferences, nValueReferences, values.is_null(), nValues) }
-        }
+        $crate::export_fmu3!(@none $model, [$($attr)*], fmi3SetInt8, Set, Int8, *const __t::fmi3Int8);
+        $crate::export_fmu3!(@none $model, [$($attr)*], fmi3SetUInt8, Set, UInt8, *const __t::fmi3UInt8);
+        $crate::export_fmu3!(@none $model, [$($attr)*], fmi3SetInt16, Set, Int16, *const __t::fmi3Int16);
+        $crate::export_fmu3!(@none $model, [$($attr)*], fmi3SetUInt16, Set, UInt16, *const __t::fmi3UInt16);
         /// fmi3SetInt32.
         /// # Safety
         /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
@@ -583,141 +387,15 @@ macro_rules! export_fmu3 {
             // SAFETY: forwarded unchanged; checked in ffi.
             unsafe { __ffi::set::<$model, _>(instance, __Ty::Int32, valueReferences, nValueReferences, values, nValues, __Instance::<$model>::set_int32) }
         }
-        /// fmi3SetUInt32: no UInt32 variables.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3SetUInt32(
-            instance: __t::fmi3Instance,
-            valueReferences: *const __t::fmi3ValueReference,
-            nValueReferences: usize,
-            values: *const __t::fmi3UInt32,
-            nValues: usize,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::no_variables::<$model>(instance, __Func::Set(__Ty::UInt32), __Ty::UInt32, valueReferences, nValueReferences, values.is_null(), nValues) }
-        }
-        /// fmi3SetInt64: no Int64 variables.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3SetInt64(
-            instance: __t::fmi3Instance,
-            valueReferences: *const __t::fmi3ValueReference,
-            nValueReferences: usize,
-            values: *const __t::fmi3Int64,
-            nValues: usize,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::no_variables::<$model>(instance, __Func::Set(__Ty::Int64), __Ty::Int64, valueReferences, nValueReferences, values.is_null(), nValues) }
-        }
-        /// fmi3SetUInt64: no UInt64 variables.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3SetUInt64(
-            instance: __t::fmi3Instance,
-            valueReferences: *const __t::fmi3ValueReference,
-            nValueReferences: usize,
-            values: *const __t::fmi3UInt64,
-            nValues: usize,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::no_variables::<$model>(instance, __Func::Set(__Ty::UInt64), __Ty::UInt64, valueReferences, nValueReferences, values.is_null(), nValues) }
-        }
-        /// fmi3SetBoolean: no Boolean variables.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3SetBoolean(
-            instance: __t::fmi3Instance,
-            valueReferences: *const __t::fmi3ValueReference,
-            nValueReferences: usize,
-            values: *const __t::fmi3Boolean,
-            nValues: usize,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::no_variables::<$model>(instance, __Func::Set(__Ty::Boolean), __Ty::Boolean, valueReferences, nValueReferences, values.is_null(), nValues) }
-        }
-        /// fmi3SetString: no String variables.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3SetString(
-            instance: __t::fmi3Instance,
-            valueReferences: *const __t::fmi3ValueReference,
-            nValueReferences: usize,
-            values: *const __t::fmi3String,
-            nValues: usize,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::no_variables::<$model>(instance, __Func::Set(__Ty::String), __Ty::String, valueReferences, nValueReferences, values.is_null(), nValues) }
-        }
-        /// fmi3SetBinary: no Binary variables.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3SetBinary(
-            instance: __t::fmi3Instance,
-            valueReferences: *const __t::fmi3ValueReference,
-            nValueReferences: usize,
-            _valueSizes: *const usize,
-            values: *const __t::fmi3Binary,
-            nValues: usize,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::no_variables::<$model>(instance, __Func::Set(__Ty::Binary), __Ty::Binary, valueReferences, nValueReferences, values.is_null(), nValues) }
-        }
-        /// fmi3SetClock: no clocks.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3SetClock(
-            instance: __t::fmi3Instance,
-            _valueReferences: *const __t::fmi3ValueReference,
-            _nValueReferences: usize,
-            _values: *const __t::fmi3Clock,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::absent::<$model>(instance, "fmi3SetClock", __NO_CLOCKS) }
-        }
-        /// fmi3GetNumberOfVariableDependencies: not provided.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
-            instance: __t::fmi3Instance,
-            _valueReference: __t::fmi3ValueReference,
-            _nDependencies: *mut usize,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::absent::<$model>(instance, "fmi3GetNumberOfVariableDependencies", __NO_PER_ELEMENT) }
-        }
-        /// fmi3GetVariableDependencies: not provided.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3GetVariableDependencies(
-            instance: __t::fmi3Instance,
-            _dependent: __t::fmi3ValueReference,
-            _elementIndicesOfDependent: *mut usize,
-            _independents: *mut __t::fmi3ValueReference,
-            _elementIndicesOfIndependents: *mut usize,
-            _dependencyKinds: *mut __t::fmi3DependencyKind,
-            _nDependencies: usize,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::absent::<$model>(instance, "fmi3GetVariableDependencies", __NO_PER_ELEMENT) }
-        }
+        $crate::export_fmu3!(@none $model, [$($attr)*], fmi3SetUInt32, Set, UInt32, *const __t::fmi3UInt32);
+        $crate::export_fmu3!(@none $model, [$($attr)*], fmi3SetInt64, Set, Int64, *const __t::fmi3Int64);
+        $crate::export_fmu3!(@none $model, [$($attr)*], fmi3SetUInt64, Set, UInt64, *const __t::fmi3UInt64);
+        $crate::export_fmu3!(@none $model, [$($attr)*], fmi3SetBoolean, Set, Boolean, *const __t::fmi3Boolean);
+        $crate::export_fmu3!(@none $model, [$($attr)*], fmi3SetString, Set, String, *const __t::fmi3String);
+        $crate::export_fmu3!(@none $model, [$($attr)*], fmi3SetBinary, Set, Binary, *const __t::fmi3Binary, *const usize);
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3SetClock, __NO_CLOCKS, (*const __t::fmi3ValueReference, usize, *const __t::fmi3Clock));
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3GetNumberOfVariableDependencies, __NO_PER_ELEMENT, (__t::fmi3ValueReference, *mut usize));
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3GetVariableDependencies, __NO_PER_ELEMENT, (__t::fmi3ValueReference, *mut usize, *mut __t::fmi3ValueReference, *mut usize, *mut __t::fmi3DependencyKind, usize));
         /// fmi3GetFMUState.
         /// # Safety
         /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
@@ -855,124 +533,14 @@ macro_rules! export_fmu3 {
             // SAFETY: forwarded unchanged; checked in ffi.
             unsafe { __ffi::simple::<$model>(instance, __Func::ExitConfigurationMode) }
         }
-        /// fmi3GetIntervalDecimal: no clocks.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3GetIntervalDecimal(
-            instance: __t::fmi3Instance,
-            _valueReferences: *const __t::fmi3ValueReference,
-            _nValueReferences: usize,
-            _intervals: *mut __t::fmi3Float64,
-            _qualifiers: *mut __t::fmi3IntervalQualifier,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::absent::<$model>(instance, "fmi3GetIntervalDecimal", __NO_CLOCKS) }
-        }
-        /// fmi3GetIntervalFraction: no clocks.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3GetIntervalFraction(
-            instance: __t::fmi3Instance,
-            _valueReferences: *const __t::fmi3ValueReference,
-            _nValueReferences: usize,
-            _counters: *mut __t::fmi3UInt64,
-            _resolutions: *mut __t::fmi3UInt64,
-            _qualifiers: *mut __t::fmi3IntervalQualifier,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::absent::<$model>(instance, "fmi3GetIntervalFraction", __NO_CLOCKS) }
-        }
-        /// fmi3GetShiftDecimal: no clocks.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3GetShiftDecimal(
-            instance: __t::fmi3Instance,
-            _valueReferences: *const __t::fmi3ValueReference,
-            _nValueReferences: usize,
-            _shifts: *mut __t::fmi3Float64,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::absent::<$model>(instance, "fmi3GetShiftDecimal", __NO_CLOCKS) }
-        }
-        /// fmi3GetShiftFraction: no clocks.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3GetShiftFraction(
-            instance: __t::fmi3Instance,
-            _valueReferences: *const __t::fmi3ValueReference,
-            _nValueReferences: usize,
-            _counters: *mut __t::fmi3UInt64,
-            _resolutions: *mut __t::fmi3UInt64,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::absent::<$model>(instance, "fmi3GetShiftFraction", __NO_CLOCKS) }
-        }
-        /// fmi3SetIntervalDecimal: no clocks.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3SetIntervalDecimal(
-            instance: __t::fmi3Instance,
-            _valueReferences: *const __t::fmi3ValueReference,
-            _nValueReferences: usize,
-            _intervals: *const __t::fmi3Float64,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::absent::<$model>(instance, "fmi3SetIntervalDecimal", __NO_CLOCKS) }
-        }
-        /// fmi3SetIntervalFraction: no clocks.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3SetIntervalFraction(
-            instance: __t::fmi3Instance,
-            _valueReferences: *const __t::fmi3ValueReference,
-            _nValueReferences: usize,
-            _counters: *const __t::fmi3UInt64,
-            _resolutions: *const __t::fmi3UInt64,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::absent::<$model>(instance, "fmi3SetIntervalFraction", __NO_CLOCKS) }
-        }
-        /// fmi3SetShiftDecimal: no clocks.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3SetShiftDecimal(
-            instance: __t::fmi3Instance,
-            _valueReferences: *const __t::fmi3ValueReference,
-            _nValueReferences: usize,
-            _shifts: *const __t::fmi3Float64,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::absent::<$model>(instance, "fmi3SetShiftDecimal", __NO_CLOCKS) }
-        }
-        /// fmi3SetShiftFraction: no clocks.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3SetShiftFraction(
-            instance: __t::fmi3Instance,
-            _valueReferences: *const __t::fmi3ValueReference,
-            _nValueReferences: usize,
-            _counters: *const __t::fmi3UInt64,
-            _resolutions: *const __t::fmi3UInt64,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::absent::<$model>(instance, "fmi3SetShiftFraction", __NO_CLOCKS) }
-        }
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3GetIntervalDecimal, __NO_CLOCKS, (*const __t::fmi3ValueReference, usize, *mut __t::fmi3Float64, *mut __t::fmi3IntervalQualifier));
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3GetIntervalFraction, __NO_CLOCKS, (*const __t::fmi3ValueReference, usize, *mut __t::fmi3UInt64, *mut __t::fmi3UInt64, *mut __t::fmi3IntervalQualifier));
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3GetShiftDecimal, __NO_CLOCKS, (*const __t::fmi3ValueReference, usize, *mut __t::fmi3Float64));
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3GetShiftFraction, __NO_CLOCKS, (*const __t::fmi3ValueReference, usize, *mut __t::fmi3UInt64, *mut __t::fmi3UInt64));
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3SetIntervalDecimal, __NO_CLOCKS, (*const __t::fmi3ValueReference, usize, *const __t::fmi3Float64));
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3SetIntervalFraction, __NO_CLOCKS, (*const __t::fmi3ValueReference, usize, *const __t::fmi3UInt64, *const __t::fmi3UInt64));
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3SetShiftDecimal, __NO_CLOCKS, (*const __t::fmi3ValueReference, usize, *const __t::fmi3Float64));
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3SetShiftFraction, __NO_CLOCKS, (*const __t::fmi3ValueReference, usize, *const __t::fmi3UInt64, *const __t::fmi3UInt64));
         /// fmi3EvaluateDiscreteStates: no event mode.
         /// # Safety
         /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
@@ -1001,132 +569,16 @@ macro_rules! export_fmu3 {
             // SAFETY: forwarded; the outputs are not written.
             unsafe { __ffi::unsupported::<$model>(instance, __Func::UpdateDiscreteStates, __NO_EVENT_MODE) }
         }
-        /// fmi3EnterContinuousTimeMode: Model Exchange is absent.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(
-            instance: __t::fmi3Instance,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::absent::<$model>(instance, "fmi3EnterContinuousTimeMode", __NO_ME) }
-        }
-        /// fmi3CompletedIntegratorStep: Model Exchange is absent.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
-            instance: __t::fmi3Instance,
-            _noSetFMUStatePriorToCurrentPoint: __t::fmi3Boolean,
-            _enterEventMode: *mut __t::fmi3Boolean,
-            _terminateSimulation: *mut __t::fmi3Boolean,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::absent::<$model>(instance, "fmi3CompletedIntegratorStep", __NO_ME) }
-        }
-        /// fmi3SetTime: Model Exchange is absent.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3SetTime(
-            instance: __t::fmi3Instance,
-            _time: __t::fmi3Float64,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::absent::<$model>(instance, "fmi3SetTime", __NO_ME) }
-        }
-        /// fmi3SetContinuousStates: Model Exchange is absent.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3SetContinuousStates(
-            instance: __t::fmi3Instance,
-            _continuousStates: *const __t::fmi3Float64,
-            _nContinuousStates: usize,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::absent::<$model>(instance, "fmi3SetContinuousStates", __NO_ME) }
-        }
-        /// fmi3GetContinuousStateDerivatives: Model Exchange is absent.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
-            instance: __t::fmi3Instance,
-            _derivatives: *mut __t::fmi3Float64,
-            _nContinuousStates: usize,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::absent::<$model>(instance, "fmi3GetContinuousStateDerivatives", __NO_ME) }
-        }
-        /// fmi3GetEventIndicators: Model Exchange is absent.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3GetEventIndicators(
-            instance: __t::fmi3Instance,
-            _eventIndicators: *mut __t::fmi3Float64,
-            _nEventIndicators: usize,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::absent::<$model>(instance, "fmi3GetEventIndicators", __NO_ME) }
-        }
-        /// fmi3GetContinuousStates: Model Exchange is absent.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3GetContinuousStates(
-            instance: __t::fmi3Instance,
-            _continuousStates: *mut __t::fmi3Float64,
-            _nContinuousStates: usize,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::absent::<$model>(instance, "fmi3GetContinuousStates", __NO_ME) }
-        }
-        /// fmi3GetNominalsOfContinuousStates: Model Exchange is absent.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
-            instance: __t::fmi3Instance,
-            _nominals: *mut __t::fmi3Float64,
-            _nContinuousStates: usize,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::absent::<$model>(instance, "fmi3GetNominalsOfContinuousStates", __NO_ME) }
-        }
-        /// fmi3GetNumberOfEventIndicators: Model Exchange is absent.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
-            instance: __t::fmi3Instance,
-            _nEventIndicators: *mut usize,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::absent::<$model>(instance, "fmi3GetNumberOfEventIndicators", __NO_ME) }
-        }
-        /// fmi3GetNumberOfContinuousStates: Model Exchange is absent.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
-            instance: __t::fmi3Instance,
-            _nContinuousStates: *mut usize,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::absent::<$model>(instance, "fmi3GetNumberOfContinuousStates", __NO_ME) }
-        }
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3EnterContinuousTimeMode, __NO_ME, ());
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3CompletedIntegratorStep, __NO_ME, (__t::fmi3Boolean, *mut __t::fmi3Boolean, *mut __t::fmi3Boolean));
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3SetTime, __NO_ME, (__t::fmi3Float64));
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3SetContinuousStates, __NO_ME, (*const __t::fmi3Float64, usize));
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3GetContinuousStateDerivatives, __NO_ME, (*mut __t::fmi3Float64, usize));
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3GetEventIndicators, __NO_ME, (*mut __t::fmi3Float64, usize));
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3GetContinuousStates, __NO_ME, (*mut __t::fmi3Float64, usize));
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3GetNominalsOfContinuousStates, __NO_ME, (*mut __t::fmi3Float64, usize));
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3GetNumberOfEventIndicators, __NO_ME, (*mut usize));
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3GetNumberOfContinuousStates, __NO_ME, (*mut usize));
         /// fmi3EnterStepMode: only from Event Mode, never reached.
         /// # Safety
         /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
@@ -1181,18 +633,6 @@ macro_rules! export_fmu3 {
                     lastSuccessfulTime,
                 ) }
         }
-        /// fmi3ActivateModelPartition: Scheduled Execution is absent.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3ActivateModelPartition(
-            instance: __t::fmi3Instance,
-            _clockReference: __t::fmi3ValueReference,
-            _activationTime: __t::fmi3Float64,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded unchanged; checked in ffi.
-            unsafe { __ffi::absent::<$model>(instance, "fmi3ActivateModelPartition", __NO_SE) }
-        }
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3ActivateModelPartition, __NO_SE, (__t::fmi3ValueReference, __t::fmi3Float64));
     };
 }
