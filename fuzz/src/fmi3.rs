@@ -20,82 +20,8 @@
 use crate::Bytes;
 use std::ffi::{c_void, CStr, CString};
 
+use crate::fmi3_host::Api3;
 use afsmc_fmi3::ctypes::*;
-
-macro_rules! api3_struct {
-    ($d:tt $($field:ident : $sym:ident : fn($($arg:ty),*) $(-> $ret:ty)?;)*) => {
-        /// The FMI 3.0 functions of one FMU the harness calls.
-        #[derive(Clone, Copy)]
-        pub struct Api3 {
-            $(pub $field: unsafe extern "C" fn($($arg),*) $(-> $ret)?,)*
-        }
-        impl Api3 {
-            /// Resolves every function in `lib`.
-            ///
-            /// # Safety
-            /// `lib` must be an FMI 3.0 library whose functions have the
-            /// standard's signatures.
-            pub unsafe fn from_library(lib: &libloading::Library) -> Result<Api3, libloading::Error> {
-                Ok(Api3 {
-                    // SAFETY: by the contract above.
-                    $($field: unsafe { *lib.get(concat!(stringify!($sym), "\0").as_bytes())? },)*
-                })
-            }
-        }
-        /// An `Api3` of functions written into module `$m`.
-        #[macro_export]
-        macro_rules! host_api3 {
-            ($d m:path) => {{
-                use $d m as m;
-                $crate::fmi3::Api3 { $($field: m::$sym,)* }
-            }};
-        }
-    };
-}
-
-type Vr = *const fmi3ValueReference;
-
-api3_struct! { $
-    instantiate_cs: fmi3InstantiateCoSimulation: fn(fmi3String, fmi3String, fmi3String, fmi3Boolean, fmi3Boolean, fmi3Boolean, fmi3Boolean, Vr, usize, fmi3InstanceEnvironment, fmi3LogMessageCallback, fmi3IntermediateUpdateCallback) -> fmi3Instance;
-    free_instance: fmi3FreeInstance: fn(fmi3Instance);
-    set_debug_logging: fmi3SetDebugLogging: fn(fmi3Instance, fmi3Boolean, usize, *const fmi3String) -> fmi3Status;
-    enter_initialization_mode: fmi3EnterInitializationMode: fn(fmi3Instance, fmi3Boolean, fmi3Float64, fmi3Float64, fmi3Boolean, fmi3Float64) -> fmi3Status;
-    exit_initialization_mode: fmi3ExitInitializationMode: fn(fmi3Instance) -> fmi3Status;
-    enter_event_mode: fmi3EnterEventMode: fn(fmi3Instance) -> fmi3Status;
-    enter_step_mode: fmi3EnterStepMode: fn(fmi3Instance) -> fmi3Status;
-    enter_configuration_mode: fmi3EnterConfigurationMode: fn(fmi3Instance) -> fmi3Status;
-    exit_configuration_mode: fmi3ExitConfigurationMode: fn(fmi3Instance) -> fmi3Status;
-    enter_continuous_time_mode: fmi3EnterContinuousTimeMode: fn(fmi3Instance) -> fmi3Status;
-    evaluate_discrete_states: fmi3EvaluateDiscreteStates: fn(fmi3Instance) -> fmi3Status;
-    set_time: fmi3SetTime: fn(fmi3Instance, fmi3Float64) -> fmi3Status;
-    activate_model_partition: fmi3ActivateModelPartition: fn(fmi3Instance, fmi3ValueReference, fmi3Float64) -> fmi3Status;
-    terminate: fmi3Terminate: fn(fmi3Instance) -> fmi3Status;
-    reset: fmi3Reset: fn(fmi3Instance) -> fmi3Status;
-    get_float64: fmi3GetFloat64: fn(fmi3Instance, Vr, usize, *mut f64, usize) -> fmi3Status;
-    set_float64: fmi3SetFloat64: fn(fmi3Instance, Vr, usize, *const f64, usize) -> fmi3Status;
-    get_float32: fmi3GetFloat32: fn(fmi3Instance, Vr, usize, *mut f32, usize) -> fmi3Status;
-    set_float32: fmi3SetFloat32: fn(fmi3Instance, Vr, usize, *const f32, usize) -> fmi3Status;
-    get_int32: fmi3GetInt32: fn(fmi3Instance, Vr, usize, *mut i32, usize) -> fmi3Status;
-    set_int32: fmi3SetInt32: fn(fmi3Instance, Vr, usize, *const i32, usize) -> fmi3Status;
-    get_int64: fmi3GetInt64: fn(fmi3Instance, Vr, usize, *mut i64, usize) -> fmi3Status;
-    set_uint8: fmi3SetUInt8: fn(fmi3Instance, Vr, usize, *const u8, usize) -> fmi3Status;
-    get_boolean: fmi3GetBoolean: fn(fmi3Instance, Vr, usize, *mut bool, usize) -> fmi3Status;
-    set_boolean: fmi3SetBoolean: fn(fmi3Instance, Vr, usize, *const bool, usize) -> fmi3Status;
-    get_string: fmi3GetString: fn(fmi3Instance, Vr, usize, *mut fmi3String, usize) -> fmi3Status;
-    set_string: fmi3SetString: fn(fmi3Instance, Vr, usize, *const fmi3String, usize) -> fmi3Status;
-    get_binary: fmi3GetBinary: fn(fmi3Instance, Vr, usize, *mut usize, *mut *const u8, usize) -> fmi3Status;
-    set_binary: fmi3SetBinary: fn(fmi3Instance, Vr, usize, *const usize, *const *const u8, usize) -> fmi3Status;
-    get_clock: fmi3GetClock: fn(fmi3Instance, Vr, usize, *mut bool) -> fmi3Status;
-    get_fmu_state: fmi3GetFMUState: fn(fmi3Instance, *mut fmi3FMUState) -> fmi3Status;
-    set_fmu_state: fmi3SetFMUState: fn(fmi3Instance, fmi3FMUState) -> fmi3Status;
-    free_fmu_state: fmi3FreeFMUState: fn(fmi3Instance, *mut fmi3FMUState) -> fmi3Status;
-    serialized_size: fmi3SerializedFMUStateSize: fn(fmi3Instance, fmi3FMUState, *mut usize) -> fmi3Status;
-    serialize: fmi3SerializeFMUState: fn(fmi3Instance, fmi3FMUState, *mut fmi3Byte, usize) -> fmi3Status;
-    deserialize: fmi3DeserializeFMUState: fn(fmi3Instance, *const fmi3Byte, usize, *mut fmi3FMUState) -> fmi3Status;
-    get_directional_derivative: fmi3GetDirectionalDerivative: fn(fmi3Instance, Vr, usize, Vr, usize, *const f64, usize, *mut f64, usize) -> fmi3Status;
-    get_output_derivatives: fmi3GetOutputDerivatives: fn(fmi3Instance, Vr, usize, *const i32, *mut f64, usize) -> fmi3Status;
-    do_step: fmi3DoStep: fn(fmi3Instance, f64, f64, fmi3Boolean, *mut bool, *mut bool, *mut bool, *mut f64) -> fmi3Status;
-}
 
 /// One FMI 3.0 variable as the harness sees it.
 #[derive(Clone, Copy, Debug)]
@@ -739,47 +665,23 @@ macro_rules! compiled3 {
 }
 afsmc_fmus::for_each_fmu!(compiled3);
 
-/// A library of `build/fmi3/<Id>.fmu` loaded by dlopen, and its target.
+/// A packaged FMI 3.0 FMU loaded by dlopen (`fmi3_host::load_fmu3`) and
+/// described by the compiled-in model of the same name.
 pub struct Loaded3 {
-    _lib: libloading::Library,
+    _lib: crate::fmi3_host::Loaded3,
     pub target: Target3,
 }
 
-/// Unpacks `binaries/x86_64-linux/<id>.so` of `fmu` into `scratch` and
-/// loads it; the variables are those of the compiled-in model `M` (the
-/// caller checks that the archive's token is the model's).
+/// Loads `fmu` and checks that it is the build of the compiled-in model
+/// `M` (the same instantiation token).
 pub fn load3<M: afsmc_fmi2::FmuModel>(
     fmu: &std::path::Path,
-    id: &str,
     scratch: &std::path::Path,
 ) -> Result<Loaded3, String> {
-    let file = std::fs::File::open(fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
-    let mut zip = zip::ZipArchive::new(file).map_err(|e| e.to_string())?;
-    let mut entry = zip
-        .by_name(&format!("binaries/x86_64-linux/{id}.so"))
-        .map_err(|e| e.to_string())?;
-    let mut bytes = Vec::new();
-    std::io::Read::read_to_end(&mut entry, &mut bytes).map_err(|e| e.to_string())?;
-    drop(entry);
-    let mut xml = String::new();
-    std::io::Read::read_to_string(
-        &mut zip
-            .by_name("modelDescription.xml")
-            .map_err(|e| e.to_string())?,
-        &mut xml,
-    )
-    .map_err(|e| e.to_string())?;
     std::fs::create_dir_all(scratch).map_err(|e| e.to_string())?;
-    let path = scratch.join(format!("{id}-fmi3.so"));
-    std::fs::write(&path, bytes).map_err(|e| e.to_string())?;
-    // SAFETY: an FMI 3.0 FMU library; its initialisers are Rust's.
-    let lib = unsafe { libloading::Library::new(&path) }.map_err(|e| e.to_string())?;
-    // SAFETY: the library exports the standard's functions (checked by
-    // tests/cross_platform.rs and tests/fmu3_*.rs).
-    let api = unsafe { Api3::from_library(&lib) }.map_err(|e| e.to_string())?;
-    let target = Target3::new::<M>(api);
-    let token = target.token.to_str().unwrap_or("");
-    if !xml.contains(&format!("instantiationToken=\"{token}\"")) {
+    let lib = crate::fmi3_host::load_fmu3(fmu, scratch)?;
+    let target = Target3::new::<M>(lib.api);
+    if lib.token != target.token {
         return Err(format!(
             "{}: stale (its token is not the compiled-in model's): rebuild with scripts/package.sh",
             fmu.display()
@@ -800,7 +702,7 @@ pub fn fmu3_path(id: &str) -> std::path::PathBuf {
 pub fn packaged3(scratch: &std::path::Path) -> Result<Vec<Loaded3>, String> {
     macro_rules! each {
         ($($fmu:ident),+) => {
-            vec![$(load3::<afsmc_fmus::$fmu>(&fmu3_path(stringify!($fmu)), stringify!($fmu), scratch)?),+]
+            vec![$(load3::<afsmc_fmus::$fmu>(&fmu3_path(stringify!($fmu)), scratch)?),+]
         };
     }
     Ok(afsmc_fmus::for_each_fmu!(each))

@@ -16,6 +16,14 @@
 #[allow(clippy::not_unsafe_ptr_arg_deref)]
 pub mod fmi_host;
 
+/// The FMI 3.0 functions by dlopen or compiled in (the hosts' one `Api3`).
+/// `#[macro_use]`: `host_api3!` is used in `fmi3`, declared below. The
+/// state-handle methods take raw handles as `fmi_host::Inst`'s do (above).
+#[path = "../../tests/fmi3_host/mod.rs"]
+#[macro_use]
+#[allow(clippy::not_unsafe_ptr_arg_deref)]
+pub mod fmi3_host;
+
 /// The FMI 3.0 calls (issue 15): [`fmi3::run_calls3`].
 pub mod fmi3;
 

@@ -17,61 +17,84 @@ pub const PLATFORM3: (&str, &str) = ("x86_64-windows", "dll");
 #[cfg(all(target_os = "linux", target_arch = "aarch64"))]
 pub const PLATFORM3: (&str, &str) = ("aarch64-linux", "so");
 
-type InstantiateCs = unsafe extern "C" fn(
-    fmi3String,
-    fmi3String,
-    fmi3String,
-    fmi3Boolean,
-    fmi3Boolean,
-    fmi3Boolean,
-    fmi3Boolean,
-    *const fmi3ValueReference,
-    usize,
-    fmi3InstanceEnvironment,
-    fmi3LogMessageCallback,
-    fmi3IntermediateUpdateCallback,
-) -> fmi3Instance;
-type EnterInit =
-    unsafe extern "C" fn(fmi3Instance, fmi3Boolean, f64, f64, fmi3Boolean, f64) -> fmi3Status;
-type Simple = unsafe extern "C" fn(fmi3Instance) -> fmi3Status;
-type GetF64 = unsafe extern "C" fn(fmi3Instance, *const u32, usize, *mut f64, usize) -> fmi3Status;
-type SetF64 =
-    unsafe extern "C" fn(fmi3Instance, *const u32, usize, *const f64, usize) -> fmi3Status;
-type DoStep = unsafe extern "C" fn(
-    fmi3Instance,
-    f64,
-    f64,
-    fmi3Boolean,
-    *mut fmi3Boolean,
-    *mut fmi3Boolean,
-    *mut fmi3Boolean,
-    *mut f64,
-) -> fmi3Status;
-type Free = unsafe extern "C" fn(fmi3Instance);
-type StateSlot = unsafe extern "C" fn(fmi3Instance, *mut fmi3FMUState) -> fmi3Status;
-type SetState = unsafe extern "C" fn(fmi3Instance, fmi3FMUState) -> fmi3Status;
-type StateSize = unsafe extern "C" fn(fmi3Instance, fmi3FMUState, *mut usize) -> fmi3Status;
-type Serialize = unsafe extern "C" fn(fmi3Instance, fmi3FMUState, *mut u8, usize) -> fmi3Status;
-type Deserialize =
-    unsafe extern "C" fn(fmi3Instance, *const u8, usize, *mut fmi3FMUState) -> fmi3Status;
+macro_rules! api3_struct {
+    ($d:tt $($field:ident : $sym:ident : fn($($arg:ty),*) $(-> $ret:ty)?;)*) => {
+        /// The FMI 3.0 functions of one FMU that the hosts call.
+        #[derive(Clone, Copy)]
+        // Each host calls the functions its checks need (afsmc-xhost fewer
+        // than the fuzz harness).
+        #[allow(dead_code)]
+        pub struct Api3 {
+            $(pub $field: unsafe extern "C" fn($($arg),*) $(-> $ret)?,)*
+        }
+        impl Api3 {
+            /// Resolves every function in `lib`.
+            ///
+            /// # Safety
+            /// `lib` must be an FMI 3.0 library whose functions have the
+            /// standard's signatures (checked for ours by
+            /// tests/abi_signatures3.rs).
+            pub unsafe fn from_library(lib: &libloading::Library) -> Result<Api3, libloading::Error> {
+                Ok(Api3 {
+                    // SAFETY: by the contract above.
+                    $($field: unsafe { *lib.get(concat!(stringify!($sym), "\0").as_bytes())? },)*
+                })
+            }
+        }
+        /// An `Api3` of functions written into module `$m` by
+        /// `afsmc_fmi3::export_fmu3!(@fns ...)`.
+        #[macro_export]
+        macro_rules! host_api3 {
+            ($d m:path) => {{
+                use $d m as m;
+                $crate::fmi3_host::Api3 { $($field: m::$sym,)* }
+            }};
+        }
+    };
+}
 
-/// The functions the hosts call, resolved from the library.
-pub struct Api3 {
-    instantiate: InstantiateCs,
-    enter_init: EnterInit,
-    exit_init: Simple,
-    get_f64: GetF64,
-    set_f64: SetF64,
-    do_step: DoStep,
-    terminate: Simple,
-    reset: Simple,
-    free: Free,
-    get_state: StateSlot,
-    set_state: SetState,
-    free_state: StateSlot,
-    state_size: StateSize,
-    serialize: Serialize,
-    deserialize: Deserialize,
+type Vr = *const fmi3ValueReference;
+
+api3_struct! { $
+    instantiate_cs: fmi3InstantiateCoSimulation: fn(fmi3String, fmi3String, fmi3String, fmi3Boolean, fmi3Boolean, fmi3Boolean, fmi3Boolean, Vr, usize, fmi3InstanceEnvironment, fmi3LogMessageCallback, fmi3IntermediateUpdateCallback) -> fmi3Instance;
+    free_instance: fmi3FreeInstance: fn(fmi3Instance);
+    set_debug_logging: fmi3SetDebugLogging: fn(fmi3Instance, fmi3Boolean, usize, *const fmi3String) -> fmi3Status;
+    enter_initialization_mode: fmi3EnterInitializationMode: fn(fmi3Instance, fmi3Boolean, fmi3Float64, fmi3Float64, fmi3Boolean, fmi3Float64) -> fmi3Status;
+    exit_initialization_mode: fmi3ExitInitializationMode: fn(fmi3Instance) -> fmi3Status;
+    enter_event_mode: fmi3EnterEventMode: fn(fmi3Instance) -> fmi3Status;
+    enter_step_mode: fmi3EnterStepMode: fn(fmi3Instance) -> fmi3Status;
+    enter_configuration_mode: fmi3EnterConfigurationMode: fn(fmi3Instance) -> fmi3Status;
+    exit_configuration_mode: fmi3ExitConfigurationMode: fn(fmi3Instance) -> fmi3Status;
+    enter_continuous_time_mode: fmi3EnterContinuousTimeMode: fn(fmi3Instance) -> fmi3Status;
+    evaluate_discrete_states: fmi3EvaluateDiscreteStates: fn(fmi3Instance) -> fmi3Status;
+    set_time: fmi3SetTime: fn(fmi3Instance, fmi3Float64) -> fmi3Status;
+    activate_model_partition: fmi3ActivateModelPartition: fn(fmi3Instance, fmi3ValueReference, fmi3Float64) -> fmi3Status;
+    terminate: fmi3Terminate: fn(fmi3Instance) -> fmi3Status;
+    reset: fmi3Reset: fn(fmi3Instance) -> fmi3Status;
+    get_float64: fmi3GetFloat64: fn(fmi3Instance, Vr, usize, *mut f64, usize) -> fmi3Status;
+    set_float64: fmi3SetFloat64: fn(fmi3Instance, Vr, usize, *const f64, usize) -> fmi3Status;
+    get_float32: fmi3GetFloat32: fn(fmi3Instance, Vr, usize, *mut f32, usize) -> fmi3Status;
+    set_float32: fmi3SetFloat32: fn(fmi3Instance, Vr, usize, *const f32, usize) -> fmi3Status;
+    get_int32: fmi3GetInt32: fn(fmi3Instance, Vr, usize, *mut i32, usize) -> fmi3Status;
+    set_int32: fmi3SetInt32: fn(fmi3Instance, Vr, usize, *const i32, usize) -> fmi3Status;
+    get_int64: fmi3GetInt64: fn(fmi3Instance, Vr, usize, *mut i64, usize) -> fmi3Status;
+    set_uint8: fmi3SetUInt8: fn(fmi3Instance, Vr, usize, *const u8, usize) -> fmi3Status;
+    get_boolean: fmi3GetBoolean: fn(fmi3Instance, Vr, usize, *mut bool, usize) -> fmi3Status;
+    set_boolean: fmi3SetBoolean: fn(fmi3Instance, Vr, usize, *const bool, usize) -> fmi3Status;
+    get_string: fmi3GetString: fn(fmi3Instance, Vr, usize, *mut fmi3String, usize) -> fmi3Status;
+    set_string: fmi3SetString: fn(fmi3Instance, Vr, usize, *const fmi3String, usize) -> fmi3Status;
+    get_binary: fmi3GetBinary: fn(fmi3Instance, Vr, usize, *mut usize, *mut *const u8, usize) -> fmi3Status;
+    set_binary: fmi3SetBinary: fn(fmi3Instance, Vr, usize, *const usize, *const *const u8, usize) -> fmi3Status;
+    get_clock: fmi3GetClock: fn(fmi3Instance, Vr, usize, *mut bool) -> fmi3Status;
+    get_fmu_state: fmi3GetFMUState: fn(fmi3Instance, *mut fmi3FMUState) -> fmi3Status;
+    set_fmu_state: fmi3SetFMUState: fn(fmi3Instance, fmi3FMUState) -> fmi3Status;
+    free_fmu_state: fmi3FreeFMUState: fn(fmi3Instance, *mut fmi3FMUState) -> fmi3Status;
+    serialized_size: fmi3SerializedFMUStateSize: fn(fmi3Instance, fmi3FMUState, *mut usize) -> fmi3Status;
+    serialize: fmi3SerializeFMUState: fn(fmi3Instance, fmi3FMUState, *mut fmi3Byte, usize) -> fmi3Status;
+    deserialize: fmi3DeserializeFMUState: fn(fmi3Instance, *const fmi3Byte, usize, *mut fmi3FMUState) -> fmi3Status;
+    get_directional_derivative: fmi3GetDirectionalDerivative: fn(fmi3Instance, Vr, usize, Vr, usize, *const f64, usize, *mut f64, usize) -> fmi3Status;
+    get_output_derivatives: fmi3GetOutputDerivatives: fn(fmi3Instance, Vr, usize, *const i32, *mut f64, usize) -> fmi3Status;
+    do_step: fmi3DoStep: fn(fmi3Instance, f64, f64, fmi3Boolean, *mut bool, *mut bool, *mut bool, *mut f64) -> fmi3Status;
 }
 
 /// A Float64 or Int32 variable of the XML.
@@ -187,34 +210,9 @@ pub fn load_fmu3(fmu: &Path, scratch: &Path) -> Result<Loaded3, String> {
     std::fs::write(&so_path, so).map_err(|e| e.to_string())?;
     // SAFETY: our own FMU library; its initialisers have no preconditions.
     let lib = unsafe { libloading::Library::new(&so_path) }.map_err(|e| e.to_string())?;
-    macro_rules! sym {
-        ($name:literal) => {
-            // SAFETY: the standard's name, looked up with the type of its
-            // typedef (tests/abi_signatures3.rs checks the library's
-            // functions against the headers' typedefs).
-            unsafe {
-                *lib.get(concat!($name, "\0").as_bytes())
-                    .map_err(|e| format!("{id}: {}: {e}", $name))?
-            }
-        };
-    }
-    let api = Api3 {
-        instantiate: sym!("fmi3InstantiateCoSimulation"),
-        enter_init: sym!("fmi3EnterInitializationMode"),
-        exit_init: sym!("fmi3ExitInitializationMode"),
-        get_f64: sym!("fmi3GetFloat64"),
-        set_f64: sym!("fmi3SetFloat64"),
-        do_step: sym!("fmi3DoStep"),
-        terminate: sym!("fmi3Terminate"),
-        reset: sym!("fmi3Reset"),
-        free: sym!("fmi3FreeInstance"),
-        get_state: sym!("fmi3GetFMUState"),
-        set_state: sym!("fmi3SetFMUState"),
-        free_state: sym!("fmi3FreeFMUState"),
-        state_size: sym!("fmi3SerializedFMUStateSize"),
-        serialize: sym!("fmi3SerializeFMUState"),
-        deserialize: sym!("fmi3DeserializeFMUState"),
-    };
+    // SAFETY: an FMI 3.0 library of this project (signatures checked by
+    // tests/abi_signatures3.rs).
+    let api = unsafe { Api3::from_library(&lib) }.map_err(|e| format!("{id}: {e}"))?;
     Ok(Loaded3 {
         api,
         token: CString::new(token).map_err(|e| e.to_string())?,
@@ -276,7 +274,7 @@ impl<'a> Inst3<'a> {
         // SAFETY: valid strings; a NULL resource path and no required
         // intermediate variables; the logger is a plain function.
         let inst = unsafe {
-            (f.api.instantiate)(
+            (f.api.instantiate_cs)(
                 name.as_ptr(),
                 token.as_ptr(),
                 std::ptr::null(),
@@ -298,11 +296,11 @@ impl<'a> Inst3<'a> {
         // SAFETY: a live instance of this API.
         unsafe {
             check(
-                (self.api.enter_init)(self.inst, false, 0.0, t0, false, 0.0),
+                (self.api.enter_initialization_mode)(self.inst, false, 0.0, t0, false, 0.0),
                 "fmi3EnterInitializationMode",
             )?;
             check(
-                (self.api.exit_init)(self.inst),
+                (self.api.exit_initialization_mode)(self.inst),
                 "fmi3ExitInitializationMode",
             )
         }
@@ -312,7 +310,7 @@ impl<'a> Inst3<'a> {
     pub fn get_status(&self, vrs: &[u32], out: &mut [f64]) -> fmi3Status {
         // SAFETY: both arrays of the lengths passed.
         unsafe {
-            (self.api.get_f64)(
+            (self.api.get_float64)(
                 self.inst,
                 vrs.as_ptr(),
                 vrs.len(),
@@ -328,8 +326,9 @@ impl<'a> Inst3<'a> {
 
     pub fn set(&self, vrs: &[u32], v: &[f64]) -> Result<(), String> {
         // SAFETY: both arrays of the lengths passed.
-        let s =
-            unsafe { (self.api.set_f64)(self.inst, vrs.as_ptr(), vrs.len(), v.as_ptr(), v.len()) };
+        let s = unsafe {
+            (self.api.set_float64)(self.inst, vrs.as_ptr(), vrs.len(), v.as_ptr(), v.len())
+        };
         check(s, "fmi3SetFloat64")
     }
 
@@ -362,7 +361,7 @@ impl<'a> Inst3<'a> {
         let mut state = std::ptr::null_mut();
         // SAFETY: a live instance; the handle slot is a local, NULL.
         check(
-            unsafe { (self.api.get_state)(self.inst, &mut state) },
+            unsafe { (self.api.get_fmu_state)(self.inst, &mut state) },
             "fmi3GetFMUState",
         )?;
         Ok(state)
@@ -371,7 +370,7 @@ impl<'a> Inst3<'a> {
     pub fn set_state(&self, state: fmi3FMUState) -> Result<(), String> {
         // SAFETY: a handle of this instance's library.
         check(
-            unsafe { (self.api.set_state)(self.inst, state) },
+            unsafe { (self.api.set_fmu_state)(self.inst, state) },
             "fmi3SetFMUState",
         )
     }
@@ -379,7 +378,7 @@ impl<'a> Inst3<'a> {
     pub fn free_state(&self, mut state: fmi3FMUState) -> Result<(), String> {
         // SAFETY: a handle of this instance's library, not used afterwards.
         check(
-            unsafe { (self.api.free_state)(self.inst, &mut state) },
+            unsafe { (self.api.free_fmu_state)(self.inst, &mut state) },
             "fmi3FreeFMUState",
         )
     }
@@ -391,7 +390,7 @@ impl<'a> Inst3<'a> {
         // long as the size passed.
         unsafe {
             check(
-                (self.api.state_size)(self.inst, state, &mut size),
+                (self.api.serialized_size)(self.inst, state, &mut size),
                 "fmi3SerializedFMUStateSize",
             )?;
             let mut bytes = vec![0u8; size];
@@ -419,7 +418,7 @@ impl Drop for Inst3<'_> {
     fn drop(&mut self) {
         // SAFETY: a live instance, not used afterwards; fmi3FreeInstance is
         // allowed in every state.
-        unsafe { (self.api.free)(self.inst) }
+        unsafe { (self.api.free_instance)(self.inst) }
     }
 }
 
