@@ -140,10 +140,10 @@ fn main() {
         "one-step (1 ms) measurement delay",
     ));
 
-    println!("| case | voltage AFSMC, pulses | voltage AFSMC, sinusoid | model-free AFSMC, sinusoid | torque baseline, pulses | torque baseline, sinusoid |");
+    println!("| case | voltage AFSMC (paper's law), pulses | voltage AFSMC (paper's law), sinusoid | feed-forward extension, sinusoid | torque baseline, pulses | torque baseline, sinusoid |");
     println!("|---|---|---|---|---|---|");
     let mf = AfsmcParams {
-        variant: Variant::ModelFree,
+        variant: Variant::NominalFeedForward,
         ..AfsmcParams::default()
     };
     for c in &cases {

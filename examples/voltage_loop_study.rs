@@ -5,7 +5,9 @@
 //! variant. Every run: 10 s of the experiment's path, metrics for t >= 2 s.
 //!
 //! `cargo run --release --example voltage_loop_study` (about a minute).
-//! The tables it prints are in docs/control.md.
+//! The tables it prints are in docs/control.md. The study is of the
+//! current feed-forward extension (variant 1), where R_hat matters; where
+//! a table compares both variants it says so.
 
 use afsmc::control::{AfsmcParams, BoundLaw, Variant};
 use afsmc::experiment::{accurate_integrator, run_voltage, RunOptions, Scenario};
@@ -33,6 +35,15 @@ fn classify(o: &afsmc::experiment::RunOutcome) -> String {
     }
 }
 
+/// The study was made on the current feed-forward extension (variant 1),
+/// where R_hat matters; its tables in docs/control.md are that variant's.
+fn extension() -> AfsmcParams {
+    AfsmcParams {
+        variant: Variant::NominalFeedForward,
+        ..AfsmcParams::default()
+    }
+}
+
 fn run(p: AfsmcParams, sc: &Scenario, opts: &RunOptions) -> afsmc::experiment::RunOutcome {
     run_voltage(sc, &ArmParams::paper_default(), p, opts)
 }
@@ -42,7 +53,7 @@ fn with_ratio(ratio: f64, alpha: f64, gamma1: f64) -> AfsmcParams {
         r_hat: Vector3::repeat(ratio * 2.03),
         alpha: Vector3::repeat(alpha),
         gamma1,
-        ..AfsmcParams::default()
+        ..extension()
     }
 }
 
@@ -181,7 +192,7 @@ fn main() {
             let p = AfsmcParams {
                 gamma1,
                 variant,
-                ..AfsmcParams::default()
+                ..extension()
             };
             cells.push(format!(
                 "{} / {} / {}",
@@ -201,7 +212,7 @@ fn main() {
         for variant in [Variant::NominalFeedForward, Variant::ModelFree] {
             let p = AfsmcParams {
                 variant,
-                ..AfsmcParams::default()
+                ..extension()
             };
             let sh = Scenario {
                 control_period: h,
@@ -225,7 +236,7 @@ fn main() {
     println!("|---|---|---|");
     let abs_law = AfsmcParams {
         p_law: BoundLaw::Abs,
-        ..AfsmcParams::default()
+        ..extension()
     };
     println!(
         "| 0.2, P' = gamma2 abs(S) (paper) | 300 | {} / {} |",
@@ -235,9 +246,9 @@ fn main() {
     // P at its bound from the start: the largest switching slope the
     // adaptation can reach, gamma (P_max + mu).
     let at_bound = AfsmcParams {
-        p0: AfsmcParams::default().p_max,
+        p0: extension().p_max,
         gamma2: 0.0,
-        ..AfsmcParams::default()
+        ..extension()
     };
     println!(
         "| 0.2 with P fixed at P_max = 0.2 | 300 | {} / {} |",
@@ -255,7 +266,7 @@ fn main() {
         let p = AfsmcParams {
             mu: Vector3::repeat(mu),
             gamma,
-            ..AfsmcParams::default()
+            ..extension()
         };
         println!(
             "| {mu} | {gamma} | {} / {} |",
@@ -299,7 +310,7 @@ fn main() {
         ),
     ] {
         let o = run(
-            AfsmcParams::default(),
+            extension(),
             &harder,
             &RunOptions {
                 integrator: integ,

@@ -85,6 +85,37 @@ impl Scenario {
         }
     }
 
+    /// The paper's scale, undisturbed: the path with the amplitudes that the
+    /// paper's error/ratio pairs imply (peak-to-peak 63, 259 and 175 mm:
+    /// 0.82 mm / 1.3 %, 1.4 mm / 0.54 %, 2.1 mm / 1.2 %), the rest as
+    /// [`Scenario::paper_default`]. It calibrates [`Scenario::paper_scale`].
+    pub fn paper_scale_undisturbed() -> Self {
+        let mut reference = ReferenceParams::default();
+        reference.path.amplitude = Vector3::new(0.0315, 0.1295, 0.0875);
+        Scenario {
+            name: "paper scale, undisturbed",
+            reference,
+            disturbance: DisturbanceProfile::None,
+            ..Self::paper_default()
+        }
+    }
+
+    /// The paper's scale with its disturbance: the path of
+    /// [`Scenario::paper_scale_undisturbed`] and the default pulses peaking
+    /// at 25 % of the largest actuator signal the loop applies after the
+    /// transient without them (`applied_peak`, V or N m, from that run's
+    /// [`Metrics::max_applied`]), instead of 25 % of the supply. `limit` is
+    /// what `dist_fraction` is a fraction of for the loop's actuation
+    /// (u_max, or tau_max with the ideal torque drive).
+    pub fn paper_scale(applied_peak: f64, limit: f64) -> Self {
+        Scenario {
+            name: "paper scale (pulses)",
+            disturbance: DisturbanceProfile::SmoothPulses,
+            dist_fraction: 0.25 * applied_peak / limit,
+            ..Self::paper_scale_undisturbed()
+        }
+    }
+
     /// No disturbance: what the law does on the model's own uncertainty.
     pub fn undisturbed() -> Self {
         Scenario {
@@ -227,6 +258,11 @@ pub struct Metrics {
     /// Largest |theta| and P seen (whole run).
     pub max_theta: f64,
     pub max_p: f64,
+    /// Largest |actuator signal| the plant applied over the window, after
+    /// saturation (V, or N m with the ideal torque drive): what the paper
+    /// scale's disturbance is a fraction of. The native runner's only (0
+    /// from recorded samples).
+    pub max_applied: f64,
     /// RMS of the command's change from one step to the next over the
     /// window (V or N m): near zero for a smooth loop, of the order of the
     /// limit when it chatters.
@@ -307,6 +343,7 @@ struct Tally {
     steps: usize,
     max_theta: f64,
     max_p: f64,
+    max_applied: f64,
     last_command: Option<Vector3<f64>>,
     du_sq: f64,
     du_n: usize,
@@ -326,6 +363,7 @@ impl Tally {
             steps: 0,
             max_theta: 0.0,
             max_p: 0.0,
+            max_applied: 0.0,
             last_command: None,
             du_sq: 0.0,
             du_n: 0,
@@ -379,6 +417,7 @@ impl Tally {
             saturated_fraction: self.saturated as f64 / self.steps.max(1) as f64,
             max_theta: self.max_theta,
             max_p: self.max_p,
+            max_applied: self.max_applied,
             command_roughness: if self.du_n > 0 {
                 (self.du_sq / self.du_n as f64).sqrt()
             } else {
@@ -513,6 +552,10 @@ fn run_loop(
                 ..Default::default()
             }
         };
+        if t + 1e-12 >= scenario.transient {
+            let applied = plant.applied_input(t, &inputs).amax();
+            tally.max_applied = tally.max_applied.max(applied);
+        }
         if let Err(e) = plant.step(&inputs, h) {
             failure = Some(format!("plant at t = {t:.4} s: {e}"));
             break;

@@ -51,29 +51,30 @@ fn torque(sc: Scenario) -> RunOutcome {
 #[test]
 fn voltage_afsmc_tracks_under_the_default_disturbance() {
     let o = voltage(Scenario::paper_default());
-    // Measured: 2.420, 2.295, 2.563 mm.
-    check("voltage, pulses", &o, [2.420, 2.295, 2.563]);
-    // Smooth command: measured 0.018 V RMS change per step; the chattering
-    // loops of the study (R_hat >= 0.9 R) are above 1 V.
+    // The paper's law. Measured: 2.908, 2.399, 3.256 mm.
+    check("voltage, pulses", &o, [2.908, 2.399, 3.256]);
+    // Smooth command: measured 0.02 V RMS change per step; the chattering
+    // loops of the study (R_hat >= 0.9 R in the feed-forward extension)
+    // are above 1 V.
     assert!(o.metrics.command_roughness < 0.1, "{:?}", o.metrics);
 }
 
 #[test]
 fn voltage_afsmc_tracks_under_the_harder_disturbance() {
     let o = voltage(Scenario::harder());
-    // Measured: 1.747, 1.389, 1.527 mm, roughness 0.027 V.
-    check("voltage, sinusoid", &o, [1.747, 1.389, 1.527]);
+    // Measured: 2.059, 1.576, 1.978 mm, roughness 0.03 V.
+    check("voltage, sinusoid", &o, [2.059, 1.576, 1.978]);
     assert!(o.metrics.command_roughness < 0.1, "{:?}", o.metrics);
 }
 
 #[test]
 fn voltage_afsmc_tracks_undisturbed() {
-    // Measured: 1.706, 0.823, 3.639 mm (the Coulomb friction's reversals
-    // dominate: the largest error is at t = 9-10 s where x reverses).
+    // Measured: 2.927, 1.052, 4.357 mm (the Coulomb friction's reversals
+    // dominate: with Fc = 0 the same run stays below 0.03 mm).
     check(
         "voltage, undisturbed",
         &voltage(Scenario::undisturbed()),
-        [1.706, 0.823, 3.639],
+        [2.927, 1.052, 4.357],
     );
 }
 
@@ -93,9 +94,9 @@ fn torque_baseline_tracks_under_both_disturbances() {
 }
 
 #[test]
-fn model_free_variant_tracks_too() {
+fn feed_forward_extension_tracks_too() {
     let p = AfsmcParams {
-        variant: Variant::ModelFree,
+        variant: Variant::NominalFeedForward,
         ..AfsmcParams::default()
     };
     let o = run_voltage(
@@ -104,8 +105,8 @@ fn model_free_variant_tracks_too() {
         p,
         &RunOptions::default(),
     );
-    // Measured: 2.059, 1.576, 1.978 mm.
-    check("model-free, sinusoid", &o, [2.059, 1.576, 1.978]);
+    // Measured: 1.747, 1.389, 1.527 mm.
+    check("feed-forward, sinusoid", &o, [1.747, 1.389, 1.527]);
 }
 
 #[test]
@@ -114,6 +115,7 @@ fn full_current_feed_forward_chatters_as_the_linear_analysis_predicts() {
     // with zeta ~ 0.02 and the sampled loop limit-cycles between the supply
     // limits. Measured: command roughness 5.2 V, 81 % of steps saturated.
     let p = AfsmcParams {
+        variant: Variant::NominalFeedForward,
         r_hat: Vector3::repeat(2.03),
         ..AfsmcParams::default()
     };
@@ -144,12 +146,12 @@ fn long_run_voltage_afsmc_stays_bounded() {
     let d = AfsmcParams::default();
     let o = run_voltage(&sc, &arm, d, &RunOptions::default());
     assert!(o.failure.is_none(), "{:?}", o.failure);
-    // Measured (examples/long_run.rs): max |theta| 3.991 of 10, max P
-    // 0.0217 of 0.2, max |e| over t >= 2 s 1.75 mm.
+    // Measured (examples/long_run.rs): max |theta| 4.698 of 10, max P
+    // 0.0221 of 0.2, max |e| over t >= 2 s 2.67 mm.
     assert!(o.metrics.max_theta < 0.5 * d.theta_max, "{:?}", o.metrics);
     assert!(o.metrics.max_p < 0.5 * d.p_max[0], "{:?}", o.metrics);
     assert!(
-        o.metrics.max_abs_error.amax() < 1.75e-3 * MARGIN,
+        o.metrics.max_abs_error.amax() < 2.67e-3 * MARGIN,
         "{:?}",
         o.metrics
     );
@@ -174,14 +176,14 @@ fn long_run_torque_baseline_stays_bounded() {
 
 #[test]
 fn both_controllers_follow_the_quintic_move() {
-    // Measured: voltage 3.169, 1.932, 3.338 mm; torque 1.208, 1.144,
+    // Measured: voltage 3.029, 2.190, 3.091 mm; torque 1.208, 1.144,
     // 1.691 mm (max |e| over t >= 1 s, pulses).
     let sc = Scenario::point_to_point();
     let arm = ArmParams::paper_default();
     let v = run_voltage(&sc, &arm, AfsmcParams::default(), &RunOptions::default());
     let e = v.metrics.max_abs_error * 1e3;
     assert!(v.failure.is_none(), "{:?}", v.failure);
-    for (i, m) in [3.169, 1.932, 3.338].iter().enumerate() {
+    for (i, m) in [3.029, 2.190, 3.091].iter().enumerate() {
         assert!(e[i] <= m * MARGIN, "voltage quintic axis {}: {e}", i + 1);
     }
     let t = run_torque(

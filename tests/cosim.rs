@@ -16,7 +16,7 @@
 
 use std::path::{Path, PathBuf};
 
-use afsmc::control::{AfsmcParams, JointPidParams, TorqueAfsmcParams};
+use afsmc::control::{AfsmcParams, JointPidParams, TorqueAfsmcParams, Variant};
 use afsmc::experiment::{run_joint_pid, run_torque_on, run_voltage, RunOptions, Scenario};
 use afsmc::master::{self, Order, Parameter, Results, SimOptions, System};
 use afsmc::physics::{Actuation, ArmParams};
@@ -138,30 +138,13 @@ fn native_opts() -> RunOptions {
 fn table_through_the_fmus_is_bit_identical_to_the_native_runner(kind: LoopKind) {
     let arm = ArmParams::paper_default();
     let mut differences = Vec::new();
-    for s in reproduce::scenarios() {
+    for s in reproduce::scenarios_for(kind).unwrap() {
         let r = run_ssp(&ssp_path(kind), &s, kind, Order::GaussSeidel, &[], None);
-        let (native, command) = match kind {
-            LoopKind::Voltage => (
-                run_voltage(&s, &arm, AfsmcParams::default(), &native_opts()),
-                "controller.u",
-            ),
-            LoopKind::Torque | LoopKind::TorqueCurrentDrive | LoopKind::TorqueVoltageDrive => {
-                let actuation = Actuation::from_code(kind.actuation()).unwrap();
-                (
-                    run_torque_on(
-                        &s,
-                        &arm,
-                        actuation,
-                        TorqueAfsmcParams::default(),
-                        &native_opts(),
-                    ),
-                    "controller.tau",
-                )
-            }
-            LoopKind::JointPid => (
-                run_joint_pid(&s, &arm, JointPidParams::default(), &native_opts()),
-                "controller.u",
-            ),
+        let native = reproduce::native_run(kind, &s, &arm, &native_opts());
+        let command = if kind.is_torque() {
+            "controller.tau"
+        } else {
+            "controller.u"
         };
         assert!(native.failure.is_none(), "{}: {:?}", s.name, native.failure);
         if let Some(d) = first_bit_difference(&r, &native.trace, command) {
@@ -186,6 +169,11 @@ fn table_through_the_fmus_is_bit_identical_to_the_native_runner(kind: LoopKind) 
 #[test]
 fn voltage_table_through_the_fmus_is_bit_identical_to_the_native_runner() {
     table_through_the_fmus_is_bit_identical_to_the_native_runner(LoopKind::Voltage);
+}
+
+#[test]
+fn feed_forward_table_through_the_fmus_is_bit_identical_to_the_native_runner() {
+    table_through_the_fmus_is_bit_identical_to_the_native_runner(LoopKind::VoltageFeedForward);
 }
 
 #[test]

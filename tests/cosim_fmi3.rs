@@ -135,7 +135,7 @@ fn metrics_difference(a: &Results, b: &Results, s: &Scenario, kind: LoopKind) ->
 /// against its FMI 2.0 SSP.
 fn fmi3_table_is_bit_identical_to_fmi2(kind: LoopKind) {
     let mut differences = Vec::new();
-    for s in reproduce::scenarios() {
+    for s in reproduce::scenarios_for(kind).unwrap() {
         let r2 = run_ssp(
             &ssp_of(kind, FmiVersion::Fmi2),
             &s,
@@ -165,6 +165,11 @@ fn fmi3_table_is_bit_identical_to_fmi2(kind: LoopKind) {
 #[test]
 fn voltage_table_through_the_fmi3_fmus_is_bit_identical_to_fmi2() {
     fmi3_table_is_bit_identical_to_fmi2(LoopKind::Voltage);
+}
+
+#[test]
+fn feed_forward_table_through_the_fmi3_fmus_is_bit_identical_to_fmi2() {
+    fmi3_table_is_bit_identical_to_fmi2(LoopKind::VoltageFeedForward);
 }
 
 #[test]
@@ -341,7 +346,7 @@ fn fmi3_ssps_embed_the_fmi3_fmus_and_wire_arrays() {
             sys.connections.iter().all(|c| !c.from_var.contains('[')),
             "{kind:?}: array to array"
         );
-        let want = if kind == LoopKind::Voltage { 4 } else { 3 };
+        let want = if kind.is_voltage_afsmc() { 4 } else { 3 };
         assert_eq!(sys.connections.len(), want, "{kind:?}");
         assert_eq!(
             sys.parameter("plant", "actuation"),
@@ -520,7 +525,11 @@ fn reproduce_through_the_fmi3_fmus_writes_the_fmi2_table() {
         );
         tables.push(std::fs::read_to_string(out.join("table.md")).unwrap());
     }
-    assert_eq!(tables[0].lines().count(), 2 + 15);
+    let rows: usize = LoopKind::ALL
+        .iter()
+        .map(|&k| reproduce::scenarios_for(k).unwrap().len())
+        .sum();
+    assert_eq!(tables[0].lines().count(), 2 + rows);
     assert_eq!(tables[0], tables[1]);
     let bad = afsmc(&["reproduce", "--no-package", "--fmi", "4"]);
     assert!(!bad.status.success());

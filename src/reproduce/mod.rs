@@ -70,13 +70,64 @@ pub struct RunReport {
     pub results: Results,
 }
 
-/// The scenarios of the experiment, in table order.
+/// The scenarios every loop shares, in table order.
 pub fn scenarios() -> [Scenario; 3] {
     [
         Scenario::paper_default(),
         Scenario::harder(),
         Scenario::undisturbed(),
     ]
+}
+
+/// The scenarios of loop `kind`, in table order: [`scenarios`], then the
+/// paper's scale ([`Scenario::paper_scale`]), whose disturbance is
+/// calibrated on the loop's own undisturbed run at that scale by the
+/// native runner (which the FMUs equal bit for bit).
+pub fn scenarios_for(kind: LoopKind) -> Result<Vec<Scenario>, String> {
+    let arm = ArmParams::paper_default();
+    let calibration = Scenario::paper_scale_undisturbed();
+    let o = native_run(kind, &calibration, &arm, &experiment::RunOptions::default());
+    if let Some(f) = o.failure {
+        return Err(format!("{}: {}: {f}", loop_label(kind), calibration.name));
+    }
+    let limit = match Actuation::from_code(kind.actuation()) {
+        Some(Actuation::Torque) => arm.tau_max().amax(),
+        _ => arm.u_max,
+    };
+    let mut all = scenarios().to_vec();
+    all.push(Scenario::paper_scale(o.metrics.max_applied, limit));
+    Ok(all)
+}
+
+/// Loop `kind` on the experiment module's native runner, with each
+/// controller's default parameters and the loop's bindings: what the
+/// loop's SSP runs through the FMUs.
+pub fn native_run(
+    kind: LoopKind,
+    scenario: &Scenario,
+    arm: &ArmParams,
+    opts: &experiment::RunOptions,
+) -> experiment::RunOutcome {
+    use crate::control::{AfsmcParams, JointPidParams, TorqueAfsmcParams, Variant};
+    match kind {
+        LoopKind::Voltage => experiment::run_voltage(scenario, arm, AfsmcParams::default(), opts),
+        LoopKind::VoltageFeedForward => experiment::run_voltage(
+            scenario,
+            arm,
+            AfsmcParams {
+                variant: Variant::NominalFeedForward,
+                ..AfsmcParams::default()
+            },
+            opts,
+        ),
+        LoopKind::Torque | LoopKind::TorqueCurrentDrive | LoopKind::TorqueVoltageDrive => {
+            let actuation = Actuation::from_code(kind.actuation()).expect("a torque drive");
+            experiment::run_torque_on(scenario, arm, actuation, TorqueAfsmcParams::default(), opts)
+        }
+        LoopKind::JointPid => {
+            experiment::run_joint_pid(scenario, arm, JointPidParams::default(), opts)
+        }
+    }
 }
 
 fn slug(s: &Scenario) -> String {
@@ -90,6 +141,7 @@ fn slug(s: &Scenario) -> String {
 fn loop_slug(k: LoopKind) -> &'static str {
     match k {
         LoopKind::Voltage => "voltage",
+        LoopKind::VoltageFeedForward => "voltage_feed_forward",
         LoopKind::Torque => "torque",
         LoopKind::TorqueCurrentDrive => "torque_current_drive",
         LoopKind::TorqueVoltageDrive => "torque_voltage_drive",
@@ -100,7 +152,8 @@ fn loop_slug(k: LoopKind) -> &'static str {
 /// The loop's name in the table and the plots.
 pub fn loop_label(k: LoopKind) -> &'static str {
     match k {
-        LoopKind::Voltage => "voltage AFSMC",
+        LoopKind::Voltage => "voltage AFSMC, the paper's law (eq. 21)",
+        LoopKind::VoltageFeedForward => "voltage AFSMC, feed-forward extension (not in the paper)",
         LoopKind::Torque => "torque baseline, ideal torque",
         LoopKind::TorqueCurrentDrive => "torque baseline, current drive",
         LoopKind::TorqueVoltageDrive => "torque baseline, open-loop voltage",
@@ -137,7 +190,9 @@ pub fn recorded(kind: LoopKind) -> Vec<String> {
     };
     add("plant", &["X", "q", "qd", "I", "u_motor"]);
     match kind {
-        LoopKind::Voltage => add("controller", &["u", "Xd", "e", "S", "P"]),
+        LoopKind::Voltage | LoopKind::VoltageFeedForward => {
+            add("controller", &["u", "Xd", "e", "S", "P"])
+        }
         LoopKind::JointPid => add("controller", &["u", "Xd", "q_d", "e"]),
         _ => add("controller", &["tau", "Xd", "q_d", "s"]),
     }
@@ -153,9 +208,14 @@ pub fn scenario_parameters(
     kind: LoopKind,
     arm: &ArmParams,
 ) -> Result<Vec<Parameter>, String> {
-    if scenario.reference != crate::control::ReferenceParams::default() {
+    // The path's parameters are bound on the controller; any other
+    // difference from the FMUs' default reference is refused rather than
+    // silently run on the wrong reference.
+    let default = crate::control::ReferenceParams::default();
+    let path = scenario.reference.path;
+    if (crate::control::ReferenceParams { path, ..default }) != scenario.reference {
         return Err(format!(
-            "scenario `{}` uses a non-default reference, which reproduce does not map to FMU parameters",
+            "scenario `{}` uses a reference other than the path, which reproduce does not map to FMU parameters",
             scenario.name
         ));
     }
@@ -204,6 +264,25 @@ pub fn scenario_parameters(
             scenario.elbow.code().to_string(),
         ));
     }
+    if path != default.path {
+        for i in 0..3 {
+            out.push(p(
+                "controller",
+                format!("path_centre[{}]", i + 1),
+                format!("{:?}", path.centre[i]),
+            ));
+            out.push(p(
+                "controller",
+                format!("path_amplitude[{}]", i + 1),
+                format!("{:?}", path.amplitude[i]),
+            ));
+        }
+        out.push(p(
+            "controller",
+            "path_period".into(),
+            format!("{:?}", path.period),
+        ));
+    }
     // The experiment's integrator, so that FMU runs and the experiment
     // module's runner integrate the same way.
     let integ = experiment::accurate_integrator();
@@ -238,7 +317,7 @@ pub fn metrics(r: &Results, scenario: &Scenario, kind: LoopKind, arm: &ArmParams
             xd: scenario.reference.sample(t, &Default::default()).x,
             command,
             saturated: (0..3).any(|i| command[i].abs() >= limit[i] * (1.0 - 1e-12)),
-            p: if kind == LoopKind::Voltage {
+            p: if kind.is_voltage_afsmc() {
                 vec3(r, "controller.P", k + 1)
             } else {
                 Vector3::zeros()
@@ -291,13 +370,13 @@ fn pct(x: f64) -> String {
 /// The results table of docs/control.md (markdown).
 pub fn table(reports: &[RunReport]) -> String {
     let mut t = String::new();
-    t.push_str("| loop | scenario | max abs e x, y, z (mm), t >= 2 s | ratio to peak-to-peak x, y, z (%) | paper max abs e (mm) | paper ratio (%) |\n");
-    t.push_str("| --- | --- | --- | --- | --- | --- |\n");
+    t.push_str("| loop | scenario | disturbance peak | max abs e x, y, z (mm), t >= 2 s | ratio to peak-to-peak x, y, z (%) | command roughness | paper max abs e (mm) | paper ratio (%) |\n");
+    t.push_str("| --- | --- | --- | --- | --- | --- | --- | --- |\n");
     for r in reports {
         // The paper has no joint PID: its columns say so.
         let paper = match r.kind {
             LoopKind::Voltage => Some(PAPER_VOLTAGE),
-            LoopKind::JointPid => None,
+            LoopKind::VoltageFeedForward | LoopKind::JointPid => None,
             _ => Some(PAPER_TORQUE),
         };
         let figures = |f: fn(f64) -> String, pick_ratio: bool| {
@@ -309,9 +388,21 @@ pub fn table(reports: &[RunReport]) -> String {
                 })
         };
         let m = &r.metrics;
+        let torque = Actuation::from_code(r.kind.actuation()) == Some(Actuation::Torque);
+        let arm = ArmParams::paper_default();
+        let (limit, unit) = if torque {
+            (arm.tau_max().amax(), "N m")
+        } else {
+            (arm.u_max, "V")
+        };
+        let peak = match r.scenario.disturbance {
+            crate::physics::DisturbanceProfile::None => "none".to_owned(),
+            _ => format!("{:.2} {unit}", r.scenario.dist_fraction * limit),
+        };
+        let command_unit = if r.kind.is_torque() { "N m" } else { "V" };
         let _ = writeln!(
             t,
-            "| {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {peak} | {} | {} | {:.3} {command_unit} | {} | {} |",
             loop_label(r.kind),
             r.scenario.name,
             (0..3)
@@ -322,6 +413,7 @@ pub fn table(reports: &[RunReport]) -> String {
                 .map(|i| pct(m.ratio[i]))
                 .collect::<Vec<_>>()
                 .join(", "),
+            m.command_roughness,
             figures(mm, false),
             figures(pct, true),
         );
@@ -344,7 +436,7 @@ pub fn run(opts: &ReproduceOptions) -> Result<Vec<RunReport>, String> {
                 opts.fmi
             ));
         }
-        for scenario in scenarios() {
+        for scenario in scenarios_for(kind)? {
             let wall = std::time::Instant::now();
             let (results, metrics) = run_one(
                 &ssp_path,

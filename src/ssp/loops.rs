@@ -22,6 +22,7 @@ pub const AFSMC_CONTROLLER_FMU: &str = "AfsmcController.fmu";
 pub const TORQUE_CONTROLLER_FMU: &str = "TorqueAfsmcController.fmu";
 pub const JOINT_PID_CONTROLLER_FMU: &str = "JointPidController.fmu";
 pub const AFSMC_LOOP_SSP: &str = "AfsmcLoop.ssp";
+pub const AFSMC_FEED_FORWARD_LOOP_SSP: &str = "AfsmcFeedForwardLoop.ssp";
 pub const TORQUE_LOOP_SSP: &str = "TorqueLoop.ssp";
 pub const TORQUE_CURRENT_DRIVE_LOOP_SSP: &str = "TorqueCurrentDriveLoop.ssp";
 pub const TORQUE_VOLTAGE_DRIVE_LOOP_SSP: &str = "TorqueVoltageDriveLoop.ssp";
@@ -45,8 +46,11 @@ pub enum Wiring {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LoopKind {
     /// AfsmcController (voltage output, workspace feedback) + ArmPlant in
-    /// voltage mode (actuation = 1).
+    /// voltage mode (actuation = 1): the paper's law, the FMU's default.
     Voltage,
+    /// The same FMUs with the controller's `variant = 1`: the current
+    /// feed-forward extension, which is not in the paper.
+    VoltageFeedForward,
     /// TorqueAfsmcController (torque output, joint feedback) + ArmPlant in
     /// torque mode (actuation = 2, the ideal drive).
     Torque,
@@ -63,8 +67,9 @@ pub enum LoopKind {
 
 impl LoopKind {
     /// Every loop, in the order of the experiment's table.
-    pub const ALL: [LoopKind; 5] = [
+    pub const ALL: [LoopKind; 6] = [
         LoopKind::Voltage,
+        LoopKind::VoltageFeedForward,
         LoopKind::Torque,
         LoopKind::TorqueCurrentDrive,
         LoopKind::TorqueVoltageDrive,
@@ -79,17 +84,31 @@ impl LoopKind {
         )
     }
 
+    /// Whether the voltage AFSMC is the controller.
+    pub fn is_voltage_afsmc(self) -> bool {
+        matches!(self, LoopKind::Voltage | LoopKind::VoltageFeedForward)
+    }
+
     /// Whether the controller works in joint space (it has an `elbow`
     /// parameter for the inverse kinematics of its set point).
     pub fn is_joint_space(self) -> bool {
-        self != LoopKind::Voltage
+        !self.is_voltage_afsmc()
+    }
+
+    /// The controller parameters the loop binds besides the FMU's start
+    /// values (the SSP's and the master's).
+    pub fn controller_parameters(self) -> &'static [(&'static str, i32)] {
+        match self {
+            LoopKind::VoltageFeedForward => &[("variant", 1)],
+            _ => &[],
+        }
     }
 
     /// `(plant output, controller input)` and `(controller output, plant
     /// input)` variable base names; each has components [1..3].
     fn wiring(self) -> (&'static [&'static str], &'static str) {
         match self {
-            LoopKind::Voltage => (&["X", "q", "I"], "u"),
+            LoopKind::Voltage | LoopKind::VoltageFeedForward => (&["X", "q", "I"], "u"),
             LoopKind::JointPid => (&["q", "qd"], "u"),
             _ => (&["q", "qd"], "tau"),
         }
@@ -97,7 +116,7 @@ impl LoopKind {
 
     pub fn actuation(self) -> i32 {
         match self {
-            LoopKind::Voltage | LoopKind::JointPid => 1,
+            LoopKind::Voltage | LoopKind::VoltageFeedForward | LoopKind::JointPid => 1,
             LoopKind::Torque => 2,
             LoopKind::TorqueCurrentDrive => 3,
             LoopKind::TorqueVoltageDrive => 4,
@@ -106,7 +125,7 @@ impl LoopKind {
 
     pub fn controller_fmu(self) -> &'static str {
         match self {
-            LoopKind::Voltage => AFSMC_CONTROLLER_FMU,
+            LoopKind::Voltage | LoopKind::VoltageFeedForward => AFSMC_CONTROLLER_FMU,
             LoopKind::JointPid => JOINT_PID_CONTROLLER_FMU,
             _ => TORQUE_CONTROLLER_FMU,
         }
@@ -115,6 +134,7 @@ impl LoopKind {
     pub fn ssp_name(self) -> &'static str {
         match self {
             LoopKind::Voltage => AFSMC_LOOP_SSP,
+            LoopKind::VoltageFeedForward => AFSMC_FEED_FORWARD_LOOP_SSP,
             LoopKind::Torque => TORQUE_LOOP_SSP,
             LoopKind::TorqueCurrentDrive => TORQUE_CURRENT_DRIVE_LOOP_SSP,
             LoopKind::TorqueVoltageDrive => TORQUE_VOLTAGE_DRIVE_LOOP_SSP,
@@ -211,6 +231,11 @@ pub fn system_wired(
         if comp == "plant" {
             p.push(("actuation".to_owned(), SspValue::Integer(kind.actuation())));
         }
+        if comp == "controller" {
+            for (n, v) in kind.controller_parameters() {
+                p.push(((*n).to_owned(), SspValue::Integer(*v)));
+            }
+        }
         for (c, n, v) in extra {
             if *c == comp {
                 p.retain(|(m, _)| m != n);
@@ -241,7 +266,8 @@ pub fn system_wired(
     }
 }
 
-/// Writes every loop's SSP (`AfsmcLoop.ssp`, `TorqueLoop.ssp`,
+/// Writes every loop's SSP (`AfsmcLoop.ssp`, `AfsmcFeedForwardLoop.ssp`,
+/// `TorqueLoop.ssp`,
 /// `TorqueCurrentDriveLoop.ssp`, `TorqueVoltageDriveLoop.ssp`,
 /// `JointPidLoop.ssp`) into
 /// `build_dir` from the FMUs there; returns their paths.
@@ -309,5 +335,12 @@ pub fn master_system(kind: LoopKind, plant: PathBuf, controller: PathBuf) -> Sys
         variable: "actuation".into(),
         value: kind.actuation().to_string(),
     });
+    for (n, v) in kind.controller_parameters() {
+        s.set_parameter(Parameter {
+            component: "controller".into(),
+            variable: (*n).into(),
+            value: v.to_string(),
+        });
+    }
     s
 }

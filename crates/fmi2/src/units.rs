@@ -84,6 +84,13 @@ pub static V_PER_RAD_S: Unit = unit(
 );
 /// Torque constant.
 pub static NM_PER_A: Unit = unit("N.m/A", [1, 2, -2, -1, 0, 0, 0, 0], &[du("mN.m/A", 1e3)]);
+/// A current mapped to workspace velocity per ohm, `J(q) (r/Kb) I` (an
+/// input of the voltage AFSMC's fuzzy approximator).
+pub static M_PER_S_OHM: Unit = unit(
+    "m/(s.Ohm)",
+    [-1, -1, 2, 2, 0, 0, 0, 0],
+    &[du("mm/(s.Ohm)", 1e3)],
+);
 /// The catalog the XML writer draws from (only the units a table uses are
 /// written).
 pub static ALL: &[&Unit] = &[
@@ -110,6 +117,7 @@ pub static ALL: &[&Unit] = &[
     &NM_PER_A,
     &V_PER_RAD,
     &V_PER_RAD_S,
+    &M_PER_S_OHM,
 ];
 
 #[cfg(test)]

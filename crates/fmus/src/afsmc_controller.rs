@@ -18,7 +18,7 @@ use afsmc_fmi2::FmuModel;
 use afsmc_fmi2::{ModelError, ModelInfo, Table, Values};
 use afsmc_model::control::{
     AdaptationBounding, Afsmc, AfsmcInputs, AfsmcOutputs, AfsmcParams, BoundLaw, ControlError,
-    Variant,
+    FuzzyInputs, Variant,
 };
 use afsmc_model::physics::{default_q0, default_x0};
 
@@ -47,7 +47,7 @@ afsmc_fmi2::variables! {
         .unit(&PER_SECOND2).min(0.0).parameter(d.gamma1);
     BOUND_RATE: Real = var("gamma2", "Switching-bound adaptation rate (p_law)")
         .unit(&PER_SECOND2).min(0.0).parameter(d.gamma2);
-    RESISTANCE_HAT: Real3 = var("R_hat", "Nominal armature resistance of the current feed-forward, motor")
+    RESISTANCE_HAT: Real3 = var("R_hat", "Nominal armature resistance of the current feed-forward (variant 1 only), motor")
         .unit(&OHM).min(0.0).parameter(d.r_hat);
     BACK_EMF_HAT: Real3 = var("Kb_hat", "Nominal back-EMF constant (motor side), motor")
         .unit(&V_S_PER_RAD).above(0.0).parameter(d.kb_hat);
@@ -70,8 +70,9 @@ afsmc_fmi2::variables! {
         .unit(&METRE).above(0.0).parameter(d.fuzzy_span_s);
     TRAJECTORY: ReferenceTrajectory = common::reference_trajectory();
     VARIANT: Int = var("variant",
-        "1 = nominal current feed-forward R_hat I with the fuzzy term for the lumped uncertainty (default), \
-         2 = model-free: the fuzzy term (an adaptive bias) replaces the feed-forward")
+        "1 = an extension, not in the paper: nominal current feed-forward R_hat I with the fuzzy term \
+         for the lumped uncertainty, 2 = the paper's law (eq. 21, default): no feed-forward, the fuzzy \
+         term stands in for F1")
         .min(1.0).max(2.0).parameter(d.variant.code());
     ADAPTATION: Int = var("adaptation",
         "Bounding of the adaptation: 1 = projection onto [-theta_max, theta_max] and [0, P_max], \
@@ -82,6 +83,15 @@ afsmc_fmi2::variables! {
         .min(1.0).max(2.0).parameter(d.p_law.code());
     ANTI_WINDUP: Int = common::anti_windup(d.anti_windup);
     REFERENCE: Int = common::reference_selection();
+    // Appended, so that the value references above keep their numbers.
+    FUZZY_INPUTS: Int = var("fuzzy_inputs",
+        "Inputs of each axis' fuzzy approximator: 1 = (e, S), 2 = (Xd_dot, S), 3 = (Xd_dot, e), \
+         4 = (c, S), 5 = (Xd_dot, c), where c = J(q) (r_hat/Kb_hat) I is the mapped current")
+        .min(1.0).max(5.0).parameter(d.fuzzy_inputs.code());
+    SPAN_VELOCITY: Real = var("fuzzy_span_v", "Outermost centre of the fuzzy sets on Xd_dot")
+        .unit(&METRE_PER_SECOND).above(0.0).parameter(d.fuzzy_span_v);
+    SPAN_CURRENT: Real = var("fuzzy_span_c", "Outermost centre of the fuzzy sets on the mapped current c")
+        .unit(&M_PER_S_OHM).above(0.0).parameter(d.fuzzy_span_c);
 }
 
 const THETA_LEN: usize = 25 * 3;
@@ -95,6 +105,8 @@ fn params_from(v: &Values) -> Result<AfsmcParams, ModelError> {
     let adaptation =
         AdaptationBounding::from_code(v[ADAPTATION]).ok_or_else(|| unknown("adaptation"))?;
     let p_law = BoundLaw::from_code(v[BOUND_LAW]).ok_or_else(|| unknown("p_law"))?;
+    let fuzzy_inputs =
+        FuzzyInputs::from_code(v[FUZZY_INPUTS]).ok_or_else(|| unknown("fuzzy_inputs"))?;
     let geometry = common::geometry_from(v, GEOMETRY);
     Ok(AfsmcParams {
         alpha: v.vec3(ERROR_GAIN),
@@ -119,6 +131,9 @@ fn params_from(v: &Values) -> Result<AfsmcParams, ModelError> {
         p_law,
         fuzzy_span_e: v[SPAN_ERROR],
         fuzzy_span_s: v[SPAN_SLIDING],
+        fuzzy_inputs,
+        fuzzy_span_v: v[SPAN_VELOCITY],
+        fuzzy_span_c: v[SPAN_CURRENT],
         anti_windup: v[ANTI_WINDUP] != 0,
         reference: common::reference_from(v, TRAJECTORY, REFERENCE)?,
     })

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="AfsmcController" instantiationToken="{d60b9e4e-9ac7-accc-7c5c-4a525310d673}" description="Decentralised adaptive fuzzy sliding-mode controller of Wang (2025): voltage output, workspace feedback (X, q, I), one fuzzy approximator per workspace axis" author="afsmc project" version="0.1.0" generationTool="afsmc 0.1.0 (Rust FMI 3.0 export layer)" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="AfsmcController" instantiationToken="{1bf464d6-167a-1a61-c5be-e04d63a0f95e}" description="Decentralised adaptive fuzzy sliding-mode controller of Wang (2025): voltage output, workspace feedback (X, q, I), one fuzzy approximator per workspace axis" author="afsmc project" version="0.1.0" generationTool="afsmc 0.1.0 (Rust FMI 3.0 export layer)" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="AfsmcController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -45,6 +45,10 @@
     <Unit name="s">
       <BaseUnit s="1"/>
       <DisplayUnit name="ms" factor="1000"/>
+    </Unit>
+    <Unit name="m/(s.Ohm)">
+      <BaseUnit kg="-1" m="-1" s="2" A="2"/>
+      <DisplayUnit name="mm/(s.Ohm)" factor="1000"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -97,7 +101,7 @@
     <Float64 name="gamma" valueReference="13" description="Slope of tanh(gamma S); must be &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="1/m" displayUnit="1/mm" min="0" start="300"/>
     <Float64 name="gamma1" valueReference="14" description="Fuzzy adaptation rate: theta&apos; = gamma1 S xi" causality="parameter" variability="fixed" initial="exact" unit="1/s2" displayUnit="1/ms2" min="0" start="3000"/>
     <Float64 name="gamma2" valueReference="15" description="Switching-bound adaptation rate (p_law)" causality="parameter" variability="fixed" initial="exact" unit="1/s2" displayUnit="1/ms2" min="0" start="1"/>
-    <Float64 name="R_hat" valueReference="16" description="Nominal armature resistance of the current feed-forward, per motor" causality="parameter" variability="fixed" initial="exact" unit="Ohm" displayUnit="mOhm" min="0" start="0.5075 0.5075 0.5075">
+    <Float64 name="R_hat" valueReference="16" description="Nominal armature resistance of the current feed-forward (variant 1 only), per motor" causality="parameter" variability="fixed" initial="exact" unit="Ohm" displayUnit="mOhm" min="0" start="0.5075 0.5075 0.5075">
       <Dimension start="3"/>
     </Float64>
     <Float64 name="Kb_hat" valueReference="17" description="Nominal back-EMF constant (motor side), per motor; must be &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="V.s/rad" displayUnit="mV.s/rad" min="0" start="0.35 0.35 0.35">
@@ -136,11 +140,14 @@
     </Float64>
     <Float64 name="p2p_t0" valueReference="35" description="Start time of the quintic move" causality="parameter" variability="fixed" initial="exact" unit="s" displayUnit="ms" start="1"/>
     <Float64 name="p2p_duration" valueReference="36" description="Duration of the quintic move; must be &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="s" displayUnit="ms" min="0" start="3"/>
-    <Int32 name="variant" valueReference="37" description="1 = nominal current feed-forward R_hat I with the fuzzy term for the lumped uncertainty (default), 2 = model-free: the fuzzy term (an adaptive bias) replaces the feed-forward" causality="parameter" variability="fixed" initial="exact" min="1" max="2" start="1"/>
+    <Int32 name="variant" valueReference="37" description="1 = an extension, not in the paper: nominal current feed-forward R_hat I with the fuzzy term for the lumped uncertainty, 2 = the paper&apos;s law (eq. 21, default): no feed-forward, the fuzzy term stands in for F1" causality="parameter" variability="fixed" initial="exact" min="1" max="2" start="2"/>
     <Int32 name="adaptation" valueReference="38" description="Bounding of the adaptation: 1 = projection onto [-theta_max, theta_max] and [0, P_max], 2 = projection and a dead zone on |S|, 3 = projection and sigma-modification" causality="parameter" variability="fixed" initial="exact" min="1" max="3" start="3"/>
     <Int32 name="p_law" valueReference="39" description="Switching-bound law: 1 = P&apos; = gamma2 |S| (paper), 2 = P&apos; = gamma2 S tanh(gamma S)" causality="parameter" variability="fixed" initial="exact" min="1" max="2" start="2"/>
     <Int32 name="anti_windup" valueReference="40" description="1 = freeze the integrators while the command saturates, 0 = never" causality="parameter" variability="fixed" initial="exact" min="0" max="1" start="1"/>
     <Int32 name="reference" valueReference="41" description="Reference source: 1 = closed path (path_*), 2 = quintic point-to-point move (p2p_*), 3 = external (Xd_in inputs)" causality="parameter" variability="fixed" initial="exact" min="1" max="3" start="1"/>
+    <Int32 name="fuzzy_inputs" valueReference="42" description="Inputs of each axis&apos; fuzzy approximator: 1 = (e, S), 2 = (Xd_dot, S), 3 = (Xd_dot, e), 4 = (c, S), 5 = (Xd_dot, c), where c = J(q) (r_hat/Kb_hat) I is the mapped current" causality="parameter" variability="fixed" initial="exact" min="1" max="5" start="1"/>
+    <Float64 name="fuzzy_span_v" valueReference="43" description="Outermost centre of the fuzzy sets on Xd_dot; must be &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="m/s" displayUnit="mm/s" min="0" start="0.15"/>
+    <Float64 name="fuzzy_span_c" valueReference="44" description="Outermost centre of the fuzzy sets on the mapped current c; must be &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="m/(s.Ohm)" displayUnit="mm/(s.Ohm)" min="0" start="1"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="6" dependencies=""/>
@@ -148,10 +155,10 @@
     <Output valueReference="8" dependencies=""/>
     <Output valueReference="9" dependencies=""/>
     <Output valueReference="10" dependencies=""/>
-    <InitialUnknown valueReference="6" dependencies="1 2 3 4 5 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41"/>
-    <InitialUnknown valueReference="7" dependencies="1 2 3 4 5 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41"/>
-    <InitialUnknown valueReference="8" dependencies="1 2 3 4 5 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41"/>
-    <InitialUnknown valueReference="9" dependencies="1 2 3 4 5 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41"/>
-    <InitialUnknown valueReference="10" dependencies="1 2 3 4 5 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41"/>
+    <InitialUnknown valueReference="6" dependencies="1 2 3 4 5 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44"/>
+    <InitialUnknown valueReference="7" dependencies="1 2 3 4 5 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44"/>
+    <InitialUnknown valueReference="8" dependencies="1 2 3 4 5 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44"/>
+    <InitialUnknown valueReference="9" dependencies="1 2 3 4 5 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44"/>
+    <InitialUnknown valueReference="10" dependencies="1 2 3 4 5 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44"/>
   </ModelStructure>
 </fmiModelDescription>

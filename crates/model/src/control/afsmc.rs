@@ -6,18 +6,21 @@
 //! `F1 = G1 R^ I`. With `e = X - Xd` and the integral sliding surface
 //! `S = e + alpha .* int(e)` (eq. 23):
 //! ```text
-//! NominalFeedForward: u = R^ I + Kb^ r^-1 J^(q)^-1 (Xd_dot - alpha e - (P + mu) tanh(gamma S) - fhat)
-//!                     Sdot = (d - fhat) - (P + mu) tanh(gamma S),  theta_i' = +gamma1 S_i xi_i
-//! ModelFree (eq. 25): u =        Kb^ r^-1 J^(q)^-1 (Xd_dot - alpha e - (P + mu) tanh(gamma S) + fhat)
-//!                     Sdot = (fhat - F1 + d) - ...,                theta_i' = -gamma1 S_i xi_i
+//! ModelFree, the paper's law (eq. 21 with 22-25), the default:
+//!     u = Kb^ r^-1 J^(q)^-1 (Xd_dot - alpha e - (P + mu) tanh(gamma S) + fhat)
+//!     Sdot = (fhat - F1 + d) - (P + mu) tanh(gamma S),   theta_i' = -gamma1 S_i xi_i
+//! NominalFeedForward, an extension that keeps eq. 19's feed-forward:
+//!     u = R^ I + Kb^ r^-1 J^(q)^-1 (Xd_dot - alpha e - (P + mu) tanh(gamma S) - fhat)
+//!     Sdot = (d - fhat) - (P + mu) tanh(gamma S),        theta_i' = +gamma1 S_i xi_i
 //! ```
-//! `fhat_i = theta_i . xi(e_i, S_i)` per workspace axis i, with the fuzzy
-//! system of [`super::fuzzy`] (5 Gaussian sets on each of e_i and S_i, 25
+//! `fhat_i = theta_i . xi(z_i)` per workspace axis i, with the fuzzy
+//! system of [`super::fuzzy`] (5 Gaussian sets on each of two inputs, 25
 //! rules), evaluated and adapted by the bank both controllers share
-//! (`control/bank.rs`). In the model-free variant the fuzzy term has to stand in for
-//! `F1 = G1 R^ I`, which depends on I and q that (e_i, S_i) do not carry:
-//! there it is an adaptive bias scheduled on (e_i, S_i), and that is what it
-//! is called in the docs.
+//! (`control/bank.rs`). The inputs z_i are chosen by [`FuzzyInputs`]; the
+//! default (e_i, S_i) was the most accurate in the study of
+//! docs/control.md. In the paper's law the fuzzy term stands in for
+//! `F1 = G1 R I`, which depends on I and q that (e_i, S_i) do not carry:
+//! there it is an adaptive bias scheduled on (e_i, S_i).
 //!
 //! The switching bound adapts as `P_i' = gamma2 |S_i|` ([`BoundLaw::Abs`],
 //! the paper) or `gamma2 S_i tanh(gamma S_i)` ([`BoundLaw::STanh`], which
@@ -46,11 +49,12 @@ use nalgebra::Vector3;
 /// Where the fuzzy term enters (FMI Integer `variant`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Variant {
-    /// 1: current feed-forward through the nominal R^, fuzzy term for the
-    /// lumped uncertainty d (eqs. 19-24). The default.
+    /// 1: an extension, not in the paper: eq. 19's current feed-forward
+    /// through the nominal R^ is kept, and the fuzzy term estimates only
+    /// the lumped uncertainty d.
     NominalFeedForward,
-    /// 2: no R^ I feed-forward; the fuzzy term (an adaptive bias) replaces
-    /// F1 (eq. 25), with the adaptive law's sign flipped.
+    /// 2: the paper's law (eqs. 21-25): no R^ I feed-forward; the fuzzy
+    /// term u2 stands in for F1 (eq. 25). The default.
     ModelFree,
 }
 
@@ -126,6 +130,83 @@ impl BoundLaw {
     }
 }
 
+/// What the fuzzy approximator of axis i is scheduled on (FMI Integer
+/// `fuzzy_inputs`): two measurable signals per axis, each over five sets.
+/// The paper leaves the inputs open. The choice matters most in the
+/// paper's law, where the fuzzy term stands in for `F1 = G1 R I`, which
+/// depends on the currents and on q, and carries the Coulomb friction's
+/// flips at the joints' velocity reversals (docs/control.md, "The fuzzy
+/// approximator's inputs").
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FuzzyInputs {
+    /// 1: (e_i, S_i), the tracking error and the sliding variable.
+    ErrorSurface,
+    /// 2: (Xd_dot_i, S_i): the reference velocity carries the direction
+    /// of motion without a velocity sensor.
+    VelocitySurface,
+    /// 3: (Xd_dot_i, e_i).
+    VelocityError,
+    /// 4: (c_i, S_i) with the mapped current `c = J^(q) (r^/Kb^) .* I`
+    /// (F1 per ohm of armature resistance).
+    CurrentSurface,
+    /// 5: (Xd_dot_i, c_i).
+    VelocityCurrent,
+}
+
+/// One signal a fuzzy input can be.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Signal {
+    Error,
+    Surface,
+    Velocity,
+    Current,
+}
+
+impl FuzzyInputs {
+    pub const ALL: [FuzzyInputs; 5] = [
+        FuzzyInputs::ErrorSurface,
+        FuzzyInputs::VelocitySurface,
+        FuzzyInputs::VelocityError,
+        FuzzyInputs::CurrentSurface,
+        FuzzyInputs::VelocityCurrent,
+    ];
+
+    pub fn code(self) -> i32 {
+        match self {
+            FuzzyInputs::ErrorSurface => 1,
+            FuzzyInputs::VelocitySurface => 2,
+            FuzzyInputs::VelocityError => 3,
+            FuzzyInputs::CurrentSurface => 4,
+            FuzzyInputs::VelocityCurrent => 5,
+        }
+    }
+
+    pub fn from_code(code: i32) -> Option<Self> {
+        Self::ALL.into_iter().find(|f| f.code() == code)
+    }
+
+    /// A short name for tables: the two signals.
+    pub fn label(self) -> &'static str {
+        match self {
+            FuzzyInputs::ErrorSurface => "(e, S)",
+            FuzzyInputs::VelocitySurface => "(Xd_dot, S)",
+            FuzzyInputs::VelocityError => "(Xd_dot, e)",
+            FuzzyInputs::CurrentSurface => "(c, S)",
+            FuzzyInputs::VelocityCurrent => "(Xd_dot, c)",
+        }
+    }
+
+    fn signals(self) -> [Signal; 2] {
+        match self {
+            FuzzyInputs::ErrorSurface => [Signal::Error, Signal::Surface],
+            FuzzyInputs::VelocitySurface => [Signal::Velocity, Signal::Surface],
+            FuzzyInputs::VelocityError => [Signal::Velocity, Signal::Error],
+            FuzzyInputs::CurrentSurface => [Signal::Current, Signal::Surface],
+            FuzzyInputs::VelocityCurrent => [Signal::Velocity, Signal::Current],
+        }
+    }
+}
+
 /// Parameters of the voltage AFSMC. Field docs give the FMI name. Index i
 /// is the workspace axis for alpha, mu, P0, P_max and the joint for the
 /// nominal motor values.
@@ -142,7 +223,8 @@ pub struct AfsmcParams {
     pub gamma1: f64,
     /// `gamma2`, 1/s^2 (P in m/s, S in m): switching-bound adaptation rate.
     pub gamma2: f64,
-    /// `R_hat[i]`, ohm: nominal resistance of the current feed-forward.
+    /// `R_hat[i]`, ohm: nominal resistance of the current feed-forward
+    /// (variant 1 only; the paper's law has no feed-forward).
     pub r_hat: Vector3<f64>,
     /// `Kb_hat[i]`, V s/rad: nominal back-EMF constant (motor side).
     pub kb_hat: Vector3<f64>,
@@ -174,6 +256,13 @@ pub struct AfsmcParams {
     pub fuzzy_span_e: f64,
     /// `fuzzy_span_S`, m: outermost centre of the sets on S_i.
     pub fuzzy_span_s: f64,
+    /// `fuzzy_inputs`.
+    pub fuzzy_inputs: FuzzyInputs,
+    /// `fuzzy_span_v`, m/s: outermost centre of the sets on Xd_dot_i.
+    pub fuzzy_span_v: f64,
+    /// `fuzzy_span_c`, m/(s ohm): outermost centre of the sets on the
+    /// mapped current c_i.
+    pub fuzzy_span_c: f64,
     /// `anti_windup`: freeze the integrators while the command saturates.
     pub anti_windup: bool,
     /// `reference` and the trajectories' parameters.
@@ -189,7 +278,8 @@ impl Default for AfsmcParams {
             gamma: 300.0,
             gamma1: 3000.0,
             gamma2: 1.0,
-            // A quarter of the true 2.03 ohm: docs/control.md, "Default tuning".
+            // For the feed-forward extension: a quarter of the true 2.03 ohm
+            // (docs/control.md, "The feed-forward extension").
             r_hat: Vector3::repeat(0.25 * 2.03),
             kb_hat: Vector3::repeat(0.35),
             gear_hat: Vector3::repeat(0.05),
@@ -200,7 +290,7 @@ impl Default for AfsmcParams {
             p0: Vector3::zeros(),
             p_max: Vector3::repeat(0.2),
             theta_max: 10.0,
-            variant: Variant::NominalFeedForward,
+            variant: Variant::ModelFree,
             // Projection alone lets theta drift to the box over minutes and
             // the error grows (docs/control.md, "Long run").
             adaptation: AdaptationBounding::SigmaModification,
@@ -209,6 +299,11 @@ impl Default for AfsmcParams {
             p_law: BoundLaw::STanh,
             fuzzy_span_e: 0.01,
             fuzzy_span_s: 0.02,
+            fuzzy_inputs: FuzzyInputs::ErrorSurface,
+            // The path's largest |Xd_dot_i| is 0.126 m/s.
+            fuzzy_span_v: 0.15,
+            // |c_i| on the path stays below about 1 m/(s ohm).
+            fuzzy_span_c: 1.0,
             anti_windup: true,
             reference: ReferenceParams::default(),
         }
@@ -249,6 +344,8 @@ impl AfsmcParams {
         non_negative("sigma", self.sigma)?;
         positive("fuzzy_span_e", self.fuzzy_span_e)?;
         positive("fuzzy_span_S", self.fuzzy_span_s)?;
+        positive("fuzzy_span_v", self.fuzzy_span_v)?;
+        positive("fuzzy_span_c", self.fuzzy_span_c)?;
         finite("u_max", self.u_max)?;
         self.reference.validate()
     }
@@ -257,8 +354,19 @@ impl AfsmcParams {
         geometry(self.d1_hat, self.a2_hat, self.a3_hat)
     }
 
+    /// The sets over the two inputs of [`FuzzyInputs`], each spread over
+    /// its signal's span.
     pub fn fuzzy_sets(&self) -> FuzzySets<2, FUZZY_SETS> {
-        FuzzySets::uniform([self.fuzzy_span_e, self.fuzzy_span_s])
+        FuzzySets::uniform(self.fuzzy_inputs.signals().map(|s| self.span_of(s)))
+    }
+
+    fn span_of(&self, signal: Signal) -> f64 {
+        match signal {
+            Signal::Error => self.fuzzy_span_e,
+            Signal::Surface => self.fuzzy_span_s,
+            Signal::Velocity => self.fuzzy_span_v,
+            Signal::Current => self.fuzzy_span_c,
+        }
     }
 }
 
@@ -421,6 +529,12 @@ impl Afsmc {
         Ok(out)
     }
 
+    /// `c = J^(q) (r^/Kb^) .* I`: the currents mapped to the workspace as
+    /// `F1 = G1 R^ I` maps them, per ohm.
+    fn mapped_current(&self, q: &Vector3<f64>, i: &Vector3<f64>) -> Vector3<f64> {
+        self.geometry.jacobian(q) * i.component_div(&self.emf_hat)
+    }
+
     /// The command and outputs; what the adaptation law needs besides them
     /// goes to `scratch`.
     #[inline(always)]
@@ -447,7 +561,16 @@ impl Afsmc {
         let st = &self.state;
         let e = inputs.x - r.x;
         let s = e + p.alpha.component_mul(&st.int_e);
-        let fhat = self.fuzzy.evaluate(&st.theta, &e, &s, &mut scratch.factors);
+        let signal = |which: Signal| match which {
+            Signal::Error => e,
+            Signal::Surface => s,
+            Signal::Velocity => r.v,
+            Signal::Current => self.mapped_current(&inputs.q, &inputs.i),
+        };
+        let [z0, z1] = p.fuzzy_inputs.signals().map(signal);
+        let fhat = self
+            .fuzzy
+            .evaluate(&st.theta, &z0, &z1, &mut scratch.factors);
         let [t0, t1, t2] = tanh_lanes([p.gamma * s[0], p.gamma * s[1], p.gamma * s[2]]);
         let tanh_gs = Vector3::new(t0, t1, t2);
         scratch.tanh_gs = tanh_gs;
@@ -519,41 +642,118 @@ mod tests {
         g.inverse(&Vector3::new(0.7, 0.0, 0.3), Elbow::Up).unwrap()
     }
 
+    /// The voltage the law spends on the current: R^ I in the feed-forward
+    /// extension, none in the paper's law.
+    fn feed_forward(p: &AfsmcParams, i: &Vector3<f64>) -> Vector3<f64> {
+        match p.variant {
+            Variant::NominalFeedForward => p.r_hat.component_mul(i),
+            Variant::ModelFree => Vector3::zeros(),
+        }
+    }
+
+    #[test]
+    fn the_default_is_the_papers_law() {
+        let p = AfsmcParams::default();
+        assert_eq!(p.variant, Variant::ModelFree);
+        assert_eq!(p.fuzzy_inputs, FuzzyInputs::ErrorSurface);
+    }
+
     #[test]
     fn on_the_reference_at_rest_the_command_is_feed_forward_plus_velocity() {
         // At X = Xd(0), with zero state: e = 0, S = 0, fhat = 0, so
-        // u = R^ I + Kb^/r^ J^-1 Xd_dot exactly.
-        let c = Afsmc::new(AfsmcParams::default()).unwrap();
-        let inp = inputs_at(q0());
-        let out = c.output(0.0, &inp).unwrap();
-        assert!(out.e.amax() < 1e-12 && out.s.amax() < 1e-12);
-        let p = c.params();
-        let w = p
-            .geometry()
-            .solve_jacobian(&inp.q, &p.reference.path.sample(0.0).v)
+        // u = Kb^/r^ J^-1 Xd_dot exactly, plus R^ I in the extension.
+        for variant in [Variant::ModelFree, Variant::NominalFeedForward] {
+            let c = Afsmc::new(AfsmcParams {
+                variant,
+                ..Default::default()
+            })
             .unwrap();
-        let expected = p.r_hat.component_mul(&inp.i) + w * (0.35 / 0.05);
-        assert!(
-            (out.u - expected).amax() < 1e-9,
-            "{} vs {}",
-            out.u,
-            expected
-        );
+            let inp = inputs_at(q0());
+            let out = c.output(0.0, &inp).unwrap();
+            assert!(out.e.amax() < 1e-12 && out.s.amax() < 1e-12);
+            let p = c.params();
+            let w = p
+                .geometry()
+                .solve_jacobian(&inp.q, &p.reference.path.sample(0.0).v)
+                .unwrap();
+            let expected = feed_forward(p, &inp.i) + w * (0.35 / 0.05);
+            assert!(
+                (out.u - expected).amax() < 1e-9,
+                "{variant:?}: {} vs {}",
+                out.u,
+                expected
+            );
+        }
     }
 
     #[test]
     fn error_drives_the_command_to_reduce_it() {
         // X above the reference in z: the demanded workspace velocity has a
-        // negative z component, i.e. J (u - R^ I) r^/Kb^ points down.
-        let c = Afsmc::new(AfsmcParams::default()).unwrap();
+        // negative z component, i.e. J (u - feed-forward) r^/Kb^ points down.
+        for variant in [Variant::ModelFree, Variant::NominalFeedForward] {
+            let c = Afsmc::new(AfsmcParams {
+                variant,
+                ..Default::default()
+            })
+            .unwrap();
+            let mut inp = inputs_at(q0());
+            inp.x[2] += 0.01;
+            let out = c.output(0.0, &inp).unwrap();
+            let p = c.params();
+            let w = (out.u - feed_forward(p, &inp.i)) * (0.05 / 0.35);
+            let xdot = p.geometry().jacobian(&inp.q) * w;
+            let xd_dot = p.reference.path.sample(0.0).v;
+            assert!(xdot[2] - xd_dot[2] < -0.1, "{variant:?}: {xdot}");
+        }
+    }
+
+    /// Each choice of inputs schedules the fuzzy term on its two signals:
+    /// the basis the controller uses equals the sets' weights evaluated
+    /// directly at the signals, computed here from their definitions.
+    #[test]
+    fn fuzzy_inputs_select_the_signals() {
         let mut inp = inputs_at(q0());
-        inp.x[2] += 0.01;
-        let out = c.output(0.0, &inp).unwrap();
-        let p = c.params();
-        let w = (out.u - p.r_hat.component_mul(&inp.i)) * (0.05 / 0.35);
-        let xdot = p.geometry().jacobian(&inp.q) * w;
-        let xd_dot = p.reference.path.sample(0.0).v;
-        assert!(xdot[2] - xd_dot[2] < -0.1, "{xdot}");
+        inp.x += Vector3::new(0.003, -0.002, 0.001);
+        let theta = Theta::from_fn(|r, i| ((r * 7 + i * 3) % 11) as f64 * 0.1 - 0.5);
+        for inputs in FuzzyInputs::ALL {
+            assert_eq!(FuzzyInputs::from_code(inputs.code()), Some(inputs));
+            let p = AfsmcParams {
+                fuzzy_inputs: inputs,
+                ..Default::default()
+            };
+            let mut c = Afsmc::new(p).unwrap();
+            let snap = AfsmcSnapshot {
+                int_e: Vector3::new(1e-4, -2e-4, 3e-4),
+                theta,
+                p: Vector3::zeros(),
+            };
+            c.restore(&snap);
+            let out = c.output(0.3, &inp).unwrap();
+            let xd_dot = p.reference.path.sample(0.3).v;
+            let current = p.geometry().jacobian(&inp.q)
+                * inp.i.component_mul(&p.gear_hat.component_div(&p.kb_hat));
+            let pick = |name: &str, i: usize| match name {
+                "e" => out.e[i],
+                "S" => out.s[i],
+                "Xd_dot" => xd_dot[i],
+                "c" => current[i],
+                _ => unreachable!(),
+            };
+            let label = inputs.label().trim_matches(|c| c == '(' || c == ')');
+            let names: Vec<&str> = label.split(", ").collect();
+            let sets = p.fuzzy_sets();
+            for i in 0..3 {
+                let w = sets.direct_weights([pick(names[0], i), pick(names[1], i)]);
+                let fhat: f64 = (0..FUZZY_RULES).map(|r| theta[(r, i)] * w[r]).sum();
+                assert!(
+                    (out.fhat[i] - fhat).abs() <= 1e-13,
+                    "{inputs:?} axis {i}: {} vs {fhat}",
+                    out.fhat[i]
+                );
+            }
+        }
+        assert_eq!(FuzzyInputs::from_code(0), None);
+        assert_eq!(FuzzyInputs::from_code(6), None);
     }
 
     #[test]
@@ -620,8 +820,10 @@ mod tests {
         ));
         assert!(c.step(0.0, 0.0, &inputs_at(q0())).is_err());
         type Mutation = fn(&mut AfsmcParams);
-        let cases: [(&str, Mutation); 5] = [
+        let cases: [(&str, Mutation); 7] = [
             ("alpha[2]", |p| p.alpha[1] = -1.0),
+            ("fuzzy_span_v", |p| p.fuzzy_span_v = 0.0),
+            ("fuzzy_span_c", |p| p.fuzzy_span_c = f64::NAN),
             ("gamma1", |p| p.gamma1 = f64::NAN),
             ("R_hat[3]", |p| p.r_hat[2] = -0.1),
             ("P0[1]", |p| p.p0[0] = 1.0),

@@ -29,7 +29,7 @@ pub mod trajectory;
 
 pub use afsmc::{
     AdaptationBounding, Afsmc, AfsmcInputs, AfsmcOutputs, AfsmcParams, AfsmcSnapshot, BoundLaw,
-    Variant,
+    FuzzyInputs, Variant,
 };
 pub use fuzzy::{FuzzyApproximator, FuzzyError, FuzzySets};
 pub use joint_pid::{JointPid, JointPidInputs, JointPidOutputs, JointPidParams};
