@@ -9,9 +9,11 @@
 #[path = "support/recorded_loops.rs"]
 mod recorded_loops;
 
-use afsmc::control::{Afsmc, AfsmcParams, TorqueAfsmc, TorqueAfsmcParams};
+use afsmc::control::{
+    Afsmc, AfsmcParams, JointPid, JointPidParams, TorqueAfsmc, TorqueAfsmcParams,
+};
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use recorded_loops::{record_torque_loop, record_voltage_loop, H, N};
+use recorded_loops::{record_joint_pid_loop, record_torque_loop, record_voltage_loop, H, N};
 
 fn bench(c: &mut Criterion) {
     let va = record_voltage_loop();
@@ -40,6 +42,20 @@ fn bench(c: &mut Criterion) {
                 j = 0;
             }
             let out = t.step(j as f64 * H, H, black_box(&ta[j])).unwrap();
+            j += 1;
+            out
+        })
+    });
+    let pa = record_joint_pid_loop();
+    let mut pid = JointPid::new(JointPidParams::default()).unwrap();
+    c.bench_function("joint_pid_step", |b| {
+        let mut j = 0;
+        b.iter(|| {
+            if j == N {
+                pid.set_integral(nalgebra::Vector3::zeros());
+                j = 0;
+            }
+            let out = pid.step(j as f64 * H, H, black_box(&pa[j])).unwrap();
             j += 1;
             out
         })

@@ -3,7 +3,7 @@
 //! Instructions per call = (Ir at n2 - Ir at n1) / (n2 - n1), so the set-up
 //! cancels. Kernels: rhs, plant_step (voltage mode), plant_step_torque
 //! (rigid body with ideal drives: the peer of MuJoCo's mj_step),
-//! afsmc_step, torque_step (each update on inputs recorded from a closed
+//! afsmc_step, torque_step, joint_pid_step (each update on inputs recorded from a closed
 //! loop and replayed, see `record_voltage_loop`; a warning is printed if any
 //! update saturated). Optional third/fourth arguments: the plant's
 //! integrator code (1 = RK4 with 1 sub-step, 2 = DOPRI45, 3 = BS23,
@@ -13,10 +13,12 @@
 #[path = "../benches/support/recorded_loops.rs"]
 mod recorded_loops;
 
-use afsmc::control::{Afsmc, AfsmcParams, TorqueAfsmc, TorqueAfsmcParams};
+use afsmc::control::{
+    Afsmc, AfsmcParams, JointPid, JointPidParams, TorqueAfsmc, TorqueAfsmcParams,
+};
 use afsmc::physics::{Actuation, JointState, Method, Plant, PlantConfig, PlantInputs};
 use nalgebra::Vector3;
-use recorded_loops::{record_torque_loop, record_voltage_loop, H, N};
+use recorded_loops::{record_joint_pid_loop, record_torque_loop, record_voltage_loop, H, N};
 use std::hint::black_box;
 
 fn main() {
@@ -117,6 +119,22 @@ fn once(kernel: &str, n: usize, code: i32, tol: f64) {
             };
             if saturated > 0 {
                 eprintln!("warning: {saturated} of {steps} updates saturated (adaptation skipped)");
+            }
+        }
+        "joint_pid_step" => {
+            let inputs = record_joint_pid_loop();
+            let mut c = JointPid::new(JointPidParams::default()).unwrap();
+            let mut saturated = 0usize;
+            for k in 0..n {
+                let j = k % N;
+                if j == 0 {
+                    c.set_integral(Vector3::zeros());
+                }
+                let out = c.step(j as f64 * H, H, black_box(&inputs[j])).unwrap();
+                saturated += usize::from(black_box(out).saturated);
+            }
+            if saturated > 0 {
+                eprintln!("warning: {saturated} of {n} updates saturated (integration skipped)");
             }
         }
         other => panic!("unknown kernel {other}"),

@@ -9,8 +9,9 @@ cargo fmt --all -- --check
 cargo clippy --workspace --all-targets --release -- -D warnings
 # The conformance tests load build/*.fmu.
 scripts/package.sh
-# tests/reliability.rs runs examples/memcheck_driver under valgrind.
-cargo build --release --example memcheck_driver
+# tests/reliability.rs runs examples/memcheck_driver under valgrind, and
+# tests/claims.rs examples/kernel_counts under callgrind.
+cargo build --release --example memcheck_driver --example kernel_counts
 cargo nextest run --workspace --release --no-fail-fast
 
 # Bounded fuzzing of the C API and a replay through the packaged libraries

@@ -22,6 +22,8 @@
 //! - `ssp` (feature `master`): SSP 1.0 system descriptions of the loops.
 //! - `reproduce` (feature `master`): the paper's experiment through the
 //!   FMUs in the master: table, CSV files and plots.
+//! - `claims` (feature `master`): every claim of the paper put to an
+//!   experiment, with its verdict (docs/claims.md).
 //! - `sweep` (feature `master`): studies (parameter sweeps, Monte Carlo)
 //!   from a TOML spec, on every core (`afsmc sweep`) or on Dask.
 
@@ -32,6 +34,8 @@ pub use afsmc_fmi3::export_fmu3;
 pub use afsmc_fmus as fmus;
 pub use afsmc_model::{control, physics};
 
+#[cfg(feature = "master")]
+pub mod claims;
 pub mod experiment;
 #[cfg(feature = "master")]
 pub mod master;

@@ -13,6 +13,9 @@
 //! - `afsmc sweep SPEC -o DIR [-j N] [--only RUN]`: runs a study (a TOML
 //!   spec: grid and Monte Carlo draws) through the FMUs on N threads and
 //!   writes runs.csv, summary.md and plots (src/sweep, docs/studies.md);
+//! - `afsmc claims [--write]`: puts every claim of the paper to its
+//!   experiment and prints (or writes into docs/claims.md and the README)
+//!   the numbers and verdicts (src/claims.rs);
 //! - `afsmc reproduce [--fmi 2|3]`: packages what it needs, runs every scenario of the
 //!   experiment through the FMUs (FMI 2.0 by default), prints the table beside the paper's
 //!   numbers and writes CSVs and plots.
@@ -88,6 +91,52 @@ enum Cmd {
         #[command(flatten)]
         log: LogArgs,
     },
+    /// Put every claim of the paper to its experiment and print the report
+    /// with the verdicts (docs/claims.md).
+    Claims {
+        /// Write the report into docs/claims.md and the README's summary
+        /// table instead of printing it.
+        #[arg(long)]
+        write: bool,
+        /// The release example that callgrind counts (default:
+        /// target/release/examples/kernel_counts under the root).
+        #[arg(long)]
+        kernel_counts: Option<PathBuf>,
+    },
+}
+
+/// `afsmc claims`: prints the report, or splices it into the docs.
+fn claims_cmd(root: &Path, write: bool, kernel_counts: Option<PathBuf>) -> Result<(), String> {
+    use afsmc::claims;
+    let exe = kernel_counts.unwrap_or_else(|| root.join("target/release/examples/kernel_counts"));
+    let counts = claims::InstructionCounts::measure(&exe)?;
+    let report = claims::report(&counts)?;
+    if !write {
+        print!("{}\n{}", report.summary, report.details);
+        return Ok(());
+    }
+    for (file, parts) in [
+        (
+            "docs/claims.md",
+            vec![
+                (claims::SUMMARY_BEGIN, claims::SUMMARY_END, &report.summary),
+                (claims::BEGIN, claims::END, &report.details),
+            ],
+        ),
+        (
+            "README.md",
+            vec![(claims::SUMMARY_BEGIN, claims::SUMMARY_END, &report.summary)],
+        ),
+    ] {
+        let path = root.join(file);
+        let mut text = std::fs::read_to_string(&path).map_err(|e| format!("{file}: {e}"))?;
+        for (begin, end, body) in parts {
+            text = claims::splice(&text, begin, end, body).map_err(|e| format!("{file}: {e}"))?;
+        }
+        std::fs::write(&path, text).map_err(|e| format!("{file}: {e}"))?;
+        println!("wrote {}", path.display());
+    }
+    Ok(())
 }
 
 fn parse_fmi(s: &str) -> Result<FmiVersion, String> {
@@ -441,6 +490,10 @@ fn main() -> ExitCode {
             fmi,
             log,
         } => reproduce_cmd(&root, out, order, no_package, no_plots, fmi, log.options()),
+        Cmd::Claims {
+            write,
+            kernel_counts,
+        } => claims_cmd(&root, write, kernel_counts),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -7,7 +7,8 @@
 //! (docs/performance.md 3.2).
 
 use afsmc::control::{
-    Afsmc, AfsmcInputs, AfsmcParams, TorqueAfsmc, TorqueAfsmcInputs, TorqueAfsmcParams,
+    Afsmc, AfsmcInputs, AfsmcParams, JointPid, JointPidInputs, JointPidParams, TorqueAfsmc,
+    TorqueAfsmcInputs, TorqueAfsmcParams,
 };
 use afsmc::physics::{Elbow, Geometry};
 use nalgebra::Vector3;
@@ -67,6 +68,33 @@ pub fn record_torque_loop() -> Vec<TorqueAfsmcInputs> {
             };
             let out = c.step(j as f64 * H, H, &inp).unwrap();
             qd += (out.tau - load) * H;
+            q += qd * H;
+            inp
+        })
+        .collect()
+}
+
+/// The joint PID on motors that turn a voltage into a joint speed with a
+/// first-order lag (`qd' = ((r / Kb) u - load - qd) / T`, T = 30 ms, about
+/// the arm's mechanical time constant), from 2 mrad off the reference; the
+/// inputs of each update.
+pub fn record_joint_pid_loop() -> Vec<JointPidInputs> {
+    let p = JointPidParams::default();
+    let mut c = JointPid::new(p).unwrap();
+    let r = p.reference.path.sample(0.0);
+    let mut q = GEOMETRY.inverse(&r.x, Elbow::Up).unwrap() + Vector3::new(0.002, -0.002, 0.001);
+    let mut qd = Vector3::zeros();
+    let speed_per_volt = 0.05 / 0.35;
+    let load = Vector3::new(0.0, 0.3, 0.1);
+    (0..N)
+        .map(|j| {
+            let inp = JointPidInputs {
+                q,
+                qd,
+                ..Default::default()
+            };
+            let out = c.step(j as f64 * H, H, &inp).unwrap();
+            qd += (out.u * speed_per_volt - load - qd) * (H / 0.03);
             q += qd * H;
             inp
         })

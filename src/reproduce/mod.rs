@@ -108,24 +108,79 @@ pub fn native_run(
     arm: &ArmParams,
     opts: &experiment::RunOptions,
 ) -> experiment::RunOutcome {
+    native_run_with(kind, scenario, arm, opts, &Tweak::NONE)
+}
+
+/// A change of the controllers' nominal models, for the studies of
+/// docs/claims.md.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tweak {
+    /// Every controller's nominal link lengths (`d1_hat a2_hat a3_hat`)
+    /// are the plant's times this.
+    pub geometry_scale: f64,
+}
+
+impl Tweak {
+    /// The controllers' defaults.
+    pub const NONE: Tweak = Tweak {
+        geometry_scale: 1.0,
+    };
+
+    fn geometry(&self, g: Geometry) -> Geometry {
+        Geometry {
+            d1: g.d1 * self.geometry_scale,
+            a2: g.a2 * self.geometry_scale,
+            a3: g.a3 * self.geometry_scale,
+        }
+    }
+}
+
+/// [`native_run`] with the controllers' nominal models changed by `tweak`.
+pub fn native_run_with(
+    kind: LoopKind,
+    scenario: &Scenario,
+    arm: &ArmParams,
+    opts: &experiment::RunOptions,
+    tweak: &Tweak,
+) -> experiment::RunOutcome {
     use crate::control::{AfsmcParams, JointPidParams, TorqueAfsmcParams, Variant};
     match kind {
-        LoopKind::Voltage => experiment::run_voltage(scenario, arm, AfsmcParams::default(), opts),
-        LoopKind::VoltageFeedForward => experiment::run_voltage(
-            scenario,
-            arm,
-            AfsmcParams {
-                variant: Variant::NominalFeedForward,
-                ..AfsmcParams::default()
-            },
-            opts,
-        ),
+        LoopKind::Voltage | LoopKind::VoltageFeedForward => {
+            let d = AfsmcParams::default();
+            let g = tweak.geometry(d.geometry());
+            let variant = if kind == LoopKind::Voltage {
+                Variant::ModelFree
+            } else {
+                Variant::NominalFeedForward
+            };
+            let p = AfsmcParams {
+                variant,
+                d1_hat: g.d1,
+                a2_hat: g.a2,
+                a3_hat: g.a3,
+                ..d
+            };
+            experiment::run_voltage(scenario, arm, p, opts)
+        }
         LoopKind::Torque | LoopKind::TorqueCurrentDrive | LoopKind::TorqueVoltageDrive => {
             let actuation = Actuation::from_code(kind.actuation()).expect("a torque drive");
-            experiment::run_torque_on(scenario, arm, actuation, TorqueAfsmcParams::default(), opts)
+            let d = TorqueAfsmcParams::default();
+            let g = tweak.geometry(d.geometry());
+            let p = TorqueAfsmcParams {
+                d1_hat: g.d1,
+                a2_hat: g.a2,
+                a3_hat: g.a3,
+                ..d
+            };
+            experiment::run_torque_on(scenario, arm, actuation, p, opts)
         }
         LoopKind::JointPid => {
-            experiment::run_joint_pid(scenario, arm, JointPidParams::default(), opts)
+            let d = JointPidParams::default();
+            let p = JointPidParams {
+                geometry: tweak.geometry(d.geometry),
+                ..d
+            };
+            experiment::run_joint_pid(scenario, arm, p, opts)
         }
     }
 }
