@@ -11,6 +11,8 @@
 
 #[path = "../tests/layer_host/mod.rs"]
 mod layer_host;
+// The joint PID's recorded loop is benched in benches/control.rs only.
+#[allow(dead_code)]
 #[path = "support/recorded_loops.rs"]
 mod recorded_loops;
 

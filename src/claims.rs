@@ -412,10 +412,7 @@ fn kinematics() -> Result<Finding, String> {
         let mut worst: f64 = e0;
         let mut at_10: f64 = 0.0;
         for s in GEOMETRY_SCALES {
-            let tweak = Tweak {
-                geometry_scale: s,
-                ..Tweak::NONE
-            };
+            let tweak = Tweak { geometry_scale: s };
             let e = worst_mm(&run(kind, &sc, &arm, &tweak));
             worst = worst.max(e);
             if (s - 1.0).abs() > 0.09 {
@@ -658,7 +655,7 @@ pub struct Report {
 
 /// Runs every experiment.
 pub fn report(counts: &InstructionCounts) -> Result<Report, String> {
-    let findings = vec![
+    let findings = [
         tracking()?,
         robustness()?,
         kinematics()?,

@@ -16,10 +16,10 @@
 
 use std::path::{Path, PathBuf};
 
-use afsmc::control::{AfsmcParams, JointPidParams, TorqueAfsmcParams, Variant};
-use afsmc::experiment::{run_joint_pid, run_torque_on, run_voltage, RunOptions, Scenario};
+use afsmc::control::AfsmcParams;
+use afsmc::experiment::{run_voltage, RunOptions, Scenario};
 use afsmc::master::{self, Order, Parameter, Results, SimOptions, System};
-use afsmc::physics::{Actuation, ArmParams};
+use afsmc::physics::ArmParams;
 use afsmc::reproduce;
 use afsmc::ssp::{self, loops, loops::LoopKind, SspValue};
 use nalgebra::Vector3;
