@@ -14,7 +14,7 @@
 //!
 //! `cargo run --release --example drive_study` (about a minute).
 
-use afsmc::control::{AfsmcParams, TorqueAfsmcParams};
+use afsmc::control::{AfsmcParams, TorqueAfsmcParams, Variant};
 use afsmc::experiment::{run_torque_on, run_voltage, RunOptions, RunOutcome, Scenario};
 use afsmc::physics::{Actuation, ArmParams, DriveParams};
 use nalgebra::Vector3;
@@ -51,9 +51,13 @@ impl Setting {
     fn new(u_max: f64, scenario: Scenario) -> Self {
         let mut arm = ArmParams::paper_default();
         arm.u_max = u_max;
-        // The rule: each controller's limit is its supply's.
+        // The rule: each controller's limit is its supply's. The study's
+        // AFSMC is the feed-forward extension (its tables in
+        // docs/control.md); docs/claims.md sets the paper's law against the
+        // drives.
         let afsmc = AfsmcParams {
             u_max,
+            variant: Variant::NominalFeedForward,
             ..Default::default()
         };
         let baseline = TorqueAfsmcParams {

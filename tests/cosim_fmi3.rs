@@ -531,6 +531,20 @@ fn reproduce_through_the_fmi3_fmus_writes_the_fmi2_table() {
         .sum();
     assert_eq!(tables[0].lines().count(), 2 + rows);
     assert_eq!(tables[0], tables[1]);
+    // The README's results table is this table, figure for figure.
+    let readme =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
+    let begin = "<!-- reproduce-table:begin";
+    let start = readme.find(begin).expect("README: reproduce-table marker");
+    let start = start + readme[start..].find('\n').unwrap() + 1;
+    let end = readme
+        .find("<!-- reproduce-table:end -->")
+        .expect("README: end marker");
+    assert!(
+        readme[start..end] == tables[0],
+        "README's results table is stale: copy afsmc reproduce's out/table.md between its markers\n{}",
+        tables[0]
+    );
     let bad = afsmc(&["reproduce", "--no-package", "--fmi", "4"]);
     assert!(!bad.status.success());
     assert!(

@@ -4,6 +4,7 @@
 
 mod common;
 
+use afsmc::control::{AfsmcParams, Variant};
 use afsmc::experiment::{self, RunOptions, Scenario};
 use afsmc::physics::{ArmParams, JointState, Method, Plant, PlantConfig, PlantInputs};
 use common::open_loop_cases;
@@ -84,7 +85,17 @@ fn modes_1_2_hashes() -> BTreeMap<String, String> {
         let runs = [
             (
                 "voltage AFSMC",
-                experiment::run_voltage(&scenario, &arm, Default::default(), &opts),
+                // The controller the golden file was recorded with: the
+                // file pins the plant's modes 1 and 2, not the default law.
+                experiment::run_voltage(
+                    &scenario,
+                    &arm,
+                    AfsmcParams {
+                        variant: Variant::NominalFeedForward,
+                        ..Default::default()
+                    },
+                    &opts,
+                ),
             ),
             (
                 "torque baseline",
