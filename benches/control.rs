@@ -9,9 +9,11 @@
 #[path = "support/recorded_loops.rs"]
 mod recorded_loops;
 
-use afsmc::control::{Afsmc, AfsmcParams, TorqueAfsmc, TorqueAfsmcParams};
+use afsmc::control::{
+    Afsmc, AfsmcParams, ComputedTorque, ComputedTorqueParams, TorqueAfsmc, TorqueAfsmcParams,
+};
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use recorded_loops::{record_torque_loop, record_voltage_loop, H, N};
+use recorded_loops::{record_computed_torque_loop, record_torque_loop, record_voltage_loop, H, N};
 
 fn bench(c: &mut Criterion) {
     let va = record_voltage_loop();
@@ -40,6 +42,21 @@ fn bench(c: &mut Criterion) {
                 j = 0;
             }
             let out = t.step(j as f64 * H, H, black_box(&ta[j])).unwrap();
+            j += 1;
+            out
+        })
+    });
+    let ca = record_computed_torque_loop();
+    let mut ct = ComputedTorque::new(ComputedTorqueParams::default()).unwrap();
+    c.bench_function("computed_torque_step", |b| {
+        let mut j = 0;
+        ct.reset();
+        b.iter(|| {
+            if j == N {
+                ct.reset();
+                j = 0;
+            }
+            let out = ct.step(j as f64 * H, H, black_box(&ca[j])).unwrap();
             j += 1;
             out
         })

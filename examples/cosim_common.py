@@ -20,6 +20,7 @@ BUILD = os.path.join(REPO, "build")
 VOLTAGE_SSP = os.path.join(BUILD, "AfsmcLoop.ssp")
 TORQUE_SSP = os.path.join(BUILD, "TorqueLoop.ssp")
 JOINT_PID_SSP = os.path.join(BUILD, "JointPidLoop.ssp")
+COMPUTED_TORQUE_SSP = os.path.join(BUILD, "ComputedTorqueLoop.ssp")
 OUT = os.path.join(REPO, "out")
 
 

@@ -3,9 +3,9 @@
 //! Instructions per call = (Ir at n2 - Ir at n1) / (n2 - n1), so the set-up
 //! cancels. Kernels: rhs, plant_step (voltage mode), plant_step_torque
 //! (rigid body with ideal drives: the peer of MuJoCo's mj_step),
-//! afsmc_step, torque_step (each update on inputs recorded from a closed
-//! loop and replayed, see `record_voltage_loop`; a warning is printed if any
-//! update saturated). Optional third/fourth arguments: the plant's
+//! afsmc_step, torque_step, computed_torque_step (each update on inputs
+//! recorded from a closed loop and replayed, see `record_voltage_loop`; a
+//! warning is printed if any update saturated). Optional third/fourth arguments: the plant's
 //! integrator code (1 = RK4 with 1 sub-step, 2 = DOPRI45, 3 = BS23,
 //! 4 = ROS34PW2, 5 = Tsit5, the default) and tolerance (default 1e-8). With `AFSMC_TIME=1` it also prints the wall time per call
 //! (best of 5 passes of n calls), for scripts/bench_peers.py.
@@ -13,10 +13,12 @@
 #[path = "../benches/support/recorded_loops.rs"]
 mod recorded_loops;
 
-use afsmc::control::{Afsmc, AfsmcParams, TorqueAfsmc, TorqueAfsmcParams};
+use afsmc::control::{
+    Afsmc, AfsmcParams, ComputedTorque, ComputedTorqueParams, TorqueAfsmc, TorqueAfsmcParams,
+};
 use afsmc::physics::{Actuation, JointState, Method, Plant, PlantConfig, PlantInputs};
 use nalgebra::Vector3;
-use recorded_loops::{record_torque_loop, record_voltage_loop, H, N};
+use recorded_loops::{record_computed_torque_loop, record_torque_loop, record_voltage_loop, H, N};
 use std::hint::black_box;
 
 fn main() {
@@ -78,7 +80,7 @@ fn once(kernel: &str, n: usize, code: i32, tol: f64) {
             }
             black_box(p.state());
         }
-        "afsmc_step" | "torque_step" => {
+        "afsmc_step" | "torque_step" | "computed_torque_step" => {
             // Inputs recorded from a closed loop (kinematic models below),
             // replayed to the controller from its initial state and reset
             // every N updates: each update is one of a real tracking run,
@@ -98,6 +100,19 @@ fn once(kernel: &str, n: usize, code: i32, tol: f64) {
                         v.reset();
                     }
                     let out = v.step(j as f64 * H, H, black_box(&inputs[j])).unwrap();
+                    saturated += usize::from(black_box(out).saturated);
+                }
+                (n, saturated)
+            } else if kernel == "computed_torque_step" {
+                let inputs = record_computed_torque_loop();
+                let mut c = ComputedTorque::new(ComputedTorqueParams::default()).unwrap();
+                let mut saturated = 0usize;
+                for k in 0..n {
+                    let j = k % N;
+                    if j == 0 {
+                        c.reset();
+                    }
+                    let out = c.step(j as f64 * H, H, black_box(&inputs[j])).unwrap();
                     saturated += usize::from(black_box(out).saturated);
                 }
                 (n, saturated)

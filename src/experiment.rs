@@ -10,8 +10,9 @@
 //! noise, a one-step measurement delay) model what a real loop adds.
 
 use crate::control::{
-    Afsmc, AfsmcInputs, AfsmcParams, JointPid, JointPidInputs, JointPidParams, ReferenceParams,
-    TorqueAfsmc, TorqueAfsmcInputs, TorqueAfsmcParams,
+    Afsmc, AfsmcInputs, AfsmcParams, ComputedTorque, ComputedTorqueInputs, ComputedTorqueParams,
+    JointPid, JointPidInputs, JointPidParams, ReferenceParams, TorqueAfsmc, TorqueAfsmcInputs,
+    TorqueAfsmcParams,
 };
 use crate::physics::{
     Actuation, ArmParams, DisturbanceProfile, DriveParams, Elbow, Geometry, IntegratorSettings,
@@ -652,6 +653,48 @@ pub fn run_joint_pid(
             .map_err(|e| e.to_string())?;
         Ok(ControlStep {
             command: out.u,
+            xd: out.xd,
+            s: out.e,
+            p: Vector3::zeros(),
+            saturated: out.saturated,
+            max_theta: 0.0,
+        })
+    })
+}
+
+/// The computed-torque controller (torque output, joint feedback, its
+/// nominal model in `params`) on `arm` through the PI current drive on the
+/// motors (actuation 3, the drive's settings from `opts.drive`). The
+/// scenario's reference and elbow replace the params'.
+pub fn run_computed_torque(
+    scenario: &Scenario,
+    arm: &ArmParams,
+    params: ComputedTorqueParams,
+    opts: &RunOptions,
+) -> RunOutcome {
+    let params = ComputedTorqueParams {
+        reference: scenario.reference,
+        elbow: scenario.elbow,
+        ..params
+    };
+    let mut ctrl = match ComputedTorque::new(params) {
+        Ok(c) => c,
+        Err(e) => return failed_outcome(e.to_string()),
+    };
+    run_loop(scenario, arm, Actuation::CurrentDrive, opts, |t, h, m| {
+        let out = ctrl
+            .step(
+                t,
+                h,
+                &ComputedTorqueInputs {
+                    q: m.q,
+                    qd: m.qd,
+                    ..Default::default()
+                },
+            )
+            .map_err(|e| e.to_string())?;
+        Ok(ControlStep {
+            command: out.tau,
             xd: out.xd,
             s: out.e,
             p: Vector3::zeros(),

@@ -16,8 +16,10 @@
 
 use std::path::{Path, PathBuf};
 
-use afsmc::control::{AfsmcParams, JointPidParams, TorqueAfsmcParams};
-use afsmc::experiment::{run_joint_pid, run_torque_on, run_voltage, RunOptions, Scenario};
+use afsmc::control::{AfsmcParams, ComputedTorqueParams, JointPidParams, TorqueAfsmcParams};
+use afsmc::experiment::{
+    run_computed_torque, run_joint_pid, run_torque_on, run_voltage, RunOptions, Scenario,
+};
 use afsmc::master::{self, Order, Parameter, Results, SimOptions, System};
 use afsmc::physics::{Actuation, ArmParams};
 use afsmc::reproduce;
@@ -162,6 +164,10 @@ fn table_through_the_fmus_is_bit_identical_to_the_native_runner(kind: LoopKind) 
                 run_joint_pid(&s, &arm, JointPidParams::default(), &native_opts()),
                 "controller.u",
             ),
+            LoopKind::ComputedTorque => (
+                run_computed_torque(&s, &arm, ComputedTorqueParams::default(), &native_opts()),
+                "controller.tau",
+            ),
         };
         assert!(native.failure.is_none(), "{}: {:?}", s.name, native.failure);
         if let Some(d) = first_bit_difference(&r, &native.trace, command) {
@@ -206,6 +212,11 @@ fn voltage_drive_table_through_the_fmus_is_bit_identical_to_the_native_runner() 
 #[test]
 fn joint_pid_table_through_the_fmus_is_bit_identical_to_the_native_runner() {
     table_through_the_fmus_is_bit_identical_to_the_native_runner(LoopKind::JointPid);
+}
+
+#[test]
+fn computed_torque_table_through_the_fmus_is_bit_identical_to_the_native_runner() {
+    table_through_the_fmus_is_bit_identical_to_the_native_runner(LoopKind::ComputedTorque);
 }
 
 #[test]

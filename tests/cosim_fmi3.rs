@@ -188,6 +188,11 @@ fn joint_pid_table_through_the_fmi3_fmus_is_bit_identical_to_fmi2() {
 }
 
 #[test]
+fn computed_torque_table_through_the_fmi3_fmus_is_bit_identical_to_fmi2() {
+    fmi3_table_is_bit_identical_to_fmi2(LoopKind::ComputedTorque);
+}
+
+#[test]
 fn fmi3_jacobi_loop_is_bit_identical_to_fmi2() {
     let s = short(Scenario::paper_default(), 3.0);
     let kind = LoopKind::Voltage;
@@ -244,6 +249,7 @@ fn mixed_version_loops_are_bit_identical_to_the_fmi2_loop() {
         (LoopKind::Torque, Fmi3, Fmi2, Arrays),
         (LoopKind::TorqueCurrentDrive, Fmi2, Fmi3, Elements),
         (LoopKind::JointPid, Fmi3, Fmi2, Arrays),
+        (LoopKind::ComputedTorque, Fmi2, Fmi3, Arrays),
     ];
     let mut differences = Vec::new();
     for (kind, plant, controller, wiring) in cases {

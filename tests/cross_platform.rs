@@ -488,15 +488,21 @@ fn records(text: &str) -> Vec<(String, Vec<f64>)> {
 fn hosts_on_every_platform_pass_and_get_the_linux64_bits() {
     let native = run_host(&PLATFORMS[0]);
     let want = records(&native);
-    // 3 FMUs x 20 records alone, 10 000 closed-loop steps through the FMI
-    // 2.0 libraries, 10 000 through the FMI 3.0 ones, and the 4 FMI 3.0
-    // FMUs x 20 records alone (tag `fmi3-<Id>`, crates/xhost/src/fmi3.rs).
-    assert_eq!(want.len(), 60 + 2 * 10_000 + 80);
-    assert_eq!(
-        want.iter().filter(|(t, _)| t.starts_with("fmi3-")).count(),
-        80,
-        "FMI 3.0 records"
-    );
+    // Each FMU of the list x 20 records alone, 10 000 closed-loop steps
+    // through the FMI 2.0 libraries, 10 000 through the FMI 3.0 ones, and
+    // each FMU's FMI 3.0 library x 20 records alone (tag `fmi3-<Id>`,
+    // crates/xhost/src/fmi3.rs).
+    let alone = 20 * IDS.len();
+    assert_eq!(want.len(), alone + 2 * 10_000 + alone);
+    for id in IDS {
+        let tagged = |tag: String| {
+            want.iter()
+                .filter(|(t, _)| t.split(' ').next() == Some(&tag))
+                .count()
+        };
+        assert_eq!(tagged(id.to_string()), 20, "{id}: FMI 2.0 records");
+        assert_eq!(tagged(format!("fmi3-{id}")), 20, "{id}: FMI 3.0 records");
+    }
     for p in &PLATFORMS {
         let got = if p.target.is_none() {
             want.clone()

@@ -448,6 +448,11 @@ fn joint_pid_initial_command_depends_on_inputs() {
     controller_initial_unknowns_depend_on_inputs(&Fmu::load("JointPidController"), "u[1]");
 }
 
+#[test]
+fn computed_torque_initial_command_depends_on_inputs() {
+    controller_initial_unknowns_depend_on_inputs(&Fmu::load("ComputedTorqueController"), "tau[1]");
+}
+
 // ---------------------------------------------------------- instantiation
 
 fn instantiate_rules(fmu: &Fmu) {

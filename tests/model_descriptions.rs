@@ -1,7 +1,9 @@
 //! The committed modelDescription/<Id>/modelDescription.xml files (FMI 2.0)
 //! and modelDescription/fmi3/<Id>/modelDescription.xml (FMI 3.0) are the
 //! generated ones: fails when an interface change was not re-generated
-//! (`cargo run --release --bin afsmc -- model-descriptions`).
+//! (`cargo run --release --bin afsmc -- model-descriptions`). And the one
+//! list of FMUs (`afsmc_fmus::for_each_fmu!`) is the only one: the cdylib
+//! crates follow it, and no source writes out a list of its own.
 
 use std::path::Path;
 
@@ -112,4 +114,88 @@ fn the_fmu_crates_are_the_one_list() {
     }
     let names: Vec<&str> = afsmc::package::all().iter().map(|f| f.id).collect();
     assert_eq!(names, afsmc::fmus::NAMES, "the packager iterates the list");
+}
+
+/// Where a list of two or more model identifiers is written out in
+/// `text` as string literals (`"ArmPlant", "AfsmcController"`, on one
+/// line or several): the line of each such list's first element.
+fn literal_lists_of_fmus(text: &str) -> Vec<usize> {
+    let quoted: Vec<String> = afsmc::fmus::NAMES
+        .iter()
+        .map(|id| format!("\"{id}\""))
+        .collect();
+    let starts_quoted = |s: &str| {
+        quoted
+            .iter()
+            .find(|q| s.starts_with(q.as_str()))
+            .map(|q| q.len())
+    };
+    let mut lines = Vec::new();
+    let mut at = 0;
+    while let Some(k) = text[at..].find('"') {
+        let start = at + k;
+        let Some(len) = starts_quoted(&text[start..]) else {
+            at = start + 1;
+            continue;
+        };
+        let rest = text[start + len..].trim_start();
+        if let Some(next) = rest.strip_prefix(',') {
+            if starts_quoted(next.trim_start()).is_some() {
+                lines.push(1 + text[..start].matches('\n').count());
+            }
+        }
+        at = start + len;
+    }
+    lines
+}
+
+/// The FMUs are listed once, by `afsmc_fmus::for_each_fmu!` (whose
+/// `NAMES` every other list derives from): no source of the tools, tests,
+/// crates, fuzz targets or examples writes out a list of model
+/// identifiers of its own, which a new FMU would have to be added to.
+#[test]
+fn no_other_list_of_fmus_is_written_out() {
+    let (a, b) = (afsmc::fmus::NAMES[0], afsmc::fmus::NAMES[1]);
+    // The check finds a list on one line and across lines.
+    assert_eq!(
+        literal_lists_of_fmus(&format!("x\nconst IDS: [&str; 2] = [\"{a}\", \"{b}\"];")),
+        [2]
+    );
+    assert_eq!(
+        literal_lists_of_fmus(&format!("[\n  \"{b}\",\n  \"{a}\",\n]")),
+        [2]
+    );
+    assert!(literal_lists_of_fmus(&format!("load(\"{a}\"); load(\"{b}\")")).is_empty());
+    fn walk(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
+        for e in std::fs::read_dir(dir).unwrap() {
+            let p = e.unwrap().path();
+            let name = p.file_name().unwrap().to_string_lossy().into_owned();
+            if p.is_dir() {
+                if name != "target" && !name.starts_with('.') {
+                    walk(&p, out);
+                }
+            } else if name.ends_with(".rs") || name.ends_with(".py") {
+                out.push(p);
+            }
+        }
+    }
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files = Vec::new();
+    for dir in ["src", "tests", "crates", "fuzz", "examples", "benches"] {
+        walk(&root.join(dir), &mut files);
+    }
+    assert!(files.len() > 50, "{} sources", files.len());
+    let found: Vec<String> = files
+        .iter()
+        .flat_map(|f| {
+            let text = std::fs::read_to_string(f).unwrap();
+            literal_lists_of_fmus(&text)
+                .into_iter()
+                .map(move |line| format!("{}:{line}", f.strip_prefix(root).unwrap().display()))
+        })
+        .collect();
+    assert!(
+        found.is_empty(),
+        "lists of FMUs written out (iterate afsmc_fmus::NAMES or for_each_fmu! instead): {found:#?}"
+    );
 }

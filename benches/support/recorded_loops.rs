@@ -7,9 +7,10 @@
 //! (docs/performance.md 3.2).
 
 use afsmc::control::{
-    Afsmc, AfsmcInputs, AfsmcParams, TorqueAfsmc, TorqueAfsmcInputs, TorqueAfsmcParams,
+    Afsmc, AfsmcInputs, AfsmcParams, ComputedTorque, ComputedTorqueInputs, ComputedTorqueParams,
+    TorqueAfsmc, TorqueAfsmcInputs, TorqueAfsmcParams,
 };
-use afsmc::physics::{Elbow, Geometry};
+use afsmc::physics::{Actuation, Elbow, Geometry, JointState, Plant, PlantConfig, PlantInputs};
 use nalgebra::Vector3;
 
 /// Length of the recorded loop (2 s at 1 ms) and its step.
@@ -68,6 +69,50 @@ pub fn record_torque_loop() -> Vec<TorqueAfsmcInputs> {
             let out = c.step(j as f64 * H, H, &inp).unwrap();
             qd += (out.tau - load) * H;
             q += qd * H;
+            inp
+        })
+        .collect()
+}
+
+/// The computed-torque controller on the plant in torque mode (the ideal
+/// drive, default disturbance), from 2 mrad off the reference; the inputs
+/// of each update. Its law evaluates the nominal model, so a loop on the
+/// real dynamics (not unit inertias) gives the updates it really sees.
+#[allow(dead_code)] // benches/fmi.rs does not replay it
+pub fn record_computed_torque_loop() -> Vec<ComputedTorqueInputs> {
+    let p = ComputedTorqueParams::default();
+    let r = p.reference.path.sample(0.0);
+    let q = GEOMETRY.inverse(&r.x, Elbow::Up).unwrap() + Vector3::new(0.002, -0.002, 0.001);
+    let qd = GEOMETRY.solve_jacobian(&q, &r.v).unwrap();
+    let mut c = ComputedTorque::new(p).unwrap();
+    let mut plant = Plant::new(PlantConfig {
+        actuation: Actuation::Torque,
+        initial: JointState {
+            q,
+            qd,
+            i: Vector3::zeros(),
+        },
+        ..Default::default()
+    })
+    .unwrap();
+    (0..N)
+        .map(|j| {
+            let s = plant.state();
+            let inp = ComputedTorqueInputs {
+                q: s.q,
+                qd: s.qd,
+                ..Default::default()
+            };
+            let out = c.step(j as f64 * H, H, &inp).unwrap();
+            plant
+                .step(
+                    &PlantInputs {
+                        tau: out.tau,
+                        ..Default::default()
+                    },
+                    H,
+                )
+                .unwrap();
             inp
         })
         .collect()

@@ -1251,12 +1251,7 @@ mod tests {
         use ::fmi::fmi3::schema::Fmi3ModelDescription;
         use ::fmi::schema::traits::FmiModelDescription;
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("modelDescription/fmi3");
-        for id in [
-            "ArmPlant",
-            "AfsmcController",
-            "TorqueAfsmcController",
-            "JointPidController",
-        ] {
+        for id in afsmc_fmus::NAMES {
             let xml = std::fs::read_to_string(root.join(id).join("modelDescription.xml")).unwrap();
             assert!(Fmi3ModelDescription::deserialize(&xml).is_err(), "{id}");
             let md = Fmi3ModelDescription::deserialize(&for_fmi_schema_0_8(&xml))

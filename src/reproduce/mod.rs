@@ -1,7 +1,9 @@
 //! The paper's experiment through the FMUs: every scenario of
-//! [`crate::experiment`] for every loop (the voltage AFSMC, and the torque
+//! [`crate::experiment`] for every loop (the voltage AFSMC; the torque
 //! baseline through the ideal drive, the PI current drive and the open-loop
-//! voltage drive on the same motors), each run from its SSP in the Rust
+//! voltage drive on the same motors; the joint PID on the voltage-driven
+//! motors; the computed-torque controller through the PI current drive),
+//! each run from its SSP in the Rust
 //! co-simulation master (Gauss-Seidel unless told otherwise); the table of
 //! docs/control.md ("Results") beside the paper's numbers, one CSV per run and PNG
 //! plots in the spirit of the paper's Figures 2-11.
@@ -94,6 +96,7 @@ fn loop_slug(k: LoopKind) -> &'static str {
         LoopKind::TorqueCurrentDrive => "torque_current_drive",
         LoopKind::TorqueVoltageDrive => "torque_voltage_drive",
         LoopKind::JointPid => "joint_pid",
+        LoopKind::ComputedTorque => "computed_torque",
     }
 }
 
@@ -105,6 +108,7 @@ pub fn loop_label(k: LoopKind) -> &'static str {
         LoopKind::TorqueCurrentDrive => "torque baseline, current drive",
         LoopKind::TorqueVoltageDrive => "torque baseline, open-loop voltage",
         LoopKind::JointPid => "joint PID, voltage",
+        LoopKind::ComputedTorque => "computed torque, current drive",
     }
 }
 
@@ -139,6 +143,7 @@ pub fn recorded(kind: LoopKind) -> Vec<String> {
     match kind {
         LoopKind::Voltage => add("controller", &["u", "Xd", "e", "S", "P"]),
         LoopKind::JointPid => add("controller", &["u", "Xd", "q_d", "e"]),
+        LoopKind::ComputedTorque => add("controller", &["tau", "Xd", "q_d", "e"]),
         _ => add("controller", &["tau", "Xd", "q_d", "s"]),
     }
     v
@@ -223,7 +228,7 @@ pub fn scenario_parameters(
 
 /// Metrics of one recorded run, with the experiment module's definition.
 pub fn metrics(r: &Results, scenario: &Scenario, kind: LoopKind, arm: &ArmParams) -> Metrics {
-    let (cmd, limit) = if kind.is_torque() {
+    let (cmd, limit) = if kind.commands_torque() {
         ("controller.tau", arm.tau_max())
     } else {
         ("controller.u", Vector3::repeat(arm.u_max))
@@ -294,10 +299,11 @@ pub fn table(reports: &[RunReport]) -> String {
     t.push_str("| loop | scenario | max abs e x, y, z (mm), t >= 2 s | ratio to peak-to-peak x, y, z (%) | paper max abs e (mm) | paper ratio (%) |\n");
     t.push_str("| --- | --- | --- | --- | --- | --- |\n");
     for r in reports {
-        // The paper has no joint PID: its columns say so.
+        // The paper has no joint PID and no computed torque: their
+        // columns say so.
         let paper = match r.kind {
             LoopKind::Voltage => Some(PAPER_VOLTAGE),
-            LoopKind::JointPid => None,
+            LoopKind::JointPid | LoopKind::ComputedTorque => None,
             _ => Some(PAPER_TORQUE),
         };
         let figures = |f: fn(f64) -> String, pick_ratio: bool| {

@@ -1,7 +1,7 @@
 //! The project's closed loops as SSP systems (variable names: README,
 //! "The FMUs' interfaces"): the voltage AFSMC, the torque baseline on each of the
-//! plant's three torque drives, and the joint PID on the voltage-driven
-//! plant.
+//! plant's three torque drives, the joint PID on the voltage-driven
+//! plant, and the computed-torque controller through the PI current drive.
 //!
 //! Each loop is written twice: `build/<Loop>.ssp` with the FMI 2.0 FMUs
 //! of `build/`, connected element by element (`q[1]` -> `q[1]`, ...), and
@@ -21,11 +21,13 @@ pub const ARM_PLANT_FMU: &str = "ArmPlant.fmu";
 pub const AFSMC_CONTROLLER_FMU: &str = "AfsmcController.fmu";
 pub const TORQUE_CONTROLLER_FMU: &str = "TorqueAfsmcController.fmu";
 pub const JOINT_PID_CONTROLLER_FMU: &str = "JointPidController.fmu";
+pub const COMPUTED_TORQUE_CONTROLLER_FMU: &str = "ComputedTorqueController.fmu";
 pub const AFSMC_LOOP_SSP: &str = "AfsmcLoop.ssp";
 pub const TORQUE_LOOP_SSP: &str = "TorqueLoop.ssp";
 pub const TORQUE_CURRENT_DRIVE_LOOP_SSP: &str = "TorqueCurrentDriveLoop.ssp";
 pub const TORQUE_VOLTAGE_DRIVE_LOOP_SSP: &str = "TorqueVoltageDriveLoop.ssp";
 pub const JOINT_PID_LOOP_SSP: &str = "JointPidLoop.ssp";
+pub const COMPUTED_TORQUE_LOOP_SSP: &str = "ComputedTorqueLoop.ssp";
 /// The folder of `build/` with the FMI 3.0 FMUs and their loops' SSPs
 /// (`build/fmi3/ArmPlant.fmu`, `build/fmi3/AfsmcLoop.ssp`, ...).
 pub const FMI3_DIR: &str = "fmi3";
@@ -59,16 +61,21 @@ pub enum LoopKind {
     /// JointPidController (voltage output, joint feedback q, qd) + ArmPlant
     /// in voltage mode (actuation = 1): the industrial default.
     JointPid,
+    /// ComputedTorqueController (torque output, joint feedback q, qd, a
+    /// nominal model) + ArmPlant through the PI current drive on the
+    /// motors (actuation = 3): model-based control.
+    ComputedTorque,
 }
 
 impl LoopKind {
     /// Every loop, in the order of the experiment's table.
-    pub const ALL: [LoopKind; 5] = [
+    pub const ALL: [LoopKind; 6] = [
         LoopKind::Voltage,
         LoopKind::Torque,
         LoopKind::TorqueCurrentDrive,
         LoopKind::TorqueVoltageDrive,
         LoopKind::JointPid,
+        LoopKind::ComputedTorque,
     ];
 
     /// Whether the torque baseline is the controller.
@@ -99,7 +106,7 @@ impl LoopKind {
         match self {
             LoopKind::Voltage | LoopKind::JointPid => 1,
             LoopKind::Torque => 2,
-            LoopKind::TorqueCurrentDrive => 3,
+            LoopKind::TorqueCurrentDrive | LoopKind::ComputedTorque => 3,
             LoopKind::TorqueVoltageDrive => 4,
         }
     }
@@ -108,6 +115,7 @@ impl LoopKind {
         match self {
             LoopKind::Voltage => AFSMC_CONTROLLER_FMU,
             LoopKind::JointPid => JOINT_PID_CONTROLLER_FMU,
+            LoopKind::ComputedTorque => COMPUTED_TORQUE_CONTROLLER_FMU,
             _ => TORQUE_CONTROLLER_FMU,
         }
     }
@@ -119,6 +127,7 @@ impl LoopKind {
             LoopKind::TorqueCurrentDrive => TORQUE_CURRENT_DRIVE_LOOP_SSP,
             LoopKind::TorqueVoltageDrive => TORQUE_VOLTAGE_DRIVE_LOOP_SSP,
             LoopKind::JointPid => JOINT_PID_LOOP_SSP,
+            LoopKind::ComputedTorque => COMPUTED_TORQUE_LOOP_SSP,
         }
     }
 
@@ -130,6 +139,11 @@ impl LoopKind {
     /// The plant input the controller's command drives.
     pub fn command(self) -> &'static str {
         self.wiring().1
+    }
+
+    /// Whether the controller commands joint torques (`tau`).
+    pub fn commands_torque(self) -> bool {
+        self.command() == "tau"
     }
 }
 
@@ -243,7 +257,7 @@ pub fn system_wired(
 
 /// Writes every loop's SSP (`AfsmcLoop.ssp`, `TorqueLoop.ssp`,
 /// `TorqueCurrentDriveLoop.ssp`, `TorqueVoltageDriveLoop.ssp`,
-/// `JointPidLoop.ssp`) into
+/// `JointPidLoop.ssp`, `ComputedTorqueLoop.ssp`) into
 /// `build_dir` from the FMUs there; returns their paths.
 pub fn write_all(build_dir: &Path, stop_time: f64) -> std::io::Result<Vec<PathBuf>> {
     write_loops(build_dir, stop_time, Wiring::Elements)

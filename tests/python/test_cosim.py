@@ -40,8 +40,11 @@ import libcosim_ssp  # noqa: E402
 
 VOLTAGE, TORQUE = cosim_common.VOLTAGE_SSP, cosim_common.TORQUE_SSP
 JOINT_PID = cosim_common.JOINT_PID_SSP
-# The loops every master runs alike: the paper's two and the joint PID.
-LOOPS, LOOP_IDS = [VOLTAGE, TORQUE, JOINT_PID], ["voltage", "torque", "joint_pid"]
+COMPUTED_TORQUE = cosim_common.COMPUTED_TORQUE_SSP
+# The loops every master runs alike: the paper's two, the joint PID and
+# computed torque (through the plant's PI current drive).
+LOOPS = [VOLTAGE, TORQUE, JOINT_PID, COMPUTED_TORQUE]
+LOOP_IDS = ["voltage", "torque", "joint_pid", "computed_torque"]
 X = [f"plant.X[{i}]" for i in (1, 2, 3)]
 STOP = 3.0
 

@@ -137,7 +137,12 @@ def test_fmi3_fmu_alone_in_simulate_fmu_equals_fmi2(name):
 import cosim_common  # noqa: E402
 import fmpy_master  # noqa: E402
 
-LOOPS = {"voltage": cosim_common.VOLTAGE_SSP, "torque": cosim_common.TORQUE_SSP, "joint_pid": cosim_common.JOINT_PID_SSP}
+LOOPS = {
+    "voltage": cosim_common.VOLTAGE_SSP,
+    "torque": cosim_common.TORQUE_SSP,
+    "joint_pid": cosim_common.JOINT_PID_SSP,
+    "computed_torque": cosim_common.COMPUTED_TORQUE_SSP,
+}
 STOP = 2.0
 RECORD = [f"plant.X[{i}]" for i in (1, 2, 3)] + [f"plant.q[{i}]" for i in (1, 2, 3)]
 ALL3 = {"plant": 3, "controller": 3}

@@ -28,7 +28,8 @@ import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 BUILD = ROOT / "build"
-LOOPS = ["AfsmcLoop", "TorqueLoop", "TorqueCurrentDriveLoop", "TorqueVoltageDriveLoop", "JointPidLoop"]
+LOOPS = ["AfsmcLoop", "TorqueLoop", "TorqueCurrentDriveLoop", "TorqueVoltageDriveLoop", "JointPidLoop",
+         "ComputedTorqueLoop"]
 
 
 @pytest.mark.parametrize("name", LOOPS)
@@ -74,7 +75,7 @@ def rust(ssp, order, out):
 
 
 @pytest.mark.parametrize("order", ["gauss-seidel", "jacobi"])
-@pytest.mark.parametrize("name", ["AfsmcLoop", "TorqueLoop", "JointPidLoop"])
+@pytest.mark.parametrize("name", ["AfsmcLoop", "TorqueLoop", "JointPidLoop", "ComputedTorqueLoop"])
 def test_rust_master_on_the_fmi3_ssp_equals_fmpy_fmu3slave(name, order, tmp_path):
     t_r, r = rust(BUILD / "fmi3" / f"{name}.ssp", order, tmp_path / "rust.csv")
     # fmpy_master reads the loop from the FMI 2.0 SSP and runs each

@@ -47,6 +47,8 @@ pub static RAD_PER_SECOND: Unit = unit("rad/s", [0, 0, -1, 0, 0, 0, 0, 1], &[du(
 pub static PER_SECOND: Unit = unit("1/s", [0, 0, -1, 0, 0, 0, 0, 0], &[du("1/ms", 1e-3)]);
 pub static HERTZ: Unit = unit("Hz", [0, 0, -1, 0, 0, 0, 0, 0], &[du("kHz", 1e-3)]);
 pub static PER_SECOND2: Unit = unit("1/s2", [0, 0, -2, 0, 0, 0, 0, 0], &[du("1/ms2", 1e-6)]);
+/// The integral gain of a computed-torque controller's error dynamics.
+pub static PER_SECOND3: Unit = unit("1/s3", [0, 0, -3, 0, 0, 0, 0, 0], &[du("1/ms3", 1e-9)]);
 pub static PER_METRE: Unit = unit("1/m", [0, -1, 0, 0, 0, 0, 0, 0], &[du("1/mm", 1e-3)]);
 /// Torque per joint angle (an adaptation rate of the torque baseline).
 pub static NM_PER_RAD: Unit = unit(
@@ -110,6 +112,7 @@ pub static ALL: &[&Unit] = &[
     &NM_PER_A,
     &V_PER_RAD,
     &V_PER_RAD_S,
+    &PER_SECOND3,
 ];
 
 #[cfg(test)]
@@ -139,6 +142,10 @@ mod tests {
         assert_eq!(
             add(V_PER_RAD_S.exponents, SECOND.exponents),
             V_PER_RAD.exponents
+        );
+        assert_eq!(
+            add(PER_SECOND3.exponents, SECOND.exponents),
+            PER_SECOND2.exponents
         );
         // Power balance of a motor: V.s/rad * rad/s = V.
         assert_eq!(

@@ -158,6 +158,17 @@ pub fn reference_velocity_input() -> Decl<Real3> {
     .input([0.0; 3])
 }
 
+/// `Xd_ddot_in[1..3]`: the external reference acceleration (the torque
+/// controllers' feed-forward).
+pub fn reference_acceleration_input() -> Decl<Real3> {
+    var(
+        "Xd_ddot_in",
+        "External reference acceleration (reference = 3), axis",
+    )
+    .unit(&METRE_PER_SECOND2)
+    .input([0.0; 3])
+}
+
 /// `Xd[1..3]`: the reference position every controller publishes.
 pub fn reference_output() -> Decl<Real3> {
     var("Xd", "Reference position at t, axis")

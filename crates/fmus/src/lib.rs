@@ -5,12 +5,14 @@
 pub mod afsmc_controller;
 pub mod arm_plant;
 pub mod common;
+pub mod computed_torque_controller;
 pub mod joint_pid_controller;
 pub mod sampled;
 pub mod torque_afsmc_controller;
 
 pub use afsmc_controller::AfsmcController;
 pub use arm_plant::ArmPlant;
+pub use computed_torque_controller::ComputedTorqueController;
 pub use joint_pid_controller::JointPidController;
 pub use torque_afsmc_controller::TorqueAfsmcController;
 
@@ -29,10 +31,10 @@ pub use torque_afsmc_controller::TorqueAfsmcController;
 #[macro_export]
 macro_rules! for_each_fmu {
     ($callback:ident) => {
-        $callback! { ArmPlant, AfsmcController, TorqueAfsmcController, JointPidController }
+        $callback! { ArmPlant, AfsmcController, TorqueAfsmcController, JointPidController, ComputedTorqueController }
     };
     ($callback:ident, $extra:ident) => {
-        $callback! { $extra; ArmPlant, AfsmcController, TorqueAfsmcController, JointPidController }
+        $callback! { $extra; ArmPlant, AfsmcController, TorqueAfsmcController, JointPidController, ComputedTorqueController }
     };
 }
 

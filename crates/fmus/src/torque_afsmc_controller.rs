@@ -31,8 +31,7 @@ afsmc_fmi2::variables! {
     JOINT_VELOCITY: Real3 = var("qd", "Measured joint velocity, joint").unit(&RAD_PER_SECOND).input([0.0; 3]);
     REFERENCE_POSITION: Real3 = common::reference_position_input();
     REFERENCE_VELOCITY: Real3 = common::reference_velocity_input();
-    REFERENCE_ACCELERATION: Real3 = var("Xd_ddot_in", "External reference acceleration (reference = 3), axis")
-        .unit(&METRE_PER_SECOND2).input([0.0; 3]);
+    REFERENCE_ACCELERATION: Real3 = common::reference_acceleration_input();
     TORQUE: Real3 = var("tau", "Joint torque command for [t, t + h], clamped to tau_max, joint")
         .unit(&NEWTON_METRE).nominal(10.0).output();
     REFERENCE_OUT: Real3 = common::reference_output();

@@ -32,14 +32,9 @@ mod fmi_host;
 
 mod fmi3;
 
-const IDS: [&str; 3] = ["ArmPlant", "AfsmcController", "TorqueAfsmcController"];
-/// The FMI 3.0 archives run by part 4.
-const FMI3_IDS: [&str; 4] = [
-    "ArmPlant",
-    "AfsmcController",
-    "TorqueAfsmcController",
-    "JointPidController",
-];
+/// Every FMU of the one list (`afsmc_fmus::for_each_fmu!`), in its order,
+/// in both versions (parts 1, 2 and 5).
+const IDS: &[&str] = afsmc_fmus::NAMES;
 
 fn hex(out: &mut String, tag: &str, k: usize, v: &[f64]) {
     let _ = write!(out, "{tag} {k}");
@@ -71,7 +66,21 @@ fn run(out_path: &Path, build: &Path) -> Result<(), String> {
             }
         }
     }
-    let soak = fmi_host::closed_loop(&loaded[0], &loaded[1], 10.0, 1e-3, 1, 0.0, true)?;
+    let find = |id: &str| {
+        loaded
+            .iter()
+            .find(|f| f.id == id)
+            .ok_or_else(|| format!("{id} is not in the list of FMUs"))
+    };
+    let soak = fmi_host::closed_loop(
+        find("ArmPlant")?,
+        find("AfsmcController")?,
+        10.0,
+        1e-3,
+        1,
+        0.0,
+        true,
+    )?;
     for (k, rec) in soak.trace.chunks(fmi_host::TRACE_WIDTH).enumerate() {
         hex(&mut out, "loop", k, rec);
     }
@@ -82,7 +91,7 @@ fn run(out_path: &Path, build: &Path) -> Result<(), String> {
     for (k, rec) in trace3.chunks(fmi3_host::TRACE_WIDTH3).enumerate() {
         hex(&mut out, "loop3", k, rec);
     }
-    fmi3::run(&mut out, build, &FMI3_IDS)?;
+    fmi3::run(&mut out, build, IDS)?;
     std::fs::write(out_path, out).map_err(|e| format!("{}: {e}", out_path.display()))?;
     println!(
         "afsmc-xhost {}: life cycles OK, {} closed-loop steps, max |e| = {:?}",

@@ -89,7 +89,8 @@ fn main() {
         let Some((&k, rest)) = data.split_first() else {
             continue;
         };
-        let k = k as usize % 3;
+        // As the fuzz targets pick it: one FMU of the list per first byte.
+        let k = k as usize % targets.len();
         let r = std::panic::catch_unwind(|| match which.as_str() {
             "fmi_calls" => run_calls(&targets[k], rest),
             "deserialize" => run_deserialize(&targets[k], &valid[k], rest),

@@ -25,13 +25,12 @@
 //! 40 rad/s: Kp = (1294, 1390, 267) V/rad, Ki = (17259, 18536, 3562)
 //! V/(rad s), Kd = (25.4, 27.8, 0) V s/rad.
 
+use super::joint_space::{joint_reference, wrap_first, JointReference};
 use super::trajectory::{RefSample, ReferenceKind, ReferenceParams};
 use super::{check_finite, check_step, check_time, ControlError};
-use crate::physics::math;
 use crate::physics::params::{each, non_negative, positive};
 use crate::physics::{default_q0, ArmParams, Elbow, Geometry, ParamError};
 use nalgebra::Vector3;
-use std::f64::consts::{PI, TAU};
 
 /// The closed-loop bandwidth of the default tuning, rad/s: a factor of about
 /// three below the arm's lightly damped electromechanical mode near
@@ -195,17 +194,9 @@ impl JointPid {
             a: Vector3::zeros(),
         };
         let r = p.reference.sample(t, &external);
-        let (q_d, trig) = p
-            .geometry
-            .inverse_with_trig(&r.x, p.elbow)
-            .map_err(ControlError::Unreachable)?;
-        let qd_d = p
-            .geometry
-            .solve_jacobian_trig(&trig, &r.v)
-            .map_err(ControlError::Singular)?;
+        let JointReference { q_d, qd_d, .. } = joint_reference(&p.geometry, p.elbow, &r)?;
         let mut e = q_d - inputs.q;
-        // q1 is an angle: the error on the circle, as the torque baseline's.
-        e[0] = math::rem_euclid(e[0] + PI, TAU) - PI;
+        wrap_first(&mut e);
         let edot = qd_d - inputs.qd;
         let raw =
             p.kp.component_mul(&e) + p.ki.component_mul(&self.integral) + p.kd.component_mul(&edot);

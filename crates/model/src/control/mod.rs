@@ -6,14 +6,19 @@
 //!   reconstruction);
 //! - [`joint_pid`]: a decentralised joint-space PID with voltage output,
 //!   the industrial default (its tuning rule in its docs);
+//! - [`computed_torque`]: model-based torque control, inverse dynamics on
+//!   a nominal model of the arm, motors and friction with joint PID
+//!   feedback (its tuning rule in its docs);
 //! - [`fuzzy`]: the singleton-consequent fuzzy approximator both use;
 //! - `bank` (crate-private): what both controllers share, written once: the
 //!   three per-axis approximators with their evaluation (memberships of the
 //!   six inputs computed together) and adaptation step, and the checks of
 //!   the nominal geometry;
+//! - `joint_space` (crate-private): what the joint-space controllers
+//!   share, the reference mapped into joint space and the q1 error wrap;
 //! - [`trajectory`]: the references (path, quintic move, external).
 //!
-//! Both controllers are sampled-data (section 7): `output(t, inputs)` is
+//! Every controller is sampled-data (section 7): `output(t, inputs)` is
 //! the command held over `[t, t + h]`, computed from the inputs at t and the
 //! internal state, without advancing; `step(t, h, inputs)` computes the same
 //! command and then advances the internal integrators over h (explicit
@@ -22,14 +27,20 @@
 
 pub mod afsmc;
 mod bank;
+pub mod computed_torque;
 pub mod fuzzy;
 pub mod joint_pid;
+mod joint_space;
 pub mod torque_afsmc;
 pub mod trajectory;
 
 pub use afsmc::{
     AdaptationBounding, Afsmc, AfsmcInputs, AfsmcOutputs, AfsmcParams, AfsmcSnapshot, BoundLaw,
     Variant,
+};
+pub use computed_torque::{
+    ComputedTorque, ComputedTorqueInputs, ComputedTorqueOutputs, ComputedTorqueParams,
+    ComputedTorqueSnapshot,
 };
 pub use fuzzy::{FuzzyApproximator, FuzzyError, FuzzySets};
 pub use joint_pid::{JointPid, JointPidInputs, JointPidOutputs, JointPidParams};

@@ -22,13 +22,12 @@ use super::bank::{adapt, geometry, nominal_geometry, Factors, FuzzyBank};
 /// joint i, N m) of the joints' approximators, as the voltage law's.
 pub use super::bank::{AxisFuzzy as JointFuzzy, Theta, FUZZY_RULES, FUZZY_SETS};
 use super::fuzzy::FuzzySets;
+use super::joint_space::{joint_reference, wrap_first, JointReference};
 use super::trajectory::{RefSample, ReferenceKind, ReferenceParams};
 use super::{check_finite, check_step, check_time, ControlError};
-use crate::physics::math;
 use crate::physics::params::{each, non_negative, positive};
 use crate::physics::{Elbow, Geometry, ParamError};
 use nalgebra::Vector3;
-use std::f64::consts::{PI, TAU};
 
 /// Parameters of the baseline. Field docs give the FMI names; index i is
 /// the joint.
@@ -266,29 +265,12 @@ impl TorqueAfsmc {
                 a: inputs.xd_ddot_in,
             },
         );
-        let g = &self.geometry;
-        // The inverse kinematics also gives the sines and cosines of q_d,
-        // so the Jacobian solve at q_d needs no libm call (and no inverse).
-        let (q_d, trig) = g
-            .inverse_with_trig(&r.x, p.elbow)
-            .map_err(ControlError::Unreachable)?;
         // qdd_d = J^-1 (Xd_ddot - Jdot qd_d) enters only fhat's target
         // (D qdd_r + ...), which the fuzzy system learns; the law itself
         // needs e and edot, so qdd_d is not computed.
-        let qd_d = g
-            .solve_jacobian_trig(&trig, &r.v)
-            .map_err(ControlError::Singular)?;
+        let JointReference { q_d, qd_d, .. } = joint_reference(&self.geometry, p.elbow, &r)?;
         let mut e = inputs.q - q_d;
-        // q1 is an angle: take the error on the circle so that an IK branch
-        // at +pi and a measured -pi agree. `rem_euclid` is an fmod call; on
-        // [0, 2 pi) it is the identity, so that case skips it (same result).
-        let shifted = e[0] + PI;
-        let wrapped = if (0.0..TAU).contains(&shifted) {
-            shifted
-        } else {
-            math::rem_euclid(shifted, TAU)
-        };
-        e[0] = wrapped - PI;
+        wrap_first(&mut e);
         let edot = inputs.qd - qd_d;
         let st = &self.state;
         let l = &p.lambda;
