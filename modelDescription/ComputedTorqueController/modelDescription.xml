@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ComputedTorqueController" guid="{7ac138d1-a6db-f9ba-c365-b1dda1330e10}" description="Model-based computed-torque controller: inverse dynamics of a nominal model of the arm, its motors and friction, with joint PID feedback of q and qd; torque output" author="afsmc project" version="0.1.0" generationTool="afsmc 0.1.0 (Rust FMI 2.0 export layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ComputedTorqueController" guid="{3a9c27ac-0f3b-6a98-70a8-85199c24ef4f}" description="Model-based computed-torque controller: inverse dynamics of a nominal model of the arm, its motors and friction, with joint PID feedback of q and qd; torque output" author="afsmc project" version="0.1.0" generationTool="afsmc 0.1.0 (Rust FMI 2.0 export layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ComputedTorqueController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -175,39 +175,39 @@
     </ScalarVariable>
     <!-- index 28 -->
     <ScalarVariable name="Kp[1]" valueReference="27" description="Proportional gain of the error dynamics (acceleration per rad), joint 1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s2" displayUnit="1/ms2" min="0" start="2700"/>
+      <Real unit="1/s2" displayUnit="1/ms2" min="0" start="4800"/>
     </ScalarVariable>
     <!-- index 29 -->
     <ScalarVariable name="Kp[2]" valueReference="28" description="Proportional gain of the error dynamics (acceleration per rad), joint 2" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s2" displayUnit="1/ms2" min="0" start="2700"/>
+      <Real unit="1/s2" displayUnit="1/ms2" min="0" start="4800"/>
     </ScalarVariable>
     <!-- index 30 -->
     <ScalarVariable name="Kp[3]" valueReference="29" description="Proportional gain of the error dynamics (acceleration per rad), joint 3" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s2" displayUnit="1/ms2" min="0" start="2700"/>
+      <Real unit="1/s2" displayUnit="1/ms2" min="0" start="4800"/>
     </ScalarVariable>
     <!-- index 31 -->
     <ScalarVariable name="Kd[1]" valueReference="30" description="Derivative gain of the error dynamics, joint 1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" displayUnit="1/ms" min="0" start="90"/>
+      <Real unit="1/s" displayUnit="1/ms" min="0" start="120"/>
     </ScalarVariable>
     <!-- index 32 -->
     <ScalarVariable name="Kd[2]" valueReference="31" description="Derivative gain of the error dynamics, joint 2" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" displayUnit="1/ms" min="0" start="90"/>
+      <Real unit="1/s" displayUnit="1/ms" min="0" start="120"/>
     </ScalarVariable>
     <!-- index 33 -->
     <ScalarVariable name="Kd[3]" valueReference="32" description="Derivative gain of the error dynamics, joint 3" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" displayUnit="1/ms" min="0" start="90"/>
+      <Real unit="1/s" displayUnit="1/ms" min="0" start="120"/>
     </ScalarVariable>
     <!-- index 34 -->
     <ScalarVariable name="Ki[1]" valueReference="33" description="Integral gain of the error dynamics, joint 1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s3" displayUnit="1/ms3" min="0" start="27000"/>
+      <Real unit="1/s3" displayUnit="1/ms3" min="0" start="64000"/>
     </ScalarVariable>
     <!-- index 35 -->
     <ScalarVariable name="Ki[2]" valueReference="34" description="Integral gain of the error dynamics, joint 2" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s3" displayUnit="1/ms3" min="0" start="27000"/>
+      <Real unit="1/s3" displayUnit="1/ms3" min="0" start="64000"/>
     </ScalarVariable>
     <!-- index 36 -->
     <ScalarVariable name="Ki[3]" valueReference="35" description="Integral gain of the error dynamics, joint 3" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s3" displayUnit="1/ms3" min="0" start="27000"/>
+      <Real unit="1/s3" displayUnit="1/ms3" min="0" start="64000"/>
     </ScalarVariable>
     <!-- index 37 -->
     <ScalarVariable name="tau_max[1]" valueReference="36" description="Command limit, joint 1; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">

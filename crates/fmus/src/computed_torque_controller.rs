@@ -119,7 +119,7 @@ impl SampledLaw for ComputedTorque {
              at t, then advances the integral of the joint error over h (frozen while tau saturates \
              when anti_windup = 1). tau = (D + Jm/r^2)(qdd_d + Kd edot + Kp e + Ki int(e)) + C qd + G \
              + (Bm/r^2) qd + Fv qd + Fc tanh(qd / v_eps) on the nominal (_hat) parameters. Default \
-             gains: the error dynamics' three poles at -30 rad/s (docs/control.md).",
+             gains: the error dynamics' three poles at -40 rad/s (docs/control.md).",
         )
     }
 

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="ComputedTorqueController" instantiationToken="{5cb43620-bcb7-b6a0-7f06-9ed8b3e3afae}" description="Model-based computed-torque controller: inverse dynamics of a nominal model of the arm, its motors and friction, with joint PID feedback of q and qd; torque output" author="afsmc project" version="0.1.0" generationTool="afsmc 0.1.0 (Rust FMI 3.0 export layer)" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="ComputedTorqueController" instantiationToken="{61cb373b-1f7d-39e9-96cd-070b62d9dec2}" description="Model-based computed-torque controller: inverse dynamics of a nominal model of the arm, its motors and friction, with joint PID feedback of q and qd; torque output" author="afsmc project" version="0.1.0" generationTool="afsmc 0.1.0 (Rust FMI 3.0 export layer)" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="ComputedTorqueController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -93,13 +93,13 @@
     <Float64 name="e" valueReference="9" description="Joint error q_d - q at t, per joint" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="Kp" valueReference="10" description="Proportional gain of the error dynamics (acceleration per rad), per joint" causality="parameter" variability="fixed" initial="exact" unit="1/s2" displayUnit="1/ms2" min="0" start="2700 2700 2700">
+    <Float64 name="Kp" valueReference="10" description="Proportional gain of the error dynamics (acceleration per rad), per joint" causality="parameter" variability="fixed" initial="exact" unit="1/s2" displayUnit="1/ms2" min="0" start="4800 4800 4800">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="Kd" valueReference="11" description="Derivative gain of the error dynamics, per joint" causality="parameter" variability="fixed" initial="exact" unit="1/s" displayUnit="1/ms" min="0" start="90 90 90">
+    <Float64 name="Kd" valueReference="11" description="Derivative gain of the error dynamics, per joint" causality="parameter" variability="fixed" initial="exact" unit="1/s" displayUnit="1/ms" min="0" start="120 120 120">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="Ki" valueReference="12" description="Integral gain of the error dynamics, per joint" causality="parameter" variability="fixed" initial="exact" unit="1/s3" displayUnit="1/ms3" min="0" start="27000 27000 27000">
+    <Float64 name="Ki" valueReference="12" description="Integral gain of the error dynamics, per joint" causality="parameter" variability="fixed" initial="exact" unit="1/s3" displayUnit="1/ms3" min="0" start="64000 64000 64000">
       <Dimension start="3"/>
     </Float64>
     <Float64 name="tau_max" valueReference="13" description="Command limit, per joint; must be &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="N.m" displayUnit="N.mm" min="0" start="137.9310344827586 137.9310344827586 137.9310344827586">

@@ -29,9 +29,14 @@
 //! poles of each joint at `-omega`, `s^3 + Kd s^2 + Kp s + Ki = (s +
 //! omega)^3`: `Kd = 3 omega`, `Kp = 3 omega^2`, `Ki = omega^3`, the same
 //! for every joint because the inverse dynamics has decoupled them. The
-//! default `omega` = [`DEFAULT_BANDWIDTH`] was chosen by measurement on
-//! the PI current-drive loop (docs/control.md, "The computed-torque
-//! controller").
+//! default `omega` = [`DEFAULT_BANDWIDTH`] = 40 rad/s (Kp = 4800 1/s^2,
+//! Kd = 120 1/s, Ki = 64000 1/s^3) was chosen by measurement on the PI
+//! current-drive loop (docs/control.md, "The computed-torque controller";
+//! `cargo run --release --example computed_torque_tuning`): the largest
+//! omega measured at which the command's roughness under the robustness
+//! runs' measurement noise stays near the floor the friction compensation
+//! sets (1.6 N m at 10-30 rad/s, 1.8 at 40, 2.7 at 60); the error keeps
+//! falling with omega.
 //!
 //! It measures q and qd, as the torque baseline.
 
@@ -42,9 +47,9 @@ use crate::physics::params::{each, non_negative, positive};
 use crate::physics::{ArmParams, Elbow, Geometry, ParamError};
 use nalgebra::Vector3;
 
-/// The closed-loop bandwidth of the default tuning, rad/s (docs/control.md,
-/// "The computed-torque controller": measured on the current-drive loop).
-pub const DEFAULT_BANDWIDTH: f64 = 30.0;
+/// The closed-loop bandwidth of the default tuning, rad/s (the module
+/// docs: chosen by measurement on the current-drive loop).
+pub const DEFAULT_BANDWIDTH: f64 = 40.0;
 
 /// Parameters of the computed-torque controller. Field docs give the FMI
 /// names; index i is the joint.
@@ -309,9 +314,9 @@ mod tests {
     #[test]
     fn the_default_gains_are_the_documented_ones() {
         let p = ComputedTorqueParams::default();
-        assert_eq!(p.kp, Vector3::repeat(2700.0));
-        assert_eq!(p.kd, Vector3::repeat(90.0));
-        assert_eq!(p.ki, Vector3::repeat(27000.0));
+        assert_eq!(p.kp, Vector3::repeat(4800.0));
+        assert_eq!(p.kd, Vector3::repeat(120.0));
+        assert_eq!(p.ki, Vector3::repeat(64000.0));
         assert_eq!(p.model, ArmParams::paper_default());
         assert_eq!(p.tau_max, ArmParams::paper_default().tau_max());
     }
