@@ -16,6 +16,10 @@ ROWS = [
     ("JointPid law (no FMI)", "crates/model/src/control/joint_pid.rs"),
     ("JointPidController cdylib", "fmus/joint_pid_controller/src/lib.rs"),
     ("JointPidController cdylib manifest", "fmus/joint_pid_controller/Cargo.toml"),
+    ("ComputedTorqueController adapter", "crates/fmus/src/computed_torque_controller.rs"),
+    ("ComputedTorque law (no FMI)", "crates/model/src/control/computed_torque.rs"),
+    ("ComputedTorqueController cdylib", "fmus/computed_torque_controller/src/lib.rs"),
+    ("ComputedTorqueController cdylib manifest", "fmus/computed_torque_controller/Cargo.toml"),
 ]
 
 

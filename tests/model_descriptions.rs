@@ -117,8 +117,9 @@ fn the_fmu_crates_are_the_one_list() {
 }
 
 /// Where a list of two or more model identifiers is written out in
-/// `text` as string literals (`"ArmPlant", "AfsmcController"`, on one
-/// line or several): the line of each such list's first element.
+/// `text` as string literals (two quoted identifiers separated by a comma,
+/// on one line or across lines): the line of each such list's first
+/// element.
 fn literal_lists_of_fmus(text: &str) -> Vec<usize> {
     let quoted: Vec<String> = afsmc::fmus::NAMES
         .iter()
