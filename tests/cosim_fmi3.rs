@@ -526,7 +526,8 @@ fn reproduce_through_the_fmi3_fmus_writes_the_fmi2_table() {
         );
         tables.push(std::fs::read_to_string(out.join("table.md")).unwrap());
     }
-    assert_eq!(tables[0].lines().count(), 2 + 15);
+    // The header, then three scenarios per loop.
+    assert_eq!(tables[0].lines().count(), 2 + 3 * LoopKind::ALL.len());
     assert_eq!(tables[0], tables[1]);
     let bad = afsmc(&["reproduce", "--no-package", "--fmi", "4"]);
     assert!(!bad.status.success());
