@@ -96,7 +96,7 @@ def test_ssps_are_valid_ssp_1_0_with_end_elements():
         assert n in (9, 12) and xml.count("endElement=") == n
         plant = next(e for e in ssd.system.elements if e.name == "plant")
         bound = {q.name: q.value for b in plant.parameterBindings for s in b.parameterValues for q in s.parameters}
-        assert bound["actuation"] == ("2" if p == TORQUE else "1")
+        assert bound["actuation"] == {TORQUE: "2", COMPUTED_TORQUE: "3"}.get(p, "1")
 
 
 @pytest.mark.parametrize("ssp", LOOPS, ids=LOOP_IDS)
