@@ -10,10 +10,14 @@
 mod recorded_loops;
 
 use afsmc::control::{
-    Afsmc, AfsmcParams, JointPid, JointPidParams, TorqueAfsmc, TorqueAfsmcParams,
+    Afsmc, AfsmcParams, ComputedTorque, ComputedTorqueParams, JointPid, JointPidParams,
+    TorqueAfsmc, TorqueAfsmcParams,
 };
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use recorded_loops::{record_joint_pid_loop, record_torque_loop, record_voltage_loop, H, N};
+use recorded_loops::{
+    record_computed_torque_loop, record_joint_pid_loop, record_torque_loop, record_voltage_loop,
+    H, N,
+};
 
 fn bench(c: &mut Criterion) {
     let va = record_voltage_loop();
@@ -56,6 +60,21 @@ fn bench(c: &mut Criterion) {
                 j = 0;
             }
             let out = pid.step(j as f64 * H, H, black_box(&pa[j])).unwrap();
+            j += 1;
+            out
+        })
+    });
+    let ca = record_computed_torque_loop();
+    let mut ct = ComputedTorque::new(ComputedTorqueParams::default()).unwrap();
+    c.bench_function("computed_torque_step", |b| {
+        let mut j = 0;
+        ct.reset();
+        b.iter(|| {
+            if j == N {
+                ct.reset();
+                j = 0;
+            }
+            let out = ct.step(j as f64 * H, H, black_box(&ca[j])).unwrap();
             j += 1;
             out
         })

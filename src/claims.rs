@@ -44,6 +44,7 @@ pub struct InstructionCounts {
 pub const CONTROLLER_KERNELS: &[(&str, &str)] = &[
     ("afsmc_step", "voltage AFSMC, the paper's law"),
     ("torque_step", "torque baseline"),
+    ("computed_torque_step", "computed torque (model-based)"),
     ("joint_pid_step", "joint PID"),
 ];
 
@@ -112,7 +113,7 @@ fn callgrind_total(path: &Path) -> Result<u64, String> {
 
 /// The torque-based loops: the controllers the paper argues against.
 fn torque_based(kind: LoopKind) -> bool {
-    kind.is_torque()
+    kind.commands_torque()
 }
 
 /// The worst axis of a run, mm; infinite if it failed.
@@ -139,7 +140,7 @@ fn run(kind: LoopKind, sc: &Scenario, arm: &ArmParams, tweak: &Tweak) -> RunOutc
 fn chatters(o: &RunOutcome, kind: LoopKind) -> bool {
     // The torque loops' command is N m: their smooth runs stay below
     // 0.1 N m, limit cycles reach tens.
-    let limit = if kind.is_torque() { 5.0 } else { CHATTER };
+    let limit = if kind.commands_torque() { 5.0 } else { CHATTER };
     o.metrics.command_roughness > limit
 }
 
@@ -289,6 +290,10 @@ const PLANT_CASES: &[PlantCase] = &[
     },
 ];
 
+/// The computed-torque controller's nominal masses, inertias and friction
+/// against the plant's (`reproduce::Tweak::model_scale`).
+const MODEL_SCALES: [f64; 2] = [0.8, 1.2];
+
 fn scale_links(a: &mut ArmParams, f: f64) {
     let l = &mut a.links;
     l.m *= f;
@@ -308,28 +313,43 @@ fn robustness() -> Result<Finding, String> {
     let disturbances = [Scenario::paper_default(), Scenario::harder()];
     let mut head = vec!["loop".to_owned(), "nominal".to_owned()];
     head.extend(PLANT_CASES.iter().map(|c| c.name.to_owned()));
+    head.extend(MODEL_SCALES.iter().map(|f| format!("nominal model x {f}")));
     head.push("worst / nominal".into());
     let mut rows = Vec::new();
     let mut spread: Vec<(LoopKind, f64, bool)> = Vec::new();
     for kind in LoopKind::ALL {
-        let worst_of = |arm: &ArmParams| -> (f64, bool) {
+        let worst_of = |arm: &ArmParams, tweak: &Tweak| -> (f64, bool) {
             let mut e: f64 = 0.0;
             let mut chatter = false;
             for sc in &disturbances {
-                let o = run(kind, sc, arm, &Tweak::NONE);
+                let o = run(kind, sc, arm, tweak);
                 e = e.max(worst_mm(&o));
                 chatter |= chatters(&o, kind);
             }
             (e, chatter)
         };
-        let (e0, c0) = worst_of(&nominal);
+        let (e0, c0) = worst_of(&nominal, &Tweak::NONE);
         let mut cells = vec![loop_label(kind).to_owned(), cell(e0, c0)];
         let mut worst = e0;
         let mut any_chatter = c0;
         for case in PLANT_CASES {
             let mut arm = nominal.clone();
             (case.apply)(&mut arm);
-            let (e, c) = worst_of(&arm);
+            let (e, c) = worst_of(&arm, &Tweak::NONE);
+            worst = worst.max(e);
+            any_chatter |= c;
+            cells.push(cell(e, c));
+        }
+        for model_scale in MODEL_SCALES {
+            if kind != LoopKind::ComputedTorque {
+                cells.push("no model".into());
+                continue;
+            }
+            let tweak = Tweak {
+                model_scale,
+                ..Tweak::NONE
+            };
+            let (e, c) = worst_of(&nominal, &tweak);
             worst = worst.max(e);
             any_chatter |= c;
             cells.push(cell(e, c));
@@ -368,14 +388,15 @@ fn robustness() -> Result<Finding, String> {
     let section = format!(
         "### Robustness to parametric uncertainty, friction and disturbance\n\n\
          The plant differs from what every controller was designed for, while the controllers \
-         keep their defaults: worst axis of max |e| (mm, t >= 2 s) over the default pulses and \
+         keep their defaults; for the computed-torque controller, also its nominal model's \
+         masses, inertias and friction off by 20 % on the nominal plant: worst axis of max |e| (mm, t >= 2 s) over the default pulses and \
          the harder sinusoid; `chatter` where the command's roughness shows a limit cycle \
          (above {CHATTER} V, or 5 N m for torque commands).\n\n{}",
         markdown_table(&head, &rows)
     );
     Ok(Finding {
         claim: "robust to parametric uncertainty, friction and disturbance",
-        experiment: "plant R, Kb = Km, masses and inertias, friction +-20 %, 1 kg payload; pulses and sinusoid".into(),
+        experiment: "plant R, Kb = Km, masses and inertias, friction +-20 %, 1 kg payload; the computed torque's nominal model +-20 %; pulses and sinusoid".into(),
         numbers: format!(
             "worst / nominal: paper's law {:.2}, torque-based {other_min:.2}-{other_max:.2}",
             paper.1
@@ -412,7 +433,10 @@ fn kinematics() -> Result<Finding, String> {
         let mut worst: f64 = e0;
         let mut at_10: f64 = 0.0;
         for s in GEOMETRY_SCALES {
-            let tweak = Tweak { geometry_scale: s };
+            let tweak = Tweak {
+                geometry_scale: s,
+                ..Tweak::NONE
+            };
             let e = worst_mm(&run(kind, &sc, &arm, &tweak));
             worst = worst.max(e);
             if (s - 1.0).abs() > 0.09 {
@@ -557,7 +581,7 @@ fn chattering() -> Result<Finding, String> {
         .filter(|&k| k != LoopKind::Voltage)
     {
         let o = run(kind, &sc, &arm, &Tweak::NONE);
-        let unit = if kind.is_torque() { "N m" } else { "V" };
+        let unit = if kind.commands_torque() { "N m" } else { "V" };
         rows.push(vec![
             loop_label(kind).to_owned(),
             fmt_mm(worst_mm(&o)),

@@ -141,7 +141,7 @@ fn table_through_the_fmus_is_bit_identical_to_the_native_runner(kind: LoopKind) 
     for s in reproduce::scenarios_for(kind).unwrap() {
         let r = run_ssp(&ssp_path(kind), &s, kind, Order::GaussSeidel, &[], None);
         let native = reproduce::native_run(kind, &s, &arm, &native_opts());
-        let command = if kind.is_torque() {
+        let command = if kind.commands_torque() {
             "controller.tau"
         } else {
             "controller.u"
@@ -194,6 +194,11 @@ fn voltage_drive_table_through_the_fmus_is_bit_identical_to_the_native_runner() 
 #[test]
 fn joint_pid_table_through_the_fmus_is_bit_identical_to_the_native_runner() {
     table_through_the_fmus_is_bit_identical_to_the_native_runner(LoopKind::JointPid);
+}
+
+#[test]
+fn computed_torque_table_through_the_fmus_is_bit_identical_to_the_native_runner() {
+    table_through_the_fmus_is_bit_identical_to_the_native_runner(LoopKind::ComputedTorque);
 }
 
 #[test]

@@ -1,7 +1,9 @@
 //! The paper's experiment through the FMUs: every scenario of
-//! [`crate::experiment`] for every loop (the voltage AFSMC, and the torque
+//! [`crate::experiment`] for every loop (the voltage AFSMC; the torque
 //! baseline through the ideal drive, the PI current drive and the open-loop
-//! voltage drive on the same motors), each run from its SSP in the Rust
+//! voltage drive on the same motors; the joint PID on the voltage-driven
+//! motors; the computed-torque controller through the PI current drive),
+//! each run from its SSP in the Rust
 //! co-simulation master (Gauss-Seidel unless told otherwise); the table of
 //! docs/control.md ("Results") beside the paper's numbers, one CSV per run and PNG
 //! plots in the spirit of the paper's Figures 2-11.
@@ -118,12 +120,17 @@ pub struct Tweak {
     /// Every controller's nominal link lengths (`d1_hat a2_hat a3_hat`)
     /// are the plant's times this.
     pub geometry_scale: f64,
+    /// The computed-torque controller's nominal masses, inertias and
+    /// friction (`m_hat Ixx_hat Iyy_hat Izz_hat Fv_hat Fc_hat`) are the
+    /// plant's times this. The other laws have no dynamic model.
+    pub model_scale: f64,
 }
 
 impl Tweak {
     /// The controllers' defaults.
     pub const NONE: Tweak = Tweak {
         geometry_scale: 1.0,
+        model_scale: 1.0,
     };
 
     fn geometry(&self, g: Geometry) -> Geometry {
@@ -143,7 +150,9 @@ pub fn native_run_with(
     opts: &experiment::RunOptions,
     tweak: &Tweak,
 ) -> experiment::RunOutcome {
-    use crate::control::{AfsmcParams, JointPidParams, TorqueAfsmcParams, Variant};
+    use crate::control::{
+        AfsmcParams, ComputedTorqueParams, JointPidParams, TorqueAfsmcParams, Variant,
+    };
     match kind {
         LoopKind::Voltage | LoopKind::VoltageFeedForward => {
             let d = AfsmcParams::default();
@@ -182,6 +191,20 @@ pub fn native_run_with(
             };
             experiment::run_joint_pid(scenario, arm, p, opts)
         }
+        LoopKind::ComputedTorque => {
+            let mut p = ComputedTorqueParams::default();
+            let g = tweak.geometry(p.geometry());
+            let model = &mut p.model;
+            (model.links.d1, model.links.a2, model.links.a3) = (g.d1, g.a2, g.a3);
+            let f = tweak.model_scale;
+            model.links.m *= f;
+            model.links.ixx *= f;
+            model.links.iyy *= f;
+            model.links.izz *= f;
+            model.friction.fv *= f;
+            model.friction.fc *= f;
+            experiment::run_computed_torque(scenario, arm, p, opts)
+        }
     }
 }
 
@@ -201,6 +224,7 @@ fn loop_slug(k: LoopKind) -> &'static str {
         LoopKind::TorqueCurrentDrive => "torque_current_drive",
         LoopKind::TorqueVoltageDrive => "torque_voltage_drive",
         LoopKind::JointPid => "joint_pid",
+        LoopKind::ComputedTorque => "computed_torque",
     }
 }
 
@@ -213,6 +237,7 @@ pub fn loop_label(k: LoopKind) -> &'static str {
         LoopKind::TorqueCurrentDrive => "torque baseline, current drive",
         LoopKind::TorqueVoltageDrive => "torque baseline, open-loop voltage",
         LoopKind::JointPid => "joint PID, voltage",
+        LoopKind::ComputedTorque => "computed torque, current drive",
     }
 }
 
@@ -249,6 +274,7 @@ pub fn recorded(kind: LoopKind) -> Vec<String> {
             add("controller", &["u", "Xd", "e", "S", "P"])
         }
         LoopKind::JointPid => add("controller", &["u", "Xd", "q_d", "e"]),
+        LoopKind::ComputedTorque => add("controller", &["tau", "Xd", "q_d", "e"]),
         _ => add("controller", &["tau", "Xd", "q_d", "s"]),
     }
     v
@@ -357,7 +383,7 @@ pub fn scenario_parameters(
 
 /// Metrics of one recorded run, with the experiment module's definition.
 pub fn metrics(r: &Results, scenario: &Scenario, kind: LoopKind, arm: &ArmParams) -> Metrics {
-    let (cmd, limit) = if kind.is_torque() {
+    let (cmd, limit) = if kind.commands_torque() {
         ("controller.tau", arm.tau_max())
     } else {
         ("controller.u", Vector3::repeat(arm.u_max))
@@ -428,10 +454,11 @@ pub fn table(reports: &[RunReport]) -> String {
     t.push_str("| loop | scenario | disturbance peak | max abs e x, y, z (mm), t >= 2 s | ratio to peak-to-peak x, y, z (%) | command roughness | paper max abs e (mm) | paper ratio (%) |\n");
     t.push_str("| --- | --- | --- | --- | --- | --- | --- | --- |\n");
     for r in reports {
-        // The paper has no joint PID: its columns say so.
+        // The paper has no joint PID and no computed torque: their
+        // columns say so.
         let paper = match r.kind {
             LoopKind::Voltage => Some(PAPER_VOLTAGE),
-            LoopKind::VoltageFeedForward | LoopKind::JointPid => None,
+            LoopKind::VoltageFeedForward | LoopKind::JointPid | LoopKind::ComputedTorque => None,
             _ => Some(PAPER_TORQUE),
         };
         let figures = |f: fn(f64) -> String, pick_ratio: bool| {
@@ -454,7 +481,7 @@ pub fn table(reports: &[RunReport]) -> String {
             crate::physics::DisturbanceProfile::None => "none".to_owned(),
             _ => format!("{:.2} {unit}", r.scenario.dist_fraction * limit),
         };
-        let command_unit = if r.kind.is_torque() { "N m" } else { "V" };
+        let command_unit = if r.kind.commands_torque() { "N m" } else { "V" };
         let _ = writeln!(
             t,
             "| {} | {} | {peak} | {} | {} | {:.3} {command_unit} | {} | {} |",

@@ -40,8 +40,11 @@ import libcosim_ssp  # noqa: E402
 
 VOLTAGE, TORQUE = cosim_common.VOLTAGE_SSP, cosim_common.TORQUE_SSP
 JOINT_PID = cosim_common.JOINT_PID_SSP
-# The loops every master runs alike: the paper's two and the joint PID.
-LOOPS, LOOP_IDS = [VOLTAGE, TORQUE, JOINT_PID], ["voltage", "torque", "joint_pid"]
+COMPUTED_TORQUE = cosim_common.COMPUTED_TORQUE_SSP
+# The loops every master runs alike: the paper's two, the joint PID and
+# computed torque (through the plant's PI current drive).
+LOOPS = [VOLTAGE, TORQUE, JOINT_PID, COMPUTED_TORQUE]
+LOOP_IDS = ["voltage", "torque", "joint_pid", "computed_torque"]
 X = [f"plant.X[{i}]" for i in (1, 2, 3)]
 STOP = 3.0
 
@@ -93,7 +96,7 @@ def test_ssps_are_valid_ssp_1_0_with_end_elements():
         assert n in (9, 12) and xml.count("endElement=") == n
         plant = next(e for e in ssd.system.elements if e.name == "plant")
         bound = {q.name: q.value for b in plant.parameterBindings for s in b.parameterValues for q in s.parameters}
-        assert bound["actuation"] == ("2" if p == TORQUE else "1")
+        assert bound["actuation"] == {TORQUE: "2", COMPUTED_TORQUE: "3"}.get(p, "1")
 
 
 @pytest.mark.parametrize("ssp", LOOPS, ids=LOOP_IDS)
