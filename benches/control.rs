@@ -15,8 +15,8 @@ use afsmc::control::{
 };
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use recorded_loops::{
-    record_computed_torque_loop, record_joint_pid_loop, record_torque_loop, record_voltage_loop,
-    H, N,
+    record_computed_torque_loop, record_joint_pid_loop, record_torque_loop, record_voltage_loop, H,
+    N,
 };
 
 fn bench(c: &mut Criterion) {

@@ -21,8 +21,8 @@ use afsmc::control::{
 use afsmc::physics::{Actuation, JointState, Method, Plant, PlantConfig, PlantInputs};
 use nalgebra::Vector3;
 use recorded_loops::{
-    record_computed_torque_loop, record_joint_pid_loop, record_torque_loop, record_voltage_loop,
-    H, N,
+    record_computed_torque_loop, record_joint_pid_loop, record_torque_loop, record_voltage_loop, H,
+    N,
 };
 use std::hint::black_box;
 

@@ -316,7 +316,7 @@ fn robustness() -> Result<Finding, String> {
     head.extend(MODEL_SCALES.iter().map(|f| format!("nominal model x {f}")));
     head.push("worst / nominal".into());
     let mut rows = Vec::new();
-    let mut spread: Vec<(LoopKind, f64, bool)> = Vec::new();
+    let mut spread: Vec<Spread> = Vec::new();
     for kind in LoopKind::ALL {
         let worst_of = |arm: &ArmParams, tweak: &Tweak| -> (f64, bool) {
             let mut e: f64 = 0.0;
@@ -355,34 +355,43 @@ fn robustness() -> Result<Finding, String> {
             cells.push(cell(e, c));
         }
         cells.push(format!("{:.2}", worst / e0));
-        spread.push((kind, worst / e0, any_chatter));
+        spread.push(Spread {
+            kind,
+            ratio: worst / e0,
+            worst,
+            chatter: any_chatter,
+        });
         rows.push(cells);
     }
     let paper = spread
         .iter()
-        .find(|(k, _, _)| *k == LoopKind::Voltage)
-        .copied()
+        .find(|s| s.kind == LoopKind::Voltage)
         .expect("the paper's law");
-    let others: Vec<&(LoopKind, f64, bool)> =
-        spread.iter().filter(|(k, _, _)| torque_based(*k)).collect();
-    let other_max = others.iter().map(|s| s.1).fold(0.0f64, f64::max);
-    let other_min = others.iter().map(|s| s.1).fold(f64::INFINITY, f64::min);
-    let verdict = if paper.2 || !paper.1.is_finite() {
+    let others: Vec<&Spread> = spread.iter().filter(|s| torque_based(s.kind)).collect();
+    let range = |f: fn(&Spread) -> f64| {
+        others
+            .iter()
+            .map(|s| f(s))
+            .fold((f64::INFINITY, 0.0f64), |(a, b), x| (a.min(x), b.max(x)))
+    };
+    let (ratio_lo, ratio_hi) = range(|s| s.ratio);
+    let (worst_lo, worst_hi) = range(|s| s.worst);
+    let verdict = if paper.chatter || !paper.ratio.is_finite() {
         "does not hold: the paper's law fails or chatters in a case".to_owned()
-    } else if paper.1 <= 2.0 && paper.1 < other_min {
+    } else if paper.ratio > 2.0 {
         format!(
-            "holds: the paper's law keeps {:.2} times its nominal error at worst, the torque-based loops {other_min:.2}-{other_max:.2}",
-            paper.1
+            "does not hold: the paper's law's error grows {:.2} times",
+            paper.ratio
         )
-    } else if paper.1 <= 2.0 {
+    } else if paper.worst < worst_lo {
         format!(
-            "partly: the paper's law keeps {:.2} times its nominal error at worst, but the torque-based loops are as robust ({other_min:.2}-{other_max:.2} times)",
-            paper.1
+            "holds: the paper's law stays within {:.2} times its nominal error (worst {:.2} mm), below every torque-based loop's worst case ({worst_lo:.2}-{worst_hi:.2} mm)",
+            paper.ratio, paper.worst
         )
     } else {
         format!(
-            "does not hold: the paper's law's error grows {:.2} times",
-            paper.1
+            "partly: the paper's law stays within {:.2} times its nominal error (worst {:.2} mm), but every torque-based loop's worst case is as low or lower ({worst_lo:.2}-{worst_hi:.2} mm), although the model-based law's error grows up to {ratio_hi:.1} times",
+            paper.ratio, paper.worst
         )
     };
     let section = format!(
@@ -398,12 +407,21 @@ fn robustness() -> Result<Finding, String> {
         claim: "robust to parametric uncertainty, friction and disturbance",
         experiment: "plant R, Kb = Km, masses and inertias, friction +-20 %, 1 kg payload; the computed torque's nominal model +-20 %; pulses and sinusoid".into(),
         numbers: format!(
-            "worst / nominal: paper's law {:.2}, torque-based {other_min:.2}-{other_max:.2}",
-            paper.1
+            "worst / nominal: paper's law {:.2}, torque-based {ratio_lo:.2}-{ratio_hi:.2}; worst: paper's law {:.2} mm, torque-based {worst_lo:.2}-{worst_hi:.2} mm",
+            paper.ratio, paper.worst
         ),
         verdict,
         section,
     })
+}
+
+/// One loop's robustness: its worst case against its nominal.
+struct Spread {
+    kind: LoopKind,
+    ratio: f64,
+    /// Worst axis over every case, mm.
+    worst: f64,
+    chatter: bool,
 }
 
 fn cell(e: f64, chatter: bool) -> String {
