@@ -698,16 +698,12 @@ pub fn plots(reports: &[RunReport], out: &Path) -> Result<(), String> {
             let (file, title) = if window {
                 (
                     format!("fig06_07_errors_{name}_window.png"),
-                    format!(
-                        "Workspace errors after the transient (t >= 2 s), {what}, through the FMUs"
-                    ),
+                    format!("Errors for t >= 2 s, {what}"),
                 )
             } else {
                 (
                     format!("fig05_errors_{name}.png"),
-                    format!(
-                        "Workspace errors with the initial transient, {what}, through the FMUs"
-                    ),
+                    format!("Errors with the transient, {what}"),
                 )
             };
             plot::figure(&out.join(file), &title, "t (s)", &panels)?;
