@@ -14,7 +14,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 use std::process::Command;
 
-use crate::experiment::{RunOptions, RunOutcome, Scenario};
+use crate::experiment::{scale_friction, scale_mass_and_inertia, RunOptions, RunOutcome, Scenario};
 use crate::physics::ArmParams;
 use crate::reproduce::{self, loop_label, native_run_with, Tweak};
 use crate::ssp::loops::LoopKind;
@@ -270,11 +270,11 @@ const PLANT_CASES: &[PlantCase] = &[
     },
     PlantCase {
         name: "masses, inertias x 0.8",
-        apply: |a| scale_links(a, 0.8),
+        apply: |a| scale_mass_and_inertia(a, 0.8),
     },
     PlantCase {
         name: "masses, inertias x 1.2",
-        apply: |a| scale_links(a, 1.2),
+        apply: |a| scale_mass_and_inertia(a, 1.2),
     },
     PlantCase {
         name: "friction x 0.8",
@@ -293,19 +293,6 @@ const PLANT_CASES: &[PlantCase] = &[
 /// The computed-torque controller's nominal masses, inertias and friction
 /// against the plant's (`reproduce::Tweak::model_scale`).
 const MODEL_SCALES: [f64; 2] = [0.8, 1.2];
-
-fn scale_links(a: &mut ArmParams, f: f64) {
-    let l = &mut a.links;
-    l.m *= f;
-    l.ixx *= f;
-    l.iyy *= f;
-    l.izz *= f;
-}
-
-fn scale_friction(a: &mut ArmParams, f: f64) {
-    a.friction.fv *= f;
-    a.friction.fc *= f;
-}
 
 /// Claim 2: robust to parametric uncertainty, friction and disturbance.
 fn robustness() -> Result<Finding, String> {

@@ -198,6 +198,21 @@ pub fn with_payload(arm: &ArmParams, mass: f64) -> ArmParams {
     a
 }
 
+/// The links' masses and inertias times `factor` (centres of mass kept).
+pub fn scale_mass_and_inertia(arm: &mut ArmParams, factor: f64) {
+    let l = &mut arm.links;
+    l.m *= factor;
+    l.ixx *= factor;
+    l.iyy *= factor;
+    l.izz *= factor;
+}
+
+/// The viscous and Coulomb friction times `factor`.
+pub fn scale_friction(arm: &mut ArmParams, factor: f64) {
+    arm.friction.fv *= factor;
+    arm.friction.fc *= factor;
+}
+
 /// What a real loop adds to the ideal one.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Perturbations {

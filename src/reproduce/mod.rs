@@ -196,13 +196,8 @@ pub fn native_run_with(
             let g = tweak.geometry(p.geometry());
             let model = &mut p.model;
             (model.links.d1, model.links.a2, model.links.a3) = (g.d1, g.a2, g.a3);
-            let f = tweak.model_scale;
-            model.links.m *= f;
-            model.links.ixx *= f;
-            model.links.iyy *= f;
-            model.links.izz *= f;
-            model.friction.fv *= f;
-            model.friction.fc *= f;
+            experiment::scale_mass_and_inertia(model, tweak.model_scale);
+            experiment::scale_friction(model, tweak.model_scale);
             experiment::run_computed_torque(scenario, arm, p, opts)
         }
     }
@@ -321,23 +316,14 @@ pub fn scenario_parameters(
             format!("{:?}", scenario.dist_fraction),
         ),
     ];
-    for i in 0..3 {
-        out.push(p(
-            "plant",
-            format!("q0[{}]", i + 1),
-            format!("{:?}", z0.q[i]),
-        ));
-        out.push(p(
-            "plant",
-            format!("qd0[{}]", i + 1),
-            format!("{:?}", z0.qd[i]),
-        ));
-        out.push(p(
-            "plant",
-            format!("I0[{}]", i + 1),
-            format!("{:?}", z0.i[i]),
-        ));
-    }
+    let vector = |out: &mut Vec<Parameter>, c: &str, base: &str, v: &Vector3<f64>| {
+        for i in 0..3 {
+            out.push(p(c, format!("{base}[{}]", i + 1), format!("{:?}", v[i])));
+        }
+    };
+    vector(&mut out, "plant", "q0", &z0.q);
+    vector(&mut out, "plant", "qd0", &z0.qd);
+    vector(&mut out, "plant", "I0", &z0.i);
     if kind.is_joint_space() {
         out.push(p(
             "controller",
@@ -346,18 +332,8 @@ pub fn scenario_parameters(
         ));
     }
     if path != default.path {
-        for i in 0..3 {
-            out.push(p(
-                "controller",
-                format!("path_centre[{}]", i + 1),
-                format!("{:?}", path.centre[i]),
-            ));
-            out.push(p(
-                "controller",
-                format!("path_amplitude[{}]", i + 1),
-                format!("{:?}", path.amplitude[i]),
-            ));
-        }
+        vector(&mut out, "controller", "path_centre", &path.centre);
+        vector(&mut out, "controller", "path_amplitude", &path.amplitude);
         out.push(p(
             "controller",
             "path_period".into(),
