@@ -19,66 +19,68 @@ use recorded_loops::{
     N,
 };
 
+/// One `step` per iteration over the recording `inputs`, from the initial
+/// state (`reset`) at the start of every pass.
+fn bench_steps<C, I, O>(
+    c: &mut Criterion,
+    name: &str,
+    ctrl: &mut C,
+    inputs: &[I],
+    reset: impl Fn(&mut C),
+    step: impl Fn(&mut C, f64, &I) -> O,
+) {
+    c.bench_function(name, |b| {
+        let mut j = 0;
+        reset(ctrl);
+        b.iter(|| {
+            if j == inputs.len() {
+                reset(ctrl);
+                j = 0;
+            }
+            let out = step(ctrl, j as f64 * H, black_box(&inputs[j]));
+            j += 1;
+            out
+        })
+    });
+}
+
 fn bench(c: &mut Criterion) {
     let va = record_voltage_loop();
     let ta = record_torque_loop();
     let mut v = Afsmc::new(AfsmcParams::default()).unwrap();
     let mut t = TorqueAfsmc::new(TorqueAfsmcParams::default()).unwrap();
-    c.bench_function("afsmc_voltage_step", |b| {
-        let mut j = 0;
-        v.reset();
-        b.iter(|| {
-            if j == N {
-                v.reset();
-                j = 0;
-            }
-            let out = v.step(j as f64 * H, H, black_box(&va[j])).unwrap();
-            j += 1;
-            out
-        })
-    });
-    c.bench_function("torque_baseline_step", |b| {
-        let mut j = 0;
-        t.reset();
-        b.iter(|| {
-            if j == N {
-                t.reset();
-                j = 0;
-            }
-            let out = t.step(j as f64 * H, H, black_box(&ta[j])).unwrap();
-            j += 1;
-            out
-        })
-    });
-    let pa = record_joint_pid_loop();
-    let mut pid = JointPid::new(JointPidParams::default()).unwrap();
-    c.bench_function("joint_pid_step", |b| {
-        let mut j = 0;
-        b.iter(|| {
-            if j == N {
-                pid.set_integral(nalgebra::Vector3::zeros());
-                j = 0;
-            }
-            let out = pid.step(j as f64 * H, H, black_box(&pa[j])).unwrap();
-            j += 1;
-            out
-        })
-    });
-    let ca = record_computed_torque_loop();
-    let mut ct = ComputedTorque::new(ComputedTorqueParams::default()).unwrap();
-    c.bench_function("computed_torque_step", |b| {
-        let mut j = 0;
-        ct.reset();
-        b.iter(|| {
-            if j == N {
-                ct.reset();
-                j = 0;
-            }
-            let out = ct.step(j as f64 * H, H, black_box(&ca[j])).unwrap();
-            j += 1;
-            out
-        })
-    });
+    bench_steps(
+        c,
+        "afsmc_voltage_step",
+        &mut v,
+        &va,
+        Afsmc::reset,
+        |v, t, i| v.step(t, H, i).unwrap(),
+    );
+    bench_steps(
+        c,
+        "torque_baseline_step",
+        &mut t,
+        &ta,
+        TorqueAfsmc::reset,
+        |c, t, i| c.step(t, H, i).unwrap(),
+    );
+    bench_steps(
+        c,
+        "joint_pid_step",
+        &mut JointPid::new(JointPidParams::default()).unwrap(),
+        &record_joint_pid_loop(),
+        |c| c.set_integral(nalgebra::Vector3::zeros()),
+        |c, t, i| c.step(t, H, i).unwrap(),
+    );
+    bench_steps(
+        c,
+        "computed_torque_step",
+        &mut ComputedTorque::new(ComputedTorqueParams::default()).unwrap(),
+        &record_computed_torque_loop(),
+        ComputedTorque::reset,
+        |c, t, i| c.step(t, H, i).unwrap(),
+    );
     // `output` at the state after N / 2 recorded updates.
     v.reset();
     t.reset();

@@ -22,7 +22,6 @@ use afsmc::physics::{Actuation, JointState, Method, Plant, PlantConfig, PlantInp
 use nalgebra::Vector3;
 use recorded_loops::{
     record_computed_torque_loop, record_joint_pid_loop, record_torque_loop, record_voltage_loop, H,
-    N,
 };
 use std::hint::black_box;
 
@@ -43,6 +42,29 @@ fn main() {
     if timed {
         println!("{{\"kernel\": \"{kernel}\", \"n\": {n}, \"integrator\": {code}, \"tol\": {tol:e}, \"ns_per_call\": {:.1}}}", best / n as f64 * 1e9);
     }
+}
+
+/// Replays `inputs` to `ctrl` for `n` updates, from the initial state
+/// (`reset`) at the start of every pass over the recording; `step` makes
+/// one update at t and says whether it saturated. Returns the number of
+/// saturated updates. The closures take the controller as an argument, so
+/// each call is monomorphised and inlined as a hand-written loop is.
+pub fn replay<C, I>(
+    ctrl: &mut C,
+    inputs: &[I],
+    n: usize,
+    reset: impl Fn(&mut C),
+    step: impl Fn(&mut C, f64, &I) -> bool,
+) -> usize {
+    let mut saturated = 0usize;
+    for k in 0..n {
+        let j = k % inputs.len();
+        if j == 0 {
+            reset(ctrl);
+        }
+        saturated += usize::from(step(ctrl, j as f64 * H, black_box(&inputs[j])));
+    }
+    saturated
 }
 
 fn once(kernel: &str, n: usize, code: i32, tol: f64) {
@@ -95,62 +117,41 @@ fn once(kernel: &str, n: usize, code: i32, tol: f64) {
             // and anti-windup skipped the adaptation, a cheaper path than
             // the closed loop's.) The recording is set-up, the same for
             // every n, so it cancels in the difference of two runs.
-            let (steps, saturated) = if kernel == "afsmc_step" {
-                let inputs = record_voltage_loop();
-                let mut v = Afsmc::new(AfsmcParams::default()).unwrap();
-                let mut saturated = 0usize;
-                for k in 0..n {
-                    let j = k % N;
-                    if j == 0 {
-                        v.reset();
-                    }
-                    let out = v.step(j as f64 * H, H, black_box(&inputs[j])).unwrap();
-                    saturated += usize::from(black_box(out).saturated);
-                }
-                (n, saturated)
-            } else if kernel == "computed_torque_step" {
-                let inputs = record_computed_torque_loop();
-                let mut c = ComputedTorque::new(ComputedTorqueParams::default()).unwrap();
-                let mut saturated = 0usize;
-                for k in 0..n {
-                    let j = k % N;
-                    if j == 0 {
-                        c.reset();
-                    }
-                    let out = c.step(j as f64 * H, H, black_box(&inputs[j])).unwrap();
-                    saturated += usize::from(black_box(out).saturated);
-                }
-                (n, saturated)
-            } else {
-                let inputs = record_torque_loop();
-                let mut t = TorqueAfsmc::new(TorqueAfsmcParams::default()).unwrap();
-                let mut saturated = 0usize;
-                for k in 0..n {
-                    let j = k % N;
-                    if j == 0 {
-                        t.reset();
-                    }
-                    let out = t.step(j as f64 * H, H, black_box(&inputs[j])).unwrap();
-                    saturated += usize::from(black_box(out).saturated);
-                }
-                (n, saturated)
+            let saturated = match kernel {
+                "afsmc_step" => replay(
+                    &mut Afsmc::new(AfsmcParams::default()).unwrap(),
+                    &record_voltage_loop(),
+                    n,
+                    Afsmc::reset,
+                    |c, t, i| black_box(c.step(t, H, i).unwrap()).saturated,
+                ),
+                "computed_torque_step" => replay(
+                    &mut ComputedTorque::new(ComputedTorqueParams::default()).unwrap(),
+                    &record_computed_torque_loop(),
+                    n,
+                    ComputedTorque::reset,
+                    |c, t, i| black_box(c.step(t, H, i).unwrap()).saturated,
+                ),
+                _ => replay(
+                    &mut TorqueAfsmc::new(TorqueAfsmcParams::default()).unwrap(),
+                    &record_torque_loop(),
+                    n,
+                    TorqueAfsmc::reset,
+                    |c, t, i| black_box(c.step(t, H, i).unwrap()).saturated,
+                ),
             };
             if saturated > 0 {
-                eprintln!("warning: {saturated} of {steps} updates saturated (adaptation skipped)");
+                eprintln!("warning: {saturated} of {n} updates saturated (adaptation skipped)");
             }
         }
         "joint_pid_step" => {
-            let inputs = record_joint_pid_loop();
-            let mut c = JointPid::new(JointPidParams::default()).unwrap();
-            let mut saturated = 0usize;
-            for k in 0..n {
-                let j = k % N;
-                if j == 0 {
-                    c.set_integral(Vector3::zeros());
-                }
-                let out = c.step(j as f64 * H, H, black_box(&inputs[j])).unwrap();
-                saturated += usize::from(black_box(out).saturated);
-            }
+            let saturated = replay(
+                &mut JointPid::new(JointPidParams::default()).unwrap(),
+                &record_joint_pid_loop(),
+                n,
+                |c| c.set_integral(Vector3::zeros()),
+                |c, t, i| black_box(c.step(t, H, i).unwrap()).saturated,
+            );
             if saturated > 0 {
                 eprintln!("warning: {saturated} of {n} updates saturated (integration skipped)");
             }

@@ -10,7 +10,8 @@
 
 use afsmc::control::{AfsmcParams, TorqueAfsmcParams, Variant};
 use afsmc::experiment::{
-    run_torque, run_voltage, with_payload, Perturbations, RunOptions, RunOutcome, Scenario,
+    run_torque, run_voltage, scale_friction, scale_mass_and_inertia, with_payload, Perturbations,
+    RunOptions, RunOutcome, Scenario,
 };
 use afsmc::physics::ArmParams;
 
@@ -62,20 +63,12 @@ fn main() {
         });
         cases.push(Case {
             name: format!("plant masses and inertias x {k}"),
-            arm: scaled(|a| {
-                a.links.m *= k;
-                a.links.ixx *= k;
-                a.links.iyy *= k;
-                a.links.izz *= k;
-            }),
+            arm: scaled(|a| scale_mass_and_inertia(a, k)),
             opts: base,
         });
         cases.push(Case {
             name: format!("plant friction x {k}"),
-            arm: scaled(|a| {
-                a.friction.fv *= k;
-                a.friction.fc *= k;
-            }),
+            arm: scaled(|a| scale_friction(a, k)),
             opts: base,
         });
         cases.push(Case {
@@ -85,12 +78,8 @@ fn main() {
                 a.motors.kb *= k;
                 a.motors.km *= k;
                 a.motors.inductance *= k;
-                a.links.m *= k;
-                a.links.ixx *= k;
-                a.links.iyy *= k;
-                a.links.izz *= k;
-                a.friction.fv *= k;
-                a.friction.fc *= k;
+                scale_mass_and_inertia(a, k);
+                scale_friction(a, k);
             }),
             opts: base,
         });

@@ -91,11 +91,13 @@ impl InstructionCounts {
         Ok(InstructionCounts { per_update })
     }
 
-    fn of(&self, kernel: &str) -> Option<f64> {
+    /// The count of a kernel of [`CONTROLLER_KERNELS`].
+    fn of(&self, kernel: &str) -> f64 {
         self.per_update
             .iter()
             .find(|(k, _, _)| *k == kernel)
             .map(|(_, _, n)| *n)
+            .unwrap_or_else(|| panic!("{kernel} is one of CONTROLLER_KERNELS"))
     }
 }
 
@@ -635,23 +637,20 @@ fn cost(counts: &InstructionCounts) -> Finding {
         })
         .collect();
     let head = ["controller", "kernel", "instructions per update (x86-64)"].map(String::from);
-    let paper = counts.of("afsmc_step").unwrap_or(f64::NAN);
+    // Every kernel of CONTROLLER_KERNELS is measured, so each is there.
+    let paper = counts.of("afsmc_step");
     let model_based = counts.of("computed_torque_step");
-    let baseline = counts.of("torque_step").unwrap_or(f64::NAN);
-    let verdict = match model_based {
-        Some(ct) if paper < ct => format!(
+    let verdict = if paper < model_based {
+        format!(
             "holds against the model-based law ({:.1} times cheaper); the torque baseline costs {:.2} times the paper's law",
-            ct / paper,
-            baseline / paper
-        ),
-        Some(ct) => format!(
+            model_based / paper,
+            counts.of("torque_step") / paper
+        )
+    } else {
+        format!(
             "does not hold: the model-based law costs {:.2} times the paper's law",
-            ct / paper
-        ),
-        None => format!(
-            "partly tested: no model-based controller counted; the torque baseline costs {:.2} times the paper's law",
-            baseline / paper
-        ),
+            model_based / paper
+        )
     };
     Finding {
         claim: "lower computational demand than model-based control",

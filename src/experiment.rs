@@ -386,8 +386,13 @@ impl Tally {
         }
     }
 
+    /// Whether t is in the metrics' window t >= transient.
+    fn in_window(&self, t: f64) -> bool {
+        t + 1e-12 >= self.window_start
+    }
+
     fn add_command(&mut self, t: f64, command: &Vector3<f64>) {
-        if t + 1e-12 >= self.window_start {
+        if self.in_window(t) {
             if let Some(last) = self.last_command {
                 self.du_sq += (command - last).norm_squared() / 3.0;
                 self.du_n += 1;
@@ -397,7 +402,7 @@ impl Tally {
     }
 
     fn add(&mut self, t: f64, x: &Vector3<f64>, xd: &Vector3<f64>) {
-        if t + 1e-12 < self.window_start {
+        if !self.in_window(t) {
             return;
         }
         let e = x - xd;
@@ -568,9 +573,10 @@ fn run_loop(
                 ..Default::default()
             }
         };
-        if t + 1e-12 >= scenario.transient {
-            let applied = plant.applied_input(t, &inputs).amax();
-            tally.max_applied = tally.max_applied.max(applied);
+        if tally.in_window(t) {
+            tally.max_applied = tally
+                .max_applied
+                .max(plant.applied_input(t, &inputs).amax());
         }
         if let Err(e) = plant.step(&inputs, h) {
             failure = Some(format!("plant at t = {t:.4} s: {e}"));
