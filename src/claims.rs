@@ -146,6 +146,32 @@ fn chatters(o: &RunOutcome, kind: LoopKind) -> bool {
     o.metrics.command_roughness > limit
 }
 
+/// Every loop at its defaults under the default pulses on the nominal
+/// plant: the run that several experiments start from, made once.
+struct Defaults(Vec<(LoopKind, RunOutcome)>);
+
+impl Defaults {
+    fn run() -> Self {
+        let arm = ArmParams::paper_default();
+        let sc = Scenario::paper_default();
+        Defaults(
+            LoopKind::ALL
+                .into_iter()
+                .map(|kind| (kind, run(kind, &sc, &arm, &Tweak::NONE)))
+                .collect(),
+        )
+    }
+
+    fn of(&self, kind: LoopKind) -> &RunOutcome {
+        &self
+            .0
+            .iter()
+            .find(|(k, _)| *k == kind)
+            .expect("every loop of LoopKind::ALL")
+            .1
+    }
+}
+
 /// One claim's outcome: the detail section and the summary row.
 struct Finding {
     claim: &'static str,
@@ -166,17 +192,19 @@ fn markdown_table(head: &[String], rows: &[Vec<String>]) -> String {
 }
 
 /// Claim 1: better tracking than torque-based control, 20-40 times.
-fn tracking() -> Result<Finding, String> {
+fn tracking(defaults: &Defaults) -> Result<Finding, String> {
     let arm = ArmParams::paper_default();
     let mut rows = Vec::new();
     let mut paper_law = [0.0; 2];
-    let mut ratios: Vec<(LoopKind, [f64; 2])> = Vec::new();
+    let mut ratios: Vec<f64> = Vec::new();
     let mut errors = Vec::new();
     for kind in LoopKind::ALL {
         let scenarios = reproduce::scenarios_for(kind)?;
-        let default = &scenarios[0];
         let paper_scale = scenarios.last().expect("the paper scale");
-        let e = [default, paper_scale].map(|sc| worst_mm(&run(kind, sc, &arm, &Tweak::NONE)));
+        let e = [
+            worst_mm(defaults.of(kind)),
+            worst_mm(&run(kind, paper_scale, &arm, &Tweak::NONE)),
+        ];
         if kind == LoopKind::Voltage {
             paper_law = e;
         }
@@ -185,7 +213,7 @@ fn tracking() -> Result<Finding, String> {
     for (kind, e) in &errors {
         let r = [e[0] / paper_law[0], e[1] / paper_law[1]];
         if torque_based(*kind) {
-            ratios.push((*kind, r));
+            ratios.extend(r);
         }
         rows.push(vec![
             loop_label(*kind).to_owned(),
@@ -205,7 +233,7 @@ fn tracking() -> Result<Finding, String> {
     .map(String::from);
     let (lo, hi) = ratios
         .iter()
-        .flat_map(|(_, r)| r.iter().copied())
+        .copied()
         .fold((f64::INFINITY, 0.0f64), |(a, b), r| (a.min(r), b.max(r)));
     let verdict = if lo >= 20.0 {
         format!("holds: every torque-based loop is {lo:.0}-{hi:.0} times worse")
@@ -426,7 +454,7 @@ fn cell(e: f64, chatter: bool) -> String {
 const GEOMETRY_SCALES: [f64; 4] = [0.9, 0.95, 1.05, 1.1];
 
 /// Claim 3: workspace feedback compensates kinematic inaccuracies.
-fn kinematics() -> Result<Finding, String> {
+fn kinematics(defaults: &Defaults) -> Result<Finding, String> {
     let arm = ArmParams::paper_default();
     let sc = Scenario::paper_default();
     let mut head = vec!["loop".to_owned(), "exact geometry".to_owned()];
@@ -435,7 +463,7 @@ fn kinematics() -> Result<Finding, String> {
     let mut paper = (0.0, 0.0);
     let mut joint_space_at_10 = f64::INFINITY;
     for kind in LoopKind::ALL {
-        let e0 = worst_mm(&run(kind, &sc, &arm, &Tweak::NONE));
+        let e0 = worst_mm(defaults.of(kind));
         let mut cells = vec![loop_label(kind).to_owned(), fmt_mm(e0)];
         let mut worst: f64 = e0;
         let mut at_10: f64 = 0.0;
@@ -562,7 +590,7 @@ fn sensors() -> Finding {
 const TANH_SLOPES: [f64; 3] = [300.0, 3.0e4, 3.0e6];
 
 /// Claim 5: the tanh smoothing reduces chattering.
-fn chattering() -> Result<Finding, String> {
+fn chattering(defaults: &Defaults) -> Result<Finding, String> {
     use crate::control::AfsmcParams;
     let arm = ArmParams::paper_default();
     let sc = Scenario::paper_default();
@@ -587,11 +615,11 @@ fn chattering() -> Result<Finding, String> {
         .into_iter()
         .filter(|&k| k != LoopKind::Voltage)
     {
-        let o = run(kind, &sc, &arm, &Tweak::NONE);
+        let o = defaults.of(kind);
         let unit = if kind.commands_torque() { "N m" } else { "V" };
         rows.push(vec![
             loop_label(kind).to_owned(),
-            fmt_mm(worst_mm(&o)),
+            fmt_mm(worst_mm(o)),
             format!("{:.3} {unit}", o.metrics.command_roughness),
         ]);
     }
@@ -683,12 +711,13 @@ pub struct Report {
 
 /// Runs every experiment.
 pub fn report(counts: &InstructionCounts) -> Result<Report, String> {
+    let defaults = Defaults::run();
     let findings = [
-        tracking()?,
+        tracking(&defaults)?,
         robustness()?,
-        kinematics()?,
+        kinematics(&defaults)?,
         sensors(),
-        chattering()?,
+        chattering(&defaults)?,
         cost(counts),
     ];
     let head = ["claim of the paper", "experiment", "numbers", "verdict"].map(String::from);

@@ -92,13 +92,22 @@ pub fn scenarios_for(kind: LoopKind) -> Result<Vec<Scenario>, String> {
     if let Some(f) = o.failure {
         return Err(format!("{}: {}: {f}", loop_label(kind), calibration.name));
     }
-    let limit = match Actuation::from_code(kind.actuation()) {
-        Some(Actuation::Torque) => arm.tau_max().amax(),
-        _ => arm.u_max,
-    };
     let mut all = scenarios().to_vec();
-    all.push(Scenario::paper_scale(o.metrics.max_applied, limit));
+    all.push(Scenario::paper_scale(
+        o.metrics.max_applied,
+        disturbance_limit(kind, &arm).0,
+    ));
     Ok(all)
+}
+
+/// What the plant's `dist_fraction` is a fraction of in loop `kind`, and
+/// its unit: the supply (every drive but the ideal torque one), or the
+/// largest joint's tau_max (the ideal torque drive, disturbed in N m).
+fn disturbance_limit(kind: LoopKind, arm: &ArmParams) -> (f64, &'static str) {
+    match Actuation::from_code(kind.actuation()) {
+        Some(Actuation::Torque) => (arm.tau_max().amax(), "N m"),
+        _ => (arm.u_max, "V"),
+    }
 }
 
 /// Loop `kind` on the experiment module's native runner, with each
@@ -157,11 +166,14 @@ pub fn native_run_with(
         LoopKind::Voltage | LoopKind::VoltageFeedForward => {
             let d = AfsmcParams::default();
             let g = tweak.geometry(d.geometry());
-            let variant = if kind == LoopKind::Voltage {
-                Variant::ModelFree
-            } else {
-                Variant::NominalFeedForward
-            };
+            // The variant the loop's SSP binds, else the FMU's default.
+            let variant = kind
+                .controller_parameters()
+                .iter()
+                .find(|(name, _)| *name == "variant")
+                .map_or(d.variant, |&(_, code)| {
+                    Variant::from_code(code).expect("the loop binds a known variant")
+                });
             let p = AfsmcParams {
                 variant,
                 d1_hat: g.d1,
@@ -429,6 +441,7 @@ pub fn table(reports: &[RunReport]) -> String {
     let mut t = String::new();
     t.push_str("| loop | scenario | disturbance peak | max abs e x, y, z (mm), t >= 2 s | ratio to peak-to-peak x, y, z (%) | command roughness | paper max abs e (mm) | paper ratio (%) |\n");
     t.push_str("| --- | --- | --- | --- | --- | --- | --- | --- |\n");
+    let arm = ArmParams::paper_default();
     for r in reports {
         // The paper has no joint PID and no computed torque: their
         // columns say so.
@@ -446,13 +459,7 @@ pub fn table(reports: &[RunReport]) -> String {
                 })
         };
         let m = &r.metrics;
-        let torque = Actuation::from_code(r.kind.actuation()) == Some(Actuation::Torque);
-        let arm = ArmParams::paper_default();
-        let (limit, unit) = if torque {
-            (arm.tau_max().amax(), "N m")
-        } else {
-            (arm.u_max, "V")
-        };
+        let (limit, unit) = disturbance_limit(r.kind, &arm);
         let peak = match r.scenario.disturbance {
             crate::physics::DisturbanceProfile::None => "none".to_owned(),
             _ => format!("{:.2} {unit}", r.scenario.dist_fraction * limit),
