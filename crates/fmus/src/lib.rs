@@ -111,7 +111,7 @@ impl Vec3Values for Values {
 
 /// A model's refusal of a parameter set, as the layer reports it.
 pub(crate) fn param_error(e: ParamError) -> ModelError {
-    ModelError::on(e.name, e.message)
+    ModelError::on(e.name.to_string(), e.violation.to_string())
 }
 
 #[cfg(test)]

@@ -6,6 +6,13 @@
 //!   integrators of the plant;
 //! - [`control`]: the voltage AFSMC, the torque baseline, the fuzzy
 //!   approximator and the references.
+//!
+//! Without the default `std` feature the crate is `#![no_std]`, with no
+//! allocator: the firmware and the C API's Cortex-M library build it so
+//! (docs/embedded.md). The code is the same on both: `std` only turns on
+//! the standard library in nalgebra and serde.
+
+#![cfg_attr(not(any(feature = "std", test)), no_std)]
 
 pub mod control;
 pub mod physics;

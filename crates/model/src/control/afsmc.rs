@@ -43,7 +43,7 @@ use super::trajectory::{RefSample, ReferenceParams};
 use super::{check_finite, check_step, check_time, ControlError};
 use crate::physics::lanes::tanh_lanes;
 use crate::physics::params::{each, finite, non_negative, positive};
-use crate::physics::{Geometry, ParamError};
+use crate::physics::{Geometry, ParamError, ParamName, Violation};
 use nalgebra::Vector3;
 
 /// Where the fuzzy term enters (FMI Integer `variant`).
@@ -328,15 +328,14 @@ impl AfsmcParams {
         each("P0", &self.p0, non_negative)?;
         for i in 0..3 {
             if self.p0[i] > self.p_max[i] {
-                return Err(ParamError {
-                    name: format!("P0[{}]", i + 1),
-                    message: format!(
-                        "must not exceed P_max[{}] = {}, got {}",
-                        i + 1,
-                        self.p_max[i],
-                        self.p0[i]
-                    ),
-                });
+                return Err(ParamError::new(
+                    ParamName::element("P0", i),
+                    Violation::Exceeds {
+                        limit: ParamName::element("P_max", i),
+                        limit_value: self.p_max[i],
+                        value: self.p0[i],
+                    },
+                ));
             }
         }
         non_negative("theta_max", self.theta_max)?;
@@ -504,7 +503,7 @@ impl Afsmc {
         // `theta (1 - h leak) + (h sign gamma1 S) xi`: one multiply-add per
         // consequent (the test `adaptation_update_matches_the_law_as_written`).
         let decay = 1.0 - h * leak;
-        let active = std::array::from_fn(|i| {
+        let active = core::array::from_fn(|i| {
             !(p.adaptation == AdaptationBounding::DeadZone && out.s[i].abs() < p.dead_zone)
         });
         let gain = out.s * (h * sign * p.gamma1);
@@ -832,7 +831,7 @@ mod tests {
         for (name, f) in cases {
             let mut p = AfsmcParams::default();
             f(&mut p);
-            assert_eq!(Afsmc::new(p).unwrap_err().name, name);
+            assert_eq!(Afsmc::new(p).unwrap_err().name.to_string(), name);
         }
     }
 

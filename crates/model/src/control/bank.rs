@@ -21,7 +21,7 @@ use super::fuzzy::{dot_factored, update_factored, FuzzyApproximator, FuzzySets};
 use crate::physics::lanes::exp_lanes;
 use crate::physics::math;
 use crate::physics::params::positive;
-use crate::physics::{Geometry, ParamError};
+use crate::physics::{Geometry, ParamError, Violation};
 use nalgebra::{SMatrix, Vector3};
 
 /// Fuzzy sets per input of each axis' (joint's) approximator.
@@ -143,10 +143,8 @@ impl FuzzyBank {
     /// The bank over `sets`; an unusable set is reported under the name of
     /// the first span parameter (both FMUs call it `fuzzy_span_e`).
     pub(crate) fn new(sets: FuzzySets<2, FUZZY_SETS>) -> Result<Self, ParamError> {
-        let fuzzy = AxisFuzzy::new(sets).map_err(|e| ParamError {
-            name: "fuzzy_span_e".into(),
-            message: e.to_string(),
-        })?;
+        let fuzzy = AxisFuzzy::new(sets)
+            .map_err(|e| ParamError::new("fuzzy_span_e".into(), Violation::Fuzzy(e)))?;
         Ok(FuzzyBank {
             anchored: Anchored::new(&fuzzy),
             fuzzy,
@@ -267,14 +265,26 @@ mod tests {
     fn bank_is_refused_with_the_span_name_and_geometry_names_its_parameter() {
         let mut sets = FuzzySets::<2, FUZZY_SETS>::uniform([0.01, 0.02]);
         sets.widths[1][2] = f64::NAN;
-        assert_eq!(FuzzyBank::new(sets).unwrap_err().name, "fuzzy_span_e");
+        assert_eq!(
+            FuzzyBank::new(sets).unwrap_err().name.to_string(),
+            "fuzzy_span_e"
+        );
         // Non-uniform sets still work, through the approximator's path.
         let mut skew = FuzzySets::<2, FUZZY_SETS>::uniform([0.01, 0.02]);
         skew.centres[0][1] += 1e-3;
         assert!(FuzzyBank::new(skew).unwrap().anchored.is_none());
-        assert_eq!(nominal_geometry(0.5, 0.0, 0.5).unwrap_err().name, "a2_hat");
         assert_eq!(
-            nominal_geometry(0.5, 0.5, f64::NAN).unwrap_err().name,
+            nominal_geometry(0.5, 0.0, 0.5)
+                .unwrap_err()
+                .name
+                .to_string(),
+            "a2_hat"
+        );
+        assert_eq!(
+            nominal_geometry(0.5, 0.5, f64::NAN)
+                .unwrap_err()
+                .name
+                .to_string(),
             "a3_hat"
         );
         let g = nominal_geometry(0.5, 0.4, 0.3).unwrap();

@@ -101,8 +101,8 @@ impl ComputedTorqueParams {
         each("tau_max", &self.tau_max, positive)?;
         // The nominal arm has the plant's rules, under the nominal names.
         self.model.validate().map_err(|e| ParamError {
-            name: hat(&e.name),
-            message: e.message,
+            name: e.name.nominal(),
+            ..e
         })?;
         self.reference.validate()
     }
@@ -111,18 +111,6 @@ impl ComputedTorqueParams {
     pub fn geometry(&self) -> Geometry {
         self.model.geometry()
     }
-}
-
-/// A plant parameter's name as the nominal one: `m[2]` -> `m_hat[2]`,
-/// `v_eps` -> `v_eps_hat`, each of a list `Ixx[1], Iyy[1], Izz[1]`.
-fn hat(name: &str) -> String {
-    name.split(", ")
-        .map(|n| match n.find('[') {
-            Some(k) => format!("{}_hat{}", &n[..k], &n[k..]),
-            None => format!("{n}_hat"),
-        })
-        .collect::<Vec<_>>()
-        .join(", ")
 }
 
 impl Default for ComputedTorqueParams {
@@ -587,7 +575,7 @@ mod tests {
             let mut p = ComputedTorqueParams::default();
             mutate(&mut p);
             let e = ComputedTorque::new(p).unwrap_err();
-            assert_eq!(e.name, name, "{e}");
+            assert_eq!(e.name.to_string(), name, "{e}");
         }
     }
 }

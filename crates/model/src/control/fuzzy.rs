@@ -13,8 +13,8 @@
 //! set then wins, as the limit of the exact formula does.
 
 use crate::physics::math;
+use core::fmt;
 use nalgebra::SVector;
-use std::fmt;
 
 /// Centres and widths (standard deviations) of the Gaussian sets, per input.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -34,7 +34,7 @@ impl FuzzySets<2, 5> {
             let d = (z[k] - self.centres[k][j]) / self.widths[k][j];
             math::exp(-0.5 * d * d)
         };
-        let w: [f64; 25] = std::array::from_fn(|r| mu(0, r % 5) * mu(1, r / 5));
+        let w: [f64; 25] = core::array::from_fn(|r| mu(0, r % 5) * mu(1, r / 5));
         let total: f64 = w.iter().sum();
         w.map(|x| x / total)
     }
@@ -67,7 +67,7 @@ impl<const NI: usize, const NS: usize> FuzzySets<NI, NS> {
 }
 
 /// A fuzzy system that cannot be built.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum FuzzyError {
     /// `NR` is not `NS^NI`.
     RuleCount { expected: usize, got: usize },
@@ -99,7 +99,7 @@ impl fmt::Display for FuzzyError {
     }
 }
 
-impl std::error::Error for FuzzyError {}
+impl core::error::Error for FuzzyError {}
 
 impl UniformGrid {
     /// `Some` if the centres are evenly spaced (to 1e-14 relative, so the
@@ -517,7 +517,7 @@ mod tests {
         };
         for _ in 0..2000 {
             let z = [next() * 0.05, next() * 0.1];
-            let theta: [f64; 25] = std::array::from_fn(|_| next() * 20.0);
+            let theta: [f64; 25] = core::array::from_fn(|_| next() * 20.0);
             let fac = f.factors(&z);
             let xi = f.basis(&z);
             // The basis is the outer product of the factors, bit for bit.

@@ -79,7 +79,7 @@ impl JointPidParams {
         };
         JointPidParams {
             kp: per_joint(&|k, _, j| 3.0 * j * omega * omega / k),
-            ki: per_joint(&|k, _, j| j * omega.powi(3) / k),
+            ki: per_joint(&|k, _, j| j * (omega * omega * omega) / k),
             kd: per_joint(&|k, b, j| ((3.0 * j * omega - b) / k).max(0.0)),
             u_max: arm.u_max,
             geometry: arm.geometry(),
@@ -299,6 +299,6 @@ mod tests {
         ));
         let mut p = JointPidParams::default();
         p.kp[1] = -1.0;
-        assert_eq!(JointPid::new(p).unwrap_err().name, "Kp[2]");
+        assert_eq!(JointPid::new(p).unwrap_err().name.to_string(), "Kp[2]");
     }
 }

@@ -7,8 +7,8 @@ use super::trajectory::RefSample;
 use super::ControlError;
 use crate::physics::math;
 use crate::physics::{Elbow, Geometry, JointTrig};
+use core::f64::consts::{PI, TAU};
 use nalgebra::Vector3;
-use std::f64::consts::{PI, TAU};
 
 /// `q_d = IK(X_d)` and `qd_d = J(q_d)^-1 Xd_dot`, with the sines and
 /// cosines of q_d (the inverse kinematics gives them, so the Jacobian

@@ -50,7 +50,7 @@ pub use torque_afsmc::{
 pub use trajectory::{PathParams, QuinticParams, RefSample, ReferenceKind, ReferenceParams};
 
 use crate::physics::KinematicsError;
-use std::fmt;
+use core::fmt;
 
 /// Why a controller could not compute a command. The controller's state
 /// is unchanged when a call returns an error.
@@ -89,7 +89,7 @@ impl fmt::Display for ControlError {
     }
 }
 
-impl std::error::Error for ControlError {}
+impl core::error::Error for ControlError {}
 
 /// Checks a measured vector, naming it by its FMI base name.
 pub(crate) fn check_finite(

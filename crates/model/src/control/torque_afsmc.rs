@@ -423,9 +423,12 @@ mod tests {
         ));
         let mut p = TorqueAfsmcParams::default();
         p.phi[1] = 0.0;
-        assert_eq!(TorqueAfsmc::new(p).unwrap_err().name, "Phi[2]");
+        assert_eq!(TorqueAfsmc::new(p).unwrap_err().name.to_string(), "Phi[2]");
         let mut p = TorqueAfsmcParams::default();
         p.tau_max[2] = -1.0;
-        assert_eq!(TorqueAfsmc::new(p).unwrap_err().name, "tau_max[3]");
+        assert_eq!(
+            TorqueAfsmc::new(p).unwrap_err().name.to_string(),
+            "tau_max[3]"
+        );
     }
 }

@@ -4,8 +4,8 @@
 
 use crate::physics::trig::sin_cos;
 use crate::physics::ParamError;
+use core::f64::consts::PI;
 use nalgebra::Vector3;
-use std::f64::consts::PI;
 
 /// A reference sample: Xd, Xd_dot, Xd_ddot.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -198,13 +198,7 @@ impl ReferenceParams {
     }
 }
 
-fn finite(name: &str, v: f64) -> Result<(), ParamError> {
-    crate::physics::params::finite(name, v)
-}
-
-fn positive(name: &str, v: f64) -> Result<(), ParamError> {
-    crate::physics::params::positive(name, v)
-}
+use crate::physics::params::{finite, positive};
 
 #[cfg(test)]
 mod tests {
@@ -276,9 +270,9 @@ mod tests {
         assert_eq!(ReferenceKind::from_code(0), None);
         let mut r = ReferenceParams::default();
         r.path.period = 0.0;
-        assert_eq!(r.validate().unwrap_err().name, "path_period");
+        assert_eq!(r.validate().unwrap_err().name.to_string(), "path_period");
         let mut r = ReferenceParams::default();
         r.quintic.end[1] = f64::NAN;
-        assert_eq!(r.validate().unwrap_err().name, "p2p_end[2]");
+        assert_eq!(r.validate().unwrap_err().name.to_string(), "p2p_end[2]");
     }
 }

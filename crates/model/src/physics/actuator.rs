@@ -51,13 +51,16 @@ impl DriveParams {
 
     /// The PI gains `(Kp, Ki)` of the current loop, V/A and V/(A s).
     pub fn pi_gains(&self) -> (Vector3<f64>, Vector3<f64>) {
-        let wc = self.bandwidth * (2.0 * std::f64::consts::PI);
+        let wc = self.bandwidth * (2.0 * core::f64::consts::PI);
         (
             wc.component_mul(&self.inductance),
             wc.component_mul(&self.resistance),
         )
     }
 }
+
+/// sin(2 pi / 3) = sqrt(3/4), correctly rounded (checked by a test).
+const SIN_120: f64 = 0.866_025_403_784_438_6;
 
 impl FrictionParams {
     /// Joint-side friction torque `Fv qd + Fc sgn~(qd)`, with the sign
@@ -156,7 +159,7 @@ impl DisturbanceProfile {
 
     /// The unit-peak profile at time t, per joint.
     pub fn shape(self, t: f64) -> Vector3<f64> {
-        use std::f64::consts::PI;
+        use core::f64::consts::PI;
         match self {
             DisturbanceProfile::None => Vector3::zeros(),
             DisturbanceProfile::SmoothPulses => {
@@ -182,7 +185,7 @@ impl DisturbanceProfile {
                 // sin(pi t + 2 pi i / 3) from one sin_cos of pi t by the
                 // addition theorem (the profile is evaluated at every RHS).
                 let (s, c) = sin_cos(PI * t);
-                let (s120, c120) = (0.75f64.sqrt(), -0.5);
+                let (s120, c120) = (SIN_120, -0.5);
                 Vector3::new(s, s * c120 + c * s120, s * c120 - c * s120)
             }
         }
@@ -192,6 +195,11 @@ impl DisturbanceProfile {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sin_120_is_the_rounded_root() {
+        assert_eq!(SIN_120, 0.75f64.sqrt());
+    }
 
     #[test]
     fn pulses_peak_once_per_joint_and_alternate() {
@@ -224,7 +232,7 @@ mod tests {
                 let expected = if t < first - 0.5 || tau.abs() >= 0.5 {
                     0.0
                 } else {
-                    (-1f64).powi(k as i32) * 0.5 * (1.0 + (2.0 * std::f64::consts::PI * tau).cos())
+                    (-1f64).powi(k as i32) * 0.5 * (1.0 + (2.0 * core::f64::consts::PI * tau).cos())
                 };
                 assert!(
                     (s[i] - expected).abs() < 1e-12,
@@ -273,7 +281,7 @@ mod tests {
     /// The profiles by the shared sin_cos equal their defining formulas.
     #[test]
     fn profiles_equal_their_formulas() {
-        use std::f64::consts::PI;
+        use core::f64::consts::PI;
         for k in 0..20_000 {
             let t = k as f64 * 7.3e-4;
             let sine = DisturbanceProfile::Sinusoid.shape(t);

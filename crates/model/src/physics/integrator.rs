@@ -28,8 +28,8 @@
 //! The state is a fixed-size vector: nothing here allocates.
 
 use super::math;
+use core::fmt;
 use nalgebra::SVector;
-use std::fmt;
 
 /// Integration method and its settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -141,7 +141,7 @@ impl fmt::Display for IntegrationError {
     }
 }
 
-impl std::error::Error for IntegrationError {}
+impl core::error::Error for IntegrationError {}
 
 /// A system of ODEs `dx/dt = f(t, x)` as the integrators see it: its
 /// right-hand side and, for the linearly implicit method, an approximation
@@ -700,7 +700,7 @@ fn drive<const N: usize>(
             let r = err_vec[i] / scale;
             sum += r * r;
         }
-        let err = (sum / N as f64).sqrt();
+        let err = math::sqrt(sum / N as f64);
         if !err.is_finite() {
             return Err(IntegrationError::NotFinite { t });
         }
@@ -786,7 +786,7 @@ mod tests {
         method: fn(f64) -> Method,
         evals: u32,
         loose: f64,
-        steps_ratio: std::ops::Range<f64>,
+        steps_ratio: core::ops::Range<f64>,
     ) {
         for tol in [1e-6, 1e-9] {
             let (e, st) = run(method(tol), 0.01, 200);
@@ -880,7 +880,7 @@ mod tests {
             assert!((row - TS_C[i]).abs() < 1e-15, "row {}: {row}", i + 2);
         }
         let b = a[6];
-        let b_hat: [f64; 7] = std::array::from_fn(|i| b[i] - TS_E[i]);
+        let b_hat: [f64; 7] = core::array::from_fn(|i| b[i] - TS_E[i]);
         // The values are published to 16 digits, some as large as 12.9:
         // the residuals they leave are ~1e-14 (largest seen 1.0e-14); a
         // wrong digit in the 10th place leaves 1e-10 or more.

@@ -12,8 +12,8 @@
 
 use super::math;
 use super::trig::sin_cos_lanes;
+use core::fmt;
 use nalgebra::{Matrix3, Vector3};
-use std::fmt;
 
 /// The arm's lengths, the only data kinematics needs. Controllers carry
 /// their own (nominal) copy.
@@ -84,7 +84,7 @@ impl fmt::Display for KinematicsError {
     }
 }
 
-impl std::error::Error for KinematicsError {}
+impl core::error::Error for KinematicsError {}
 
 /// Distance from a singularity (|sin q3|, or rho relative to the reach) below
 /// which the Jacobian is refused: only the exact singularity and its rounding
@@ -294,7 +294,7 @@ impl Geometry {
         let q1 = math::atan2(x[1], x[0]);
         // (cos3, s3) has unit norm to rounding (s3 is computed from cos3);
         // the pairs of phi and psi are normalised by their lengths.
-        let inv_r = 1.0 / (k.dist2 * (big_a * big_a + big_b * big_b)).sqrt();
+        let inv_r = 1.0 / math::sqrt(k.dist2 * (big_a * big_a + big_b * big_b));
         let inv_rho = 1.0 / rho;
         let trig = JointTrig {
             s1: x[1] * inv_rho,
@@ -328,12 +328,12 @@ impl Geometry {
         let cos3 = (dist2 - a2 * a2 - a3 * a3) / (2.0 * a2 * a3);
         if !(-1.0..=1.0).contains(&cos3) {
             return Err(KinematicsError::Unreachable {
-                distance: dist2.sqrt(),
+                distance: math::sqrt(dist2),
                 min_reach: (a2 - a3).abs(),
                 max_reach: a2 + a3,
             });
         }
-        let sin3_abs = (1.0 - cos3 * cos3).sqrt();
+        let sin3_abs = math::sqrt(1.0 - cos3 * cos3);
         if sin3_abs < SINGULAR_TOL {
             return Err(KinematicsError::Singular {
                 what: "target on the boundary of the reach, elbow branch undefined",
@@ -505,7 +505,7 @@ mod tests {
     }
 
     fn random_q(seed: &mut u64) -> Vector3<f64> {
-        Vector3::from_fn(|_, _| (lcg(seed) - 0.5) * 2.0 * std::f64::consts::PI)
+        Vector3::from_fn(|_, _| (lcg(seed) - 0.5) * 2.0 * core::f64::consts::PI)
     }
 
     #[test]

@@ -47,7 +47,7 @@ pub fn exp_lane(x: f64) -> f64 {
     // Two selects (maxpd / minpd); a NaN x passes through both.
     let x = if x < X_MIN { X_MIN } else { x };
     let x = if x > X_MAX { X_MAX } else { x };
-    let kf = x * std::f64::consts::LOG2_E + SHIFT;
+    let kf = x * core::f64::consts::LOG2_E + SHIFT;
     let k = kf - SHIFT;
     let r = (x - k * LN2_HI) - k * LN2_LO;
     // Horner from the highest power: 1/13!, ..., 1/1!, 1.
@@ -136,7 +136,7 @@ mod tests {
         assert_eq!(LN2_HI.to_bits(), 0x3fe6_2e42_fee0_0000);
         assert_eq!(LN2_LO.to_bits(), 0x3dea_39ef_3579_3c76);
         assert_eq!(LN2_HI.to_bits() & 0x1f_ffff, 0);
-        let ln2 = std::f64::consts::LN_2;
+        let ln2 = core::f64::consts::LN_2;
         // LN_2 itself is within half an ulp (5.6e-17) of ln 2.
         assert!(((LN2_HI - ln2) + LN2_LO).abs() < 5.6e-17);
     }

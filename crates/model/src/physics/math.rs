@@ -10,8 +10,19 @@
 //! (tests/cross_platform.rs, docs/fmi.md section "Platforms").
 //!
 //! The test `fmu_libraries_import_no_c_maths` fails if an FMU library links
-//! one of the C functions again. `sqrt` stays `f64::sqrt`: it is one
-//! correctly rounded instruction on every target.
+//! one of the C functions again. [`sqrt`] is `f64::sqrt` with std (one
+//! correctly rounded instruction on every host) and libm's correctly
+//! rounded software square root without it (core has no `f64::sqrt`): the
+//! same bits either way.
+
+/// The square root, correctly rounded.
+#[inline]
+pub fn sqrt(x: f64) -> f64 {
+    #[cfg(feature = "std")]
+    return x.sqrt();
+    #[cfg(not(feature = "std"))]
+    return libm::sqrt(x);
+}
 
 /// sin x.
 #[inline]

@@ -17,7 +17,7 @@ pub use integrator::{IntegrationError, IntegratorSettings, Method, OdeSystem, St
 pub use kinematics::{Elbow, Geometry, JointTrig, KinematicsError};
 pub use params::{
     default_q0, default_x0, ArmParams, FrictionModel, FrictionParams, LinkParams, MotorParams,
-    ParamError,
+    ParamError, ParamName, Violation,
 };
 pub use plant::{
     Actuation, DriveStateVector, JointState, Plant, PlantConfig, PlantInputs, PlantSnapshot,

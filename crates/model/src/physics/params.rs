@@ -5,9 +5,10 @@
 //! error messages use the FMI names, so that a master's user sees the name
 //! they set.
 
+use crate::control::FuzzyError;
+use core::fmt;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
-use std::fmt;
 
 /// Geometry and mass properties of the three links (DH table: docs/physics.md,
 /// section 1).
@@ -102,62 +103,177 @@ pub struct ArmParams {
     pub u_max: f64,
 }
 
-/// A parameter set that cannot describe a physical arm. `name` is the FMI
-/// variable name of the offending parameter.
-#[derive(Clone, Debug, PartialEq)]
+/// The FMI name of a parameter, held without allocation: a base name, the
+/// 1-based element of a per-joint or per-axis vector, and `_hat` when a
+/// controller's nominal copy of a plant parameter is meant (`m_hat[2]`).
+/// One rule that ties several parameters names them all in `base`,
+/// separated by `", "` (`Ixx, Iyy, Izz` shows as `Ixx[2], Iyy[2], Izz[2]`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ParamName {
+    pub base: &'static str,
+    pub element: Option<u8>,
+    pub nominal: bool,
+}
+
+impl ParamName {
+    /// A scalar parameter.
+    pub const fn scalar(base: &'static str) -> Self {
+        ParamName {
+            base,
+            element: None,
+            nominal: false,
+        }
+    }
+
+    /// Element `index` (0-based) of a vector parameter, shown 1-based.
+    pub const fn element(base: &'static str, index: usize) -> Self {
+        ParamName {
+            base,
+            element: Some(index as u8 + 1),
+            nominal: false,
+        }
+    }
+
+    /// The same parameter of a controller's nominal model (`_hat`).
+    pub const fn nominal(self) -> Self {
+        ParamName {
+            nominal: true,
+            ..self
+        }
+    }
+}
+
+impl fmt::Display for ParamName {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for (k, base) in self.base.split(", ").enumerate() {
+            if k > 0 {
+                f.write_str(", ")?;
+            }
+            f.write_str(base)?;
+            if self.nominal {
+                f.write_str("_hat")?;
+            }
+            if let Some(i) = self.element {
+                write!(f, "[{i}]")?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// What is wrong with a parameter's value. The values are kept as numbers,
+/// and [`Display`](fmt::Display) words them where there is a formatter: a
+/// target that never shows a message links no float formatting.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Violation {
+    /// Needs a finite value > 0.
+    NotPositive(f64),
+    /// Needs a finite value >= 0.
+    Negative(f64),
+    /// Needs a finite value.
+    NotFinite(f64),
+    /// A count that needs at least 1.
+    Zero,
+    /// Needs to be at most `limit`, whose value is `limit_value`.
+    Exceeds {
+        limit: ParamName,
+        limit_value: f64,
+        value: f64,
+    },
+    /// Principal inertias that no rigid body has.
+    Triangle([f64; 3]),
+    /// A fuzzy partition that cannot be built.
+    Fuzzy(FuzzyError),
+}
+
+impl fmt::Display for Violation {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Violation::NotPositive(v) => write!(f, "must be finite and > 0, got {v}"),
+            Violation::Negative(v) => write!(f, "must be finite and >= 0, got {v}"),
+            Violation::NotFinite(v) => write!(f, "must be finite, got {v}"),
+            Violation::Zero => f.write_str("must be at least 1"),
+            Violation::Exceeds {
+                limit,
+                limit_value,
+                value,
+            } => write!(f, "must not exceed {limit} = {limit_value}, got {value}"),
+            Violation::Triangle([a, b, c]) => write!(
+                f,
+                "principal inertias ({a}, {b}, {c}) break the triangle inequality \
+                 (each must be at most the sum of the other two)"
+            ),
+            Violation::Fuzzy(e) => e.fmt(f),
+        }
+    }
+}
+
+/// A parameter set that cannot describe a physical arm or a usable law:
+/// the FMI name of the first offending parameter and what is wrong. It
+/// holds no heap memory (docs/embedded.md); `to_string()` gives
+/// `parameter <name>: <violation>`.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ParamError {
-    pub name: String,
-    pub message: String,
+    pub name: ParamName,
+    pub violation: Violation,
+}
+
+impl ParamError {
+    pub const fn new(name: ParamName, violation: Violation) -> Self {
+        ParamError { name, violation }
+    }
 }
 
 impl fmt::Display for ParamError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "parameter {}: {}", self.name, self.message)
+        write!(f, "parameter {}: {}", self.name, self.violation)
     }
 }
 
-impl std::error::Error for ParamError {}
+impl core::error::Error for ParamError {}
 
-/// Small helpers so that every rule reads as one line below.
-fn err(name: impl Into<String>, message: impl Into<String>) -> ParamError {
-    ParamError {
-        name: name.into(),
-        message: message.into(),
-    }
+/// The rules, one line each in the `validate` functions. A rule takes the
+/// parameter's name and its value.
+pub(crate) type Rule = fn(ParamName, f64) -> Result<(), ParamError>;
+
+pub(crate) fn positive(name: impl Into<ParamName>, v: f64) -> Result<(), ParamError> {
+    check(
+        name.into(),
+        v.is_finite() && v > 0.0,
+        Violation::NotPositive(v),
+    )
 }
 
-pub(crate) fn positive(name: &str, v: f64) -> Result<(), ParamError> {
-    if v.is_finite() && v > 0.0 {
+pub(crate) fn non_negative(name: impl Into<ParamName>, v: f64) -> Result<(), ParamError> {
+    check(
+        name.into(),
+        v.is_finite() && v >= 0.0,
+        Violation::Negative(v),
+    )
+}
+
+pub(crate) fn finite(name: impl Into<ParamName>, v: f64) -> Result<(), ParamError> {
+    check(name.into(), v.is_finite(), Violation::NotFinite(v))
+}
+
+fn check(name: ParamName, ok: bool, violation: Violation) -> Result<(), ParamError> {
+    if ok {
         Ok(())
     } else {
-        Err(err(name, format!("must be finite and > 0, got {v}")))
+        Err(ParamError::new(name, violation))
     }
 }
 
-pub(crate) fn non_negative(name: &str, v: f64) -> Result<(), ParamError> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(())
-    } else {
-        Err(err(name, format!("must be finite and >= 0, got {v}")))
-    }
-}
-
-pub(crate) fn finite(name: &str, v: f64) -> Result<(), ParamError> {
-    if v.is_finite() {
-        Ok(())
-    } else {
-        Err(err(name, format!("must be finite, got {v}")))
+impl From<&'static str> for ParamName {
+    fn from(base: &'static str) -> Self {
+        ParamName::scalar(base)
     }
 }
 
 /// Applies `rule` to each joint's value, naming it `base[i]` (1-based).
-pub(crate) fn each(
-    base: &str,
-    v: &Vector3<f64>,
-    rule: fn(&str, f64) -> Result<(), ParamError>,
-) -> Result<(), ParamError> {
+pub(crate) fn each(base: &'static str, v: &Vector3<f64>, rule: Rule) -> Result<(), ParamError> {
     for (i, x) in v.iter().enumerate() {
-        rule(&format!("{base}[{}]", i + 1), *x)?;
+        rule(ParamName::element(base, i), *x)?;
     }
     Ok(())
 }
@@ -251,12 +367,9 @@ impl ArmParams {
             // inequality (each is a sum of two second moments of mass).
             let slack = 1e-12 * (a + b + c);
             if a + b < c - slack || b + c < a - slack || a + c < b - slack {
-                return Err(err(
-                    format!("Ixx[{0}], Iyy[{0}], Izz[{0}]", i + 1),
-                    format!(
-                        "principal inertias ({a}, {b}, {c}) break the triangle inequality \
-                         (each must be at most the sum of the other two)"
-                    ),
+                return Err(ParamError::new(
+                    ParamName::element("Ixx, Iyy, Izz", i),
+                    Violation::Triangle([a, b, c]),
                 ));
             }
         }
@@ -348,7 +461,7 @@ mod tests {
             let mut p = ArmParams::paper_default();
             mutate(&mut p);
             let e = p.validate().unwrap_err();
-            assert_eq!(e.name, name, "{e}");
+            assert_eq!(e.name.to_string(), name, "{e}");
             assert!(e.to_string().contains(name));
         }
     }

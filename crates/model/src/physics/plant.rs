@@ -26,9 +26,9 @@ use super::actuator::{DisturbanceProfile, DriveParams};
 use super::dynamics::EquationTerms;
 use super::integrator::{self, IntegrationError, IntegratorSettings, Method, OdeSystem, StepStats};
 use super::kinematics::Geometry;
-use super::params::{self, ArmParams, ParamError};
+use super::params::{self, ArmParams, ParamError, Violation};
+use core::cell::Cell;
 use nalgebra::{SVector, Vector3};
-use std::cell::Cell;
 
 /// How the controller drives the joints.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -160,10 +160,7 @@ impl PlantConfig {
         self.drive.validate()?;
         params::non_negative("dist_fraction", self.dist_fraction)?;
         if let Method::Rk4 { substeps: 0 } = self.integrator.method {
-            return Err(ParamError {
-                name: "rk4_substeps".into(),
-                message: "must be at least 1".into(),
-            });
+            return Err(ParamError::new("rk4_substeps".into(), Violation::Zero));
         }
         if let Some((rtol, atol)) = self.integrator.method.tolerances() {
             params::positive("rtol", rtol)?;
@@ -171,10 +168,7 @@ impl PlantConfig {
         }
         params::positive("h_max", self.integrator.h_max)?;
         if self.integrator.max_steps == 0 {
-            return Err(ParamError {
-                name: "max_steps".into(),
-                message: "must be at least 1".into(),
-            });
+            return Err(ParamError::new("max_steps".into(), Violation::Zero));
         }
         params::each("q0", &self.initial.q, params::finite)?;
         params::each("qd0", &self.initial.qd, params::finite)?;
@@ -333,7 +327,7 @@ impl Plant {
             amp_per_torque,
             drive_kp,
             drive_ki,
-            drive_wc: config.drive.bandwidth * (2.0 * std::f64::consts::PI),
+            drive_wc: config.drive.bandwidth * (2.0 * core::f64::consts::PI),
             drive_volt_per_torque: config.drive.resistance.component_mul(&amp_per_torque),
         };
         let state = config.initial;

@@ -24,7 +24,7 @@ pub const FAST_LIMIT: f64 = 1_647_099.0;
 /// (their sum is pi/2 to 3.5e-27).
 const PIO2_HEAD: f64 = 1.570_796_326_734_125_6; // 0x1.921fb544p+0
 const PIO2_TAIL: f64 = 6.077_100_506_506_192e-11; // 0x1.0b4611a626331p-34
-const TWO_OVER_PI: f64 = std::f64::consts::FRAC_2_PI;
+const TWO_OVER_PI: f64 = core::f64::consts::FRAC_2_PI;
 /// `1.5 2^52`: adding and subtracting it rounds to the nearest integer
 /// (|t| < 2^51), and the low bits of the sum are that integer mod 4.
 const ROUNDER: f64 = 6_755_399_441_055_744.0;
@@ -148,7 +148,7 @@ mod tests {
         }
         // Multiples of pi/2 and their neighbours, where the quadrant flips.
         for k in -40i32..40 {
-            let x0 = k as f64 * std::f64::consts::FRAC_PI_2;
+            let x0 = k as f64 * core::f64::consts::FRAC_PI_2;
             assert_lanes_match([x0, x0.next_up(), x0.next_down(), -0.0]);
         }
         // A lane outside the fast range, or NaN, takes the scalar path.
@@ -164,8 +164,8 @@ mod tests {
         assert_eq!(PIO2_TAIL.to_bits(), 0x3dd0b4611a626331);
         // The head has 33 significant bits: k * head is exact for k < 2^20.
         assert_eq!(PIO2_HEAD.to_bits() & ((1 << 21) - 1), 0);
-        assert!((PIO2_HEAD + PIO2_TAIL - std::f64::consts::FRAC_PI_2).abs() <= 2.3e-16);
-        assert!(FAST_LIMIT < (1u64 << 20) as f64 * std::f64::consts::FRAC_PI_2);
+        assert!((PIO2_HEAD + PIO2_TAIL - core::f64::consts::FRAC_PI_2).abs() <= 2.3e-16);
+        assert!(FAST_LIMIT < (1u64 << 20) as f64 * core::f64::consts::FRAC_PI_2);
     }
 
     #[test]
@@ -191,7 +191,7 @@ mod tests {
         assert!(worst <= 2.5e-16, "{worst:e}");
         // Multiples of pi/2 and their neighbours, where the quadrant flips.
         for k in -2000i32..2000 {
-            let x0 = k as f64 * std::f64::consts::FRAC_PI_2;
+            let x0 = k as f64 * core::f64::consts::FRAC_PI_2;
             for x in [x0, x0.next_up(), x0.next_down(), x0 + 1e-9, x0 - 1e-9] {
                 let (s, c) = sin_cos(x);
                 let (sl, cl) = x.sin_cos();
