@@ -9,6 +9,10 @@ cargo fmt --all -- --check
 cargo clippy --workspace --all-targets --release -- -D warnings
 # The conformance tests load build/*.fmu.
 scripts/package.sh
+# The controller firmware for the Cortex-M7 and the Cortex-M4F, which
+# tests/pil.rs runs under QEMU; building it builds afsmc-model no_std
+# (docs/embedded.md).
+cargo run --release --bin afsmc -- firmware
 # tests/reliability.rs runs examples/memcheck_driver under valgrind, and
 # tests/claims.rs examples/kernel_counts under callgrind.
 cargo build --release --example memcheck_driver --example kernel_counts

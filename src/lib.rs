@@ -36,7 +36,10 @@ pub use afsmc_model::{control, physics};
 
 #[cfg(feature = "master")]
 pub mod claims;
+#[cfg(feature = "master")]
+pub mod embedded;
 pub mod experiment;
+pub mod firmware;
 #[cfg(feature = "master")]
 pub mod master;
 pub mod package;

@@ -24,7 +24,8 @@ use clap::{Args, Parser, Subcommand};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use afsmc::master::{self, FmiVersion, LogOptions, Order, Parameter, SimOptions};
+use afsmc::firmware::Core;
+use afsmc::master::{self, FmiVersion, LogOptions, Order, Parameter, PilTarget, SimOptions};
 use afsmc::reproduce::{self, ReproduceOptions};
 use afsmc::ssp::{self, loops};
 
@@ -68,6 +69,22 @@ enum Cmd {
     },
     /// Run a closed loop in the Rust master, from an SSP or a pair of FMUs.
     Simulate(SimulateArgs),
+    /// Build the controller firmware for the Cortex-M7 and the Cortex-M4F
+    /// (target/firmware/<core>) and print its size; with --cost, run every
+    /// controller's loop in the loop on both and print the cost table
+    /// (docs/embedded.md).
+    Firmware {
+        /// Run each controller loop of build/ for this long (s) with its
+        /// law on each core, check it against the FMU loop and print the
+        /// cost per update.
+        #[arg(long)]
+        cost: Option<f64>,
+        /// Also build each core's image that words every parameter refusal
+        /// on the target (the `format-messages` feature) and print its size:
+        /// what float formatting costs in flash.
+        #[arg(long)]
+        format_messages: bool,
+    },
     /// Run a study (parameter sweep, Monte Carlo) from a TOML spec, on every core.
     Sweep(SweepArgs),
     /// Reproduce the paper's experiment through the FMUs in the Rust master.
@@ -205,6 +222,16 @@ struct SimulateArgs {
     /// Output CSV (time first, columns `<instance>.<variable>`).
     #[arg(long, short = 'o', default_value = "out/simulate.csv")]
     output: PathBuf,
+    /// Processor-in-the-loop: run the controller's law in the firmware on
+    /// an emulated Cortex-M7 (`m7`) or Cortex-M4F (`m4`) under QEMU, the
+    /// plant on the host; then run the FMU loop and check that the two are
+    /// the same to the bit (docs/embedded.md). Takes the FMI 2.0 systems.
+    #[arg(long, value_name = "CORE", value_parser = Core::parse)]
+    pil: Option<Core>,
+    /// The firmware image for --pil (default: the one `afsmc firmware`
+    /// builds under the root).
+    #[arg(long, requires = "pil")]
+    firmware: Option<PathBuf>,
     #[command(flatten)]
     log: LogArgs,
 }
@@ -300,7 +327,7 @@ fn writable_dir(dir: &Path) -> Result<(), String> {
         .map_err(|e| format!("output folder {} is not writable: {e}", dir.display()))
 }
 
-fn simulate(a: SimulateArgs) -> Result<(), String> {
+fn simulate(root: &Path, a: SimulateArgs) -> Result<(), String> {
     let _keep_unpacked;
     let mut system = if let Some(path) = &a.ssp {
         let l = ssp::load(path).map_err(|e| format!("{}: {e}", path.display()))?;
@@ -321,7 +348,12 @@ fn simulate(a: SimulateArgs) -> Result<(), String> {
         system.set_parameter(Parameter::parse(p)?);
     }
     writable_dir(a.output.parent().unwrap_or(Path::new("")))?;
+    let pil = a.pil.map(|core| PilTarget {
+        core,
+        elf: a.firmware.clone().unwrap_or_else(|| core.elf(root)),
+    });
     let opts = SimOptions {
+        pil,
         start: a.start.or(system.start_time).unwrap_or(0.0),
         stop: a.stop.or(system.stop_time).unwrap_or(10.0),
         step: a.step,
@@ -345,6 +377,77 @@ fn simulate(a: SimulateArgs) -> Result<(), String> {
         res.timing.steps,
         a.output.display()
     );
+    if opts.pil.is_some() {
+        for c in &res.pil {
+            eprintln!("{}", pil_cost_line(c));
+        }
+        let fmu = master::simulate(
+            &system,
+            &SimOptions {
+                pil: None,
+                progress: false,
+                ..opts.clone()
+            },
+        )
+        .map_err(|e| format!("the FMU loop: {e}"))?;
+        match res.first_difference(&fmu)? {
+            None => eprintln!(
+                "{}: the loop with the law on the target equals the FMU loop to the bit ({} rows)",
+                system.name,
+                res.time.len()
+            ),
+            Some(d) => {
+                return Err(format!(
+                    "{}: the loop with the law on the target parts from the FMU loop at {d} (target against FMU)",
+                    system.name
+                ))
+            }
+        }
+    }
+    Ok(())
+}
+
+fn pil_cost_line(c: &master::PilCost) -> String {
+    format!(
+        "{} on the {}: {} updates, {:.0} instructions per update on average, {:.0} at most; \
+         law data {} bytes; stack {} of {} bytes",
+        c.instance,
+        c.core,
+        c.report.updates,
+        c.instructions_mean(),
+        c.instructions_max(),
+        c.law_size,
+        c.report.stack_peak,
+        c.report.stack_size
+    )
+}
+
+/// `afsmc firmware`: builds for both cores, prints the sizes; with
+/// `cost`, the cost table of every controller loop in build/.
+fn firmware_cmd(root: &Path, cost: Option<f64>, format_messages: bool) -> Result<(), String> {
+    use afsmc::firmware;
+    let variants: &[Option<&str>] = if format_messages {
+        &[None, Some("format-messages")]
+    } else {
+        &[None]
+    };
+    for core in Core::ALL {
+        for feature in variants {
+            let elf = firmware::build_variant(root, core, *feature)?;
+            let size = firmware::image_size(&elf)?;
+            println!(
+                "{core}{}: {} -> flash {} bytes, RAM {} bytes of statics",
+                feature.map(|f| format!(" with {f}")).unwrap_or_default(),
+                elf.display(),
+                size.flash,
+                size.ram
+            );
+        }
+    }
+    if let Some(seconds) = cost {
+        let table = afsmc::embedded::cost_table(root, seconds).map_err(|e| e.to_string())?;
+        print!("{}", afsmc::embedded::cost_markdown(&table));
+    }
     Ok(())
 }
 
@@ -480,7 +583,11 @@ fn main() -> ExitCode {
             }
         }
         Cmd::Ssp { stop } => write_ssps(&root, stop),
-        Cmd::Simulate(a) => simulate(a),
+        Cmd::Simulate(a) => simulate(&root, a),
+        Cmd::Firmware {
+            cost,
+            format_messages,
+        } => firmware_cmd(&root, cost, format_messages),
         Cmd::Sweep(a) => sweep(a),
         Cmd::Reproduce {
             out,

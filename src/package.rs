@@ -364,8 +364,8 @@ pub fn platform(dir: &str) -> Option<&'static Platform> {
 
 /// Debian's Rust 1.96 (packages cargo-web, rustc-web), called by full path
 /// because rustup's toolchain comes first on PATH.
-const CROSS_CARGO: &str = "/usr/bin/cargo";
-const CROSS_RUSTC: &str = "/usr/bin/rustc";
+pub const CROSS_CARGO: &str = "/usr/bin/cargo";
+pub const CROSS_RUSTC: &str = "/usr/bin/rustc";
 
 fn on_path(program: &str) -> bool {
     std::env::var_os("PATH")

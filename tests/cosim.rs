@@ -60,6 +60,7 @@ fn run_ssp(
         sys.set_parameter(p.clone());
     }
     let opts = SimOptions {
+        pil: None,
         start: 0.0,
         stop: scenario.duration,
         step: scenario.control_period,

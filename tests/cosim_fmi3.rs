@@ -72,6 +72,7 @@ fn run_system(
         sys.set_parameter(p.clone());
     }
     let opts = SimOptions {
+        pil: None,
         start: 0.0,
         stop: scenario.duration,
         step: scenario.control_period,

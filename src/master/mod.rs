@@ -51,12 +51,14 @@
 //! the FMUs' log categories and prints everything they log.
 
 pub mod messages;
+pub mod pil;
 mod results;
 mod slave;
 mod system;
 
 pub use messages::{FmuMessage, LogOptions, MessageStatus};
-pub use results::{Results, Timing};
+pub use pil::{PilCost, PilTarget};
+pub use results::{Difference, Results, Timing};
 pub use slave::{
     Causality, Element, FmiVersion, Imports, Port, Slave, Value, VarInfo, VarType,
     STATUS_CATEGORIES,

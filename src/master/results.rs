@@ -16,6 +16,36 @@ pub struct Results {
     pub values: Vec<f64>,
     /// Wall time of the run's phases (not part of the results proper).
     pub timing: Timing,
+    /// What the target measured, one entry per controller whose law ran
+    /// on it (processor-in-the-loop; empty otherwise).
+    pub pil: Vec<super::PilCost>,
+}
+
+/// Where two runs first part: the step (row), its time, the column and
+/// both values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Difference {
+    pub step: usize,
+    pub time: f64,
+    pub column: String,
+    pub ours: f64,
+    pub theirs: f64,
+}
+
+impl std::fmt::Display for Difference {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "step {} (t = {}): {} is {:e} ({:#018x}) against {:e} ({:#018x})",
+            self.step,
+            self.time,
+            self.column,
+            self.ours,
+            self.ours.to_bits(),
+            self.theirs,
+            self.theirs.to_bits()
+        )
+    }
 }
 
 /// Wall time of the phases of one `simulate` run, in seconds.
@@ -41,6 +71,43 @@ impl Results {
     pub fn row(&self, k: usize) -> &[f64] {
         let n = self.columns.len();
         &self.values[k * n..(k + 1) * n]
+    }
+
+    /// The first sample, in time then column order, whose bits differ from
+    /// `other`'s (the time included, as column `time`); `Err` when the two
+    /// do not have the same columns and rows.
+    pub fn first_difference(&self, other: &Results) -> Result<Option<Difference>, String> {
+        if self.columns != other.columns || self.time.len() != other.time.len() {
+            return Err(format!(
+                "the runs differ in shape: {} columns and {} rows against {} and {}",
+                self.columns.len(),
+                self.time.len(),
+                other.columns.len(),
+                other.time.len()
+            ));
+        }
+        for k in 0..self.time.len() {
+            let (a, b) = (self.time[k], other.time[k]);
+            let cells = std::iter::once(("time", a, b)).chain(
+                self.columns
+                    .iter()
+                    .map(String::as_str)
+                    .zip(self.row(k).iter().zip(other.row(k)))
+                    .map(|(c, (x, y))| (c, *x, *y)),
+            );
+            for (column, ours, theirs) in cells {
+                if ours.to_bits() != theirs.to_bits() {
+                    return Ok(Some(Difference {
+                        step: k,
+                        time: a,
+                        column: column.to_owned(),
+                        ours,
+                        theirs,
+                    }));
+                }
+            }
+        }
+        Ok(None)
     }
 
     /// Every row, in time order.

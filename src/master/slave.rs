@@ -40,6 +40,7 @@ use ::fmi::fmi3::{CoSimulation as _, Common as Common3, Fmi3Error, Fmi3Model, Fm
 use ::fmi::traits::FmiImport;
 
 use super::messages::{self, FmuMessage, LogOptions};
+use super::pil::{PilCost, PilInstance, PilTarget};
 use super::{CallError, MasterError};
 
 /// The standard's status categories (FMI 2.0 2_2 and FMI 3.0 2_4,
@@ -298,6 +299,9 @@ impl Value {
 enum Instance {
     V2(Box<Instance2>),
     V3(Box<Instance3>),
+    /// A controller whose law runs on an emulated Cortex-M (its FMI 2.0
+    /// variables kept by the master: [`super::pil`]).
+    Pil(Box<PilInstance>),
 }
 
 #[derive(Clone)]
@@ -691,10 +695,72 @@ impl Slave {
         Ok(slave)
     }
 
-    /// The FMI version of this instance.
+    /// Instantiates `fmu` as `instance_name` for a processor-in-the-loop
+    /// run: a controller whose law the firmware runs gets the board of
+    /// `target` in place of its library, any other FMU is loaded as by
+    /// [`Slave::load_from`]. The controller must be an FMI 2.0 archive,
+    /// whose variables are those the master keeps for the board.
+    pub fn load_pil(
+        imports: &mut Imports,
+        fmu: &Path,
+        instance_name: &str,
+        target: &PilTarget,
+    ) -> Result<Self, MasterError> {
+        let import = imports.get(fmu)?;
+        let Import::V2(i) = &import else {
+            let id = Self::identifier(&import);
+            if super::pil::runs_on_target(&id) {
+                return Err(MasterError::System(format!(
+                    "{instance_name}: processor-in-the-loop takes the FMI 2.0 {id} (build/*.ssp), \
+                     not the FMI 3.0 archive {}",
+                    fmu.display()
+                )));
+            }
+            return Self::load_from(imports, fmu, instance_name);
+        };
+        let id = Self::identifier(&import);
+        let Some(booted) = PilInstance::boot(&id, target) else {
+            return Self::load_from(imports, fmu, instance_name);
+        };
+        let pil = booted.map_err(|e| {
+            MasterError::Call(CallError {
+                instance: instance_name.to_owned(),
+                call: format!("booting the {} firmware", target.core),
+                status: "failed".into(),
+                messages: vec![e],
+            })
+        })?;
+        let vars = variables2(i);
+        let by_name = vars
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (v.name.clone(), i))
+            .collect();
+        Ok(Self {
+            name: instance_name.to_owned(),
+            instance: Instance::Pil(Box::new(pil)),
+            import,
+            vars,
+            by_name,
+            time: 0.0,
+            log: LogOptions::default(),
+        })
+    }
+
+    /// What the target measured, for an instance whose law ran on it
+    /// (after [`Slave::terminate`]).
+    pub fn pil_cost(&self) -> Option<PilCost> {
+        match &self.instance {
+            Instance::Pil(p) => p.cost(&self.name),
+            _ => None,
+        }
+    }
+
+    /// The FMI version of this instance (a PIL instance has its FMU's FMI
+    /// 2.0 variables).
     pub fn fmi_version(&self) -> FmiVersion {
         match self.instance {
-            Instance::V2(_) => FmiVersion::Fmi2,
+            Instance::V2(_) | Instance::Pil(_) => FmiVersion::Fmi2,
             Instance::V3(_) => FmiVersion::Fmi3,
         }
     }
@@ -749,6 +815,8 @@ impl Slave {
                 "fmi3SetDebugLogging",
                 o3(Common3::set_debug_logging(&mut **i, true, &on)),
             ),
+            // The target logs nothing; its refusals come back as errors.
+            Instance::Pil(_) => return Ok(()),
         };
         self.finish(func, || func.into(), r)
     }
@@ -827,7 +895,11 @@ impl Slave {
     }
 
     pub fn model_identifier(&self) -> String {
-        match &self.import {
+        Self::identifier(&self.import)
+    }
+
+    fn identifier(import: &Import) -> String {
+        match import {
             Import::V2(i) => i
                 .model_description()
                 .co_simulation
@@ -950,7 +1022,7 @@ impl Slave {
             }
         }
         match self.instance {
-            Instance::V2(_) => {
+            Instance::V2(_) | Instance::Pil(_) => {
                 for (e, v) in port.elements.iter().zip(values) {
                     self.set2(e.var, *v)?;
                 }
@@ -980,6 +1052,16 @@ impl Slave {
     }
 
     fn set2(&mut self, var: usize, value: Value) -> Result<(), MasterError> {
+        if let Instance::Pil(p) = &mut self.instance {
+            let v = &self.vars[var];
+            let r = match (v.ty, value) {
+                (VarType::Real, x) => p.set_real(v.vr, x.as_f64()),
+                (VarType::Integer, Value::Integer(i)) => p.set_integer(v.vr, i),
+                _ => Err(format!("{value:?} does not fit a {:?}", v.ty)),
+            };
+            let call = format!("set {} = {}", v.name, value.shown());
+            return self.finish("set", || call, r.map(|()| false));
+        }
         let Instance::V2(instance) = &mut self.instance else {
             unreachable!("set2 on an FMI 2.0 instance only")
         };
@@ -1085,6 +1167,13 @@ impl Slave {
         let (func, r) = match &mut self.instance {
             Instance::V2(i) => ("fmi2SetReal", outcome2(i.set_real(vrs, values))),
             Instance::V3(i) => ("fmi3SetFloat64", o3(i.set_float64(vrs, values))),
+            Instance::Pil(p) => (
+                "set",
+                vrs.iter()
+                    .zip(values)
+                    .try_for_each(|(vr, x)| p.set_real(*vr, *x))
+                    .map(|()| false),
+            ),
         };
         self.finish(func, || func.into(), r)
     }
@@ -1095,6 +1184,7 @@ impl Slave {
         let (func, r) = match &mut self.instance {
             Instance::V2(i) => ("fmi2GetReal", outcome2(i.get_real(vrs, values))),
             Instance::V3(i) => ("fmi3GetFloat64", o3(i.get_float64(vrs, values))),
+            Instance::Pil(p) => ("get", p.get_reals(vrs, values).map(|()| false)),
         };
         self.finish(func, || func.into(), r)
     }
@@ -1135,6 +1225,10 @@ impl Slave {
                     r,
                 )
             }
+            Instance::Pil(p) => {
+                p.enter_initialization(start);
+                Ok(())
+            }
         }
     }
 
@@ -1148,6 +1242,10 @@ impl Slave {
             Instance::V3(i) => (
                 "fmi3ExitInitializationMode",
                 o3(Common3::exit_initialization_mode(&mut **i)),
+            ),
+            Instance::Pil(p) => (
+                "exit initialization on the target",
+                p.exit_initialization().map(|()| false),
             ),
         };
         self.finish(func, || func.into(), r)
@@ -1178,6 +1276,7 @@ impl Slave {
                 };
                 ("fmi3DoStep", r)
             }
+            Instance::Pil(p) => ("step on the target", p.do_step(t, h).map(|()| false)),
         };
         self.finish(func, || format!("{func} at t = {t}"), r)
     }
@@ -1192,6 +1291,7 @@ impl Slave {
         let (func, r) = match &mut self.instance {
             Instance::V2(i) => ("fmi2Terminate", outcome2(Common2::terminate(&mut **i))),
             Instance::V3(i) => ("fmi3Terminate", o3(Common3::terminate(&mut **i))),
+            Instance::Pil(p) => ("cost report of the target", p.terminate().map(|()| false)),
         };
         self.finish(func, || func.into(), r)
     }

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use super::slave::{Causality, Element, Imports, Slave, Value, VarType};
-use super::{LogOptions, MasterError, Results, Timing};
+use super::{LogOptions, MasterError, PilTarget, Results, Timing};
 
 /// One FMU instance of a system.
 #[derive(Debug, Clone, PartialEq)]
@@ -136,6 +136,9 @@ pub struct SimOptions {
     /// The FMUs' log categories to switch on, and whether to print what
     /// they log (`--log`); failing calls carry their messages either way.
     pub log: LogOptions,
+    /// Processor-in-the-loop: the controllers' laws run on this target
+    /// (docs/embedded.md), the other FMUs on the host.
+    pub pil: Option<PilTarget>,
 }
 
 impl Default for SimOptions {
@@ -148,6 +151,7 @@ impl Default for SimOptions {
             record: None,
             progress: false,
             log: LogOptions::default(),
+            pil: None,
         }
     }
 }
@@ -247,7 +251,10 @@ pub fn simulate_with(
                 c.name
             )));
         }
-        slaves.push(Slave::load_from(imports, &c.fmu, &c.name)?);
+        slaves.push(match &opts.pil {
+            Some(target) => Slave::load_pil(imports, &c.fmu, &c.name, target)?,
+            None => Slave::load_from(imports, &c.fmu, &c.name)?,
+        });
     }
     // A category no FMU of the system declares is a typo: say so rather
     // than run silently.
@@ -505,6 +512,7 @@ pub fn simulate_with(
     for s in slaves.iter_mut() {
         s.terminate()?;
     }
+    results.pil = slaves.iter().filter_map(Slave::pil_cost).collect();
     drop(slaves);
     results.timing = Timing {
         load,

@@ -412,6 +412,7 @@ pub fn run_one(
         system.set_parameter(p);
     }
     let opts = SimOptions {
+        pil: None,
         start: 0.0,
         stop: scenario.duration,
         step: scenario.control_period,

@@ -142,6 +142,7 @@ impl Runner {
 
     fn options(&self, r: usize, record: Option<Vec<String>>) -> SimOptions {
         SimOptions {
+            pil: None,
             start: self.spec.start,
             stop: self.spec.stop,
             step: self.spec.step,

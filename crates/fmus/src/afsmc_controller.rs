@@ -20,6 +20,7 @@ use afsmc_model::control::{
     AdaptationBounding, Afsmc, AfsmcInputs, AfsmcOutputs, AfsmcParams, BoundLaw, ControlError,
     FuzzyInputs, Variant,
 };
+use afsmc_model::physics::ParamError;
 use afsmc_model::physics::{default_q0, default_x0};
 
 afsmc_fmi2::variables! {
@@ -180,9 +181,14 @@ impl SampledLaw for Afsmc {
         variables()
     }
 
-    #[inline]
-    fn build(v: &Values) -> Result<Self, ModelError> {
-        Afsmc::new(params_from(v)?).map_err(crate::param_error)
+    type Params = AfsmcParams;
+
+    fn params(v: &Values) -> Result<AfsmcParams, ModelError> {
+        params_from(v)
+    }
+
+    fn from_params(p: AfsmcParams) -> Result<Self, ParamError> {
+        Afsmc::new(p)
     }
 
     #[inline(always)]

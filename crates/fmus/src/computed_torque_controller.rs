@@ -15,6 +15,7 @@ use afsmc_model::control::{
     ComputedTorque, ComputedTorqueInputs, ComputedTorqueOutputs, ComputedTorqueParams,
     ComputedTorqueSnapshot, ControlError,
 };
+use afsmc_model::physics::ParamError;
 use afsmc_model::physics::{default_q0, Elbow};
 
 afsmc_fmi2::variables! {
@@ -127,8 +128,14 @@ impl SampledLaw for ComputedTorque {
         variables()
     }
 
-    fn build(v: &Values) -> Result<Self, ModelError> {
-        ComputedTorque::new(params_from(v)?).map_err(crate::param_error)
+    type Params = ComputedTorqueParams;
+
+    fn params(v: &Values) -> Result<ComputedTorqueParams, ModelError> {
+        params_from(v)
+    }
+
+    fn from_params(p: ComputedTorqueParams) -> Result<Self, ParamError> {
+        ComputedTorque::new(p)
     }
 
     #[inline]

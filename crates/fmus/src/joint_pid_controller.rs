@@ -12,6 +12,7 @@ use afsmc_fmi2::{ModelError, ModelInfo, Table, Values};
 use afsmc_model::control::{
     ControlError, JointPid, JointPidInputs, JointPidOutputs, JointPidParams,
 };
+use afsmc_model::physics::ParamError;
 use afsmc_model::physics::{default_q0, Elbow};
 
 afsmc_fmi2::variables! {
@@ -77,8 +78,14 @@ impl SampledLaw for JointPid {
         variables()
     }
 
-    fn build(v: &Values) -> Result<Self, ModelError> {
-        JointPid::new(params_from(v)?).map_err(crate::param_error)
+    type Params = JointPidParams;
+
+    fn params(v: &Values) -> Result<JointPidParams, ModelError> {
+        params_from(v)
+    }
+
+    fn from_params(p: JointPidParams) -> Result<Self, ParamError> {
+        JointPid::new(p)
     }
 
     #[inline]

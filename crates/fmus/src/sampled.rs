@@ -16,6 +16,7 @@
 
 use super::common;
 use afsmc_fmi2::{FmuModel, ModelError, ModelInfo, Table, Values};
+use afsmc_model::physics::ParamError;
 
 /// A sampled-data control law as one controller FMU sees it.
 pub trait SampledLaw: Sized + Send + 'static {
@@ -30,8 +31,17 @@ pub trait SampledLaw: Sized + Send + 'static {
     /// The variables; the outputs' InitialUnknowns dependencies are set by
     /// [`Sampled`] (every input and parameter declared here).
     fn table() -> Table;
-    /// The law from the parameters in `v` (validated by the law).
-    fn build(v: &Values) -> Result<Self, ModelError>;
+    /// The parameters the law is built from.
+    type Params: Clone;
+    /// The parameters held in `v`.
+    fn params(v: &Values) -> Result<Self::Params, ModelError>;
+    /// The law from `p`, validated by the law.
+    fn from_params(p: Self::Params) -> Result<Self, ParamError>;
+    /// The law from the parameters in `v`.
+    #[inline]
+    fn build(v: &Values) -> Result<Self, ModelError> {
+        Self::from_params(Self::params(v)?).map_err(crate::param_error)
+    }
     /// The inputs held in `v`.
     fn inputs(v: &Values) -> Self::Inputs;
     /// Writes the outputs into `v`.

@@ -21,6 +21,7 @@ use afsmc_fmi2::{ModelError, ModelInfo, Table, Values};
 use afsmc_model::control::{
     ControlError, TorqueAfsmc, TorqueAfsmcInputs, TorqueAfsmcOutputs, TorqueAfsmcParams,
 };
+use afsmc_model::physics::ParamError;
 use afsmc_model::physics::{default_q0, Elbow};
 
 afsmc_fmi2::variables! {
@@ -136,9 +137,14 @@ impl SampledLaw for TorqueAfsmc {
         variables()
     }
 
-    #[inline]
-    fn build(v: &Values) -> Result<Self, ModelError> {
-        TorqueAfsmc::new(params_from(v)?).map_err(crate::param_error)
+    type Params = TorqueAfsmcParams;
+
+    fn params(v: &Values) -> Result<TorqueAfsmcParams, ModelError> {
+        params_from(v)
+    }
+
+    fn from_params(p: TorqueAfsmcParams) -> Result<Self, ParamError> {
+        TorqueAfsmc::new(p)
     }
 
     #[inline(always)]

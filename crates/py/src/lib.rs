@@ -80,6 +80,7 @@ fn simulate<'py>(
         sys.set_parameter(Parameter::parse(&format!("{k}={v}")).map_err(PyValueError::new_err)?);
     }
     let opts = SimOptions {
+        pil: None,
         start: start.or(sys.start_time).unwrap_or(0.0),
         stop: stop.or(sys.stop_time).unwrap_or(10.0),
         step,

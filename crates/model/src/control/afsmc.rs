@@ -45,9 +45,10 @@ use crate::physics::lanes::tanh_lanes;
 use crate::physics::params::{each, finite, non_negative, positive};
 use crate::physics::{Geometry, ParamError, ParamName, Violation};
 use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
 
 /// Where the fuzzy term enters (FMI Integer `variant`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Variant {
     /// 1: an extension, not in the paper: eq. 19's current feed-forward
     /// through the nominal R^ is kept, and the fuzzy term estimates only
@@ -76,7 +77,7 @@ impl Variant {
 
 /// How adaptation is kept bounded (FMI Integer `adaptation`). The box
 /// (theta_max, P_max) applies in every mode.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum AdaptationBounding {
     /// 1: projection onto the box only.
     Projection,
@@ -106,7 +107,7 @@ impl AdaptationBounding {
 }
 
 /// Adaptive law of the switching bound P (FMI Integer `p_law`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum BoundLaw {
     /// 1: `P' = gamma2 |S|` (the paper's law).
     Abs,
@@ -137,7 +138,7 @@ impl BoundLaw {
 /// depends on the currents and on q, and carries the Coulomb friction's
 /// flips at the joints' velocity reversals (docs/control.md, "The fuzzy
 /// approximator's inputs").
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum FuzzyInputs {
     /// 1: (e_i, S_i), the tracking error and the sliding variable.
     ErrorSurface,
@@ -210,7 +211,7 @@ impl FuzzyInputs {
 /// Parameters of the voltage AFSMC. Field docs give the FMI name. Index i
 /// is the workspace axis for alpha, mu, P0, P_max and the joint for the
 /// nominal motor values.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct AfsmcParams {
     /// `alpha[i]`, 1/s: integral weight of the sliding surface and the
     /// proportional error gain.
@@ -370,7 +371,7 @@ impl AfsmcParams {
 }
 
 /// Measured signals and the external reference, held at t.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct AfsmcInputs {
     /// `X[i]`, m: measured end-effector position.
     pub x: Vector3<f64>,
@@ -385,7 +386,7 @@ pub struct AfsmcInputs {
 }
 
 /// The command for [t, t + h] and diagnostics.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct AfsmcOutputs {
     /// `u[i]`, V: clamped motor voltages.
     pub u: Vector3<f64>,

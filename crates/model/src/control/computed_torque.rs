@@ -46,6 +46,7 @@ use super::{check_finite, check_step, check_time, ControlError};
 use crate::physics::params::{each, non_negative, positive};
 use crate::physics::{ArmParams, Elbow, Geometry, ParamError};
 use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
 
 /// The closed-loop bandwidth of the default tuning, rad/s (the module
 /// docs: chosen by measurement on the current-drive loop).
@@ -53,7 +54,7 @@ pub const DEFAULT_BANDWIDTH: f64 = 40.0;
 
 /// Parameters of the computed-torque controller. Field docs give the FMI
 /// names; index i is the joint.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ComputedTorqueParams {
     /// `Kp[i]`, 1/s^2.
     pub kp: Vector3<f64>,
@@ -119,7 +120,7 @@ impl Default for ComputedTorqueParams {
     }
 }
 
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ComputedTorqueInputs {
     /// `q[i]`, rad.
     pub q: Vector3<f64>,
@@ -131,7 +132,7 @@ pub struct ComputedTorqueInputs {
     pub xd_ddot_in: Vector3<f64>,
 }
 
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ComputedTorqueOutputs {
     /// `tau[i]`, N m: clamped joint torques.
     pub tau: Vector3<f64>,

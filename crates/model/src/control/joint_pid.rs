@@ -31,6 +31,7 @@ use super::{check_finite, check_step, check_time, ControlError};
 use crate::physics::params::{each, non_negative, positive};
 use crate::physics::{default_q0, ArmParams, Elbow, Geometry, ParamError};
 use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
 
 /// The closed-loop bandwidth of the default tuning, rad/s: a factor of about
 /// three below the arm's lightly damped electromechanical mode near
@@ -40,7 +41,7 @@ pub const DEFAULT_BANDWIDTH: f64 = 40.0;
 
 /// Parameters of the joint PID. Field docs give the FMI names; index i is
 /// the joint.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct JointPidParams {
     /// `Kp[i]`, V/rad.
     pub kp: Vector3<f64>,
@@ -107,7 +108,7 @@ impl Default for JointPidParams {
     }
 }
 
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct JointPidInputs {
     /// `q[i]`, rad.
     pub q: Vector3<f64>,
@@ -118,7 +119,7 @@ pub struct JointPidInputs {
     pub xd_dot_in: Vector3<f64>,
 }
 
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct JointPidOutputs {
     /// `u[i]`, V: clamped motor voltages.
     pub u: Vector3<f64>,

@@ -28,10 +28,11 @@ use super::{check_finite, check_step, check_time, ControlError};
 use crate::physics::params::{each, non_negative, positive};
 use crate::physics::{Elbow, Geometry, ParamError};
 use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
 
 /// Parameters of the baseline. Field docs give the FMI names; index i is
 /// the joint.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TorqueAfsmcParams {
     /// `Lambda[i]`, 1/s: bandwidth of the sliding surface.
     pub lambda: Vector3<f64>,
@@ -116,7 +117,7 @@ impl TorqueAfsmcParams {
     }
 }
 
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct TorqueAfsmcInputs {
     /// `q[i]`, rad.
     pub q: Vector3<f64>,
@@ -128,7 +129,7 @@ pub struct TorqueAfsmcInputs {
     pub xd_ddot_in: Vector3<f64>,
 }
 
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct TorqueAfsmcOutputs {
     /// `tau[i]`, N m: clamped joint torques.
     pub tau: Vector3<f64>,

@@ -6,6 +6,7 @@ use crate::physics::trig::sin_cos;
 use crate::physics::ParamError;
 use core::f64::consts::PI;
 use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
 
 /// A reference sample: Xd, Xd_dot, Xd_ddot.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -16,7 +17,7 @@ pub struct RefSample {
 }
 
 /// Which reference the controller follows (FMI Integer `reference`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum ReferenceKind {
     /// 1: the closed path [`PathParams`].
     Path,
@@ -48,7 +49,7 @@ impl ReferenceKind {
 /// `Xd = c + (A1 cos wt, A2 sin wt, A3 sin 2wt)`, `w = 2 pi / period`.
 /// Default: c = (0.5, 0, 0.3) m, A = (0.2, 0.2, 0.1) m, period 10 s (the
 /// reconstruction of the paper's Figures 2-3 in docs/control.md, "The experiment").
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PathParams {
     /// FMI `path_centre[i]`, m.
     pub centre: Vector3<f64>,
@@ -108,7 +109,7 @@ fn double_angle(s: f64, c: f64) -> (f64, f64) {
 /// `s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5`, `tau = (t - t0) / duration`,
 /// clamped to [0, 1] (rest before and after; velocity and acceleration
 /// zero at both ends).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct QuinticParams {
     /// FMI `p2p_start[i]`, m.
     pub start: Vector3<f64>,
@@ -164,7 +165,7 @@ impl QuinticParams {
 
 /// The reference selection with the parameters of every kind (so that a
 /// master can switch `reference` without re-entering the others).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ReferenceParams {
     pub kind: ReferenceKind,
     pub path: PathParams,

@@ -14,10 +14,11 @@ use super::math;
 use super::trig::sin_cos_lanes;
 use core::fmt;
 use nalgebra::{Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
 
 /// The arm's lengths, the only data kinematics needs. Controllers carry
 /// their own (nominal) copy.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Geometry {
     pub d1: f64,
     pub a2: f64,
@@ -26,7 +27,7 @@ pub struct Geometry {
 
 /// Elbow branch of the inverse kinematics. `Up` has `q3 < 0` (the elbow
 /// above the line from shoulder to wrist for `q1` facing the target).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Elbow {
     Up,
     Down,
