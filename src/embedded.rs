@@ -95,9 +95,9 @@ pub fn cost_table(root: &Path, seconds: f64) -> Result<CostTable, String> {
     })
 }
 
-/// Clock rates at which the budget share is shown: a Cortex-M4F of the
-/// STM32F4 class (168 MHz) and a Cortex-M7 of the STM32F7/H7 class (216
-/// and 480 MHz), with a slow 80 MHz part of each.
+/// Clock rates at which the budget share is shown: a slow part of either
+/// core (80 MHz), a Cortex-M4F of the STM32F4 class (168 MHz) and a
+/// Cortex-M7 of the STM32H7 class (480 MHz).
 pub const CLOCKS_MHZ: [f64; 3] = [80.0, 168.0, 480.0];
 
 /// The table as markdown: instructions per update (mean and largest),
