@@ -8,13 +8,17 @@
 //! Every closed-loop figure comes from the experiment module's native runner
 //! with the loop's defaults ([`reproduce::native_run_with`]), which the FMUs
 //! equal bit for bit (`tests/cosim.rs`). The instruction counts come from
-//! callgrind on `examples/kernel_counts` (the command is in the report).
+//! callgrind on `examples/kernel_counts` (the command is in the report),
+//! and on the microcontrollers from the firmware under QEMU
+//! ([`embedded::cost_of`], docs/embedded.md).
 
 use std::fmt::Write as _;
 use std::path::Path;
 use std::process::Command;
 
+use crate::embedded::{self, CostTable};
 use crate::experiment::{scale_friction, scale_mass_and_inertia, RunOptions, RunOutcome, Scenario};
+use crate::firmware::Core;
 use crate::physics::ArmParams;
 use crate::reproduce::{self, loop_label, native_run_with, Tweak};
 use crate::ssp::loops::LoopKind;
@@ -702,6 +706,93 @@ fn cost(counts: &InstructionCounts) -> Finding {
     }
 }
 
+/// The loops whose laws [`embedded_suitability`] runs on the targets: the
+/// paper's and the model-based one.
+pub const EMBEDDED_LOOPS: [LoopKind; 2] = [LoopKind::Voltage, LoopKind::ComputedTorque];
+
+/// Seconds of each loop on the targets: the first 200 updates, the same
+/// inputs on every run, so the counts (QEMU's, deterministic) are too.
+pub const EMBEDDED_SECONDS: f64 = 0.2;
+
+/// A part "without the best processing capabilities": a Cortex-M4F,
+/// whose FPU has no f64, at the 168 MHz of its common parts.
+const MODEST_MHZ: f64 = 168.0;
+
+/// Claim 7: suits embedded controllers with modest processors. The
+/// experiment is the update on the microcontrollers, in the loop.
+fn embedded_suitability(t: &CostTable) -> Result<Finding, String> {
+    let cost = |kind: LoopKind, core: Core| {
+        t.of(kind, core)
+            .map(|c| c.instructions_max())
+            .ok_or_else(|| format!("no cost of {kind:?} on the {core}"))
+    };
+    let (paper_m4, model_m4) = (
+        cost(LoopKind::Voltage, Core::M4f)?,
+        cost(LoopKind::ComputedTorque, Core::M4f)?,
+    );
+    let (paper_m7, model_m7) = (
+        cost(LoopKind::Voltage, Core::M7)?,
+        cost(LoopKind::ComputedTorque, Core::M7)?,
+    );
+    // One 1 kHz period at MODEST_MHZ, at one instruction per cycle.
+    let period = MODEST_MHZ * 1e3;
+    let (share, model_share) = (100.0 * paper_m4 / period, 100.0 * model_m4 / period);
+    let verdict = if share > 100.0 {
+        format!(
+            "does not hold: the paper's law's update takes {share:.0} % of a 1 kHz period on a {MODEST_MHZ:.0} MHz Cortex-M4F"
+        )
+    } else if paper_m4 < model_m4 {
+        format!(
+            "holds: the paper's law fits a 1 kHz period on a {MODEST_MHZ:.0} MHz Cortex-M4F ({share:.0} %) with less than the model-based law ({model_share:.0} %)"
+        )
+    } else {
+        format!(
+            "partly: the paper's law fits a 1 kHz period on a {MODEST_MHZ:.0} MHz Cortex-M4F ({share:.0} %), but the model-based law fits with less ({model_share:.0} %)"
+        )
+    };
+    let head = ["controller", "core", "instructions per update, largest"].map(String::from);
+    let rows: Vec<Vec<String>> = t
+        .rows
+        .iter()
+        .map(|r| {
+            vec![
+                loop_label(r.kind).to_owned(),
+                r.cost.core.to_string(),
+                format!("{:.1}k", r.cost.instructions_max() / 1e3),
+            ]
+        })
+        .collect();
+    Ok(Finding {
+        claim: "favourable towards embedded controllers with modest processors",
+        experiment: format!(
+            "the update in the firmware, in the loop under QEMU: Cortex-M4F (f64 in software) at {MODEST_MHZ:.0} MHz, and Cortex-M7"
+        ),
+        numbers: format!(
+            "Cortex-M4F: paper's law {:.0}k, computed torque {:.0}k instructions; Cortex-M7: {:.1}k, {:.1}k",
+            paper_m4 / 1e3,
+            model_m4 / 1e3,
+            paper_m7 / 1e3,
+            model_m7 / 1e3
+        ),
+        verdict,
+        section: format!(
+            "### On a microcontroller\n\n\
+             The largest update of the first {} s of each loop, with its law in the firmware \
+             on QEMU's Cortex-M4F and Cortex-M7 (`afsmc firmware`, docs/embedded.md: QEMU's \
+             instruction counts, not cycles), each loop equal to its FMU loop to the bit. The \
+             share of a 1 kHz period assumes one instruction per cycle.\n\n{}",
+            EMBEDDED_SECONDS,
+            markdown_table(&head, &rows)
+        ),
+    })
+}
+
+/// The targets' costs the report needs: the firmware of both cores must be
+/// built (`afsmc firmware`) and the loops packaged in `root`'s build/.
+pub fn target_costs(root: &Path) -> Result<CostTable, String> {
+    embedded::cost_of(root, &EMBEDDED_LOOPS, EMBEDDED_SECONDS)
+}
+
 /// The generated parts: the summary table (README and docs/claims.md) and
 /// the detail sections (docs/claims.md).
 pub struct Report {
@@ -709,8 +800,9 @@ pub struct Report {
     pub details: String,
 }
 
-/// Runs every experiment.
-pub fn report(counts: &InstructionCounts) -> Result<Report, String> {
+/// Runs every experiment; `targets` is [`embedded::cost_of`] of
+/// [`EMBEDDED_LOOPS`] for [`EMBEDDED_SECONDS`] ([`target_costs`]).
+pub fn report(counts: &InstructionCounts, targets: &CostTable) -> Result<Report, String> {
     let defaults = Defaults::run();
     let findings = [
         tracking(&defaults)?,
@@ -719,6 +811,7 @@ pub fn report(counts: &InstructionCounts) -> Result<Report, String> {
         sensors(),
         chattering(&defaults)?,
         cost(counts),
+        embedded_suitability(targets)?,
     ];
     let head = ["claim of the paper", "experiment", "numbers", "verdict"].map(String::from);
     let rows: Vec<Vec<String>> = findings

@@ -80,11 +80,16 @@ pub fn pil_loop(root: &Path, kind: LoopKind, core: Core, seconds: f64) -> Result
 /// Every loop of [`COST_LOOPS`] on both cores, for `seconds` each. The
 /// firmware must be built (`afsmc firmware`).
 pub fn cost_table(root: &Path, seconds: f64) -> Result<CostTable, String> {
+    cost_of(root, &COST_LOOPS, seconds)
+}
+
+/// The loops `kinds` on both cores, for `seconds` each.
+pub fn cost_of(root: &Path, kinds: &[LoopKind], seconds: f64) -> Result<CostTable, String> {
     let mut rows = Vec::new();
     let mut images = Vec::new();
     for core in Core::ALL {
         images.push((core, firmware::image_size(&core.elf(root))?));
-        for kind in COST_LOOPS {
+        for &kind in kinds {
             rows.push(pil_loop(root, kind, core, seconds)?);
         }
     }
@@ -93,6 +98,16 @@ pub fn cost_table(root: &Path, seconds: f64) -> Result<CostTable, String> {
         rows,
         images,
     })
+}
+
+impl CostTable {
+    /// The cost of `kind`'s law on `core`.
+    pub fn of(&self, kind: LoopKind, core: Core) -> Option<&PilCost> {
+        self.rows
+            .iter()
+            .find(|r| r.kind == kind && r.cost.core == core)
+            .map(|r| &r.cost)
+    }
 }
 
 /// Clock rates at which the budget share is shown: a slow part of either

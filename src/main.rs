@@ -127,7 +127,7 @@ fn claims_cmd(root: &Path, write: bool, kernel_counts: Option<PathBuf>) -> Resul
     use afsmc::claims;
     let exe = kernel_counts.unwrap_or_else(|| root.join("target/release/examples/kernel_counts"));
     let counts = claims::InstructionCounts::measure(&exe)?;
-    let report = claims::report(&counts)?;
+    let report = claims::report(&counts, &claims::target_costs(root)?)?;
     if !write {
         print!("{}\n{}", report.summary, report.details);
         return Ok(());
