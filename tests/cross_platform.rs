@@ -484,6 +484,22 @@ fn records(text: &str) -> Vec<(String, Vec<f64>)> {
         .collect()
 }
 
+/// Whether two records hold the same values to the bit, as many of each.
+fn same_bits(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+}
+
+#[test]
+fn a_truncated_or_changed_record_is_not_the_same() {
+    let r = [1.0, -0.0, f64::MIN_POSITIVE];
+    assert!(same_bits(&r, &r));
+    assert!(!same_bits(&r, &r[..2]), "a truncated record");
+    assert!(
+        !same_bits(&r, &[1.0, 0.0, f64::MIN_POSITIVE]),
+        "-0 against +0"
+    );
+}
+
 #[test]
 fn hosts_on_every_platform_pass_and_get_the_linux64_bits() {
     let native = run_host(&PLATFORMS[0]);
@@ -514,7 +530,7 @@ fn hosts_on_every_platform_pass_and_get_the_linux64_bits() {
         let (mut n, mut same) = (0, 0);
         for ((_, a), (_, b)) in loop2.zip(loop3) {
             n += 1;
-            same += usize::from(a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits()));
+            same += usize::from(same_bits(a, b));
         }
         assert_eq!(
             (n, same),
@@ -528,6 +544,8 @@ fn hosts_on_every_platform_pass_and_get_the_linux64_bits() {
         let mut worst = (0.0f64, String::new());
         for ((tw, vw), (tg, vg)) in want.iter().zip(&got) {
             assert_eq!(tw, tg, "{}: record order", p.dir);
+            // A truncated record is a difference, not fewer comparisons.
+            assert_eq!(vw.len(), vg.len(), "{}: values of `{tw}`", p.dir);
             for (a, b) in vw.iter().zip(vg) {
                 if a.to_bits() != b.to_bits() {
                     differing += 1;

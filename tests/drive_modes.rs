@@ -146,8 +146,9 @@ fn modes_1_2_hashes() -> BTreeMap<String, String> {
 
 /// Actuation 1 and 2 give the same bits as before the drive modes were
 /// added: `tests/data/modes_1_2_bits.json` was written by this function on
-/// the commit before them (`AFSMC_WRITE_GOLDEN=1` rewrites it; never do
-/// that to make this pass). Rewritten once since, at the merge of the
+/// the commit before them (`AFSMC_WRITE_GOLDEN=1` rewrites it and fails
+/// the test, so that a rewrite is never a pass; never do that to make this
+/// pass). Rewritten once since, at the merge of the
 /// platforms work, whose libm functions (physics::math) move these runs in
 /// the last bits: with `math` put back on the platform's functions, the
 /// merged tree gave the first file's hashes exactly (docs/fmi.md,
@@ -159,7 +160,10 @@ fn voltage_and_torque_modes_are_bit_identical_to_before_the_drive_modes() {
     if std::env::var("AFSMC_WRITE_GOLDEN").as_deref() == Ok("1") {
         std::fs::create_dir_all(path.parent().unwrap()).unwrap();
         std::fs::write(&path, serde_json::to_string_pretty(&now).unwrap() + "\n").unwrap();
-        return;
+        panic!(
+            "AFSMC_WRITE_GOLDEN=1: rewrote {GOLDEN} instead of checking it; run again without \
+             it to check, and commit the file only with the reason"
+        );
     }
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{GOLDEN}: {e}"));
     let before: BTreeMap<String, String> = serde_json::from_str(&text).unwrap();

@@ -430,9 +430,13 @@ fn absent_functions_answer_error(fmu: &Fmu3, state: State) {
     calls_answer_error(fmu, state, absent_functions());
 }
 
-/// Calls the table allows in `state` answer fmi3OK and change nothing.
+/// Calls the table allows in `state` answer fmi3OK and change nothing: the
+/// outputs read after them are those read before, to the bit.
 fn allowed_calls_work(fmu: &Fmu3, state: State) {
     let mut r = reach(fmu, state);
+    let o = output_f64(fmu);
+    let (st, before) = r.s.get_f64(&[o.vr], o.len);
+    assert_eq!(st, St::Ok, "fmi3GetFloat64(output) in {state:?}");
     assert_eq!(
         r.s.set_debug_logging(true, &[]),
         St::Ok,
@@ -459,7 +463,6 @@ fn allowed_calls_work(fmu: &Fmu3, state: State) {
     );
     // Gets of every type are allowed in every one of these states: the
     // outputs, the time, an Int32 parameter, and empty lists of the others.
-    let o = output_f64(fmu);
     let (st, v) = r.s.get_f64(&[o.vr], o.len);
     assert_eq!(
         st,
@@ -470,6 +473,13 @@ fn allowed_calls_work(fmu: &Fmu3, state: State) {
     assert!(
         v.iter().all(|x| x.is_finite()),
         "output not finite in {state:?}: {v:?}"
+    );
+    let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+    assert_eq!(
+        bits(&v),
+        bits(&before),
+        "`{}` changed by the allowed calls in {state:?}",
+        o.name
     );
     let (st, t) = r.s.get_f64(&[0], 1);
     assert_eq!(

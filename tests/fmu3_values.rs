@@ -715,29 +715,20 @@ fn foreign_serialized_bytes_are_refused() {
 
 /// The FMI 2.0 FMU's serialized state of the same model (same code, same
 /// variables, another identity: GUID instead of instantiation token). The
-/// standard promises nothing across versions; the FMUs accept it (the FMI
-/// 3.0 instance drives the FMI 2.0 one, and its state format names the
-/// model by the FMI 2.0 GUID). Either answer is checked: refused with an
-/// error naming the function, or accepted and then continued exactly as
-/// the FMI 2.0 instance continues (same outputs, bit for bit).
+/// standard promises nothing across versions; these FMUs accept it (the
+/// FMI 3.0 instance drives the FMI 2.0 one, and its state format names the
+/// model by the FMI 2.0 GUID), and that is what is checked: accepted, then
+/// continued exactly as the FMI 2.0 instance continues (same outputs, bit
+/// for bit), for every FMU.
 #[test]
-fn fmi2_serialized_state_of_the_same_model_is_refused_or_continues_identically() {
+fn fmi2_serialized_state_of_the_same_model_is_accepted_and_continues_identically() {
     for &id in FMUS {
         let f3 = Fmu3::load(id);
         let (bytes, want) = fmi2_serialized(id);
         let mut s = f3.instantiate("from-fmi2");
         s.init(0.0);
-        let from = s.logs().len();
         let (st, mut p) = s.deserialize(&bytes);
         match st {
-            St::Error => {
-                assert!(
-                    error_names(&s, from, "fmi3DeserializeFMUState"),
-                    "{id}: refused without a message: {}",
-                    s.log_text()
-                );
-                eprintln!("{id}: the FMI 2.0 state is refused");
-            }
             St::Ok => {
                 assert_eq!(s.set_fmu_state(p), St::Ok, "{id}: {}", s.log_text());
                 assert_eq!(s.free_fmu_state(&mut p), St::Ok);
@@ -752,9 +743,11 @@ fn fmi2_serialized_state_of_the_same_model_is_refused_or_continues_identically()
                     &want,
                     &format!("{id}: FMI 2.0 state continued in FMI 3.0"),
                 );
-                eprintln!("{id}: the FMI 2.0 state is accepted and continues bit for bit");
             }
-            other => panic!("{id}: fmi3DeserializeFMUState of FMI 2.0 bytes answered {other:?}"),
+            other => panic!(
+                "{id}: fmi3DeserializeFMUState of FMI 2.0 bytes answered {other:?}: {}",
+                s.log_text()
+            ),
         }
     }
 }

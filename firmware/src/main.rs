@@ -17,8 +17,8 @@ mod stack;
 mod uart;
 
 use afsmc_pil::{
-    decode, encode, Controller, Fault, Outputs, Reply, Report, Request, CALIBRATION_INSTRUCTIONS,
-    MAX_FRAME, PROTOCOL,
+    decode, encode, Config, Controller, Fault, Outputs, Reply, Report, Request,
+    CALIBRATION_INSTRUCTIONS, MAX_FRAME, PROTOCOL,
 };
 use cortex_m::peripheral::syst::SystClkSource;
 use cortex_m::peripheral::SYST;
@@ -53,10 +53,7 @@ fn main() -> ! {
     let mut rx = [0u8; MAX_FRAME];
     let mut tx = [0u8; MAX_FRAME];
     loop {
-        let request = match uart.read_frame(&mut rx) {
-            Some(n) => decode::<Request>(&mut rx[..n]).ok(),
-            None => None,
-        };
+        let request = receive(&mut uart, &mut rx);
         let reply = match request {
             None => Reply::Malformed,
             Some(Request::Hello) => Reply::Hello {
@@ -65,22 +62,7 @@ fn main() -> ! {
                 built_for: BUILT_FOR,
                 calibration_ticks,
             },
-            Some(Request::Configure(config)) => {
-                report = Report::default();
-                match Controller::new(&config) {
-                    Ok(c) => {
-                        let size = c.size() as u32;
-                        law = Some(c);
-                        Reply::Configured { size }
-                    }
-                    Err(e) => {
-                        law = None;
-                        #[cfg(feature = "format-messages")]
-                        messages::format(&e);
-                        Reply::refused(&e)
-                    }
-                }
-            }
+            Some(Request::Configure(config)) => configure(&config, &mut law, &mut report),
             Some(Request::Command { t, inputs }) => match &law {
                 Some(c) => timed(&mut report, || c.command(t, &inputs)),
                 None => Reply::Malformed,
@@ -99,6 +81,34 @@ fn main() -> ! {
             Ok(frame) => uart.write(frame),
             // Every reply fits MAX_FRAME (crates/pil's tests).
             Err(_) => fail(),
+        }
+    }
+}
+
+/// The next request, `None` for a frame that does not decode. Not inlined,
+/// nor is [`configure`]: inlined into `main`, their temporaries for every
+/// law's parameters would stay in `main`'s frame for the whole run.
+#[inline(never)]
+fn receive(uart: &mut uart::Uart, rx: &mut [u8; MAX_FRAME]) -> Option<Request> {
+    let n = uart.read_frame(rx)?;
+    decode::<Request>(&mut rx[..n]).ok()
+}
+
+/// Builds the law of `config` (the state afresh) and resets the counts.
+#[inline(never)]
+fn configure(config: &Config, law: &mut Option<Controller>, report: &mut Report) -> Reply<'static> {
+    *report = Report::default();
+    *law = None;
+    match Controller::new(config) {
+        Ok(c) => {
+            let size = c.size() as u32;
+            *law = Some(c);
+            Reply::Configured { size }
+        }
+        Err(e) => {
+            #[cfg(feature = "format-messages")]
+            messages::format(&e);
+            Reply::refused(&e)
         }
     }
 }

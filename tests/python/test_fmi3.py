@@ -144,7 +144,11 @@ LOOPS = {
     "computed_torque": cosim_common.COMPUTED_TORQUE_SSP,
 }
 STOP = 2.0
-RECORD = [f"plant.X[{i}]" for i in (1, 2, 3)] + [f"plant.q[{i}]" for i in (1, 2, 3)]
+# The controller's reference Xd(t) is computed from the time the FMU was
+# given, so it checks each FMU's time points (the master's own time vector
+# would compare with itself).
+RECORD = ([f"plant.X[{i}]" for i in (1, 2, 3)] + [f"plant.q[{i}]" for i in (1, 2, 3)]
+          + [f"controller.Xd[{i}]" for i in (1, 2, 3)])
 ALL3 = {"plant": 3, "controller": 3}
 
 
@@ -157,10 +161,11 @@ def test_fmu3slave_loop_equals_the_fmi2_loop(loop, order):
     master) bit for bit."""
     t2, c2 = fmpy_master.run(LOOPS[loop], stop=STOP, order=order, record=RECORD)
     t3, c3 = fmpy_master.run(LOOPS[loop], versions=ALL3, stop=STOP, order=order, record=RECORD)
-    assert np.array_equal(t2, t3)
+    assert len(t2) == len(t3) == round(STOP / 1e-3) + 1
     for r in RECORD:
         assert np.array_equal(c2[r], c3[r]), r
     assert np.ptp(c3["plant.X[1]"]) > 1e-3  # the arm moved
+    assert np.ptp(c3["controller.Xd[1]"]) > 1e-3  # the reference moved with the FMU's time
 
 
 @pytest.mark.parametrize("versions", [{"plant": 2, "controller": 3}, {"plant": 3, "controller": 2}],
@@ -169,7 +174,7 @@ def test_fmu3slave_loop_equals_the_fmi2_loop(loop, order):
 def test_mixed_version_loop_equals_the_fmi2_loop(loop, versions):
     t2, c2 = fmpy_master.run(LOOPS[loop], stop=STOP, record=RECORD)
     t3, c3 = fmpy_master.run(LOOPS[loop], versions=versions, stop=STOP, record=RECORD)
-    assert np.array_equal(t2, t3)
+    assert len(t2) == len(t3) == round(STOP / 1e-3) + 1
     for r in RECORD:
         assert np.array_equal(c2[r], c3[r]), r
 
@@ -203,9 +208,12 @@ def test_fmi3_refusals_reach_the_importer_with_the_fmi3_names():
     s = FMU3Slave(guid=md.guid, unzipDirectory=d, modelIdentifier="ArmPlant", instanceName="plant")
     try:
         s.instantiate(loggingOn=True, logMessage=log)
+        before = list(s.getFloat64([vr["m"]], nValues=3))
         assert status_of(lambda: s.setFloat64([vr["m"]], [2.0, 0.0, 1.0])) == 2  # fmi3Discard
         assert any(m.startswith("fmi3SetFloat64: m[2] = 0") for m in messages), messages
-        assert list(s.getFloat64([vr["m"]], nValues=3)) != [2.0, 0.0, 1.0]  # nothing stored
+        # Nothing stored: not m[1] = 2 either, which comes before the refused m[2].
+        assert before[0] != 2.0, before
+        assert list(s.getFloat64([vr["m"]], nValues=3)) == before
         assert status_of(lambda: s.getFloat64([9999], nValues=1)) == 3  # fmi3Error
         assert "fmi3GetFloat64: unknown value reference 9999" in messages, messages
         assert status_of(lambda: s.doStep(0.0, 1e-3)) == 3
