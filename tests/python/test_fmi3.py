@@ -228,18 +228,18 @@ def test_fmi3_refusals_reach_the_importer_with_the_fmi3_names():
 
 
 @contextlib.contextmanager
-def arm_plants():
-    """The FMI 2.0 and the FMI 3.0 ArmPlant of this build, instantiated in
+def pair(name):
+    """The FMI 2.0 and the FMI 3.0 FMU `name` of this build, instantiated in
     fmpy: (FMU2Slave, its model description, FMU3Slave, its description)."""
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave
     from fmpy.fmi3 import FMU3Slave
 
-    p2, p3 = str(ROOT / "build" / "ArmPlant.fmu"), fmu3("ArmPlant")
+    p2, p3 = str(ROOT / "build" / f"{name}.fmu"), fmu3(name)
     md2, md3 = read_model_description(p2), read_model_description(p3)
     d2, d3 = extract(p2), extract(p3)
-    s2 = FMU2Slave(guid=md2.guid, unzipDirectory=d2, modelIdentifier="ArmPlant", instanceName="fmi2")
-    s3 = FMU3Slave(guid=md3.guid, unzipDirectory=d3, modelIdentifier="ArmPlant", instanceName="fmi3")
+    s2 = FMU2Slave(guid=md2.guid, unzipDirectory=d2, modelIdentifier=name, instanceName="fmi2")
+    s3 = FMU3Slave(guid=md3.guid, unzipDirectory=d3, modelIdentifier=name, instanceName="fmi3")
     s2.instantiate()
     s3.instantiate()
     try:
@@ -251,29 +251,56 @@ def arm_plants():
         shutil.rmtree(d3, ignore_errors=True)
 
 
+def arm_plants():
+    return pair("ArmPlant")
+
+
+def real_outputs(s2, md2, s3, md3):
+    """Every Real output of both instances, the FMI 3.0 arrays' elements in
+    order, which is the order of the FMI 2.0 scalars `name[k]`."""
+    outs3 = [v for v in md3.modelVariables if v.causality == "output" and v.type == "Float64"]
+    got3 = []
+    for v in outs3:
+        n = int(np.prod([int(d.start) for d in v.dimensions])) if v.dimensions else 1
+        got3 += list(s3.getFloat64([v.valueReference], nValues=n))
+    vrs2 = [v.valueReference for v in md2.modelVariables if v.causality == "output" and v.type == "Real"]
+    return list(s2.getReal(vrs2)), got3
+
+
 def vr_of(md, name):
     return next(v.valueReference for v in md.modelVariables if v.name == name)
 
 
-def test_a_serialized_state_moves_between_the_fmi3_and_the_fmi2_fmu():
+@pytest.mark.parametrize("name", FMUS)
+def test_a_serialized_state_moves_between_the_fmi3_and_the_fmi2_fmu(name):
     """Both versions serialize the FMI 2.0 instance's state with the model
     identifier and the build's GUID (docs/fmi3.md): a state serialized by
-    the FMI 3.0 ArmPlant mid-run restores into the FMI 2.0 ArmPlant of the
-    same build, and both continue bit for bit alike."""
-    with arm_plants() as (s2, md2, s3, md3):
-        s3.enterInitializationMode(startTime=0.0, stopTime=1.0)
-        s3.exitInitializationMode()
+    the FMI 3.0 FMU mid-run restores into the FMI 2.0 FMU of the same
+    build, and both continue bit for bit alike: every Real output after
+    every step, for every FMU (inputs at their start values)."""
+    with pair(name) as (s2, md2, s3, md3):
+        for s in (s2, s3):
+            if s is s2:
+                s.setupExperiment(startTime=0.0, stopTime=1.0)
+                s.enterInitializationMode()
+            else:
+                s.enterInitializationMode(startTime=0.0, stopTime=1.0)
+            s.exitInitializationMode()
         h = 1e-3
         for k in range(200):
             s3.doStep(k * h, h)
         blob = s3.serializeFMUState(s3.getFMUState())
         s2.setFMUstate(s2.deSerializeFMUstate(blob))
+        a, b = real_outputs(s2, md2, s3, md3)
+        assert len(a) == len(b) > 0 and a == b, (a, b)
         for k in range(200, 400):
             s3.doStep(k * h, h)
             s2.doStep(k * h, h)
-        a = list(s3.getFloat64([vr_of(md3, "q")], nValues=3))
-        b = s2.getReal([vr_of(md2, f"q[{k}]") for k in (1, 2, 3)])
-        assert a == b and a != [0.0, 0.0, 0.0], (a, b)
+            a, b = real_outputs(s2, md2, s3, md3)
+            assert a == b, (k, a, b)
+        if name == "ArmPlant":
+            q = list(s3.getFloat64([vr_of(md3, "q")], nValues=3))
+            assert q != [0.0, 0.0, 0.0], q  # the arm moved
 
 
 def test_inputs_can_be_set_in_instantiated_in_fmi3_only():
