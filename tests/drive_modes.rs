@@ -394,7 +394,14 @@ fn the_baseline_through_the_drives_tracks_as_measured() {
         for ((sc, e), m) in scenarios.iter().zip(&errors).zip(rows) {
             eprintln!("{a:?} {}: {:.3} {:.3} {:.3} mm", sc.name, e[0], e[1], e[2]);
             for i in 0..3 {
-                assert!(e[i] <= 1.2 * m[i], "{a:?} {} axis {}: {e}", sc.name, i + 1);
+                // Within 20 % either way: a loop that got much better is
+                // as much a change to explain as one that got worse.
+                assert!(
+                    (e[i] - m[i]).abs() <= 0.2 * m[i],
+                    "{a:?} {} axis {}: {e} against the measured {m:?}",
+                    sc.name,
+                    i + 1
+                );
             }
         }
         if a == Actuation::CurrentDrive {
