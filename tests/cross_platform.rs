@@ -510,6 +510,8 @@ fn hosts_on_every_platform_pass_and_get_the_linux64_bits() {
     // crates/xhost/src/fmi3.rs).
     let alone = 20 * IDS.len();
     assert_eq!(want.len(), alone + 2 * 10_000 + alone);
+    let values: usize = want.iter().map(|(_, v)| v.len()).sum();
+    eprintln!("linux64: {} records, {values} values", want.len());
     for id in IDS {
         let tagged = |tag: String| {
             want.iter()
