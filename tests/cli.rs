@@ -210,3 +210,68 @@ fn log_prints_what_the_fmus_log_with_instance_and_time() {
         stderr(&events)
     );
 }
+
+/// The shell words of `line`: blanks separate, single quotes group (as in
+/// the docs' transcripts).
+fn shell_words(line: &str) -> Vec<String> {
+    let (mut words, mut word, mut quoted, mut any) = (Vec::new(), String::new(), false, false);
+    for ch in line.chars() {
+        match ch {
+            '\'' => {
+                quoted = !quoted;
+                any = true;
+            }
+            c if c.is_whitespace() && !quoted => {
+                if any {
+                    words.push(std::mem::take(&mut word));
+                    any = false;
+                }
+            }
+            c => {
+                word.push(c);
+                any = true;
+            }
+        }
+    }
+    if any {
+        words.push(word);
+    }
+    words
+}
+
+/// Every `$ afsmc ...` line of docs/cosim.md's transcripts, run from the
+/// repository's root, prints the line the docs show after it, to the
+/// character (the refusals' "refused, nothing of this call was stored",
+/// the whole-array refusal of FMI 3.0, the `--log all` line), the command
+/// run as written (a run that goes on takes well under a second) with only
+/// its CSV sent to a scratch folder.
+#[test]
+fn the_documented_transcripts_are_what_afsmc_prints() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let doc = std::fs::read_to_string(root.join("docs/cosim.md")).unwrap();
+    let lines: Vec<&str> = doc.lines().map(str::trim).collect();
+    let mut checked = 0;
+    for pair in lines.windows(2) {
+        let Some(command) = pair[0].strip_prefix("$ afsmc ") else {
+            continue;
+        };
+        let want = pair[1];
+        let mut a = shell_words(command);
+        a.push("-o".into());
+        a.push(tmp("transcript.csv").display().to_string());
+        let o = Command::new(env!("CARGO_BIN_EXE_afsmc"))
+            .current_dir(root)
+            .args(&a)
+            .output()
+            .expect("spawn afsmc");
+        let err = stderr(&o);
+        assert!(
+            err.lines().any(|l| l == want),
+            "`afsmc {command}` did not print\n  {want}\nit printed:\n{err}"
+        );
+        checked += 1;
+    }
+    // The FMI 2.0 refusals, the FMI 3.0 ones (scalar, Int32, parameter
+    // set, whole array) and the log line.
+    assert_eq!(checked, 7, "transcript lines found in docs/cosim.md");
+}
