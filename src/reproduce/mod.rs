@@ -223,6 +223,11 @@ fn slug(s: &Scenario) -> String {
         .to_owned()
 }
 
+/// What the lines of a run's `--log` start with: `voltage/default`.
+fn run_label(kind: LoopKind, scenario: &Scenario) -> String {
+    format!("{}/{}", loop_slug(kind), slug(scenario))
+}
+
 fn loop_slug(k: LoopKind) -> &'static str {
     match k {
         LoopKind::Voltage => "voltage",
@@ -421,7 +426,7 @@ pub fn run_one(
         progress,
         // Lines of the FMUs' log name the run they come from.
         log: LogOptions {
-            label: Some(format!("{}/{}", loop_slug(kind), slug(scenario))),
+            label: Some(run_label(kind, scenario)),
             ..log.clone()
         },
     };
@@ -768,4 +773,22 @@ pub fn plots(reports: &[RunReport], out: &Path) -> Result<(), String> {
         plot::figure(&out.join(file), title, "t (s)", &panels)?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// docs/cosim.md shows `afsmc: voltage/default: plant t=0: ...`.
+    #[test]
+    fn a_runs_log_label_is_loop_and_scenario() {
+        assert_eq!(
+            run_label(LoopKind::Voltage, &Scenario::paper_default()),
+            "voltage/default"
+        );
+        assert_eq!(
+            run_label(LoopKind::JointPid, &Scenario::undisturbed()),
+            "joint_pid/undisturbed"
+        );
+    }
 }
