@@ -184,7 +184,15 @@ t_from = 0.1
 
 #[test]
 fn bad_specs_are_refused_naming_the_key_and_the_line() {
-    let ssp = root().join("build/AfsmcLoop.ssp");
+    // The same refusals for the FMI 2.0 loop and the FMI 3.0 one, whose
+    // `m[3]`, `X[1]` and `R[1]` are elements of arrays, checked against the
+    // array's type, causality, min and max (docs/studies.md).
+    for ssp in ["build/AfsmcLoop.ssp", "build/fmi3/AfsmcLoop.ssp"] {
+        bad_specs_of(&root().join(ssp));
+    }
+}
+
+fn bad_specs_of(ssp: &Path) {
     let head = format!("system = \"{}\"\nstop = 3.0\n", ssp.display());
     // (the spec after `head`, the line of the fault, what the message says)
     let table: &[(&str, usize, &str)] = &[

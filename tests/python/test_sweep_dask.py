@@ -83,10 +83,59 @@ def test_dask_local_cluster_writes_the_table_of_afsmc_sweep(tmp_path):
     assert [r[0] for r in rows] == list(range(8))
 
 
-def test_a_bad_spec_is_refused_before_any_run(tmp_path):
+def test_a_bad_spec_is_refused_before_any_run(tmp_path, monkeypatch, capsys):
+    """Refused before any cluster starts or any scheduler is called: both
+    are replaced by functions that fail the test if called."""
     spec = tmp_path / "bad.toml"
     spec.write_text(SPEC.replace('"plant.m[3]"', '"plant.mass[3]"'))
     with pytest.raises(ValueError, match=r"bad.toml:11: `plant.mass\[3\]`: `plant` declares no variable"):
         afsmc.Study(str(spec))
-    assert afsmc_sweep.main([str(spec), "-o", str(tmp_path / "o"), "--local", "1"]) == 1
+
+    def no_cluster(*args, **kwargs):
+        raise AssertionError("a cluster was started for a bad spec")
+
+    import distributed
+    monkeypatch.setattr(afsmc_sweep, "local_cluster", no_cluster)
+    monkeypatch.setattr(distributed, "Client", no_cluster)
+    for where in (["--local", "1"], ["--scheduler", "tcp://127.0.0.1:1"]):
+        assert afsmc_sweep.main([str(spec), "-o", str(tmp_path / "o"), *where]) == 1
+        assert "bad.toml:11: `plant.mass[3]`" in capsys.readouterr().err
     assert not (tmp_path / "o").exists()
+
+
+def test_the_system_files_travel_with_the_tasks(tmp_path):
+    """The workers run from the files the client sent, not from the path
+    in the spec: the system's only copy is removed once it is scattered,
+    before any task runs, and every run still succeeds, with the rows of
+    a study whose files stayed in place. (The LocalCluster's workers share
+    this machine's file system, so reading the path would have worked.)"""
+    import shutil
+    from distributed import Client
+
+    here = tmp_path / "system"
+    here.mkdir()
+    shutil.copy(SSP, here / "AfsmcLoop.ssp")
+    spec = tmp_path / "study.toml"
+    spec.write_text(SPEC.replace(SSP, str(here / "AfsmcLoop.ssp")))
+    kept = tmp_path / "kept.toml"
+    kept.write_text(SPEC)
+    with afsmc_sweep.local_cluster(1) as cluster, Client(cluster) as client:
+        _, want, _ = afsmc_sweep.run_study(str(kept), str(tmp_path / "kept"), client,
+                                           no_plots=True, progress=False)
+        scatter = client.scatter
+
+        def scatter_then_remove(*args, **kwargs):
+            shipped = scatter(*args, **kwargs)
+            shutil.rmtree(here)
+            return shipped
+
+        client.scatter = scatter_then_remove
+        # A new study text, so that the worker's cache of checked studies
+        # (keyed by the text and the files' digests) does not answer.
+        _, rows, _ = afsmc_sweep.run_study(str(spec), str(tmp_path / "moved"), client,
+                                           no_plots=True, progress=False)
+    assert not here.exists()
+    assert len(rows) == 8 and all(r[3] is not None for r in rows), rows
+    # (index, values, status, metrics, wall_s): all but the wall time.
+    assert all(r[2] == "ok" for r in rows), rows
+    assert [r[:4] for r in rows] == [r[:4] for r in want]
