@@ -9,7 +9,7 @@
 //! Initialization Mode is finite rather than singular at q = 0.
 
 use super::common::{self, NominalGeometry, ReferenceTrajectory};
-use super::sampled::{self, Sampled, SampledLaw};
+use super::sampled::{Sampled, SampledLaw};
 use crate::Vec3Values;
 use afsmc_fmi2::declare::{var, Int, Real, Real3};
 use afsmc_fmi2::units::*;
@@ -17,10 +17,9 @@ use afsmc_fmi2::units::*;
 use afsmc_fmi2::FmuModel;
 use afsmc_fmi2::{ModelError, ModelInfo, Table, Values};
 use afsmc_model::control::{
-    AdaptationBounding, Afsmc, AfsmcInputs, AfsmcOutputs, AfsmcParams, BoundLaw, ControlError,
-    FuzzyInputs, Variant,
+    AdaptationBounding, Afsmc, AfsmcInputs, AfsmcOutputs, AfsmcParams, BoundLaw, FuzzyInputs,
+    Variant,
 };
-use afsmc_model::physics::ParamError;
 use afsmc_model::physics::{default_q0, default_x0};
 
 afsmc_fmi2::variables! {
@@ -95,8 +94,6 @@ afsmc_fmi2::variables! {
         .unit(&M_PER_S_OHM).above(0.0).parameter(d.fuzzy_span_c);
 }
 
-const THETA_LEN: usize = 25 * 3;
-
 /// The AfsmcController FMU.
 pub type AfsmcController = Sampled<Afsmc>;
 
@@ -161,11 +158,6 @@ fn write_outputs(v: &mut Values, o: &AfsmcOutputs) {
 }
 
 impl SampledLaw for Afsmc {
-    type Inputs = AfsmcInputs;
-    type Outputs = AfsmcOutputs;
-    type Error = ControlError;
-    const STATE_LEN: usize = 3 + THETA_LEN + 3;
-
     fn info() -> ModelInfo {
         common::model_info(
             "AfsmcController",
@@ -181,14 +173,8 @@ impl SampledLaw for Afsmc {
         variables()
     }
 
-    type Params = AfsmcParams;
-
     fn params(v: &Values) -> Result<AfsmcParams, ModelError> {
         params_from(v)
-    }
-
-    fn from_params(p: AfsmcParams) -> Result<Self, ParamError> {
-        Afsmc::new(p)
     }
 
     #[inline(always)]
@@ -199,44 +185,6 @@ impl SampledLaw for Afsmc {
     #[inline(always)]
     fn publish(v: &mut Values, o: &AfsmcOutputs) {
         write_outputs(v, o);
-    }
-
-    #[inline]
-    fn command(&self, t: f64, inputs: &AfsmcInputs) -> Result<AfsmcOutputs, ControlError> {
-        self.output(t, inputs)
-    }
-
-    #[inline]
-    fn advance(
-        &mut self,
-        t: f64,
-        h: f64,
-        inputs: &AfsmcInputs,
-    ) -> Result<AfsmcOutputs, ControlError> {
-        self.step(t, h, inputs)
-    }
-
-    #[inline]
-    fn save(&self, out: &mut [f64]) {
-        let s = self.snapshot();
-        sampled::pack(
-            out,
-            &[s.int_e.as_slice(), s.theta.as_slice(), s.p.as_slice()],
-        );
-    }
-
-    #[inline]
-    fn load(&mut self, s: &[f64]) {
-        let mut snap = self.snapshot();
-        sampled::unpack(
-            s,
-            &mut [
-                snap.int_e.as_mut_slice(),
-                snap.theta.as_mut_slice(),
-                snap.p.as_mut_slice(),
-            ],
-        );
-        self.restore(&snap);
     }
 }
 

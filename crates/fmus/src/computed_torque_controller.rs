@@ -13,9 +13,7 @@ use afsmc_fmi2::units::*;
 use afsmc_fmi2::{ModelError, ModelInfo, Table, Values};
 use afsmc_model::control::{
     ComputedTorque, ComputedTorqueInputs, ComputedTorqueOutputs, ComputedTorqueParams,
-    ComputedTorqueSnapshot, ControlError,
 };
-use afsmc_model::physics::ParamError;
 use afsmc_model::physics::{default_q0, Elbow};
 
 afsmc_fmi2::variables! {
@@ -106,11 +104,6 @@ fn params_from(v: &Values) -> Result<ComputedTorqueParams, ModelError> {
 }
 
 impl SampledLaw for ComputedTorque {
-    type Inputs = ComputedTorqueInputs;
-    type Outputs = ComputedTorqueOutputs;
-    type Error = ControlError;
-    const STATE_LEN: usize = 3;
-
     fn info() -> ModelInfo {
         common::model_info(
             "ComputedTorqueController",
@@ -128,14 +121,8 @@ impl SampledLaw for ComputedTorque {
         variables()
     }
 
-    type Params = ComputedTorqueParams;
-
     fn params(v: &Values) -> Result<ComputedTorqueParams, ModelError> {
         params_from(v)
-    }
-
-    fn from_params(p: ComputedTorqueParams) -> Result<Self, ParamError> {
-        ComputedTorque::new(p)
     }
 
     #[inline]
@@ -155,33 +142,6 @@ impl SampledLaw for ComputedTorque {
         v.set_vec3(REFERENCE_OUT, &o.xd);
         v.set_vec3(DESIRED_JOINTS, &o.q_d);
         v.set_vec3(JOINT_ERROR, &o.e);
-    }
-
-    fn command(
-        &self,
-        t: f64,
-        inputs: &ComputedTorqueInputs,
-    ) -> Result<ComputedTorqueOutputs, ControlError> {
-        self.output(t, inputs)
-    }
-
-    fn advance(
-        &mut self,
-        t: f64,
-        h: f64,
-        inputs: &ComputedTorqueInputs,
-    ) -> Result<ComputedTorqueOutputs, ControlError> {
-        self.step(t, h, inputs)
-    }
-
-    fn save(&self, out: &mut [f64]) {
-        out.copy_from_slice(self.snapshot().int_e.as_slice());
-    }
-
-    fn load(&mut self, s: &[f64]) {
-        self.restore(&ComputedTorqueSnapshot {
-            int_e: nalgebra::Vector3::from_column_slice(s),
-        });
     }
 }
 

@@ -9,10 +9,7 @@ use crate::Vec3Values;
 use afsmc_fmi2::declare::{var, Int, Real, Real3};
 use afsmc_fmi2::units::*;
 use afsmc_fmi2::{ModelError, ModelInfo, Table, Values};
-use afsmc_model::control::{
-    ControlError, JointPid, JointPidInputs, JointPidOutputs, JointPidParams,
-};
-use afsmc_model::physics::ParamError;
+use afsmc_model::control::{JointPid, JointPidInputs, JointPidOutputs, JointPidParams};
 use afsmc_model::physics::{default_q0, Elbow};
 
 afsmc_fmi2::variables! {
@@ -57,11 +54,6 @@ fn params_from(v: &Values) -> Result<JointPidParams, ModelError> {
 }
 
 impl SampledLaw for JointPid {
-    type Inputs = JointPidInputs;
-    type Outputs = JointPidOutputs;
-    type Error = ControlError;
-    const STATE_LEN: usize = 3;
-
     fn info() -> ModelInfo {
         common::model_info(
             "JointPidController",
@@ -78,14 +70,8 @@ impl SampledLaw for JointPid {
         variables()
     }
 
-    type Params = JointPidParams;
-
     fn params(v: &Values) -> Result<JointPidParams, ModelError> {
         params_from(v)
-    }
-
-    fn from_params(p: JointPidParams) -> Result<Self, ParamError> {
-        JointPid::new(p)
     }
 
     #[inline]
@@ -104,27 +90,6 @@ impl SampledLaw for JointPid {
         v.set_vec3(REFERENCE_OUT, &o.xd);
         v.set_vec3(DESIRED_JOINTS, &o.q_d);
         v.set_vec3(JOINT_ERROR, &o.e);
-    }
-
-    fn command(&self, t: f64, inputs: &JointPidInputs) -> Result<JointPidOutputs, ControlError> {
-        self.output(t, inputs)
-    }
-
-    fn advance(
-        &mut self,
-        t: f64,
-        h: f64,
-        inputs: &JointPidInputs,
-    ) -> Result<JointPidOutputs, ControlError> {
-        self.step(t, h, inputs)
-    }
-
-    fn save(&self, out: &mut [f64]) {
-        out.copy_from_slice(self.integral().as_slice());
-    }
-
-    fn load(&mut self, s: &[f64]) {
-        self.set_integral(nalgebra::Vector3::from_column_slice(s));
     }
 }
 

@@ -16,50 +16,28 @@
 
 use super::common;
 use afsmc_fmi2::{FmuModel, ModelError, ModelInfo, Table, Values};
-use afsmc_model::physics::ParamError;
+use afsmc_model::control::Law;
 
-/// A sampled-data control law as one controller FMU sees it.
-pub trait SampledLaw: Sized + Send + 'static {
-    /// What the law reads at t, and what it answers.
-    type Inputs;
-    type Outputs;
-    type Error: std::fmt::Display;
-    /// Length of the state vector of [`save`](Self::save)/[`load`](Self::load).
-    const STATE_LEN: usize;
-
+/// A sampled-data control law as one controller FMU sees it: the law
+/// itself ([`Law`]: the command, the step, the state vector) and what the
+/// FMU adds, its identity, its variable table and where its parameters,
+/// inputs and outputs are among the variables.
+pub trait SampledLaw: Law + Send + 'static {
     fn info() -> ModelInfo;
     /// The variables; the outputs' InitialUnknowns dependencies are set by
     /// [`Sampled`] (every input and parameter declared here).
     fn table() -> Table;
-    /// The parameters the law is built from.
-    type Params: Clone;
     /// The parameters held in `v`.
     fn params(v: &Values) -> Result<Self::Params, ModelError>;
-    /// The law from `p`, validated by the law.
-    fn from_params(p: Self::Params) -> Result<Self, ParamError>;
-    /// The law from the parameters in `v`.
-    #[inline]
-    fn build(v: &Values) -> Result<Self, ModelError> {
-        Self::from_params(Self::params(v)?).map_err(crate::param_error)
-    }
     /// The inputs held in `v`.
     fn inputs(v: &Values) -> Self::Inputs;
     /// Writes the outputs into `v`.
     fn publish(v: &mut Values, out: &Self::Outputs);
-    /// The command for [t, t + h] without advancing the state.
-    fn command(&self, t: f64, inputs: &Self::Inputs) -> Result<Self::Outputs, Self::Error>;
-    /// The command for [t, t + h], then the state advanced over h.
-    fn advance(
-        &mut self,
-        t: f64,
-        h: f64,
-        inputs: &Self::Inputs,
-    ) -> Result<Self::Outputs, Self::Error>;
-    /// The evolving state, `STATE_LEN` values.
-    fn save(&self, out: &mut [f64]);
-    /// Restores what `save` wrote; `s` has `STATE_LEN` finite values
-    /// (checked by [`Sampled`]).
-    fn load(&mut self, s: &[f64]);
+    /// The law from the parameters in `v`, validated by the law.
+    #[inline]
+    fn build(v: &Values) -> Result<Self, ModelError> {
+        <Self as Law>::new(Self::params(v)?).map_err(crate::param_error)
+    }
 }
 
 /// The FMU of a sampled-data controller law `L`.
@@ -84,7 +62,7 @@ impl<L: SampledLaw> FmuModel for Sampled<L> {
     fn initial_outputs(v: &mut Values, t0: f64) -> Result<(), ModelError> {
         let ctrl = L::build(v)?;
         let out = ctrl
-            .command(t0, &L::inputs(v))
+            .output(t0, &L::inputs(v))
             .map_err(|e| ModelError::new(e.to_string()))?;
         L::publish(v, &out);
         Ok(())
@@ -93,7 +71,7 @@ impl<L: SampledLaw> FmuModel for Sampled<L> {
     fn start(v: &mut Values, t0: f64) -> Result<Self, ModelError> {
         let ctrl = L::build(v)?;
         let out = ctrl
-            .command(t0, &L::inputs(v))
+            .output(t0, &L::inputs(v))
             .map_err(|e| ModelError::new(format!("initial command: {e}")))?;
         L::publish(v, &out);
         Ok(Sampled { ctrl })
@@ -102,7 +80,7 @@ impl<L: SampledLaw> FmuModel for Sampled<L> {
     fn do_step(&mut self, v: &mut Values, t: f64, h: f64) -> Result<(), ModelError> {
         let out = self
             .ctrl
-            .advance(t, h, &L::inputs(v))
+            .step(t, h, &L::inputs(v))
             .map_err(|e| ModelError::new(e.to_string()))?;
         L::publish(v, &out);
         Ok(())
@@ -120,40 +98,5 @@ impl<L: SampledLaw> FmuModel for Sampled<L> {
         }
         self.ctrl.load(s);
         Ok(())
-    }
-}
-
-/// Writes `parts` one after the other into `out` (a state vector).
-pub fn pack(out: &mut [f64], parts: &[&[f64]]) {
-    let mut k = 0;
-    for p in parts {
-        out[k..k + p.len()].copy_from_slice(p);
-        k += p.len();
-    }
-}
-
-/// Reads `parts` one after the other out of `s` (the inverse of [`pack`]).
-pub fn unpack(s: &[f64], parts: &mut [&mut [f64]]) {
-    let mut k = 0;
-    for p in parts.iter_mut() {
-        let n = p.len();
-        p.copy_from_slice(&s[k..k + n]);
-        k += n;
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn pack_and_unpack_are_inverse() {
-        let (a, b) = ([1.0, 2.0], [3.0, 4.0, 5.0]);
-        let mut s = [0.0; 5];
-        pack(&mut s, &[&a, &b]);
-        assert_eq!(s, [1.0, 2.0, 3.0, 4.0, 5.0]);
-        let (mut x, mut y) = ([0.0; 2], [0.0; 3]);
-        unpack(&s, &mut [&mut x, &mut y]);
-        assert_eq!((x, y), (a, b));
     }
 }

@@ -11,17 +11,14 @@
 //! values: the plant's default initial configuration at rest.
 
 use super::common::{self, NominalGeometry, ReferenceTrajectory};
-use super::sampled::{self, Sampled, SampledLaw};
+use super::sampled::{Sampled, SampledLaw};
 use crate::Vec3Values;
 use afsmc_fmi2::declare::{var, Int, Real, Real3};
 use afsmc_fmi2::units::*;
 #[cfg(test)]
 use afsmc_fmi2::FmuModel;
 use afsmc_fmi2::{ModelError, ModelInfo, Table, Values};
-use afsmc_model::control::{
-    ControlError, TorqueAfsmc, TorqueAfsmcInputs, TorqueAfsmcOutputs, TorqueAfsmcParams,
-};
-use afsmc_model::physics::ParamError;
+use afsmc_model::control::{TorqueAfsmc, TorqueAfsmcInputs, TorqueAfsmcOutputs, TorqueAfsmcParams};
 use afsmc_model::physics::{default_q0, Elbow};
 
 afsmc_fmi2::variables! {
@@ -67,8 +64,6 @@ afsmc_fmi2::variables! {
     ANTI_WINDUP: Int = common::anti_windup(d.anti_windup);
     REFERENCE: Int = common::reference_selection();
 }
-
-const THETA_LEN: usize = 25 * 3;
 
 /// The TorqueAfsmcController FMU.
 pub type TorqueAfsmcController = Sampled<TorqueAfsmc>;
@@ -117,11 +112,6 @@ fn write_outputs(v: &mut Values, o: &TorqueAfsmcOutputs) {
 }
 
 impl SampledLaw for TorqueAfsmc {
-    type Inputs = TorqueAfsmcInputs;
-    type Outputs = TorqueAfsmcOutputs;
-    type Error = ControlError;
-    const STATE_LEN: usize = 3 + THETA_LEN;
-
     fn info() -> ModelInfo {
         common::model_info(
             "TorqueAfsmcController",
@@ -137,14 +127,8 @@ impl SampledLaw for TorqueAfsmc {
         variables()
     }
 
-    type Params = TorqueAfsmcParams;
-
     fn params(v: &Values) -> Result<TorqueAfsmcParams, ModelError> {
         params_from(v)
-    }
-
-    fn from_params(p: TorqueAfsmcParams) -> Result<Self, ParamError> {
-        TorqueAfsmc::new(p)
     }
 
     #[inline(always)]
@@ -155,41 +139,6 @@ impl SampledLaw for TorqueAfsmc {
     #[inline(always)]
     fn publish(v: &mut Values, o: &TorqueAfsmcOutputs) {
         write_outputs(v, o);
-    }
-
-    #[inline]
-    fn command(
-        &self,
-        t: f64,
-        inputs: &TorqueAfsmcInputs,
-    ) -> Result<TorqueAfsmcOutputs, ControlError> {
-        self.output(t, inputs)
-    }
-
-    #[inline]
-    fn advance(
-        &mut self,
-        t: f64,
-        h: f64,
-        inputs: &TorqueAfsmcInputs,
-    ) -> Result<TorqueAfsmcOutputs, ControlError> {
-        self.step(t, h, inputs)
-    }
-
-    #[inline]
-    fn save(&self, out: &mut [f64]) {
-        let s = self.snapshot();
-        sampled::pack(out, &[s.int_e.as_slice(), s.theta.as_slice()]);
-    }
-
-    #[inline]
-    fn load(&mut self, s: &[f64]) {
-        let mut snap = self.snapshot();
-        sampled::unpack(
-            s,
-            &mut [snap.int_e.as_mut_slice(), snap.theta.as_mut_slice()],
-        );
-        self.restore(&snap);
     }
 }
 

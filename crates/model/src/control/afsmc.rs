@@ -618,6 +618,49 @@ struct Scratch {
     tanh_gs: Vector3<f64>,
 }
 
+impl super::Law for Afsmc {
+    type Params = AfsmcParams;
+    type Inputs = AfsmcInputs;
+    type Outputs = AfsmcOutputs;
+    const STATE_LEN: usize = 3 + super::bank::FUZZY_RULES * 3 + 3;
+
+    #[inline]
+    fn new(params: AfsmcParams) -> Result<Self, ParamError> {
+        Afsmc::new(params)
+    }
+
+    #[inline]
+    fn output(&self, t: f64, inputs: &AfsmcInputs) -> Result<AfsmcOutputs, ControlError> {
+        Afsmc::output(self, t, inputs)
+    }
+
+    #[inline]
+    fn step(&mut self, t: f64, h: f64, inputs: &AfsmcInputs) -> Result<AfsmcOutputs, ControlError> {
+        Afsmc::step(self, t, h, inputs)
+    }
+
+    fn save(&self, out: &mut [f64]) {
+        let s = self.snapshot();
+        super::pack(
+            out,
+            &[s.int_e.as_slice(), s.theta.as_slice(), s.p.as_slice()],
+        );
+    }
+
+    fn load(&mut self, s: &[f64]) {
+        let mut snap = self.snapshot();
+        super::unpack(
+            s,
+            &mut [
+                snap.int_e.as_mut_slice(),
+                snap.theta.as_mut_slice(),
+                snap.p.as_mut_slice(),
+            ],
+        );
+        self.restore(&snap);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

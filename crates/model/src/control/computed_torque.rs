@@ -276,6 +276,47 @@ impl ComputedTorque {
     }
 }
 
+impl super::Law for ComputedTorque {
+    type Params = ComputedTorqueParams;
+    type Inputs = ComputedTorqueInputs;
+    type Outputs = ComputedTorqueOutputs;
+    const STATE_LEN: usize = 3;
+
+    #[inline]
+    fn new(params: ComputedTorqueParams) -> Result<Self, ParamError> {
+        ComputedTorque::new(params)
+    }
+
+    #[inline]
+    fn output(
+        &self,
+        t: f64,
+        inputs: &ComputedTorqueInputs,
+    ) -> Result<ComputedTorqueOutputs, ControlError> {
+        ComputedTorque::output(self, t, inputs)
+    }
+
+    #[inline]
+    fn step(
+        &mut self,
+        t: f64,
+        h: f64,
+        inputs: &ComputedTorqueInputs,
+    ) -> Result<ComputedTorqueOutputs, ControlError> {
+        ComputedTorque::step(self, t, h, inputs)
+    }
+
+    fn save(&self, out: &mut [f64]) {
+        out.copy_from_slice(self.snapshot().int_e.as_slice());
+    }
+
+    fn load(&mut self, s: &[f64]) {
+        self.restore(&ComputedTorqueSnapshot {
+            int_e: Vector3::from_column_slice(s),
+        });
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -215,6 +215,41 @@ impl JointPid {
     }
 }
 
+impl super::Law for JointPid {
+    type Params = JointPidParams;
+    type Inputs = JointPidInputs;
+    type Outputs = JointPidOutputs;
+    const STATE_LEN: usize = 3;
+
+    #[inline]
+    fn new(params: JointPidParams) -> Result<Self, ParamError> {
+        JointPid::new(params)
+    }
+
+    #[inline]
+    fn output(&self, t: f64, inputs: &JointPidInputs) -> Result<JointPidOutputs, ControlError> {
+        JointPid::output(self, t, inputs)
+    }
+
+    #[inline]
+    fn step(
+        &mut self,
+        t: f64,
+        h: f64,
+        inputs: &JointPidInputs,
+    ) -> Result<JointPidOutputs, ControlError> {
+        JointPid::step(self, t, h, inputs)
+    }
+
+    fn save(&self, out: &mut [f64]) {
+        out.copy_from_slice(self.integral().as_slice());
+    }
+
+    fn load(&mut self, s: &[f64]) {
+        self.set_integral(Vector3::from_column_slice(s));
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

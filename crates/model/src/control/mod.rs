@@ -49,8 +49,53 @@ pub use torque_afsmc::{
 };
 pub use trajectory::{PathParams, QuinticParams, RefSample, ReferenceKind, ReferenceParams};
 
-use crate::physics::KinematicsError;
+use crate::physics::{KinematicsError, ParamError};
 use core::fmt;
+
+/// What every controller law offers, whatever calls it (the FMUs, the
+/// firmware, the C API): built from its parameters, the command at t
+/// without a change of state, the command then the state advanced over
+/// h, and the evolving state as a flat vector of [`Law::STATE_LEN`]
+/// values (the FMUs' FMU-state format and the C API's).
+pub trait Law: Sized {
+    type Params: Clone;
+    type Inputs;
+    type Outputs;
+    const STATE_LEN: usize;
+
+    fn new(params: Self::Params) -> Result<Self, ParamError>;
+    fn output(&self, t: f64, inputs: &Self::Inputs) -> Result<Self::Outputs, ControlError>;
+    fn step(
+        &mut self,
+        t: f64,
+        h: f64,
+        inputs: &Self::Inputs,
+    ) -> Result<Self::Outputs, ControlError>;
+    /// Writes the state into `out`, `STATE_LEN` values.
+    fn save(&self, out: &mut [f64]);
+    /// Restores what [`Law::save`] wrote; `s` has `STATE_LEN` values, and
+    /// the caller has checked that they are finite.
+    fn load(&mut self, s: &[f64]);
+}
+
+/// Writes `parts` one after the other into `out` (a state vector).
+pub fn pack(out: &mut [f64], parts: &[&[f64]]) {
+    let mut k = 0;
+    for p in parts {
+        out[k..k + p.len()].copy_from_slice(p);
+        k += p.len();
+    }
+}
+
+/// Reads `parts` one after the other out of `s` (the inverse of [`pack`]).
+pub fn unpack(s: &[f64], parts: &mut [&mut [f64]]) {
+    let mut k = 0;
+    for p in parts.iter_mut() {
+        let n = p.len();
+        p.copy_from_slice(&s[k..k + n]);
+        k += n;
+    }
+}
 
 /// Why a controller could not compute a command. The controller's state
 /// is unchanged when a call returns an error.
@@ -116,5 +161,77 @@ pub(crate) fn check_step(t: f64, h: f64) -> Result<(), ControlError> {
         Ok(())
     } else {
         Err(ControlError::BadTime { t, h })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pack_and_unpack_are_inverse() {
+        let (a, b) = ([1.0, 2.0], [3.0, 4.0, 5.0]);
+        let mut s = [0.0; 5];
+        pack(&mut s, &[&a, &b]);
+        assert_eq!(s, [1.0, 2.0, 3.0, 4.0, 5.0]);
+        let (mut x, mut y) = ([0.0; 2], [0.0; 3]);
+        unpack(&s, &mut [&mut x, &mut y]);
+        assert_eq!((x, y), (a, b));
+    }
+
+    /// Every law's state vector survives a save and a load, and a law
+    /// loaded with another's state continues as that one does.
+    #[test]
+    fn every_laws_state_round_trips() {
+        fn check<L: Law + Clone>(params: L::Params, inputs: L::Inputs)
+        where
+            L::Outputs: PartialEq + core::fmt::Debug,
+        {
+            let mut a = L::new(params.clone()).unwrap();
+            for k in 0..20 {
+                a.step(k as f64 * 1e-3, 1e-3, &inputs).unwrap();
+            }
+            let mut s = vec![0.0; L::STATE_LEN];
+            a.save(&mut s);
+            let mut b = L::new(params).unwrap();
+            b.load(&s);
+            let mut again = vec![0.0; L::STATE_LEN];
+            b.save(&mut again);
+            assert_eq!(s, again);
+            assert_eq!(
+                a.step(0.02, 1e-3, &inputs).unwrap(),
+                b.step(0.02, 1e-3, &inputs).unwrap()
+            );
+        }
+        let q = nalgebra::Vector3::new(0.1, 0.6, -1.2);
+        check::<Afsmc>(
+            AfsmcParams::default(),
+            AfsmcInputs {
+                x: crate::physics::default_x0() + nalgebra::Vector3::repeat(1e-3),
+                q: crate::physics::default_q0(),
+                ..Default::default()
+            },
+        );
+        check::<TorqueAfsmc>(
+            TorqueAfsmcParams::default(),
+            TorqueAfsmcInputs {
+                q,
+                ..Default::default()
+            },
+        );
+        check::<JointPid>(
+            JointPidParams::default(),
+            JointPidInputs {
+                q,
+                ..Default::default()
+            },
+        );
+        check::<ComputedTorque>(
+            ComputedTorqueParams::default(),
+            ComputedTorqueInputs {
+                q,
+                ..Default::default()
+            },
+        );
     }
 }

@@ -298,6 +298,51 @@ impl TorqueAfsmc {
     }
 }
 
+impl super::Law for TorqueAfsmc {
+    type Params = TorqueAfsmcParams;
+    type Inputs = TorqueAfsmcInputs;
+    type Outputs = TorqueAfsmcOutputs;
+    const STATE_LEN: usize = 3 + super::bank::FUZZY_RULES * 3;
+
+    #[inline]
+    fn new(params: TorqueAfsmcParams) -> Result<Self, ParamError> {
+        TorqueAfsmc::new(params)
+    }
+
+    #[inline]
+    fn output(
+        &self,
+        t: f64,
+        inputs: &TorqueAfsmcInputs,
+    ) -> Result<TorqueAfsmcOutputs, ControlError> {
+        TorqueAfsmc::output(self, t, inputs)
+    }
+
+    #[inline]
+    fn step(
+        &mut self,
+        t: f64,
+        h: f64,
+        inputs: &TorqueAfsmcInputs,
+    ) -> Result<TorqueAfsmcOutputs, ControlError> {
+        TorqueAfsmc::step(self, t, h, inputs)
+    }
+
+    fn save(&self, out: &mut [f64]) {
+        let s = self.snapshot();
+        super::pack(out, &[s.int_e.as_slice(), s.theta.as_slice()]);
+    }
+
+    fn load(&mut self, s: &[f64]) {
+        let mut snap = self.snapshot();
+        super::unpack(
+            s,
+            &mut [snap.int_e.as_mut_slice(), snap.theta.as_mut_slice()],
+        );
+        self.restore(&snap);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
