@@ -16,6 +16,8 @@ cargo run --release --bin afsmc -- firmware
 # tests/reliability.rs runs examples/memcheck_driver under valgrind, and
 # tests/claims.rs examples/kernel_counts under callgrind.
 cargo build --release --example memcheck_driver --example kernel_counts
+# tests/capi.rs links C programs against the C API's host static library.
+cargo build --release -p afsmc-capi
 cargo nextest run --workspace --release --no-fail-fast
 
 # Bounded fuzzing of the C API and a replay through the packaged libraries
