@@ -41,7 +41,9 @@ fn defaults() -> AfsmcVoltageParams {
 fn a_bad_parameter_is_refused_by_its_fmi_name() {
     let mut c = voltage();
     let mut e = error();
-    let cases: [(fn(&mut AfsmcVoltageParams), &str, &str); 4] = [
+    // (the change, the parameter's name, the words of the refusal)
+    type Case = (fn(&mut AfsmcVoltageParams), &'static str, &'static str);
+    let cases: [Case; 4] = [
         (
             |p| p.alpha[1] = -1.0,
             "alpha[2]",
