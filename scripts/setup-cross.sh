@@ -16,7 +16,7 @@ as_root() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }
 need_apt=()
 for pkg in rustc-web cargo-web rust-web-src gcc-mingw-w64-x86-64 \
   gcc-aarch64-linux-gnu libc6-dev-arm64-cross wine64 qemu-user \
-  qemu-system-arm lld-22 gcc-arm-none-eabi; do
+  qemu-system-arm lld-22 gcc-arm-none-eabi libnewlib-arm-none-eabi; do
   dpkg -s "$pkg" >/dev/null 2>&1 || need_apt+=("$pkg")
 done
 if [ ${#need_apt[@]} -gt 0 ]; then

@@ -135,6 +135,42 @@ pub fn build_variant(root: &Path, core: Core, feature: Option<&str>) -> Result<P
     Ok(target_dir.join(TARGET).join("release/afsmc-firmware"))
 }
 
+/// Builds the C API's static library (crates/capi, without std) for
+/// `core`; returns `libafsmc_capi.a`. C firmware links it with
+/// arm-none-eabi-gcc and `-mfloat-abi=hard` (docs/capi.md).
+pub fn build_capi(root: &Path, core: Core) -> Result<PathBuf, String> {
+    let target_dir = root.join("target/capi").join(core.name());
+    let cpu = match core {
+        Core::M7 => "-C target-cpu=cortex-m7",
+        Core::M4f => "-C target-cpu=cortex-m4",
+    };
+    let status = Command::new(CROSS_CARGO)
+        .current_dir(root)
+        .env("RUSTC_BOOTSTRAP", "1")
+        .env("RUSTC", CROSS_RUSTC)
+        .env("CARGO_TARGET_DIR", &target_dir)
+        .env("RUSTFLAGS", cpu)
+        .env_remove("RUSTUP_TOOLCHAIN")
+        .env_remove("CARGO")
+        .args(["build", "--release", "--locked", "--target", TARGET])
+        .args(["-p", "afsmc-capi", "--no-default-features"])
+        .arg("-Zbuild-std=core")
+        .status()
+        .map_err(|e| format!("cannot run {CROSS_CARGO}: {e}"))?;
+    if !status.success() {
+        return Err(format!("the C API for {core}: build failed ({status})"));
+    }
+    Ok(target_dir.join(TARGET).join("release/libafsmc_capi.a"))
+}
+
+/// `libafsmc_capi.a` of `core` as [`build_capi`] writes it.
+pub fn capi_lib(root: &Path, core: Core) -> PathBuf {
+    root.join("target/capi")
+        .join(core.name())
+        .join(TARGET)
+        .join("release/libafsmc_capi.a")
+}
+
 /// The bytes of an image in flash and in RAM.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ImageSize {

@@ -70,7 +70,8 @@ enum Cmd {
     /// Run a closed loop in the Rust master, from an SSP or a pair of FMUs.
     Simulate(SimulateArgs),
     /// Build the controller firmware for the Cortex-M7 and the Cortex-M4F
-    /// (target/firmware/<core>) and print its size; with --cost, run every
+    /// (target/firmware/<core>) and print its size, and the C API's static
+    /// library for both (target/capi/<core>); with --cost, run every
     /// controller's loop in the loop on both and print the cost table
     /// (docs/embedded.md).
     Firmware {
@@ -443,6 +444,10 @@ fn firmware_cmd(root: &Path, cost: Option<f64>, format_messages: bool) -> Result
                 size.ram
             );
         }
+    }
+    for core in Core::ALL {
+        let lib = firmware::build_capi(root, core)?;
+        println!("{core}: the C API's static library {}", lib.display());
     }
     if let Some(seconds) = cost {
         let table = afsmc::embedded::cost_table(root, seconds).map_err(|e| e.to_string())?;

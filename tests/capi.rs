@@ -135,3 +135,144 @@ fn the_c_loop_equals_the_fmu_loop_bit_for_bit() {
     // The loop moved: the command is not the same at start and end.
     assert_ne!(c[1], c[STEPS]);
 }
+
+/// Compiles C `sources` for the Cortex-M7 (mps2-an500) against the C
+/// API's static library of that core, with tests/c's start-up and linker
+/// script, into `elf`.
+fn compile_cortex_m7(sources: &[&str], defines: &[&str], elf: &Path) {
+    let lib = afsmc::firmware::capi_lib(root(), afsmc::firmware::Core::M7);
+    assert!(
+        lib.is_file(),
+        "{} is missing: `afsmc firmware` builds it (scripts/test.sh does)",
+        lib.display()
+    );
+    let c = root().join("tests/c");
+    let out = Command::new("arm-none-eabi-gcc")
+        .args([
+            "-mcpu=cortex-m7",
+            "-mfpu=fpv5-d16",
+            "-mfloat-abi=hard",
+            "-mthumb",
+        ])
+        .args([
+            "-O2",
+            "-ffp-contract=off",
+            "-std=c99",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+        ])
+        .args(defines)
+        .arg("-nostartfiles")
+        .arg("-T")
+        .arg(c.join("cortex_m.ld"))
+        .arg("-I")
+        .arg(root().join("include"))
+        .arg("-I")
+        .arg(&c)
+        .args(sources.iter().map(|s| c.join(s)))
+        .arg(c.join("cortex_m_main.c"))
+        .arg(&lib)
+        .args(["--specs=nano.specs", "-lc", "-lgcc", "-Wl,--gc-sections"])
+        .arg("-Wl,--no-warn-execstack")
+        .arg("-o")
+        .arg(elf)
+        .output()
+        .expect("run arm-none-eabi-gcc (`bash scripts/setup-cross.sh` installs it)");
+    assert!(
+        out.status.success(),
+        "arm-none-eabi-gcc: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// tests/c/recorded.c, every law on recorded inputs, prints the same lines
+/// on the host and on the Cortex-M7 under QEMU: the same bits.
+#[test]
+fn the_cortex_m7_build_gives_the_hosts_bits() {
+    let host = scratch("recorded_host");
+    let out = Command::new("cc")
+        .args([
+            "-std=c99",
+            "-O2",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            "-ffp-contract=off",
+        ])
+        .arg("-I")
+        .arg(root().join("include"))
+        .arg("-I")
+        .arg(root().join("tests/c"))
+        .arg(root().join("tests/c/recorded.c"))
+        .arg(root().join("tests/c/host_main.c"))
+        .arg(root().join("target/release/libafsmc_capi.a"))
+        .args(["-ldl", "-lm", "-lpthread", "-o"])
+        .arg(&host)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let on_host = Command::new(&host).output().unwrap();
+    assert!(on_host.status.success());
+    let on_host = String::from_utf8(on_host.stdout).unwrap();
+
+    let elf = scratch("recorded.elf");
+    compile_cortex_m7(&["recorded.c"], &[], &elf);
+    let run = Command::new("qemu-system-arm")
+        .args(["-M", "mps2-an500", "-nodefaults", "-display", "none"])
+        .args(["-semihosting-config", "enable=on,target=native", "-kernel"])
+        .arg(&elf)
+        .output()
+        .expect("run qemu-system-arm");
+    assert!(
+        run.status.success(),
+        "the Cortex-M program exited with {}",
+        run.status
+    );
+    // Semihosting writes to QEMU's stderr, with QEMU's own warnings.
+    let on_target: String = String::from_utf8(run.stderr)
+        .unwrap()
+        .lines()
+        .filter(|l| !l.starts_with("qemu-system-arm:"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    // 200 steps of four laws and the saved state, every status 0.
+    assert_eq!(on_host.lines().count(), 4 * 200 + 1);
+    assert!(on_host.lines().all(|l| l.split(' ').nth(2) == Some("00")));
+    for (k, (a, b)) in on_host.lines().zip(on_target.lines()).enumerate() {
+        assert_eq!(a, b, "line {}: host against Cortex-M7", k + 1);
+    }
+    assert_eq!(on_host, on_target);
+}
+
+/// The flash and RAM of a Cortex-M7 image with one law alone (init with
+/// the defaults and a step, `--gc-sections`), for docs/capi.md: printed,
+/// and each must fit the parts the docs name (1 MiB of flash).
+#[test]
+fn each_law_alone_fits_a_cortex_m7() {
+    for law in ["voltage", "torque", "joint_pid", "computed_torque"] {
+        let elf = scratch(&format!("{law}.elf"));
+        compile_cortex_m7(
+            &["one_law.c"],
+            &[&format!("-DLAW={law}"), "-DAFSMC_APP=afsmc_one_law"],
+            &elf,
+        );
+        let size = afsmc::firmware::image_size(&elf).unwrap();
+        eprintln!(
+            "{law}: flash {} bytes, static RAM {} bytes",
+            size.flash, size.ram
+        );
+        assert!(size.flash > 0 && size.flash < 1 << 20, "{law}: {size:?}");
+        let run = Command::new("qemu-system-arm")
+            .args(["-M", "mps2-an500", "-nodefaults", "-display", "none"])
+            .args(["-semihosting-config", "enable=on,target=native", "-kernel"])
+            .arg(&elf)
+            .output()
+            .unwrap();
+        assert!(run.status.success(), "{law}: exited with {}", run.status);
+    }
+}
