@@ -276,3 +276,36 @@ fn each_law_alone_fits_a_cortex_m7() {
         assert!(run.status.success(), "{law}: exited with {}", run.status);
     }
 }
+
+/// examples/c/step.c, the README's example, builds as its first line says
+/// and prints the command of the law it calls.
+#[test]
+fn the_readme_example_builds_and_runs() {
+    let exe = scratch("step");
+    compile(&root().join("examples/c/step.c"), &exe);
+    let out = Command::new(&exe).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    // The same step through the law itself.
+    use afsmc::control::{Afsmc, AfsmcInputs, AfsmcParams};
+    let mut p = AfsmcParams::default();
+    p.alpha[0] = 25.0;
+    let u = Afsmc::new(p)
+        .unwrap()
+        .step(
+            0.0,
+            1e-3,
+            &AfsmcInputs {
+                x: [0.71, 0.0355, 0.2775].into(),
+                q: [0.05, 0.427, -1.461].into(),
+                ..Default::default()
+            },
+        )
+        .unwrap()
+        .u;
+    assert_eq!(text, format!("u = {:.6} {:.6} {:.6} V\n", u[0], u[1], u[2]));
+}
