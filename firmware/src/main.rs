@@ -119,6 +119,16 @@ fn timed(
     report: &mut Report,
     update: impl FnOnce() -> Result<Outputs, Fault<'static>>,
 ) -> Reply<'static> {
+    // Start on a tick edge: a write to SYST_CVR clears the count, and the
+    // counter reloads at the next edge of its clock. From the write on the
+    // instructions are the same on every run, so under QEMU's -icount the
+    // ticks of an update are too (started anywhere, the count moved by a
+    // tick, 40 instructions, with the instructions spent waiting for the
+    // UART before it).
+    // SAFETY: SYST_CVR is the SysTick current-value register; writing it
+    // only clears the count, which nothing but this function reads.
+    unsafe { (*SYST::PTR).cvr.write(0) };
+    while SYST::get_current() == 0 {}
     let start = SYST::get_current();
     let result = update();
     let ticks = start.wrapping_sub(SYST::get_current()) & TICKS;
