@@ -89,6 +89,24 @@ impl std::fmt::Display for Core {
     }
 }
 
+/// `cargo build --release --locked --target thumbv7em-none-eabihf
+/// -Zbuild-std=core` by Debian's Rust in `dir`, into `target_dir`, with
+/// `rustflags`.
+fn cross_cargo(dir: &Path, target_dir: &Path, rustflags: &str) -> Command {
+    let mut cmd = Command::new(CROSS_CARGO);
+    cmd.current_dir(dir)
+        .env("RUSTC_BOOTSTRAP", "1")
+        .env("RUSTC", CROSS_RUSTC)
+        .env("CARGO_TARGET_DIR", target_dir)
+        .env("RUSTFLAGS", rustflags)
+        // Set by an outer `cargo run`; they name the other toolchain.
+        .env_remove("RUSTUP_TOOLCHAIN")
+        .env_remove("CARGO")
+        .args(["build", "--release", "--locked", "--target", TARGET])
+        .arg("-Zbuild-std=core");
+    cmd
+}
+
 /// Builds the firmware for `core`; returns its ELF image.
 pub fn build(root: &Path, core: Core) -> Result<PathBuf, String> {
     build_variant(root, core, None)
@@ -110,19 +128,9 @@ pub fn build_variant(root: &Path, core: Core, feature: Option<&str>) -> Result<P
             .join("target/firmware")
             .join(format!("{}-{f}", core.name())),
     };
-    let mut cmd = Command::new(CROSS_CARGO);
-    cmd.current_dir(root.join("firmware"))
-        .env("RUSTC_BOOTSTRAP", "1")
-        .env("RUSTC", CROSS_RUSTC)
-        .env("CARGO_TARGET_DIR", &target_dir)
-        .env("RUSTFLAGS", core.rustflags())
-        // What the image reports in its Hello (firmware/src/main.rs).
-        .env("AFSMC_FIRMWARE_CORE", core.name())
-        // Set by an outer `cargo run`; they name the other toolchain.
-        .env_remove("RUSTUP_TOOLCHAIN")
-        .env_remove("CARGO")
-        .args(["build", "--release", "--locked", "--target", TARGET])
-        .arg("-Zbuild-std=core");
+    let mut cmd = cross_cargo(&root.join("firmware"), &target_dir, core.rustflags());
+    // What the image reports in its Hello (firmware/src/main.rs).
+    cmd.env("AFSMC_FIRMWARE_CORE", core.name());
     if let Some(f) = feature {
         cmd.args(["--features", f]);
     }
@@ -144,23 +152,14 @@ pub fn build_capi(root: &Path, core: Core) -> Result<PathBuf, String> {
         Core::M7 => "-C target-cpu=cortex-m7",
         Core::M4f => "-C target-cpu=cortex-m4",
     };
-    let status = Command::new(CROSS_CARGO)
-        .current_dir(root)
-        .env("RUSTC_BOOTSTRAP", "1")
-        .env("RUSTC", CROSS_RUSTC)
-        .env("CARGO_TARGET_DIR", &target_dir)
-        .env("RUSTFLAGS", cpu)
-        .env_remove("RUSTUP_TOOLCHAIN")
-        .env_remove("CARGO")
-        .args(["build", "--release", "--locked", "--target", TARGET])
+    let status = cross_cargo(root, &target_dir, cpu)
         .args(["-p", "afsmc-capi", "--no-default-features"])
-        .arg("-Zbuild-std=core")
         .status()
         .map_err(|e| format!("cannot run {CROSS_CARGO}: {e}"))?;
     if !status.success() {
         return Err(format!("the C API for {core}: build failed ({status})"));
     }
-    Ok(target_dir.join(TARGET).join("release/libafsmc_capi.a"))
+    Ok(capi_lib(root, core))
 }
 
 /// `libafsmc_capi.a` of `core` as [`build_capi`] writes it.

@@ -22,8 +22,9 @@ fn scratch(name: &str) -> PathBuf {
     d.join(name)
 }
 
-/// Compiles `source` with the host's static library into `exe`.
-pub fn compile(source: &Path, exe: &Path) {
+/// Compiles the C `sources` (with `include/` and `tests/c/` on the
+/// include path) against the host's static library into `exe`.
+pub fn compile(sources: &[PathBuf], exe: &Path) {
     let lib = root().join("target/release/libafsmc_capi.a");
     assert!(
         lib.is_file(),
@@ -41,7 +42,9 @@ pub fn compile(source: &Path, exe: &Path) {
         ])
         .arg("-I")
         .arg(root().join("include"))
-        .arg(source)
+        .arg("-I")
+        .arg(root().join("tests/c"))
+        .args(sources)
         .arg(&lib)
         .args(["-ldl", "-lm", "-lpthread", "-o"])
         .arg(exe)
@@ -49,10 +52,19 @@ pub fn compile(source: &Path, exe: &Path) {
         .expect("run cc");
     assert!(
         out.status.success(),
-        "cc {}: {}",
-        source.display(),
+        "cc {sources:?}: {}",
         String::from_utf8_lossy(&out.stderr)
     );
+}
+
+/// Runs the Cortex-M7 image `elf` on QEMU's mps2-an500 with semihosting.
+fn run_cortex_m7(elf: &Path) -> std::process::Output {
+    Command::new("qemu-system-arm")
+        .args(["-M", "mps2-an500", "-nodefaults", "-display", "none"])
+        .args(["-semihosting-config", "enable=on,target=native", "-kernel"])
+        .arg(elf)
+        .output()
+        .expect("run qemu-system-arm (`bash scripts/setup-cross.sh` installs it)")
 }
 
 /// The value reference of `name` in a model description.
@@ -66,7 +78,7 @@ fn vr(xml: &str, name: &str) -> String {
 fn the_c_loop_equals_the_fmu_loop_bit_for_bit() {
     const STEPS: usize = 10_000;
     let exe = scratch("voltage_loop");
-    compile(&root().join("tests/c/voltage_loop.c"), &exe);
+    compile(&[root().join("tests/c/voltage_loop.c")], &exe);
 
     // The plant, unpacked as a master does.
     let dir = scratch("ArmPlant");
@@ -191,43 +203,15 @@ fn compile_cortex_m7(sources: &[&str], defines: &[&str], elf: &Path) {
 #[test]
 fn the_cortex_m7_build_gives_the_hosts_bits() {
     let host = scratch("recorded_host");
-    let out = Command::new("cc")
-        .args([
-            "-std=c99",
-            "-O2",
-            "-Wall",
-            "-Wextra",
-            "-Werror",
-            "-ffp-contract=off",
-        ])
-        .arg("-I")
-        .arg(root().join("include"))
-        .arg("-I")
-        .arg(root().join("tests/c"))
-        .arg(root().join("tests/c/recorded.c"))
-        .arg(root().join("tests/c/host_main.c"))
-        .arg(root().join("target/release/libafsmc_capi.a"))
-        .args(["-ldl", "-lm", "-lpthread", "-o"])
-        .arg(&host)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let c = root().join("tests/c");
+    compile(&[c.join("recorded.c"), c.join("host_main.c")], &host);
     let on_host = Command::new(&host).output().unwrap();
     assert!(on_host.status.success());
     let on_host = String::from_utf8(on_host.stdout).unwrap();
 
     let elf = scratch("recorded.elf");
     compile_cortex_m7(&["recorded.c"], &[], &elf);
-    let run = Command::new("qemu-system-arm")
-        .args(["-M", "mps2-an500", "-nodefaults", "-display", "none"])
-        .args(["-semihosting-config", "enable=on,target=native", "-kernel"])
-        .arg(&elf)
-        .output()
-        .expect("run qemu-system-arm");
+    let run = run_cortex_m7(&elf);
     assert!(
         run.status.success(),
         "the Cortex-M program exited with {}",
@@ -267,12 +251,7 @@ fn each_law_alone_fits_a_cortex_m7() {
             size.flash, size.ram
         );
         assert!(size.flash > 0 && size.flash < 1 << 20, "{law}: {size:?}");
-        let run = Command::new("qemu-system-arm")
-            .args(["-M", "mps2-an500", "-nodefaults", "-display", "none"])
-            .args(["-semihosting-config", "enable=on,target=native", "-kernel"])
-            .arg(&elf)
-            .output()
-            .unwrap();
+        let run = run_cortex_m7(&elf);
         assert!(run.status.success(), "{law}: exited with {}", run.status);
     }
 }
@@ -282,7 +261,7 @@ fn each_law_alone_fits_a_cortex_m7() {
 #[test]
 fn the_readme_example_builds_and_runs() {
     let exe = scratch("step");
-    compile(&root().join("examples/c/step.c"), &exe);
+    compile(&[root().join("examples/c/step.c")], &exe);
     let out = Command::new(&exe).output().unwrap();
     assert!(
         out.status.success(),
