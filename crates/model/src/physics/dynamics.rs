@@ -32,6 +32,64 @@ pub struct EquationTerms {
     pub gravity: Vector3<f64>,
 }
 
+/// The Christoffel coefficients `b2`, `b3`, `h` and their derivatives
+/// with respect to q ([`LinkParams::coefficient_gradients`]): what the
+/// forward tangent of the equation of motion needs besides `D`, `G`'s
+/// gradient and the friction slope (the plant's continuous-time form,
+/// whose Model Exchange importer asks for directional derivatives).
+/// Nothing depends on q1, and the coefficients are themselves half the
+/// derivatives of D (`dD11/dq2 = 2 b2`, `dD11/dq3 = 2 b3`, `dD22/dq3 =
+/// 2 h`, `dD23/dq3 = h`, D33 constant), so `dD/dq` needs nothing more.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CoefficientGradients {
+    pub b2: f64,
+    pub b3: f64,
+    pub h: f64,
+    pub db2_dq2: f64,
+    /// Also `db3/dq2`: both are `(1/2) d2 D11 / dq2 dq3`.
+    pub db2_dq3: f64,
+    pub db3_dq3: f64,
+    /// `dh/dq3` (`dh/dq2` is zero).
+    pub dh_dq3: f64,
+}
+
+impl CoefficientGradients {
+    /// The directional derivative `sum_k (dD/dq_k) dq_k` of the mass
+    /// matrix (D has no 1-2 or 1-3 coupling, so neither has its tangent).
+    pub fn mass_tangent(&self, dq: &Vector3<f64>) -> Matrix3<f64> {
+        let d11 = 2.0 * (self.b2 * dq[1] + self.b3 * dq[2]);
+        let d23 = self.h * dq[2];
+        Matrix3::new(d11, 0.0, 0.0, 0.0, 2.0 * d23, d23, 0.0, d23, 0.0)
+    }
+
+    /// The directional derivative of the Coriolis and centrifugal torques
+    /// `c(q, qd) = C(q, qd) qd` along `(dq, dqd)`: the product rule on the
+    /// multiplied-out rows of [`LinkParams::equation_terms`] (their `qd`
+    /// part is `2 C(q, qd) dqd`, as C is the Christoffel form).
+    pub fn coriolis_torque_tangent(
+        &self,
+        qd: &Vector3<f64>,
+        dq: &Vector3<f64>,
+        dqd: &Vector3<f64>,
+    ) -> Vector3<f64> {
+        let (b2, b3, h) = (self.b2, self.b3, self.h);
+        // The coefficients' own tangents along dq.
+        let db2 = self.db2_dq2 * dq[1] + self.db2_dq3 * dq[2];
+        let db3 = self.db2_dq3 * dq[1] + self.db3_dq3 * dq[2];
+        let dh = self.dh_dq3 * dq[2];
+        let (w1, w2, w3) = (qd[0], qd[1], qd[2]);
+        let (v1, v2, v3) = (dqd[0], dqd[1], dqd[2]);
+        Vector3::new(
+            2.0 * (w1 * (db2 * w2 + db3 * w3)
+                + v1 * (b2 * w2 + b3 * w3)
+                + w1 * (b2 * v2 + b3 * v3)),
+            -db2 * w1 * w1 + dh * w3 * (2.0 * w2 + w3) - 2.0 * b2 * w1 * v1
+                + h * (v3 * (2.0 * w2 + w3) + w3 * (2.0 * v2 + v3)),
+            -db3 * w1 * w1 - dh * w2 * w2 - 2.0 * (b3 * w1 * v1 + h * w2 * v2),
+        )
+    }
+}
+
 /// The configuration-dependent scalars both forms are built from: the
 /// entries of D, the Christoffel coefficients `b2 = (1/2) dD11/dq2`, `b3 =
 /// (1/2) dD11/dq3`, `h = dD23/dq3 = (1/2) dD22/dq3`, and G.
@@ -151,6 +209,50 @@ impl LinkParams {
         let s23 = math::sin(q[1] + q[2]);
         let k33 = -g * m3 * lc3 * s23;
         (-g * (m2 * lc2 + m3 * a2) * s2 + k33, k33, k33)
+    }
+
+    /// The Christoffel coefficients at q and their derivatives with
+    /// respect to q2 and q3 ([`CoefficientGradients`]). With `phi = q2 +
+    /// q3`, `A = Iyy2 + m2 lc2^2` and `rho = a2 cos q2 + lc3 cos phi` (the
+    /// centre of mass of link 3 from the base axis) the coefficients of
+    /// [`Self::rigid_body_terms`] are
+    /// ```text
+    /// b2 = (1/2) (Ixx2 - A) sin 2q2 + (1/2) (Ixx3 - Iyy3) sin 2phi + m3 rho rho_2
+    /// b3 = (1/2) (Ixx3 - Iyy3) sin 2phi + m3 rho rho_3
+    /// h  = -m3 a2 lc3 sin q3
+    /// ```
+    /// (`rho_k = drho/dq_k`), so
+    /// ```text
+    /// db_j/dq_k = [j = k = 2] (Ixx2 - A) cos 2q2 + (Ixx3 - Iyy3) cos 2phi
+    ///             + m3 (rho_j rho_k + rho rho_jk)
+    /// ```
+    /// with `rho_22 = -rho`, `rho_23 = rho_33 = -lc3 cos phi`, and `dh/dq3
+    /// = -m3 a2 lc3 cos q3`. The same shared trigonometry as the
+    /// coefficients (this is not on the step path).
+    pub fn coefficient_gradients(&self, q: &Vector3<f64>) -> CoefficientGradients {
+        let (a2, lc2, lc3) = (self.a2, self.lc[1], self.lc[2]);
+        let (m2, m3) = (self.m[1], self.m[2]);
+        let ([s2, s3], [c2, c3]) = sin_cos_lanes([q[1], q[2]]);
+        let (s23, c23) = (s2 * c3 + c2 * s3, c2 * c3 - s2 * s3);
+
+        let rho = a2 * c2 + lc3 * c23;
+        let rho_2 = -a2 * s2 - lc3 * s23;
+        let rho_3 = -lc3 * s23;
+        let rho_23 = -lc3 * c23;
+        let link2 = self.ixx[1] - self.iyy[1] - m2 * lc2 * lc2;
+        let link3 = self.ixx[2] - self.iyy[2];
+
+        let (sin2q2, sin2q23) = (2.0 * s2 * c2, 2.0 * s23 * c23);
+        let (cos2q2, cos2q23) = (c2 * c2 - s2 * s2, c23 * c23 - s23 * s23);
+        CoefficientGradients {
+            b2: 0.5 * link2 * sin2q2 + 0.5 * link3 * sin2q23 + m3 * rho * rho_2,
+            b3: 0.5 * link3 * sin2q23 + m3 * rho * rho_3,
+            h: -m3 * a2 * lc3 * s3,
+            db2_dq2: link2 * cos2q2 + link3 * cos2q23 + m3 * (rho_2 * rho_2 - rho * rho),
+            db2_dq3: link3 * cos2q23 + m3 * (rho_2 * rho_3 + rho * rho_23),
+            db3_dq3: link3 * cos2q23 + m3 * (rho_3 * rho_3 + rho * rho_23),
+            dh_dq3: -m3 * a2 * lc3 * c3,
+        }
     }
 
     /// Kinetic energy `qd^T D qd / 2` and potential energy of the links,

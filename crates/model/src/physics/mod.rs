@@ -21,4 +21,5 @@ pub use params::{
 };
 pub use plant::{
     Actuation, DriveStateVector, JointState, Plant, PlantConfig, PlantInputs, PlantSnapshot,
+    Tangent, CONTINUOUS_STATES, EVENT_INDICATORS,
 };

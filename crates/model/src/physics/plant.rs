@@ -30,6 +30,11 @@ use super::params::{self, ArmParams, ParamError, Violation};
 use core::cell::Cell;
 use nalgebra::{SVector, Vector3};
 
+// The continuous-time form (Model Exchange): a child module, so that it
+// reads the derived constants and the right-hand side's pieces directly.
+mod continuous;
+pub use continuous::{Tangent, CONTINUOUS_STATES, EVENT_INDICATORS};
+
 /// How the controller drives the joints.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Actuation {
