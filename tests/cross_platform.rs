@@ -306,9 +306,12 @@ fn every_archive_carries_every_platform() {
 fn every_binary_exports_the_fmi2_functions_and_imports_only_system_libraries() {
     for &id in IDS {
         let native = linkage(&unpacked(id, &PLATFORMS[0]), &PLATFORMS[0]);
+        // The common and Co-Simulation functions; with Model Exchange (the
+        // plant) its ten functions too (tests/fmu_structure.rs names them).
+        let me = afsmc::fmus::with_model_exchange(id);
         assert_eq!(
             native.exports.len(),
-            34,
+            if me { 44 } else { 34 },
             "{id} linux64: {:?}",
             native.exports
         );

@@ -53,8 +53,9 @@ const COMMON_AND_CS: [&str; 34] = [
     "fmi2GetStringStatus",
 ];
 
-/// Model-Exchange-only functions (3.2): a CS-only FMU has no business
-/// exporting them; a master that finds them may try Model Exchange.
+/// Model-Exchange-only functions (3.2): an FMU that declares
+/// `<ModelExchange>` exports every one; a CS-only FMU has no business
+/// exporting them (a master that finds them may try Model Exchange).
 const ME_ONLY: [&str; 10] = [
     "fmi2EnterEventMode",
     "fmi2NewDiscreteStates",
@@ -207,18 +208,29 @@ fn exported_symbols(fmu: &Fmu) {
         "{}: missing FMI functions {missing:?}",
         fmu.name
     );
+    let declares_me = fmu.md.modelExchange.is_some();
     let me: Vec<_> = ME_ONLY.iter().filter(|s| syms.contains(**s)).collect();
-    assert!(
-        me.is_empty(),
-        "{}: exports Model-Exchange-only functions {me:?}",
-        fmu.name
-    );
+    if declares_me {
+        assert_eq!(
+            me.len(),
+            ME_ONLY.len(),
+            "{}: declares <ModelExchange> but exports only {me:?}",
+            fmu.name
+        );
+    } else {
+        assert!(
+            me.is_empty(),
+            "{}: exports Model-Exchange-only functions {me:?}",
+            fmu.name
+        );
+    }
     // "Nothing else of note": no other fmi2 symbol (a misspelt or prefixed
     // one), and no Rust-mangled or other public symbol beyond the C
     // runtime's bookkeeping (_init, _fini, ...).
     let extra: Vec<_> = syms
         .iter()
         .filter(|s| !COMMON_AND_CS.contains(&s.as_str()))
+        .filter(|s| !(declares_me && ME_ONLY.contains(&s.as_str())))
         .filter(|s| !s.starts_with('_') || s.starts_with("_ZN") || s.starts_with("_R"))
         .collect();
     assert!(
@@ -268,11 +280,26 @@ fn model_description_rules(fmu: &Fmu) {
             .collect::<Vec<_>>()
             .join("\n")
     );
-    assert!(
-        md.modelExchange.is_none(),
-        "{}: declares Model Exchange",
+    // The plant is Model Exchange as well; the controllers are sampled-data
+    // and Co-Simulation only (docs/fmi.md, "Model Exchange").
+    assert_eq!(
+        md.modelExchange.is_some(),
+        fmu.name == "ArmPlant",
+        "{}: declares Model Exchange or not",
         fmu.name
     );
+    if let Some(me) = &md.modelExchange {
+        assert_eq!(me.modelIdentifier, fmu.model_identifier, "{}", fmu.name);
+        assert!(
+            me.providesDirectionalDerivative
+                && me.canGetAndSetFMUstate
+                && me.canSerializeFMUstate
+                && me.canNotUseMemoryManagementFunctions
+                && !me.canBeInstantiatedOnlyOncePerProcess,
+            "{}: Model Exchange capabilities",
+            fmu.name
+        );
+    }
     let cs = md.coSimulation.as_ref().expect("CoSimulation");
     assert!(
         cs.canHandleVariableCommunicationStepSize,
@@ -341,8 +368,8 @@ fn model_description_rules(fmu: &Fmu) {
     assert!(inputs > 0, "{}: no inputs", fmu.name);
 
     // 2.2.8: Outputs lists exactly the outputs, InitialUnknowns exactly the
-    // outputs with initial approx/calculated and the calculated parameters;
-    // both in increasing index order.
+    // outputs with initial approx/calculated, the calculated parameters and
+    // the calculated states and derivatives; both in increasing index order.
     let index_of = |v: &ScalarVariable| {
         1 + md
             .modelVariables
@@ -379,11 +406,25 @@ fn model_description_rules(fmu: &Fmu) {
         "{}: InitialUnknowns not in strictly increasing index order",
         fmu.name
     );
+    let derivatives: BTreeSet<u32> = md.derivatives.iter().map(|u| u.index).collect();
+    let states: BTreeSet<u32> = fmu
+        .vars()
+        .filter_map(|v| match &v.variableType {
+            VariableType::Real {
+                derivative: Some(s),
+                ..
+            } => Some(*s),
+            _ => None,
+        })
+        .collect();
     let expected: Vec<u32> = fmu
         .vars()
         .filter(|v| {
-            (v.causality == Causality::Output && v.initial != Some(Initial::Exact))
+            let i = index_of(v);
+            let calculated = v.initial != Some(Initial::Exact);
+            (v.causality == Causality::Output && calculated)
                 || v.causality == Causality::CalculatedParameter
+                || ((derivatives.contains(&i) || states.contains(&i)) && calculated)
         })
         .map(index_of)
         .collect();
@@ -394,15 +435,75 @@ fn model_description_rules(fmu: &Fmu) {
     );
 
     // docs/fmi.md, "Co-simulation semantics per FMU": sampled-data outputs, no direct feed-through at a
-    // communication point (dependencies present and empty).
+    // communication point (dependencies present and empty). A Model
+    // Exchange FMU's outputs depend on its states (2.2.8: the knowns of
+    // <Outputs> are the inputs and the states), and on no input but the
+    // plant's terminal voltage u_motor (docs/fmi.md, "Model Exchange").
     for u in &md.outputs {
         let v = &md.modelVariables[u.index as usize - 1];
-        assert_eq!(
-            u.dependencies.as_deref(),
-            Some(&[][..]),
-            "{}: output `{}` must declare dependencies=\"\"",
-            fmu.name,
-            v.name
+        let deps = u.dependencies.as_deref();
+        if md.modelExchange.is_none() {
+            assert_eq!(
+                deps,
+                Some(&[][..]),
+                "{}: output `{}` must declare dependencies=\"\"",
+                fmu.name,
+                v.name
+            );
+            continue;
+        }
+        let deps = deps.unwrap_or_else(|| panic!("{}: `{}` has no dependencies", fmu.name, v.name));
+        for &d in deps {
+            let k = &md.modelVariables[d as usize - 1];
+            let input = k.causality == Causality::Input;
+            assert!(
+                states.contains(&d) || (input && v.name.starts_with("u_motor[")),
+                "{}: output `{}` depends on `{}`",
+                fmu.name,
+                v.name,
+                k.name
+            );
+        }
+    }
+    // <Derivatives> lists exactly the variables with a `derivative`
+    // attribute, and each depends on inputs and states only.
+    let with_attribute: BTreeSet<u32> = fmu
+        .vars()
+        .filter(|v| {
+            matches!(
+                v.variableType,
+                VariableType::Real {
+                    derivative: Some(_),
+                    ..
+                }
+            )
+        })
+        .map(index_of)
+        .collect();
+    assert_eq!(derivatives, with_attribute, "{}: <Derivatives>", fmu.name);
+    for u in &md.derivatives {
+        for &d in u.dependencies.as_deref().unwrap_or(&[]) {
+            let k = &md.modelVariables[d as usize - 1];
+            assert!(
+                states.contains(&d) || k.causality == Causality::Input,
+                "{}: derivative {} depends on `{}`, neither input nor state",
+                fmu.name,
+                u.index,
+                k.name
+            );
+        }
+    }
+    assert_eq!(
+        md.modelExchange.is_some(),
+        !derivatives.is_empty(),
+        "{}: <ModelExchange> with no states, or states without it",
+        fmu.name
+    );
+    if md.modelExchange.is_some() {
+        assert!(
+            md.numberOfEventIndicators > 0,
+            "{}: numberOfEventIndicators",
+            fmu.name
         );
     }
 }
@@ -483,13 +584,33 @@ fn instantiate_rules(fmu: &Fmu) {
         fmu.name
     );
 
+    // Model Exchange exactly when the FMU declares it.
     let mut o = Options::new(fmu, "me");
     o.fmu_type = b::fmi2Type_fmi2ModelExchange;
-    assert!(
-        fmu.instantiate_with(&o).is_none(),
-        "{}: accepts a Model Exchange request",
-        fmu.name
+    let me = fmu.instantiate_with(&o);
+    assert_eq!(
+        me.is_some(),
+        fmu.md.modelExchange.is_some(),
+        "{}: a Model Exchange request is {} though <ModelExchange> is {}",
+        fmu.name,
+        if me.is_some() { "accepted" } else { "refused" },
+        if fmu.md.modelExchange.is_some() {
+            "declared"
+        } else {
+            "absent"
+        }
     );
+    if let Some(s) = me {
+        s.free();
+    } else {
+        assert!(
+            logs_of(&o.name)
+                .iter()
+                .any(|r| r.message.contains("Co-Simulation only")),
+            "{}: the refusal does not say why",
+            fmu.name
+        );
+    }
 
     let mut o = Options::new(fmu, "empty");
     o.name = String::new();

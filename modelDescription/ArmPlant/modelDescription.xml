@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ArmPlant" guid="{8323b8ee-bbb0-cfe0-613c-0581c9588e43}" description="3-DOF articulated arm driven by three PMDC motors through gears, with friction and external disturbance; voltage-driven (actuation = 1) or torque-driven (actuation = 2: ideal drive, 3: PI current loop, 4: open-loop voltage drive)" author="afsmc project" version="0.1.0" generationTool="afsmc 0.1.0 (Rust FMI 2.0 export layer)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ArmPlant" guid="{9b0dd5e3-4e15-ae5b-6ee3-efd6409f0778}" description="3-DOF articulated arm driven by three PMDC motors through gears, with friction and external disturbance; voltage-driven (actuation = 1) or torque-driven (actuation = 2: ideal drive, 3: PI current loop, 4: open-loop voltage drive)" author="afsmc project" version="0.1.0" generationTool="afsmc 0.1.0 (Rust FMI 2.0 export layer)" variableNamingConvention="structured" numberOfEventIndicators="12">
+  <ModelExchange modelIdentifier="ArmPlant" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="ArmPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
   <UnitDefinitions>
     <Unit name="V">
@@ -65,6 +66,18 @@
     <Unit name="Hz">
       <BaseUnit s="-1"/>
       <DisplayUnit name="kHz" factor="0.001"/>
+    </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
+      <DisplayUnit name="deg/s2" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="A/s">
+      <BaseUnit s="-1" A="1"/>
+      <DisplayUnit name="mA/s" factor="1000"/>
+    </Unit>
+    <Unit name="V/s">
+      <BaseUnit kg="1" m="2" s="-4" A="-1"/>
+      <DisplayUnit name="mV/s" factor="1000"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -501,25 +514,99 @@
     <ScalarVariable name="max_steps" valueReference="5" description="Most internal steps of the adaptive integrator per communication step" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="1000000000" start="100000"/>
     </ScalarVariable>
+    <!-- index 107 -->
+    <ScalarVariable name="xi[1]" valueReference="100" description="Integrator state of the PI current loop (actuation 3: R_drive I0 at the start; 0 in actuation 1 and 4, where it is a state of zero derivative), motor 1" causality="local" variability="continuous" initial="calculated">
+      <Real unit="V" displayUnit="mV" nominal="10"/>
+    </ScalarVariable>
+    <!-- index 108 -->
+    <ScalarVariable name="xi[2]" valueReference="101" description="Integrator state of the PI current loop (actuation 3: R_drive I0 at the start; 0 in actuation 1 and 4, where it is a state of zero derivative), motor 2" causality="local" variability="continuous" initial="calculated">
+      <Real unit="V" displayUnit="mV" nominal="10"/>
+    </ScalarVariable>
+    <!-- index 109 -->
+    <ScalarVariable name="xi[3]" valueReference="102" description="Integrator state of the PI current loop (actuation 3: R_drive I0 at the start; 0 in actuation 1 and 4, where it is a state of zero derivative), motor 3" causality="local" variability="continuous" initial="calculated">
+      <Real unit="V" displayUnit="mV" nominal="10"/>
+    </ScalarVariable>
+    <!-- index 110 -->
+    <ScalarVariable name="der(q[1])" valueReference="103" description="Derivative of the joint position (Model Exchange; in Co-Simulation its value at the start time), joint 1" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="deg/s" derivative="16"/>
+    </ScalarVariable>
+    <!-- index 111 -->
+    <ScalarVariable name="der(q[2])" valueReference="104" description="Derivative of the joint position (Model Exchange; in Co-Simulation its value at the start time), joint 2" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="deg/s" derivative="17"/>
+    </ScalarVariable>
+    <!-- index 112 -->
+    <ScalarVariable name="der(q[3])" valueReference="105" description="Derivative of the joint position (Model Exchange; in Co-Simulation its value at the start time), joint 3" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="deg/s" derivative="18"/>
+    </ScalarVariable>
+    <!-- index 113 -->
+    <ScalarVariable name="der(qd[1])" valueReference="106" description="Joint acceleration (Model Exchange; in Co-Simulation its value at the start time), joint 1" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" displayUnit="deg/s2" derivative="19"/>
+    </ScalarVariable>
+    <!-- index 114 -->
+    <ScalarVariable name="der(qd[2])" valueReference="107" description="Joint acceleration (Model Exchange; in Co-Simulation its value at the start time), joint 2" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" displayUnit="deg/s2" derivative="20"/>
+    </ScalarVariable>
+    <!-- index 115 -->
+    <ScalarVariable name="der(qd[3])" valueReference="108" description="Joint acceleration (Model Exchange; in Co-Simulation its value at the start time), joint 3" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" displayUnit="deg/s2" derivative="21"/>
+    </ScalarVariable>
+    <!-- index 116 -->
+    <ScalarVariable name="der(I[1])" valueReference="109" description="Derivative of the motor current (Model Exchange; in Co-Simulation its value at the start time), motor 1" causality="local" variability="continuous" initial="calculated">
+      <Real unit="A/s" displayUnit="mA/s" derivative="22"/>
+    </ScalarVariable>
+    <!-- index 117 -->
+    <ScalarVariable name="der(I[2])" valueReference="110" description="Derivative of the motor current (Model Exchange; in Co-Simulation its value at the start time), motor 2" causality="local" variability="continuous" initial="calculated">
+      <Real unit="A/s" displayUnit="mA/s" derivative="23"/>
+    </ScalarVariable>
+    <!-- index 118 -->
+    <ScalarVariable name="der(I[3])" valueReference="111" description="Derivative of the motor current (Model Exchange; in Co-Simulation its value at the start time), motor 3" causality="local" variability="continuous" initial="calculated">
+      <Real unit="A/s" displayUnit="mA/s" derivative="24"/>
+    </ScalarVariable>
+    <!-- index 119 -->
+    <ScalarVariable name="der(xi[1])" valueReference="112" description="Derivative of the current loop&apos;s integrator state (Model Exchange; in Co-Simulation its value at the start time), motor 1" causality="local" variability="continuous" initial="calculated">
+      <Real unit="V/s" displayUnit="mV/s" derivative="107"/>
+    </ScalarVariable>
+    <!-- index 120 -->
+    <ScalarVariable name="der(xi[2])" valueReference="113" description="Derivative of the current loop&apos;s integrator state (Model Exchange; in Co-Simulation its value at the start time), motor 2" causality="local" variability="continuous" initial="calculated">
+      <Real unit="V/s" displayUnit="mV/s" derivative="108"/>
+    </ScalarVariable>
+    <!-- index 121 -->
+    <ScalarVariable name="der(xi[3])" valueReference="114" description="Derivative of the current loop&apos;s integrator state (Model Exchange; in Co-Simulation its value at the start time), motor 3" causality="local" variability="continuous" initial="calculated">
+      <Real unit="V/s" displayUnit="mV/s" derivative="109"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="13" dependencies=""/>
-      <Unknown index="14" dependencies=""/>
-      <Unknown index="15" dependencies=""/>
-      <Unknown index="16" dependencies=""/>
-      <Unknown index="17" dependencies=""/>
-      <Unknown index="18" dependencies=""/>
-      <Unknown index="19" dependencies=""/>
-      <Unknown index="20" dependencies=""/>
-      <Unknown index="21" dependencies=""/>
-      <Unknown index="22" dependencies=""/>
-      <Unknown index="23" dependencies=""/>
-      <Unknown index="24" dependencies=""/>
-      <Unknown index="89" dependencies=""/>
-      <Unknown index="90" dependencies=""/>
-      <Unknown index="91" dependencies=""/>
+      <Unknown index="13" dependencies="16 17 18"/>
+      <Unknown index="14" dependencies="16 17 18"/>
+      <Unknown index="15" dependencies="16 17 18"/>
+      <Unknown index="16" dependencies="16"/>
+      <Unknown index="17" dependencies="17"/>
+      <Unknown index="18" dependencies="18"/>
+      <Unknown index="19" dependencies="19"/>
+      <Unknown index="20" dependencies="20"/>
+      <Unknown index="21" dependencies="21"/>
+      <Unknown index="22" dependencies="22"/>
+      <Unknown index="23" dependencies="23"/>
+      <Unknown index="24" dependencies="24"/>
+      <Unknown index="89" dependencies="1 4 7 19 22 107"/>
+      <Unknown index="90" dependencies="2 5 8 20 23 108"/>
+      <Unknown index="91" dependencies="3 6 9 21 24 109"/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="110" dependencies="19"/>
+      <Unknown index="111" dependencies="20"/>
+      <Unknown index="112" dependencies="21"/>
+      <Unknown index="113" dependencies="17 18 19 20 21 22"/>
+      <Unknown index="114" dependencies="17 18 19 20 21 23 24"/>
+      <Unknown index="115" dependencies="17 18 19 20 21 23 24"/>
+      <Unknown index="116" dependencies="1 4 7 19 22 107"/>
+      <Unknown index="117" dependencies="2 5 8 20 23 108"/>
+      <Unknown index="118" dependencies="3 6 9 21 24 109"/>
+      <Unknown index="119" dependencies="4 19 22 107"/>
+      <Unknown index="120" dependencies="5 20 23 108"/>
+      <Unknown index="121" dependencies="6 21 24 109"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="13" dependencies="25 26 27 73 74 75"/>
       <Unknown index="14" dependencies="25 26 27 73 74 75"/>
@@ -539,6 +626,21 @@
       <Unknown index="89" dependencies="43 49 61 76 79"/>
       <Unknown index="90" dependencies="44 50 62 77 80"/>
       <Unknown index="91" dependencies="45 51 63 78 81"/>
+      <Unknown index="107"/>
+      <Unknown index="108"/>
+      <Unknown index="109"/>
+      <Unknown index="110"/>
+      <Unknown index="111"/>
+      <Unknown index="112"/>
+      <Unknown index="113"/>
+      <Unknown index="114"/>
+      <Unknown index="115"/>
+      <Unknown index="116"/>
+      <Unknown index="117"/>
+      <Unknown index="118"/>
+      <Unknown index="119"/>
+      <Unknown index="120"/>
+      <Unknown index="121"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -68,6 +68,7 @@ impl Host {
                 &self.callbacks,
                 0,
                 0,
+                None,
             )
         };
         assert!(!comp.is_null(), "fmi2Instantiate returned NULL");

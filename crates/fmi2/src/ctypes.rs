@@ -70,3 +70,17 @@ pub struct fmi2CallbackFunctions {
 pub const TYPES_PLATFORM: &std::ffi::CStr = c"default";
 /// `fmi2Version` of the standard header.
 pub const VERSION: &std::ffi::CStr = c"2.0";
+
+/// `fmi2EventInfo` of fmi2FunctionTypes.h (3_2): what fmi2NewDiscreteStates
+/// reports. `tests/abi_signatures.rs` proves the layout equal to the
+/// header's.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct fmi2EventInfo {
+    pub newDiscreteStatesNeeded: fmi2Boolean,
+    pub terminateSimulation: fmi2Boolean,
+    pub nominalsOfContinuousStatesChanged: fmi2Boolean,
+    pub valuesOfContinuousStatesChanged: fmi2Boolean,
+    pub nextEventTimeDefined: fmi2Boolean,
+    pub nextEventTime: fmi2Real,
+}

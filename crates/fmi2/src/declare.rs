@@ -213,6 +213,21 @@ pub fn var<S: Element>(name: &str, description: &str) -> Decl<S> {
     Decl::of(S::declare(name, description))
 }
 
+/// The derivatives of the row of states named `state`: `der(x)`, or
+/// `der(x[i])` for a vector (structured naming, 2_2), each
+/// [`Variable::derivative_of`] its state.
+pub fn der<S: Element>(state: &str, description: &str) -> Decl<S> {
+    let variables = S::declare(state, description)
+        .into_iter()
+        .map(|v| {
+            let mut d = Variable::real(format!("der({})", v.name), v.description);
+            d.kind = v.kind;
+            d.derivative_of(v.name)
+        })
+        .collect();
+    Decl::of(variables)
+}
+
 impl<S: Shape> Decl<S> {
     /// A row of ready variables (a block's), `S::LEN` of them of base
     /// type `S::KIND`.
@@ -273,6 +288,19 @@ impl<S: Shape> Decl<S> {
     }
     pub fn tunable(self) -> Self {
         self.map(Variable::tunable)
+    }
+    /// Continuous-time states (see [`Variable::state`]).
+    pub fn state(self) -> Self {
+        self.map(Variable::state)
+    }
+    /// Local variables calculated from the knowns ([`Variable::local`]).
+    pub fn local(self) -> Self {
+        self.map(Variable::local)
+    }
+    /// Element `i` depends on the knowns `dependencies(i)` in Event and
+    /// Continuous-Time Mode ([`Variable::depends_on`]).
+    pub fn depends_on(self, dependencies: impl Fn(usize) -> Vec<String>) -> Self {
+        self.map_indexed(|i, v| v.depends_on(dependencies(i)))
     }
     /// Pushes the row into `t` at `at`, which must be where the table has
     /// got to (it is, when the table is written by [`variables!`](crate::variables)).

@@ -10,18 +10,197 @@
 //! (`const _: fmi2DoStepTYPE = Some(fmi2DoStep);`). `tests/abi_signatures.rs`
 //! does this with the bindgen output of the standard headers.
 //!
-//! The Model Exchange functions (fmi2EnterEventMode, fmi2SetTime, ...) are
-//! not written: the FMUs declare only `<CoSimulation>`, and 2_1 asks a
-//! shared library to provide the functions of the kinds it declares.
+//! `export_fmu!(Model, model_exchange)` (for a [`ContinuousModel`] whose
+//! info declares `<ModelExchange>`) also writes the Model Exchange
+//! functions (fmi2EnterEventMode, fmi2SetTime, ...: 3_2), accepts
+//! fmi2ModelExchange in fmi2Instantiate and answers
+//! fmi2GetDirectionalDerivative for Model Exchange instances. Without it
+//! they are not written: 2_1 asks a shared library to provide the
+//! functions of the kinds it declares.
+//!
+//! [`ContinuousModel`]: crate::ContinuousModel
 
 #[macro_export]
 macro_rules! export_fmu {
     ($model:ty) => {
-        $crate::export_fmu!(@fns $model, $crate::ctypes, [no_mangle]);
+        $crate::export_fmu!(@fns $model, $crate::ctypes, [no_mangle], cs);
+    };
+    ($model:ty, model_exchange) => {
+        $crate::export_fmu!(@fns $model, $crate::ctypes, [no_mangle], me);
+        $crate::export_fmu!(@me_fns $model, $crate::ctypes, [no_mangle]);
     };
     ($model:ty, check_against = $t:path) => {
-        $crate::export_fmu!(@fns $model, $t, [allow(dead_code)]);
+        $crate::export_fmu!(@fns $model, $t, [allow(dead_code)], cs);
         $crate::export_fmu!(@check $t);
+    };
+    ($model:ty, model_exchange, check_against = $t:path) => {
+        $crate::export_fmu!(@fns $model, $t, [allow(dead_code)], me);
+        $crate::export_fmu!(@me_fns $model, $t, [allow(dead_code)]);
+        $crate::export_fmu!(@check $t);
+        $crate::export_fmu!(@me_check $t);
+    };
+    (@hooks cs $model:ty) => { None };
+    (@hooks me $model:ty) => { Some($crate::instance::MeHooks::<$model>::of()) };
+    (@dd cs $model:ty, $c:ident, $($arg:ident),*) => {
+        // SAFETY: forwarded; the arrays are not read.
+        unsafe {
+            __ffi::unsupported::<$model>($c, __Func::GetDirectionalDerivative, "providesDirectionalDerivative=false")
+        }
+    };
+    (@dd me $model:ty, $c:ident, $($arg:ident),*) => {
+        // SAFETY: forwarded unchanged; checked in ffi.
+        unsafe { __ffi::get_directional_derivative::<$model>($c, $($arg),*) }
+    };
+    (@me_check $t:path) => {
+        const _: () = {
+            use $t as t;
+            const _: t::fmi2EnterEventModeTYPE = Some(fmi2EnterEventMode);
+            const _: t::fmi2NewDiscreteStatesTYPE = Some(fmi2NewDiscreteStates);
+            const _: t::fmi2EnterContinuousTimeModeTYPE = Some(fmi2EnterContinuousTimeMode);
+            const _: t::fmi2CompletedIntegratorStepTYPE = Some(fmi2CompletedIntegratorStep);
+            const _: t::fmi2SetTimeTYPE = Some(fmi2SetTime);
+            const _: t::fmi2SetContinuousStatesTYPE = Some(fmi2SetContinuousStates);
+            const _: t::fmi2GetDerivativesTYPE = Some(fmi2GetDerivatives);
+            const _: t::fmi2GetEventIndicatorsTYPE = Some(fmi2GetEventIndicators);
+            const _: t::fmi2GetContinuousStatesTYPE = Some(fmi2GetContinuousStates);
+            const _: t::fmi2GetNominalsOfContinuousStatesTYPE =
+                Some(fmi2GetNominalsOfContinuousStates);
+        };
+    };
+    (@me_fns $model:ty, $t:path, [$($attr:meta)*]) => {
+        /// fmi2EnterEventMode.
+        /// # Safety
+        /// The FMI 2.0 contract (3_2).
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi2EnterEventMode(c: __fmi2::fmi2Component) -> __fmi2::fmi2Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::me_simple::<$model>(c, __Func::EnterEventMode) }
+        }
+        /// fmi2NewDiscreteStates.
+        /// # Safety
+        /// The FMI 2.0 contract (3_2).
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi2NewDiscreteStates(
+            c: __fmi2::fmi2Component,
+            fmi2eventInfo: *mut __fmi2::fmi2EventInfo,
+        ) -> __fmi2::fmi2Status {
+            // SAFETY: forwarded; the struct has the standard's layout
+            // (proven in tests/abi_signatures.rs), so the cast is exact.
+            unsafe { __ffi::new_discrete_states::<$model>(c, fmi2eventInfo.cast()) }
+        }
+        /// fmi2EnterContinuousTimeMode.
+        /// # Safety
+        /// The FMI 2.0 contract (3_2).
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(
+            c: __fmi2::fmi2Component,
+        ) -> __fmi2::fmi2Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::me_simple::<$model>(c, __Func::EnterContinuousTimeMode) }
+        }
+        /// fmi2CompletedIntegratorStep.
+        /// # Safety
+        /// The FMI 2.0 contract (3_2).
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+            c: __fmi2::fmi2Component,
+            noSetFMUStatePriorToCurrentPoint: __fmi2::fmi2Boolean,
+            enterEventMode: *mut __fmi2::fmi2Boolean,
+            terminateSimulation: *mut __fmi2::fmi2Boolean,
+        ) -> __fmi2::fmi2Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe {
+                __ffi::completed_integrator_step::<$model>(
+                    c,
+                    noSetFMUStatePriorToCurrentPoint,
+                    enterEventMode,
+                    terminateSimulation,
+                )
+            }
+        }
+        /// fmi2SetTime.
+        /// # Safety
+        /// The FMI 2.0 contract (3_2).
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi2SetTime(
+            c: __fmi2::fmi2Component,
+            time: __fmi2::fmi2Real,
+        ) -> __fmi2::fmi2Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::set_time::<$model>(c, time) }
+        }
+        /// fmi2SetContinuousStates.
+        /// # Safety
+        /// The FMI 2.0 contract (3_2).
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi2SetContinuousStates(
+            c: __fmi2::fmi2Component,
+            x: *const __fmi2::fmi2Real,
+            nx: usize,
+        ) -> __fmi2::fmi2Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::set_continuous_states::<$model>(c, x, nx) }
+        }
+        /// fmi2GetDerivatives.
+        /// # Safety
+        /// The FMI 2.0 contract (3_2).
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi2GetDerivatives(
+            c: __fmi2::fmi2Component,
+            derivatives: *mut __fmi2::fmi2Real,
+            nx: usize,
+        ) -> __fmi2::fmi2Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::me_read::<$model>(c, __Func::GetDerivatives, derivatives, nx) }
+        }
+        /// fmi2GetEventIndicators.
+        /// # Safety
+        /// The FMI 2.0 contract (3_2).
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi2GetEventIndicators(
+            c: __fmi2::fmi2Component,
+            eventIndicators: *mut __fmi2::fmi2Real,
+            ni: usize,
+        ) -> __fmi2::fmi2Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::me_read::<$model>(c, __Func::GetEventIndicators, eventIndicators, ni) }
+        }
+        /// fmi2GetContinuousStates.
+        /// # Safety
+        /// The FMI 2.0 contract (3_2).
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi2GetContinuousStates(
+            c: __fmi2::fmi2Component,
+            x: *mut __fmi2::fmi2Real,
+            nx: usize,
+        ) -> __fmi2::fmi2Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::me_read::<$model>(c, __Func::GetContinuousStates, x, nx) }
+        }
+        /// fmi2GetNominalsOfContinuousStates.
+        /// # Safety
+        /// The FMI 2.0 contract (3_2).
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+            c: __fmi2::fmi2Component,
+            x_nominal: *mut __fmi2::fmi2Real,
+            nx: usize,
+        ) -> __fmi2::fmi2Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe {
+                __ffi::me_read::<$model>(c, __Func::GetNominalsOfContinuousStates, x_nominal, nx)
+            }
+        }
     };
     (@check $t:path) => {
         const _: () = {
@@ -62,7 +241,7 @@ macro_rules! export_fmu {
             const _: t::fmi2GetStringStatusTYPE = Some(fmi2GetStringStatus);
         };
     };
-    (@fns $model:ty, $t:path, [$($attr:meta)*]) => {
+    (@fns $model:ty, $t:path, [$($attr:meta)*], $me:ident) => {
         #[allow(unused_imports)]
         use $t as __fmi2;
         use $crate::ffi as __ffi;
@@ -119,6 +298,7 @@ macro_rules! export_fmu {
                     functions.cast(),
                     visible,
                     loggingOn,
+                    $crate::export_fmu!(@hooks $me $model),
                 )
             }
         }
@@ -374,25 +554,23 @@ macro_rules! export_fmu {
             // SAFETY: forwarded unchanged; checked in ffi.
             unsafe { __ffi::deserialize::<$model>(c, serializedState, size, FMUstate) }
         }
-        /// fmi2GetDirectionalDerivative: not provided
-        /// (providesDirectionalDerivative = false).
+        /// fmi2GetDirectionalDerivative: for Model Exchange instances of a
+        /// model exported with `model_exchange`; refused otherwise
+        /// (providesDirectionalDerivative = false for Co-Simulation).
         /// # Safety
         /// The FMI 2.0 contract (2_1).
         $(#[$attr])*
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unused_variables)]
         pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
             c: __fmi2::fmi2Component,
-            _vUnknown_ref: *const __fmi2::fmi2ValueReference,
-            _nUnknown: usize,
-            _vKnown_ref: *const __fmi2::fmi2ValueReference,
-            _nKnown: usize,
-            _dvKnown: *const __fmi2::fmi2Real,
-            _dvUnknown: *mut __fmi2::fmi2Real,
+            vUnknown_ref: *const __fmi2::fmi2ValueReference,
+            nUnknown: usize,
+            vKnown_ref: *const __fmi2::fmi2ValueReference,
+            nKnown: usize,
+            dvKnown: *const __fmi2::fmi2Real,
+            dvUnknown: *mut __fmi2::fmi2Real,
         ) -> __fmi2::fmi2Status {
-            // SAFETY: forwarded; the arrays are not read.
-            unsafe {
-                __ffi::unsupported::<$model>(c, __Func::GetDirectionalDerivative, "providesDirectionalDerivative=false")
-            }
+            $crate::export_fmu!(@dd $me $model, c, vUnknown_ref, nUnknown, vKnown_ref, nKnown, dvKnown, dvUnknown)
         }
         /// fmi2SetRealInputDerivatives: not provided (canInterpolateInputs = false).
         /// # Safety

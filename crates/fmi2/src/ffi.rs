@@ -12,11 +12,11 @@
 //! [`export_fmu!`]: crate::export_fmu
 
 use super::ctypes as c;
-use super::instance::{Instance, Status, MAGIC};
+use super::instance::{Instance, MeHooks, Status, MAGIC};
 use super::logging::{log_once, Logger};
-use super::model::FmuModel;
+use super::model::{ContinuousModel, FmuModel};
 use super::snapshot::Saved;
-use super::state::Func;
+use super::state::{Func, Interface};
 use std::any::Any;
 use std::ffi::{c_char, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -140,6 +140,7 @@ pub fn get_version() -> *const c_char {
 
 /// # Safety
 /// The arguments of fmi2Instantiate as the standard defines them.
+#[allow(clippy::too_many_arguments)]
 pub unsafe fn instantiate<M: FmuModel>(
     name: c::fmi2String,
     fmu_type: c::fmi2Type,
@@ -148,6 +149,7 @@ pub unsafe fn instantiate<M: FmuModel>(
     functions: *const c::fmi2CallbackFunctions,
     _visible: c::fmi2Boolean,
     logging_on: c::fmi2Boolean,
+    me: Option<MeHooks<M>>,
 ) -> c::fmi2Component {
     if functions.is_null() {
         return std::ptr::null_mut();
@@ -182,17 +184,19 @@ pub unsafe fn instantiate<M: FmuModel>(
                 ))
             }
         };
-        if fmu_type != c::fmi2CoSimulation {
-            let kind = if fmu_type == c::fmi2ModelExchange {
-                "fmi2ModelExchange".to_owned()
-            } else {
-                format!("fmuType {fmu_type}")
-            };
-            return Err((
-                name,
-                format!("fmi2Instantiate: {kind} requested; this FMU is Co-Simulation only"),
-            ));
-        }
+        let interface = match fmu_type {
+            c::fmi2CoSimulation => Interface::CoSimulation,
+            c::fmi2ModelExchange => Interface::ModelExchange,
+            other => {
+                return Err((
+                    name,
+                    format!(
+                        "fmi2Instantiate: fmuType {other} is neither fmi2ModelExchange (0) nor \
+                         fmi2CoSimulation (1)"
+                    ),
+                ))
+            }
+        };
         // SAFETY: as above.
         let guid = match unsafe { str_arg(guid) } {
             Some(Ok(g)) => g.to_owned(),
@@ -212,7 +216,7 @@ pub unsafe fn instantiate<M: FmuModel>(
         let cname = CString::new(name.clone())
             .map_err(|_| (name.clone(), "bad instanceName".to_owned()))?;
         let logger = Logger::new(cb.logger, env, cname, logging_on != c::fmi2False);
-        match Instance::<M>::new(logger, &guid, res.as_deref()) {
+        match Instance::<M>::new(logger, &guid, res.as_deref(), interface, me) {
             Ok(inst) => Ok(Box::into_raw(inst) as c::fmi2Component),
             Err((_, msg)) => Err((name, format!("fmi2Instantiate: {msg}"))),
         }
@@ -752,6 +756,149 @@ pub unsafe fn deserialize<M: FmuModel>(
                 },
                 Err(s) => s,
             }
+        })
+    }
+}
+
+// Model Exchange (3_2): written by `export_fmu!(M, model_exchange)`.
+
+/// # Safety
+/// `comp` as in `with`.
+pub unsafe fn me_simple<M: ContinuousModel>(comp: c::fmi2Component, f: Func) -> Status {
+    // SAFETY: see `with`.
+    unsafe {
+        with::<M>(comp, f, |i| match f {
+            Func::EnterEventMode => i.enter_event_mode(),
+            Func::EnterContinuousTimeMode => i.enter_continuous_time_mode(),
+            _ => unreachable!("me_simple is called for the argument-free ME calls only"),
+        })
+    }
+}
+
+/// # Safety
+/// `comp` as in `with`; `info` NULL or writable.
+pub unsafe fn new_discrete_states<M: ContinuousModel>(
+    comp: c::fmi2Component,
+    info: *mut c::fmi2EventInfo,
+) -> Status {
+    // SAFETY: see `with`; `info` checked for NULL, writable by contract.
+    unsafe {
+        with::<M>(comp, Func::NewDiscreteStates, |i| match info.as_mut() {
+            None => null_arg(i, Func::NewDiscreteStates, "fmi2EventInfo", 1),
+            Some(out) => match i.new_discrete_states() {
+                Ok(e) => {
+                    *out = e.to_c();
+                    c::fmi2OK
+                }
+                Err(s) => s,
+            },
+        })
+    }
+}
+
+/// # Safety
+/// `comp` as in `with`; the two flags NULL or writable.
+pub unsafe fn completed_integrator_step<M: ContinuousModel>(
+    comp: c::fmi2Component,
+    _no_prior: c::fmi2Boolean,
+    enter_event_mode: *mut c::fmi2Boolean,
+    terminate: *mut c::fmi2Boolean,
+) -> Status {
+    // SAFETY: see `with`; both flags checked for NULL, writable by contract.
+    unsafe {
+        with::<M>(comp, Func::CompletedIntegratorStep, |i| {
+            match (enter_event_mode.as_mut(), terminate.as_mut()) {
+                (Some(e), Some(t)) => {
+                    let (event, stop) = i.completed_integrator_step();
+                    *e = event as c::fmi2Boolean;
+                    *t = stop as c::fmi2Boolean;
+                    c::fmi2OK
+                }
+                (None, _) => null_arg(i, Func::CompletedIntegratorStep, "enterEventMode", 1),
+                (_, None) => null_arg(i, Func::CompletedIntegratorStep, "terminateSimulation", 1),
+            }
+        })
+    }
+}
+
+/// # Safety
+/// `comp` as in `with`.
+pub unsafe fn set_time<M: ContinuousModel>(comp: c::fmi2Component, t: f64) -> Status {
+    // SAFETY: see `with`.
+    unsafe { with::<M>(comp, Func::SetTime, |i| i.set_time(t)) }
+}
+
+/// # Safety
+/// `comp` as in `with`; `x` NULL or `nx` readable values.
+pub unsafe fn set_continuous_states<M: ContinuousModel>(
+    comp: c::fmi2Component,
+    x: *const f64,
+    nx: usize,
+) -> Status {
+    // SAFETY: see `with`; the array is checked by `slice_in`.
+    unsafe {
+        with::<M>(comp, Func::SetContinuousStates, |i| match slice_in(x, nx) {
+            Some(x) => i.set_continuous_states(x),
+            None => null_arg(i, Func::SetContinuousStates, "x", nx),
+        })
+    }
+}
+
+/// fmi2GetDerivatives, fmi2GetEventIndicators, fmi2GetContinuousStates and
+/// fmi2GetNominalsOfContinuousStates: one output array of length `n`.
+///
+/// # Safety
+/// `comp` as in `with`; `out` NULL or `n` writable values.
+pub unsafe fn me_read<M: ContinuousModel>(
+    comp: c::fmi2Component,
+    f: Func,
+    out: *mut f64,
+    n: usize,
+) -> Status {
+    // SAFETY: see `with`; the array is checked by `slice_out`.
+    unsafe {
+        with::<M>(comp, f, |i| {
+            let Some(out) = slice_out(out, n) else {
+                return null_arg(i, f, "the output array", n);
+            };
+            match f {
+                Func::GetDerivatives => i.get_derivatives(out),
+                Func::GetEventIndicators => i.get_event_indicators(out),
+                Func::GetContinuousStates => i.get_continuous_states(out),
+                Func::GetNominalsOfContinuousStates => i.get_nominals(out),
+                _ => unreachable!("me_read is called for the four array reads only"),
+            }
+        })
+    }
+}
+
+/// # Safety
+/// `comp` as in `with`; the arrays NULL or of their lengths.
+pub unsafe fn get_directional_derivative<M: ContinuousModel>(
+    comp: c::fmi2Component,
+    unknowns: *const c::fmi2ValueReference,
+    n_unknown: usize,
+    knowns: *const c::fmi2ValueReference,
+    n_known: usize,
+    dv_known: *const f64,
+    dv_unknown: *mut f64,
+) -> Status {
+    let f = Func::GetDirectionalDerivative;
+    // SAFETY: see `with`; every array is checked by `slice_in`/`slice_out`.
+    unsafe {
+        with::<M>(comp, f, |i| {
+            if i.interface == Interface::CoSimulation {
+                return i.unsupported(f, "providesDirectionalDerivative=false for Co-Simulation");
+            }
+            let (Some(u), Some(k), Some(dk), Some(du)) = (
+                slice_in(unknowns, n_unknown),
+                slice_in(knowns, n_known),
+                slice_in(dv_known, n_known),
+                slice_out(dv_unknown, n_unknown),
+            ) else {
+                return null_arg(i, f, "an array", n_known.max(n_unknown));
+            };
+            i.get_directional_derivative(u, k, dk, du)
         })
     }
 }

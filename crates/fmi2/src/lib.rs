@@ -34,5 +34,5 @@ pub mod xml;
 #[cfg(test)]
 mod tests;
 
-pub use model::{FmuModel, ModelError, ModelInfo};
+pub use model::{ContinuousModel, FmuModel, ModelError, ModelExchangeInfo, ModelInfo};
 pub use variables::{indexed, Table, Values, Variable};

@@ -15,6 +15,19 @@ pub struct ModelInfo {
     /// Text of documentation/index.html inside the archive (the packager
     /// adds the interface table generated from the variables).
     pub documentation: &'static str,
+    /// The Model Exchange interface, for a model that implements
+    /// [`ContinuousModel`] and is exported with `export_fmu!(M,
+    /// model_exchange)`; `None`: Co-Simulation only.
+    pub model_exchange: Option<ModelExchangeInfo>,
+}
+
+/// What the XML says of a model's Model Exchange interface besides its
+/// states, which the table declares ([`crate::Variable::state`],
+/// [`crate::Variable::derivative_of`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ModelExchangeInfo {
+    /// `numberOfEventIndicators`: the length of [`ContinuousModel::event_indicators`]' output.
+    pub event_indicators: usize,
 }
 
 /// A refusal by the model, naming the variable it concerns when there is one.
@@ -79,4 +92,44 @@ pub trait FmuModel: Sized + Send + 'static {
     /// Restores a state written by `save` into a model built by `start`
     /// from the same values.
     fn load(&mut self, state: &[f64]) -> Result<(), ModelError>;
+}
+
+/// What the next time event is, as fmi2NewDiscreteStates reports it.
+pub type NextTimeEvent = Option<f64>;
+
+/// A model with a continuous-time form: the importer's solver integrates
+/// its continuous states (FMI 2.0 Model Exchange, 3_1). The states, their
+/// derivatives and the inputs live in the layer's [`Values`] (the table
+/// marks the states and names each derivative's state), so that the
+/// importer's sets, fmi2SetContinuousStates and the FMU state all write one
+/// place; the model computes from them. Every method but `check_continuous`
+/// must not allocate.
+pub trait ContinuousModel: FmuModel {
+    /// Refuses a parameter set that has no continuous-time form, naming the
+    /// parameter (called when a Model Exchange instance leaves
+    /// Initialization Mode, after [`FmuModel::start`]).
+    fn check_continuous(&self, values: &Values) -> Result<(), ModelError>;
+    /// Writes the state derivatives and every output at time `t` from the
+    /// states and inputs in `values`.
+    fn evaluate(&mut self, values: &mut Values, t: f64) -> Result<(), ModelError>;
+    /// The event indicators at `t` (`out` has
+    /// [`ModelExchangeInfo::event_indicators`] elements); `evaluate` has
+    /// run on the same values.
+    fn event_indicators(&self, values: &Values, t: f64, out: &mut [f64]);
+    /// The first time event after `t`, if any.
+    fn next_time_event(&self, values: &Values, t: f64) -> NextTimeEvent;
+    /// The states' nominal magnitudes, in the order of the states
+    /// (the order of the derivatives in the table).
+    fn nominals(values: &Values, out: &mut [f64]);
+    /// The directional derivative at `t`: `seed` holds a Real value per
+    /// value reference (zero but at the knowns: states and inputs), and the
+    /// tangent of every derivative and output is written into `out` at its
+    /// value reference (the rest of `out` is left as it is).
+    fn tangent(
+        &mut self,
+        values: &Values,
+        t: f64,
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), ModelError>;
 }

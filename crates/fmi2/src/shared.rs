@@ -47,6 +47,10 @@ pub fn settable_in(v: &Variable, state: State, rules: SetRules) -> bool {
         State::InitializationMode => {
             v.initial == Some(Initial::Exact) || v.causality == Causality::Input
         }
+        // 3_2's condition 5: continuous inputs and the continuous states.
+        State::ContinuousTimeMode => {
+            (v.causality == Causality::Input && v.variability == Variability::Continuous) || v.state
+        }
         _ => {
             v.causality == Causality::Input
                 || (v.causality == Causality::Parameter && v.variability == Variability::Tunable)
@@ -56,15 +60,17 @@ pub fn settable_in(v: &Variable, state: State, rules: SetRules) -> bool {
 
 /// The states a set can be allowed in, with the rules, as bits of
 /// [`SetRule::states`]: the rules differ only in Instantiated.
-pub const SET_STATES: [(State, SetRules); 4] = [
+pub const SET_STATES: [(State, SetRules); 6] = [
     (State::Instantiated, SetRules::Fmi2),
     (State::InitializationMode, SetRules::Fmi2),
     (State::StepComplete, SetRules::Fmi2),
     (State::Instantiated, SetRules::Fmi3),
+    (State::EventMode, SetRules::Fmi2),
+    (State::ContinuousTimeMode, SetRules::Fmi2),
 ];
 
 /// Every bit of [`SET_STATES`].
-const ALL_SET_BITS: u8 = 0b1111;
+const ALL_SET_BITS: u8 = 0b11_1111;
 
 /// The bit of `state` under `rules` in [`SetRule::states`]: `1 << ` its
 /// position in [`SET_STATES`]; 0 for states in which no set is allowed
@@ -173,6 +179,8 @@ pub fn set_index(state: State, rules: SetRules) -> Option<usize> {
         (State::InitializationMode, _) => Some(1),
         (State::StepComplete, _) => Some(2),
         (State::Instantiated, SetRules::Fmi3) => Some(3),
+        (State::EventMode, _) => Some(4),
+        (State::ContinuousTimeMode, _) => Some(5),
         _ => None,
     }
 }
@@ -185,18 +193,26 @@ pub struct Consts {
     pub guid: String,
     pub start_values: Values,
     /// Per state of [`SET_STATES`], per Real / Integer value reference.
-    pub real_ranges: [Vec<SetRange>; 4],
-    pub int_ranges: [Vec<SetRange>; 4],
+    pub real_ranges: [Vec<SetRange>; 6],
+    pub int_ranges: [Vec<SetRange>; 6],
     /// Value references of the Real outputs, ascending.
     pub outputs: Vec<usize>,
     /// The same as maximal runs of consecutive value references, so that
     /// doStep's snapshot and finiteness check are slice operations.
     pub output_runs: Vec<Range<usize>>,
+    /// The continuous states and their derivatives as Real value
+    /// references, in state-vector order (Model Exchange; empty otherwise).
+    pub states: Vec<usize>,
+    pub derivatives: Vec<usize>,
+    /// Real value references a directional derivative may seed (inputs
+    /// and states) and ask for (outputs and derivatives), as flags per vr.
+    pub knowns: Vec<bool>,
+    pub unknowns: Vec<bool>,
 }
 
 impl Consts {
     pub fn build(info: ModelInfo, table: Table, guid: String) -> Self {
-        let ranges = |vrs: &[usize]| -> [Vec<SetRange>; 4] {
+        let ranges = |vrs: &[usize]| -> [Vec<SetRange>; 6] {
             SET_STATES.map(|(st, rules)| {
                 vrs.iter()
                     .map(|&i| SetRange::of(&SetRule::of(&table.variables[i]), set_bit(st, rules)))
@@ -213,8 +229,22 @@ impl Consts {
                 _ => output_runs.push(vr..vr + 1),
             }
         }
+        let (states, derivatives) = table.states_and_derivatives();
+        let real_var = |vr: usize| &table.variables[table.reals[vr]];
+        let knowns = (0..table.reals.len())
+            .map(|vr| real_var(vr).causality == Causality::Input || real_var(vr).state)
+            .collect();
+        let unknowns = (0..table.reals.len())
+            .map(|vr| {
+                real_var(vr).causality == Causality::Output || real_var(vr).derivative_of.is_some()
+            })
+            .collect();
         Consts {
             start_values: table.start_values(),
+            states,
+            derivatives,
+            knowns,
+            unknowns,
             info,
             guid,
             real_ranges,

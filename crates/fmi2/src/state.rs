@@ -1,6 +1,12 @@
-//! The co-simulation state machine of FMI 2.0 (4_2, "State Machine of
-//! Calling Sequence from Master to Slave") as one table: for every function,
-//! the set of states in which a call is allowed. Each entry point checks it
+//! The state machines of FMI 2.0 Co-Simulation (4_2, "State Machine of
+//! Calling Sequence from Master to Slave") and Model Exchange (3_2, "State
+//! Machine of Calling Sequence") as one table: for every function, the set
+//! of states in which a call is allowed, and the interface it belongs to.
+//! The two machines share Instantiated, Initialization Mode, terminated,
+//! error and fatal, and agree on them for every common function; the other
+//! states are one interface's own (stepComplete .. stepCanceled for
+//! Co-Simulation, Event Mode and Continuous-Time Mode for Model Exchange),
+//! so one mask per function holds both tables. Each entry point checks it
 //! once, before anything else.
 //!
 //! The per-variable conditions of the table for sets (its numbers 1, 3, 6)
@@ -25,10 +31,32 @@ pub enum State {
     Terminated = 6,
     Error = 7,
     Fatal = 8,
+    /// Model Exchange only (3_2).
+    EventMode = 9,
+    /// Model Exchange only (3_2).
+    ContinuousTimeMode = 10,
+}
+
+/// The interface an instance was instantiated for (fmi2Instantiate's
+/// `fmuType`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Interface {
+    ModelExchange,
+    CoSimulation,
+}
+
+impl Interface {
+    /// The name of `fmuType` as the standard spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Interface::ModelExchange => "fmi2ModelExchange",
+            Interface::CoSimulation => "fmi2CoSimulation",
+        }
+    }
 }
 
 impl State {
-    pub const ALL: [State; 9] = [
+    pub const ALL: [State; 11] = [
         State::Instantiated,
         State::InitializationMode,
         State::StepComplete,
@@ -38,6 +66,8 @@ impl State {
         State::Terminated,
         State::Error,
         State::Fatal,
+        State::EventMode,
+        State::ContinuousTimeMode,
     ];
     pub fn from_u8(v: u8) -> Option<State> {
         State::ALL.get(v as usize).copied()
@@ -57,6 +87,8 @@ impl State {
             State::Terminated => "terminated",
             State::Error => "error",
             State::Fatal => "fatal",
+            State::EventMode => "Event Mode",
+            State::ContinuousTimeMode => "Continuous-Time Mode",
         }
     }
 }
@@ -96,6 +128,16 @@ pub enum Func {
     GetIntegerStatus,
     GetBooleanStatus,
     GetStringStatus,
+    EnterEventMode,
+    NewDiscreteStates,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+    SetTime,
+    SetContinuousStates,
+    GetEventIndicators,
+    GetContinuousStates,
+    GetDerivatives,
+    GetNominalsOfContinuousStates,
 }
 
 const fn mask(states: &[State]) -> u16 {
@@ -111,6 +153,8 @@ const fn mask(states: &[State]) -> u16 {
 use State::*;
 
 // Columns of the standard's table, in its order.
+// The Model Exchange states of 3_2's columns.
+const ME_RUNNING: u16 = mask(&[EventMode, ContinuousTimeMode]);
 const ALL_BUT_START: u16 = mask(&[
     Instantiated,
     InitializationMode,
@@ -120,7 +164,7 @@ const ALL_BUT_START: u16 = mask(&[
     StepCanceled,
     Terminated,
     Error,
-]);
+]) | ME_RUNNING;
 const FREE_RESET: u16 = mask(&[
     Instantiated,
     InitializationMode,
@@ -129,7 +173,7 @@ const FREE_RESET: u16 = mask(&[
     StepCanceled,
     Terminated,
     Error,
-]);
+]) | ME_RUNNING;
 const GETS: u16 = mask(&[
     InitializationMode,
     StepComplete,
@@ -137,8 +181,11 @@ const GETS: u16 = mask(&[
     StepCanceled,
     Terminated,
     Error,
-]);
-const SETS: u16 = mask(&[Instantiated, InitializationMode, StepComplete]);
+]) | ME_RUNNING;
+// Sets in Event Mode (3_2's condition 4) and Continuous-Time Mode (5):
+// the per-variable rules are shared::settable_in's.
+const SETS: u16 = mask(&[Instantiated, InitializationMode, StepComplete]) | ME_RUNNING;
+const SETS_NOT_REAL: u16 = mask(&[Instantiated, InitializationMode, StepComplete, EventMode]);
 const GET_STATE: u16 = mask(&[
     Instantiated,
     InitializationMode,
@@ -147,7 +194,10 @@ const GET_STATE: u16 = mask(&[
     StepCanceled,
     Terminated,
     Error,
-]);
+]) | ME_RUNNING;
+// fmi2GetEventIndicators, ...: Initialization, Event and Continuous-Time
+// Mode, terminated, error (3_2).
+const ME_GETS: u16 = mask(&[InitializationMode, Terminated, Error]) | ME_RUNNING;
 const STATUS: u16 = mask(&[StepComplete, StepInProgress, StepFailed, Terminated]);
 
 impl Func {
@@ -159,9 +209,10 @@ impl Func {
             Func::FreeInstance | Func::Reset => FREE_RESET,
             Func::SetupExperiment | Func::EnterInitializationMode => mask(&[Instantiated]),
             Func::ExitInitializationMode => mask(&[InitializationMode]),
-            Func::Terminate => mask(&[StepComplete, StepFailed]),
+            Func::Terminate => mask(&[StepComplete, StepFailed]) | ME_RUNNING,
             Func::GetReal | Func::GetInteger | Func::GetBoolean | Func::GetString => GETS,
-            Func::SetReal | Func::SetInteger | Func::SetBoolean | Func::SetString => SETS,
+            Func::SetReal => SETS,
+            Func::SetInteger | Func::SetBoolean | Func::SetString => SETS_NOT_REAL,
             Func::GetFMUstate => GET_STATE,
             Func::SetFMUstate
             | Func::FreeFMUstate
@@ -169,7 +220,9 @@ impl Func {
             | Func::SerializeFMUstate
             | Func::DeSerializeFMUstate => FREE_RESET,
             Func::GetDirectionalDerivative => GETS,
-            Func::SetRealInputDerivatives => SETS,
+            Func::SetRealInputDerivatives => {
+                mask(&[Instantiated, InitializationMode, StepComplete])
+            }
             Func::GetRealOutputDerivatives => {
                 mask(&[StepComplete, StepFailed, StepCanceled, Terminated, Error])
             }
@@ -180,6 +233,43 @@ impl Func {
             | Func::GetIntegerStatus
             | Func::GetBooleanStatus
             | Func::GetStringStatus => STATUS,
+            Func::EnterEventMode => ME_RUNNING,
+            Func::NewDiscreteStates | Func::EnterContinuousTimeMode => mask(&[EventMode]),
+            Func::CompletedIntegratorStep | Func::SetContinuousStates => {
+                mask(&[ContinuousTimeMode])
+            }
+            // 3_2's condition 8 (Event Mode) is for pure discrete-time FMUs
+            // only, which this layer's models are not.
+            Func::SetTime => mask(&[ContinuousTimeMode]),
+            Func::GetEventIndicators | Func::GetContinuousStates | Func::GetDerivatives => ME_GETS,
+            Func::GetNominalsOfContinuousStates => mask(&[Instantiated]) | ME_GETS,
+        }
+    }
+
+    /// The interface a function belongs to; `None` for the common API
+    /// (2_1), which both have.
+    pub const fn interface(self) -> Option<Interface> {
+        match self {
+            Func::SetRealInputDerivatives
+            | Func::GetRealOutputDerivatives
+            | Func::DoStep
+            | Func::CancelStep
+            | Func::GetStatus
+            | Func::GetRealStatus
+            | Func::GetIntegerStatus
+            | Func::GetBooleanStatus
+            | Func::GetStringStatus => Some(Interface::CoSimulation),
+            Func::EnterEventMode
+            | Func::NewDiscreteStates
+            | Func::EnterContinuousTimeMode
+            | Func::CompletedIntegratorStep
+            | Func::SetTime
+            | Func::SetContinuousStates
+            | Func::GetEventIndicators
+            | Func::GetContinuousStates
+            | Func::GetDerivatives
+            | Func::GetNominalsOfContinuousStates => Some(Interface::ModelExchange),
+            _ => None,
         }
     }
 
@@ -221,10 +311,20 @@ impl Func {
             Func::GetIntegerStatus => "fmi2GetIntegerStatus",
             Func::GetBooleanStatus => "fmi2GetBooleanStatus",
             Func::GetStringStatus => "fmi2GetStringStatus",
+            Func::EnterEventMode => "fmi2EnterEventMode",
+            Func::NewDiscreteStates => "fmi2NewDiscreteStates",
+            Func::EnterContinuousTimeMode => "fmi2EnterContinuousTimeMode",
+            Func::CompletedIntegratorStep => "fmi2CompletedIntegratorStep",
+            Func::SetTime => "fmi2SetTime",
+            Func::SetContinuousStates => "fmi2SetContinuousStates",
+            Func::GetEventIndicators => "fmi2GetEventIndicators",
+            Func::GetContinuousStates => "fmi2GetContinuousStates",
+            Func::GetDerivatives => "fmi2GetDerivatives",
+            Func::GetNominalsOfContinuousStates => "fmi2GetNominalsOfContinuousStates",
         }
     }
 
-    pub const ALL: [Func; 31] = [
+    pub const ALL: [Func; 41] = [
         Func::SetDebugLogging,
         Func::FreeInstance,
         Func::SetupExperiment,
@@ -256,6 +356,16 @@ impl Func {
         Func::GetIntegerStatus,
         Func::GetBooleanStatus,
         Func::GetStringStatus,
+        Func::EnterEventMode,
+        Func::NewDiscreteStates,
+        Func::EnterContinuousTimeMode,
+        Func::CompletedIntegratorStep,
+        Func::SetTime,
+        Func::SetContinuousStates,
+        Func::GetEventIndicators,
+        Func::GetContinuousStates,
+        Func::GetDerivatives,
+        Func::GetNominalsOfContinuousStates,
     ];
 }
 
@@ -263,42 +373,54 @@ impl Func {
 mod tests {
     use super::*;
 
-    /// The standard's table transcribed as rows of x/blank (numbers count as
-    /// allowed: their conditions are per variable), columns instantiated ..
-    /// fatal. Kept independent of the masks above so that a typo in either
-    /// shows.
+    /// The standards' tables (4_2 for Co-Simulation, 3_2 for Model
+    /// Exchange) transcribed as rows of x/blank (numbers count as allowed:
+    /// their conditions are per variable; 3_2's condition 8 does not apply),
+    /// columns instantiated .. fatal of 4_2, then Event Mode and
+    /// Continuous-Time Mode of 3_2. Kept independent of the masks above so
+    /// that a typo in either shows.
     const SPEC: &[(&str, &str)] = &[
-        ("fmi2SetDebugLogging", "xxxxxxxx."),
-        ("fmi2FreeInstance", "xxx.xxxx."),
-        ("fmi2SetupExperiment", "x........"),
-        ("fmi2EnterInitializationMode", "x........"),
-        ("fmi2ExitInitializationMode", ".x......."),
-        ("fmi2Terminate", "..x.x...."),
-        ("fmi2Reset", "xxx.xxxx."),
-        ("fmi2GetReal", ".xx.xxxx."),
-        ("fmi2GetInteger", ".xx.xxxx."),
-        ("fmi2GetBoolean", ".xx.xxxx."),
-        ("fmi2GetString", ".xx.xxxx."),
-        ("fmi2SetReal", "xxx......"),
-        ("fmi2SetInteger", "xxx......"),
-        ("fmi2SetBoolean", "xxx......"),
-        ("fmi2SetString", "xxx......"),
-        ("fmi2GetFMUstate", "xxx.xxxx."),
-        ("fmi2SetFMUstate", "xxx.xxxx."),
-        ("fmi2FreeFMUstate", "xxx.xxxx."),
-        ("fmi2SerializedFMUstateSize", "xxx.xxxx."),
-        ("fmi2SerializeFMUstate", "xxx.xxxx."),
-        ("fmi2DeSerializeFMUstate", "xxx.xxxx."),
-        ("fmi2GetDirectionalDerivative", ".xx.xxxx."),
-        ("fmi2SetRealInputDerivatives", "xxx......"),
-        ("fmi2GetRealOutputDerivatives", "..x.xxxx."),
-        ("fmi2DoStep", "..x......"),
-        ("fmi2CancelStep", "...x....."),
-        ("fmi2GetStatus", "..xxx.x.."),
-        ("fmi2GetRealStatus", "..xxx.x.."),
-        ("fmi2GetIntegerStatus", "..xxx.x.."),
-        ("fmi2GetBooleanStatus", "..xxx.x.."),
-        ("fmi2GetStringStatus", "..xxx.x.."),
+        ("fmi2SetDebugLogging", "xxxxxxxx.xx"),
+        ("fmi2FreeInstance", "xxx.xxxx.xx"),
+        ("fmi2SetupExperiment", "x.........."),
+        ("fmi2EnterInitializationMode", "x.........."),
+        ("fmi2ExitInitializationMode", ".x........."),
+        ("fmi2Terminate", "..x.x....xx"),
+        ("fmi2Reset", "xxx.xxxx.xx"),
+        ("fmi2GetReal", ".xx.xxxx.xx"),
+        ("fmi2GetInteger", ".xx.xxxx.xx"),
+        ("fmi2GetBoolean", ".xx.xxxx.xx"),
+        ("fmi2GetString", ".xx.xxxx.xx"),
+        ("fmi2SetReal", "xxx......xx"),
+        ("fmi2SetInteger", "xxx......x."),
+        ("fmi2SetBoolean", "xxx......x."),
+        ("fmi2SetString", "xxx......x."),
+        ("fmi2GetFMUstate", "xxx.xxxx.xx"),
+        ("fmi2SetFMUstate", "xxx.xxxx.xx"),
+        ("fmi2FreeFMUstate", "xxx.xxxx.xx"),
+        ("fmi2SerializedFMUstateSize", "xxx.xxxx.xx"),
+        ("fmi2SerializeFMUstate", "xxx.xxxx.xx"),
+        ("fmi2DeSerializeFMUstate", "xxx.xxxx.xx"),
+        ("fmi2GetDirectionalDerivative", ".xx.xxxx.xx"),
+        ("fmi2SetRealInputDerivatives", "xxx........"),
+        ("fmi2GetRealOutputDerivatives", "..x.xxxx..."),
+        ("fmi2DoStep", "..x........"),
+        ("fmi2CancelStep", "...x......."),
+        ("fmi2GetStatus", "..xxx.x...."),
+        ("fmi2GetRealStatus", "..xxx.x...."),
+        ("fmi2GetIntegerStatus", "..xxx.x...."),
+        ("fmi2GetBooleanStatus", "..xxx.x...."),
+        ("fmi2GetStringStatus", "..xxx.x...."),
+        ("fmi2EnterEventMode", ".........xx"),
+        ("fmi2NewDiscreteStates", ".........x."),
+        ("fmi2EnterContinuousTimeMode", ".........x."),
+        ("fmi2CompletedIntegratorStep", "..........x"),
+        ("fmi2SetTime", "..........x"),
+        ("fmi2SetContinuousStates", "..........x"),
+        ("fmi2GetEventIndicators", ".x....xx.xx"),
+        ("fmi2GetContinuousStates", ".x....xx.xx"),
+        ("fmi2GetDerivatives", ".x....xx.xx"),
+        ("fmi2GetNominalsOfContinuousStates", "xx....xx.xx"),
     ];
 
     #[test]
@@ -312,6 +434,30 @@ mod tests {
                 .1;
             for (s, c) in State::ALL.iter().zip(row.chars()) {
                 assert_eq!(f.allows(*s), c == 'x', "{} in {}", f.c_name(), s.name());
+            }
+        }
+    }
+
+    /// A function of one interface is allowed in no state that only the
+    /// other interface reaches.
+    #[test]
+    fn interfaces_keep_to_their_states() {
+        let cs_only = [
+            State::StepComplete,
+            State::StepInProgress,
+            State::StepFailed,
+            State::StepCanceled,
+        ];
+        let me_only = [State::EventMode, State::ContinuousTimeMode];
+        for f in Func::ALL {
+            match f.interface() {
+                Some(Interface::ModelExchange) => {
+                    assert!(cs_only.iter().all(|&s| !f.allows(s)), "{}", f.c_name())
+                }
+                Some(Interface::CoSimulation) => {
+                    assert!(me_only.iter().all(|&s| !f.allows(s)), "{}", f.c_name())
+                }
+                None => {}
             }
         }
     }

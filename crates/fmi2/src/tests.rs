@@ -7,7 +7,7 @@
 use super::ctypes as c;
 use super::ffi;
 use super::logging::capture::{afsmc_capture_logger, Capture};
-use super::state::{Func, State};
+use super::state::{Func, Interface, State};
 use super::units;
 use super::{FmuModel, ModelError, ModelInfo, Table, Values, Variable};
 use std::ffi::{CStr, CString};
@@ -29,6 +29,7 @@ impl FmuModel for Demo {
             version: "0",
             default_experiment: (0.0, 1.0, 0.1),
             documentation: "",
+            model_exchange: None,
         }
     }
     fn table() -> Table {
@@ -109,6 +110,25 @@ impl FmuModel for Demo {
     }
 }
 
+/// No continuous-time form (no states): only to call the Model Exchange
+/// functions on a Co-Simulation instance, which refuses them.
+impl super::ContinuousModel for Demo {
+    fn check_continuous(&self, _: &Values) -> Result<(), ModelError> {
+        Ok(())
+    }
+    fn evaluate(&mut self, _: &mut Values, _: f64) -> Result<(), ModelError> {
+        Ok(())
+    }
+    fn event_indicators(&self, _: &Values, _: f64, _: &mut [f64]) {}
+    fn next_time_event(&self, _: &Values, _: f64) -> Option<f64> {
+        None
+    }
+    fn nominals(_: &Values, _: &mut [f64]) {}
+    fn tangent(&mut self, _: &Values, _: f64, _: &[f64], _: &mut [f64]) -> Result<(), ModelError> {
+        Ok(())
+    }
+}
+
 /// The same equations under another identifier: a state of one model must
 /// not load into the other.
 struct Twin(Demo);
@@ -185,6 +205,7 @@ impl<M: FmuModel> Fmu<M> {
                 &cb,
                 c::fmi2False,
                 c::fmi2False,
+                None,
             )
         };
         (comp, cap)
@@ -313,7 +334,7 @@ impl<M: FmuModel> Drop for Fmu<M> {
 #[test]
 fn instantiate_refuses_what_the_standard_forbids() {
     let g = guid::<Demo>();
-    let cases: [(Option<&CStr>, c::fmi2Type, Option<&CStr>, &str); 6] = [
+    let cases: [(Option<&CStr>, c::fmi2Type, Option<&CStr>, &str); 7] = [
         (None, c::fmi2CoSimulation, Some(&g), "instanceName is NULL"),
         (
             Some(c""),
@@ -331,8 +352,9 @@ fn instantiate_refuses_what_the_standard_forbids() {
             Some(c"a"),
             c::fmi2ModelExchange,
             Some(&g),
-            "fmi2ModelExchange",
+            "fmi2ModelExchange requested; Demo is Co-Simulation only",
         ),
+        (Some(c"a"), 7, Some(&g), "fmuType 7 is neither"),
         (
             Some(c"a"),
             c::fmi2CoSimulation,
@@ -359,6 +381,7 @@ fn instantiate_refuses_what_the_standard_forbids() {
             null(),
             0,
             0,
+            None,
         )
     };
     assert!(comp.is_null());
@@ -375,6 +398,7 @@ fn instantiate_refuses_what_the_standard_forbids() {
             &cb,
             0,
             0,
+            None,
         )
     };
     assert!(comp.is_null());
@@ -413,6 +437,7 @@ fn resource_locations_are_parsed_and_bad_ones_only_warned_about() {
             &cb,
             0,
             1,
+            None,
         )
     };
     assert!(!comp.is_null());
@@ -476,6 +501,22 @@ fn call(fmu: &Fmu<Demo>, f: Func) -> c::fmi2Status {
             Func::GetStringStatus => {
                 ffi::get_string_status::<Demo>(comp, c::fmi2PendingStatus, &mut null())
             }
+            Func::EnterEventMode | Func::EnterContinuousTimeMode => ffi::me_simple::<Demo>(comp, f),
+            Func::NewDiscreteStates => {
+                let mut info = c::fmi2EventInfo::default();
+                ffi::new_discrete_states::<Demo>(comp, &mut info)
+            }
+            Func::CompletedIntegratorStep => {
+                ffi::completed_integrator_step::<Demo>(comp, 0, &mut 0, &mut 0)
+            }
+            Func::SetTime => ffi::set_time::<Demo>(comp, 0.0),
+            Func::SetContinuousStates => ffi::set_continuous_states::<Demo>(comp, null(), 0),
+            Func::GetEventIndicators
+            | Func::GetContinuousStates
+            | Func::GetDerivatives
+            | Func::GetNominalsOfContinuousStates => {
+                ffi::me_read::<Demo>(comp, f, r.as_mut_ptr(), 0)
+            }
         }
     }
 }
@@ -510,6 +551,38 @@ fn reach(state: State) -> Fmu<Demo> {
 }
 
 #[test]
+fn model_exchange_calls_are_refused_by_a_co_simulation_instance() {
+    for s in [
+        State::Instantiated,
+        State::InitializationMode,
+        State::StepComplete,
+    ] {
+        for f in Func::ALL {
+            if f.interface() != Some(Interface::ModelExchange) {
+                continue;
+            }
+            let fmu = reach(s);
+            assert_eq!(
+                call(&fmu, f),
+                c::fmi2Error,
+                "{} in {}",
+                f.c_name(),
+                s.name()
+            );
+            assert!(
+                fmu.cap.text().contains(
+                    "belongs to Model Exchange; this instance was instantiated as fmi2CoSimulation"
+                ),
+                "{}: {}",
+                f.c_name(),
+                fmu.cap.text()
+            );
+            assert_eq!(fmu.state(), State::Error);
+        }
+    }
+}
+
+#[test]
 fn every_call_the_table_forbids_answers_error_in_every_reachable_state() {
     let reachable = [
         State::Instantiated,
@@ -521,7 +594,9 @@ fn every_call_the_table_forbids_answers_error_in_every_reachable_state() {
     ];
     for s in reachable {
         for f in Func::ALL {
-            if f == Func::FreeInstance {
+            // A Co-Simulation instance refuses them whatever its state
+            // (model_exchange_calls_are_refused_by_a_co_simulation_instance).
+            if f == Func::FreeInstance || f.interface() == Some(Interface::ModelExchange) {
                 continue;
             }
             let fmu = reach(s);

@@ -93,6 +93,10 @@ pub static M_PER_S_OHM: Unit = unit(
     [-1, -1, 2, 2, 0, 0, 0, 0],
     &[du("mm/(s.Ohm)", 1e3)],
 );
+/// The units of the Model Exchange derivatives.
+pub static RAD_PER_SECOND2: Unit = unit("rad/s2", [0, 0, -2, 0, 0, 0, 0, 1], &[du("deg/s2", DEG)]);
+pub static AMPERE_PER_SECOND: Unit = unit("A/s", [0, 0, -1, 1, 0, 0, 0, 0], &[du("mA/s", 1e3)]);
+pub static VOLT_PER_SECOND: Unit = unit("V/s", [1, 2, -4, -1, 0, 0, 0, 0], &[du("mV/s", 1e3)]);
 /// The catalog the XML writer draws from (only the units a table uses are
 /// written).
 pub static ALL: &[&Unit] = &[
@@ -121,6 +125,9 @@ pub static ALL: &[&Unit] = &[
     &V_PER_RAD_S,
     &M_PER_S_OHM,
     &PER_SECOND3,
+    &RAD_PER_SECOND2,
+    &AMPERE_PER_SECOND,
+    &VOLT_PER_SECOND,
 ];
 
 #[cfg(test)]

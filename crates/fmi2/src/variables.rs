@@ -102,9 +102,15 @@ pub struct Variable {
     /// Names of the knowns an InitialUnknown depends on (`None`: the
     /// variable is not an InitialUnknown).
     pub initial_dependencies: Option<Vec<String>>,
-    /// Names of the knowns (inputs) an output depends on at communication
-    /// points; empty for every output here (no direct feed-through).
+    /// Names of the knowns an output or a state derivative depends on in
+    /// Event and Continuous-Time Mode and at communication points (2_2,
+    /// `<Outputs>` and `<Derivatives>`): inputs and continuous states.
     pub output_dependencies: Vec<String>,
+    /// A continuous-time state of the Model Exchange interface (the
+    /// `derivative` attribute of its derivative names it).
+    pub state: bool,
+    /// For a state derivative, the name of its state.
+    pub derivative_of: Option<String>,
 }
 
 impl Variable {
@@ -125,6 +131,8 @@ impl Variable {
             display_unit: None,
             initial_dependencies: None,
             output_dependencies: Vec::new(),
+            state: false,
+            derivative_of: None,
         }
     }
 
@@ -173,6 +181,34 @@ impl Variable {
         self.initial = Some(Initial::Calculated);
         self.start = None;
         self.initial_dependencies = Some(init_deps.into_iter().map(Into::into).collect());
+        self
+    }
+    /// A continuous-time state (Model Exchange): an output or a local
+    /// variable whose derivative is declared with [`Variable::derivative_of`].
+    pub fn state(mut self) -> Self {
+        self.state = true;
+        self
+    }
+    /// A local variable calculated from the knowns (a state of the model
+    /// that is not an output).
+    pub fn local(mut self) -> Self {
+        self.causality = Causality::Local;
+        self.variability = Variability::Continuous;
+        self.initial = Some(Initial::Calculated);
+        self.start = None;
+        self
+    }
+    /// The derivative of the state `state`: local, continuous, calculated;
+    /// it depends on the knowns `deps` in Event and Continuous-Time Mode.
+    pub fn derivative_of(mut self, state: impl Into<String>) -> Self {
+        self = self.local();
+        self.derivative_of = Some(state.into());
+        self
+    }
+    /// The knowns (inputs and states) the variable depends on in Event and
+    /// Continuous-Time Mode and at communication points.
+    pub fn depends_on<S: Into<String>>(mut self, deps: impl IntoIterator<Item = S>) -> Self {
+        self.output_dependencies = deps.into_iter().map(Into::into).collect();
         self
     }
     pub fn discrete(mut self) -> Self {
@@ -320,6 +356,27 @@ impl Table {
         }
     }
 
+    /// The continuous states and their derivatives as Real value
+    /// references, in the order of the derivatives in the table (which is
+    /// the order of `<Derivatives>` and of the state vector of 3_2).
+    pub fn states_and_derivatives(&self) -> (Vec<usize>, Vec<usize>) {
+        let vr_of = |i: usize| self.reals.iter().position(|&p| p == i);
+        let mut states = Vec::new();
+        let mut derivatives = Vec::new();
+        for (i, v) in self.variables.iter().enumerate() {
+            let Some(state) = &v.derivative_of else {
+                continue;
+            };
+            let (Some(s), Some(d)) = (self.by_name(state).and_then(|(k, _)| vr_of(k)), vr_of(i))
+            else {
+                continue; // lint reports it
+            };
+            states.push(s);
+            derivatives.push(d);
+        }
+        (states, derivatives)
+    }
+
     /// Value references of the Real outputs, for the finite-output guard.
     pub fn real_outputs(&self) -> Vec<usize> {
         (0..self.reals.len())
@@ -396,16 +453,56 @@ impl Table {
                 match self.by_name(d) {
                     None => problems.push(format!("{}: dependency {d} does not exist", v.name)),
                     Some((_, k)) => {
-                        let known = k.causality == C::Input || k.initial == Some(Initial::Exact);
+                        let known =
+                            k.causality == C::Input || k.initial == Some(Initial::Exact) || k.state;
                         if !known {
                             problems.push(format!("{}: dependency {d} is not a known", v.name));
                         }
                     }
                 }
             }
+            // 2_2: the knowns of <Outputs> and <Derivatives> are the inputs
+            // and the continuous states.
             for d in &v.output_dependencies {
-                if self.by_name(d).map(|(_, k)| k.causality) != Some(C::Input) {
-                    problems.push(format!("{}: output dependency {d} is not an input", v.name));
+                let known = self
+                    .by_name(d)
+                    .is_some_and(|(_, k)| k.causality == C::Input || k.state);
+                if !known {
+                    problems.push(format!(
+                        "{}: dependency {d} is neither an input nor a state",
+                        v.name
+                    ));
+                }
+            }
+            if !v.output_dependencies.is_empty()
+                && v.causality != C::Output
+                && v.derivative_of.is_none()
+            {
+                problems.push(format!(
+                    "{}: only outputs and derivatives have run-time dependencies",
+                    v.name
+                ));
+            }
+            if let Some(state) = &v.derivative_of {
+                match self.by_name(state) {
+                    Some((_, k)) if k.state && k.kind == Kind::Real => {}
+                    _ => problems.push(format!(
+                        "{}: derivative of {state}, which is not a Real state",
+                        v.name
+                    )),
+                }
+            }
+            if v.state {
+                let n = self
+                    .variables
+                    .iter()
+                    .filter(|w| w.derivative_of.as_deref() == Some(v.name.as_str()))
+                    .count();
+                if n != 1 || v.kind != Kind::Real || v.variability != V::Continuous {
+                    problems.push(format!(
+                        "{}: a state must be a continuous Real with one derivative ({n} found)",
+                        v.name
+                    ));
                 }
             }
         }

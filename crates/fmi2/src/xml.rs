@@ -29,6 +29,20 @@ pub const CAPABILITIES: [(&str, &str); 9] = [
     ("canSerializeFMUstate", "true"),
 ];
 
+/// Capability flags of the `<ModelExchange>` element (3_3), for a model
+/// with [`ModelInfo::model_exchange`]: the derivatives are analytic
+/// (`providesDirectionalDerivative`), and fmi2CompletedIntegratorStep has
+/// nothing to do (no step events), so an importer may skip it.
+pub const ME_CAPABILITIES: [(&str, &str); 7] = [
+    ("needsExecutionTool", "false"),
+    ("completedIntegratorStepNotNeeded", "true"),
+    ("canBeInstantiatedOnlyOncePerProcess", "false"),
+    ("canNotUseMemoryManagementFunctions", "true"),
+    ("canGetAndSetFMUstate", "true"),
+    ("canSerializeFMUstate", "true"),
+    ("providesDirectionalDerivative", "true"),
+];
+
 fn num(v: f64) -> String {
     // Display of f64 is the shortest string that reads back to the same bits.
     format!("{v}")
@@ -43,6 +57,17 @@ fn write(info: &ModelInfo, table: &Table, guid: &str) -> String {
         "afsmc {} (Rust FMI 2.0 export layer)",
         env!("CARGO_PKG_VERSION")
     );
+    let event_indicators = info
+        .model_exchange
+        .map_or(0, |me| me.event_indicators)
+        .to_string();
+    // 1-based ScalarVariable index of a name (dependencies, derivative).
+    let index_of = |name: &str| {
+        table
+            .by_name(name)
+            .map(|(i, _)| i + 1)
+            .expect("dependency exists (Table::lint)")
+    };
     ev(Event::Start(
         BytesStart::new("fmiModelDescription").with_attributes([
             ("fmiVersion", "2.0"),
@@ -53,9 +78,17 @@ fn write(info: &ModelInfo, table: &Table, guid: &str) -> String {
             ("version", info.version),
             ("generationTool", generation_tool.as_str()),
             ("variableNamingConvention", "structured"),
-            ("numberOfEventIndicators", "0"),
+            ("numberOfEventIndicators", event_indicators.as_str()),
         ]),
     ));
+    if info.model_exchange.is_some() {
+        let mut me = BytesStart::new("ModelExchange");
+        me.push_attribute(("modelIdentifier", info.model_identifier));
+        for a in ME_CAPABILITIES {
+            me.push_attribute(a);
+        }
+        ev(Event::Empty(me));
+    }
     let mut cs = BytesStart::new("CoSimulation");
     cs.push_attribute(("modelIdentifier", info.model_identifier));
     for a in CAPABILITIES {
@@ -103,7 +136,7 @@ fn write(info: &ModelInfo, table: &Table, guid: &str) -> String {
                 ty.push_attribute(("displayUnit", d));
             }
         }
-        let attrs: Vec<(&str, String)> = [
+        let mut attrs: Vec<(&str, String)> = [
             ("min", v.min),
             ("max", v.max),
             ("nominal", v.nominal),
@@ -112,6 +145,9 @@ fn write(info: &ModelInfo, table: &Table, guid: &str) -> String {
         .into_iter()
         .filter_map(|(k, x)| x.map(|x| (k, fmt(x))))
         .collect();
+        if let Some(state) = &v.derivative_of {
+            attrs.push(("derivative", index_of(state).to_string()));
+        }
         for (k, x) in &attrs {
             ty.push_attribute((*k, x.as_str()));
         }
@@ -120,12 +156,6 @@ fn write(info: &ModelInfo, table: &Table, guid: &str) -> String {
     }
     ev(Event::End(BytesEnd::new("ModelVariables")));
 
-    let index_of = |name: &str| {
-        table
-            .by_name(name)
-            .map(|(i, _)| i + 1)
-            .expect("dependency exists (Table::lint)")
-    };
     let deps = |names: &[String]| {
         let mut idx: Vec<usize> = names.iter().map(|n| index_of(n)).collect();
         idx.sort_unstable();
@@ -154,21 +184,43 @@ fn write(info: &ModelInfo, table: &Table, guid: &str) -> String {
         }
         ev(Event::End(BytesEnd::new("Outputs")));
     }
-    // 2_2: outputs with initial approx/calculated and calculated parameters,
-    // in index order.
-    let initial: Vec<(usize, String)> = table
+    let derivatives: Vec<(usize, String)> = table
+        .variables
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.derivative_of.is_some())
+        .map(|(i, v)| (i + 1, deps(&v.output_dependencies)))
+        .collect();
+    if !derivatives.is_empty() {
+        ev(Event::Start(BytesStart::new("Derivatives")));
+        for (i, d) in &derivatives {
+            let i = i.to_string();
+            ev(Event::Empty(BytesStart::new("Unknown").with_attributes([
+                ("index", i.as_str()),
+                ("dependencies", d.as_str()),
+            ])));
+        }
+        ev(Event::End(BytesEnd::new("Derivatives")));
+    }
+    // 2_2: outputs with initial approx/calculated, calculated parameters
+    // and the states and derivatives that are calculated, in index order.
+    // A state or derivative's initial value depends on every known (no
+    // `dependencies` attribute): it is the model's whole initial solution.
+    let initial: Vec<(usize, Option<String>)> = table
         .variables
         .iter()
         .enumerate()
         .filter(|(_, v)| {
-            (v.causality == Causality::Output
-                && matches!(v.initial, Some(Initial::Approx | Initial::Calculated)))
+            let calculated = matches!(v.initial, Some(Initial::Approx | Initial::Calculated));
+            (v.causality == Causality::Output && calculated)
                 || v.causality == Causality::CalculatedParameter
+                || ((v.state || v.derivative_of.is_some()) && calculated)
         })
         .map(|(i, v)| {
+            let all_knowns = v.initial_dependencies.is_none() && v.causality == Causality::Local;
             (
                 i + 1,
-                deps(v.initial_dependencies.as_deref().unwrap_or(&[])),
+                (!all_knowns).then(|| deps(v.initial_dependencies.as_deref().unwrap_or(&[]))),
             )
         })
         .collect();
@@ -176,10 +228,11 @@ fn write(info: &ModelInfo, table: &Table, guid: &str) -> String {
         ev(Event::Start(BytesStart::new("InitialUnknowns")));
         for (i, d) in &initial {
             let i = i.to_string();
-            ev(Event::Empty(BytesStart::new("Unknown").with_attributes([
-                ("index", i.as_str()),
-                ("dependencies", d.as_str()),
-            ])));
+            let mut u = BytesStart::new("Unknown").with_attributes([("index", i.as_str())]);
+            if let Some(d) = d {
+                u.push_attribute(("dependencies", d.as_str()));
+            }
+            ev(Event::Empty(u));
         }
         ev(Event::End(BytesEnd::new("InitialUnknowns")));
     }
@@ -294,6 +347,7 @@ mod tests {
             version: "1",
             default_experiment: (0.0, 10.0, 1e-3),
             documentation: "",
+            model_exchange: None,
         }
     }
     fn table() -> Table {

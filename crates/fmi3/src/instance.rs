@@ -106,6 +106,10 @@ fn state_of(core: State2) -> State {
         | State2::StepCanceled => State::StepMode,
         State2::Terminated | State2::Error => State::Terminated,
         State2::Fatal => State::Fatal,
+        // The FMI 3.0 layer opens Co-Simulation instances only, and a saved
+        // state of another interface is refused before it is restored.
+        State2::EventMode => State::EventMode,
+        State2::ContinuousTimeMode => State::StepMode,
     }
 }
 

@@ -51,8 +51,14 @@ pub struct Layout {
 /// The value reference of the independent variable `time`.
 pub const TIME_VR: u32 = 0;
 
-fn element(name: &str, k: usize) -> Option<&str> {
-    name.strip_suffix(&format!("[{k}]"))
+/// The array name of element `k` (1-based): `base` of `base[k]`, and
+/// `der(base)` of a derivative `der(base[k])` (FMI 3.0 names the
+/// derivative of an array as an array, 2_4).
+fn element(name: &str, k: usize) -> Option<String> {
+    if let Some(inner) = name.strip_prefix("der(").and_then(|s| s.strip_suffix(')')) {
+        return element(inner, k).map(|base| format!("der({base})"));
+    }
+    name.strip_suffix(&format!("[{k}]")).map(str::to_owned)
 }
 
 /// Two rows that may be elements of one FMI 3.0 array.
@@ -135,7 +141,8 @@ impl Layout {
                     let rows = [i, i + 1, i + 2];
                     for (k, &r) in rows.iter().enumerate().skip(1) {
                         let ok = vs.get(r).is_some_and(|v| {
-                            element(&v.name, k + 1) == Some(base) && same_but_start(&vs[i], v)
+                            element(&v.name, k + 1).as_ref() == Some(&base)
+                                && same_but_start(&vs[i], v)
                         });
                         if !ok {
                             return Err(format!(
@@ -149,7 +156,7 @@ impl Layout {
                     let texts: Vec<&str> =
                         rows.iter().map(|&r| vs[r].description.as_str()).collect();
                     vars.push(Var3 {
-                        name: base.to_string(),
+                        name: base,
                         description: array_description(&texts),
                         vr,
                         rows: rows.to_vec(),
@@ -159,7 +166,7 @@ impl Layout {
                     i += 3;
                 }
                 None => {
-                    if vs[i].name.ends_with(']') {
+                    if vs[i].name.ends_with(']') || vs[i].name.ends_with("])") {
                         return Err(format!(
                             "{}: an indexed row that does not start a vector of three",
                             vs[i].name

@@ -237,6 +237,7 @@ mod tests {
             version: "1",
             default_experiment: (0.0, 10.0, 1e-3),
             documentation: "",
+            model_exchange: None,
         }
     }
     fn table() -> Table {

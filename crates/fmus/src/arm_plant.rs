@@ -17,12 +17,15 @@
 
 use super::common;
 use crate::Vec3Values;
-use afsmc_fmi2::declare::{var, Int, Real, Real3};
+use afsmc_fmi2::declare::{der, var, Int, Real, Real3};
 use afsmc_fmi2::units::*;
-use afsmc_fmi2::{indexed, FmuModel, ModelError, ModelInfo, Table, Values};
+use afsmc_fmi2::{
+    indexed, ContinuousModel, FmuModel, ModelError, ModelExchangeInfo, ModelInfo, Table, Values,
+};
 use afsmc_model::physics::{
-    default_q0, Actuation, ArmParams, DisturbanceProfile, DriveParams, FrictionModel,
-    IntegratorSettings, JointState, Method, Plant, PlantConfig, PlantInputs, PlantSnapshot,
+    default_q0, Actuation, ArmParams, DisturbanceProfile, DriveParams, DriveStateVector,
+    FrictionModel, IntegratorSettings, JointState, Method, Plant, PlantConfig, PlantInputs,
+    PlantSnapshot, EVENT_INDICATORS,
 };
 use nalgebra::Vector3;
 
@@ -30,6 +33,25 @@ use nalgebra::Vector3;
 /// per-joint output is computed from.
 fn elements(names: &[&str], i: usize) -> Vec<String> {
     names.iter().map(|n| indexed(n, i)).collect()
+}
+
+/// Every element of each of the vector rows `names`.
+fn all_elements(names: &[&str]) -> Vec<String> {
+    (0..3).flat_map(|i| elements(names, i)).collect()
+}
+
+/// What `der(qd[i])` depends on: D, C and G depend on q2 and q3 only; the
+/// Coriolis torques on every velocity; the mass matrix couples joints 2
+/// and 3 (not 1: docs/physics.md), so joint 1's acceleration sees its own
+/// current and joints 2 and 3 each other's.
+fn acceleration_dependencies(i: usize) -> Vec<String> {
+    let mut d = vec!["q[2]".to_owned(), "q[3]".to_owned()];
+    d.extend(all_elements(&["qd"]));
+    match i {
+        0 => d.push("I[1]".into()),
+        _ => d.extend(["I[2]".to_owned(), "I[3]".to_owned()]),
+    }
+    d
 }
 
 afsmc_fmi2::variables! {
@@ -50,13 +72,17 @@ afsmc_fmi2::variables! {
         .unit(&NEWTON_METRE).input([0.0; 3]);
     POSITION: Real3 = var("X", "End-effector position in the base frame, axis")
         .unit(&METRE).nominal(0.5).output()
-        .initial_dependencies(|_| ["d1", "a2", "a3", "q0[1]", "q0[2]", "q0[3]"].map(String::from).into());
-    JOINT_POSITION: Real3 = var("q", "Joint position, joint").unit(&RAD).output()
-        .initial_dependencies(|i| elements(&["q0"], i));
-    JOINT_VELOCITY: Real3 = var("qd", "Joint velocity, joint").unit(&RAD_PER_SECOND).output()
-        .initial_dependencies(|i| elements(&["qd0"], i));
-    CURRENT: Real3 = var("I", "Motor current, motor").unit(&AMPERE).output()
-        .initial_dependencies(|i| elements(&["I0"], i));
+        .initial_dependencies(|_| ["d1", "a2", "a3", "q0[1]", "q0[2]", "q0[3]"].map(String::from).into())
+        .depends_on(|_| all_elements(&["q"]));
+    JOINT_POSITION: Real3 = var("q", "Joint position, joint").unit(&RAD).output().state()
+        .initial_dependencies(|i| elements(&["q0"], i))
+        .depends_on(|i| elements(&["q"], i));
+    JOINT_VELOCITY: Real3 = var("qd", "Joint velocity, joint").unit(&RAD_PER_SECOND).output().state()
+        .initial_dependencies(|i| elements(&["qd0"], i))
+        .depends_on(|i| elements(&["qd"], i));
+    CURRENT: Real3 = var("I", "Motor current, motor").unit(&AMPERE).output().state()
+        .initial_dependencies(|i| elements(&["I0"], i))
+        .depends_on(|i| elements(&["I"], i));
     LINK1_OFFSET: Real = var("d1", "Link 1 offset along z0 (DH d1)").unit(&METRE).above(0.0).parameter(links.d1);
     LINK2_LENGTH: Real = var("a2", "Link 2 length (DH a2)").unit(&METRE).above(0.0).parameter(links.a2);
     LINK3_LENGTH: Real = var("a3", "Link 3 length (DH a3)").unit(&METRE).above(0.0).parameter(links.a3);
@@ -111,7 +137,8 @@ afsmc_fmi2::variables! {
          last step (actuation 2: R I + (Kb/r) qd, the voltage the reported current would need, \
          for plotting only), motor")
         .unit(&VOLT).output()
-        .initial_dependencies(|i| elements(&["R", "I0", "Kb", "r", "qd0"], i));
+        .initial_dependencies(|i| elements(&["R", "I0", "Kb", "r", "qd0"], i))
+        .depends_on(|i| elements(&["u", "d_u", "tau", "qd", "I", "xi"], i));
     DRIVE_BANDWIDTH: Real3 = var("drive_bandwidth",
         "Current-loop bandwidth of the PI drive of actuation 3 (Kp = 2 pi bandwidth drive_L, \
          Ki = 2 pi bandwidth drive_R: pole-zero cancellation), motor")
@@ -144,6 +171,26 @@ afsmc_fmi2::variables! {
         .min(1.0).max(1e6).parameter(4);
     MAX_STEPS: Int = var("max_steps", "Most internal steps of the adaptive integrator per communication step")
         .min(1.0).max(1e9).parameter(100_000);
+    // The Model Exchange interface: the fourth row of states and the
+    // derivatives, in state-vector order (q, qd, I, xi).
+    DRIVE_INTEGRAL: Real3 = var("xi",
+        "Integrator state of the PI current loop (actuation 3: R_drive I0 at the start; 0 in \
+         actuation 1 and 4, where it is a state of zero derivative), motor")
+        .unit(&VOLT).nominal(10.0).local().state();
+    POSITION_RATE: Real3 = der("q", "Derivative of the joint position (Model Exchange; in \
+        Co-Simulation its value at the start time), joint")
+        .unit(&RAD_PER_SECOND).depends_on(|i| elements(&["qd"], i));
+    VELOCITY_RATE: Real3 = der("qd", "Joint acceleration (Model Exchange; in Co-Simulation its \
+        value at the start time), joint")
+        .unit(&RAD_PER_SECOND2).depends_on(acceleration_dependencies);
+    CURRENT_RATE: Real3 = der("I", "Derivative of the motor current (Model Exchange; in \
+        Co-Simulation its value at the start time), motor")
+        .unit(&AMPERE_PER_SECOND)
+        .depends_on(|i| elements(&["u", "d_u", "tau", "qd", "I", "xi"], i));
+    DRIVE_INTEGRAL_RATE: Real3 = der("xi", "Derivative of the current loop's integrator state \
+        (Model Exchange; in Co-Simulation its value at the start time), motor")
+        .unit(&VOLT_PER_SECOND)
+        .depends_on(|i| elements(&["tau", "qd", "I", "xi"], i));
 }
 
 /// The running plant.
@@ -226,11 +273,72 @@ fn write_state(v: &mut Values, x: &Vector3<f64>, s: &JointState) {
     v.set_vec3(CURRENT, &s.i);
 }
 
+/// The current loops' integrators at the start, as [`Plant::new`] sets
+/// them: `R_drive I0` in actuation 3, zero otherwise.
+fn initial_drive_integral(v: &Values) -> Vector3<f64> {
+    if v[ACTUATION] == Actuation::CurrentDrive.code() {
+        v.vec3(DRIVE_RESISTANCE)
+            .component_mul(&v.vec3(INITIAL_CURRENT))
+    } else {
+        Vector3::zeros()
+    }
+}
+
+fn inputs_of(v: &Values) -> PlantInputs {
+    PlantInputs {
+        u: v.vec3(VOLTAGE),
+        tau: v.vec3(TORQUE),
+        d_u: v.vec3(VOLTAGE_DISTURBANCE),
+        d_tau: v.vec3(TORQUE_DISTURBANCE),
+    }
+}
+
+/// The 12 continuous states (q, qd, I, xi) as the values hold them.
+fn continuous_state_of(v: &Values) -> DriveStateVector {
+    let mut x = DriveStateVector::zeros();
+    for (k, row) in [JOINT_POSITION, JOINT_VELOCITY, CURRENT, DRIVE_INTEGRAL]
+        .into_iter()
+        .enumerate()
+    {
+        x.fixed_rows_mut::<3>(3 * k).copy_from(&v.vec3(row));
+    }
+    x
+}
+
+/// The same rows of a per-value-reference array (a directional
+/// derivative's seed).
+fn continuous_seed_of(seed: &[f64]) -> DriveStateVector {
+    let mut x = DriveStateVector::zeros();
+    for (k, row) in [JOINT_POSITION, JOINT_VELOCITY, CURRENT, DRIVE_INTEGRAL]
+        .into_iter()
+        .enumerate()
+    {
+        for i in 0..3 {
+            x[3 * k + i] = seed[row.vr() + i];
+        }
+    }
+    x
+}
+
+fn write_derivative(v: &mut Values, dx: &DriveStateVector) {
+    for (k, row) in [
+        POSITION_RATE,
+        VELOCITY_RATE,
+        CURRENT_RATE,
+        DRIVE_INTEGRAL_RATE,
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        v.set_vec3(row, &dx.fixed_rows::<3>(3 * k).into_owned());
+    }
+}
+
 impl FmuModel for ArmPlant {
     const STATE_LEN: usize = 14;
 
     fn info() -> ModelInfo {
-        common::model_info(
+        let mut info = common::model_info(
             "ArmPlant",
             "3-DOF articulated arm driven by three PMDC motors through gears, with friction and \
              external disturbance; voltage-driven (actuation = 1) or torque-driven (actuation = 2: \
@@ -238,7 +346,11 @@ impl FmuModel for ArmPlant {
             "The plant of Wang (2025): rigid-body dynamics of a 3-DOF elbow arm (standard DH), \
              three permanent-magnet DC motors with gears, viscous and regularised Coulomb friction, \
              a built-in disturbance profile and external disturbance inputs.",
-        )
+        );
+        info.model_exchange = Some(ModelExchangeInfo {
+            event_indicators: EVENT_INDICATORS,
+        });
+        info
     }
 
     fn table() -> Table {
@@ -275,6 +387,7 @@ impl FmuModel for ArmPlant {
             ));
         }
         v.set_vec3(TORQUE_LIMIT, &tau_max);
+        v.set_vec3(DRIVE_INTEGRAL, &initial_drive_integral(v));
         Ok(())
     }
 
@@ -285,16 +398,15 @@ impl FmuModel for ArmPlant {
         v.set_vec3(TORQUE_LIMIT, &plant.config().arm.tau_max());
         write_state(v, &plant.position(), plant.state());
         v.set_vec3(MOTOR_VOLTAGE, &initial_u_motor(v));
+        v.set_vec3(DRIVE_INTEGRAL, plant.drive_integral());
+        // The derivatives at the start (what Co-Simulation reports of them).
+        let x = plant.continuous_state();
+        write_derivative(v, &plant.continuous_derivative(t0, &x, &inputs_of(v)));
         Ok(ArmPlant { plant })
     }
 
     fn do_step(&mut self, v: &mut Values, _t: f64, h: f64) -> Result<(), ModelError> {
-        let inputs = PlantInputs {
-            u: v.vec3(VOLTAGE),
-            tau: v.vec3(TORQUE),
-            d_u: v.vec3(VOLTAGE_DISTURBANCE),
-            d_tau: v.vec3(TORQUE_DISTURBANCE),
-        };
+        let inputs = inputs_of(v);
         self.plant
             .step(&inputs, h)
             .map_err(|e| ModelError::new(e.to_string()))?;
@@ -307,6 +419,7 @@ impl FmuModel for ArmPlant {
         }
         write_state(v, &x, self.plant.state());
         v.set_vec3(MOTOR_VOLTAGE, &self.plant.terminal_voltage(&inputs));
+        v.set_vec3(DRIVE_INTEGRAL, self.plant.drive_integral());
         Ok(())
     }
 
@@ -337,6 +450,104 @@ impl FmuModel for ArmPlant {
             drive_integral: v3(11),
             h_next: s[10],
         });
+        Ok(())
+    }
+}
+
+/// The Model Exchange form: the states live in the values (q, qd, I, xi),
+/// the plant computes from them ([`Plant::continuous_derivative`],
+/// [`Plant::continuous_tangent`]); docs/fmi.md, "Model Exchange".
+impl ContinuousModel for ArmPlant {
+    fn check_continuous(&self, _: &Values) -> Result<(), ModelError> {
+        if self.plant.has_continuous_form() {
+            return Ok(());
+        }
+        Err(ModelError::on(
+            "actuation",
+            "2 (the ideal torque drive) has no Model Exchange form: its current is a function \
+             of the torque input, not a state; use actuation 3 (the PI current drive on the \
+             motors) or Co-Simulation",
+        ))
+    }
+
+    fn evaluate(&mut self, v: &mut Values, t: f64) -> Result<(), ModelError> {
+        let x = continuous_state_of(v);
+        let inputs = inputs_of(v);
+        self.plant.set_continuous_state(t, &x);
+        let dx = self.plant.continuous_derivative(t, &x, &inputs);
+        if let Some(k) = dx.iter().position(|d| !d.is_finite()) {
+            return Err(ModelError::on(
+                format!("der(x[{k}])"),
+                "is not finite: the mass matrix is singular or a state is out of range",
+            ));
+        }
+        write_derivative(v, &dx);
+        v.set_vec3(POSITION, &self.plant.position());
+        v.set_vec3(MOTOR_VOLTAGE, &self.plant.terminal_voltage(&inputs));
+        Ok(())
+    }
+
+    fn event_indicators(&self, v: &Values, t: f64, out: &mut [f64]) {
+        let z = self
+            .plant
+            .event_indicators(t, &continuous_state_of(v), &inputs_of(v));
+        out.copy_from_slice(&z);
+    }
+
+    fn next_time_event(&self, _: &Values, t: f64) -> Option<f64> {
+        self.plant.next_time_event(t)
+    }
+
+    fn nominals(v: &Values, out: &mut [f64]) {
+        // Instantiated may hold parameters not yet consistent: then 1 each.
+        match config_from(v).and_then(|c| Plant::new(c).map_err(crate::param_error)) {
+            Ok(p) => out.copy_from_slice(p.continuous_nominals().as_slice()),
+            Err(_) => out.fill(1.0),
+        }
+    }
+
+    fn tangent(
+        &mut self,
+        v: &Values,
+        t: f64,
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), ModelError> {
+        let x = continuous_state_of(v);
+        let dx = continuous_seed_of(seed);
+        let d = |row: afsmc_fmi2::declare::Handle<Real3>| {
+            Vector3::new(seed[row.vr()], seed[row.vr() + 1], seed[row.vr() + 2])
+        };
+        let dinputs = PlantInputs {
+            u: d(VOLTAGE),
+            tau: d(TORQUE),
+            d_u: d(VOLTAGE_DISTURBANCE),
+            d_tau: d(TORQUE_DISTURBANCE),
+        };
+        let tan = self
+            .plant
+            .continuous_tangent(t, &x, &inputs_of(v), &dx, &dinputs);
+        let put = |out: &mut [f64], row: afsmc_fmi2::declare::Handle<Real3>, w: &Vector3<f64>| {
+            out[row.vr()..row.vr() + 3].copy_from_slice(w.as_slice());
+        };
+        for (k, row) in [
+            POSITION_RATE,
+            VELOCITY_RATE,
+            CURRENT_RATE,
+            DRIVE_INTEGRAL_RATE,
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            put(out, row, &tan.df.fixed_rows::<3>(3 * k).into_owned());
+        }
+        let q = v.vec3(JOINT_POSITION);
+        let geometry = self.plant.config().geometry();
+        put(out, POSITION, &(geometry.jacobian(&q) * d(JOINT_POSITION)));
+        put(out, JOINT_POSITION, &d(JOINT_POSITION));
+        put(out, JOINT_VELOCITY, &d(JOINT_VELOCITY));
+        put(out, CURRENT, &d(CURRENT));
+        put(out, MOTOR_VOLTAGE, &tan.d_applied);
         Ok(())
     }
 }

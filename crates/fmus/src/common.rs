@@ -28,6 +28,7 @@ pub fn model_info(
         version: env!("CARGO_PKG_VERSION"),
         default_experiment: (0.0, 10.0, 1e-3),
         documentation,
+        model_exchange: None,
     }
 }
 

@@ -46,6 +46,21 @@ macro_rules! names {
 }
 for_each_fmu!(names);
 
+macro_rules! model_exchange {
+    ($($fmu:ident),+) => {
+        /// Whether the FMU `model_identifier` declares Model Exchange as
+        /// well as Co-Simulation (its info's `model_exchange`).
+        pub fn with_model_exchange(model_identifier: &str) -> bool {
+            use afsmc_fmi2::FmuModel;
+            $(if model_identifier == stringify!($fmu) {
+                return $fmu::info().model_exchange.is_some();
+            })+
+            false
+        }
+    };
+}
+for_each_fmu!(model_exchange);
+
 /// `FooBar` as `foo_bar` (with `separator` '_') or `foo-bar` ('-').
 pub fn split_words(model_identifier: &str, separator: char) -> String {
     let mut out = String::new();

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="ArmPlant" instantiationToken="{30abec94-33c9-8c82-2bb3-c4e4225b16ed}" description="3-DOF articulated arm driven by three PMDC motors through gears, with friction and external disturbance; voltage-driven (actuation = 1) or torque-driven (actuation = 2: ideal drive, 3: PI current loop, 4: open-loop voltage drive)" author="afsmc project" version="0.1.0" generationTool="afsmc 0.1.0 (Rust FMI 3.0 export layer)" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="ArmPlant" instantiationToken="{b22632b8-76a0-2dcb-7645-d2cf21e46ea7}" description="3-DOF articulated arm driven by three PMDC motors through gears, with friction and external disturbance; voltage-driven (actuation = 1) or torque-driven (actuation = 2: ideal drive, 3: PI current loop, 4: open-loop voltage drive)" author="afsmc project" version="0.1.0" generationTool="afsmc 0.1.0 (Rust FMI 3.0 export layer)" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="ArmPlant" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="V">
@@ -65,6 +65,18 @@
     <Unit name="Hz">
       <BaseUnit s="-1"/>
       <DisplayUnit name="kHz" factor="0.001"/>
+    </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
+      <DisplayUnit name="deg/s2" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="A/s">
+      <BaseUnit s="-1" A="1"/>
+      <DisplayUnit name="mA/s" factor="1000"/>
+    </Unit>
+    <Unit name="V/s">
+      <BaseUnit kg="1" m="2" s="-4" A="-1"/>
+      <DisplayUnit name="mV/s" factor="1000"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -184,13 +196,28 @@
     <Int32 name="integrator" valueReference="44" description="Integrator: 1 = RK4 with rk4_substeps fixed sub-steps, 2 = Dormand-Prince 5(4), 3 = Bogacki-Shampine 3(2), 4 = Rosenbrock-W ROS34PW2 (linearly implicit: for stiff friction, small v_eps), 5 = Tsitouras 5(4); 2 to 5 with rtol, atol, h_max" causality="parameter" variability="fixed" initial="exact" min="1" max="5" start="5"/>
     <Int32 name="rk4_substeps" valueReference="45" description="RK4 sub-steps per communication step (integrator = 1)" causality="parameter" variability="fixed" initial="exact" min="1" max="1000000" start="4"/>
     <Int32 name="max_steps" valueReference="46" description="Most internal steps of the adaptive integrator per communication step" causality="parameter" variability="fixed" initial="exact" min="1" max="1000000000" start="100000"/>
+    <Float64 name="xi" valueReference="47" description="Integrator state of the PI current loop (actuation 3: R_drive I0 at the start; 0 in actuation 1 and 4, where it is a state of zero derivative), per motor" causality="local" variability="continuous" initial="calculated" unit="V" displayUnit="mV" nominal="10">
+      <Dimension start="3"/>
+    </Float64>
+    <Float64 name="der(q)" valueReference="48" description="Derivative of the joint position (Model Exchange; in Co-Simulation its value at the start time), per joint" causality="local" variability="continuous" initial="calculated" unit="rad/s" displayUnit="deg/s">
+      <Dimension start="3"/>
+    </Float64>
+    <Float64 name="der(qd)" valueReference="49" description="Joint acceleration (Model Exchange; in Co-Simulation its value at the start time), per joint" causality="local" variability="continuous" initial="calculated" unit="rad/s2" displayUnit="deg/s2">
+      <Dimension start="3"/>
+    </Float64>
+    <Float64 name="der(I)" valueReference="50" description="Derivative of the motor current (Model Exchange; in Co-Simulation its value at the start time), per motor" causality="local" variability="continuous" initial="calculated" unit="A/s" displayUnit="mA/s">
+      <Dimension start="3"/>
+    </Float64>
+    <Float64 name="der(xi)" valueReference="51" description="Derivative of the current loop&apos;s integrator state (Model Exchange; in Co-Simulation its value at the start time), per motor" causality="local" variability="continuous" initial="calculated" unit="V/s" displayUnit="mV/s">
+      <Dimension start="3"/>
+    </Float64>
   </ModelVariables>
   <ModelStructure>
-    <Output valueReference="5" dependencies=""/>
-    <Output valueReference="6" dependencies=""/>
-    <Output valueReference="7" dependencies=""/>
-    <Output valueReference="8" dependencies=""/>
-    <Output valueReference="37" dependencies=""/>
+    <Output valueReference="5" dependencies="6"/>
+    <Output valueReference="6" dependencies="6"/>
+    <Output valueReference="7" dependencies="7"/>
+    <Output valueReference="8" dependencies="8"/>
+    <Output valueReference="37" dependencies="1 2 3 7 8 47"/>
     <InitialUnknown valueReference="5" dependencies="9 10 11 29"/>
     <InitialUnknown valueReference="6" dependencies="29"/>
     <InitialUnknown valueReference="7" dependencies="30"/>

@@ -5,7 +5,7 @@ use super::{Instance, Status};
 use crate::ctypes as c;
 use crate::model::FmuModel;
 use crate::snapshot::Saved;
-use crate::state::{Func, State};
+use crate::state::{Func, Interface, State};
 use crate::variables::Causality;
 
 impl<M: FmuModel> Instance<M> {
@@ -41,10 +41,23 @@ impl<M: FmuModel> Instance<M> {
                 return Err("the FMU state has the wrong model state length".into());
             }
         }
-        let running = matches!(
+        let cs_only = matches!(
             s.state,
-            State::StepComplete | State::StepFailed | State::StepCanceled | State::Terminated
+            State::StepComplete | State::StepFailed | State::StepCanceled | State::StepInProgress
         );
+        let me_only = matches!(s.state, State::EventMode | State::ContinuousTimeMode);
+        let wrong_interface = match self.interface {
+            Interface::CoSimulation => me_only,
+            Interface::ModelExchange => cs_only,
+        };
+        if wrong_interface {
+            return Err(format!(
+                "the FMU state is in {}, which an instance of {} does not have",
+                s.state.name(),
+                self.interface.name()
+            ));
+        }
+        let running = cs_only || me_only || s.state == State::Terminated;
         if running && s.model.is_none() {
             return Err(format!(
                 "the FMU state is in {} but holds no model state",
@@ -108,6 +121,9 @@ impl<M: FmuModel> Instance<M> {
         self.time = s.time;
         self.last_successful_time = s.last_successful_time;
         self.init_dirty = true;
+        self.me_dirty = true;
+        // Time may go back within the restored continuous-time interval only.
+        self.last_event_time = s.time;
         self.event(|| format!("FMU state restored at t = {} ({})", s.time, s.state.name()));
         c::fmi2OK
     }

@@ -44,8 +44,13 @@ impl<M: FmuModel> Instance<M> {
     /// current communication point, and fmu-manipulation-toolbox's
     /// fmucontainer makes exactly that call after initialization
     /// (docs/fmi.md).
+    ///
+    /// A Model Exchange instance also brings its derivatives and outputs up
+    /// to date in Event and Continuous-Time Mode (after a set of a state, an
+    /// input or the time), and in Initialization Mode computes the initial
+    /// derivatives from a model built on the current values.
     #[inline]
-    fn refresh_initial(&mut self, f: Func) -> Result<(), Status> {
+    pub(super) fn refresh_initial(&mut self, f: Func) -> Result<(), Status> {
         if self.state == State::InitializationMode && self.init_dirty {
             if let Err(e) = M::initial_outputs(&mut self.values, self.start_time) {
                 let f = self.call(f);
@@ -53,7 +58,22 @@ impl<M: FmuModel> Instance<M> {
                     format!("{f}: cannot compute initial outputs: {e}")
                 }));
             }
+            if let Some(hooks) = self.me {
+                let t0 = self.start_time;
+                let evaluated = M::start(&mut self.values, t0)
+                    .and_then(|mut m| (hooks.evaluate)(&mut m, &mut self.values, t0));
+                if let Err(e) = evaluated {
+                    let f = self.call(f);
+                    return Err(self.fail(c::fmi2Error, || {
+                        format!("{f}: cannot compute the initial derivatives: {e}")
+                    }));
+                }
+            }
             self.init_dirty = false;
+        } else if self.me_dirty
+            && matches!(self.state, State::EventMode | State::ContinuousTimeMode)
+        {
+            return self.evaluate(f);
         }
         Ok(())
     }
@@ -172,6 +192,7 @@ impl<M: FmuModel> Instance<M> {
         }
         if !vrs.is_empty() {
             self.init_dirty = true;
+            self.me_dirty = true;
         }
         c::fmi2OK
     }
@@ -216,6 +237,7 @@ impl<M: FmuModel> Instance<M> {
         }
         if !vrs.is_empty() {
             self.init_dirty = true;
+            self.me_dirty = true;
         }
         c::fmi2OK
     }

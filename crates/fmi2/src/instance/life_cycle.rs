@@ -4,7 +4,7 @@
 use super::{time_tol, Instance, Status};
 use crate::ctypes as c;
 use crate::model::FmuModel;
-use crate::state::{Func, State};
+use crate::state::{Func, Interface, State};
 
 impl<M: FmuModel> Instance<M> {
     pub fn setup_experiment(
@@ -32,6 +32,7 @@ impl<M: FmuModel> Instance<M> {
         self.start_time = start;
         self.stop_time = stop;
         self.time = start;
+        self.last_event_time = start;
         self.setup_done = true;
         c::fmi2OK
     }
@@ -62,9 +63,17 @@ impl<M: FmuModel> Instance<M> {
         if let Some(bad) = self.nonfinite_output().map(str::to_owned) {
             return self.fail(c::fmi2Error, || format!("{f}: output {bad} is not finite"));
         }
-        self.state = State::StepComplete;
         self.time = self.start_time;
         self.last_successful_time = self.start_time;
+        if self.interface == Interface::ModelExchange {
+            let s = self.enter_initial_event_mode();
+            if s != c::fmi2OK {
+                return s;
+            }
+            self.event(|| format!("initialized at t = {}, in Event Mode", self.start_time));
+            return c::fmi2OK;
+        }
+        self.state = State::StepComplete;
         self.event(|| format!("initialized at t = {}", self.start_time));
         c::fmi2OK
     }
@@ -85,6 +94,8 @@ impl<M: FmuModel> Instance<M> {
         self.time = 0.0;
         self.last_successful_time = 0.0;
         self.init_dirty = true;
+        self.me_dirty = true;
+        self.last_event_time = 0.0;
         self.event(|| "reset to the start values".into());
         c::fmi2OK
     }

@@ -20,7 +20,7 @@ use crate::ctypes as c;
 use crate::logging::{Category, Logger};
 use crate::model::{FmuModel, ModelInfo};
 use crate::shared::{Consts, SetRules, Shared};
-use crate::state::{Func, State};
+use crate::state::{Func, Interface, State};
 use crate::variables::{Table, Values};
 use crate::xml;
 use std::path::PathBuf;
@@ -65,6 +65,20 @@ pub struct Instance<M: FmuModel> {
     /// FMI 2.0's rules of setting, or FMI 3.0's for the FMI 3.0 layer
     /// (inputs settable in Instantiated).
     set_rules: SetRules,
+    /// Co-Simulation or Model Exchange, fixed at instantiation.
+    pub interface: Interface,
+    /// The model's continuous-time form, for a Model Exchange instance.
+    me: Option<model_exchange::MeHooks<M>>,
+    /// Model Exchange: the derivatives and outputs in `values` are stale
+    /// (a state, an input or the time changed since `evaluate`).
+    me_dirty: bool,
+    /// Model Exchange: the time of the last event; fmi2SetTime may not go
+    /// back before it (3_2).
+    last_event_time: f64,
+    /// Model Exchange: directional-derivative seed and result, one Real
+    /// per value reference (allocated on first use, reused after).
+    me_seed: Vec<f64>,
+    me_tangent: Vec<f64>,
 }
 
 /// Length of a GUID as `xml::guid` writes it (and of an FMI 3.0
@@ -123,7 +137,10 @@ fn own_guid<M: FmuModel>(info: &ModelInfo, table: &Table) -> String {
 mod fmu_state;
 mod get_set;
 mod life_cycle;
+mod model_exchange;
 mod status;
+
+pub use model_exchange::{EventInfo, MeHooks};
 
 pub(crate) fn time_tol(t: f64) -> f64 {
     TIME_TOLERANCE * t.abs().max(1.0)
@@ -136,8 +153,22 @@ impl<M: FmuModel> Instance<M> {
         logger: Logger,
         guid: &str,
         resource_location: Option<&str>,
+        interface: Interface,
+        me: Option<MeHooks<M>>,
     ) -> Result<Box<Self>, (Logger, String)> {
         let consts = Self::constants();
+        if interface == Interface::ModelExchange
+            && (consts.info.model_exchange.is_none() || me.is_none())
+        {
+            return Err((
+                logger,
+                format!(
+                    "fmi2ModelExchange requested; {} is Co-Simulation only (no <ModelExchange> \
+                     in its modelDescription.xml)",
+                    consts.info.model_identifier
+                ),
+            ));
+        }
         let own = &consts.guid;
         if guid != own {
             return Err((
@@ -162,13 +193,17 @@ impl<M: FmuModel> Instance<M> {
                 }
             },
         };
-        Ok(Self::open(
+        let me = me.filter(|_| interface == Interface::ModelExchange);
+        let mut inst = Self::open(
             logger,
             consts,
             resource_dir,
             Func::c_name,
             SetRules::Fmi2,
-        ))
+            interface,
+        );
+        inst.me = me;
+        Ok(inst)
     }
 
     /// An instance of the model with its identity already checked by the
@@ -187,6 +222,7 @@ impl<M: FmuModel> Instance<M> {
             resource_dir,
             call_name,
             set_rules,
+            Interface::CoSimulation,
         )
     }
 
@@ -204,6 +240,7 @@ impl<M: FmuModel> Instance<M> {
         resource_dir: Option<PathBuf>,
         call_name: fn(Func) -> &'static str,
         set_rules: SetRules,
+        interface: Interface,
     ) -> Box<Self> {
         let outputs_before = vec![0.0; consts.outputs.len()];
         Box::new(Instance {
@@ -223,6 +260,12 @@ impl<M: FmuModel> Instance<M> {
             outputs_before,
             call_name,
             set_rules,
+            interface,
+            me: None,
+            me_dirty: true,
+            last_event_time: 0.0,
+            me_seed: Vec::new(),
+            me_tangent: Vec::new(),
         })
     }
 
@@ -272,15 +315,33 @@ impl<M: FmuModel> Instance<M> {
     /// in the states 4_2 allows for `f`.
     #[inline]
     pub(crate) fn gate(&mut self, f: Func) -> Result<(), Status> {
+        if let Some(own) = f.interface().filter(|&i| i != self.interface) {
+            let mine = self.interface;
+            return Err(self.fail(c::fmi2Error, || {
+                format!(
+                    "{} belongs to {}; this instance was instantiated as {}",
+                    f.c_name(),
+                    match own {
+                        Interface::ModelExchange => "Model Exchange",
+                        Interface::CoSimulation => "Co-Simulation",
+                    },
+                    mine.name()
+                )
+            }));
+        }
         if f.allows(self.state) {
             Ok(())
         } else {
             let s = self.state;
+            let table = match self.interface {
+                Interface::ModelExchange => "3_2",
+                Interface::CoSimulation => "4_2",
+            };
             Err(self.fail(c::fmi2Error, || {
                 format!(
-                    "{} is not allowed in state {} (FMI 2.0, 4_2 state table)",
+                    "{} is not allowed in state {} (FMI 2.0, {table} state table)",
                     f.c_name(),
-                    s.name()
+                    s.name(),
                 )
             }))
         }
