@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ArmPlant" guid="{9b0dd5e3-4e15-ae5b-6ee3-efd6409f0778}" description="3-DOF articulated arm driven by three PMDC motors through gears, with friction and external disturbance; voltage-driven (actuation = 1) or torque-driven (actuation = 2: ideal drive, 3: PI current loop, 4: open-loop voltage drive)" author="afsmc project" version="0.1.0" generationTool="afsmc 0.1.0 (Rust FMI 2.0 export layer)" variableNamingConvention="structured" numberOfEventIndicators="12">
+<fmiModelDescription fmiVersion="2.0" modelName="ArmPlant" guid="{a6f466a4-55bf-c99c-8112-5888c295010d}" description="3-DOF articulated arm driven by three PMDC motors through gears, with friction and external disturbance; voltage-driven (actuation = 1) or torque-driven (actuation = 2: ideal drive, 3: PI current loop, 4: open-loop voltage drive)" author="afsmc project" version="0.1.0" generationTool="afsmc 0.1.0 (Rust FMI 2.0 export layer)" variableNamingConvention="structured" numberOfEventIndicators="12">
   <ModelExchange modelIdentifier="ArmPlant" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="ArmPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
   <UnitDefinitions>
@@ -573,6 +573,54 @@
     <!-- index 121 -->
     <ScalarVariable name="der(xi[3])" valueReference="114" description="Derivative of the current loop&apos;s integrator state (Model Exchange; in Co-Simulation its value at the start time), motor 3" causality="local" variability="continuous" initial="calculated">
       <Real unit="V/s" displayUnit="mV/s" derivative="109"/>
+    </ScalarVariable>
+    <!-- index 122 -->
+    <ScalarVariable name="z_friction_above[1]" valueReference="115" description="Event indicator qd / v_eps - 1: the saturated friction&apos;s kink at qd = v_eps (friction_model 2; 1 with the smooth tanh), dimensionless, joint 1" causality="local" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 123 -->
+    <ScalarVariable name="z_friction_above[2]" valueReference="116" description="Event indicator qd / v_eps - 1: the saturated friction&apos;s kink at qd = v_eps (friction_model 2; 1 with the smooth tanh), dimensionless, joint 2" causality="local" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 124 -->
+    <ScalarVariable name="z_friction_above[3]" valueReference="117" description="Event indicator qd / v_eps - 1: the saturated friction&apos;s kink at qd = v_eps (friction_model 2; 1 with the smooth tanh), dimensionless, joint 3" causality="local" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 125 -->
+    <ScalarVariable name="z_friction_below[1]" valueReference="118" description="Event indicator qd / v_eps + 1: the saturated friction&apos;s kink at qd = -v_eps (friction_model 2; 1 with the smooth tanh), dimensionless, joint 1" causality="local" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 126 -->
+    <ScalarVariable name="z_friction_below[2]" valueReference="119" description="Event indicator qd / v_eps + 1: the saturated friction&apos;s kink at qd = -v_eps (friction_model 2; 1 with the smooth tanh), dimensionless, joint 2" causality="local" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 127 -->
+    <ScalarVariable name="z_friction_below[3]" valueReference="120" description="Event indicator qd / v_eps + 1: the saturated friction&apos;s kink at qd = -v_eps (friction_model 2; 1 with the smooth tanh), dimensionless, joint 3" causality="local" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 128 -->
+    <ScalarVariable name="z_supply_above[1]" valueReference="121" description="Event indicator u_max - v, v the voltage before saturation (the input u in actuation 1, the drive&apos;s command in 3 and 4; 1 in actuation 2), motor 1" causality="local" variability="continuous" initial="calculated">
+      <Real unit="V" displayUnit="mV"/>
+    </ScalarVariable>
+    <!-- index 129 -->
+    <ScalarVariable name="z_supply_above[2]" valueReference="122" description="Event indicator u_max - v, v the voltage before saturation (the input u in actuation 1, the drive&apos;s command in 3 and 4; 1 in actuation 2), motor 2" causality="local" variability="continuous" initial="calculated">
+      <Real unit="V" displayUnit="mV"/>
+    </ScalarVariable>
+    <!-- index 130 -->
+    <ScalarVariable name="z_supply_above[3]" valueReference="123" description="Event indicator u_max - v, v the voltage before saturation (the input u in actuation 1, the drive&apos;s command in 3 and 4; 1 in actuation 2), motor 3" causality="local" variability="continuous" initial="calculated">
+      <Real unit="V" displayUnit="mV"/>
+    </ScalarVariable>
+    <!-- index 131 -->
+    <ScalarVariable name="z_supply_below[1]" valueReference="124" description="Event indicator u_max + v, v the voltage before saturation (the input u in actuation 1, the drive&apos;s command in 3 and 4; 1 in actuation 2), motor 1" causality="local" variability="continuous" initial="calculated">
+      <Real unit="V" displayUnit="mV"/>
+    </ScalarVariable>
+    <!-- index 132 -->
+    <ScalarVariable name="z_supply_below[2]" valueReference="125" description="Event indicator u_max + v, v the voltage before saturation (the input u in actuation 1, the drive&apos;s command in 3 and 4; 1 in actuation 2), motor 2" causality="local" variability="continuous" initial="calculated">
+      <Real unit="V" displayUnit="mV"/>
+    </ScalarVariable>
+    <!-- index 133 -->
+    <ScalarVariable name="z_supply_below[3]" valueReference="126" description="Event indicator u_max + v, v the voltage before saturation (the input u in actuation 1, the drive&apos;s command in 3 and 4; 1 in actuation 2), motor 3" causality="local" variability="continuous" initial="calculated">
+      <Real unit="V" displayUnit="mV"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

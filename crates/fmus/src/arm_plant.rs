@@ -191,6 +191,25 @@ afsmc_fmi2::variables! {
         (Model Exchange; in Co-Simulation its value at the start time), motor")
         .unit(&VOLT_PER_SECOND)
         .depends_on(|i| elements(&["tau", "qd", "I", "xi"], i));
+    // The event indicators of Model Exchange, in the order of
+    // fmi2GetEventIndicators (FMI 3.0 lists them by these variables): each
+    // changes sign where the right-hand side has a kink.
+    FRICTION_KINK_ABOVE: Real3 = var("z_friction_above",
+        "Event indicator qd / v_eps - 1: the saturated friction's kink at qd = v_eps \
+         (friction_model 2; 1 with the smooth tanh), dimensionless, joint")
+        .local();
+    FRICTION_KINK_BELOW: Real3 = var("z_friction_below",
+        "Event indicator qd / v_eps + 1: the saturated friction's kink at qd = -v_eps \
+         (friction_model 2; 1 with the smooth tanh), dimensionless, joint")
+        .local();
+    SUPPLY_MARGIN_ABOVE: Real3 = var("z_supply_above",
+        "Event indicator u_max - v, v the voltage before saturation (the input u in \
+         actuation 1, the drive's command in 3 and 4; 1 in actuation 2), motor")
+        .unit(&VOLT).local();
+    SUPPLY_MARGIN_BELOW: Real3 = var("z_supply_below",
+        "Event indicator u_max + v, v the voltage before saturation (the input u in \
+         actuation 1, the drive's command in 3 and 4; 1 in actuation 2), motor")
+        .unit(&VOLT).local();
 }
 
 /// The running plant.
@@ -320,6 +339,27 @@ fn continuous_seed_of(seed: &[f64]) -> DriveStateVector {
     x
 }
 
+/// The event indicators' rows, in the order of the model's indicators.
+const INDICATORS: [afsmc_fmi2::declare::Handle<Real3>; 4] = [
+    FRICTION_KINK_ABOVE,
+    FRICTION_KINK_BELOW,
+    SUPPLY_MARGIN_ABOVE,
+    SUPPLY_MARGIN_BELOW,
+];
+
+/// Writes the event indicators at `t` (all 1 where the plant has no
+/// continuous form: the ideal torque drive).
+fn write_indicators(v: &mut Values, plant: &Plant, t: f64) {
+    let z = if plant.has_continuous_form() {
+        plant.event_indicators(t, &continuous_state_of(v), &inputs_of(v))
+    } else {
+        [1.0; EVENT_INDICATORS]
+    };
+    for (k, row) in INDICATORS.into_iter().enumerate() {
+        v.set_vec3(row, &Vector3::new(z[3 * k], z[3 * k + 1], z[3 * k + 2]));
+    }
+}
+
 fn write_derivative(v: &mut Values, dx: &DriveStateVector) {
     for (k, row) in [
         POSITION_RATE,
@@ -399,9 +439,11 @@ impl FmuModel for ArmPlant {
         write_state(v, &plant.position(), plant.state());
         v.set_vec3(MOTOR_VOLTAGE, &initial_u_motor(v));
         v.set_vec3(DRIVE_INTEGRAL, plant.drive_integral());
-        // The derivatives at the start (what Co-Simulation reports of them).
+        // The derivatives and indicators at the start (what Co-Simulation
+        // reports of them).
         let x = plant.continuous_state();
         write_derivative(v, &plant.continuous_derivative(t0, &x, &inputs_of(v)));
+        write_indicators(v, &plant, t0);
         Ok(ArmPlant { plant })
     }
 
@@ -482,16 +524,17 @@ impl ContinuousModel for ArmPlant {
             ));
         }
         write_derivative(v, &dx);
+        write_indicators(v, &self.plant, t);
         v.set_vec3(POSITION, &self.plant.position());
         v.set_vec3(MOTOR_VOLTAGE, &self.plant.terminal_voltage(&inputs));
         Ok(())
     }
 
-    fn event_indicators(&self, v: &Values, t: f64, out: &mut [f64]) {
-        let z = self
-            .plant
-            .event_indicators(t, &continuous_state_of(v), &inputs_of(v));
-        out.copy_from_slice(&z);
+    /// The indicators as `evaluate` wrote them (the layer evaluates first).
+    fn event_indicators(&self, v: &Values, _t: f64, out: &mut [f64]) {
+        for (k, row) in INDICATORS.into_iter().enumerate() {
+            out[3 * k..3 * k + 3].copy_from_slice(&v[row]);
+        }
     }
 
     fn next_time_event(&self, _: &Values, t: f64) -> Option<f64> {

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="ArmPlant" instantiationToken="{b22632b8-76a0-2dcb-7645-d2cf21e46ea7}" description="3-DOF articulated arm driven by three PMDC motors through gears, with friction and external disturbance; voltage-driven (actuation = 1) or torque-driven (actuation = 2: ideal drive, 3: PI current loop, 4: open-loop voltage drive)" author="afsmc project" version="0.1.0" generationTool="afsmc 0.1.0 (Rust FMI 3.0 export layer)" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="ArmPlant" instantiationToken="{e6ed7adf-a7b1-7dd9-47a5-d7e15d9b3974}" description="3-DOF articulated arm driven by three PMDC motors through gears, with friction and external disturbance; voltage-driven (actuation = 1) or torque-driven (actuation = 2: ideal drive, 3: PI current loop, 4: open-loop voltage drive)" author="afsmc project" version="0.1.0" generationTool="afsmc 0.1.0 (Rust FMI 3.0 export layer)" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="ArmPlant" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="V">
@@ -209,6 +209,18 @@
       <Dimension start="3"/>
     </Float64>
     <Float64 name="der(xi)" valueReference="51" description="Derivative of the current loop&apos;s integrator state (Model Exchange; in Co-Simulation its value at the start time), per motor" causality="local" variability="continuous" initial="calculated" unit="V/s" displayUnit="mV/s">
+      <Dimension start="3"/>
+    </Float64>
+    <Float64 name="z_friction_above" valueReference="52" description="Event indicator qd / v_eps - 1: the saturated friction&apos;s kink at qd = v_eps (friction_model 2; 1 with the smooth tanh), dimensionless, per joint" causality="local" variability="continuous" initial="calculated">
+      <Dimension start="3"/>
+    </Float64>
+    <Float64 name="z_friction_below" valueReference="53" description="Event indicator qd / v_eps + 1: the saturated friction&apos;s kink at qd = -v_eps (friction_model 2; 1 with the smooth tanh), dimensionless, per joint" causality="local" variability="continuous" initial="calculated">
+      <Dimension start="3"/>
+    </Float64>
+    <Float64 name="z_supply_above" valueReference="54" description="Event indicator u_max - v, v the voltage before saturation (the input u in actuation 1, the drive&apos;s command in 3 and 4; 1 in actuation 2), per motor" causality="local" variability="continuous" initial="calculated" unit="V" displayUnit="mV">
+      <Dimension start="3"/>
+    </Float64>
+    <Float64 name="z_supply_below" valueReference="55" description="Event indicator u_max + v, v the voltage before saturation (the input u in actuation 1, the drive&apos;s command in 3 and 4; 1 in actuation 2), per motor" causality="local" variability="continuous" initial="calculated" unit="V" displayUnit="mV">
       <Dimension start="3"/>
     </Float64>
   </ModelVariables>

@@ -174,6 +174,16 @@ pub trait OdeSystem<const N: usize> {
     /// Receives `f(t_end, x_end)` with the inputs of this step, when the
     /// method computed it anyway (the FSAL pairs' last stage).
     fn rhs_at_end(&self, _f: &SVector<f64, N>) {}
+    /// How many of the `N` rows are the system's states; the rows past
+    /// them are padding that must stay zero with a zero derivative. The
+    /// error norm averages over the states only, so a system of `n` states
+    /// carried in a larger `N` (an importer's Model Exchange FMU, whose
+    /// size is known at run time) steps exactly as it would in `N = n`:
+    /// every row is computed alone, and the padding adds exact zeros to the
+    /// norm's sum.
+    fn dimension(&self) -> usize {
+        N
+    }
 }
 
 /// A right-hand side without a Jacobian (`J = 0`): the explicit methods need
@@ -224,26 +234,67 @@ pub fn advance_system<const N: usize, S: OdeSystem<N>>(
         return Err(IntegrationError::InvalidStepSize { t: t0, h });
     }
     let f = |t: f64, x: &SVector<f64, N>| system.rhs(t, x);
+    let dim = system.dimension().clamp(1, N);
     let (x_new, stats) = match settings.method {
         Method::Rk4 { substeps } => rk4(system, t0, h, *x, substeps.max(1)),
         Method::Dopri45 { rtol, atol } => {
             let mut pair = Fsal::new(system, &f, dopri45_attempt, t0, x);
-            let result = drive(&mut pair, 5.0, settings, (rtol, atol), t0, h, *x, h_next);
+            let result = drive(
+                &mut pair,
+                5.0,
+                settings,
+                (rtol, atol),
+                t0,
+                h,
+                *x,
+                h_next,
+                dim,
+            );
             pair.report_end(result)
         }
         Method::Tsit5 { rtol, atol } => {
             let mut pair = Fsal::new(system, &f, tsit5_attempt, t0, x);
-            let result = drive(&mut pair, 5.0, settings, (rtol, atol), t0, h, *x, h_next);
+            let result = drive(
+                &mut pair,
+                5.0,
+                settings,
+                (rtol, atol),
+                t0,
+                h,
+                *x,
+                h_next,
+                dim,
+            );
             pair.report_end(result)
         }
         Method::Bs23 { rtol, atol } => {
             let mut pair = Fsal::new(system, &f, bs23_attempt, t0, x);
-            let result = drive(&mut pair, 3.0, settings, (rtol, atol), t0, h, *x, h_next);
+            let result = drive(
+                &mut pair,
+                3.0,
+                settings,
+                (rtol, atol),
+                t0,
+                h,
+                *x,
+                h_next,
+                dim,
+            );
             pair.report_end(result)
         }
         Method::RosenbrockW { rtol, atol } => {
             let mut pair = RosW::new(system, t0, x);
-            drive(&mut pair, 3.0, settings, (rtol, atol), t0, h, *x, h_next)
+            drive(
+                &mut pair,
+                3.0,
+                settings,
+                (rtol, atol),
+                t0,
+                h,
+                *x,
+                h_next,
+                dim,
+            )
         }
     }?;
     if !x_new.iter().all(|v| v.is_finite()) {
@@ -659,6 +710,7 @@ fn drive<const N: usize>(
     h_total: f64,
     mut x: SVector<f64, N>,
     h_next: &mut f64,
+    dimension: usize,
 ) -> Result<(SVector<f64, N>, StepStats), IntegrationError> {
     let t_end = t0 + h_total;
     let mut t = t0;
@@ -700,7 +752,7 @@ fn drive<const N: usize>(
             let r = err_vec[i] / scale;
             sum += r * r;
         }
-        let err = math::sqrt(sum / N as f64);
+        let err = math::sqrt(sum / dimension as f64);
         if !err.is_finite() {
             return Err(IntegrationError::NotFinite { t });
         }
@@ -1160,5 +1212,75 @@ mod tests {
         assert!(worst < 1e-5, "error {worst}");
         // An explicit method would need more than 5 s * 1e6 / 2.8 = 1.8e6 steps.
         assert!(total.accepted + total.rejected < 1000, "{total:?}");
+    }
+
+    /// A 2-state oscillator carried in 8 rows: every method gives the bits
+    /// of the same system in 2 rows (the padding stays zero and the error
+    /// norm averages over the 2 states), with the same step counts.
+    #[test]
+    fn a_padded_system_steps_as_the_unpadded_one() {
+        struct Padded;
+        impl OdeSystem<8> for Padded {
+            type Linearization = ();
+            fn rhs(&self, t: f64, x: &SVector<f64, 8>) -> SVector<f64, 8> {
+                let mut d = SVector::<f64, 8>::zeros();
+                d[0] = x[1];
+                d[1] = -4.0 * x[0] - 0.3 * x[1] + math::sin(t);
+                d
+            }
+            fn rhs_and_linearization(&self, t: f64, x: &SVector<f64, 8>) -> (SVector<f64, 8>, ()) {
+                (self.rhs(t, x), ())
+            }
+            fn solve(&self, _: &(), g: f64, r: &SVector<f64, 8>) -> SVector<f64, 8> {
+                r / g
+            }
+            fn dimension(&self) -> usize {
+                2
+            }
+        }
+        let unpadded = |t: f64, x: &SVector<f64, 2>| {
+            SVector::<f64, 2>::new(x[1], -4.0 * x[0] - 0.3 * x[1] + math::sin(t))
+        };
+        for method in [
+            Method::Rk4 { substeps: 3 },
+            Method::Dopri45 {
+                rtol: 1e-9,
+                atol: 1e-9,
+            },
+            Method::Tsit5 {
+                rtol: 1e-9,
+                atol: 1e-9,
+            },
+            Method::Bs23 {
+                rtol: 1e-7,
+                atol: 1e-7,
+            },
+            Method::RosenbrockW {
+                rtol: 1e-7,
+                atol: 1e-7,
+            },
+        ] {
+            let s = IntegratorSettings {
+                method,
+                h_max: 0.05,
+                max_steps: 100_000,
+            };
+            let mut big = SVector::<f64, 8>::zeros();
+            big[0] = 1.0;
+            let mut small = SVector::<f64, 2>::new(1.0, 0.0);
+            let (mut hb, mut hs) = (0.0, 0.0);
+            for k in 0..20 {
+                let t = k as f64 * 0.1;
+                let sb = advance_system(&s, &Padded, t, 0.1, &mut big, &mut hb).unwrap();
+                let ss = advance(&s, unpadded, t, 0.1, &mut small, &mut hs).unwrap();
+                assert_eq!(sb, ss, "{method:?} at {t}");
+                assert_eq!(
+                    (big[0].to_bits(), big[1].to_bits()),
+                    (small[0].to_bits(), small[1].to_bits())
+                );
+                assert!(big.rows(2, 6).iter().all(|v| *v == 0.0));
+                assert_eq!(hb.to_bits(), hs.to_bits());
+            }
+        }
     }
 }
