@@ -17,6 +17,16 @@ macro_rules! checked {
 }
 afsmc::fmus::for_each_fmu!(checked);
 
+/// The plant's Model Exchange functions too (`export_fmu!(M,
+/// model_exchange)`, which its library uses).
+mod arm_plant_model_exchange {
+    afsmc::export_fmu!(
+        afsmc::fmus::ArmPlant,
+        model_exchange,
+        check_against = fmi_sys::fmi2
+    );
+}
+
 use afsmc::fmi::ctypes as ours;
 use fmi_sys::fmi2 as std_h;
 use std::mem::{align_of, offset_of, size_of};
@@ -53,6 +63,35 @@ fn callback_struct_has_the_standard_layout() {
     let _: std_h::fmi2CallbackLogger = l;
     let s: ours::fmi2StepFinished = None;
     let _: std_h::fmi2StepFinished = s;
+}
+
+#[test]
+fn event_info_has_the_standard_layout() {
+    assert_eq!(
+        size_of::<ours::fmi2EventInfo>(),
+        size_of::<std_h::fmi2EventInfo>()
+    );
+    assert_eq!(
+        align_of::<ours::fmi2EventInfo>(),
+        align_of::<std_h::fmi2EventInfo>()
+    );
+    macro_rules! same_offset {
+        ($($f:ident),*) => {$(
+            assert_eq!(
+                offset_of!(ours::fmi2EventInfo, $f),
+                offset_of!(std_h::fmi2EventInfo, $f),
+                stringify!($f)
+            );
+        )*};
+    }
+    same_offset!(
+        newDiscreteStatesNeeded,
+        terminateSimulation,
+        nominalsOfContinuousStatesChanged,
+        valuesOfContinuousStatesChanged,
+        nextEventTimeDefined,
+        nextEventTime
+    );
 }
 
 #[test]

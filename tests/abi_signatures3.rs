@@ -17,6 +17,16 @@ macro_rules! checked {
 }
 afsmc::fmus::for_each_fmu!(checked);
 
+/// The plant's Model Exchange functions too (`export_fmu3!(M,
+/// model_exchange)`, which its library uses).
+mod arm_plant_model_exchange {
+    afsmc::export_fmu3!(
+        afsmc::fmus::ArmPlant,
+        model_exchange,
+        check_against = fmi_sys::fmi3
+    );
+}
+
 use afsmc::fmi3::ctypes as ours;
 use fmi_sys::fmi3 as std_h;
 

@@ -650,9 +650,10 @@ fn happy_path(fmu: &Fmu3) {
     assert_bit_identical(&got, &first, "the fmi crate's InstanceCS vs the raw calls");
 }
 
-/// fmi3InstantiateModelExchange and fmi3InstantiateScheduledExecution
-/// return NULL (no such interface); a wrong instantiation token, and a
-/// NULL name or token, are refused.
+/// fmi3InstantiateModelExchange gives an instance exactly when the FMU
+/// declares <ModelExchange>, fmi3InstantiateScheduledExecution never (no
+/// such interface); a wrong instantiation token, and a NULL name or token,
+/// are refused.
 fn instantiation_refusals(fmu: &Fmu3) {
     let name = std::ffi::CString::new("me").expect("name");
     let token = std::ffi::CString::new(fmu.token.clone()).expect("token");
@@ -670,11 +671,17 @@ fn instantiation_refusals(fmu: &Fmu3) {
             Some(log_message),
         )
     };
-    assert!(
-        me.is_null(),
-        "{}: fmi3InstantiateModelExchange gave an instance",
+    let declares_me = fmu.xml.contains("<ModelExchange");
+    assert_eq!(
+        !me.is_null(),
+        declares_me,
+        "{}: fmi3InstantiateModelExchange and <ModelExchange> disagree",
         fmu.name
     );
+    if !me.is_null() {
+        // SAFETY: the live instance just made, freed once.
+        unsafe { fmu.binding.fmi3FreeInstance(me) };
+    }
     // SAFETY: as above.
     let se = unsafe {
         fmu.binding.fmi3InstantiateScheduledExecution(

@@ -1,5 +1,6 @@
-"""The ArmPlant as FMI 2.0 Model Exchange in fmpy: fmpy's own solver
-(CVODE, BDF with a dense linear solver) integrates the plant's 12 states.
+"""The ArmPlant as Model Exchange in fmpy, FMI 2.0 and FMI 3.0: fmpy's own
+solver (CVODE, BDF with a dense linear solver) integrates the plant's 12
+states.
 
 - Under a recorded voltage command (a staircase held over 10 ms, as a
   sampled-data controller emits it, driving the supply into its limit),
@@ -10,13 +11,14 @@
 - The run crosses the built-in pulses' first slot boundaries, which the FMU
   declares as time events (docs/fmi.md, "Model Exchange").
 - CVODE's Jacobian from the FMU's analytic directional derivatives
-  (fmi2GetDirectionalDerivative) instead of CVODE's difference quotients:
+  (fmi2/fmi3GetDirectionalDerivative) instead of CVODE's difference quotients:
   the same solution, and the solver's step, RHS and Jacobian counts of
   both runs (printed; `pytest -s` shows them).
-- The directional derivatives against central differences of
-  fmi2GetDerivatives, through the C API.
+- The directional derivatives against central differences of the
+  derivatives, through the C API.
 
-The FMU is build/ArmPlant.fmu; run scripts/package.sh first.
+The FMUs are build/ArmPlant.fmu and build/fmi3/ArmPlant.fmu; run
+scripts/package.sh first.
 """
 
 import ctypes
@@ -29,7 +31,8 @@ import numpy as np
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-FMU = ROOT / "build" / "ArmPlant.fmu"
+FMUS = {"2.0": ROOT / "build" / "ArmPlant.fmu", "3.0": ROOT / "build" / "fmi3" / "ArmPlant.fmu"}
+VERSIONS = sorted(FMUS)
 HERE = pathlib.Path(__file__).resolve().parent
 
 HOLD = 0.01  # s, the command's hold interval
@@ -51,10 +54,11 @@ STATES = [f"{n}[{i}]" for n in ("q", "qd", "I", "xi") for i in (1, 2, 3)]
 DERIVATIVES = [f"der({s})" for s in STATES]
 
 
-def fmu_path():
-    if not FMU.is_file():
-        pytest.fail(f"{FMU} is missing: package the FMUs first with scripts/package.sh")
-    return str(FMU)
+def fmu_path(version="2.0"):
+    path = FMUS[version]
+    if not path.is_file():
+        pytest.fail(f"{path} is missing: package the FMUs first with scripts/package.sh")
+    return str(path)
 
 
 def command_at(k):
@@ -71,14 +75,18 @@ def segments():
     return int(round(T_END / HOLD))
 
 
-def fmpy_input():
+def fmpy_input(version):
     """The staircase as fmpy's input table: each switch time twice, the
-    old value then the new one (an input event)."""
+    old value then the new one (an input event). FMI 3.0 names the array
+    `u`, FMI 2.0 its elements."""
     rows = []
     for k in range(segments()):
         u = command_at(k)
         rows.append((k * HOLD, *u))
         rows.append(((k + 1) * HOLD, *u))
+    if version == "3.0":
+        dtype = [("time", float), ("u", float, (3,))]
+        return np.array([(r[0], r[1:]) for r in rows], dtype=dtype)
     dtype = [("time", float)] + [(f"u[{i}]", float) for i in (1, 2, 3)]
     return np.array(rows, dtype=dtype)
 
@@ -91,25 +99,29 @@ def start_values():
 OUTPUTS = [f"q[{i}]" for i in (1, 2, 3)] + [f"I[{i}]" for i in (1, 2, 3)]
 
 
-def run_me(jacobian=False):
+def outputs(version):
+    return OUTPUTS if version == "2.0" else ["q", "I"]
+
+
+def run_me(version, jacobian=False):
     """simulate_fmu as Model Exchange; returns (result, CVODE counters)."""
     import fmpy
     import fmpy.sundials as sundials
 
     stats = {}
     original = sundials.CVodeSolver
-    solver = analytic_jacobian_solver(original, stats) if jacobian else counting_solver(original, stats)
+    solver = analytic_jacobian_solver(original, stats, version) if jacobian else counting_solver(original, stats)
     sundials.CVodeSolver = solver
     try:
         result = fmpy.simulate_fmu(
-            fmu_path(),
+            fmu_path(version),
             fmi_type="ModelExchange",
             stop_time=T_END,
             relative_tolerance=RTOL,
             output_interval=HOLD,
-            input=fmpy_input(),
+            input=fmpy_input(version),
             start_values=start_values(),
-            output=OUTPUTS,
+            output=outputs(version),
         )
     finally:
         sundials.CVodeSolver = original
@@ -154,9 +166,9 @@ def counting_solver(base, stats):
     return Counting
 
 
-def analytic_jacobian_solver(base, stats):
-    """CVODE with its Jacobian from fmi2GetDirectionalDerivative: column j
-    is the tangent of the derivatives along state j."""
+def analytic_jacobian_solver(base, stats, version):
+    """CVODE with its Jacobian from the FMU's directional derivatives:
+    column j is the tangent of the derivatives along state j."""
     lib = cvode_library()
     from fmpy.sundials.libraries import sundials_sunmatrixdense
 
@@ -183,20 +195,15 @@ def analytic_jacobian_solver(base, stats):
         def __init__(self, **kwargs):
             super().__init__(**kwargs)
             fmu = kwargs["get_dx"].__self__
-            md_vrs = state_and_derivative_vrs(fmu)
-            states, derivatives = md_vrs
-            n = len(states)
-            unknown = (ctypes.c_uint * n)(*derivatives)
-            seed = (ctypes.c_double * 1)(1.0)
-            column = (ctypes.c_double * n)()
+            column_of = jacobian_columns(fmu, version)
+            n = 12
 
             def jac(t, y, fy, J, user_data, tmp1, tmp2, tmp3):
                 # CVODE called the RHS at (t, y) before: the FMU holds them.
                 a = data(J)
                 for j in range(n):
-                    known = (ctypes.c_uint * 1)(states[j])
-                    status = fmu.fmi2GetDirectionalDerivative(fmu.component, unknown, n, known, 1, seed, column)
-                    if status != 0:
+                    column = column_of(j)
+                    if column is None:
                         return -1
                     for i in range(n):
                         a[j * n + i] = column[i]  # column-major
@@ -208,12 +215,37 @@ def analytic_jacobian_solver(base, stats):
     return Analytic
 
 
-def state_and_derivative_vrs(fmu):
+def jacobian_columns(fmu, version):
+    """A function j -> the derivatives' tangent along state j (None on a
+    failed call), through the version's directional-derivative call."""
     import fmpy
 
-    md = fmpy.read_model_description(fmu_path())
+    md = fmpy.read_model_description(fmu_path(version))
     by_name = {v.name: v.valueReference for v in md.modelVariables}
-    return [by_name[s] for s in STATES], [by_name[d] for d in DERIVATIVES]
+    n = len(STATES)
+    column = (ctypes.c_double * n)()
+    if version == "2.0":
+        unknown = (ctypes.c_uint * n)(*[by_name[d] for d in DERIVATIVES])
+        seed = (ctypes.c_double * 1)(1.0)
+
+        def of(j):
+            known = (ctypes.c_uint * 1)(by_name[STATES[j]])
+            ok = fmu.fmi2GetDirectionalDerivative(fmu.component, unknown, n, known, 1, seed, column) == 0
+            return column if ok else None
+
+        return of
+    # FMI 3.0: the arrays q, qd, I, xi and der(...); state j is element
+    # j % 3 of array j // 3, seeded as that array with a unit vector.
+    arrays = ["q", "qd", "I", "xi"]
+    unknown = (ctypes.c_uint * 4)(*[by_name[f"der({a})"] for a in arrays])
+
+    def of(j):
+        known = (ctypes.c_uint * 1)(by_name[arrays[j // 3]])
+        seed = (ctypes.c_double * 3)(*[1.0 if k == j % 3 else 0.0 for k in range(3)])
+        ok = fmu.fmi3GetDirectionalDerivative(fmu.component, unknown, 4, known, 1, seed, 3, column, n) == 0
+        return column if ok else None
+
+    return of
 
 
 def run_cs():
@@ -320,15 +352,20 @@ def run_radau():
 
 
 def columns(result):
-    """The outputs at the hold grid k * HOLD. fmpy records an input event's
-    time twice (before and after it); the states are continuous there, so
-    both rows hold the same q and I and the first is kept."""
+    """The outputs q and I at the hold grid k * HOLD, as 6 columns. fmpy
+    records an input event's time twice (before and after it); the states
+    are continuous there, so both rows hold the same q and I and the first
+    is kept."""
     t = result["time"]
     grid = np.round(t / HOLD).astype(int)
     on_grid = np.abs(t - grid * HOLD) < 1e-9
     _, first = np.unique(grid[on_grid], return_index=True)
-    rows = np.column_stack([result[n] for n in OUTPUTS])[on_grid][first]
-    return rows
+    names = result.dtype.names
+    if "q" in names:  # FMI 3.0: two arrays
+        rows = np.hstack([result["q"], result["I"]])
+    else:
+        rows = np.column_stack([result[n] for n in OUTPUTS])
+    return rows[on_grid][first]
 
 
 def worst(a, b):
@@ -337,11 +374,13 @@ def worst(a, b):
     return d[:, :3].max(), d[:, 3:].max()
 
 
-@pytest.fixture(scope="module")
-def runs():
-    me, me_stats = run_me(jacobian=False)
-    me_jac, jac_stats = run_me(jacobian=True)
+@pytest.fixture(scope="module", params=VERSIONS)
+def runs(request):
+    version = request.param
+    me, me_stats = run_me(version, jacobian=False)
+    me_jac, jac_stats = run_me(version, jacobian=True)
     return {
+        "version": version,
         "me": columns(me),
         "me_jac": columns(me_jac),
         "stats": me_stats,
@@ -349,19 +388,33 @@ def runs():
     }
 
 
-def test_model_exchange_equals_co_simulation(runs):
-    cs = run_cs()
+@pytest.fixture(scope="module")
+def cs():
+    return run_cs()
+
+
+@pytest.fixture(scope="module")
+def radau():
+    return run_radau()
+
+
+def test_model_exchange_equals_co_simulation(runs, cs):
     assert runs["me"].shape == cs.shape == (segments() + 1, 6), (runs["me"].shape, cs.shape)
     dq, di = worst(runs["me"], cs)
-    print(f"\nModel Exchange (CVODE rtol {RTOL}) vs Co-Simulation (DOPRI45 1e-12): q {dq:.2e} rad, I {di:.2e} A")
+    print(
+        f"\nFMI {runs['version']} Model Exchange (CVODE rtol {RTOL}) vs Co-Simulation "
+        f"(DOPRI45 1e-12): q {dq:.2e} rad, I {di:.2e} A"
+    )
     assert dq <= Q_BOUND and di <= I_BOUND, (dq, di)
 
 
-def test_model_exchange_equals_the_radau_reference(runs):
-    ref = run_radau()
-    me = runs["me"][1 : len(ref) + 1]  # the reference reports the segment ends
-    dq, di = worst(me, ref)
-    print(f"\nModel Exchange vs scipy Radau (rtol 1e-11, first {RADAU_END} s): q {dq:.2e} rad, I {di:.2e} A")
+def test_model_exchange_equals_the_radau_reference(runs, radau):
+    me = runs["me"][1 : len(radau) + 1]  # the reference reports the segment ends
+    dq, di = worst(me, radau)
+    print(
+        f"\nFMI {runs['version']} Model Exchange vs scipy Radau (rtol 1e-11, first {RADAU_END} s): "
+        f"q {dq:.2e} rad, I {di:.2e} A"
+    )
     assert dq <= Q_BOUND and di <= I_BOUND, (dq, di)
 
 
@@ -369,9 +422,9 @@ def test_analytic_jacobian_gives_the_same_solution_with_fewer_evaluations(runs):
     dq, di = worst(runs["me"], runs["me_jac"])
     s, j = runs["stats"], runs["jac_stats"]
     print(
-        f"\nCVODE, difference-quotient Jacobian: {s['steps']} steps, {s['rhs']} RHS + "
+        f"\nFMI {runs['version']}, CVODE, difference-quotient Jacobian: {s['steps']} steps, {s['rhs']} RHS + "
         f"{s['rhs_for_jacobians']} RHS for {s['jacobians']} Jacobians"
-        f"\nCVODE, fmi2GetDirectionalDerivative: {j['steps']} steps, {j['rhs']} RHS + "
+        f"\nFMI {runs['version']}, CVODE, directional derivatives: {j['steps']} steps, {j['rhs']} RHS + "
         f"{j['rhs_for_jacobians']} RHS for {j['jacobians']} Jacobians"
         f"\nsolutions differ by q {dq:.2e} rad, I {di:.2e} A"
     )
@@ -382,41 +435,58 @@ def test_analytic_jacobian_gives_the_same_solution_with_fewer_evaluations(runs):
     assert j["jacobians"] > 0 and j["rhs_for_jacobians"] == 0, j
 
 
-def test_directional_derivatives_equal_central_differences():
-    """Through fmi2GetDirectionalDerivative of a Model Exchange instance at
-    a state away from rest, every column against central differences of
-    fmi2GetDerivatives."""
+@pytest.mark.parametrize("version", VERSIONS)
+def test_directional_derivatives_equal_central_differences(version):
+    """Through the directional-derivative call of a Model Exchange instance
+    at a state away from rest, every column against central differences of
+    the derivatives."""
     import fmpy
-    from fmpy.fmi2 import FMU2Model
 
-    path = fmu_path()
+    path = fmu_path(version)
     md = fmpy.read_model_description(path)
     vr = {v.name: v.valueReference for v in md.modelVariables}
-    m = FMU2Model(guid=md.guid, unzipDirectory=fmpy.extract(path), modelIdentifier="ArmPlant", instanceName="dd")
-    m.instantiate()
-    m.setupExperiment(startTime=0.0)
-    m.enterInitializationMode()
-    m.exitInitializationMode()
-    m.newDiscreteStates()
-    m.enterContinuousTimeMode()
-    states = [vr[s] for s in STATES]
-    ders = [vr[d] for d in DERIVATIVES]
-    x0 = np.array([0.3, -0.7, 1.1, 0.9, -1.3, 0.4, 2.0, -1.0, 0.5, 0.0, 0.0, 0.0])
+    unzipped = fmpy.extract(path)
+    if version == "2.0":
+        from fmpy.fmi2 import FMU2Model
+
+        m = FMU2Model(guid=md.guid, unzipDirectory=unzipped, modelIdentifier="ArmPlant", instanceName="dd")
+        m.instantiate()
+        m.setupExperiment(startTime=0.0)
+        m.enterInitializationMode()
+        m.exitInitializationMode()
+        m.newDiscreteStates()
+        m.enterContinuousTimeMode()
+        m.setReal([vr["u[1]"], vr["u[2]"], vr["u[3]"]], [5.0, -3.0, 8.0])
+        get_dx = m.getDerivatives
+    else:
+        from fmpy.fmi3 import FMU3Model
+
+        m = FMU3Model(guid=md.guid, unzipDirectory=unzipped, modelIdentifier="ArmPlant", instanceName="dd")
+        m.instantiate()
+        m.enterInitializationMode(startTime=0.0)
+        m.exitInitializationMode()
+        m.updateDiscreteStates()
+        m.enterContinuousTimeMode()
+        m.setFloat64([vr["u"]], [5.0, -3.0, 8.0])
+        get_dx = m.getContinuousStateDerivatives
     m.setTime(0.1)
-    m.setReal([vr["u[1]"], vr["u[2]"], vr["u[3]"]], [5.0, -3.0, 8.0])
-    n = len(states)
+    column_of = jacobian_columns(m, version)
+    x0 = np.array([0.3, -0.7, 1.1, 0.9, -1.3, 0.4, 2.0, -1.0, 0.5, 0.0, 0.0, 0.0])
+    n = len(STATES)
     for j in range(n):
         m.setContinuousStates((ctypes.c_double * n)(*x0), n)
-        dd = np.array(m.getDirectionalDerivative(ders, [states[j]], [1.0]))
+        column = column_of(j)
+        assert column is not None, STATES[j]
+        dd = np.array(column)
         h = 1e-6 * max(1.0, abs(x0[j]))
         plus, minus = x0.copy(), x0.copy()
         plus[j] += h
         minus[j] -= h
         fp, fm = (ctypes.c_double * n)(), (ctypes.c_double * n)()
         m.setContinuousStates((ctypes.c_double * n)(*plus), n)
-        assert m.getDerivatives(fp, n) == 0
+        assert get_dx(fp, n) == 0
         m.setContinuousStates((ctypes.c_double * n)(*minus), n)
-        assert m.getDerivatives(fm, n) == 0
+        assert get_dx(fm, n) == 0
         fp, fm = np.array(fp), np.array(fm)
         fd = (fp - fm) / (2 * h)
         scale = max(1.0, np.abs(fd).max())

@@ -293,6 +293,10 @@ impl<S: Shape> Decl<S> {
     pub fn state(self) -> Self {
         self.map(Variable::state)
     }
+    /// Event indicators ([`Variable::event_indicator`]).
+    pub fn event_indicator(self) -> Self {
+        self.map(Variable::event_indicator)
+    }
     /// Local variables calculated from the knowns ([`Variable::local`]).
     pub fn local(self) -> Self {
         self.map(Variable::local)

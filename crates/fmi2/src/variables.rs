@@ -111,6 +111,10 @@ pub struct Variable {
     pub state: bool,
     /// For a state derivative, the name of its state.
     pub derivative_of: Option<String>,
+    /// An event indicator of the Model Exchange interface (FMI 3.0 lists
+    /// them by variable; FMI 2.0 only counts them): the order of the
+    /// indicator rows in the table is the order of fmi2GetEventIndicators.
+    pub event_indicator: bool,
 }
 
 impl Variable {
@@ -133,6 +137,7 @@ impl Variable {
             output_dependencies: Vec::new(),
             state: false,
             derivative_of: None,
+            event_indicator: false,
         }
     }
 
@@ -187,6 +192,13 @@ impl Variable {
     /// variable whose derivative is declared with [`Variable::derivative_of`].
     pub fn state(mut self) -> Self {
         self.state = true;
+        self
+    }
+    /// An event indicator (see [`Variable::event_indicator`]): a local
+    /// calculated variable.
+    pub fn event_indicator(mut self) -> Self {
+        self = self.local();
+        self.event_indicator = true;
         self
     }
     /// A local variable calculated from the knowns (a state of the model

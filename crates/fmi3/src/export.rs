@@ -16,12 +16,179 @@
 #[macro_export]
 macro_rules! export_fmu3 {
     ($model:ty) => {
-        $crate::export_fmu3!(@fns $model, $crate::ctypes, [no_mangle]);
+        $crate::export_fmu3!(@fns $model, $crate::ctypes, [no_mangle], cs);
+    };
+    ($model:ty, model_exchange) => {
+        $crate::export_fmu3!(@fns $model, $crate::ctypes, [no_mangle], me);
     };
     ($model:ty, check_against = $t:path) => {
-        $crate::export_fmu3!(@fns $model, $t, [allow(dead_code)]);
+        $crate::export_fmu3!(@fns $model, $t, [allow(dead_code)], cs);
         $crate::export_fmu3!(@check $t);
     };
+    ($model:ty, model_exchange, check_against = $t:path) => {
+        $crate::export_fmu3!(@fns $model, $t, [allow(dead_code)], me);
+        $crate::export_fmu3!(@check $t);
+    };
+    // fmi3InstantiateModelExchange: absent (cs) or an instance (me).
+    (@instantiate_me cs $model:ty, $name:ident, $token:ident, $res:ident, $logging:ident, $env:ident, $log:ident) => {
+        __ffi::instantiate_absent("fmi3InstantiateModelExchange", $env, $log)
+    };
+    (@instantiate_me me $model:ty, $name:ident, $token:ident, $res:ident, $logging:ident, $env:ident, $log:ident) => {
+        // SAFETY: forwarded; strings are checked in ffi.
+        unsafe { __ffi::instantiate_me::<$model>($name, $token, $res, $logging, $env, $log) }
+    };
+    (@dd cs $model:ty, $i:ident, $($arg:ident),*) => {
+        // SAFETY: forwarded; the arrays are not read.
+        unsafe { __ffi::unsupported::<$model>($i, __Func::GetDirectionalDerivative, "providesDirectionalDerivatives=false") }
+    };
+    (@dd me $model:ty, $i:ident, $($arg:ident),*) => {
+        // SAFETY: forwarded unchanged; checked in ffi.
+        unsafe { __ffi::get_directional_derivative::<$model>($i, $($arg),*) }
+    };
+    // The Model Exchange functions: absent (cs) or the model's (me).
+    (@me_fns cs $model:ty, [$($attr:meta)*]) => {
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3EnterContinuousTimeMode, __NO_ME, ());
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3CompletedIntegratorStep, __NO_ME, (__t::fmi3Boolean, *mut __t::fmi3Boolean, *mut __t::fmi3Boolean));
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3SetTime, __NO_ME, (__t::fmi3Float64));
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3SetContinuousStates, __NO_ME, (*const __t::fmi3Float64, usize));
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3GetContinuousStateDerivatives, __NO_ME, (*mut __t::fmi3Float64, usize));
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3GetEventIndicators, __NO_ME, (*mut __t::fmi3Float64, usize));
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3GetContinuousStates, __NO_ME, (*mut __t::fmi3Float64, usize));
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3GetNominalsOfContinuousStates, __NO_ME, (*mut __t::fmi3Float64, usize));
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3GetNumberOfEventIndicators, __NO_ME, (*mut usize));
+        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3GetNumberOfContinuousStates, __NO_ME, (*mut usize));
+        /// fmi3UpdateDiscreteStates: no event mode.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
+            instance: __t::fmi3Instance,
+            _discreteStatesNeedUpdate: *mut __t::fmi3Boolean,
+            _terminateSimulation: *mut __t::fmi3Boolean,
+            _nominalsOfContinuousStatesChanged: *mut __t::fmi3Boolean,
+            _valuesOfContinuousStatesChanged: *mut __t::fmi3Boolean,
+            _nextEventTimeDefined: *mut __t::fmi3Boolean,
+            _nextEventTime: *mut __t::fmi3Float64,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded; the outputs are not written.
+            unsafe { __ffi::unsupported::<$model>(instance, __Func::UpdateDiscreteStates, __NO_EVENT_MODE) }
+        }
+    };
+    (@me_fns me $model:ty, [$($attr:meta)*]) => {
+        /// fmi3UpdateDiscreteStates (Model Exchange's event iteration).
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
+            instance: __t::fmi3Instance,
+            discreteStatesNeedUpdate: *mut __t::fmi3Boolean,
+            terminateSimulation: *mut __t::fmi3Boolean,
+            nominalsOfContinuousStatesChanged: *mut __t::fmi3Boolean,
+            valuesOfContinuousStatesChanged: *mut __t::fmi3Boolean,
+            nextEventTimeDefined: *mut __t::fmi3Boolean,
+            nextEventTime: *mut __t::fmi3Float64,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe {
+                __ffi::update_discrete_states::<$model>(
+                    instance,
+                    discreteStatesNeedUpdate,
+                    terminateSimulation,
+                    nominalsOfContinuousStatesChanged,
+                    valuesOfContinuousStatesChanged,
+                    nextEventTimeDefined,
+                    nextEventTime,
+                )
+            }
+        }
+        /// fmi3EnterContinuousTimeMode.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 3_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(instance: __t::fmi3Instance) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::simple::<$model>(instance, __Func::EnterContinuousTimeMode) }
+        }
+        /// fmi3CompletedIntegratorStep.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 3_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
+            instance: __t::fmi3Instance,
+            noSetFMUStatePriorToCurrentPoint: __t::fmi3Boolean,
+            enterEventMode: *mut __t::fmi3Boolean,
+            terminateSimulation: *mut __t::fmi3Boolean,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe {
+                __ffi::completed_integrator_step::<$model>(
+                    instance,
+                    noSetFMUStatePriorToCurrentPoint,
+                    enterEventMode,
+                    terminateSimulation,
+                )
+            }
+        }
+        /// fmi3SetTime.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 3_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3SetTime(instance: __t::fmi3Instance, time: __t::fmi3Float64) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::set_time::<$model>(instance, time) }
+        }
+        /// fmi3SetContinuousStates.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 3_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn fmi3SetContinuousStates(
+            instance: __t::fmi3Instance,
+            continuousStates: *const __t::fmi3Float64,
+            nContinuousStates: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::set_continuous_states::<$model>(instance, continuousStates, nContinuousStates) }
+        }
+        $crate::export_fmu3!(@me_read $model, [$($attr)*], fmi3GetContinuousStateDerivatives, GetContinuousStateDerivatives);
+        $crate::export_fmu3!(@me_read $model, [$($attr)*], fmi3GetEventIndicators, GetEventIndicators);
+        $crate::export_fmu3!(@me_read $model, [$($attr)*], fmi3GetContinuousStates, GetContinuousStates);
+        $crate::export_fmu3!(@me_read $model, [$($attr)*], fmi3GetNominalsOfContinuousStates, GetNominalsOfContinuousStates);
+        $crate::export_fmu3!(@me_count $model, [$($attr)*], fmi3GetNumberOfEventIndicators, GetNumberOfEventIndicators);
+        $crate::export_fmu3!(@me_count $model, [$($attr)*], fmi3GetNumberOfContinuousStates, GetNumberOfContinuousStates);
+    };
+    (@me_read $model:ty, [$($attr:meta)*], $name:ident, $func:ident) => {
+        #[doc = concat!("`", stringify!($name), "`.")]
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3 and 3_2) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn $name(
+            instance: __t::fmi3Instance,
+            values: *mut __t::fmi3Float64,
+            n: usize,
+        ) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::me_read::<$model>(instance, __Func::$func, values, n) }
+        }
+    };
+    (@me_count $model:ty, [$($attr:meta)*], $name:ident, $func:ident) => {
+        #[doc = concat!("`", stringify!($name), "`.")]
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3) for every argument.
+        $(#[$attr])*
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn $name(instance: __t::fmi3Instance, n: *mut usize) -> __t::fmi3Status {
+            // SAFETY: forwarded unchanged; checked in ffi.
+            unsafe { __ffi::me_count::<$model>(instance, __Func::$func, n) }
+        }
+    };
+
     (@check $t:path) => {
         const _: () = {
             use $t as t;
@@ -144,7 +311,7 @@ macro_rules! export_fmu3 {
             unsafe { __ffi::absent::<$model>(instance, stringify!($name), $why) }
         }
     };
-    (@fns $model:ty, $t:path, [$($attr:meta)*]) => {
+    (@fns $model:ty, $t:path, [$($attr:meta)*], $me:ident) => {
         #[allow(unused_imports)]
         use $t as __t;
         use $crate::ffi as __ffi;
@@ -176,19 +343,22 @@ macro_rules! export_fmu3 {
             // SAFETY: forwarded unchanged; checked in ffi.
             unsafe { __ffi::set_debug_logging::<$model>(instance, loggingOn, nCategories, categories) }
         }
-        /// fmi3InstantiateModelExchange: absent interface, NULL with a message.
+        /// fmi3InstantiateModelExchange: an instance for a model exported
+        /// with `model_exchange`; otherwise NULL with a message.
+        /// # Safety
+        /// The FMI 3.0 contract (3.0.2, 2_3) for every argument.
         $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub extern "C" fn fmi3InstantiateModelExchange(
-            _instanceName: __t::fmi3String,
-            _instantiationToken: __t::fmi3String,
-            _resourcePath: __t::fmi3String,
+        #[allow(non_snake_case, unused_variables, unused_unsafe)]
+        pub unsafe extern "C" fn fmi3InstantiateModelExchange(
+            instanceName: __t::fmi3String,
+            instantiationToken: __t::fmi3String,
+            resourcePath: __t::fmi3String,
             _visible: __t::fmi3Boolean,
-            _loggingOn: __t::fmi3Boolean,
+            loggingOn: __t::fmi3Boolean,
             instanceEnvironment: __t::fmi3InstanceEnvironment,
             logMessage: __t::fmi3LogMessageCallback,
         ) -> __t::fmi3Instance {
-            __ffi::instantiate_absent("fmi3InstantiateModelExchange", instanceEnvironment, logMessage)
+            $crate::export_fmu3!(@instantiate_me $me $model, instanceName, instantiationToken, resourcePath, loggingOn, instanceEnvironment, logMessage)
         }
         /// fmi3InstantiateCoSimulation.
         /// # Safety
@@ -473,24 +643,24 @@ macro_rules! export_fmu3 {
             // SAFETY: forwarded unchanged; checked in ffi.
             unsafe { __ffi::deserialize::<$model>(instance, serializedState, size, FMUState) }
         }
-        /// fmi3GetDirectionalDerivative: not provided.
+        /// fmi3GetDirectionalDerivative: for Model Exchange instances of a
+        /// model exported with `model_exchange`; refused otherwise.
         /// # Safety
         /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
         $(#[$attr])*
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unused_variables)]
         pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
             instance: __t::fmi3Instance,
-            _unknowns: *const __t::fmi3ValueReference,
-            _nUnknowns: usize,
-            _knowns: *const __t::fmi3ValueReference,
-            _nKnowns: usize,
-            _seed: *const __t::fmi3Float64,
-            _nSeed: usize,
-            _sensitivity: *mut __t::fmi3Float64,
-            _nSensitivity: usize,
+            unknowns: *const __t::fmi3ValueReference,
+            nUnknowns: usize,
+            knowns: *const __t::fmi3ValueReference,
+            nKnowns: usize,
+            seed: *const __t::fmi3Float64,
+            nSeed: usize,
+            sensitivity: *mut __t::fmi3Float64,
+            nSensitivity: usize,
         ) -> __t::fmi3Status {
-            // SAFETY: forwarded; the arrays are not read.
-            unsafe { __ffi::unsupported::<$model>(instance, __Func::GetDirectionalDerivative, "providesDirectionalDerivatives=false") }
+            $crate::export_fmu3!(@dd $me $model, instance, unknowns, nUnknowns, knowns, nKnowns, seed, nSeed, sensitivity, nSensitivity)
         }
         /// fmi3GetAdjointDerivative: not provided.
         /// # Safety
@@ -552,33 +722,7 @@ macro_rules! export_fmu3 {
             // SAFETY: forwarded unchanged; checked in ffi.
             unsafe { __ffi::simple::<$model>(instance, __Func::EvaluateDiscreteStates) }
         }
-        /// fmi3UpdateDiscreteStates: no event mode.
-        /// # Safety
-        /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.
-        $(#[$attr])*
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
-            instance: __t::fmi3Instance,
-            _discreteStatesNeedUpdate: *mut __t::fmi3Boolean,
-            _terminateSimulation: *mut __t::fmi3Boolean,
-            _nominalsOfContinuousStatesChanged: *mut __t::fmi3Boolean,
-            _valuesOfContinuousStatesChanged: *mut __t::fmi3Boolean,
-            _nextEventTimeDefined: *mut __t::fmi3Boolean,
-            _nextEventTime: *mut __t::fmi3Float64,
-        ) -> __t::fmi3Status {
-            // SAFETY: forwarded; the outputs are not written.
-            unsafe { __ffi::unsupported::<$model>(instance, __Func::UpdateDiscreteStates, __NO_EVENT_MODE) }
-        }
-        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3EnterContinuousTimeMode, __NO_ME, ());
-        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3CompletedIntegratorStep, __NO_ME, (__t::fmi3Boolean, *mut __t::fmi3Boolean, *mut __t::fmi3Boolean));
-        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3SetTime, __NO_ME, (__t::fmi3Float64));
-        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3SetContinuousStates, __NO_ME, (*const __t::fmi3Float64, usize));
-        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3GetContinuousStateDerivatives, __NO_ME, (*mut __t::fmi3Float64, usize));
-        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3GetEventIndicators, __NO_ME, (*mut __t::fmi3Float64, usize));
-        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3GetContinuousStates, __NO_ME, (*mut __t::fmi3Float64, usize));
-        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3GetNominalsOfContinuousStates, __NO_ME, (*mut __t::fmi3Float64, usize));
-        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3GetNumberOfEventIndicators, __NO_ME, (*mut usize));
-        $crate::export_fmu3!(@absent $model, [$($attr)*], fmi3GetNumberOfContinuousStates, __NO_ME, (*mut usize));
+        $crate::export_fmu3!(@me_fns $me $model, [$($attr)*]);
         /// fmi3EnterStepMode: only from Event Mode, never reached.
         /// # Safety
         /// The FMI 3.0 contract (3.0.2, 2_3 and 4_2) for every argument.

@@ -17,12 +17,13 @@
 
 use crate::ctypes as c;
 use crate::instance::{Instance, MAGIC};
-use crate::state::{Func, Ty};
+use crate::state::{Func, Interface, Ty};
 use afsmc_fmi2::ffi::{
     panic_text, release_state, slice_in, slice_out, state_ref, store_state, str_arg, ForeignState,
 };
+use afsmc_fmi2::instance::MeHooks;
 use afsmc_fmi2::logging::{Category, Logger};
-use afsmc_fmi2::FmuModel;
+use afsmc_fmi2::{ContinuousModel, FmuModel};
 use std::ffi::{c_char, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -100,24 +101,8 @@ pub unsafe fn instantiate_cs<M: FmuModel>(
     env: c::fmi3InstanceEnvironment,
     log: c::fmi3LogMessageCallback,
 ) -> c::fmi3Instance {
-    let result = catch_unwind(AssertUnwindSafe(|| {
-        const F: &str = "fmi3InstantiateCoSimulation";
-        // SAFETY: strings from the importer, NUL-terminated or NULL.
-        let name = match unsafe { str_arg(name) } {
-            Some(Ok(n)) if !n.trim().is_empty() => n.to_owned(),
-            Some(Ok(_)) => return Err(format!("{F}: instanceName is empty")),
-            Some(Err(_)) => return Err(format!("{F}: instanceName is not UTF-8")),
-            None => return Err(format!("{F}: instanceName is NULL")),
-        };
-        // SAFETY: as above.
-        let token = match unsafe { str_arg(token) } {
-            Some(Ok(t)) => t.to_owned(),
-            _ => {
-                return Err(format!(
-                    "{name}: {F}: instantiationToken is NULL or not UTF-8"
-                ))
-            }
-        };
+    const F: &str = "fmi3InstantiateCoSimulation";
+    let checks = |name: &str| {
         if event_mode_used {
             return Err(format!(
                 "{name}: {F}: eventModeUsed = true, but this FMU has no event mode (hasEventMode=false)"
@@ -129,17 +114,102 @@ pub unsafe fn instantiate_cs<M: FmuModel>(
                  no intermediate update (providesIntermediateUpdate=false)"
             ));
         }
+        Ok(())
+    };
+    // SAFETY: forwarded, the caller's contract.
+    unsafe {
+        instantiate::<M>(
+            F,
+            name,
+            token,
+            resource_path,
+            logging_on,
+            env,
+            log,
+            checks,
+            None,
+        )
+    }
+}
+
+/// fmi3InstantiateModelExchange, for a model with a continuous-time form.
+///
+/// # Safety
+/// The arguments as the standard defines them: strings NULL or
+/// NUL-terminated.
+pub unsafe fn instantiate_me<M: ContinuousModel>(
+    name: c::fmi3String,
+    token: c::fmi3String,
+    resource_path: c::fmi3String,
+    logging_on: bool,
+    env: c::fmi3InstanceEnvironment,
+    log: c::fmi3LogMessageCallback,
+) -> c::fmi3Instance {
+    const F: &str = "fmi3InstantiateModelExchange";
+    let hooks = Some(MeHooks::<M>::of());
+    // SAFETY: forwarded, the caller's contract.
+    unsafe {
+        instantiate::<M>(
+            F,
+            name,
+            token,
+            resource_path,
+            logging_on,
+            env,
+            log,
+            |_| Ok(()),
+            hooks,
+        )
+    }
+}
+
+/// The instantiation both interfaces share: the strings, the
+/// interface's own `checks`, the instantiation token.
+///
+/// # Safety
+/// As [`instantiate_cs`].
+#[allow(clippy::too_many_arguments)]
+unsafe fn instantiate<M: FmuModel>(
+    func: &'static str,
+    name: c::fmi3String,
+    token: c::fmi3String,
+    resource_path: c::fmi3String,
+    logging_on: bool,
+    env: c::fmi3InstanceEnvironment,
+    log: c::fmi3LogMessageCallback,
+    checks: impl FnOnce(&str) -> Result<(), String>,
+    me: Option<MeHooks<M>>,
+) -> c::fmi3Instance {
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        let f = func;
+        // SAFETY: strings from the importer, NUL-terminated or NULL.
+        let name = match unsafe { str_arg(name) } {
+            Some(Ok(n)) if !n.trim().is_empty() => n.to_owned(),
+            Some(Ok(_)) => return Err(format!("{f}: instanceName is empty")),
+            Some(Err(_)) => return Err(format!("{f}: instanceName is not UTF-8")),
+            None => return Err(format!("{f}: instanceName is NULL")),
+        };
+        // SAFETY: as above.
+        let token = match unsafe { str_arg(token) } {
+            Some(Ok(t)) => t.to_owned(),
+            _ => {
+                return Err(format!(
+                    "{name}: {f}: instantiationToken is NULL or not UTF-8"
+                ))
+            }
+        };
+        checks(&name)?;
         // SAFETY: as above.
         let res = match unsafe { str_arg(resource_path) } {
             None => None,
             Some(Ok(r)) => Some(r.to_owned()),
-            Some(Err(_)) => return Err(format!("{name}: {F}: resourcePath is not UTF-8")),
+            Some(Err(_)) => return Err(format!("{name}: {f}: resourcePath is not UTF-8")),
         };
-        let cname = CString::new(name.clone()).map_err(|_| format!("{F}: bad instanceName"))?;
+        let cname = CString::new(name.clone()).map_err(|_| format!("{f}: bad instanceName"))?;
         let logger = Logger::new_fmi3(log, env, cname, logging_on);
-        Instance::<M>::new(logger, &token, res.as_deref())
+        Instance::<M>::new(logger, &token, res.as_deref(), me)
             .map(|i| Box::into_raw(i) as c::fmi3Instance)
-            .map_err(|e| format!("{name}: {F}: {e}"))
+            .map_err(|e| format!("{name}: {f}: {e}"))
     }));
     match result {
         Ok(Ok(p)) => p,
@@ -149,11 +219,7 @@ pub unsafe fn instantiate_cs<M: FmuModel>(
         }
         Err(p) => {
             let what = panic_text(p.as_ref());
-            log_refusal(
-                log,
-                env,
-                &format!("fmi3InstantiateCoSimulation: internal error (panic: {what})"),
-            );
+            log_refusal(log, env, &format!("{func}: internal error (panic: {what})"));
             std::ptr::null_mut()
         }
     }
@@ -253,6 +319,10 @@ pub unsafe fn simple<M: FmuModel>(inst: c::fmi3Instance, f: Func) -> Status {
             Func::ExitInitializationMode => i.exit_initialization_mode(),
             Func::Terminate => i.terminate(),
             Func::Reset => i.reset(),
+            Func::EnterEventMode if i.interface() == Interface::ModelExchange => {
+                i.enter_event_mode()
+            }
+            Func::EnterContinuousTimeMode => i.enter_continuous_time_mode(),
             Func::EnterEventMode | Func::EvaluateDiscreteStates | Func::EnterStepMode => {
                 i.unsupported(f, "this FMU has no event mode (hasEventMode=false)")
             }
@@ -563,6 +633,184 @@ pub unsafe fn deserialize<M: FmuModel>(
                 },
                 Err(s) => s,
             }
+        })
+    }
+}
+
+// Model Exchange (3_2): written by `export_fmu3!(M, model_exchange)`.
+
+/// # Safety
+/// `inst` as in `with`; the six outputs NULL or writable.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn update_discrete_states<M: ContinuousModel>(
+    inst: c::fmi3Instance,
+    need_update: *mut bool,
+    terminate: *mut bool,
+    nominals_changed: *mut bool,
+    states_changed: *mut bool,
+    next_defined: *mut bool,
+    next_time: *mut f64,
+) -> Status {
+    let f = Func::UpdateDiscreteStates;
+    // SAFETY: see `with`; each output checked for NULL, writable by contract.
+    unsafe {
+        with::<M>(inst, f, |i| {
+            let (Some(a), Some(b), Some(c_), Some(d), Some(e), Some(t)) = (
+                need_update.as_mut(),
+                terminate.as_mut(),
+                nominals_changed.as_mut(),
+                states_changed.as_mut(),
+                next_defined.as_mut(),
+                next_time.as_mut(),
+            ) else {
+                return null_arg(i, f, "an output argument", 1);
+            };
+            match i.update_discrete_states() {
+                Ok(info) => {
+                    *a = info.new_discrete_states_needed;
+                    *b = info.terminate_simulation;
+                    *c_ = info.nominals_changed;
+                    *d = info.states_changed;
+                    *e = info.next_event_time.is_some();
+                    *t = info.next_event_time.unwrap_or(0.0);
+                    c::fmi3OK
+                }
+                Err(s) => s,
+            }
+        })
+    }
+}
+
+/// # Safety
+/// `inst` as in `with`; the two flags NULL or writable.
+pub unsafe fn completed_integrator_step<M: FmuModel>(
+    inst: c::fmi3Instance,
+    _no_prior: bool,
+    enter_event_mode: *mut bool,
+    terminate: *mut bool,
+) -> Status {
+    let f = Func::CompletedIntegratorStep;
+    // SAFETY: see `with`; both flags checked for NULL, writable by contract.
+    unsafe {
+        with::<M>(inst, f, |i| {
+            match (enter_event_mode.as_mut(), terminate.as_mut()) {
+                (Some(e), Some(t)) => {
+                    (*e, *t) = i.completed_integrator_step();
+                    c::fmi3OK
+                }
+                _ => null_arg(i, f, "an output argument", 1),
+            }
+        })
+    }
+}
+
+/// # Safety
+/// `inst` as in `with`.
+pub unsafe fn set_time<M: FmuModel>(inst: c::fmi3Instance, t: f64) -> Status {
+    // SAFETY: see `with`.
+    unsafe { with::<M>(inst, Func::SetTime, |i| i.set_time(t)) }
+}
+
+/// # Safety
+/// `inst` as in `with`; `x` NULL or `n` readable values.
+pub unsafe fn set_continuous_states<M: FmuModel>(
+    inst: c::fmi3Instance,
+    x: *const f64,
+    n: usize,
+) -> Status {
+    let f = Func::SetContinuousStates;
+    // SAFETY: see `with`; the array is checked by `slice_in`.
+    unsafe {
+        with::<M>(inst, f, |i| match slice_in(x, n) {
+            Some(x) => i.set_continuous_states(x),
+            None => null_arg(i, f, "continuousStates", n),
+        })
+    }
+}
+
+/// fmi3GetContinuousStateDerivatives, fmi3GetEventIndicators,
+/// fmi3GetContinuousStates and fmi3GetNominalsOfContinuousStates: one
+/// output array of length `n`.
+///
+/// # Safety
+/// `inst` as in `with`; `out` NULL or `n` writable values.
+pub unsafe fn me_read<M: ContinuousModel>(
+    inst: c::fmi3Instance,
+    f: Func,
+    out: *mut f64,
+    n: usize,
+) -> Status {
+    // SAFETY: see `with`; the array is checked by `slice_out`.
+    unsafe {
+        with::<M>(inst, f, |i| {
+            let Some(out) = slice_out(out, n) else {
+                return null_arg(i, f, "the output array", n);
+            };
+            match f {
+                Func::GetContinuousStateDerivatives => i.get_continuous_state_derivatives(out),
+                Func::GetEventIndicators => i.get_event_indicators(out),
+                Func::GetContinuousStates => i.get_continuous_states(out),
+                Func::GetNominalsOfContinuousStates => i.get_nominals(out),
+                _ => unreachable!("me_read is called for the four array reads only"),
+            }
+        })
+    }
+}
+
+/// fmi3GetNumberOfContinuousStates and fmi3GetNumberOfEventIndicators.
+///
+/// # Safety
+/// `inst` as in `with`; `n` NULL or writable.
+pub unsafe fn me_count<M: ContinuousModel>(
+    inst: c::fmi3Instance,
+    f: Func,
+    n: *mut usize,
+) -> Status {
+    // SAFETY: see `with`; `n` checked for NULL, writable by contract.
+    unsafe {
+        with::<M>(inst, f, |i| match n.as_mut() {
+            Some(n) => {
+                *n = match f {
+                    Func::GetNumberOfContinuousStates => i.number_of_continuous_states(),
+                    _ => i.number_of_event_indicators(),
+                };
+                c::fmi3OK
+            }
+            None => null_arg(i, f, "the output", 1),
+        })
+    }
+}
+
+/// # Safety
+/// `inst` as in `with`; every array NULL or of its length.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn get_directional_derivative<M: ContinuousModel>(
+    inst: c::fmi3Instance,
+    unknowns: *const u32,
+    n_unknowns: usize,
+    knowns: *const u32,
+    n_knowns: usize,
+    seed: *const f64,
+    n_seed: usize,
+    sensitivity: *mut f64,
+    n_sensitivity: usize,
+) -> Status {
+    let f = Func::GetDirectionalDerivative;
+    // SAFETY: see `with`; every array is checked by `slice_in`/`slice_out`.
+    unsafe {
+        with::<M>(inst, f, |i| {
+            if i.interface() == Interface::CoSimulation {
+                return i.unsupported(f, "providesDirectionalDerivatives=false for Co-Simulation");
+            }
+            let (Some(u), Some(k), Some(s), Some(out)) = (
+                slice_in(unknowns, n_unknowns),
+                slice_in(knowns, n_knowns),
+                slice_in(seed, n_seed),
+                slice_out(sensitivity, n_sensitivity),
+            ) else {
+                return null_arg(i, f, "an array", n_knowns.max(n_unknowns));
+            };
+            i.get_directional_derivative(u, k, s, out)
         })
     }
 }

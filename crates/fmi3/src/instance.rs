@@ -18,15 +18,16 @@
 //! - messages name the FMI 3.0 function the importer called.
 
 use crate::layout::{Layout, TIME_VR};
+use crate::state::Interface;
 use crate::state::{Func, State, Ty};
 use crate::xml;
-use afsmc_fmi2::instance::{memoized_identity, Identity, Instance as Core, Status};
+use afsmc_fmi2::instance::{memoized_identity, Identity, Instance as Core, MeHooks, Status};
 use afsmc_fmi2::logging::{Category, Logger};
 use afsmc_fmi2::shared::SetRules;
 use afsmc_fmi2::snapshot::Saved;
 use afsmc_fmi2::state::{Func as Func2, State as State2};
 use afsmc_fmi2::variables::Kind;
-use afsmc_fmi2::FmuModel;
+use afsmc_fmi2::{ContinuousModel, FmuModel};
 use std::path::PathBuf;
 
 /// fmi3Status has fmi2Status's values (0 OK .. 4 Fatal).
@@ -88,6 +89,16 @@ fn fmi3_name(f: Func2) -> &'static str {
         Func2::GetDirectionalDerivative => Func::GetDirectionalDerivative,
         Func2::GetRealOutputDerivatives => Func::GetOutputDerivatives,
         Func2::DoStep => Func::DoStep,
+        Func2::EnterEventMode => Func::EnterEventMode,
+        Func2::NewDiscreteStates => Func::UpdateDiscreteStates,
+        Func2::EnterContinuousTimeMode => Func::EnterContinuousTimeMode,
+        Func2::CompletedIntegratorStep => Func::CompletedIntegratorStep,
+        Func2::SetTime => Func::SetTime,
+        Func2::SetContinuousStates => Func::SetContinuousStates,
+        Func2::GetEventIndicators => Func::GetEventIndicators,
+        Func2::GetContinuousStates => Func::GetContinuousStates,
+        Func2::GetDerivatives => Func::GetContinuousStateDerivatives,
+        Func2::GetNominalsOfContinuousStates => Func::GetNominalsOfContinuousStates,
         // FMI 2.0 only; the FMI 3.0 layer never makes these calls.
         other => return other.c_name(),
     };
@@ -106,10 +117,8 @@ fn state_of(core: State2) -> State {
         | State2::StepCanceled => State::StepMode,
         State2::Terminated | State2::Error => State::Terminated,
         State2::Fatal => State::Fatal,
-        // The FMI 3.0 layer opens Co-Simulation instances only, and a saved
-        // state of another interface is refused before it is restored.
         State2::EventMode => State::EventMode,
-        State2::ContinuousTimeMode => State::StepMode,
+        State2::ContinuousTimeMode => State::ContinuousTimeMode,
     }
 }
 
@@ -131,6 +140,8 @@ pub struct Instance<M: FmuModel> {
     /// The FMI 2.0 value references of the call under way; kept, so that
     /// the step loop's gets and sets allocate nothing once it has grown.
     scratch: Vec<u32>,
+    /// The same for a directional derivative's unknowns.
+    unknowns: Vec<u32>,
 }
 
 impl<M: FmuModel> Instance<M> {
@@ -140,6 +151,7 @@ impl<M: FmuModel> Instance<M> {
         logger: Logger,
         token: &str,
         resource_path: Option<&str>,
+        me: Option<MeHooks<M>>,
     ) -> Result<Box<Self>, String> {
         let own = memoized_identity::<M>(Identity::Token, || {
             xml::instantiation_token(&M::info(), &M::table())
@@ -154,7 +166,13 @@ impl<M: FmuModel> Instance<M> {
         // FMI 3.0's resourcePath is a path (2_3), not FMI 2.0's URI; the
         // FMUs read no resources, so it is only kept.
         let resource_dir = resource_path.map(PathBuf::from);
-        let core = Core::<M>::open_checked(logger, resource_dir, fmi3_name, SetRules::Fmi3);
+        if me.is_some() && M::info().model_exchange.is_none() {
+            return Err(format!(
+                "{} is Co-Simulation only (no <ModelExchange> in its modelDescription.xml)",
+                M::info().model_identifier
+            ));
+        }
+        let core = Core::<M>::open_checked(logger, resource_dir, fmi3_name, SetRules::Fmi3, me);
         let layout = Layout::of(core.table()).map_err(|e| format!("variable table: {e}"))?;
         let slots = layout
             .vars
@@ -178,6 +196,7 @@ impl<M: FmuModel> Instance<M> {
             layout,
             slots,
             scratch: Vec::with_capacity(64),
+            unknowns: Vec::with_capacity(64),
         }))
     }
 
@@ -209,6 +228,22 @@ impl<M: FmuModel> Instance<M> {
     /// 3.0's table).
     #[inline]
     pub(crate) fn gate(&mut self, f: Func) -> Result<(), Status> {
+        if let Some(own) = f.interface().filter(|&i| i != self.core.interface) {
+            return Err(self.fail(ERROR, || {
+                format!(
+                    "{} belongs to {}; this instance was made by {}",
+                    f.c_name(),
+                    match own {
+                        Interface::ModelExchange => "Model Exchange",
+                        Interface::CoSimulation => "Co-Simulation",
+                    },
+                    match own {
+                        Interface::ModelExchange => "fmi3InstantiateCoSimulation",
+                        Interface::CoSimulation => "fmi3InstantiateModelExchange",
+                    }
+                )
+            }));
+        }
         if f.allows(self.state) {
             Ok(())
         } else {
@@ -258,14 +293,69 @@ impl<M: FmuModel> Instance<M> {
         self.settle(s)
     }
 
-    /// Without event mode (`hasEventMode="false"`) initialization ends in
-    /// Step Mode (4_2).
+    /// Co-Simulation without event mode (`hasEventMode="false"`) ends
+    /// initialization in Step Mode (4_2), Model Exchange in Event Mode
+    /// (2_3).
     pub fn exit_initialization_mode(&mut self) -> Status {
         let s = self.core.exit_initialization_mode();
         if s == OK {
-            self.state = State::StepMode;
+            self.state = match self.core.interface {
+                Interface::CoSimulation => State::StepMode,
+                Interface::ModelExchange => State::EventMode,
+            };
         }
         self.settle(s)
+    }
+
+    /// The interface this instance was made for.
+    pub fn interface(&self) -> Interface {
+        self.core.interface
+    }
+
+    // Model Exchange (3_2), each the FMI 2.0 call of the same meaning.
+
+    pub fn enter_event_mode(&mut self) -> Status {
+        let s = self.core.enter_event_mode();
+        if s == OK {
+            self.state = State::EventMode;
+        }
+        self.settle(s)
+    }
+
+    pub fn enter_continuous_time_mode(&mut self) -> Status {
+        let s = self.core.enter_continuous_time_mode();
+        if s == OK {
+            self.state = State::ContinuousTimeMode;
+        }
+        self.settle(s)
+    }
+
+    pub fn completed_integrator_step(&mut self) -> (bool, bool) {
+        self.core.completed_integrator_step()
+    }
+
+    pub fn set_time(&mut self, t: f64) -> Status {
+        let s = self.core.set_time(t);
+        self.settle(s)
+    }
+
+    pub fn set_continuous_states(&mut self, x: &[f64]) -> Status {
+        let s = self.core.set_continuous_states(x);
+        self.settle(s)
+    }
+
+    pub fn get_continuous_state_derivatives(&mut self, out: &mut [f64]) -> Status {
+        let s = self.core.get_derivatives(out);
+        self.settle(s)
+    }
+
+    pub fn get_continuous_states(&mut self, out: &mut [f64]) -> Status {
+        let s = self.core.get_continuous_states(out);
+        self.settle(s)
+    }
+
+    pub fn number_of_continuous_states(&self) -> usize {
+        self.core.number_of_continuous_states()
     }
 
     pub fn terminate(&mut self) -> Status {
@@ -503,5 +593,67 @@ impl<M: FmuModel> Instance<M> {
 
     pub fn deserialize(&mut self, bytes: &[u8]) -> Result<Box<Saved>, Status> {
         self.core.deserialize(bytes).map_err(|s| self.settle(s))
+    }
+}
+
+impl<M: ContinuousModel> Instance<M> {
+    /// fmi3UpdateDiscreteStates: fmi2NewDiscreteStates' answer.
+    pub fn update_discrete_states(&mut self) -> Result<afsmc_fmi2::instance::EventInfo, Status> {
+        match self.core.new_discrete_states() {
+            Ok(e) => Ok(e),
+            Err(s) => Err(self.settle(s)),
+        }
+    }
+
+    pub fn get_event_indicators(&mut self, out: &mut [f64]) -> Status {
+        let s = self.core.get_event_indicators(out);
+        self.settle(s)
+    }
+
+    pub fn get_nominals(&mut self, out: &mut [f64]) -> Status {
+        let s = self.core.get_nominals(out);
+        self.settle(s)
+    }
+
+    pub fn number_of_event_indicators(&self) -> usize {
+        self.core.number_of_event_indicators()
+    }
+
+    /// fmi3GetDirectionalDerivative: the FMI 3.0 value references (whole
+    /// arrays) translated into their elements, then the FMI 2.0 call; the
+    /// seed and sensitivity lengths must be the knowns' and unknowns'
+    /// element counts (2_2 "Getting Partial Derivatives").
+    pub fn get_directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        sensitivity: &mut [f64],
+    ) -> Status {
+        let f = Func::GetDirectionalDerivative;
+        if let Err(s) = self.translate(f, Kind::Real, unknowns, sensitivity.len()) {
+            return s;
+        }
+        std::mem::swap(&mut self.scratch, &mut self.unknowns);
+        if let Err(s) = self.translate(f, Kind::Real, knowns, seed.len()) {
+            return s;
+        }
+        if self.scratch.contains(&TIME_SLOT) || self.unknowns.contains(&TIME_SLOT) {
+            return self.fail(ERROR, || {
+                format!(
+                    "{}: time (value reference {TIME_VR}) is neither a known nor an unknown of \
+                     a partial derivative here",
+                    f.c_name()
+                )
+            });
+        }
+        let Self {
+            core,
+            scratch,
+            unknowns: unknown2,
+            ..
+        } = self;
+        let s = core.get_directional_derivative(unknown2, scratch, seed, sensitivity);
+        self.settle(s)
     }
 }

@@ -29,7 +29,9 @@
 //! (`providesIntermediateUpdate="false"`) are unreachable here; they are
 //! kept so that the table is the standard's.
 
-/// The states of a Co-Simulation instance.
+pub use afsmc_fmi2::state::Interface;
+
+/// The states of an instance, Co-Simulation and Model Exchange.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[repr(u8)]
 pub enum State {
@@ -42,10 +44,12 @@ pub enum State {
     ReconfigurationMode = 6,
     Terminated = 7,
     Fatal = 8,
+    /// Model Exchange only (3_2).
+    ContinuousTimeMode = 9,
 }
 
 impl State {
-    pub const ALL: [State; 9] = [
+    pub const ALL: [State; 10] = [
         State::Instantiated,
         State::ConfigurationMode,
         State::InitializationMode,
@@ -55,6 +59,7 @@ impl State {
         State::ReconfigurationMode,
         State::Terminated,
         State::Fatal,
+        State::ContinuousTimeMode,
     ];
     #[inline]
     const fn bit(self) -> u16 {
@@ -71,6 +76,7 @@ impl State {
             State::ReconfigurationMode => "Reconfiguration Mode",
             State::Terminated => "Terminated",
             State::Fatal => "fatal",
+            State::ContinuousTimeMode => "Continuous-Time Mode",
         }
     }
     /// The state an instance enters when a call in `self` returns
@@ -178,6 +184,16 @@ pub enum Func {
     EnterStepMode,
     GetOutputDerivatives,
     DoStep,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+    SetTime,
+    SetContinuousStates,
+    GetContinuousStateDerivatives,
+    GetEventIndicators,
+    GetContinuousStates,
+    GetNominalsOfContinuousStates,
+    GetNumberOfEventIndicators,
+    GetNumberOfContinuousStates,
 }
 
 const fn mask(states: &[State]) -> u16 {
@@ -202,11 +218,21 @@ const SETTABLE: u16 = mask(&[
     IntermediateUpdateMode,
     ReconfigurationMode,
     Terminated,
+    ContinuousTimeMode,
 ]);
-/// Super state Initialized, as Co-Simulation reaches it: Event Mode and
-/// Step Mode (Intermediate Update Mode and Reconfiguration Mode are
-/// entered from Step Mode and return to it).
-const INITIALIZED: u16 = mask(&[EventMode, StepMode]);
+/// Super state Initialized: Event Mode, Step Mode (Co-Simulation) and
+/// Continuous-Time Mode (Model Exchange); Intermediate Update Mode and
+/// Reconfiguration Mode are entered from Step Mode and return to it.
+const INITIALIZED: u16 = mask(&[EventMode, StepMode, ContinuousTimeMode]);
+/// The Model Exchange reads of 2_3 and 3_2: derivatives, event
+/// indicators and states in Initialization, Event and Continuous-Time
+/// Mode and Terminated.
+const ME_READS: u16 = mask(&[
+    InitializationMode,
+    EventMode,
+    ContinuousTimeMode,
+    Terminated,
+]);
 
 impl Func {
     /// The bit set of states in which the standard allows the call.
@@ -227,7 +253,8 @@ impl Func {
             // Instantiated (2_3), Event Mode (ME) and Step Mode (4_2).
             Func::EnterConfigurationMode => mask(&[Instantiated, EventMode, StepMode]),
             Func::ExitConfigurationMode => mask(&[ConfigurationMode, ReconfigurationMode]),
-            Func::EnterEventMode => mask(&[StepMode]),
+            // From Step Mode (Co-Simulation) or Continuous-Time Mode (ME).
+            Func::EnterEventMode => mask(&[StepMode, ContinuousTimeMode]),
             Func::Terminate => INITIALIZED,
             // Instantiated: "get variable start values" (2_3, its table of
             // equations); Initialization, Event, Step, Intermediate Update
@@ -239,7 +266,10 @@ impl Func {
                 StepMode,
                 IntermediateUpdateMode,
                 Terminated,
+                ContinuousTimeMode,
             ]),
+            // Continuous-Time Mode: continuous inputs and states (3_2),
+            // the per-variable rule of the FMI 2.0 layer.
             Func::Set(_) => mask(&[
                 Instantiated,
                 ConfigurationMode,
@@ -248,15 +278,57 @@ impl Func {
                 StepMode,
                 IntermediateUpdateMode,
                 ReconfigurationMode,
+                ContinuousTimeMode,
             ]),
-            Func::GetDirectionalDerivative | Func::GetAdjointDerivative => {
-                mask(&[InitializationMode, EventMode, StepMode, Terminated])
-            }
+            Func::GetDirectionalDerivative | Func::GetAdjointDerivative => mask(&[
+                InitializationMode,
+                EventMode,
+                StepMode,
+                Terminated,
+                ContinuousTimeMode,
+            ]),
             Func::EvaluateDiscreteStates | Func::UpdateDiscreteStates | Func::EnterStepMode => {
                 mask(&[EventMode])
             }
             Func::GetOutputDerivatives => mask(&[StepMode, IntermediateUpdateMode, Terminated]),
             Func::DoStep => mask(&[StepMode]),
+            Func::EnterContinuousTimeMode => mask(&[EventMode]),
+            Func::CompletedIntegratorStep | Func::SetTime | Func::SetContinuousStates => {
+                mask(&[ContinuousTimeMode])
+            }
+            Func::GetContinuousStateDerivatives
+            | Func::GetEventIndicators
+            | Func::GetContinuousStates => ME_READS,
+            // Initialization Mode and the super state Initialized (2_3).
+            Func::GetNominalsOfContinuousStates => {
+                mask(&[InitializationMode, Terminated]) | INITIALIZED
+            }
+            // Instantiated and Event Mode (2_3), where structural
+            // parameters may have changed them.
+            Func::GetNumberOfEventIndicators | Func::GetNumberOfContinuousStates => {
+                mask(&[Instantiated, EventMode])
+            }
+        }
+    }
+
+    /// The interface a function belongs to; `None` for the common
+    /// functions (2_3), which both have.
+    pub const fn interface(self) -> Option<Interface> {
+        match self {
+            Func::EnterStepMode | Func::GetOutputDerivatives | Func::DoStep => {
+                Some(Interface::CoSimulation)
+            }
+            Func::EnterContinuousTimeMode
+            | Func::CompletedIntegratorStep
+            | Func::SetTime
+            | Func::SetContinuousStates
+            | Func::GetContinuousStateDerivatives
+            | Func::GetEventIndicators
+            | Func::GetContinuousStates
+            | Func::GetNominalsOfContinuousStates
+            | Func::GetNumberOfEventIndicators
+            | Func::GetNumberOfContinuousStates => Some(Interface::ModelExchange),
+            _ => None,
         }
     }
 
@@ -291,6 +363,16 @@ impl Func {
             Func::EnterStepMode => "fmi3EnterStepMode",
             Func::GetOutputDerivatives => "fmi3GetOutputDerivatives",
             Func::DoStep => "fmi3DoStep",
+            Func::EnterContinuousTimeMode => "fmi3EnterContinuousTimeMode",
+            Func::CompletedIntegratorStep => "fmi3CompletedIntegratorStep",
+            Func::SetTime => "fmi3SetTime",
+            Func::SetContinuousStates => "fmi3SetContinuousStates",
+            Func::GetContinuousStateDerivatives => "fmi3GetContinuousStateDerivatives",
+            Func::GetEventIndicators => "fmi3GetEventIndicators",
+            Func::GetContinuousStates => "fmi3GetContinuousStates",
+            Func::GetNominalsOfContinuousStates => "fmi3GetNominalsOfContinuousStates",
+            Func::GetNumberOfEventIndicators => "fmi3GetNumberOfEventIndicators",
+            Func::GetNumberOfContinuousStates => "fmi3GetNumberOfContinuousStates",
         }
     }
 
@@ -323,6 +405,16 @@ impl Func {
             Func::EnterStepMode,
             Func::GetOutputDerivatives,
             Func::DoStep,
+            Func::EnterContinuousTimeMode,
+            Func::CompletedIntegratorStep,
+            Func::SetTime,
+            Func::SetContinuousStates,
+            Func::GetContinuousStateDerivatives,
+            Func::GetEventIndicators,
+            Func::GetContinuousStates,
+            Func::GetNominalsOfContinuousStates,
+            Func::GetNumberOfEventIndicators,
+            Func::GetNumberOfContinuousStates,
         ]);
         v
     }
@@ -353,21 +445,27 @@ mod tests {
             FMU_STATE,
         ]
         .concat();
-        // Initialized (Event Mode, Step Mode).
-        let initialized = ["fmi3Terminate"];
+        // Initialized (Event Mode, Step Mode, Continuous-Time Mode).
+        let initialized = ["fmi3Terminate", "fmi3GetNominalsOfContinuousStates"];
         let own: &[&str] = match s {
             Instantiated => &[
                 "Set*",
                 "Get*",
                 "fmi3EnterConfigurationMode",
+                "fmi3GetNumberOfContinuousStates",
+                "fmi3GetNumberOfEventIndicators",
                 "fmi3EnterInitializationMode",
             ],
             ConfigurationMode => &["Set*", "fmi3ExitConfigurationMode"],
             InitializationMode => &[
                 "Set*",
                 "Get*",
+                "fmi3GetContinuousStateDerivatives",
+                "fmi3GetContinuousStates",
+                "fmi3GetNominalsOfContinuousStates",
                 "fmi3GetDirectionalDerivative",
                 "fmi3GetAdjointDerivative",
+                "fmi3GetEventIndicators",
                 "fmi3ExitInitializationMode",
             ],
             EventMode => &[
@@ -375,10 +473,30 @@ mod tests {
                 "Get*",
                 "fmi3GetDirectionalDerivative",
                 "fmi3GetAdjointDerivative",
+                "fmi3GetContinuousStates",
+                "fmi3GetContinuousStateDerivatives",
+                "fmi3GetEventIndicators",
+                "fmi3GetNumberOfContinuousStates",
+                "fmi3GetNumberOfEventIndicators",
                 "fmi3EvaluateDiscreteStates",
                 "fmi3UpdateDiscreteStates",
                 "fmi3EnterConfigurationMode",
+                "fmi3EnterContinuousTimeMode",
                 "fmi3EnterStepMode",
+            ],
+            // 3_2.
+            ContinuousTimeMode => &[
+                "fmi3SetTime",
+                "Set*",
+                "Get*",
+                "fmi3SetContinuousStates",
+                "fmi3GetContinuousStates",
+                "fmi3GetContinuousStateDerivatives",
+                "fmi3GetEventIndicators",
+                "fmi3CompletedIntegratorStep",
+                "fmi3EnterEventMode",
+                "fmi3GetDirectionalDerivative",
+                "fmi3GetAdjointDerivative",
             ],
             StepMode => &[
                 "Set*",
@@ -394,6 +512,10 @@ mod tests {
             ReconfigurationMode => &["fmi3ExitConfigurationMode", "Set*"],
             Terminated => &[
                 "Get*",
+                "fmi3GetContinuousStateDerivatives",
+                "fmi3GetContinuousStates",
+                "fmi3GetNominalsOfContinuousStates",
+                "fmi3GetEventIndicators",
                 "fmi3GetDirectionalDerivative",
                 "fmi3GetAdjointDerivative",
                 "fmi3GetOutputDerivatives",
@@ -402,7 +524,7 @@ mod tests {
         };
         let mut v: Vec<&str> = settable;
         v.extend(own);
-        if matches!(s, EventMode | StepMode) {
+        if matches!(s, EventMode | StepMode | ContinuousTimeMode) {
             v.extend(initialized);
         }
         v

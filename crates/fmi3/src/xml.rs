@@ -35,6 +35,21 @@ pub const CAPABILITIES: [(&str, &str); 14] = [
     ("providesEvaluateDiscreteStates", "false"),
 ];
 
+/// Capability flags of the `<ModelExchange>` element (3_4), for a model
+/// with [`ModelInfo::model_exchange`]: analytic directional derivatives,
+/// nothing for fmi3CompletedIntegratorStep to do (no step events).
+pub const ME_CAPABILITIES: [(&str, &str); 9] = [
+    ("needsExecutionTool", "false"),
+    ("canBeInstantiatedOnlyOncePerProcess", "false"),
+    ("canGetAndSetFMUState", "true"),
+    ("canSerializeFMUState", "true"),
+    ("providesDirectionalDerivatives", "true"),
+    ("providesAdjointDerivatives", "false"),
+    ("providesPerElementDependencies", "false"),
+    ("needsCompletedIntegratorStep", "false"),
+    ("providesEvaluateDiscreteStates", "false"),
+];
+
 fn num(v: f64) -> String {
     // Display of f64 is the shortest string that reads back to the same bits.
     format!("{v}")
@@ -61,6 +76,14 @@ fn write(info: &ModelInfo, table: &Table, layout: &Layout, token: &str) -> Strin
             ("variableNamingConvention", "structured"),
         ]),
     ));
+    if info.model_exchange.is_some() {
+        let mut me = BytesStart::new("ModelExchange");
+        me.push_attribute(("modelIdentifier", info.model_identifier));
+        for a in ME_CAPABILITIES {
+            me.push_attribute(a);
+        }
+        ev(Event::Empty(me));
+    }
     let mut cs = BytesStart::new("CoSimulation");
     cs.push_attribute(("modelIdentifier", info.model_identifier));
     for a in CAPABILITIES {
@@ -112,11 +135,19 @@ fn write(info: &ModelInfo, table: &Table, layout: &Layout, token: &str) -> Strin
                 .collect::<Vec<_>>()
                 .join(" ")
         });
+        let derivative = row.derivative_of.as_deref().map(|state| {
+            layout
+                .holding(table, state)
+                .expect("a derivative's state exists (Table::lint)")
+                .vr
+                .to_string()
+        });
         let attrs: Vec<(&str, String)> = [
             ("min", row.min.map(fmt)),
             ("max", row.max.map(fmt)),
             ("nominal", row.nominal.map(fmt)),
             ("start", start),
+            ("derivative", derivative),
         ]
         .into_iter()
         .filter_map(|(k, x)| x.map(|x| (k, x)))
@@ -168,21 +199,52 @@ fn write(info: &ModelInfo, table: &Table, layout: &Layout, token: &str) -> Strin
             ])));
         }
     }
-    // 2_4: outputs with initial approx/calculated and calculated
-    // parameters, in variable order.
-    for v in &layout.vars {
+    let me = info.model_exchange.is_some();
+    // Model Exchange: the state derivatives in state-vector order.
+    for v in layout.vars.iter().filter(|_| me) {
         let row = layout.row(table, v);
-        let unknown = (row.causality == Causality::Output
-            && matches!(row.initial, Some(Initial::Approx | Initial::Calculated)))
-            || row.causality == Causality::CalculatedParameter;
-        if unknown {
-            let vr = v.vr.to_string();
-            let d = deps(v, |r| r.initial_dependencies.as_deref().unwrap_or(&[]));
+        if row.derivative_of.is_some() {
+            let (vr, d) = (v.vr.to_string(), deps(v, |r| &r.output_dependencies));
             ev(Event::Empty(
-                BytesStart::new("InitialUnknown").with_attributes([
+                BytesStart::new("ContinuousStateDerivative").with_attributes([
                     ("valueReference", vr.as_str()),
                     ("dependencies", d.as_str()),
                 ]),
+            ));
+        }
+    }
+    // 2_4: outputs with initial approx/calculated, calculated parameters
+    // and (Model Exchange) the calculated states and derivatives, in
+    // variable order. A state or derivative depends on every known (no
+    // `dependencies`), as in the FMI 2.0 XML.
+    for v in &layout.vars {
+        let row = layout.row(table, v);
+        let calculated = matches!(row.initial, Some(Initial::Approx | Initial::Calculated));
+        let continuous = me && (row.state || row.derivative_of.is_some()) && calculated;
+        let unknown = (row.causality == Causality::Output && calculated)
+            || row.causality == Causality::CalculatedParameter
+            || continuous;
+        if unknown {
+            let vr = v.vr.to_string();
+            let mut e = BytesStart::new("InitialUnknown")
+                .with_attributes([("valueReference", vr.as_str())]);
+            let all_knowns =
+                row.causality == Causality::Local && row.initial_dependencies.is_none();
+            let d = deps(v, |r| r.initial_dependencies.as_deref().unwrap_or(&[]));
+            if !all_knowns {
+                e.push_attribute(("dependencies", d.as_str()));
+            }
+            ev(Event::Empty(e));
+        }
+    }
+    // Model Exchange: the event indicators, in the order of
+    // fmi3GetEventIndicators.
+    for v in layout.vars.iter().filter(|_| me) {
+        if layout.row(table, v).event_indicator {
+            let vr = v.vr.to_string();
+            ev(Event::Empty(
+                BytesStart::new("EventIndicator")
+                    .with_attributes([("valueReference", vr.as_str())]),
             ));
         }
     }

@@ -197,19 +197,19 @@ afsmc_fmi2::variables! {
     FRICTION_KINK_ABOVE: Real3 = var("z_friction_above",
         "Event indicator qd / v_eps - 1: the saturated friction's kink at qd = v_eps \
          (friction_model 2; 1 with the smooth tanh), dimensionless, joint")
-        .local();
+        .event_indicator();
     FRICTION_KINK_BELOW: Real3 = var("z_friction_below",
         "Event indicator qd / v_eps + 1: the saturated friction's kink at qd = -v_eps \
          (friction_model 2; 1 with the smooth tanh), dimensionless, joint")
-        .local();
+        .event_indicator();
     SUPPLY_MARGIN_ABOVE: Real3 = var("z_supply_above",
         "Event indicator u_max - v, v the voltage before saturation (the input u in \
          actuation 1, the drive's command in 3 and 4; 1 in actuation 2), motor")
-        .unit(&VOLT).local();
+        .unit(&VOLT).event_indicator();
     SUPPLY_MARGIN_BELOW: Real3 = var("z_supply_below",
         "Event indicator u_max + v, v the voltage before saturation (the input u in \
          actuation 1, the drive's command in 3 and 4; 1 in actuation 2), motor")
-        .unit(&VOLT).local();
+        .unit(&VOLT).event_indicator();
 }
 
 /// The running plant.
@@ -602,6 +602,11 @@ mod tests {
     #[test]
     fn table_is_legal_and_matches_the_constants() {
         let t = ArmPlant::table();
+        let indicators = t.variables.iter().filter(|v| v.event_indicator).count();
+        assert_eq!(
+            indicators, EVENT_INDICATORS,
+            "one variable per event indicator"
+        );
         assert!(t.lint().is_empty(), "{:#?}", t.lint());
         assert_eq!(t.reals.len(), REAL_COUNT);
         assert_eq!(t.ints.len(), MAX_STEPS.vr() + 1);

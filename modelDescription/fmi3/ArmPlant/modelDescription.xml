@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="ArmPlant" instantiationToken="{e6ed7adf-a7b1-7dd9-47a5-d7e15d9b3974}" description="3-DOF articulated arm driven by three PMDC motors through gears, with friction and external disturbance; voltage-driven (actuation = 1) or torque-driven (actuation = 2: ideal drive, 3: PI current loop, 4: open-loop voltage drive)" author="afsmc project" version="0.1.0" generationTool="afsmc 0.1.0 (Rust FMI 3.0 export layer)" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="ArmPlant" instantiationToken="{ba319dee-be4f-df16-2ef0-5d03b18b989b}" description="3-DOF articulated arm driven by three PMDC motors through gears, with friction and external disturbance; voltage-driven (actuation = 1) or torque-driven (actuation = 2: ideal drive, 3: PI current loop, 4: open-loop voltage drive)" author="afsmc project" version="0.1.0" generationTool="afsmc 0.1.0 (Rust FMI 3.0 export layer)" variableNamingConvention="structured">
+  <ModelExchange modelIdentifier="ArmPlant" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="false" providesPerElementDependencies="false" needsCompletedIntegratorStep="false" providesEvaluateDiscreteStates="false"/>
   <CoSimulation modelIdentifier="ArmPlant" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="V">
@@ -199,16 +200,16 @@
     <Float64 name="xi" valueReference="47" description="Integrator state of the PI current loop (actuation 3: R_drive I0 at the start; 0 in actuation 1 and 4, where it is a state of zero derivative), per motor" causality="local" variability="continuous" initial="calculated" unit="V" displayUnit="mV" nominal="10">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="der(q)" valueReference="48" description="Derivative of the joint position (Model Exchange; in Co-Simulation its value at the start time), per joint" causality="local" variability="continuous" initial="calculated" unit="rad/s" displayUnit="deg/s">
+    <Float64 name="der(q)" valueReference="48" description="Derivative of the joint position (Model Exchange; in Co-Simulation its value at the start time), per joint" causality="local" variability="continuous" initial="calculated" unit="rad/s" displayUnit="deg/s" derivative="6">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="der(qd)" valueReference="49" description="Joint acceleration (Model Exchange; in Co-Simulation its value at the start time), per joint" causality="local" variability="continuous" initial="calculated" unit="rad/s2" displayUnit="deg/s2">
+    <Float64 name="der(qd)" valueReference="49" description="Joint acceleration (Model Exchange; in Co-Simulation its value at the start time), per joint" causality="local" variability="continuous" initial="calculated" unit="rad/s2" displayUnit="deg/s2" derivative="7">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="der(I)" valueReference="50" description="Derivative of the motor current (Model Exchange; in Co-Simulation its value at the start time), per motor" causality="local" variability="continuous" initial="calculated" unit="A/s" displayUnit="mA/s">
+    <Float64 name="der(I)" valueReference="50" description="Derivative of the motor current (Model Exchange; in Co-Simulation its value at the start time), per motor" causality="local" variability="continuous" initial="calculated" unit="A/s" displayUnit="mA/s" derivative="8">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="der(xi)" valueReference="51" description="Derivative of the current loop&apos;s integrator state (Model Exchange; in Co-Simulation its value at the start time), per motor" causality="local" variability="continuous" initial="calculated" unit="V/s" displayUnit="mV/s">
+    <Float64 name="der(xi)" valueReference="51" description="Derivative of the current loop&apos;s integrator state (Model Exchange; in Co-Simulation its value at the start time), per motor" causality="local" variability="continuous" initial="calculated" unit="V/s" displayUnit="mV/s" derivative="47">
       <Dimension start="3"/>
     </Float64>
     <Float64 name="z_friction_above" valueReference="52" description="Event indicator qd / v_eps - 1: the saturated friction&apos;s kink at qd = v_eps (friction_model 2; 1 with the smooth tanh), dimensionless, per joint" causality="local" variability="continuous" initial="calculated">
@@ -230,11 +231,24 @@
     <Output valueReference="7" dependencies="7"/>
     <Output valueReference="8" dependencies="8"/>
     <Output valueReference="37" dependencies="1 2 3 7 8 47"/>
+    <ContinuousStateDerivative valueReference="48" dependencies="7"/>
+    <ContinuousStateDerivative valueReference="49" dependencies="6 7 8"/>
+    <ContinuousStateDerivative valueReference="50" dependencies="1 2 3 7 8 47"/>
+    <ContinuousStateDerivative valueReference="51" dependencies="2 7 8 47"/>
     <InitialUnknown valueReference="5" dependencies="9 10 11 29"/>
     <InitialUnknown valueReference="6" dependencies="29"/>
     <InitialUnknown valueReference="7" dependencies="30"/>
     <InitialUnknown valueReference="8" dependencies="31"/>
     <InitialUnknown valueReference="36" dependencies="17 20 23 28"/>
     <InitialUnknown valueReference="37" dependencies="17 19 23 30 31"/>
+    <InitialUnknown valueReference="47"/>
+    <InitialUnknown valueReference="48"/>
+    <InitialUnknown valueReference="49"/>
+    <InitialUnknown valueReference="50"/>
+    <InitialUnknown valueReference="51"/>
+    <EventIndicator valueReference="52"/>
+    <EventIndicator valueReference="53"/>
+    <EventIndicator valueReference="54"/>
+    <EventIndicator valueReference="55"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -209,21 +209,29 @@ impl<M: FmuModel> Instance<M> {
     /// An instance of the model with its identity already checked by the
     /// caller: the FMI 3.0 layer compares the instantiation token and
     /// passes FMI 3.0's `resourcePath` (a path, not a URI), its own
-    /// function names and FMI 3.0's rules of setting.
+    /// function names, FMI 3.0's rules of setting and, for a Model
+    /// Exchange instance, the model's continuous-time form.
     pub fn open_checked(
         logger: Logger,
         resource_dir: Option<PathBuf>,
         call_name: fn(Func) -> &'static str,
         set_rules: SetRules,
+        me: Option<MeHooks<M>>,
     ) -> Box<Self> {
-        Self::open(
+        let interface = match me {
+            Some(_) => Interface::ModelExchange,
+            None => Interface::CoSimulation,
+        };
+        let mut inst = Self::open(
             logger,
             Self::constants(),
             resource_dir,
             call_name,
             set_rules,
-            Interface::CoSimulation,
-        )
+            interface,
+        );
+        inst.me = me;
+        inst
     }
 
     fn constants() -> Shared {

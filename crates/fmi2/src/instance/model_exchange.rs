@@ -107,16 +107,14 @@ impl<M: FmuModel> Instance<M> {
     }
 }
 
-impl<M: ContinuousModel> Instance<M> {
+impl<M: FmuModel> Instance<M> {
     fn states_len(&self) -> usize {
         self.consts.states.len()
     }
 
-    fn indicators_len(&self) -> usize {
-        self.consts
-            .info
-            .model_exchange
-            .map_or(0, |me| me.event_indicators)
+    /// The number of continuous states (the `<Derivatives>`' length).
+    pub fn number_of_continuous_states(&self) -> usize {
+        self.states_len()
     }
 
     /// The length check of every array argument: `n` must be the model's.
@@ -124,9 +122,9 @@ impl<M: ContinuousModel> Instance<M> {
         if n == want {
             return Ok(());
         }
-        let what = what.to_owned();
+        let (what, f) = (what.to_owned(), self.call(f));
         Err(self.fail(c::fmi2Error, || {
-            format!("{}: {what} = {n}, but this FMU has {want}", f.c_name())
+            format!("{f}: {what} = {n}, but this FMU has {want}")
         }))
     }
 
@@ -135,20 +133,6 @@ impl<M: ContinuousModel> Instance<M> {
         self.last_event_time = self.time;
         self.event(|| format!("entered Event Mode at t = {}", self.time));
         c::fmi2OK
-    }
-
-    /// fmi2NewDiscreteStates: the models have no discrete states, so one
-    /// call ends the event iteration; it reports the next time event.
-    pub fn new_discrete_states(&mut self) -> Result<EventInfo, Status> {
-        let model = self
-            .model
-            .as_ref()
-            .expect("a running Model Exchange instance has a model");
-        let next = model.next_time_event(&self.values, self.time);
-        Ok(EventInfo {
-            next_event_time: next,
-            ..EventInfo::default()
-        })
     }
 
     pub fn enter_continuous_time_mode(&mut self) -> Status {
@@ -163,7 +147,7 @@ impl<M: ContinuousModel> Instance<M> {
     }
 
     pub fn set_time(&mut self, t: f64) -> Status {
-        let f = Func::SetTime.c_name();
+        let f = self.call(Func::SetTime);
         if !t.is_finite() {
             return self.fail(c::fmi2Error, || format!("{f}: time {t} is not finite"));
         }
@@ -238,6 +222,34 @@ impl<M: ContinuousModel> Instance<M> {
     pub fn get_continuous_states(&mut self, out: &mut [f64]) -> Status {
         self.read_reals(Func::GetContinuousStates, |i| &i.consts.states, out)
     }
+}
+
+impl<M: ContinuousModel> Instance<M> {
+    /// `numberOfEventIndicators`.
+    pub fn number_of_event_indicators(&self) -> usize {
+        self.indicators_len()
+    }
+
+    fn indicators_len(&self) -> usize {
+        self.consts
+            .info
+            .model_exchange
+            .map_or(0, |me| me.event_indicators)
+    }
+
+    /// fmi2NewDiscreteStates: the models have no discrete states, so one
+    /// call ends the event iteration; it reports the next time event.
+    pub fn new_discrete_states(&mut self) -> Result<EventInfo, Status> {
+        let model = self
+            .model
+            .as_ref()
+            .expect("a running Model Exchange instance has a model");
+        let next = model.next_time_event(&self.values, self.time);
+        Ok(EventInfo {
+            next_event_time: next,
+            ..EventInfo::default()
+        })
+    }
 
     pub fn get_nominals(&mut self, out: &mut [f64]) -> Status {
         let f = Func::GetNominalsOfContinuousStates;
@@ -263,9 +275,9 @@ impl<M: ContinuousModel> Instance<M> {
                 match M::start(&mut self.values, self.start_time) {
                     Ok(m) => m.event_indicators(&self.values, self.start_time, out),
                     Err(e) => {
-                        return self.fail(c::fmi2Error, || {
-                            format!("{}: cannot build the model: {e}", f.c_name())
-                        })
+                        let f = self.call(f);
+                        return self
+                            .fail(c::fmi2Error, || format!("{f}: cannot build the model: {e}"));
                     }
                 }
             }
@@ -283,7 +295,7 @@ impl<M: ContinuousModel> Instance<M> {
         dv_known: &[f64],
         dv_unknown: &mut [f64],
     ) -> Status {
-        let f = Func::GetDirectionalDerivative.c_name();
+        let f = self.call(Func::GetDirectionalDerivative);
         let n = self.values.real.len();
         for &vr in knowns {
             if !self
