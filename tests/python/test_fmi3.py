@@ -28,8 +28,14 @@ def test_fmi3_model_description_is_valid(name):
     from fmpy.validation import validate_model_description
 
     md = read_model_description(str(ROOT / "modelDescription" / "fmi3" / name / "modelDescription.xml"), validate=True)
+    md2 = read_model_description(str(ROOT / "modelDescription" / name / "modelDescription.xml"))
     assert md.fmiVersion == "3.0"
-    assert md.coSimulation is not None and md.modelExchange is None
+    # Co-Simulation always; Model Exchange as in the FMI 2.0 archive (the plant).
+    assert md.coSimulation is not None
+    assert (md.modelExchange is None) == (md2.modelExchange is None)
+    if md.modelExchange is not None:
+        assert md.numberOfContinuousStates == md2.numberOfContinuousStates == 12
+        assert md.numberOfEventIndicators == md2.numberOfEventIndicators == 12
     assert validate_model_description(md) == []
 
 
@@ -44,7 +50,13 @@ def test_fmi3_arrays_are_the_fmi2_vectors(name):
     kinds = {"Real": "Float64", "Integer": "Int32"}
     seen = set()
     for v in md2.modelVariables:
-        base, _, k = v.name.partition("[")
+        # der(q[2]) is element 2 of the FMI 3.0 array der(q).
+        name = v.name
+        if name.startswith("der(") and name.endswith("])"):
+            inner = name[4:-1]
+            base_inner, _, k_inner = inner.partition("[")
+            name = f"der({base_inner})[{k_inner}"
+        base, _, k = name.partition("[")
         w = by_name[base]
         assert (w.causality, w.variability, w.unit) == (v.causality, v.variability, v.unit), v.name
         assert w.type == kinds[v.type], v.name
