@@ -238,9 +238,11 @@ impl Func {
             Func::CompletedIntegratorStep | Func::SetContinuousStates => {
                 mask(&[ContinuousTimeMode])
             }
-            // 3_2's condition 8 (Event Mode) is for pure discrete-time FMUs
-            // only, which this layer's models are not.
-            Func::SetTime => mask(&[ContinuousTimeMode]),
+            // Event Mode too: 3_2's condition 8 keeps it for pure
+            // discrete-time FMUs, but the Reference FMUs accept it there and
+            // importers call it at event instants (docs/fmi.md, "Model
+            // Exchange"); time still cannot go back before the last event.
+            Func::SetTime => ME_RUNNING,
             Func::GetEventIndicators | Func::GetContinuousStates | Func::GetDerivatives => ME_GETS,
             Func::GetNominalsOfContinuousStates => mask(&[Instantiated]) | ME_GETS,
         }
@@ -375,7 +377,7 @@ mod tests {
 
     /// The standards' tables (4_2 for Co-Simulation, 3_2 for Model
     /// Exchange) transcribed as rows of x/blank (numbers count as allowed:
-    /// their conditions are per variable; 3_2's condition 8 does not apply),
+    /// their conditions are per variable, 3_2's condition 8 included),
     /// columns instantiated .. fatal of 4_2, then Event Mode and
     /// Continuous-Time Mode of 3_2. Kept independent of the masks above so
     /// that a typo in either shows.
@@ -415,7 +417,8 @@ mod tests {
         ("fmi2NewDiscreteStates", ".........x."),
         ("fmi2EnterContinuousTimeMode", ".........x."),
         ("fmi2CompletedIntegratorStep", "..........x"),
-        ("fmi2SetTime", "..........x"),
+        // Condition 8 counted as allowed: see `Func::allowed`.
+        ("fmi2SetTime", ".........xx"),
         ("fmi2SetContinuousStates", "..........x"),
         ("fmi2GetEventIndicators", ".x....xx.xx"),
         ("fmi2GetContinuousStates", ".x....xx.xx"),

@@ -293,9 +293,13 @@ impl Func {
             Func::GetOutputDerivatives => mask(&[StepMode, IntermediateUpdateMode, Terminated]),
             Func::DoStep => mask(&[StepMode]),
             Func::EnterContinuousTimeMode => mask(&[EventMode]),
-            Func::CompletedIntegratorStep | Func::SetTime | Func::SetContinuousStates => {
+            Func::CompletedIntegratorStep | Func::SetContinuousStates => {
                 mask(&[ContinuousTimeMode])
             }
+            // Event Mode too, as the Reference FMUs and the FMI 2.0 layer
+            // accept it (docs/fmi.md, "Model Exchange"): importers call it
+            // at event instants; time cannot go back before the last event.
+            Func::SetTime => mask(&[EventMode, ContinuousTimeMode]),
             Func::GetContinuousStateDerivatives
             | Func::GetEventIndicators
             | Func::GetContinuousStates => ME_READS,
@@ -483,6 +487,8 @@ mod tests {
                 "fmi3EnterConfigurationMode",
                 "fmi3EnterContinuousTimeMode",
                 "fmi3EnterStepMode",
+                // Not in 2_3's list: accepted as by the Reference FMUs.
+                "fmi3SetTime",
             ],
             // 3_2.
             ContinuousTimeMode => &[
