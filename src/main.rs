@@ -9,7 +9,9 @@
 //! - `afsmc ssp`: writes build/AfsmcLoop.ssp, build/TorqueLoop.ssp and the drive loops,
 //!   and the same loops of the FMI 3.0 FMUs as build/fmi3/<Loop>.ssp;
 //! - `afsmc simulate`: runs an SSP (or a pair of FMUs), FMI 2.0, FMI 3.0
-//!   or mixed, in the Rust co-simulation master and writes a CSV;
+//!   or mixed, in the Rust co-simulation master and writes a CSV; with
+//!   `--model-exchange INSTANCE` (or `all`) the master integrates that
+//!   FMU as Model Exchange (`--me-integrator`, `--me-rtol`, ...);
 //! - `afsmc sweep SPEC -o DIR [-j N] [--only RUN]`: runs a study (a TOML
 //!   spec: grid and Monte Carlo draws) through the FMUs on N threads and
 //!   writes runs.csv, summary.md and plots (src/sweep, docs/studies.md);
@@ -25,7 +27,10 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use afsmc::firmware::Core;
-use afsmc::master::{self, FmiVersion, LogOptions, Order, Parameter, PilTarget, SimOptions};
+use afsmc::master::model_exchange as me;
+use afsmc::master::{
+    self, FmiVersion, LogOptions, ModelExchange, Order, Parameter, PilTarget, SimOptions,
+};
 use afsmc::reproduce::{self, ReproduceOptions};
 use afsmc::ssp::{self, loops};
 
@@ -68,7 +73,8 @@ enum Cmd {
         stop: f64,
     },
     /// Run a closed loop in the Rust master, from an SSP or a pair of FMUs.
-    Simulate(SimulateArgs),
+    // Boxed: its options make it the largest variant by far.
+    Simulate(Box<SimulateArgs>),
     /// Build the controller firmware for the Cortex-M7 and the Cortex-M4F
     /// (target/firmware/<core>) and print its size, and the C API's static
     /// library for both (target/capi/<core>); with --cost, run every
@@ -235,6 +241,56 @@ struct SimulateArgs {
     firmware: Option<PathBuf>,
     #[command(flatten)]
     log: LogArgs,
+    #[command(flatten)]
+    me: MeArgs,
+}
+
+/// Model Exchange: which instances the master integrates itself, and how
+/// (docs/cosim.md, "Model Exchange slaves").
+#[derive(Args)]
+struct MeArgs {
+    /// Import this instance as FMI Model Exchange and integrate it in the
+    /// master (repeatable; `all`: every FMU that declares Model Exchange).
+    /// An FMU with only <ModelExchange> runs as Model Exchange anyway; one
+    /// with both runs as Co-Simulation unless named here.
+    #[arg(long = "model-exchange", value_name = "INSTANCE")]
+    instances: Vec<String>,
+    /// The master's integrator for Model Exchange instances: tsit5,
+    /// dopri45, bs23, rk4 or rosw (rosw needs the FMU's directional
+    /// derivatives, FMI 2.0).
+    #[arg(long = "me-integrator", value_name = "METHOD", default_value = "tsit5")]
+    integrator: String,
+    /// Relative tolerance of the adaptive methods.
+    #[arg(long = "me-rtol", default_value_t = 1e-8)]
+    rtol: f64,
+    /// Absolute tolerance of the adaptive methods, in each state's unit.
+    #[arg(long = "me-atol", default_value_t = 1e-8)]
+    atol: f64,
+    /// Largest internal step of the adaptive methods (s).
+    #[arg(long = "me-h-max", default_value_t = 1e-3)]
+    h_max: f64,
+    /// Most internal steps per integrated interval.
+    #[arg(long = "me-max-steps", default_value_t = 100_000)]
+    max_steps: u32,
+    /// RK4's sub-steps per communication step.
+    #[arg(long = "me-rk4-substeps", default_value_t = me::DEFAULT_RK4_SUBSTEPS)]
+    rk4_substeps: u32,
+}
+
+impl MeArgs {
+    fn options(&self) -> Result<ModelExchange, String> {
+        Ok(ModelExchange {
+            instances: self.instances.clone(),
+            integrator: ModelExchange::integrator_named(
+                &self.integrator,
+                self.rtol,
+                self.atol,
+                self.h_max,
+                self.max_steps,
+                self.rk4_substeps,
+            )?,
+        })
+    }
 }
 
 #[derive(Args)]
@@ -348,6 +404,7 @@ fn simulate(root: &Path, a: SimulateArgs) -> Result<(), String> {
     for p in &a.params {
         system.set_parameter(Parameter::parse(p)?);
     }
+    system.model_exchange = a.me.options()?;
     writable_dir(a.output.parent().unwrap_or(Path::new("")))?;
     let pil = a.pil.map(|core| PilTarget {
         core,
@@ -378,6 +435,9 @@ fn simulate(root: &Path, a: SimulateArgs) -> Result<(), String> {
         res.timing.steps,
         a.output.display()
     );
+    for s in &res.model_exchange {
+        eprintln!("{s}");
+    }
     if opts.pil.is_some() {
         for c in &res.pil {
             eprintln!("{}", pil_cost_line(c));
@@ -588,7 +648,7 @@ fn main() -> ExitCode {
             }
         }
         Cmd::Ssp { stop } => write_ssps(&root, stop),
-        Cmd::Simulate(a) => simulate(&root, a),
+        Cmd::Simulate(a) => simulate(&root, *a),
         Cmd::Firmware {
             cost,
             format_messages,

@@ -272,6 +272,7 @@ fn the_documented_transcripts_are_what_afsmc_prints() {
         checked += 1;
     }
     // The FMI 2.0 refusals, the FMI 3.0 ones (scalar, Int32, parameter
-    // set, whole array) and the log line.
-    assert_eq!(checked, 7, "transcript lines found in docs/cosim.md");
+    // set, whole array), the log line, and Model Exchange's four refusals
+    // and its report line.
+    assert_eq!(checked, 12, "transcript lines found in docs/cosim.md");
 }

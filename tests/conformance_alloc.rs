@@ -110,9 +110,9 @@ fn solver_calls_allocate_nothing<H: MeHost>(fmu: &Fmu) {
     let mut k = [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]];
     let mut z = vec![0.0; s.nz()];
     let mut out = vec![0.0; sc.n_outputs];
-    let mut col = vec![0.0; fmu.derivative_vrs.len()];
-    let seed = [1.0];
+    let mut col = vec![0.0; fmu.state_names.len()];
     let known = [fmu.state_vrs[0]];
+    let seed = vec![1.0; fmu.float_of(known[0]).len];
     let mut counts = [0usize; 7];
     for step in 0..500 {
         let t = step as f64 * H;
@@ -204,6 +204,10 @@ macro_rules! suite {
         mod fmi2_me {
             use super::*;
             host_suite!(Fmi2Me, [ArmPlant]; solver_calls_allocate_nothing);
+        }
+        mod fmi3_me {
+            use super::*;
+            host_suite!(Fmi3Me, [ArmPlant]; solver_calls_allocate_nothing);
         }
     };
 }

@@ -347,9 +347,12 @@ fn fixed_parameter_after_init_is_an_error<H: Host>(fmu: &Fmu) {
                     v.name,
                     v.variability
                 );
-                // 3_2 has no Integer set in Continuous-Time Mode at all:
+                // FMI 2.0's 3_2 has no Integer set in Continuous-Time Mode:
                 // the refusal is the state table's, naming the function.
-                let what = if phase == Phase::ContinuousTime && v.is_int() {
+                let what = if H::VERSION == Version::Fmi2
+                    && phase == Phase::ContinuousTime
+                    && v.is_int()
+                {
                     format!("{}SetInteger", H::PREFIX)
                 } else {
                     v.name.clone()
@@ -1295,7 +1298,7 @@ fn refused_then_fresh<H: MeHost>(fmu: &Fmu, s: &mut H, x_before: &[f64], what: &
 /// state, or nx), and stores nothing.
 fn set_continuous_states_refuses_nan_and_wrong_nx<H: MeHost>(fmu: &Fmu) {
     let f = format!("{}SetContinuousStates", H::PREFIX);
-    let nx = fmu.state_vrs.len();
+    let nx = fmu.state_names.len();
     assert!(nx > 0, "{}: no continuous states", fmu.name);
     for k in 0..nx {
         for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
@@ -1332,7 +1335,8 @@ fn set_continuous_states_refuses_nan_and_wrong_nx<H: MeHost>(fmu: &Fmu) {
 
 /// 3_2: "simulation backward in time is only allowed over continuous time
 /// intervals. As soon as an event occurred (fmi2EnterEventMode was called),
-/// going back in time is forbidden". Back within the interval: allowed;
+/// going back in time is forbidden" (FMI 3.0 also bounds it by the second
+/// last completed integrator step). Back within the interval: allowed;
 /// back past the last event: refused naming setTime; a time that is not
 /// finite: refused.
 fn set_time_back_past_the_last_event_is_refused<H: MeHost>(fmu: &Fmu) {
@@ -1340,12 +1344,47 @@ fn set_time_back_past_the_last_event_is_refused<H: MeHost>(fmu: &Fmu) {
     let mut s = me_at::<H>(fmu, "back", 10);
     let t = 10.0 * H;
     assert_eq!(
-        s.set_time(5.0 * H),
+        s.set_time(9.5 * H),
         St::Ok,
-        "back within the interval: {}",
+        "back within the step: {}",
         s.log_text()
     );
     assert_eq!(s.set_time(t), St::Ok);
+    // FMI 3.0 (3_2, fmi3SetTime): time must also be >= "the time at the
+    // second last call to fmi3CompletedIntegratorStep" (9 h here); FMI 2.0
+    // bounds it by the last event only.
+    match H::VERSION {
+        Version::Fmi2 => {
+            assert_eq!(
+                s.set_time(5.0 * H),
+                St::Ok,
+                "back within the interval: {}",
+                s.log_text()
+            );
+            assert_eq!(s.set_time(t), St::Ok);
+        }
+        Version::Fmi3 => {
+            let mut b = me_at::<H>(fmu, "back2", 10);
+            let x = continuous_states(&mut b);
+            let from = b.logs().len();
+            assert_eq!(
+                b.set_time(5.0 * H),
+                St::Error,
+                "back past the second last completed step"
+            );
+            assert!(
+                b.error_names(from, &f),
+                "no error naming {f}: {:?}",
+                b.logs_since(from)
+            );
+            refused_then_fresh(
+                fmu,
+                &mut b,
+                &x,
+                "setTime back past the second last completed step",
+            );
+        }
+    }
     assert_eq!(s.enter_event_mode(), St::Ok, "{}", s.log_text());
     assert_eq!(s.event_iteration(), St::Ok, "{}", s.log_text());
     assert_eq!(s.set_time(t), St::Ok, "at the event: {}", s.log_text());
@@ -1491,21 +1530,21 @@ fn states_of_the_other_interface_are_refused<H: MeHost>(fmu: &Fmu) {
     }
 }
 
-/// Nominals: allowed from Instantiated on, nx finite positive values.
+/// Nominals: nx finite positive values, from Instantiated on in FMI 2.0
+/// (3_2's table), from Initialization Mode on in FMI 3.0 (2_3 lists it
+/// there, not in Instantiated).
 /// Directional derivatives of the derivatives with respect to each state
 /// (the Jacobian's columns, from the model's analytic tangent) against
 /// central differences of getDerivatives, at a point in Continuous-Time
 /// Mode.
 fn nominals_and_directional_derivatives<H: MeHost>(fmu: &Fmu) {
-    let nx = fmu.state_vrs.len();
+    let nx = fmu.state_names.len();
     let mut s = H::instantiate(fmu, "nominals");
     let mut nom = vec![0.0; nx];
-    assert_eq!(
-        s.get_nominals(&mut nom),
-        St::Ok,
-        "in Instantiated: {}",
-        s.log_text()
-    );
+    if H::VERSION == Version::Fmi3 {
+        assert_eq!(s.enter_init(None, 0.0, None), St::Ok);
+    }
+    assert_eq!(s.get_nominals(&mut nom), St::Ok, "{}", s.log_text());
     assert!(
         nom.iter().all(|n| n.is_finite() && *n > 0.0),
         "nominals {nom:?}"
@@ -1522,10 +1561,11 @@ fn nominals_and_directional_derivatives<H: MeHost>(fmu: &Fmu) {
     for k in 0..nx {
         assert_eq!(s.rhs(t, &x, &mut vec![0.0; nx]), St::Ok);
         let mut col = vec![0.0; nx];
-        let mut seed = vec![0.0; 1];
-        seed[0] = 1.0;
+        let (vr, at, len) = fmu.state_element(k);
+        let mut seed = vec![0.0; len];
+        seed[at] = 1.0;
         assert_eq!(
-            s.get_directional_derivative(&fmu.derivative_vrs, &[fmu.state_vrs[k]], &seed, &mut col),
+            s.get_directional_derivative(&fmu.derivative_vrs, &[vr], &seed, &mut col),
             St::Ok,
             "{}",
             s.log_text()
@@ -1618,16 +1658,32 @@ macro_rules! suite {
                 states_of_the_other_interface_are_refused,
                 nominals_and_directional_derivatives);
         }
-        // FMI 3.0 Model Exchange: `mod fmi3_me { common!(Fmi3Me, [ArmPlant]); .. }`
-        // once its host exists (tests/conformance/fmi3.rs).
+        mod fmi3_me {
+            use super::*;
+            common!(Fmi3Me, [ArmPlant]);
+            host_suite!(Fmi3Me, [ArmPlant];
+                wrong_type_is_an_error,
+                wrong_n_values_is_an_error,
+                plant_impossible_parameter_set_fails_exit_initialization,
+                continuous_time_state_restores_the_derivatives_bit_for_bit,
+                states_of_the_other_interface_are_refused,
+                nominals_and_directional_derivatives);
+            // Deviations of the FMI 3.0 layer found by these checks (not
+            // fixed here: crates/fmi3 is not this suite's).
+            host_suite_failing!(Fmi3Me, [ArmPlant],
+                "fmi3SetContinuousStates' refusals name fmi2SetContinuousStates";
+                set_continuous_states_refuses_nan_and_wrong_nx);
+            host_suite_failing!(Fmi3Me, [ArmPlant],
+                "fmi3SetTime accepts a time before the second last fmi3CompletedIntegratorStep (3_2)";
+                set_time_back_past_the_last_event_is_refused);
+        }
     };
 }
 afsmc::fmus::for_each_fmu!(suite);
 
 /// The Model Exchange hosts are enrolled for exactly the FMUs whose
-/// archives declare `<ModelExchange>` ([`ME_FMUS`]): an FMU that gains the
-/// interface fails here until it is enrolled, and FMI 3.0 Model Exchange
-/// fails here until its host (the slot in `tests/conformance/fmi3.rs`) is.
+/// archives declare `<ModelExchange>` ([`ME_FMUS`]), in both versions: an
+/// FMU that gains the interface fails here until it is enrolled.
 #[test]
 fn model_exchange_hosts_cover_every_fmu_that_declares_it() {
     for &name in afsmc::fmus::NAMES {
@@ -1643,9 +1699,10 @@ fn model_exchange_hosts_cover_every_fmu_that_declares_it() {
             "{name}"
         );
         let f3 = Fmi3Cs::load(name);
-        assert!(
-            !f3.declares_me,
-            "{name}: build/fmi3 declares <ModelExchange>: enrol the FMI 3.0 Model Exchange host"
+        assert_eq!(
+            f3.declares_me,
+            ME_FMUS.contains(&name),
+            "{name}: FMI 3.0 <ModelExchange> declared vs enrolled on fmi3_me"
         );
     }
 }

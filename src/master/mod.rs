@@ -43,6 +43,12 @@
 //! (fmi3GetFloat64) per component with read outputs (connections and
 //! recorded columns share one batch; an FMI 3.0 batch names whole arrays).
 //!
+//! Model Exchange: a component whose FMU declares only `<ModelExchange>`,
+//! or that [`System::model_exchange`] names, is imported as Model
+//! Exchange and integrated by the master between communication points
+//! with the model crate's integrators, its events handled
+//! ([`model_exchange`]); the loop sees the same [`Slave`] API.
+//!
 //! Messages: every FMI call is followed by a look at what the FMU logged
 //! during it ([`messages`]). A call that fails (Discard, Error, Fatal, in
 //! either version) ends the run with [`MasterError::Call`], which names the
@@ -51,12 +57,14 @@
 //! the FMUs' log categories and prints everything they log.
 
 pub mod messages;
+pub mod model_exchange;
 pub mod pil;
 mod results;
 mod slave;
 mod system;
 
 pub use messages::{FmuMessage, LogOptions, MessageStatus};
+pub use model_exchange::{MeRequest, MeStats, ModelExchange};
 pub use pil::{PilCost, PilTarget};
 pub use results::{Difference, Results, Timing};
 pub use slave::{

@@ -19,6 +19,9 @@ pub struct Results {
     /// What the target measured, one entry per controller whose law ran
     /// on it (processor-in-the-loop; empty otherwise).
     pub pil: Vec<super::PilCost>,
+    /// What the master's integration did, one entry per Model Exchange
+    /// instance (empty for Co-Simulation only).
+    pub model_exchange: Vec<super::MeStats>,
 }
 
 /// Where two runs first part: the step (row), its time, the column and

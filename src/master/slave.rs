@@ -28,11 +28,13 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use ::fmi::fmi2::import::Fmi2Import;
-use ::fmi::fmi2::instance::{CoSimulation as _, Common as Common2, InstanceCS as Instance2};
+use ::fmi::fmi2::instance::{
+    CoSimulation as _, Common as Common2, InstanceCS as Instance2, InstanceME as Me2Instance,
+};
 use ::fmi::fmi2::schema::{Causality as Causality2, ScalarVariableElement};
 use ::fmi::fmi2::{Fmi2Error, Fmi2Res};
 use ::fmi::fmi3::import::Fmi3Import;
-use ::fmi::fmi3::instance::InstanceCS as Instance3;
+use ::fmi::fmi3::instance::{InstanceCS as Instance3, InstanceME as Me3Instance};
 use ::fmi::fmi3::schema::{
     AbstractVariableTrait, ArrayableVariableTrait, Causality as Causality3, Dimension, Variable,
 };
@@ -40,8 +42,10 @@ use ::fmi::fmi3::{CoSimulation as _, Common as Common3, Fmi3Error, Fmi3Model, Fm
 use ::fmi::traits::FmiImport;
 
 use super::messages::{self, FmuMessage, LogOptions};
+use super::model_exchange::{self as me, Me, MeError, MeRequest, MeSetup, MeStats};
 use super::pil::{PilCost, PilInstance, PilTarget};
 use super::{CallError, MasterError};
+use afsmc_model::physics::integrator::IntegratorSettings;
 
 /// The standard's status categories (FMI 2.0 2_2 and FMI 3.0 2_4,
 /// LogCategories): the master switches on those an FMU declares, so that
@@ -291,14 +295,17 @@ impl Value {
     }
 }
 
-/// The instance, either version. Dropped (fmi2FreeInstance,
+/// The instance, either version, Co-Simulation or Model Exchange (with
+/// the master's integration of it). Dropped (fmi2FreeInstance,
 /// fmi3FreeInstance) before the import, whose drop deletes the unpacked
 /// archive.
-/// Boxed: the two differ in size by a kilobyte (clippy's
+/// Boxed: the variants differ in size by a kilobyte (clippy's
 /// large_enum_variant), and a box costs one pointer per call.
 enum Instance {
     V2(Box<Instance2>),
     V3(Box<Instance3>),
+    Me2(Box<Me<Me2Instance>>),
+    Me3(Box<Me<Me3Instance>>),
     /// A controller whose law runs on an emulated Cortex-M (its FMI 2.0
     /// variables kept by the master: [`super::pil`]).
     Pil(Box<PilInstance>),
@@ -312,9 +319,44 @@ enum Import {
 
 /// A call's outcome without its version: `Ok(true)` for a warning,
 /// `Err(status)` for Discard, Error, Fatal (or why the call failed).
-type Outcome = Result<bool, String>;
+pub(super) type Outcome = Result<bool, String>;
 
-fn outcome2(r: Result<Fmi2Res, Fmi2Error>) -> Outcome {
+/// `$body` with `$i` the FMI 2.0 instance of `$inst`, Co-Simulation or
+/// Model Exchange (both have the common API); `None` for the others.
+macro_rules! fmi2 {
+    ($inst:expr, $i:ident => $body:expr) => {
+        match $inst {
+            Instance::V2(x) => {
+                let $i = &mut **x;
+                Some($body)
+            }
+            Instance::Me2(x) => {
+                let $i = &mut x.fmu;
+                Some($body)
+            }
+            _ => None,
+        }
+    };
+}
+
+/// [`fmi2!`] for FMI 3.0.
+macro_rules! fmi3 {
+    ($inst:expr, $i:ident => $body:expr) => {
+        match $inst {
+            Instance::V3(x) => {
+                let $i = &mut **x;
+                Some($body)
+            }
+            Instance::Me3(x) => {
+                let $i = &mut x.fmu;
+                Some($body)
+            }
+            _ => None,
+        }
+    };
+}
+
+pub(super) fn outcome2(r: Result<Fmi2Res, Fmi2Error>) -> Outcome {
     match r {
         Ok(res) => Ok(matches!(res, Fmi2Res::Warning)),
         Err(e) => Err(e.to_string()),
@@ -328,7 +370,7 @@ fn outcome3<T>(r: Result<T, Fmi3Error>, warned: impl FnOnce(&T) -> bool) -> Outc
     }
 }
 
-fn o3(r: Result<Fmi3Res, Fmi3Error>) -> Outcome {
+pub(super) fn o3(r: Result<Fmi3Res, Fmi3Error>) -> Outcome {
     outcome3(r, |res| matches!(res, Fmi3Res::Warning))
 }
 
@@ -374,13 +416,13 @@ pub struct Imports {
 /// drop deletes the unpacked archive.
 enum Imported {
     V2 {
-        /// A handle on the library that keeps it loaded between instances
-        /// (None if the model description names no co-simulation library).
-        _keep: Option<Box<::fmi::fmi2::binding::Fmi2Binding>>,
+        /// Handles on the libraries (Co-Simulation's, Model Exchange's)
+        /// that keep them loaded between instances.
+        _keep: Vec<::fmi::fmi2::binding::Fmi2Binding>,
         import: Arc<Fmi2Import>,
     },
     V3 {
-        _keep: Option<Box<::fmi::fmi3::binding::Fmi3Binding>>,
+        _keep: Vec<::fmi::fmi3::binding::Fmi3Binding>,
         import: Arc<Fmi3Import>,
     },
 }
@@ -400,12 +442,19 @@ impl Imports {
         let (imported, import) = match FmiVersion::of_archive(fmu)? {
             FmiVersion::Fmi2 => {
                 let import: Fmi2Import = ::fmi::import::from_path(fmu).map_err(cannot)?;
-                let keep = import
-                    .model_description()
-                    .co_simulation
-                    .as_ref()
-                    .and_then(|cs| import.binding(&cs.model_identifier).ok())
-                    .map(Box::new);
+                let md = import.model_description();
+                let mut ids: Vec<&String> = [
+                    md.co_simulation.as_ref().map(|cs| &cs.model_identifier),
+                    md.model_exchange.as_ref().map(|me| &me.model_identifier),
+                ]
+                .into_iter()
+                .flatten()
+                .collect();
+                ids.dedup();
+                let keep = ids
+                    .into_iter()
+                    .filter_map(|id| import.binding(id).ok())
+                    .collect();
                 let import = Arc::new(import);
                 (
                     Imported::V2 {
@@ -417,12 +466,19 @@ impl Imports {
             }
             FmiVersion::Fmi3 => {
                 let import = import3(fmu).map_err(cannot)?;
-                let keep = import
-                    .model_description()
-                    .co_simulation
-                    .as_ref()
-                    .and_then(|cs| import.binding(&cs.model_identifier).ok())
-                    .map(Box::new);
+                let md = import.model_description();
+                let mut ids: Vec<&String> = [
+                    md.co_simulation.as_ref().map(|cs| &cs.model_identifier),
+                    md.model_exchange.as_ref().map(|me| &me.model_identifier),
+                ]
+                .into_iter()
+                .flatten()
+                .collect();
+                ids.dedup();
+                let keep = ids
+                    .into_iter()
+                    .filter_map(|id| import.binding(id).ok())
+                    .collect();
                 let import = Arc::new(import);
                 (
                     Imported::V3 {
@@ -629,6 +685,94 @@ fn variables3(import: &Fmi3Import) -> Vec<VarInfo> {
         .collect()
 }
 
+/// What the Model Exchange integration needs of an FMI 2.0 description:
+/// nx (the `<Derivatives>`), ni (`numberOfEventIndicators`), whether
+/// fmi2CompletedIntegratorStep is needed, and for the Jacobian the value
+/// references of the derivatives and of their states (each derivative's
+/// `derivative` attribute names its state).
+fn me_setup2(import: &Fmi2Import, instance: &str, integrator: &IntegratorSettings) -> MeSetup {
+    let md = import.model_description();
+    let me = md.model_exchange.as_ref();
+    let vars: Vec<&::fmi::fmi2::schema::ScalarVariable> = md.get_model_variables().collect();
+    let at = |index: u32| vars.get((index as usize).wrapping_sub(1)).copied();
+    let derivatives: Option<Vec<(u32, u32)>> = md
+        .model_structure
+        .derivatives
+        .unknowns
+        .iter()
+        .map(|u| {
+            let d = at(u.index)?;
+            let ScalarVariableElement::Real(r) = &d.elem else {
+                return None;
+            };
+            Some((d.value_reference, at(r.derivative?)?.value_reference))
+        })
+        .collect();
+    let provides = me.and_then(|m| m.provides_directional_derivative) == Some(true);
+    let (jacobian, no_jacobian) = match (provides, derivatives) {
+        (true, Some(pairs)) => (Some(pairs.into_iter().unzip()), ""),
+        (true, None) => (
+            None,
+            "its <Derivatives> do not all name a Real with a `derivative` attribute",
+        ),
+        (false, _) => (
+            None,
+            "its model description does not declare providesDirectionalDerivative",
+        ),
+    };
+    MeSetup {
+        instance: instance.to_owned(),
+        states: md.num_states(),
+        indicators: md.num_event_indicators(),
+        integrator: *integrator,
+        completed_needed: !me
+            .and_then(|m| m.completed_integrator_step_not_needed)
+            .unwrap_or(false),
+        jacobian,
+        no_jacobian,
+    }
+}
+
+/// [`me_setup2`] for FMI 3.0: nx and ni are the element counts of the
+/// `<ContinuousStateDerivative>`s and `<EventIndicator>`s (arrays count
+/// all their elements); fmi3CompletedIntegratorStep only where
+/// `needsCompletedIntegratorStep`. No Jacobian: the `fmi` crate 0.8 has no
+/// fmi3GetDirectionalDerivative.
+fn me_setup3(
+    import: &Fmi3Import,
+    vars: &[VarInfo],
+    instance: &str,
+    integrator: &IntegratorSettings,
+) -> MeSetup {
+    let md = import.model_description();
+    let len = |vr: u32| {
+        vars.iter()
+            .find(|v| v.vr == vr && v.ty == VarType::Real)
+            .map_or(1, |v| v.len)
+    };
+    let structure = &md.model_structure;
+    MeSetup {
+        instance: instance.to_owned(),
+        states: structure
+            .continuous_state_derivatives()
+            .map(|u| len(u.value_reference))
+            .sum(),
+        indicators: structure
+            .event_indicators()
+            .map(|u| len(u.value_reference))
+            .sum(),
+        integrator: *integrator,
+        completed_needed: md
+            .model_exchange
+            .as_ref()
+            .and_then(|m| m.needs_completed_integrator_step)
+            .unwrap_or(false),
+        jacobian: None,
+        no_jacobian: "the fmi crate 0.8 the master imports through has no \
+                      fmi3GetDirectionalDerivative",
+    }
+}
+
 impl Slave {
     /// Unpacks `fmu` and instantiates it as `instance_name`.
     pub fn load(fmu: &Path, instance_name: &str) -> Result<Self, MasterError> {
@@ -636,29 +780,94 @@ impl Slave {
     }
 
     /// Instantiates `fmu` as `instance_name` from its import in `imports`
-    /// (importing it on first use).
+    /// (importing it on first use), as Co-Simulation if the FMU declares
+    /// it.
     pub fn load_from(
         imports: &mut Imports,
         fmu: &Path,
         instance_name: &str,
     ) -> Result<Self, MasterError> {
+        Self::load_with(
+            imports,
+            fmu,
+            instance_name,
+            MeRequest::No,
+            &me::DEFAULT_INTEGRATOR,
+        )
+    }
+
+    /// [`Slave::load_from`] with the interface chosen by `request`: Model
+    /// Exchange instances are integrated by the master with `integrator`.
+    pub fn load_with(
+        imports: &mut Imports,
+        fmu: &Path,
+        instance_name: &str,
+        request: MeRequest,
+        integrator: &IntegratorSettings,
+    ) -> Result<Self, MasterError> {
         messages::install();
         let import = imports.get(fmu)?;
-        let (instantiated, func, vars) = match &import {
-            Import::V2(i) => (
+        let (has_cs, has_me) = match &import {
+            Import::V2(i) => {
+                let md = i.model_description();
+                (md.co_simulation.is_some(), md.model_exchange.is_some())
+            }
+            Import::V3(i) => {
+                let md = i.model_description();
+                (md.co_simulation.is_some(), md.model_exchange.is_some())
+            }
+        };
+        // The archive's file name: an SSP's FMUs sit in a temporary folder.
+        let file = fmu.file_name().unwrap_or(fmu.as_os_str()).to_string_lossy();
+        let refused = |why: &str| MasterError::System(format!("{instance_name}: {file}: {why}"));
+        let as_me = match request {
+            MeRequest::Required if !has_me => {
+                return Err(refused(
+                    "the FMU declares no <ModelExchange> (it is Co-Simulation only), so it \
+                     cannot run as Model Exchange",
+                ))
+            }
+            MeRequest::Required => true,
+            MeRequest::IfDeclared => has_me,
+            MeRequest::No => has_me && !has_cs,
+        };
+        if !as_me && !has_cs {
+            return Err(refused(
+                "the FMU declares neither <CoSimulation> nor <ModelExchange>",
+            ));
+        }
+        let (instantiated, func, vars) = match (&import, as_me) {
+            (Import::V2(i), false) => (
                 i.instantiate_cs(instance_name, false, false)
                     .map(|x| Instance::V2(Box::new(x))),
                 "fmi2Instantiate",
                 variables2(i),
             ),
+            (Import::V2(i), true) => {
+                let setup = me_setup2(i, instance_name, integrator);
+                setup.check().map_err(|e| refused(&e))?;
+                let x = i
+                    .instantiate_me(instance_name, false, false)
+                    .map(|x| Instance::Me2(Box::new(Me::new(x, setup))));
+                (x, "fmi2Instantiate", variables2(i))
+            }
             // No event mode, no early return, no intermediate update: the
             // loop is a fixed-step Co-Simulation master.
-            Import::V3(i) => (
+            (Import::V3(i), false) => (
                 i.instantiate_cs(instance_name, false, false, false, false, &[])
                     .map(|x| Instance::V3(Box::new(x))),
                 "fmi3InstantiateCoSimulation",
                 variables3(i),
             ),
+            (Import::V3(i), true) => {
+                let vars = variables3(i);
+                let setup = me_setup3(i, &vars, instance_name, integrator);
+                setup.check().map_err(|e| refused(&e))?;
+                let x = i
+                    .instantiate_me(instance_name, false, false)
+                    .map(|x| Instance::Me3(Box::new(Me::new(x, setup))));
+                (x, "fmi3InstantiateModelExchange", vars)
+            }
         };
         // The instantiation's refusals come through the logger too.
         let mut logged = messages::take();
@@ -705,6 +914,8 @@ impl Slave {
         fmu: &Path,
         instance_name: &str,
         target: &PilTarget,
+        request: MeRequest,
+        integrator: &IntegratorSettings,
     ) -> Result<Self, MasterError> {
         let import = imports.get(fmu)?;
         let Import::V2(i) = &import else {
@@ -716,11 +927,11 @@ impl Slave {
                     fmu.display()
                 )));
             }
-            return Self::load_from(imports, fmu, instance_name);
+            return Self::load_with(imports, fmu, instance_name, request, integrator);
         };
         let id = Self::identifier(&import);
         let Some(booted) = PilInstance::boot(&id, target) else {
-            return Self::load_from(imports, fmu, instance_name);
+            return Self::load_with(imports, fmu, instance_name, request, integrator);
         };
         let pil = booted.map_err(|e| {
             MasterError::Call(CallError {
@@ -760,8 +971,23 @@ impl Slave {
     /// 2.0 variables).
     pub fn fmi_version(&self) -> FmiVersion {
         match self.instance {
-            Instance::V2(_) | Instance::Pil(_) => FmiVersion::Fmi2,
-            Instance::V3(_) => FmiVersion::Fmi3,
+            Instance::V2(_) | Instance::Me2(_) | Instance::Pil(_) => FmiVersion::Fmi2,
+            Instance::V3(_) | Instance::Me3(_) => FmiVersion::Fmi3,
+        }
+    }
+
+    /// Whether the master integrates this instance (Model Exchange).
+    pub fn is_model_exchange(&self) -> bool {
+        matches!(self.instance, Instance::Me2(_) | Instance::Me3(_))
+    }
+
+    /// What the Model Exchange integration did so far; `None` for a
+    /// Co-Simulation instance.
+    pub fn me_stats(&self) -> Option<&MeStats> {
+        match &self.instance {
+            Instance::Me2(m) => Some(m.stats()),
+            Instance::Me3(m) => Some(m.stats()),
+            _ => None,
         }
     }
 
@@ -806,17 +1032,17 @@ impl Slave {
             }
             on
         };
-        let (func, r) = match &mut self.instance {
-            Instance::V2(i) => (
-                "fmi2SetDebugLogging",
-                outcome2(Common2::set_debug_logging(&mut **i, true, &on)),
-            ),
-            Instance::V3(i) => (
-                "fmi3SetDebugLogging",
-                o3(Common3::set_debug_logging(&mut **i, true, &on)),
-            ),
+        let (func, r) = if let Some(r) = fmi2!(&mut self.instance, i => {
+            outcome2(Common2::set_debug_logging(i, true, &on))
+        }) {
+            ("fmi2SetDebugLogging", r)
+        } else if let Some(r) = fmi3!(&mut self.instance, i => {
+            o3(Common3::set_debug_logging(i, true, &on))
+        }) {
+            ("fmi3SetDebugLogging", r)
+        } else {
             // The target logs nothing; its refusals come back as errors.
-            Instance::Pil(_) => return Ok(()),
+            return Ok(());
         };
         self.finish(func, || func.into(), r)
     }
@@ -898,18 +1124,32 @@ impl Slave {
         Self::identifier(&self.import)
     }
 
+    /// The Co-Simulation model identifier, or Model Exchange's for an FMU
+    /// without Co-Simulation.
     fn identifier(import: &Import) -> String {
         match import {
-            Import::V2(i) => i
-                .model_description()
-                .co_simulation
-                .as_ref()
-                .map(|cs| cs.model_identifier.clone()),
-            Import::V3(i) => i
-                .model_description()
-                .co_simulation
-                .as_ref()
-                .map(|cs| cs.model_identifier.clone()),
+            Import::V2(i) => {
+                let md = i.model_description();
+                md.co_simulation
+                    .as_ref()
+                    .map(|cs| cs.model_identifier.clone())
+                    .or_else(|| {
+                        md.model_exchange
+                            .as_ref()
+                            .map(|m| m.model_identifier.clone())
+                    })
+            }
+            Import::V3(i) => {
+                let md = i.model_description();
+                md.co_simulation
+                    .as_ref()
+                    .map(|cs| cs.model_identifier.clone())
+                    .or_else(|| {
+                        md.model_exchange
+                            .as_ref()
+                            .map(|m| m.model_identifier.clone())
+                    })
+            }
         }
         .unwrap_or_default()
     }
@@ -1022,13 +1262,13 @@ impl Slave {
             }
         }
         match self.instance {
-            Instance::V2(_) | Instance::Pil(_) => {
+            Instance::V2(_) | Instance::Me2(_) | Instance::Pil(_) => {
                 for (e, v) in port.elements.iter().zip(values) {
                     self.set2(e.var, *v)?;
                 }
                 Ok(())
             }
-            Instance::V3(_) => {
+            Instance::V3(_) | Instance::Me3(_) => {
                 // The variables in the order of their first element.
                 let mut order: Vec<usize> = Vec::new();
                 for e in &port.elements {
@@ -1062,18 +1302,19 @@ impl Slave {
             let call = format!("set {} = {}", v.name, value.shown());
             return self.finish("set", || call, r.map(|()| false));
         }
-        let Instance::V2(instance) = &mut self.instance else {
-            unreachable!("set2 on an FMI 2.0 instance only")
-        };
         let v = &self.vars[var];
         let (func, r) = match (v.ty, value) {
-            (VarType::Real, x) => ("fmi2SetReal", instance.set_real(&[v.vr], &[x.as_f64()])),
-            (VarType::Integer, Value::Integer(i)) => {
-                ("fmi2SetInteger", instance.set_integer(&[v.vr], &[i]))
-            }
+            (VarType::Real, x) => (
+                "fmi2SetReal",
+                fmi2!(&mut self.instance, i => i.set_real(&[v.vr], &[x.as_f64()])),
+            ),
+            (VarType::Integer, Value::Integer(n)) => (
+                "fmi2SetInteger",
+                fmi2!(&mut self.instance, i => i.set_integer(&[v.vr], &[n])),
+            ),
             (VarType::Boolean, Value::Boolean(b)) => (
                 "fmi2SetBoolean",
-                instance.set_boolean(&[v.vr], &[i32::from(b)]),
+                fmi2!(&mut self.instance, i => i.set_boolean(&[v.vr], &[i32::from(b)])),
             ),
             _ => {
                 return Err(MasterError::Type(format!(
@@ -1082,6 +1323,7 @@ impl Slave {
                 )))
             }
         };
+        let r = r.expect("set2 on an FMI 2.0 instance only");
         let call = format!("{func} {} = {}", v.name, value.shown());
         self.finish(func, || call, outcome2(r))
     }
@@ -1109,20 +1351,16 @@ impl Slave {
             ($get:ident, $set:ident, $gname:literal, $sname:literal, $zero:expr, $conv:expr) => {{
                 let mut buf = vec![$zero; v.len];
                 if !whole {
-                    let Instance::V3(i) = &mut self.instance else {
-                        unreachable!()
-                    };
-                    let r = o3(i.$get(&[v.vr], &mut buf));
+                    let r = fmi3!(&mut self.instance, i => o3(i.$get(&[v.vr], &mut buf)))
+                        .expect("set3 on an FMI 3.0 instance only");
                     let name = v.name.clone();
                     self.finish($gname, || format!("{} {name}", $gname), r)?;
                 }
                 for (k, x) in elems {
                     buf[*k] = $conv(*x);
                 }
-                let Instance::V3(i) = &mut self.instance else {
-                    unreachable!()
-                };
-                let r = o3(i.$set(&[v.vr], &buf));
+                let r = fmi3!(&mut self.instance, i => o3(i.$set(&[v.vr], &buf)))
+                    .expect("set3 on an FMI 3.0 instance only");
                 self.finish($sname, || format!("{} {shown}", $sname), r)
             }};
         }
@@ -1166,7 +1404,9 @@ impl Slave {
     pub fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), MasterError> {
         let (func, r) = match &mut self.instance {
             Instance::V2(i) => ("fmi2SetReal", outcome2(i.set_real(vrs, values))),
+            Instance::Me2(m) => ("fmi2SetReal", outcome2(m.fmu.set_real(vrs, values))),
             Instance::V3(i) => ("fmi3SetFloat64", o3(i.set_float64(vrs, values))),
+            Instance::Me3(m) => ("fmi3SetFloat64", o3(m.fmu.set_float64(vrs, values))),
             Instance::Pil(p) => (
                 "set",
                 vrs.iter()
@@ -1183,76 +1423,100 @@ impl Slave {
     pub fn get_reals(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), MasterError> {
         let (func, r) = match &mut self.instance {
             Instance::V2(i) => ("fmi2GetReal", outcome2(i.get_real(vrs, values))),
+            Instance::Me2(m) => ("fmi2GetReal", outcome2(m.fmu.get_real(vrs, values))),
             Instance::V3(i) => ("fmi3GetFloat64", o3(i.get_float64(vrs, values))),
+            Instance::Me3(m) => ("fmi3GetFloat64", o3(m.fmu.get_float64(vrs, values))),
             Instance::Pil(p) => ("get", p.get_reals(vrs, values).map(|()| false)),
         };
         self.finish(func, || func.into(), r)
     }
 
-    /// FMI 2.0: fmi2SetupExperiment (no tolerance: the FMUs' integrators
-    /// have their own) and fmi2EnterInitializationMode. FMI 3.0:
-    /// fmi3EnterInitializationMode with the same start and stop.
+    /// FMI 2.0: fmi2SetupExperiment and fmi2EnterInitializationMode. FMI
+    /// 3.0: fmi3EnterInitializationMode with the same start and stop. No
+    /// tolerance for Co-Simulation (the FMUs' integrators have their own);
+    /// a Model Exchange FMU is told the master's relative tolerance (none
+    /// for rk4), which the standard lets it use for its own algebra.
     pub fn enter_initialization(&mut self, start: f64, stop: f64) -> Result<(), MasterError> {
         self.time = start;
-        match &mut self.instance {
-            Instance::V2(i) => {
-                let r = outcome2(Common2::setup_experiment(&mut **i, None, start, Some(stop)));
-                self.finish(
-                    "fmi2SetupExperiment",
-                    || format!("fmi2SetupExperiment(start {start}, stop {stop})"),
-                    r,
-                )?;
-                let Instance::V2(i) = &mut self.instance else {
-                    unreachable!()
-                };
-                let r = outcome2(Common2::enter_initialization_mode(&mut **i));
-                self.finish(
-                    "fmi2EnterInitializationMode",
-                    || "fmi2EnterInitializationMode".into(),
-                    r,
-                )
-            }
-            Instance::V3(i) => {
-                let r = o3(Common3::enter_initialization_mode(
-                    &mut **i,
-                    None,
-                    start,
-                    Some(stop),
-                ));
-                self.finish(
-                    "fmi3EnterInitializationMode",
-                    || format!("fmi3EnterInitializationMode(start {start}, stop {stop})"),
-                    r,
-                )
-            }
-            Instance::Pil(p) => {
-                p.enter_initialization(start);
-                Ok(())
-            }
+        let tolerance = match &self.instance {
+            Instance::Me2(m) => m.settings().method.tolerances().map(|t| t.0),
+            Instance::Me3(m) => m.settings().method.tolerances().map(|t| t.0),
+            _ => None,
+        };
+        if let Some(r) = fmi2!(&mut self.instance, i => {
+            outcome2(Common2::setup_experiment(i, tolerance, start, Some(stop)))
+        }) {
+            self.finish(
+                "fmi2SetupExperiment",
+                || format!("fmi2SetupExperiment(start {start}, stop {stop})"),
+                r,
+            )?;
+            let r = fmi2!(&mut self.instance, i => {
+                outcome2(Common2::enter_initialization_mode(i))
+            })
+            .expect("an FMI 2.0 instance");
+            return self.finish(
+                "fmi2EnterInitializationMode",
+                || "fmi2EnterInitializationMode".into(),
+                r,
+            );
         }
+        if let Some(r) = fmi3!(&mut self.instance, i => {
+            o3(Common3::enter_initialization_mode(i, tolerance, start, Some(stop)))
+        }) {
+            return self.finish(
+                "fmi3EnterInitializationMode",
+                || format!("fmi3EnterInitializationMode(start {start}, stop {stop})"),
+                r,
+            );
+        }
+        if let Instance::Pil(p) = &mut self.instance {
+            p.enter_initialization(start);
+        }
+        Ok(())
     }
 
+    /// Leaves Initialization Mode: Co-Simulation to Step Mode; Model
+    /// Exchange to Event Mode, then the event iteration and
+    /// Continuous-Time Mode ([`Me::start`]).
     pub fn exit_initialization(&mut self) -> Result<(), MasterError> {
         let (func, r) = match &mut self.instance {
             Instance::V2(i) => (
                 "fmi2ExitInitializationMode",
                 outcome2(Common2::exit_initialization_mode(&mut **i)),
             ),
+            Instance::Me2(m) => (
+                "fmi2ExitInitializationMode",
+                outcome2(Common2::exit_initialization_mode(&mut m.fmu)),
+            ),
             // eventModeUsed = false: on to Step Mode.
             Instance::V3(i) => (
                 "fmi3ExitInitializationMode",
                 o3(Common3::exit_initialization_mode(&mut **i)),
+            ),
+            Instance::Me3(m) => (
+                "fmi3ExitInitializationMode",
+                o3(Common3::exit_initialization_mode(&mut m.fmu)),
             ),
             Instance::Pil(p) => (
                 "exit initialization on the target",
                 p.exit_initialization().map(|()| false),
             ),
         };
-        self.finish(func, || func.into(), r)
+        self.finish(func, || func.into(), r)?;
+        let t0 = self.time;
+        let r = match &mut self.instance {
+            Instance::Me2(m) => m.start(t0),
+            Instance::Me3(m) => m.start(t0),
+            _ => return Ok(()),
+        };
+        self.me_finish(r, || format!("the initial event iteration at t = {t0}"))
     }
 
-    /// doStep(t, h); its messages are printed at t. An FMI 3.0 FMU that
-    /// sets `terminateSimulation` ends the run as a failed call does.
+    /// doStep(t, h), or the master's integration of a Model Exchange
+    /// instance over it ([`Me::step`]); its messages are printed at t. An
+    /// FMI 3.0 FMU that sets `terminateSimulation` ends the run as a failed
+    /// call does.
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), MasterError> {
         self.time = t;
         let (func, r) = match &mut self.instance {
@@ -1276,9 +1540,47 @@ impl Slave {
                 };
                 ("fmi3DoStep", r)
             }
+            Instance::Me2(m) => {
+                let r = m.step(t, h);
+                return self.me_finish(r, || format!("Model Exchange step at t = {t}"));
+            }
+            Instance::Me3(m) => {
+                let r = m.step(t, h);
+                return self.me_finish(r, || format!("Model Exchange step at t = {t}"));
+            }
             Instance::Pil(p) => ("step on the target", p.do_step(t, h).map(|()| false)),
         };
         self.finish(func, || format!("{func} at t = {t}"), r)
+    }
+
+    /// The master's answer to a Model Exchange operation (`what` describes
+    /// it for the messages of a success): a failed FMI call is reported as
+    /// [`Slave::finish`] reports it, any other failure (the integrator gave
+    /// up, ...) as a system error with what the FMU logged; a success
+    /// prints the messages as a call's do.
+    fn me_finish(
+        &mut self,
+        r: Result<(), MeError>,
+        what: impl FnOnce() -> String,
+    ) -> Result<(), MasterError> {
+        let warned = match &mut self.instance {
+            Instance::Me2(m) => m.take_warning(),
+            Instance::Me3(m) => m.take_warning(),
+            _ => None,
+        };
+        match r {
+            Ok(()) => self.finish(warned.unwrap_or(""), what, Ok(warned.is_some())),
+            Err(MeError::Call { func, call, status }) => self.finish(func, || call, Err(status)),
+            Err(MeError::Other(message)) => {
+                let logged = self.take();
+                let mut text = format!("{}: {message}", self.name);
+                if !logged.is_empty() {
+                    let said: Vec<&str> = logged.iter().map(|m| m.text.as_str()).collect();
+                    text.push_str(&format!(" (the FMU logged: {})", said.join("; ")));
+                }
+                Err(MasterError::System(text))
+            }
+        }
     }
 
     /// The communication point the next calls' messages are printed at
@@ -1290,7 +1592,9 @@ impl Slave {
     pub fn terminate(&mut self) -> Result<(), MasterError> {
         let (func, r) = match &mut self.instance {
             Instance::V2(i) => ("fmi2Terminate", outcome2(Common2::terminate(&mut **i))),
+            Instance::Me2(m) => ("fmi2Terminate", outcome2(Common2::terminate(&mut m.fmu))),
             Instance::V3(i) => ("fmi3Terminate", o3(Common3::terminate(&mut **i))),
+            Instance::Me3(m) => ("fmi3Terminate", o3(Common3::terminate(&mut m.fmu))),
             Instance::Pil(p) => ("cost report of the target", p.terminate().map(|()| false)),
         };
         self.finish(func, || func.into(), r)
@@ -1360,7 +1664,9 @@ mod tests {
                 md.model_variables.variables.len(),
                 xml.matches("valueReference=").count()
                     - xml.matches("<Output ").count()
-                    - xml.matches("<InitialUnknown ").count(),
+                    - xml.matches("<ContinuousStateDerivative ").count()
+                    - xml.matches("<InitialUnknown ").count()
+                    - xml.matches("<EventIndicator ").count(),
                 "{id}"
             );
         }

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use super::slave::{Causality, Element, Imports, Slave, Value, VarType};
-use super::{LogOptions, MasterError, PilTarget, Results, Timing};
+use super::{LogOptions, MasterError, ModelExchange, PilTarget, Results, Timing};
 
 /// One FMU instance of a system.
 #[derive(Debug, Clone, PartialEq)]
@@ -64,6 +64,12 @@ pub struct System {
     /// DefaultExperiment of the SSP, if it has one.
     pub start_time: Option<f64>,
     pub stop_time: Option<f64>,
+    /// Which components run as Model Exchange and the master's integrator
+    /// for them (none by default: every FMU that declares Co-Simulation
+    /// runs as one). Part of the system, as the parameter bindings are, so
+    /// that a study's spec carries it and every [`SimOptions`] stays as it
+    /// was.
+    pub model_exchange: ModelExchange,
 }
 
 impl System {
@@ -242,6 +248,9 @@ pub fn simulate_with(
         )));
     }
 
+    let me = &system.model_exchange;
+    me.check_instances(system.components.iter().map(|c| c.name.as_str()))
+        .map_err(MasterError::System)?;
     let t_load = std::time::Instant::now();
     let mut slaves = Vec::with_capacity(system.components.len());
     for c in &system.components {
@@ -251,10 +260,19 @@ pub fn simulate_with(
                 c.name
             )));
         }
+        let request = me.request(&c.name);
         slaves.push(match &opts.pil {
-            Some(target) => Slave::load_pil(imports, &c.fmu, &c.name, target)?,
-            None => Slave::load_from(imports, &c.fmu, &c.name)?,
+            Some(target) => {
+                Slave::load_pil(imports, &c.fmu, &c.name, target, request, &me.integrator)?
+            }
+            None => Slave::load_with(imports, &c.fmu, &c.name, request, &me.integrator)?,
         });
+    }
+    if me.instances.iter().any(|i| i == "all") && !slaves.iter().any(Slave::is_model_exchange) {
+        return Err(MasterError::System(
+            "Model Exchange asked for `all`, but no FMU of the system declares <ModelExchange>"
+                .into(),
+        ));
     }
     // A category no FMU of the system declares is a typo: say so rather
     // than run silently.
@@ -513,6 +531,10 @@ pub fn simulate_with(
         s.terminate()?;
     }
     results.pil = slaves.iter().filter_map(Slave::pil_cost).collect();
+    results.model_exchange = slaves
+        .iter()
+        .filter_map(|s| s.me_stats().cloned())
+        .collect();
     drop(slaves);
     results.timing = Timing {
         load,

@@ -84,6 +84,8 @@ impl Runner {
         })?;
         spec.check_variables(&loaded.system)?;
         let mut base = loaded.system.clone();
+        base.model_exchange = spec.model_exchange.clone();
+        check_model_exchange(&base)?;
         for (k, s) in &spec.fixed {
             base.set_parameter(param(k, s.text()));
         }
@@ -273,6 +275,29 @@ impl Runner {
             .chain(self.spec.random.iter().map(|(k, _)| k.name.clone()))
             .collect()
     }
+}
+
+/// `[model_exchange]` checked before any run: the instances it names are
+/// components whose FMUs declare Model Exchange (a run would fail on each
+/// otherwise).
+fn check_model_exchange(system: &System) -> Result<(), SpecError> {
+    let whole = |message: String| SpecError { line: 0, message };
+    let me = &system.model_exchange;
+    me.check_instances(system.components.iter().map(|c| c.name.as_str()))
+        .map_err(|e| whole(format!("`[model_exchange]`: {e}")))?;
+    for c in &system.components {
+        if me.request(&c.name) == master::MeRequest::Required
+            && !master::model_exchange::declares_model_exchange(&c.fmu).map_err(&whole)?
+        {
+            return Err(whole(format!(
+                "`[model_exchange]`: {}: {} declares no <ModelExchange> (it is Co-Simulation \
+                 only), so it cannot run as Model Exchange",
+                c.name,
+                c.fmu.display()
+            )));
+        }
+    }
+    Ok(())
 }
 
 fn param(k: &Key, value: String) -> Parameter {

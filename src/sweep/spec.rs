@@ -15,6 +15,10 @@
 //! "plant.R[1]" = { normal = [2.03, 0.1] }
 //! [metrics]
 //! t_from = 2.0
+//! [model_exchange]                  # optional: components the master integrates
+//! instances = ["plant"]             # or "all"
+//! integrator = "tsit5"              # tsit5, dopri45, bs23, rk4, rosw
+//! rtol = 1e-8                       # atol, h_max, max_steps, rk4_substeps too
 //! ```
 //!
 //! [`Spec::parse`] checks everything it can before a run starts: the keys
@@ -34,7 +38,8 @@ use std::path::{Path, PathBuf};
 use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
-use crate::master::{Order, System};
+use crate::master::model_exchange as me;
+use crate::master::{ModelExchange, Order, System};
 use crate::ssp::{self, loops};
 
 /// Where the system comes from.
@@ -111,6 +116,9 @@ pub struct Spec {
     pub grid: Vec<(Key, Vec<Scalar>)>,
     pub random: Vec<(Key, Dist)>,
     pub t_from: f64,
+    /// `[model_exchange]`: the components the master integrates itself and
+    /// its integrator, for every run.
+    pub model_exchange: ModelExchange,
 }
 
 /// A refusal: the line (1-based, 0 for the spec as a whole) and the text.
@@ -205,6 +213,113 @@ fn table<'t, 'i>(
     }
 }
 
+/// `[model_exchange]`: `instances` (a component's name, `"all"`, or an
+/// array of names), `integrator`, `rtol`, `atol`, `h_max`, `max_steps`,
+/// `rk4_substeps`; what is not given is `afsmc simulate`'s default.
+fn parse_model_exchange(
+    ctx: &Ctx,
+    key: &Spanned<std::borrow::Cow<'_, str>>,
+    v: &Spanned<DeValue<'_>>,
+) -> Result<ModelExchange, SpecError> {
+    let d = me::DEFAULT_INTEGRATOR;
+    let (mut rtol, mut atol) = d.method.tolerances().unwrap_or((1e-8, 1e-8));
+    let (mut h_max, mut max_steps, mut substeps) = (d.h_max, d.max_steps, me::DEFAULT_RK4_SUBSTEPS);
+    let mut method = "tsit5".to_owned();
+    let mut instances = Vec::new();
+    for (k, x) in table(ctx, key, v)?.iter() {
+        let name = k.get_ref().as_ref();
+        let num = || match number(x.get_ref()) {
+            Some(n) => finite(ctx, k.span(), &format!("`model_exchange.{name}`"), n),
+            None => ctx.err(
+                k.span(),
+                format!(
+                    "`model_exchange.{name}` must be a number, not {}",
+                    type_name(x.get_ref())
+                ),
+            ),
+        };
+        let count = || match x.get_ref() {
+            DeValue::Integer(_) => match scalar(x.get_ref()) {
+                Some(Scalar::Int(i)) if (1..=i64::from(u32::MAX)).contains(&i) => Ok(i as u32),
+                _ => ctx.err(
+                    k.span(),
+                    format!("`model_exchange.{name}` must be in [1, {}]", u32::MAX),
+                ),
+            },
+            other => ctx.err(
+                k.span(),
+                format!(
+                    "`model_exchange.{name}` must be an integer, not {}",
+                    type_name(other)
+                ),
+            ),
+        };
+        match name {
+            "instances" => {
+                let names = match x.get_ref() {
+                    DeValue::String(s) => Some(vec![s.to_string()]),
+                    DeValue::Array(a) => a
+                        .iter()
+                        .map(|e| match e.get_ref() {
+                            DeValue::String(s) => Some(s.to_string()),
+                            _ => None,
+                        })
+                        .collect(),
+                    _ => None,
+                };
+                let Some(names) = names else {
+                    return ctx.err(
+                        k.span(),
+                        format!(
+                            "`model_exchange.instances` is a component's name, \"all\" or an \
+                             array of names, not {}",
+                            type_name(x.get_ref())
+                        ),
+                    );
+                };
+                instances = names;
+            }
+            "integrator" => match x.get_ref() {
+                DeValue::String(s) => method = s.to_string(),
+                other => {
+                    return ctx.err(
+                        k.span(),
+                        format!(
+                            "`model_exchange.integrator` must be a string, not {}",
+                            type_name(other)
+                        ),
+                    )
+                }
+            },
+            "rtol" => rtol = num()?,
+            "atol" => atol = num()?,
+            "h_max" => h_max = num()?,
+            "max_steps" => max_steps = count()?,
+            "rk4_substeps" => substeps = count()?,
+            other => {
+                return ctx.err(
+                    k.span(),
+                    format!(
+                        "unknown key `model_exchange.{other}` (known: instances, integrator, \
+                         rtol, atol, h_max, max_steps, rk4_substeps)"
+                    ),
+                )
+            }
+        }
+    }
+    let integrator = ModelExchange::integrator_named(
+        &method, rtol, atol, h_max, max_steps, substeps,
+    )
+    .map_err(|e| SpecError {
+        line: ctx.line(key.span()),
+        message: format!("`[model_exchange]`: {e}"),
+    })?;
+    Ok(ModelExchange {
+        instances,
+        integrator,
+    })
+}
+
 fn parse_key(ctx: &Ctx, key: &Spanned<std::borrow::Cow<'_, str>>) -> Result<Key, SpecError> {
     let name = key.get_ref().to_string();
     match name.split_once('.') {
@@ -297,6 +412,7 @@ impl Spec {
             grid: Vec::new(),
             random: Vec::new(),
             t_from: 2.0,
+            model_exchange: ModelExchange::default(),
         };
         let (mut system, mut plant, mut controller, mut torque) = (None, None, None, None);
         let mut seen_stop = false;
@@ -519,11 +635,14 @@ impl Spec {
                         }
                     }
                 }
+                "model_exchange" => {
+                    spec.model_exchange = parse_model_exchange(&ctx, key, v)?;
+                }
                 other => {
                     return ctx.err(
                         key.span(),
                         format!(
-                            "unknown key `{other}` (known: system, plant, controller, torque, start, stop, step, order, seed, runs, [fixed], [grid], [random], [metrics])"
+                            "unknown key `{other}` (known: system, plant, controller, torque, start, stop, step, order, seed, runs, [fixed], [grid], [random], [metrics], [model_exchange])"
                         ),
                     )
                 }

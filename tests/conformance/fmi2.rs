@@ -103,6 +103,9 @@ pub fn load(name: &str) -> Fmu {
         state_vrs,
         state_names,
         derivative_vrs,
+        event_indicators: root
+            .attribute("numberOfEventIndicators")
+            .map_or(0, |n| n.parse().expect("numberOfEventIndicators")),
         v2: Some(f),
         v3: None,
     }
@@ -226,6 +229,23 @@ macro_rules! common_fmi2 {
             (s.into(), StatePtr(p.0))
         }
     };
+}
+
+/// Raw access to the FMI 2.0 instance, for the calls only FMI 2.0 has.
+pub trait Fmi2Raw: Host {
+    fn s2(&mut self) -> &mut f2::Slave;
+}
+
+impl Fmi2Raw for Fmi2Cs {
+    fn s2(&mut self) -> &mut f2::Slave {
+        &mut self.s
+    }
+}
+
+impl Fmi2Raw for Fmi2Me {
+    fn s2(&mut self) -> &mut f2::Slave {
+        &mut self.s
+    }
 }
 
 // ---------------------------------------------------------- Co-Simulation

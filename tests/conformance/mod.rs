@@ -9,7 +9,7 @@
 //! | [`Fmi2Cs`] | `build/<Id>.fmu` | `fmi2Instantiate(fmi2CoSimulation)` |
 //! | [`Fmi2Me`] | `build/<Id>.fmu` | `fmi2Instantiate(fmi2ModelExchange)` |
 //! | [`Fmi3Cs`] | `build/fmi3/<Id>.fmu` | `fmi3InstantiateCoSimulation` |
-//! | FMI 3.0 Model Exchange | `build/fmi3/<Id>.fmu` | the slot in `fmi3.rs` |
+//! | [`Fmi3Me`] | `build/fmi3/<Id>.fmu` | `fmi3InstantiateModelExchange` |
 //!
 //! A rule is written once, as a function generic over [`Host`] (or
 //! [`MeHost`] for what only Model Exchange has), and enrolled for every
@@ -30,8 +30,8 @@ use std::ffi::c_void;
 pub mod fmi2;
 pub mod fmi3;
 
-pub use fmi2::{Fmi2Cs, Fmi2Me};
-pub use fmi3::{Fmi3Cs, Fmi3Raw};
+pub use fmi2::{Fmi2Cs, Fmi2Me, Fmi2Raw};
+pub use fmi3::{Fmi3Cs, Fmi3Me, Fmi3Raw};
 
 /// The communication step of most checks.
 pub const H: f64 = 1e-3;
@@ -168,11 +168,15 @@ pub struct Fmu {
     /// The XML declares `<ModelExchange>`.
     pub declares_me: bool,
     /// The continuous states' and their derivatives' Float value
-    /// references and element names, in the order of the state vector
-    /// (`<ModelStructure><Derivatives>`).
+    /// references (one per variable: an FMI 3.0 array is one), in the
+    /// order of the state vector (FMI 2.0's `<Derivatives>`, FMI 3.0's
+    /// `<ContinuousStateDerivative>`s), and the states' element names (one
+    /// per element of the state vector, nx of them).
     pub state_vrs: Vec<u32>,
     pub state_names: Vec<String>,
     pub derivative_vrs: Vec<u32>,
+    /// The number of event indicators (nz).
+    pub event_indicators: usize,
     pub v2: Option<crate::fmu_common::Fmu>,
     pub v3: Option<crate::fmu3_common::Fmu3>,
 }
@@ -211,6 +215,19 @@ impl Fmu {
     /// Total number of values of Float `vrs` (an FMI 3.0 vr names a whole array).
     pub fn n_values(&self, vrs: &[u32]) -> usize {
         vrs.iter().map(|&vr| self.float_of(vr).len).sum()
+    }
+    /// Element `k` of the state vector: its variable's value reference,
+    /// the element's offset in it and the variable's length.
+    pub fn state_element(&self, k: usize) -> (u32, usize, usize) {
+        let mut at = 0;
+        for &vr in &self.state_vrs {
+            let n = self.float_of(vr).len;
+            if k < at + n {
+                return (vr, k - at, n);
+            }
+            at += n;
+        }
+        panic!("{}: no state element {k}", self.name)
     }
     /// A value reference no variable of any type uses.
     pub fn unknown_vr(&self) -> u32 {
@@ -615,6 +632,16 @@ macro_rules! host_suite {
     };
 }
 
+/// `host_suite!` for checks an FMU is known to fail on a host: the tests
+/// are written, and ignored with `reason` (the deviation found), so that
+/// nextest lists them as skipped and `--run-ignored all` runs them.
+#[macro_export]
+macro_rules! host_suite_failing {
+    ($host:ident, $fmus:tt, $reason:literal; $($check:ident),+ $(,)?) => {
+        $( $crate::host_check!($host, $check, $fmus, $reason); )+
+    };
+}
+
 #[macro_export]
 macro_rules! host_check {
     ($host:ident, $check:ident, [$($fmu:ident),+]) => {
@@ -622,6 +649,20 @@ macro_rules! host_check {
         pub mod $check {
             $(
                 #[test]
+                fn $fmu() {
+                    use $crate::conformance::Host as _;
+                    let fmu = $crate::conformance::$host::load(stringify!($fmu));
+                    super::$check::<$crate::conformance::$host>(&fmu);
+                }
+            )+
+        }
+    };
+    ($host:ident, $check:ident, [$($fmu:ident),+], $reason:literal) => {
+        #[allow(non_snake_case)]
+        pub mod $check {
+            $(
+                #[test]
+                #[ignore = $reason]
                 fn $fmu() {
                     use $crate::conformance::Host as _;
                     let fmu = $crate::conformance::$host::load(stringify!($fmu));
@@ -665,8 +706,9 @@ pub enum Phase {
 /// - FMI 3.0 (2_3, 4_2): Instantiated, variability != constant and initial
 ///   exact or approx, inputs included (2_4 gives an input initial = exact);
 ///   Initialization Mode, initial = exact and the inputs; Step Mode and
-///   Event Mode, inputs and tunable parameters; Continuous-Time Mode,
-///   continuous inputs; Terminated, nothing. The independent variable is
+///   Event Mode, inputs and tunable parameters; Continuous-Time Mode
+///   (3_2), continuous inputs and continuous-time states; Terminated,
+///   nothing. The independent variable is
 ///   never set.
 pub fn may_set(version: Version, phase: Phase, v: &Var) -> bool {
     let not_const = v.variability != "constant";
@@ -691,7 +733,9 @@ pub fn may_set(version: Version, phase: Phase, v: &Var) -> bool {
         }
         (Version::Fmi3, Phase::InitMode) => (not_const && initial == Some("exact")) || input,
         (Version::Fmi3, Phase::Stepping | Phase::EventMode) => input || tunable_param,
-        (Version::Fmi3, Phase::ContinuousTime) => input && v.variability == "continuous",
+        (Version::Fmi3, Phase::ContinuousTime) => {
+            v.is_float() && ((input && v.variability == "continuous") || v.is_state)
+        }
     }
 }
 

@@ -420,6 +420,41 @@ impl Fmu3 {
         self.instantiate_logged(o).0
     }
 
+    /// A Model Exchange instance (`fmi3InstantiateModelExchange`), for an
+    /// FMU that declares `<ModelExchange>`.
+    pub fn instantiate_me_with(&self, o: &Options) -> Option<Slave3> {
+        let log = Box::new(Log::default());
+        let name = CString::new(o.name.clone()).expect("instance name without NUL");
+        let token = CString::new(o.token.clone()).expect("token without NUL");
+        let res = o
+            .resource
+            .as_ref()
+            .map(|r| CString::new(r.clone()).expect("path without NUL"));
+        // SAFETY: as in `instantiate_logged`.
+        let c = unsafe {
+            self.binding.fmi3InstantiateModelExchange(
+                name.as_ptr(),
+                token.as_ptr(),
+                res.as_ref().map_or(std::ptr::null(), |r| r.as_ptr()),
+                false,
+                o.logging_on,
+                &*log as *const Log as *mut c_void,
+                if o.null_logger {
+                    None
+                } else {
+                    Some(log_message)
+                },
+            )
+        };
+        (!c.is_null()).then(|| Slave3 {
+            binding: Arc::clone(&self.binding),
+            c,
+            name: o.name.clone(),
+            log,
+            freed: false,
+        })
+    }
+
     /// `instantiate_with`, and what the FMU logged when it refused.
     pub fn instantiate_logged(&self, o: &Options) -> (Option<Slave3>, Vec<LogRecord>) {
         let log = Box::new(Log::default());
