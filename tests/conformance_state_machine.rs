@@ -128,6 +128,23 @@ fn names_var(message: &str, v: &Var) -> bool {
     }
 }
 
+/// The layers' deliberate deviations from the tables, as docs/fmi.md
+/// states them: (function, state, why). Where the standard's cell is blank
+/// and the deviation is listed, the call must be accepted (so a layer that
+/// goes back to the standard shows here too).
+const DELIBERATE: &[(&str, &str, &str)] = &[
+    (
+        "fmi2SetTime",
+        "Event Mode",
+        "3_2's condition 8 keeps it for pure discrete-time FMUs; accepted as the Reference FMUs do (docs/fmi.md, Model Exchange)",
+    ),
+    (
+        "fmi3SetTime",
+        "Event Mode",
+        "not in FMI 3.0's Event Mode list; accepted as the Reference FMUs do (docs/fmi.md, Model Exchange)",
+    ),
+];
+
 /// Every function of the host's table in every reachable state.
 fn every_call_in_every_state<H: Machine>(fmu: &Fmu) {
     let want = reference::<H>(fmu);
@@ -136,12 +153,20 @@ fn every_call_in_every_state<H: Machine>(fmu: &Fmu) {
     let mut refused = 0;
     for &state in H::REACHABLE {
         for (name, row, cells, call) in H::table() {
-            let allowed = row == Row::Table && cell::<H>(cells, state) != '.';
+            let deliberate = DELIBERATE
+                .iter()
+                .any(|(f, st, _)| *f == name && *st == state);
+            let allowed = row == Row::Table && (cell::<H>(cells, state) != '.' || deliberate);
             let mut r = H::reach(fmu, state);
             let from = r.s.logs().len();
             let st = call(fmu, &mut r);
             let new = r.s.logs_since(from);
             if allowed {
+                if deliberate && st != St::Ok {
+                    failures.push(format!(
+                        "{name} in {state}: the deliberate deviation answered {st:?}"
+                    ));
+                }
                 if let Some(m) = new.iter().find(|r| is_state_refusal(r)) {
                     failures.push(format!(
                         "{name} in {state}: refused by the state machine: {}",
@@ -881,144 +906,172 @@ impl Machine for Fmi2Me {
 /// `hasEventMode="false"`, no intermediate update). fmi3Terminate belongs
 /// to the super state Initialized (Step Mode here); fmi3Set{VariableType}
 /// is listed in every state but Terminated (per variable: `may_set`).
-fn fmi3_table() -> Vec<(&'static str, Row, &'static str, Call<Fmi3Cs>)> {
-    fn t(
-        name: &'static str,
-        cells: &'static str,
-        call: Call<Fmi3Cs>,
-    ) -> (&'static str, Row, &'static str, Call<Fmi3Cs>) {
-        (name, Row::Table, cells, call)
-    }
-    fn a(
-        name: &'static str,
-        call: Call<Fmi3Cs>,
-    ) -> (&'static str, Row, &'static str, Call<Fmi3Cs>) {
-        (name, Row::Absent, ". . . .", call)
-    }
+fn fmi3_table<H: Fmi3Raw + Machine>() -> Vec<(&'static str, Row, &'static str, Call<H>)> {
+    let me = H::KIND == Kind::ModelExchange;
+    let blank: &'static str = Box::leak(vec!["."; H::COLUMNS.len()].join(" ").into_boxed_str());
+    // A row of both interfaces: Co-Simulation's cells, Model Exchange's.
+    let t = |name: &'static str, cs: &'static str, mec: &'static str, call: Call<H>| {
+        (name, Row::Table, if me { mec } else { cs }, call)
+    };
+    // A function of one interface only: absent on the other.
+    let c = |name: &'static str, cs: &'static str, call: Call<H>| {
+        if me {
+            (name, Row::Absent, blank, call)
+        } else {
+            (name, Row::Table, cs, call)
+        }
+    };
+    let m = |name: &'static str, mec: &'static str, call: Call<H>| {
+        if me {
+            (name, Row::Table, mec, call)
+        } else {
+            (name, Row::Absent, blank, call)
+        }
+    };
+    // Declared absent on both (capabilities, interfaces, clocks).
+    let a = |name: &'static str, call: Call<H>| (name, Row::Absent, blank, call);
     macro_rules! raw {
         ($r:ident . $f:ident ( $($arg:expr),* )) => {{
-            let (bd, inst) = ($r.s.s.binding(), $r.s.s.instance());
+            let s3 = $r.s.s3();
+            let (bd, inst) = (s3.binding(), s3.instance());
             // SAFETY: a live instance; every pointer points to a live
             // buffer of the length passed beside it.
             St::from(fmu3_common::St::from(unsafe { bd.$f(inst $(, $arg)*) }))
         }};
     }
-    fn set3(f: &Fmu, r: &mut Reached<Fmi3Cs>, ty: Ty) -> St {
+    fn set3<H: Host>(f: &Fmu, r: &mut Reached<H>, ty: Ty) -> St {
         let v = settable(f, ty, Version::Fmi3, r.phase).clone();
         set_var(&mut r.s, &v, &v.starts())
     }
     vec![
-        t("fmi3SetDebugLogging", "x x x x", |_, r| {
+        t("fmi3SetDebugLogging", "x x x x", "x x x x x", |_, r| {
             r.s.set_debug_logging(true, &[])
         }),
-        t("fmi3EnterInitializationMode", "x . . .", |_, r| {
-            r.s.enter_init(None, 0.0, None)
-        }),
-        t("fmi3ExitInitializationMode", ". x . .", |_, r| {
-            r.s.exit_init()
-        }),
-        t("fmi3DoStep", ". . x .", |_, r| {
+        t(
+            "fmi3EnterInitializationMode",
+            "x . . .",
+            "x . . . .",
+            |_, r| r.s.enter_init(None, 0.0, None),
+        ),
+        t(
+            "fmi3ExitInitializationMode",
+            ". x . .",
+            ". x . . .",
+            |_, r| r.s.exit_init(),
+        ),
+        c("fmi3DoStep", ". . x .", |_, r| {
             let t = r.t;
-            r.s.s.do_step(t, H).into()
+            r.s.s3().do_step(t, H).into()
         }),
-        t("fmi3Terminate", ". . x .", |_, r| r.s.terminate()),
-        t("fmi3Reset", "x x x x", |_, r| r.s.reset()),
-        t("fmi3GetFloat64", "x x x x", |f, r| {
+        t("fmi3Terminate", ". . x .", ". . x x .", |_, r| {
+            r.s.terminate()
+        }),
+        t("fmi3Reset", "x x x x", "x x x x x", |_, r| r.s.reset()),
+        t("fmi3GetFloat64", "x x x x", "x x x x x", |f, r| {
             let o = output(f).clone();
             r.s.get_f64(&[o.vr], o.len).0
         }),
-        t("fmi3GetInt32", "x x x x", |f, r| {
+        t("fmi3GetInt32", "x x x x", "x x x x x", |f, r| {
             let p = f.select("parameter", Ty::Int)[0].clone();
             r.s.get_i32(&[p.vr], p.len).0
         }),
-        t("fmi3GetFloat32", "x x x x", |_, r| {
-            r.s.s.get_f32(&[], 0).0.into()
+        t("fmi3GetFloat32", "x x x x", "x x x x x", |_, r| {
+            r.s.s3().get_f32(&[], 0).0.into()
         }),
-        t("fmi3GetInt8", "x x x x", |_, r| {
-            r.s.s.get_i8(&[], 0).0.into()
+        t("fmi3GetInt8", "x x x x", "x x x x x", |_, r| {
+            r.s.s3().get_i8(&[], 0).0.into()
         }),
-        t("fmi3GetUInt8", "x x x x", |_, r| {
-            r.s.s.get_u8(&[], 0).0.into()
+        t("fmi3GetUInt8", "x x x x", "x x x x x", |_, r| {
+            r.s.s3().get_u8(&[], 0).0.into()
         }),
-        t("fmi3GetInt16", "x x x x", |_, r| {
-            r.s.s.get_i16(&[], 0).0.into()
+        t("fmi3GetInt16", "x x x x", "x x x x x", |_, r| {
+            r.s.s3().get_i16(&[], 0).0.into()
         }),
-        t("fmi3GetUInt16", "x x x x", |_, r| {
-            r.s.s.get_u16(&[], 0).0.into()
+        t("fmi3GetUInt16", "x x x x", "x x x x x", |_, r| {
+            r.s.s3().get_u16(&[], 0).0.into()
         }),
-        t("fmi3GetUInt32", "x x x x", |_, r| {
-            r.s.s.get_u32(&[], 0).0.into()
+        t("fmi3GetUInt32", "x x x x", "x x x x x", |_, r| {
+            r.s.s3().get_u32(&[], 0).0.into()
         }),
-        t("fmi3GetInt64", "x x x x", |_, r| {
-            r.s.s.get_i64(&[], 0).0.into()
+        t("fmi3GetInt64", "x x x x", "x x x x x", |_, r| {
+            r.s.s3().get_i64(&[], 0).0.into()
         }),
-        t("fmi3GetUInt64", "x x x x", |_, r| {
-            r.s.s.get_u64(&[], 0).0.into()
+        t("fmi3GetUInt64", "x x x x", "x x x x x", |_, r| {
+            r.s.s3().get_u64(&[], 0).0.into()
         }),
-        t("fmi3GetBoolean", "x x x x", |_, r| {
-            r.s.s.get_bool(&[], 0).0.into()
+        t("fmi3GetBoolean", "x x x x", "x x x x x", |_, r| {
+            r.s.s3().get_bool(&[], 0).0.into()
         }),
-        t("fmi3GetString", "x x x x", |_, r| {
-            r.s.s.get_string(&[], 0).0.into()
+        t("fmi3GetString", "x x x x", "x x x x x", |_, r| {
+            r.s.s3().get_string(&[], 0).0.into()
         }),
-        t("fmi3GetBinary", "x x x x", |_, r| {
-            r.s.s.get_binary(&[], 0).into()
+        t("fmi3GetBinary", "x x x x", "x x x x x", |_, r| {
+            r.s.s3().get_binary(&[], 0).into()
         }),
-        t("fmi3SetFloat64", "x x x .", |f, r| set3(f, r, Ty::Float)),
-        t("fmi3SetInt32", "x x x .", |f, r| set3(f, r, Ty::Int)),
-        t("fmi3SetFloat32", "x x x .", |_, r| {
-            r.s.s.set_f32(&[], &[]).into()
+        t("fmi3SetFloat64", "x x x .", "x x x x .", |f, r| {
+            set3(f, r, Ty::Float)
         }),
-        t("fmi3SetInt8", "x x x .", |_, r| {
-            r.s.s.set_i8(&[], &[]).into()
+        t("fmi3SetInt32", "x x x .", "x x x x .", |f, r| {
+            set3(f, r, Ty::Int)
         }),
-        t("fmi3SetUInt8", "x x x .", |_, r| {
-            r.s.s.set_u8(&[], &[]).into()
+        t("fmi3SetFloat32", "x x x .", "x x x x .", |_, r| {
+            r.s.s3().set_f32(&[], &[]).into()
         }),
-        t("fmi3SetInt16", "x x x .", |_, r| {
-            r.s.s.set_i16(&[], &[]).into()
+        t("fmi3SetInt8", "x x x .", "x x x x .", |_, r| {
+            r.s.s3().set_i8(&[], &[]).into()
         }),
-        t("fmi3SetUInt16", "x x x .", |_, r| {
-            r.s.s.set_u16(&[], &[]).into()
+        t("fmi3SetUInt8", "x x x .", "x x x x .", |_, r| {
+            r.s.s3().set_u8(&[], &[]).into()
         }),
-        t("fmi3SetUInt32", "x x x .", |_, r| {
-            r.s.s.set_u32(&[], &[]).into()
+        t("fmi3SetInt16", "x x x .", "x x x x .", |_, r| {
+            r.s.s3().set_i16(&[], &[]).into()
         }),
-        t("fmi3SetInt64", "x x x .", |_, r| {
-            r.s.s.set_i64(&[], &[]).into()
+        t("fmi3SetUInt16", "x x x .", "x x x x .", |_, r| {
+            r.s.s3().set_u16(&[], &[]).into()
         }),
-        t("fmi3SetUInt64", "x x x .", |_, r| {
-            r.s.s.set_u64(&[], &[]).into()
+        t("fmi3SetUInt32", "x x x .", "x x x x .", |_, r| {
+            r.s.s3().set_u32(&[], &[]).into()
         }),
-        t("fmi3SetBoolean", "x x x .", |_, r| {
-            r.s.s.set_bool(&[], &[]).into()
+        t("fmi3SetInt64", "x x x .", "x x x x .", |_, r| {
+            r.s.s3().set_i64(&[], &[]).into()
         }),
-        t("fmi3SetString", "x x x .", |_, r| {
-            r.s.s.set_string(&[], &[]).into()
+        t("fmi3SetUInt64", "x x x .", "x x x x .", |_, r| {
+            r.s.s3().set_u64(&[], &[]).into()
         }),
-        t("fmi3SetBinary", "x x x .", |_, r| {
-            r.s.s.set_binary(&[], &[]).into()
+        t("fmi3SetBoolean", "x x x .", "x x x x .", |_, r| {
+            r.s.s3().set_bool(&[], &[]).into()
         }),
-        t("fmi3GetFMUState", "x x x x", |_, r| {
+        t("fmi3SetString", "x x x .", "x x x x .", |_, r| {
+            r.s.s3().set_string(&[], &[]).into()
+        }),
+        t("fmi3SetBinary", "x x x .", "x x x x .", |_, r| {
+            r.s.s3().set_binary(&[], &[]).into()
+        }),
+        t("fmi3GetFMUState", "x x x x", "x x x x x", |_, r| {
             let (st, mut p) = r.s.get_fmu_state();
             let _ = r.s.free_fmu_state(&mut p);
             st
         }),
-        t("fmi3SetFMUState", "x x x x", |_, r| {
+        t("fmi3SetFMUState", "x x x x", "x x x x x", |_, r| {
             with_state(r, |s, p| s.set_fmu_state(p))
         }),
-        t("fmi3FreeFMUState", "x x x x", |_, r| {
+        t("fmi3FreeFMUState", "x x x x", "x x x x x", |_, r| {
             with_state(r, |s, p| s.free_fmu_state(&mut { p }))
         }),
-        t("fmi3SerializedFMUStateSize", "x x x x", |_, r| {
-            with_state(r, |s, p| {
-                s.s.serialized_size(fmu3_common::StatePtr(p.0)).0.into()
-            })
-        }),
-        t("fmi3SerializeFMUState", "x x x x", |_, r| {
+        t(
+            "fmi3SerializedFMUStateSize",
+            "x x x x",
+            "x x x x x",
+            |_, r| {
+                with_state(r, |s, p| {
+                    s.s3().serialized_size(fmu3_common::StatePtr(p.0)).0.into()
+                })
+            },
+        ),
+        t("fmi3SerializeFMUState", "x x x x", "x x x x x", |_, r| {
             with_state(r, |s, p| s.serialize(p).0)
         }),
-        t("fmi3DeserializeFMUState", "x x x x", |_, r| {
+        t("fmi3DeserializeFMUState", "x x x x", "x x x x x", |_, r| {
             let bytes = r.state_bytes();
             let (st, mut p) = r.s.deserialize(&bytes);
             let _ = r.s.free_fmu_state(&mut p);
@@ -1026,39 +1079,50 @@ fn fmi3_table() -> Vec<(&'static str, Row, &'static str, Call<Fmi3Cs>)> {
         }),
         // Model Exchange (another interface: this is a Co-Simulation
         // instance, whether the archive declares <ModelExchange> or not).
-        a("fmi3EnterContinuousTimeMode", |_, r| {
+        m("fmi3EnterContinuousTimeMode", ". . x . .", |_, r| {
             raw!(r.fmi3EnterContinuousTimeMode())
         }),
-        a("fmi3CompletedIntegratorStep", |_, r| {
+        m("fmi3CompletedIntegratorStep", ". . . x .", |_, r| {
             let (mut a, mut b) = (false, false);
             raw!(r.fmi3CompletedIntegratorStep(true, &mut a, &mut b))
         }),
-        a("fmi3SetTime", |_, r| raw!(r.fmi3SetTime(0.5))),
-        a("fmi3SetContinuousStates", |_, r| {
-            let x = [0.0; 3];
-            raw!(r.fmi3SetContinuousStates(x.as_ptr(), 3))
+        m("fmi3SetTime", ". . . x .", |_, r| {
+            let t = r.t;
+            raw!(r.fmi3SetTime(t))
         }),
-        a("fmi3GetContinuousStateDerivatives", |_, r| {
-            let mut x = [0.0; 3];
-            raw!(r.fmi3GetContinuousStateDerivatives(x.as_mut_ptr(), 3))
+        m("fmi3SetContinuousStates", ". . . x .", |f, r| {
+            let n = f.state_names.len().max(1);
+            let mut x = vec![0.0; n];
+            if r.phase == Phase::ContinuousTime {
+                assert_eq!(raw!(r.fmi3GetContinuousStates(x.as_mut_ptr(), n)), St::Ok);
+            }
+            raw!(r.fmi3SetContinuousStates(x.as_ptr(), n))
         }),
-        a("fmi3GetEventIndicators", |_, r| {
-            let mut x = [0.0; 3];
-            raw!(r.fmi3GetEventIndicators(x.as_mut_ptr(), 3))
+        m("fmi3GetContinuousStateDerivatives", ". x x x x", |f, r| {
+            let n = f.state_names.len().max(1);
+            let mut x = vec![0.0; n];
+            raw!(r.fmi3GetContinuousStateDerivatives(x.as_mut_ptr(), n))
         }),
-        a("fmi3GetContinuousStates", |_, r| {
-            let mut x = [0.0; 3];
-            raw!(r.fmi3GetContinuousStates(x.as_mut_ptr(), 3))
+        m("fmi3GetEventIndicators", ". x x x x", |f, r| {
+            let n = (f.event_indicators).max(1);
+            let mut x = vec![0.0; n];
+            raw!(r.fmi3GetEventIndicators(x.as_mut_ptr(), n))
         }),
-        a("fmi3GetNominalsOfContinuousStates", |_, r| {
-            let mut x = [0.0; 3];
-            raw!(r.fmi3GetNominalsOfContinuousStates(x.as_mut_ptr(), 3))
+        m("fmi3GetContinuousStates", ". x x x x", |f, r| {
+            let n = (f.state_names.len()).max(1);
+            let mut x = vec![0.0; n];
+            raw!(r.fmi3GetContinuousStates(x.as_mut_ptr(), n))
         }),
-        a("fmi3GetNumberOfEventIndicators", |_, r| {
+        m("fmi3GetNominalsOfContinuousStates", ". x x x x", |f, r| {
+            let n = (f.state_names.len()).max(1);
+            let mut x = vec![0.0; n];
+            raw!(r.fmi3GetNominalsOfContinuousStates(x.as_mut_ptr(), n))
+        }),
+        m("fmi3GetNumberOfEventIndicators", "x . x . .", |_, r| {
             let mut n = 0usize;
             raw!(r.fmi3GetNumberOfEventIndicators(&mut n))
         }),
-        a("fmi3GetNumberOfContinuousStates", |_, r| {
+        m("fmi3GetNumberOfContinuousStates", "x . x . .", |_, r| {
             let mut n = 0usize;
             raw!(r.fmi3GetNumberOfContinuousStates(&mut n))
         }),
@@ -1128,41 +1192,141 @@ fn fmi3_table() -> Vec<(&'static str, Row, &'static str, Call<Fmi3Cs>)> {
         }),
         // providesDirectionalDerivatives / providesAdjointDerivatives="false"
         // in <CoSimulation>.
-        a("fmi3GetDirectionalDerivative", |f, r| {
-            let (o, i) = (output(f).clone(), f.select("input", Ty::Float)[0].clone());
-            r.s.s
-                .get_directional_derivative(&[o.vr], &[i.vr], o.len)
-                .into()
+        m("fmi3GetDirectionalDerivative", ". x x x x", |f, r| {
+            if f.state_vrs.is_empty() || H::KIND == Kind::CoSimulation {
+                let (o, i) = (output(f).clone(), f.select("input", Ty::Float)[0].clone());
+                return r
+                    .s
+                    .s3()
+                    .get_directional_derivative(&[o.vr], &[i.vr], o.len)
+                    .into();
+            }
+            let known = [f.state_vrs[0]];
+            let seed = vec![1.0; f.float_of(known[0]).len];
+            let mut out = vec![0.0; f.state_names.len()];
+            let unknown = f.derivative_vrs.clone();
+            raw!(r.fmi3GetDirectionalDerivative(
+                unknown.as_ptr(),
+                unknown.len(),
+                known.as_ptr(),
+                1,
+                seed.as_ptr(),
+                seed.len(),
+                out.as_mut_ptr(),
+                out.len()
+            ))
         }),
         a("fmi3GetAdjointDerivative", |f, r| {
             let (o, i) = (output(f).clone(), f.select("input", Ty::Float)[0].clone());
-            r.s.s.get_adjoint_derivative(&[o.vr], &[i.vr], o.len).into()
+            r.s.s3()
+                .get_adjoint_derivative(&[o.vr], &[i.vr], o.len)
+                .into()
         }),
         // maxOutputDerivativeOrder="0".
         a("fmi3GetOutputDerivatives", |f, r| {
             let o = output(f).clone();
-            r.s.s.get_output_derivatives(&[o.vr], o.len).into()
+            r.s.s3().get_output_derivatives(&[o.vr], o.len).into()
         }),
         // hasEventMode="false", eventModeUsed = false: Event Mode cannot
         // be entered, so neither can its functions be called.
-        a("fmi3EnterEventMode", |_, r| r.s.s.enter_event_mode().into()),
-        a("fmi3EnterStepMode", |_, r| r.s.s.enter_step_mode().into()),
-        a("fmi3EvaluateDiscreteStates", |_, r| {
-            r.s.s.evaluate_discrete_states().into()
+        m("fmi3EnterEventMode", ". . . x .", |_, r| {
+            r.s.s3().enter_event_mode().into()
         }),
-        a("fmi3UpdateDiscreteStates", |_, r| {
-            r.s.s.update_discrete_states().into()
+        a("fmi3EnterStepMode", |_, r| {
+            r.s.s3().enter_step_mode().into()
+        }),
+        a("fmi3EvaluateDiscreteStates", |_, r| {
+            r.s.s3().evaluate_discrete_states().into()
+        }),
+        m("fmi3UpdateDiscreteStates", ". . x . .", |_, r| {
+            r.s.s3().update_discrete_states().into()
         }),
         // No structural parameter (2_3: "must not be called if the FMU
         // contains no structural parameter"); nor can Configuration Mode
         // be left without being entered.
         a("fmi3EnterConfigurationMode", |_, r| {
-            r.s.s.enter_configuration_mode().into()
+            r.s.s3().enter_configuration_mode().into()
         }),
         a("fmi3ExitConfigurationMode", |_, r| {
-            r.s.s.exit_configuration_mode().into()
+            r.s.s3().exit_configuration_mode().into()
         }),
     ]
+}
+
+fn fmi3_reach<H: Host>(fmu: &Fmu, state: &str, phase: Phase) -> Reached<H> {
+    let sc = Scenario::new(fmu);
+    let mut s = H::instantiate(fmu, state);
+    let mut t = 0.0;
+    match state {
+        "Instantiated" => {}
+        "Initialization Mode" => {
+            assert_eq!(s.enter_init(None, 0.0, None), St::Ok, "{}", s.log_text());
+        }
+        "Event Mode" => {
+            assert_eq!(s.enter_init(None, 0.0, None), St::Ok, "{}", s.log_text());
+            sc.apply(&mut s, 0.0);
+            assert_eq!(s.exit_init(), St::Ok, "{}", s.log_text());
+        }
+        "Step Mode" | "Continuous-Time Mode" | "Terminated" => {
+            sc.run(&mut s, H, 1);
+            t = H;
+            if state == "Terminated" {
+                assert_eq!(s.terminate(), St::Ok, "{}", s.log_text());
+            }
+        }
+        other => panic!("{other} is not reachable"),
+    }
+    Reached { s, t, phase }
+}
+
+fn fmi3_phase(state: &str) -> Phase {
+    match state {
+        "Instantiated" => Phase::Instantiated,
+        "Initialization Mode" => Phase::InitMode,
+        "Step Mode" => Phase::Stepping,
+        "Event Mode" => Phase::EventMode,
+        "Continuous-Time Mode" => Phase::ContinuousTime,
+        _ => Phase::Terminated,
+    }
+}
+
+/// Terminated (2_3): neither `names`' functions are allowed there.
+fn fmi3_probes<H: Fmi3Raw + Machine>(names: &[&'static str]) -> Vec<(&'static str, Call<H>)> {
+    let table = fmi3_table::<H>();
+    names
+        .iter()
+        .map(|n| (*n, table.iter().find(|r| r.0 == *n).expect("row").3))
+        .collect()
+}
+
+/// Model Exchange of FMI 3.0 (2_3, 3_2): Instantiated, Initialization
+/// Mode, Event Mode, Continuous-Time Mode, Terminated; Configuration and
+/// Reconfiguration Mode cannot be entered (no structural parameter).
+impl Machine for Fmi3Me {
+    const COLUMNS: &'static [&'static str] = &[
+        "Instantiated",
+        "Initialization Mode",
+        "Event Mode",
+        "Continuous-Time Mode",
+        "Terminated",
+    ];
+    const REACHABLE: &'static [&'static str] = Self::COLUMNS;
+    fn table() -> Vec<(&'static str, Row, &'static str, Call<Self>)> {
+        fmi3_table::<Self>()
+    }
+    fn reach(fmu: &Fmu, state: &str) -> Reached<Self> {
+        fmi3_reach(fmu, state, fmi3_phase(state))
+    }
+    fn phase(state: &str) -> Phase {
+        fmi3_phase(state)
+    }
+    fn probes() -> Vec<(&'static str, Call<Self>)> {
+        fmi3_probes::<Self>(&[
+            "fmi3EnterInitializationMode",
+            "fmi3ExitInitializationMode",
+            "fmi3EnterContinuousTimeMode",
+        ])
+    }
 }
 
 impl Machine for Fmi3Cs {
@@ -1174,53 +1338,23 @@ impl Machine for Fmi3Cs {
     ];
     const REACHABLE: &'static [&'static str] = Self::COLUMNS;
     fn table() -> Vec<(&'static str, Row, &'static str, Call<Self>)> {
-        fmi3_table()
+        fmi3_table::<Self>()
     }
     fn reach(fmu: &Fmu, state: &str) -> Reached<Self> {
-        let sc = Scenario::new(fmu);
-        let mut s = Self::instantiate(fmu, state);
-        let mut t = 0.0;
-        match state {
-            "Instantiated" => {}
-            "Initialization Mode" => {
-                assert_eq!(s.enter_init(None, 0.0, None), St::Ok, "{}", s.log_text());
-            }
-            "Step Mode" | "Terminated" => {
-                sc.run(&mut s, H, 1);
-                t = H;
-                if state == "Terminated" {
-                    assert_eq!(s.terminate(), St::Ok, "{}", s.log_text());
-                }
-            }
-            other => panic!("{other} is not reachable"),
-        }
-        Reached {
-            s,
-            t,
-            phase: Self::phase(state),
-        }
+        fmi3_reach(fmu, state, fmi3_phase(state))
     }
     fn phase(state: &str) -> Phase {
-        match state {
-            "Instantiated" => Phase::Instantiated,
-            "Initialization Mode" => Phase::InitMode,
-            "Step Mode" => Phase::Stepping,
-            _ => Phase::Terminated,
-        }
+        fmi3_phase(state)
     }
     /// Terminated (2_3): neither fmi3DoStep (Step Mode's) nor
     /// fmi3EnterInitializationMode (Instantiated's) nor
     /// fmi3ExitInitializationMode (Initialization Mode's).
     fn probes() -> Vec<(&'static str, Call<Self>)> {
-        let table = fmi3_table();
-        [
+        fmi3_probes::<Self>(&[
             "fmi3DoStep",
             "fmi3EnterInitializationMode",
             "fmi3ExitInitializationMode",
-        ]
-        .into_iter()
-        .map(|n| (n, table.iter().find(|r| r.0 == n).expect("row").3))
-        .collect()
+        ])
     }
 }
 
@@ -1599,6 +1733,16 @@ macro_rules! suite {
                 happy_path,
                 initialization_mode_reads_are_harmless,
                 enter_initialization_needs_setup_experiment);
+        }
+        mod fmi3_me {
+            use super::*;
+            host_suite!(Fmi3Me, [ArmPlant];
+                every_call_in_every_state,
+                set_rules_per_variable,
+                fmu_state_calls_work_in_every_state,
+                happy_path,
+                time_and_parameters_in_every_state,
+                inputs_can_be_set_in_instantiated);
         }
         mod fmi3_cs {
             use super::*;
