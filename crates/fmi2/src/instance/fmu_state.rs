@@ -124,6 +124,7 @@ impl<M: FmuModel> Instance<M> {
         self.me_dirty = true;
         // Time may go back within the restored continuous-time interval only.
         self.last_event_time = s.time;
+        self.completed_steps = [s.time; 2];
         self.event(|| format!("FMU state restored at t = {} ({})", s.time, s.state.name()));
         c::fmi2OK
     }

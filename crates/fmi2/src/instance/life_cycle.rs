@@ -33,6 +33,7 @@ impl<M: FmuModel> Instance<M> {
         self.stop_time = stop;
         self.time = start;
         self.last_event_time = start;
+        self.completed_steps = [start; 2];
         self.setup_done = true;
         c::fmi2OK
     }
@@ -96,6 +97,7 @@ impl<M: FmuModel> Instance<M> {
         self.init_dirty = true;
         self.me_dirty = true;
         self.last_event_time = 0.0;
+        self.completed_steps = [0.0; 2];
         self.event(|| "reset to the start values".into());
         c::fmi2OK
     }

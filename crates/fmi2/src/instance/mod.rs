@@ -75,6 +75,9 @@ pub struct Instance<M: FmuModel> {
     /// Model Exchange: the time of the last event; fmi2SetTime may not go
     /// back before it (3_2).
     last_event_time: f64,
+    /// Model Exchange: the times of the second last and the last
+    /// fmi2CompletedIntegratorStep.
+    completed_steps: [f64; 2],
     /// Model Exchange: directional-derivative seed and result, one Real
     /// per value reference (allocated on first use, reused after).
     me_seed: Vec<f64>,
@@ -272,6 +275,7 @@ impl<M: FmuModel> Instance<M> {
             me: None,
             me_dirty: true,
             last_event_time: 0.0,
+            completed_steps: [0.0; 2],
             me_seed: Vec::new(),
             me_tangent: Vec::new(),
         })

@@ -12,6 +12,7 @@
 use super::{Instance, Status};
 use crate::ctypes as c;
 use crate::model::{ContinuousModel, FmuModel, ModelError};
+use crate::shared::SetRules;
 use crate::state::{Func, State};
 use crate::variables::Values;
 
@@ -103,6 +104,7 @@ impl<M: FmuModel> Instance<M> {
         }
         self.state = State::EventMode;
         self.last_event_time = self.start_time;
+        self.completed_steps = [self.start_time; 2];
         c::fmi2OK
     }
 }
@@ -115,6 +117,16 @@ impl<M: FmuModel> Instance<M> {
     /// The number of continuous states (the `<Derivatives>`' length).
     pub fn number_of_continuous_states(&self) -> usize {
         self.states_len()
+    }
+
+    /// The names of a state array and its length as the importer's
+    /// standard spells them (FMI 2.0 `x`, `nx`; FMI 3.0
+    /// `continuousStates`, `nContinuousStates`), for the messages.
+    fn state_args(&self) -> (&'static str, &'static str) {
+        match self.set_rules {
+            SetRules::Fmi2 => ("x", "nx"),
+            SetRules::Fmi3 => ("continuousStates", "nContinuousStates"),
+        }
     }
 
     /// The length check of every array argument: `n` must be the model's.
@@ -141,9 +153,20 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// fmi2CompletedIntegratorStep: no step events and nothing to
-    /// terminate (`completedIntegratorStepNotNeeded`).
+    /// terminate (`completedIntegratorStepNotNeeded`); the time is kept,
+    /// as the earliest time fmi2SetTime may go back to after the next one.
     pub fn completed_integrator_step(&mut self) -> (bool, bool) {
+        self.completed_steps = [self.completed_steps[1], self.time];
         (false, false)
+    }
+
+    /// The earliest time fmi2SetTime may set: the last event's time and the
+    /// time of the second last completed integrator step (FMI 3.0, 3_2;
+    /// FMI 2.0's 3_2 says the same of the previous step and the previous
+    /// event, and the second last step is its lenient reading, which lets a
+    /// solver evaluate back into its last step after completing it).
+    fn earliest_time(&self) -> f64 {
+        self.last_event_time.max(self.completed_steps[0])
     }
 
     pub fn set_time(&mut self, t: f64) -> Status {
@@ -151,12 +174,13 @@ impl<M: FmuModel> Instance<M> {
         if !t.is_finite() {
             return self.fail(c::fmi2Error, || format!("{f}: time {t} is not finite"));
         }
-        if t < self.last_event_time {
-            let e = self.last_event_time;
+        if t < self.earliest_time() {
+            let e = self.earliest_time();
             return self.fail(c::fmi2Error, || {
                 format!(
-                    "{f}: time {t} is before the last event at {e}: time may go back only \
-                     within a continuous-time interval (3_2)"
+                    "{f}: time {t} is before {e}, the last event or the second last completed \
+                     integrator step: time may go back only within the current integrator \
+                     step (3_2)"
                 )
             });
         }
@@ -172,17 +196,14 @@ impl<M: FmuModel> Instance<M> {
 
     pub fn set_continuous_states(&mut self, x: &[f64]) -> Status {
         let f = Func::SetContinuousStates;
-        if let Err(s) = self.check_len(f, "nx", x.len(), self.states_len()) {
+        let (array, len) = self.state_args();
+        if let Err(s) = self.check_len(f, len, x.len(), self.states_len()) {
             return s;
         }
         if let Some(k) = x.iter().position(|v| !v.is_finite()) {
-            let name = self.state_name(k);
-            let v = x[k];
+            let (name, v, f) = (self.state_name(k), x[k], self.call(f));
             return self.fail(c::fmi2Error, || {
-                format!(
-                    "{}: x[{k}] ({name}) = {v} is not finite; nothing was stored",
-                    f.c_name()
-                )
+                format!("{f}: {array}[{k}] ({name}) = {v} is not finite; nothing was stored")
             });
         }
         for (&vr, &v) in self.consts.states.iter().zip(x) {
@@ -203,7 +224,8 @@ impl<M: FmuModel> Instance<M> {
     /// to date.
     fn read_reals(&mut self, f: Func, which: fn(&Self) -> &[usize], out: &mut [f64]) -> Status {
         let want = which(self).len();
-        if let Err(s) = self.check_len(f, "nx", out.len(), want) {
+        let len = self.state_args().1;
+        if let Err(s) = self.check_len(f, len, out.len(), want) {
             return s;
         }
         if let Err(s) = self.refresh_initial(f) {
@@ -253,7 +275,8 @@ impl<M: ContinuousModel> Instance<M> {
 
     pub fn get_nominals(&mut self, out: &mut [f64]) -> Status {
         let f = Func::GetNominalsOfContinuousStates;
-        if let Err(s) = self.check_len(f, "nx", out.len(), self.states_len()) {
+        let len = self.state_args().1;
+        if let Err(s) = self.check_len(f, len, out.len(), self.states_len()) {
             return s;
         }
         M::nominals(&self.values, out);
@@ -262,7 +285,11 @@ impl<M: ContinuousModel> Instance<M> {
 
     pub fn get_event_indicators(&mut self, out: &mut [f64]) -> Status {
         let f = Func::GetEventIndicators;
-        if let Err(s) = self.check_len(f, "ni", out.len(), self.indicators_len()) {
+        let len = match self.set_rules {
+            SetRules::Fmi2 => "ni",
+            SetRules::Fmi3 => "nEventIndicators",
+        };
+        if let Err(s) = self.check_len(f, len, out.len(), self.indicators_len()) {
             return s;
         }
         if let Err(s) = self.refresh_initial(f) {
