@@ -720,17 +720,19 @@ fn bad_serialized_bytes_are_refused<H: Host>(fmu: &Fmu) {
     refused::<H>(fmu, &noise, "noise");
 }
 
-/// Another FMU's serialized state (the next FMU of the list, as
-/// Co-Simulation of the same version) is refused.
+/// Other FMUs' serialized states (the previous and the next FMU of the
+/// list, as Co-Simulation of the same version) are refused.
 fn foreign_serialized_bytes_are_refused<H: Host>(fmu: &Fmu) {
     let names = afsmc::fmus::NAMES;
     let k = names.iter().position(|n| *n == fmu.name).expect("listed");
-    let donor = names[(k + 1) % names.len()];
-    let bytes = match H::VERSION {
-        Version::Fmi2 => serialized::<Fmi2Cs>(&Fmi2Cs::load(donor)),
-        Version::Fmi3 => serialized::<Fmi3Cs>(&Fmi3Cs::load(donor)),
-    };
-    refused::<H>(fmu, &bytes, &format!("{donor}'s"));
+    let n = names.len();
+    for donor in [names[(k + n - 1) % n], names[(k + 1) % n]] {
+        let bytes = match H::VERSION {
+            Version::Fmi2 => serialized::<Fmi2Cs>(&Fmi2Cs::load(donor)),
+            Version::Fmi3 => serialized::<Fmi3Cs>(&Fmi3Cs::load(donor)),
+        };
+        refused::<H>(fmu, &bytes, &format!("{donor}'s"));
+    }
 }
 
 // ------------------------------------------------- independent instances
@@ -1318,6 +1320,11 @@ fn set_continuous_states_refuses_nan_and_wrong_nx<H: MeHost>(fmu: &Fmu) {
             refused_then_fresh(fmu, &mut s, &x, &format!("x[{k}] = {bad}"));
         }
     }
+    // The argument as each version's header names it.
+    let arg = match H::VERSION {
+        Version::Fmi2 => "nx",
+        Version::Fmi3 => "nContinuousStates",
+    };
     for n in [0, nx - 1, nx + 1] {
         let mut s = me_at::<H>(fmu, "nx", 2);
         let x = continuous_states(&mut s);
@@ -1325,8 +1332,8 @@ fn set_continuous_states_refuses_nan_and_wrong_nx<H: MeHost>(fmu: &Fmu) {
         let from = s.logs().len();
         assert_eq!(s.set_continuous_states(&y), St::Error, "nx = {n}");
         assert!(
-            s.error_names(from, &f) && s.error_names(from, "nx"),
-            "nx = {n}: no error naming {f} and nx: {:?}",
+            s.error_names(from, &f) && s.error_names(from, arg),
+            "nx = {n}: no error naming {f} and {arg}: {:?}",
             s.logs_since(from)
         );
         refused_then_fresh(fmu, &mut s, &x, &format!("nx = {n}"));
@@ -1335,10 +1342,10 @@ fn set_continuous_states_refuses_nan_and_wrong_nx<H: MeHost>(fmu: &Fmu) {
 
 /// 3_2: "simulation backward in time is only allowed over continuous time
 /// intervals. As soon as an event occurred (fmi2EnterEventMode was called),
-/// going back in time is forbidden" (FMI 3.0 also bounds it by the second
-/// last completed integrator step). Back within the interval: allowed;
-/// back past the last event: refused naming setTime; a time that is not
-/// finite: refused.
+/// going back in time is forbidden", nor "over the previous
+/// fmi2CompletedIntegratorStep" (FMI 3.0: the second last). Back within
+/// the last step: allowed; back past the completed steps or the last
+/// event: refused naming setTime; a time that is not finite: refused.
 fn set_time_back_past_the_last_event_is_refused<H: MeHost>(fmu: &Fmu) {
     let f = format!("{}SetTime", H::PREFIX);
     let mut s = me_at::<H>(fmu, "back", 10);
@@ -1350,41 +1357,24 @@ fn set_time_back_past_the_last_event_is_refused<H: MeHost>(fmu: &Fmu) {
         s.log_text()
     );
     assert_eq!(s.set_time(t), St::Ok);
-    // FMI 3.0 (3_2, fmi3SetTime): time must also be >= "the time at the
-    // second last call to fmi3CompletedIntegratorStep" (9 h here); FMI 2.0
-    // bounds it by the last event only.
-    match H::VERSION {
-        Version::Fmi2 => {
-            assert_eq!(
-                s.set_time(5.0 * H),
-                St::Ok,
-                "back within the interval: {}",
-                s.log_text()
-            );
-            assert_eq!(s.set_time(t), St::Ok);
-        }
-        Version::Fmi3 => {
-            let mut b = me_at::<H>(fmu, "back2", 10);
-            let x = continuous_states(&mut b);
-            let from = b.logs().len();
-            assert_eq!(
-                b.set_time(5.0 * H),
-                St::Error,
-                "back past the second last completed step"
-            );
-            assert!(
-                b.error_names(from, &f),
-                "no error naming {f}: {:?}",
-                b.logs_since(from)
-            );
-            refused_then_fresh(
-                fmu,
-                &mut b,
-                &x,
-                "setTime back past the second last completed step",
-            );
-        }
-    }
+    // Not back over the previous completed integrator step (FMI 2.0
+    // 3_2, fmi2CompletedIntegratorStep; FMI 3.0 3_2, fmi3SetTime: "the
+    // time at the second last call to fmi3CompletedIntegratorStep", 9 h
+    // here; within the last step is allowed, as above).
+    let mut b = me_at::<H>(fmu, "back2", 10);
+    let x = continuous_states(&mut b);
+    let from = b.logs().len();
+    assert_eq!(
+        b.set_time(5.0 * H),
+        St::Error,
+        "back past the completed steps"
+    );
+    assert!(
+        b.error_names(from, &f),
+        "no error naming {f}: {:?}",
+        b.logs_since(from)
+    );
+    refused_then_fresh(fmu, &mut b, &x, "setTime back past the completed steps");
     assert_eq!(s.enter_event_mode(), St::Ok, "{}", s.log_text());
     assert_eq!(s.event_iteration(), St::Ok, "{}", s.log_text());
     assert_eq!(s.set_time(t), St::Ok, "at the event: {}", s.log_text());
@@ -1665,17 +1655,11 @@ macro_rules! suite {
                 wrong_type_is_an_error,
                 wrong_n_values_is_an_error,
                 plant_impossible_parameter_set_fails_exit_initialization,
+                set_continuous_states_refuses_nan_and_wrong_nx,
+                set_time_back_past_the_last_event_is_refused,
                 continuous_time_state_restores_the_derivatives_bit_for_bit,
                 states_of_the_other_interface_are_refused,
                 nominals_and_directional_derivatives);
-            // Deviations of the FMI 3.0 layer found by these checks (not
-            // fixed here: crates/fmi3 is not this suite's).
-            host_suite_failing!(Fmi3Me, [ArmPlant],
-                "fmi3SetContinuousStates' refusals name fmi2SetContinuousStates";
-                set_continuous_states_refuses_nan_and_wrong_nx);
-            host_suite_failing!(Fmi3Me, [ArmPlant],
-                "fmi3SetTime accepts a time before the second last fmi3CompletedIntegratorStep (3_2)";
-                set_time_back_past_the_last_event_is_refused);
         }
     };
 }

@@ -632,16 +632,6 @@ macro_rules! host_suite {
     };
 }
 
-/// `host_suite!` for checks an FMU is known to fail on a host: the tests
-/// are written, and ignored with `reason` (the deviation found), so that
-/// nextest lists them as skipped and `--run-ignored all` runs them.
-#[macro_export]
-macro_rules! host_suite_failing {
-    ($host:ident, $fmus:tt, $reason:literal; $($check:ident),+ $(,)?) => {
-        $( $crate::host_check!($host, $check, $fmus, $reason); )+
-    };
-}
-
 #[macro_export]
 macro_rules! host_check {
     ($host:ident, $check:ident, [$($fmu:ident),+]) => {
@@ -649,20 +639,6 @@ macro_rules! host_check {
         pub mod $check {
             $(
                 #[test]
-                fn $fmu() {
-                    use $crate::conformance::Host as _;
-                    let fmu = $crate::conformance::$host::load(stringify!($fmu));
-                    super::$check::<$crate::conformance::$host>(&fmu);
-                }
-            )+
-        }
-    };
-    ($host:ident, $check:ident, [$($fmu:ident),+], $reason:literal) => {
-        #[allow(non_snake_case)]
-        pub mod $check {
-            $(
-                #[test]
-                #[ignore = $reason]
                 fn $fmu() {
                     use $crate::conformance::Host as _;
                     let fmu = $crate::conformance::$host::load(stringify!($fmu));

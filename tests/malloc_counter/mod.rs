@@ -2,8 +2,9 @@
 //! and in every library it loads: the test executable that includes this
 //! module defines `malloc`, `calloc`, `realloc`, `memalign`,
 //! `aligned_alloc` and `posix_memalign` itself (the method is described in
-//! tests/fmu_alloc.rs), and [`count`] arms the counter around a closure.
-//! Shared by tests/fmu_alloc.rs (FMI 2.0) and tests/fmu3_alloc.rs (FMI 3.0).
+//! tests/conformance_alloc.rs), and [`count`] arms the counter around a
+//! closure. Used by tests/conformance_alloc.rs (every FMI host) and the
+//! other allocation tests.
 
 use std::cell::Cell;
 use std::ffi::c_void;
