@@ -281,7 +281,7 @@ fn set_rules_per_variable<H: Machine>(fmu: &Fmu) {
             let blank = H::table()
                 .iter()
                 .find(|(n, row, _, _)| *n == fname && *row == Row::Table)
-                .is_none_or(|(_, _, cells, _)| cell::<H>(cells, state) == '.');
+                .map_or(true, |(_, _, cells, _)| cell::<H>(cells, state) == '.');
             let expect = may_set(H::VERSION, phase, v) && !blank;
             // FMI 2.0 reads nothing in instantiated (a get there is refused).
             let x = if phase == Phase::Instantiated {
@@ -436,6 +436,25 @@ fn happy_path<H: Host>(fmu: &Fmu) {
         v.iter().all(|x| x.is_finite()),
         "outputs in Initialization Mode {v:?}"
     );
+    // FMI 2.0: every Real of <InitialUnknowns> can be read there (condition 2).
+    if let Some(f2) = fmu.v2.as_ref() {
+        let init: Vec<u32> = f2
+            .md
+            .initialUnknowns
+            .iter()
+            .map(|u| &f2.md.modelVariables[u.index as usize - 1])
+            .filter(|v| v.variableType.name() == "Real")
+            .map(|v| v.valueReference)
+            .collect();
+        let (st, v) = s.get_f64(&init, init.len());
+        assert_eq!(
+            st,
+            St::Ok,
+            "InitialUnknowns in Initialization Mode: {}",
+            s.log_text()
+        );
+        assert!(v.iter().all(|x| x.is_finite()), "initial unknowns {v:?}");
+    }
     assert_eq!(s.exit_init(), St::Ok, "{}", s.log_text());
     assert_eq!(s.begin_steps(), St::Ok, "{}", s.log_text());
     let mut t = 0.0;

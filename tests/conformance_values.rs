@@ -892,7 +892,7 @@ fn debug_logging_is_filtered_by_category<H: Host>(fmu: &Fmu) {
         s.logs().iter().all(|r| r
             .category
             .as_deref()
-            .is_none_or(|c| c == "logStatusDiscard")),
+            .map_or(true, |c| c == "logStatusDiscard")),
         "{}: the category passed to the logger: {}",
         label::<H>(fmu),
         s.log_text()
