@@ -53,7 +53,7 @@ impl<M: FmuModel> Instance<M> {
         if wrong_interface {
             return Err(format!(
                 "the FMU state is in {}, which an instance of {} does not have",
-                s.state.name(),
+                self.state_name(s.state),
                 self.interface.name()
             ));
         }
@@ -61,7 +61,7 @@ impl<M: FmuModel> Instance<M> {
         if running && s.model.is_none() {
             return Err(format!(
                 "the FMU state is in {} but holds no model state",
-                s.state.name()
+                self.state_name(s.state)
             ));
         }
         if matches!(s.state, State::Instantiated | State::InitializationMode) && s.model.is_some() {
@@ -70,7 +70,7 @@ impl<M: FmuModel> Instance<M> {
         if matches!(s.state, State::Fatal | State::StepInProgress) {
             return Err(format!(
                 "an FMU state in {} cannot be restored",
-                s.state.name()
+                self.state_name(s.state)
             ));
         }
         for (vr, v) in s.values.real.iter().enumerate() {
@@ -125,7 +125,13 @@ impl<M: FmuModel> Instance<M> {
         // Time may go back within the restored continuous-time interval only.
         self.last_event_time = s.time;
         self.completed_steps = [s.time; 2];
-        self.event(|| format!("FMU state restored at t = {} ({})", s.time, s.state.name()));
+        self.event(|| {
+            format!(
+                "FMU state restored at t = {} ({})",
+                s.time,
+                self.state_name(s.state)
+            )
+        });
         c::fmi2OK
     }
 

@@ -144,7 +144,12 @@ impl<M: FmuModel> Instance<M> {
             (State::StepComplete, Causality::Parameter) => {
                 format!("{} is a fixed parameter: it cannot be set after initialization", v.name)
             }
-            _ => format!("{} ({}) cannot be set in state {}", v.name, v.causality.as_str(), self.state.name()),
+            _ => format!(
+                "{} ({}) cannot be set in state {}",
+                v.name,
+                v.causality.as_str(),
+                self.state_name(self.state)
+            ),
         })
     }
 

@@ -287,6 +287,25 @@ impl<M: FmuModel> Instance<M> {
         (self.call_name)(f)
     }
 
+    /// The name of state `s` in the importer's standard, for messages: the
+    /// FMI 3.0 layer's instance is in FMI 3.0's states (stepComplete is
+    /// Step Mode, error is Terminated: 2_3).
+    pub fn state_name(&self, s: State) -> &'static str {
+        match (self.set_rules, s) {
+            (SetRules::Fmi2, s) => s.name(),
+            (SetRules::Fmi3, State::Instantiated) => "Instantiated",
+            (
+                SetRules::Fmi3,
+                State::StepComplete
+                | State::StepInProgress
+                | State::StepFailed
+                | State::StepCanceled,
+            ) => "Step Mode",
+            (SetRules::Fmi3, State::Terminated | State::Error) => "Terminated",
+            (SetRules::Fmi3, s) => s.name(),
+        }
+    }
+
     /// The model's description, shared by its instances.
     pub fn info(&self) -> &ModelInfo {
         &self.consts.info

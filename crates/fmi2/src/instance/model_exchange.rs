@@ -201,7 +201,7 @@ impl<M: FmuModel> Instance<M> {
             return s;
         }
         if let Some(k) = x.iter().position(|v| !v.is_finite()) {
-            let (name, v, f) = (self.state_name(k), x[k], self.call(f));
+            let (name, v, f) = (self.state_variable_name(k), x[k], self.call(f));
             return self.fail(c::fmi2Error, || {
                 format!("{f}: {array}[{k}] ({name}) = {v} is not finite; nothing was stored")
             });
@@ -213,7 +213,7 @@ impl<M: FmuModel> Instance<M> {
         c::fmi2OK
     }
 
-    fn state_name(&self, k: usize) -> String {
+    fn state_variable_name(&self, k: usize) -> String {
         self.consts
             .table
             .real(self.consts.states[k])
@@ -361,7 +361,7 @@ impl<M: ContinuousModel> Instance<M> {
             });
         }
         if self.model.is_none() {
-            let s = self.state.name();
+            let s = self.state_name(self.state);
             return self.fail(c::fmi2Error, || {
                 format!(
                     "{f}: this FMU provides directional derivatives once initialized, not in {s}"
