@@ -11,6 +11,12 @@
 //! (`binaries/x86_64-linux`, `x86_64-windows`, `aarch64-linux` of
 //! `build/fmi3/`), which must equal the FMI 2.0 loop bit for bit.
 //!
+//! Each FMU that declares Model Exchange (the plant) is also run as Model
+//! Exchange through both versions' libraries by the host's own fixed-step
+//! Runge-Kutta solver (tests/fmi_host/me.rs); those records must be equal
+//! across platforms and between the FMI 2.0 and FMI 3.0 libraries, bit
+//! for bit.
+//!
 //! The FMI 3.0 archives `build/fmi3/<Id>.fmu` (issue 15) carry the same
 //! three platforms under FMI 3.0's platform tuples (`x86_64-linux`,
 //! `x86_64-windows`, `aarch64-linux`); every one of their binaries exports
@@ -508,11 +514,24 @@ fn hosts_on_every_platform_pass_and_get_the_linux64_bits() {
     let native = run_host(&PLATFORMS[0]);
     let want = records(&native);
     // Each FMU of the list x 20 records alone, 10 000 closed-loop steps
-    // through the FMI 2.0 libraries, 10 000 through the FMI 3.0 ones, and
-    // each FMU's FMI 3.0 library x 20 records alone (tag `fmi3-<Id>`,
-    // crates/xhost/src/fmi3.rs).
+    // through the FMI 2.0 libraries, 10 000 through the FMI 3.0 ones, each
+    // FMU's FMI 3.0 library x 20 records alone (tag `fmi3-<Id>`,
+    // crates/xhost/src/fmi3.rs), and per FMU with Model Exchange and per
+    // version 21 records of the Model Exchange run and one of its counts.
     let alone = 20 * IDS.len();
-    assert_eq!(want.len(), alone + 2 * 10_000 + alone);
+    let me: Vec<&str> = IDS
+        .iter()
+        .copied()
+        .filter(|id| afsmc::fmus::with_model_exchange(id))
+        .collect();
+    assert!(
+        me.contains(&"ArmPlant"),
+        "the plant declares Model Exchange"
+    );
+    assert_eq!(
+        want.len(),
+        alone + 2 * 10_000 + alone + me.len() * 2 * (21 + 1)
+    );
     let values: usize = want.iter().map(|(_, v)| v.len()).sum();
     eprintln!("linux64: {} records, {values} values", want.len());
     for id in IDS {
@@ -523,6 +542,49 @@ fn hosts_on_every_platform_pass_and_get_the_linux64_bits() {
         };
         assert_eq!(tagged(id.to_string()), 20, "{id}: FMI 2.0 records");
         assert_eq!(tagged(format!("fmi3-{id}")), 20, "{id}: FMI 3.0 records");
+        let n_me = if me.contains(id) { 21 } else { 0 };
+        assert_eq!(tagged(format!("me-{id}")), n_me, "{id}: FMI 2.0 ME records");
+        assert_eq!(
+            tagged(format!("me3-{id}")),
+            n_me,
+            "{id}: FMI 3.0 ME records"
+        );
+        let n_counts = usize::from(me.contains(id));
+        assert_eq!(
+            tagged(format!("me-{id}-events")),
+            n_counts,
+            "{id}: ME counts"
+        );
+        assert_eq!(
+            tagged(format!("me3-{id}-events")),
+            n_counts,
+            "{id}: ME counts"
+        );
+    }
+    for id in &me {
+        // 12 states, derivatives, indicators and nominals, 3 Jacobian
+        // columns of 12 (tests/fmi_host/me.rs).
+        for (t, v) in want
+            .iter()
+            .filter(|(t, _)| t.starts_with(&format!("me-{id} ")))
+        {
+            assert_eq!(v.len(), 4 * 12 + 3 * 12, "{t}: values");
+        }
+        let counts = &want
+            .iter()
+            .find(|(t, _)| t == &format!("me-{id}-events 0"))
+            .expect("the counts")
+            .1;
+        eprintln!(
+            "{id} Model Exchange: {} time events, {} state events, {} input steps, {} right-hand sides",
+            counts[0], counts[1], counts[2], counts[3]
+        );
+        // The run must have met every kind of event it is there to cross.
+        assert!(
+            counts[0] >= 1.0 && counts[1] >= 1.0 && counts[2] == 7.0,
+            "{counts:?}"
+        );
+        assert!(counts[3] >= 8000.0, "{counts:?}");
     }
     for p in &PLATFORMS {
         let got = if p.target.is_none() {
@@ -544,6 +606,24 @@ fn hosts_on_every_platform_pass_and_get_the_linux64_bits() {
             p.dir,
             n - same
         );
+        for id in &me {
+            let of = |prefix: &str| -> Vec<(String, &Vec<f64>)> {
+                got.iter()
+                    .filter_map(|(t, v)| Some((t.strip_prefix(prefix)?.to_owned(), v)))
+                    .collect()
+            };
+            let (me2, me3) = (of(&format!("me-{id}")), of(&format!("me3-{id}")));
+            assert_eq!(me2.len(), 22, "{} {id}: FMI 2.0 ME records", p.dir);
+            assert_eq!(me3.len(), me2.len(), "{} {id}: FMI 3.0 ME records", p.dir);
+            for ((t2, v2), (t3, v3)) in me2.iter().zip(&me3) {
+                assert_eq!(t2, t3, "{} {id}: ME record order", p.dir);
+                assert!(
+                    same_bits(v2, v3),
+                    "{} {id}: FMI 3.0 Model Exchange record `{t3}` differs from FMI 2.0's",
+                    p.dir
+                );
+            }
+        }
         assert_eq!(got.len(), want.len(), "{}: number of records", p.dir);
         let mut differing = 0;
         let mut worst = (0.0f64, String::new());

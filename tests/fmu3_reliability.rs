@@ -4,8 +4,17 @@
 //! unloaded again and again (`libloading`, i.e. dlopen/dlclose, through
 //! fmi-sys's bindgen table `Fmi3Binding` of the standard's
 //! fmi3Functions.h), each load running a full life cycle; and
-//! instantiate/free cycles, with the resident set size watched.
+//! instantiate/free cycles, with the resident set size watched; and for
+//! each FMU with Model Exchange (the plant) the Model Exchange calls
+//! through tests/fmi3_host (the host solver of tests/fmi_host/me.rs),
+//! also under valgrind.
 
+// The host solver and its FMI 3.0 side (tests/fmi3_host's Me3 implements
+// tests/fmi_host's MeSlave).
+// fmi3_host's functions this test does not call (fmi_host allows its own).
+#[allow(dead_code)]
+mod fmi3_host;
+mod fmi_host;
 mod fmu3_common;
 
 use std::path::{Path, PathBuf};
@@ -230,19 +239,64 @@ fn instantiate_free_cycles_do_not_grow_memory() {
     }
 }
 
+/// The Model Exchange life cycle (tests/fmi_host/me.rs's `life_cycle`,
+/// on `MEMCHECK`'s plan) on a fresh load of `build/fmi3/<id>.fmu`: a
+/// wrong token refused, instantiate, initialization, the host solver's
+/// run across events with Jacobian columns and an FMU state round trip
+/// in Continuous-Time Mode, a refused call, reset, free, unload.
+fn me_life_cycle(id: &str) -> Result<fmi_host::me::Counts, String> {
+    let scratch = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("fmu3_reliability_me");
+    std::fs::create_dir_all(&scratch).map_err(|e| e.to_string())?;
+    let mut f = fmi3_host::load_fmu3(&fmu3_path(id), &scratch)?;
+    let plan = fmi_host::me::MEMCHECK;
+    let token = f.token.clone();
+    f.token = std::ffi::CString::new("{00000000-0000-0000-0000-000000000000}").unwrap();
+    if fmi3_host::Inst3::new_me(&f, "wrong-token")?.is_some() {
+        return Err("fmi3InstantiateModelExchange accepted a wrong token".into());
+    }
+    f.token = token;
+    let me = fmi3_host::Me3::new(&f, "memcheck-me", &plan)?;
+    let counts = fmi_host::me::life_cycle(&me, &plan)?;
+    // Out of Terminated, where the refusal left it.
+    me.inst.reset()?;
+    Ok(counts)
+}
+
+#[test]
+fn model_exchange_life_cycle_answers_as_specified() {
+    let mut n = 0;
+    for &id in FMUS {
+        if afsmc::fmus::with_model_exchange(id) {
+            let c = me_life_cycle(id).unwrap_or_else(|e| panic!("{id}: {e}"));
+            assert_eq!(c.rhs, 240, "{id}: {c:?}");
+            n += 1;
+        }
+    }
+    assert!(n >= 1, "the plant declares Model Exchange");
+}
+
 /// The workload `memcheck_finds_no_invalid_access_and_no_definite_leak`
-/// runs under valgrind: two load / life cycle / unload rounds per FMU.
+/// runs under valgrind: two load / life cycle / unload rounds per FMU,
+/// and two Model Exchange life cycles per FMU that has the interface.
 /// Ignored by itself (it checks nothing the other tests do not).
 #[test]
 #[ignore = "the workload of the memcheck test, run by it under valgrind"]
 fn life_cycles_for_memcheck() {
+    let mut me = 0;
     for &id in FMUS {
         let lib = unpack(id);
         let (tok, outs, n) = description(id);
         for _ in 0..2 {
             life_cycle(&lib, &tok, &outs, n, 20).unwrap_or_else(|e| panic!("{id}: {e}"));
         }
+        if afsmc::fmus::with_model_exchange(id) {
+            for _ in 0..2 {
+                me_life_cycle(id).unwrap_or_else(|e| panic!("{id} Model Exchange: {e}"));
+            }
+            me += 1;
+        }
     }
+    assert!(me >= 1, "no FMU ran as Model Exchange");
 }
 
 /// valgrind memcheck over the FMI 3.0 life cycles by dlopen (the FMI 3.0

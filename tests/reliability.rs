@@ -58,10 +58,33 @@ fn memcheck_finds_no_invalid_access_and_no_definite_leak() {
         "{err}"
     );
     assert_eq!(
-        stdout.matches("life cycles").count(),
+        stdout.matches(" life cycles of ").count(),
         afsmc::fmus::NAMES.len(),
         "{stdout}"
     );
+    // The Model Exchange cycles ran, for every FMU that has the interface.
+    let me = afsmc::fmus::NAMES
+        .iter()
+        .filter(|id| afsmc::fmus::with_model_exchange(id))
+        .count();
+    assert!(me >= 1, "the plant declares Model Exchange");
+    assert_eq!(
+        stdout.matches("Model Exchange life cycles done").count(),
+        me,
+        "{stdout}"
+    );
+}
+
+#[test]
+fn model_exchange_life_cycle_answers_as_specified() {
+    for &id in afsmc::fmus::NAMES {
+        if afsmc::fmus::with_model_exchange(id) {
+            let f = load(id);
+            let c = fmi_host::me::life_cycle2(&f, &fmi_host::me::MEMCHECK)
+                .unwrap_or_else(|e| panic!("{id}: {e}"));
+            assert_eq!(c.rhs, 240, "{id}: {c:?}");
+        }
+    }
 }
 
 #[test]

@@ -15,8 +15,12 @@
 //!   asked for the right number of values of the right type, and answers
 //!   fmi3Error for a wrong count;
 //! - after an fmi3Error the instance is in Terminated (2_3): the next
-//!   doStep answers fmi3Error until fmi3Reset or fmi3SetFMUState.
+//!   doStep answers fmi3Error until fmi3Reset or fmi3SetFMUState;
+//! - Model Exchange instances (of the FMUs that declare it) answer the
+//!   shared checks of [`crate::me`], and fmi3DoStep with fmi3Error; a
+//!   model without Model Exchange refuses fmi3InstantiateModelExchange.
 
+use crate::me::{self, MeInfo};
 use crate::Bytes;
 use std::ffi::{c_void, CStr, CString};
 
@@ -37,6 +41,9 @@ pub struct Target3 {
     pub token: CString,
     /// Indexed by value reference (0 = time).
     pub vars: Vec<Var>,
+    /// Declares Model Exchange, and its description.
+    pub has_me: bool,
+    pub me: MeInfo,
 }
 
 impl Target3 {
@@ -51,10 +58,31 @@ impl Target3 {
                 len: v.dimension.unwrap_or(1),
             });
         }
+        let xml = afsmc_fmi3::xml::model_description(&info, &table);
+        let mut me = MeInfo {
+            nz: info.model_exchange.map_or(0, |m| m.event_indicators),
+            n_vr: vars.len() as u32,
+            ..MeInfo::default()
+        };
+        let all = crate::fmi3_host::variables(&xml);
+        for v in all.iter().filter(|v| v.name != "time") {
+            match v.causality.as_str() {
+                "input" => me.knowns.push((v.vr, v.len)),
+                "output" => me.unknowns.push((v.vr, v.len)),
+                _ => {}
+            }
+            if let Some(state) = v.derivative {
+                me.unknowns.push((v.vr, v.len));
+                me.knowns.push((state, v.len));
+                me.nx += v.len;
+            }
+        }
         Target3 {
             api,
             token: CString::new(afsmc_fmi3::xml::instantiation_token(&info, &table)).unwrap(),
             vars,
+            has_me: info.model_exchange.is_some(),
+            me,
         }
     }
     fn n(&self) -> u32 {
@@ -107,6 +135,9 @@ struct Slot {
     states: Vec<fmi3FMUState>,
     /// Known to be in Terminated after an error (None: unknown).
     terminated: Option<bool>,
+    /// Instantiated as Model Exchange, and what the harness knows of it.
+    is_me: bool,
+    track: me::Track,
 }
 
 const CATEGORIES: [&CStr; 8] = [
@@ -122,6 +153,50 @@ const CATEGORIES: [&CStr; 8] = [
 
 fn instantiate(t: &Target3, b: &mut Bytes, slots: &mut Vec<Slot>) {
     let good = !b.u8().is_multiple_of(8);
+    // Model Exchange: a third of the instances of a model that has it; a
+    // model without it refuses.
+    let pick = b.u8();
+    if (t.has_me && pick.is_multiple_of(3)) || (!t.has_me && pick.is_multiple_of(16)) {
+        let token = if good {
+            t.token.clone()
+        } else {
+            CString::new("{00000000-0000-0000-0000-000000000000}").unwrap()
+        };
+        let logging = b.u8().is_multiple_of(2);
+        let mut logs = Box::new(0usize);
+        let env = &mut *logs as *mut usize as *mut c_void;
+        // SAFETY: strings NUL-terminated and alive through the call; the
+        // environment outlives the instance (kept in the slot).
+        let c = unsafe {
+            (t.api.instantiate_me)(
+                c"fuzz-me".as_ptr(),
+                token.as_ptr(),
+                std::ptr::null(),
+                false,
+                logging,
+                env,
+                Some(logger),
+            )
+        };
+        assert_eq!(
+            !c.is_null(),
+            good && t.has_me,
+            "fmi3InstantiateModelExchange (right token {good}, declared {})",
+            t.has_me
+        );
+        if !c.is_null() {
+            slots.push(Slot {
+                c,
+                logs,
+                t: 0.0,
+                states: Vec::new(),
+                terminated: Some(false),
+                is_me: true,
+                track: me::Track::new(true),
+            });
+        }
+        return;
+    }
     let token = if good {
         t.token.clone()
     } else {
@@ -160,6 +235,8 @@ fn instantiate(t: &Target3, b: &mut Bytes, slots: &mut Vec<Slot>) {
             t: 0.0,
             states: Vec::new(),
             terminated: Some(false),
+            is_me: false,
+            track: me::Track::new(false),
         });
     } else {
         assert!(c.is_null(), "instantiation with a wrong token accepted");
@@ -188,7 +265,7 @@ pub fn run_calls3(t: &Target3, data: &[u8]) {
     let mut ops = 0;
     while !b.done() && ops < 400 {
         ops += 1;
-        let op = b.u8() % 24;
+        let op = b.u8() % 26;
         if op == 0 || slots.is_empty() {
             if slots.len() < 3 {
                 instantiate(t, &mut b, &mut slots);
@@ -198,6 +275,27 @@ pub fn run_calls3(t: &Target3, data: &[u8]) {
         let k = b.u8() as usize % slots.len();
         let s = &mut slots[k];
         let c = s.c;
+        // The absent functions' check (op 18) for those that a Model
+        // Exchange instance has: the Model Exchange calls instead.
+        let which18 = (op == 18).then(|| b.u8() % 10);
+        let me_op = op >= 24 || (s.is_me && matches!(which18, Some(0 | 4 | 6 | 9)));
+        if me_op {
+            let calls = Me3Calls {
+                api,
+                c,
+                logs: &*s.logs,
+                info: &t.me,
+                is_me: s.is_me,
+            };
+            // SAFETY: a live instance of this library; `me::op` passes
+            // only arrays of the lengths it gives.
+            if unsafe { me::op(&calls, &mut b, &mut s.track) } {
+                s.terminated = Some(true);
+            }
+            continue;
+        }
+        // The calls below may move a Model Exchange instance anywhere.
+        s.track.mode = None;
         // An answer of fmi3Error: the instance is in Terminated now.
         let note = |r: fmi3Status, s: &mut Slot| {
             if r == fmi3Error {
@@ -231,11 +329,20 @@ pub fn run_calls3(t: &Target3, data: &[u8]) {
                     );
                     if r == fmi3OK {
                         s.t = start;
+                        s.track.t = start;
+                        if s.is_me {
+                            s.track.mode = Some(me::Mode::Initialization);
+                        }
                     }
                     note(r, s);
                 }
                 3 => {
                     let r = status((api.exit_initialization_mode)(c), "exit");
+                    // Model Exchange leaves Initialization Mode into Event
+                    // Mode (3.0.2, 3_2).
+                    if r == fmi3OK && s.is_me {
+                        s.track.mode = Some(me::Mode::Event);
+                    }
                     note(r, s);
                 }
                 4 => {
@@ -246,6 +353,10 @@ pub fn run_calls3(t: &Target3, data: &[u8]) {
                     if status((api.reset)(c), "reset") == fmi3OK {
                         s.t = 0.0;
                         s.terminated = Some(false);
+                        s.track.t = 0.0;
+                        if s.is_me {
+                            s.track.mode = Some(me::Mode::Instantiated);
+                        }
                     }
                 }
                 6 => {
@@ -424,10 +535,10 @@ pub fn run_calls3(t: &Target3, data: &[u8]) {
                         ),
                         "fmi3DoStep",
                     );
-                    if was_terminated == Some(true) {
+                    if was_terminated == Some(true) || s.is_me {
                         assert_eq!(
                             r, fmi3Error,
-                            "fmi3DoStep answered {r} in Terminated (after an fmi3Error)"
+                            "fmi3DoStep answered {r} in Terminated (after an fmi3Error) or on a Model Exchange instance"
                         );
                     }
                     if r == fmi3OK {
@@ -563,18 +674,33 @@ pub fn run_calls3(t: &Target3, data: &[u8]) {
                 17 => {
                     let on = b.u8().is_multiple_of(2);
                     let n = b.u8() as usize % 4;
-                    let cats: Vec<fmi3String> = (0..n)
-                        .map(|_| CATEGORIES[b.u8() as usize % CATEGORIES.len()].as_ptr())
-                        .collect();
+                    let idx: Vec<usize> =
+                        (0..n).map(|_| b.u8() as usize % CATEGORIES.len()).collect();
+                    let cats: Vec<fmi3String> =
+                        idx.iter().map(|&i| CATEGORIES[i].as_ptr()).collect();
                     let r = status(
                         (api.set_debug_logging)(c, on, n, cats.as_ptr()),
                         "debugLogging",
                     );
+                    // Whether errors still reach the logger (as in
+                    // crate::run_calls).
+                    let errors_on = idx.iter().any(|&i| {
+                        matches!(CATEGORIES[i].to_bytes(), b"logStatusError" | b"logAll")
+                    });
+                    s.track.errors_logged = if r != fmi3OK {
+                        false
+                    } else if n == 0 {
+                        on
+                    } else if on {
+                        errors_on || s.track.errors_logged
+                    } else {
+                        false
+                    };
                     note(r, s);
                 }
                 18 => {
                     // Absent interfaces and capabilities: always fmi3Error.
-                    let which = b.u8() % 10;
+                    let which = which18.unwrap_or_default();
                     let vr = [b.vr(t.n()), 1];
                     let mut out = [0.0; 8];
                     let seed = [1.0; 8];
@@ -646,20 +772,42 @@ pub fn run_calls3(t: &Target3, data: &[u8]) {
     }
 }
 
-/// The FMI 3.0 functions of each model of the one list, compiled in (not
-/// exported: `export_fmu3!(@fns ..)` as the cdylibs in fmus3/ write them),
-/// one module each; and [`compiled_in3`].
+/// The functions of one model as its FMI 3.0 library has them (not
+/// exported: `export_fmu3!(@fns ..)` as the cdylibs in fmus3/ write them).
+macro_rules! fns3 {
+    (ArmPlant) => {
+        afsmc_fmi3::export_fmu3!(@fns afsmc_fmus::ArmPlant, afsmc_fmi3::ctypes, [allow(dead_code)], me);
+    };
+    ($fmu:ident) => {
+        afsmc_fmi3::export_fmu3!(@fns afsmc_fmus::$fmu, afsmc_fmi3::ctypes, [allow(dead_code)], cs);
+    };
+}
+
+/// The FMI 3.0 functions of each model of the one list, compiled in as
+/// its library has them (`fns3!`: with Model Exchange for the models
+/// whose library declares it, fmus3/arm_plant), one module each; and
+/// [`compiled_in3`], which checks `fns3!` against the models' own
+/// declarations.
 macro_rules! compiled3 {
     ($($fmu:ident),+) => {
         $(
             #[allow(non_snake_case)]
             pub mod $fmu {
-                afsmc_fmi3::export_fmu3!(@fns afsmc_fmus::$fmu, afsmc_fmi3::ctypes, [allow(dead_code)]);
+                fns3!($fmu);
             }
         )+
         /// Every model of the one list, compiled in, in the list's order.
         pub fn compiled_in3() -> Vec<Target3> {
-            vec![$(Target3::new::<afsmc_fmus::$fmu>(host_api3!(crate::fmi3::$fmu))),+]
+            let targets = vec![$(Target3::new::<afsmc_fmus::$fmu>(host_api3!(crate::fmi3::$fmu))),+];
+            for (t, id) in targets.iter().zip(afsmc_fmus::NAMES) {
+                let (info, ..) = crate::fmi3::probe_me(t);
+                assert_eq!(
+                    info,
+                    t.has_me,
+                    "{id}: compiled in with Model Exchange exactly when it declares it (fuzz/src/fmi3.rs, fns3!)"
+                );
+            }
+            targets
         }
     };
 }
@@ -706,4 +854,188 @@ pub fn packaged3(scratch: &std::path::Path) -> Result<Vec<Loaded3>, String> {
         };
     }
     Ok(afsmc_fmus::for_each_fmu!(each))
+}
+
+/// Whether `t`'s functions make a Model Exchange instance (freed again).
+pub fn probe_me(t: &Target3) -> (bool, ()) {
+    // SAFETY: valid strings; no logger; the instance, if any, is freed.
+    unsafe {
+        let c = (t.api.instantiate_me)(
+            c"probe".as_ptr(),
+            t.token.as_ptr(),
+            std::ptr::null(),
+            false,
+            false,
+            std::ptr::null_mut(),
+            None,
+        );
+        let made = !c.is_null();
+        (t.api.free_instance)(c);
+        (made, ())
+    }
+}
+
+/// [`me::MeCalls`] over an FMI 3.0 instance.
+struct Me3Calls<'a> {
+    api: &'a Api3,
+    c: fmi3Instance,
+    /// The logger's count (written by the logger through the instance
+    /// environment, so read, not borrowed).
+    logs: *const usize,
+    info: &'a MeInfo,
+    is_me: bool,
+}
+
+#[allow(non_upper_case_globals)] // the standard's names
+fn st3(s: fmi3Status, what: &str) -> me::St {
+    match status(s, what) {
+        fmi3OK => me::St::Ok,
+        fmi3Warning => me::St::Warning,
+        fmi3Discard => me::St::Discard,
+        _ => me::St::Error,
+    }
+}
+
+impl me::MeCalls for Me3Calls<'_> {
+    type State = fmi3FMUState;
+    fn is_me(&self) -> bool {
+        self.is_me
+    }
+    fn info(&self) -> &MeInfo {
+        self.info
+    }
+    fn logs(&self) -> usize {
+        // SAFETY: the count lives in the slot's box, alive as long as the
+        // instance; the logger writes it only during calls.
+        unsafe { std::ptr::read_volatile(self.logs) }
+    }
+    fn free_lengths(&self) -> bool {
+        true
+    }
+    // SAFETY (every function below): the trait's contract, forwarded.
+    unsafe fn enter_event_mode(&self) -> me::St {
+        st3(
+            unsafe { (self.api.enter_event_mode)(self.c) },
+            "fmi3EnterEventMode",
+        )
+    }
+    unsafe fn update_discrete_states(&self) -> (me::St, bool) {
+        let (mut a, mut b, mut c, mut d, mut e, mut t) = (false, false, false, false, false, 0.0);
+        let r = st3(
+            unsafe {
+                (self.api.update_discrete_states)(
+                    self.c, &mut a, &mut b, &mut c, &mut d, &mut e, &mut t,
+                )
+            },
+            "fmi3UpdateDiscreteStates",
+        );
+        (r, a)
+    }
+    unsafe fn enter_continuous_time_mode(&self) -> me::St {
+        st3(
+            unsafe { (self.api.enter_continuous_time_mode)(self.c) },
+            "fmi3EnterContinuousTimeMode",
+        )
+    }
+    unsafe fn completed_integrator_step(&self, no_prior: bool) -> me::St {
+        let (mut enter, mut term) = (false, false);
+        st3(
+            unsafe {
+                (self.api.completed_integrator_step)(self.c, no_prior, &mut enter, &mut term)
+            },
+            "fmi3CompletedIntegratorStep",
+        )
+    }
+    unsafe fn set_time(&self, t: f64) -> me::St {
+        st3(unsafe { (self.api.set_time)(self.c, t) }, "fmi3SetTime")
+    }
+    unsafe fn set_states(&self, x: &[f64]) -> me::St {
+        st3(
+            unsafe { (self.api.set_continuous_states)(self.c, x.as_ptr(), x.len()) },
+            "fmi3SetContinuousStates",
+        )
+    }
+    unsafe fn read(&self, what: me::Read, out: &mut [f64]) -> me::St {
+        let f = match what {
+            me::Read::States => self.api.get_continuous_states,
+            me::Read::Derivatives => self.api.get_continuous_state_derivatives,
+            me::Read::Indicators => self.api.get_event_indicators,
+            me::Read::Nominals => self.api.get_nominals,
+        };
+        st3(
+            unsafe { f(self.c, out.as_mut_ptr(), out.len()) },
+            "an fmi3 ME read",
+        )
+    }
+    unsafe fn null_arrays(&self, n: usize) -> [me::St; 2] {
+        [
+            st3(
+                unsafe { (self.api.get_event_indicators)(self.c, std::ptr::null_mut(), n) },
+                "fmi3GetEventIndicators(NULL)",
+            ),
+            st3(
+                unsafe { (self.api.set_continuous_states)(self.c, std::ptr::null(), n) },
+                "fmi3SetContinuousStates(NULL)",
+            ),
+        ]
+    }
+    unsafe fn directional(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> me::St {
+        st3(
+            unsafe {
+                (self.api.get_directional_derivative)(
+                    self.c,
+                    unknowns.as_ptr(),
+                    unknowns.len(),
+                    knowns.as_ptr(),
+                    knowns.len(),
+                    seed.as_ptr(),
+                    seed.len(),
+                    out.as_mut_ptr(),
+                    out.len(),
+                )
+            },
+            "fmi3GetDirectionalDerivative",
+        )
+    }
+    unsafe fn get_state(&self) -> Option<fmi3FMUState> {
+        let mut st = std::ptr::null_mut();
+        let r = st3(
+            unsafe { (self.api.get_fmu_state)(self.c, &mut st) },
+            "fmi3GetFMUState",
+        );
+        (r == me::St::Ok).then_some(st)
+    }
+    unsafe fn copy_state(&self, st: fmi3FMUState) -> Option<fmi3FMUState> {
+        let mut n = 0usize;
+        unsafe {
+            if (self.api.serialized_size)(self.c, st, &mut n) != fmi3OK {
+                return None;
+            }
+            let mut buf = vec![0u8; n];
+            if (self.api.serialize)(self.c, st, buf.as_mut_ptr(), n) != fmi3OK {
+                return None;
+            }
+            let mut back = std::ptr::null_mut();
+            let r = (self.api.deserialize)(self.c, buf.as_ptr(), n, &mut back);
+            (r == fmi3OK).then_some(back)
+        }
+    }
+    unsafe fn set_state(&self, st: fmi3FMUState) -> me::St {
+        st3(
+            unsafe { (self.api.set_fmu_state)(self.c, st) },
+            "fmi3SetFMUState",
+        )
+    }
+    unsafe fn free_state(&self, mut st: fmi3FMUState) -> me::St {
+        st3(
+            unsafe { (self.api.free_fmu_state)(self.c, &mut st) },
+            "fmi3FreeFMUState",
+        )
+    }
 }

@@ -27,10 +27,37 @@ pub mod fmi3_host;
 /// The FMI 3.0 calls (issue 15): [`fmi3::run_calls3`].
 pub mod fmi3;
 
+/// The Model Exchange calls of both versions: [`me::op`].
+pub mod me;
+
 use afsmc_fmi2::ctypes::*;
 use afsmc_fmi2::FmuModel;
 use fmi_host::{callbacks, Api, Capture};
 use std::ffi::{c_void, CString};
+
+/// The FMU functions of one model as its library has them: with the
+/// Model Exchange functions for the models whose library exports them
+/// (fmus/arm_plant: `export_fmu!(M, model_exchange)`). `compiled_in`
+/// checks this list against the models' own declarations.
+macro_rules! fns {
+    (ArmPlant) => {
+        afsmc_fmi2::export_fmu!(@fns afsmc_fmus::ArmPlant, afsmc_fmi2::ctypes, [allow(dead_code)], me);
+        afsmc_fmi2::export_fmu!(@me_fns afsmc_fmus::ArmPlant, afsmc_fmi2::ctypes, [allow(dead_code)]);
+    };
+    ($fmu:ident) => {
+        afsmc_fmi2::export_fmu!(@fns afsmc_fmus::$fmu, afsmc_fmi2::ctypes, [allow(dead_code)], cs);
+    };
+}
+
+/// The function table of [`fns!`]'s module `$fmu`.
+macro_rules! api_of {
+    (ArmPlant) => {
+        host_api!(crate::ArmPlant, model_exchange)
+    };
+    ($fmu:ident) => {
+        host_api!(crate::$fmu)
+    };
+}
 
 /// The FMU functions of each model of the one list
 /// (`afsmc_fmus::for_each_fmu!`), compiled in, one module each; and
@@ -40,12 +67,20 @@ macro_rules! compiled {
         $(
             #[allow(non_snake_case)]
             pub mod $fmu {
-                afsmc_fmi2::export_fmu!(@fns afsmc_fmus::$fmu, afsmc_fmi2::ctypes, [allow(dead_code)]);
+                fns!($fmu);
             }
         )+
         /// Every model of the one list, compiled in.
         pub fn compiled_in() -> Vec<Target> {
-            vec![$(target_of::<afsmc_fmus::$fmu>(host_api!(crate::$fmu))),+]
+            let targets = vec![$(target_of::<afsmc_fmus::$fmu>(api_of!($fmu))),+];
+            for (t, id) in targets.iter().zip(afsmc_fmus::NAMES) {
+                assert_eq!(
+                    t.api.me.is_some(),
+                    afsmc_fmus::with_model_exchange(id),
+                    "{id}: its Model Exchange functions are compiled in exactly when it declares the interface (fuzz/src/lib.rs, fns!)"
+                );
+            }
+            targets
         }
     };
 }
@@ -57,17 +92,73 @@ pub struct Target {
     pub guid: CString,
     pub n_real: u32,
     pub n_int: u32,
+    /// The Model Exchange description (empty without the interface).
+    pub me: me::MeInfo,
 }
 
 fn target_of<M: FmuModel>(api: Api) -> Target {
     let (info, table) = (M::info(), M::table());
     let xml = afsmc_fmi2::xml::model_description(&info, &table);
+    let n_real = xml.matches("<Real").count() as u32;
     Target {
         api,
         guid: CString::new(afsmc_fmi2::xml::guid(&info, &table)).unwrap(),
-        n_real: xml.matches("<Real").count() as u32,
+        n_real,
         n_int: xml.matches("<Integer").count() as u32,
+        me: me_info(
+            &xml,
+            n_real,
+            info.model_exchange.map_or(0, |m| m.event_indicators),
+        ),
     }
+}
+
+/// The Model Exchange sets of an FMI 2.0 description: knowns (inputs and
+/// the states, which the derivatives name by their 1-based index) and
+/// unknowns (outputs and derivatives), Reals only.
+fn me_info(xml: &str, n_real: u32, nz: usize) -> me::MeInfo {
+    let attr = |tag: &str, key: &str| -> Option<String> {
+        let k = format!(" {key}=\"");
+        let at = tag.find(&k)? + k.len();
+        Some(tag[at..at + tag[at..].find('"')?].to_owned())
+    };
+    // (value reference, causality, derivative of index), None for non-Reals.
+    let mut vars = Vec::new();
+    for (at, _) in xml.match_indices("<ScalarVariable ") {
+        let rest = &xml[at..];
+        let end = rest.find("</ScalarVariable>").unwrap_or(rest.len());
+        let (tag, body) = (&rest[..rest.find('>').unwrap_or(end)], &rest[..end]);
+        let real = body.contains("<Real");
+        let vr: Option<u32> = attr(tag, "valueReference").and_then(|v| v.parse().ok());
+        let der: Option<usize> = body
+            .find("<Real")
+            .and_then(|r| attr(&body[r..], "derivative"))
+            .and_then(|d| d.parse().ok());
+        vars.push((real, vr, attr(tag, "causality"), der));
+    }
+    let mut info = me::MeInfo {
+        nz,
+        n_vr: n_real,
+        ..me::MeInfo::default()
+    };
+    for (real, vr, causality, der) in &vars {
+        let (true, Some(vr)) = (*real, *vr) else {
+            continue;
+        };
+        match causality.as_deref() {
+            Some("input") => info.knowns.push((vr, 1)),
+            Some("output") => info.unknowns.push((vr, 1)),
+            _ => {}
+        }
+        if let Some(state) = der.and_then(|i| vars.get(i.wrapping_sub(1))) {
+            info.unknowns.push((vr, 1));
+            if let Some(svr) = state.1 {
+                info.knowns.push((svr, 1));
+            }
+            info.nx += 1;
+        }
+    }
+    info
 }
 
 /// The fuzzer's bytes as a stream of choices; zeros when exhausted.
@@ -163,6 +254,9 @@ struct Slot {
     /// The time the harness believes the instance is at.
     t: f64,
     states: Vec<fmi2FMUstate>,
+    /// Instantiated as Model Exchange, and what the harness knows of it.
+    is_me: bool,
+    track: me::Track,
 }
 
 const CATEGORIES: [&std::ffi::CStr; 8] = [
@@ -188,7 +282,7 @@ pub fn run_calls(t: &Target, data: &[u8]) {
     let mut ops = 0;
     while !b.done() && ops < 400 {
         ops += 1;
-        let op = b.u8() % 26;
+        let op = b.u8() % 28;
         if op == 0 || slots.is_empty() {
             if slots.len() < 3 {
                 instantiate(t, &mut b, &mut slots);
@@ -198,6 +292,26 @@ pub fn run_calls(t: &Target, data: &[u8]) {
         let k = b.u8() as usize % slots.len();
         let s = &mut slots[k];
         let c = s.c;
+        if op >= 26 {
+            // Model Exchange, where the library has it (Co-Simulation
+            // instances of it included, which must refuse every call).
+            if let Some(me_api) = &api.me {
+                let calls = Me2Calls {
+                    api,
+                    me: me_api,
+                    c,
+                    logs: &s.cap.count,
+                    info: &t.me,
+                    is_me: s.is_me,
+                };
+                // SAFETY: a live instance of this library; `me::op` passes
+                // only arrays of the lengths it gives.
+                unsafe { me::op(&calls, &mut b, &mut s.track) };
+            }
+            continue;
+        }
+        // The calls below may move a Model Exchange instance anywhere.
+        s.track.mode = None;
         // SAFETY (every call below): `c` is a live instance of `api`'s
         // library, every array pointer points to as many elements as the
         // length passed, every state handle is live and of this library.
@@ -226,13 +340,20 @@ pub fn run_calls(t: &Target, data: &[u8]) {
                     );
                     if r == fmi2OK {
                         s.t = start;
+                        s.track.t = start;
                     }
                 }
                 3 => {
-                    status((api.enter_initialization_mode)(c), "enter");
+                    if status((api.enter_initialization_mode)(c), "enter") == fmi2OK && s.is_me {
+                        s.track.mode = Some(me::Mode::Initialization);
+                    }
                 }
                 4 => {
-                    status((api.exit_initialization_mode)(c), "exit");
+                    // Model Exchange leaves Initialization Mode into Event
+                    // Mode (3_2).
+                    if status((api.exit_initialization_mode)(c), "exit") == fmi2OK && s.is_me {
+                        s.track.mode = Some(me::Mode::Event);
+                    }
                 }
                 5 => {
                     status((api.terminate)(c), "terminate");
@@ -240,6 +361,10 @@ pub fn run_calls(t: &Target, data: &[u8]) {
                 6 => {
                     if status((api.reset)(c), "reset") == fmi2OK {
                         s.t = 0.0;
+                        s.track.t = 0.0;
+                        if s.is_me {
+                            s.track.mode = Some(me::Mode::Instantiated);
+                        }
                     }
                 }
                 7 => {
@@ -301,6 +426,9 @@ pub fn run_calls(t: &Target, data: &[u8]) {
                     };
                     let h = b.step();
                     let r = status((api.do_step)(c, at, h, b.u8() as i32 % 2), "doStep");
+                    if s.is_me {
+                        assert_eq!(r, fmi2Error, "fmi2DoStep on a Model Exchange instance");
+                    }
                     if r == fmi2OK {
                         s.t = at + h;
                     }
@@ -386,13 +514,29 @@ pub fn run_calls(t: &Target, data: &[u8]) {
                 20 => {
                     let on = b.u8() as i32 % 2;
                     let n = b.u8() as usize % 4;
-                    let cats: Vec<fmi2String> = (0..n)
-                        .map(|_| CATEGORIES[b.u8() as usize % CATEGORIES.len()].as_ptr())
-                        .collect();
-                    status(
+                    let idx: Vec<usize> =
+                        (0..n).map(|_| b.u8() as usize % CATEGORIES.len()).collect();
+                    let cats: Vec<fmi2String> =
+                        idx.iter().map(|&i| CATEGORIES[i].as_ptr()).collect();
+                    let r = status(
                         (api.set_debug_logging)(c, on, n, cats.as_ptr()),
                         "debugLogging",
                     );
+                    // Whether errors still reach the logger: known for
+                    // all categories at once, or the error categories on.
+                    let errors_on = idx.iter().any(|&i| {
+                        matches!(CATEGORIES[i].to_bytes(), b"logStatusError" | b"logAll")
+                    });
+                    let on = on != 0;
+                    s.track.errors_logged = if r != fmi2OK {
+                        false
+                    } else if n == 0 {
+                        on
+                    } else if on {
+                        errors_on || s.track.errors_logged
+                    } else {
+                        false
+                    };
                 }
                 21 => {
                     let kind = match b.u8() % 5 {
@@ -510,8 +654,17 @@ fn instantiate(t: &Target, b: &mut Bytes, slots: &mut Vec<Slot>) {
     let name_c = CString::new(format!("fuzz{}", slots.len())).unwrap();
     let wrong = CString::new("{not-the-guid}").unwrap();
     let mode = b.u8();
-    // Mostly a valid instantiation; the rest probes each refusal.
+    let me = t.api.me.is_some();
+    // Mostly a valid instantiation; the rest probes each refusal. A
+    // library with Model Exchange also gets valid Model Exchange
+    // instances (modes 2, 10, 11).
     let (name, ty, guid, res) = match mode % 12 {
+        10 | 11 if me => (
+            name_c.as_ptr(),
+            fmi2ModelExchange,
+            t.guid.as_ptr(),
+            std::ptr::null(),
+        ),
         0 => (
             std::ptr::null(),
             fmi2CoSimulation,
@@ -576,16 +729,187 @@ fn instantiate(t: &Target, b: &mut Bytes, slots: &mut Vec<Slot>) {
     // SAFETY: strings NUL-terminated or NULL, the callback struct (or NULL)
     // and its environment `cap` outlive the instance (kept in the slot).
     let c = unsafe { (api.instantiate)(name, ty, guid, res, cb_ptr, fmi2False, logging) };
-    let valid = (mode % 12 >= 6) && !cb_ptr.is_null();
+    let valid = (mode % 12 >= 6 || (mode % 12 == 2 && me)) && !cb_ptr.is_null();
     assert_eq!(!c.is_null(), valid, "fmi2Instantiate mode {}", mode % 12);
     if !c.is_null() {
+        let is_me = ty == fmi2ModelExchange;
         slots.push(Slot {
             c,
             cap,
             _cb: cb,
             t: 0.0,
             states: Vec::new(),
+            is_me,
+            track: me::Track::new(is_me),
         });
+    }
+}
+
+/// [`me::MeCalls`] over an FMI 2.0 instance of a library with Model
+/// Exchange.
+struct Me2Calls<'a> {
+    api: &'a Api,
+    me: &'a fmi_host::MeApi,
+    c: fmi2Component,
+    /// The C logger's message count (written by the FMU through the
+    /// callback environment, so read, not borrowed).
+    logs: *const std::ffi::c_int,
+    info: &'a me::MeInfo,
+    is_me: bool,
+}
+
+#[allow(non_upper_case_globals)] // the standard's names
+fn st2(s: fmi2Status, what: &str) -> me::St {
+    match status(s, what) {
+        fmi2OK => me::St::Ok,
+        fmi2Warning => me::St::Warning,
+        fmi2Discard => me::St::Discard,
+        _ => me::St::Error,
+    }
+}
+
+impl me::MeCalls for Me2Calls<'_> {
+    type State = fmi2FMUstate;
+    fn is_me(&self) -> bool {
+        self.is_me
+    }
+    fn info(&self) -> &me::MeInfo {
+        self.info
+    }
+    fn logs(&self) -> usize {
+        // SAFETY: the count lives in the slot's Capture, alive as long as
+        // the instance; the logger writes it only during calls.
+        unsafe { std::ptr::read_volatile(self.logs) as usize }
+    }
+    fn free_lengths(&self) -> bool {
+        false
+    }
+    // SAFETY (every function below): the trait's contract, forwarded.
+    unsafe fn enter_event_mode(&self) -> me::St {
+        st2(
+            unsafe { (self.me.enter_event_mode)(self.c) },
+            "fmi2EnterEventMode",
+        )
+    }
+    unsafe fn update_discrete_states(&self) -> (me::St, bool) {
+        let mut e = fmi2EventInfo::default();
+        let r = st2(
+            unsafe { (self.me.new_discrete_states)(self.c, &mut e) },
+            "fmi2NewDiscreteStates",
+        );
+        (r, e.newDiscreteStatesNeeded != fmi2False)
+    }
+    unsafe fn enter_continuous_time_mode(&self) -> me::St {
+        st2(
+            unsafe { (self.me.enter_continuous_time_mode)(self.c) },
+            "fmi2EnterContinuousTimeMode",
+        )
+    }
+    unsafe fn completed_integrator_step(&self, no_prior: bool) -> me::St {
+        let (mut enter, mut term) = (fmi2False, fmi2False);
+        st2(
+            unsafe {
+                (self.me.completed_integrator_step)(
+                    self.c,
+                    no_prior as fmi2Boolean,
+                    &mut enter,
+                    &mut term,
+                )
+            },
+            "fmi2CompletedIntegratorStep",
+        )
+    }
+    unsafe fn set_time(&self, t: f64) -> me::St {
+        st2(unsafe { (self.me.set_time)(self.c, t) }, "fmi2SetTime")
+    }
+    unsafe fn set_states(&self, x: &[f64]) -> me::St {
+        st2(
+            unsafe { (self.me.set_continuous_states)(self.c, x.as_ptr(), x.len()) },
+            "fmi2SetContinuousStates",
+        )
+    }
+    unsafe fn read(&self, what: me::Read, out: &mut [f64]) -> me::St {
+        let f = match what {
+            me::Read::States => self.me.get_continuous_states,
+            me::Read::Derivatives => self.me.get_derivatives,
+            me::Read::Indicators => self.me.get_event_indicators,
+            me::Read::Nominals => self.me.get_nominals,
+        };
+        st2(
+            unsafe { f(self.c, out.as_mut_ptr(), out.len()) },
+            "an fmi2 ME read",
+        )
+    }
+    unsafe fn null_arrays(&self, n: usize) -> [me::St; 2] {
+        let null = std::ptr::null_mut();
+        [
+            st2(
+                unsafe { (self.me.get_derivatives)(self.c, null, n) },
+                "fmi2GetDerivatives(NULL)",
+            ),
+            st2(
+                unsafe { (self.me.set_continuous_states)(self.c, null, n) },
+                "fmi2SetContinuousStates(NULL)",
+            ),
+        ]
+    }
+    unsafe fn directional(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> me::St {
+        assert!(seed.len() == knowns.len() && out.len() == unknowns.len());
+        st2(
+            unsafe {
+                (self.api.get_directional_derivative)(
+                    self.c,
+                    unknowns.as_ptr(),
+                    unknowns.len(),
+                    knowns.as_ptr(),
+                    knowns.len(),
+                    seed.as_ptr(),
+                    out.as_mut_ptr(),
+                )
+            },
+            "fmi2GetDirectionalDerivative",
+        )
+    }
+    unsafe fn get_state(&self) -> Option<fmi2FMUstate> {
+        let mut st = std::ptr::null_mut();
+        let r = st2(
+            unsafe { (self.api.get_fmu_state)(self.c, &mut st) },
+            "fmi2GetFMUstate",
+        );
+        (r == me::St::Ok).then_some(st)
+    }
+    unsafe fn copy_state(&self, st: fmi2FMUstate) -> Option<fmi2FMUstate> {
+        let mut n = 0usize;
+        unsafe {
+            if (self.api.serialized_size)(self.c, st, &mut n) != fmi2OK {
+                return None;
+            }
+            let mut buf = vec![0u8; n];
+            if (self.api.serialize)(self.c, st, buf.as_mut_ptr().cast(), n) != fmi2OK {
+                return None;
+            }
+            let mut back = std::ptr::null_mut();
+            let r = (self.api.deserialize)(self.c, buf.as_ptr().cast(), n, &mut back);
+            (r == fmi2OK).then_some(back)
+        }
+    }
+    unsafe fn set_state(&self, st: fmi2FMUstate) -> me::St {
+        st2(
+            unsafe { (self.api.set_fmu_state)(self.c, st) },
+            "fmi2SetFMUstate",
+        )
+    }
+    unsafe fn free_state(&self, mut st: fmi2FMUstate) -> me::St {
+        st2(
+            unsafe { (self.api.free_fmu_state)(self.c, &mut st) },
+            "fmi2FreeFMUstate",
+        )
     }
 }
 

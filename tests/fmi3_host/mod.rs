@@ -3,7 +3,11 @@
 //! by tests/abi_signatures3.rs) and no bindgen, so that it cross-builds:
 //! afsmc-xhost (crates/xhost) runs the FMI 3.0 checks and the closed loop
 //! with it under Wine and qemu-user for tests/cross_platform.rs.
+//! Its Model Exchange instance ([`Me3`]) implements tests/fmi_host's
+//! `me::MeSlave`, so a crate that includes this file includes that one
+//! as `fmi_host` too.
 
+use crate::fmi_host::me::{Events, MeSlave, Plan};
 use afsmc_fmi3::ctypes::*;
 use std::ffi::{c_char, CStr, CString};
 use std::path::{Path, PathBuf};
@@ -56,6 +60,7 @@ macro_rules! api3_struct {
 type Vr = *const fmi3ValueReference;
 
 api3_struct! { $
+    instantiate_me: fmi3InstantiateModelExchange: fn(fmi3String, fmi3String, fmi3String, fmi3Boolean, fmi3Boolean, fmi3InstanceEnvironment, fmi3LogMessageCallback) -> fmi3Instance;
     instantiate_cs: fmi3InstantiateCoSimulation: fn(fmi3String, fmi3String, fmi3String, fmi3Boolean, fmi3Boolean, fmi3Boolean, fmi3Boolean, Vr, usize, fmi3InstanceEnvironment, fmi3LogMessageCallback, fmi3IntermediateUpdateCallback) -> fmi3Instance;
     free_instance: fmi3FreeInstance: fn(fmi3Instance);
     set_debug_logging: fmi3SetDebugLogging: fn(fmi3Instance, fmi3Boolean, usize, *const fmi3String) -> fmi3Status;
@@ -68,6 +73,15 @@ api3_struct! { $
     enter_continuous_time_mode: fmi3EnterContinuousTimeMode: fn(fmi3Instance) -> fmi3Status;
     evaluate_discrete_states: fmi3EvaluateDiscreteStates: fn(fmi3Instance) -> fmi3Status;
     set_time: fmi3SetTime: fn(fmi3Instance, fmi3Float64) -> fmi3Status;
+    update_discrete_states: fmi3UpdateDiscreteStates: fn(fmi3Instance, *mut bool, *mut bool, *mut bool, *mut bool, *mut bool, *mut f64) -> fmi3Status;
+    completed_integrator_step: fmi3CompletedIntegratorStep: fn(fmi3Instance, fmi3Boolean, *mut bool, *mut bool) -> fmi3Status;
+    set_continuous_states: fmi3SetContinuousStates: fn(fmi3Instance, *const f64, usize) -> fmi3Status;
+    get_continuous_state_derivatives: fmi3GetContinuousStateDerivatives: fn(fmi3Instance, *mut f64, usize) -> fmi3Status;
+    get_event_indicators: fmi3GetEventIndicators: fn(fmi3Instance, *mut f64, usize) -> fmi3Status;
+    get_continuous_states: fmi3GetContinuousStates: fn(fmi3Instance, *mut f64, usize) -> fmi3Status;
+    get_nominals: fmi3GetNominalsOfContinuousStates: fn(fmi3Instance, *mut f64, usize) -> fmi3Status;
+    get_number_of_event_indicators: fmi3GetNumberOfEventIndicators: fn(fmi3Instance, *mut usize) -> fmi3Status;
+    get_number_of_continuous_states: fmi3GetNumberOfContinuousStates: fn(fmi3Instance, *mut usize) -> fmi3Status;
     activate_model_partition: fmi3ActivateModelPartition: fn(fmi3Instance, fmi3ValueReference, fmi3Float64) -> fmi3Status;
     terminate: fmi3Terminate: fn(fmi3Instance) -> fmi3Status;
     reset: fmi3Reset: fn(fmi3Instance) -> fmi3Status;
@@ -105,6 +119,10 @@ pub struct Var3 {
     pub causality: String,
     /// 3 for an array of dimension 3, else 1.
     pub len: usize,
+    /// For a state derivative, the state's value reference (read by the
+    /// fuzz harness, not by afsmc-xhost).
+    #[allow(dead_code)]
+    pub derivative: Option<u32>,
 }
 
 /// A packaged FMI 3.0 FMU opened for calls: its library stays loaded as
@@ -145,7 +163,7 @@ impl Loaded3 {
 
 /// Every Float64 and Int32 variable of the XML (afsmc's layout: a
 /// variable's `<Dimension>` is its only child).
-fn variables(xml: &str) -> Vec<Var3> {
+pub fn variables(xml: &str) -> Vec<Var3> {
     let attr = |tag: &str, key: &str| -> Option<String> {
         let k = format!(" {key}=\"");
         let at = tag.find(&k)? + k.len();
@@ -167,6 +185,7 @@ fn variables(xml: &str) -> Vec<Var3> {
                     name,
                     vr,
                     causality: attr(tag, "causality").unwrap_or_else(|| "local".into()),
+                    derivative: attr(tag, "derivative").and_then(|d| d.parse().ok()),
                     len: if body.contains("<Dimension start=\"3\"") {
                         3
                     } else {
@@ -253,7 +272,7 @@ fn check(s: fmi3Status, what: &str) -> Result<(), String> {
 /// One instance; freed on drop.
 pub struct Inst3<'a> {
     api: &'a Api3,
-    inst: fmi3Instance,
+    pub inst: fmi3Instance,
 }
 
 impl<'a> Inst3<'a> {
@@ -287,6 +306,25 @@ impl<'a> Inst3<'a> {
                 std::ptr::null_mut(),
                 Some(print_message),
                 None,
+            )
+        };
+        Ok((!inst.is_null()).then_some(Inst3 { api: &f.api, inst }))
+    }
+
+    /// fmi3InstantiateModelExchange; `None` when the FMU refuses it.
+    pub fn new_me(f: &'a Loaded3, name: &str) -> Result<Option<Inst3<'a>>, String> {
+        let name = CString::new(name).map_err(|e| e.to_string())?;
+        // SAFETY: valid strings; a NULL resource path; the logger is a
+        // plain function.
+        let inst = unsafe {
+            (f.api.instantiate_me)(
+                name.as_ptr(),
+                f.token.as_ptr(),
+                std::ptr::null(),
+                false,
+                false,
+                std::ptr::null_mut(),
+                Some(print_message),
             )
         };
         Ok((!inst.is_null()).then_some(Inst3 { api: &f.api, inst }))
@@ -470,4 +508,216 @@ pub fn closed_loop3(
         }
     }
     Ok(trace)
+}
+
+/// [`MeSlave`] over an FMI 3.0 Model Exchange instance: the FMI 2.0 one's
+/// calls in FMI 3.0 (arrays by one value reference each).
+pub struct Me3<'a> {
+    pub inst: Inst3<'a>,
+    f: &'a Loaded3,
+    nx: usize,
+    nz: usize,
+    u: u32,
+    derivatives: [u32; 4],
+}
+
+impl<'a> Me3<'a> {
+    /// fmi3InstantiateModelExchange, the plan's parameters set,
+    /// Initialization Mode at its `t0`, exit: the instance is then in
+    /// Event Mode.
+    pub fn new(f: &'a Loaded3, name: &str, plan: &Plan) -> Result<Me3<'a>, String> {
+        let inst = Inst3::new_me(f, name)?.ok_or(format!(
+            "{}: fmi3InstantiateModelExchange returned NULL",
+            f.id
+        ))?;
+        for &(name, v) in plan.integers {
+            let vr = f.vr(name)?;
+            // SAFETY: a live instance; one value reference, one value.
+            let s = unsafe { (f.api.set_int32)(inst.inst, &vr, 1, &v, 1) };
+            check(s, "fmi3SetInt32")?;
+        }
+        inst.init(plan.t0)?;
+        let (mut nx, mut nz) = (0, 0);
+        // SAFETY: a live instance; the outputs are locals.
+        unsafe {
+            check(
+                (f.api.get_number_of_continuous_states)(inst.inst, &mut nx),
+                "fmi3GetNumberOfContinuousStates",
+            )?;
+            check(
+                (f.api.get_number_of_event_indicators)(inst.inst, &mut nz),
+                "fmi3GetNumberOfEventIndicators",
+            )?;
+        }
+        Ok(Me3 {
+            u: f.vr("u")?,
+            derivatives: [
+                f.vr("der(q)")?,
+                f.vr("der(qd)")?,
+                f.vr("der(I)")?,
+                f.vr("der(xi)")?,
+            ],
+            inst,
+            f,
+            nx,
+            nz,
+        })
+    }
+
+    fn api(&self) -> &Api3 {
+        &self.f.api
+    }
+}
+
+impl MeSlave for Me3<'_> {
+    type State = fmi3FMUState;
+    fn nx(&self) -> usize {
+        self.nx
+    }
+    fn nz(&self) -> usize {
+        self.nz
+    }
+    fn set_inputs(&self, u: &[f64; 3]) -> Result<(), String> {
+        self.inst.set(&[self.u], u)
+    }
+    fn set_time(&self, t: f64) -> Result<(), String> {
+        // SAFETY: a live Model Exchange instance of this library.
+        check(
+            unsafe { (self.api().set_time)(self.inst.inst, t) },
+            "fmi3SetTime",
+        )
+    }
+    fn set_states(&self, x: &[f64]) -> Result<(), String> {
+        // SAFETY: a live instance; the array as long as passed.
+        check(
+            unsafe { (self.api().set_continuous_states)(self.inst.inst, x.as_ptr(), x.len()) },
+            "fmi3SetContinuousStates",
+        )
+    }
+    fn states(&self, x: &mut [f64]) -> Result<(), String> {
+        // SAFETY: a live instance; the array as long as passed.
+        check(
+            unsafe { (self.api().get_continuous_states)(self.inst.inst, x.as_mut_ptr(), x.len()) },
+            "fmi3GetContinuousStates",
+        )
+    }
+    fn derivatives(&self, dx: &mut [f64]) -> Result<(), String> {
+        // SAFETY: a live instance; the array as long as passed.
+        check(
+            unsafe {
+                (self.api().get_continuous_state_derivatives)(
+                    self.inst.inst,
+                    dx.as_mut_ptr(),
+                    dx.len(),
+                )
+            },
+            "fmi3GetContinuousStateDerivatives",
+        )
+    }
+    fn indicators(&self, z: &mut [f64]) -> Result<(), String> {
+        // SAFETY: a live instance; the array as long as passed.
+        check(
+            unsafe { (self.api().get_event_indicators)(self.inst.inst, z.as_mut_ptr(), z.len()) },
+            "fmi3GetEventIndicators",
+        )
+    }
+    fn nominals(&self, x: &mut [f64]) -> Result<(), String> {
+        // SAFETY: a live instance; the array as long as passed.
+        check(
+            unsafe { (self.api().get_nominals)(self.inst.inst, x.as_mut_ptr(), x.len()) },
+            "fmi3GetNominalsOfContinuousStates",
+        )
+    }
+    fn jacobian_column(&self, known: &str, k: usize, out: &mut [f64]) -> Result<(), String> {
+        let known = [self.f.vr(known)?];
+        let mut seed = [0.0; 3];
+        seed[k] = 1.0;
+        // SAFETY: a live instance; every array as long as passed.
+        check(
+            unsafe {
+                (self.api().get_directional_derivative)(
+                    self.inst.inst,
+                    self.derivatives.as_ptr(),
+                    self.derivatives.len(),
+                    known.as_ptr(),
+                    1,
+                    seed.as_ptr(),
+                    3,
+                    out.as_mut_ptr(),
+                    out.len(),
+                )
+            },
+            "fmi3GetDirectionalDerivative",
+        )
+    }
+    fn enter_event_mode(&self) -> Result<(), String> {
+        // SAFETY: a live instance.
+        check(
+            unsafe { (self.api().enter_event_mode)(self.inst.inst) },
+            "fmi3EnterEventMode",
+        )
+    }
+    fn update_discrete_states(&self) -> Result<Events, String> {
+        let (mut needed, mut terminate, mut nominals, mut states, mut defined, mut next) =
+            (true, true, true, true, true, f64::NAN);
+        // SAFETY: a live instance; the outputs are locals.
+        check(
+            unsafe {
+                (self.api().update_discrete_states)(
+                    self.inst.inst,
+                    &mut needed,
+                    &mut terminate,
+                    &mut nominals,
+                    &mut states,
+                    &mut defined,
+                    &mut next,
+                )
+            },
+            "fmi3UpdateDiscreteStates",
+        )?;
+        Ok(Events {
+            needed,
+            terminate,
+            states_changed: states,
+            next: defined.then_some(next),
+        })
+    }
+    fn enter_continuous_time_mode(&self) -> Result<(), String> {
+        // SAFETY: a live instance.
+        check(
+            unsafe { (self.api().enter_continuous_time_mode)(self.inst.inst) },
+            "fmi3EnterContinuousTimeMode",
+        )
+    }
+    fn completed_integrator_step(&self) -> Result<bool, String> {
+        let (mut enter, mut terminate) = (true, true);
+        // SAFETY: a live instance; the outputs are locals.
+        check(
+            unsafe {
+                (self.api().completed_integrator_step)(
+                    self.inst.inst,
+                    true,
+                    &mut enter,
+                    &mut terminate,
+                )
+            },
+            "fmi3CompletedIntegratorStep",
+        )?;
+        if terminate {
+            return Err("fmi3CompletedIntegratorStep asked to terminate".into());
+        }
+        Ok(enter)
+    }
+    fn get_state(&self) -> Result<fmi3FMUState, String> {
+        self.inst.get_state()
+    }
+    fn set_state(&self, st: fmi3FMUState) -> Result<(), String> {
+        self.inst.set_state(st)
+    }
+    fn copy_state(&self, st: fmi3FMUState) -> Result<fmi3FMUState, String> {
+        self.inst.deserialize(&self.inst.serialize(st)?)
+    }
+    fn free_state(&self, st: fmi3FMUState) -> Result<(), String> {
+        self.inst.free_state(st)
+    }
 }

@@ -69,40 +69,70 @@ pub fn callbacks(cap: &mut Capture) -> fmi2CallbackFunctions {
 }
 
 macro_rules! api_struct {
-    ($d:tt $($field:ident : $sym:ident : fn($($arg:ty),*) $(-> $ret:ty)?;)*) => {
+    ($d:tt [$($field:ident : $sym:ident : fn($($arg:ty),*) $(-> $ret:ty)?;)*]
+        [$($mfield:ident : $msym:ident : fn($($marg:ty),*) $(-> $mret:ty)?;)*]) => {
         /// The exported functions of one FMU library.
         #[derive(Clone, Copy)]
         pub struct Api {
             $(pub $field: unsafe extern "C" fn($($arg),*) $(-> $ret)?,)*
+            /// The Model Exchange functions, for a library that exports
+            /// them (an FMU declaring `<ModelExchange>`).
+            pub me: Option<MeApi>,
+        }
+        /// The ten Model Exchange functions of 3_2.
+        #[derive(Clone, Copy)]
+        pub struct MeApi {
+            $(pub $mfield: unsafe extern "C" fn($($marg),*) $(-> $mret)?,)*
         }
         impl Api {
-            /// Resolves every function in `lib`.
+            /// Resolves every function in `lib`: the common and
+            /// Co-Simulation ones must be there, the Model Exchange ones
+            /// all or none.
             ///
             /// # Safety
             /// `lib` must be an FMI 2.0 library whose functions have the
             /// standard's signatures (checked for ours by
             /// tests/abi_signatures.rs).
             pub unsafe fn from_library(lib: &libloading::Library) -> Result<Api, libloading::Error> {
+                // SAFETY: only looked up, not called.
+                let has_me = unsafe { lib.get::<*const c_void>(b"fmi2SetTime\0") }.is_ok();
+                let me = if has_me {
+                    Some(MeApi {
+                        // SAFETY: by the contract above.
+                        $($mfield: unsafe { *lib.get(concat!(stringify!($msym), "\0").as_bytes())? },)*
+                    })
+                } else {
+                    None
+                };
                 Ok(Api {
                     // SAFETY: by the contract above, each symbol has the
                     // type of the field.
                     $($field: unsafe { *lib.get(concat!(stringify!($sym), "\0").as_bytes())? },)*
+                    me,
                 })
             }
         }
         /// An `Api` of functions written into module `$m` by
-        /// `afsmc_fmi2::export_fmu!(@fns ...)`.
+        /// `afsmc_fmi2::export_fmu!(@fns ...)`, with `model_exchange` also
+        /// those of `export_fmu!(@me_fns ...)`.
         #[macro_export]
         macro_rules! host_api {
             ($d m:path) => {{
                 use $d m as m;
-                $crate::fmi_host::Api { $($field: m::$sym,)* }
+                $crate::fmi_host::Api { $($field: m::$sym,)* me: None }
+            }};
+            ($d m:path, model_exchange) => {{
+                use $d m as m;
+                $crate::fmi_host::Api {
+                    $($field: m::$sym,)*
+                    me: Some($crate::fmi_host::MeApi { $($mfield: m::$msym,)* }),
+                }
             }};
         }
     };
 }
 
-api_struct! { $
+api_struct! { $ [
     instantiate: fmi2Instantiate: fn(fmi2String, fmi2Type, fmi2String, fmi2String, *const fmi2CallbackFunctions, fmi2Boolean, fmi2Boolean) -> fmi2Component;
     free_instance: fmi2FreeInstance: fn(fmi2Component);
     set_debug_logging: fmi2SetDebugLogging: fn(fmi2Component, fmi2Boolean, usize, *const fmi2String) -> fmi2Status;
@@ -135,6 +165,18 @@ api_struct! { $
     get_integer_status: fmi2GetIntegerStatus: fn(fmi2Component, fmi2StatusKind, *mut fmi2Integer) -> fmi2Status;
     get_boolean_status: fmi2GetBooleanStatus: fn(fmi2Component, fmi2StatusKind, *mut fmi2Boolean) -> fmi2Status;
     get_string_status: fmi2GetStringStatus: fn(fmi2Component, fmi2StatusKind, *mut fmi2String) -> fmi2Status;
+] [
+    enter_event_mode: fmi2EnterEventMode: fn(fmi2Component) -> fmi2Status;
+    new_discrete_states: fmi2NewDiscreteStates: fn(fmi2Component, *mut fmi2EventInfo) -> fmi2Status;
+    enter_continuous_time_mode: fmi2EnterContinuousTimeMode: fn(fmi2Component) -> fmi2Status;
+    completed_integrator_step: fmi2CompletedIntegratorStep: fn(fmi2Component, fmi2Boolean, *mut fmi2Boolean, *mut fmi2Boolean) -> fmi2Status;
+    set_time: fmi2SetTime: fn(fmi2Component, fmi2Real) -> fmi2Status;
+    set_continuous_states: fmi2SetContinuousStates: fn(fmi2Component, *const fmi2Real, usize) -> fmi2Status;
+    get_derivatives: fmi2GetDerivatives: fn(fmi2Component, *mut fmi2Real, usize) -> fmi2Status;
+    get_event_indicators: fmi2GetEventIndicators: fn(fmi2Component, *mut fmi2Real, usize) -> fmi2Status;
+    get_continuous_states: fmi2GetContinuousStates: fn(fmi2Component, *mut fmi2Real, usize) -> fmi2Status;
+    get_nominals: fmi2GetNominalsOfContinuousStates: fn(fmi2Component, *mut fmi2Real, usize) -> fmi2Status;
+]
 }
 
 /// A packaged FMU opened for calls: its library stays loaded as long as
@@ -145,8 +187,56 @@ pub struct Loaded {
     pub id: String,
     /// Number of Real variables (value references 0..n_real).
     pub n_real: u32,
+    /// Each Real and each Integer variable's name and value reference, in
+    /// the XML's order.
+    pub reals: Vec<(String, u32)>,
+    pub integers: Vec<(String, u32)>,
+    /// Continuous states and event indicators (0 for Co-Simulation only).
+    pub nx: usize,
+    pub nz: usize,
     _dir: std::path::PathBuf,
     _lib: libloading::Library,
+}
+
+impl Loaded {
+    /// The value reference of the Real variable `name`.
+    pub fn vr(&self, name: &str) -> Result<u32, String> {
+        self.reals
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|&(_, vr)| vr)
+            .ok_or(format!("{}: no Real variable {name}", self.id))
+    }
+
+    /// The value reference of the Integer variable `name`.
+    pub fn int_vr(&self, name: &str) -> Result<u32, String> {
+        self.integers
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|&(_, vr)| vr)
+            .ok_or(format!("{}: no Integer variable {name}", self.id))
+    }
+}
+
+/// Each `<ScalarVariable>` of type `ty` (`<Real`, `<Integer`): its name
+/// and value reference.
+fn variables(xml: &str, ty: &str) -> Vec<(String, u32)> {
+    let attr = |tag: &str, key: &str| -> Option<String> {
+        let k = format!(" {key}=\"");
+        let at = tag.find(&k)? + k.len();
+        Some(tag[at..at + tag[at..].find('"')?].to_owned())
+    };
+    let mut out = Vec::new();
+    for (at, _) in xml.match_indices("<ScalarVariable ") {
+        let rest = &xml[at..];
+        let tag = &rest[..rest.find('>').unwrap_or(rest.len())];
+        let body = rest[tag.len()..].trim_start_matches(['>', ' ', '\n', '\r']);
+        let vr = attr(tag, "valueReference").and_then(|v| v.parse().ok());
+        if let (true, Some(name), Some(vr)) = (body.starts_with(ty), attr(tag, "name"), vr) {
+            out.push((name, vr));
+        }
+    }
+    out
 }
 
 /// The FMU archives of the project: `build/<Id>.fmu` of the repository
@@ -203,11 +293,22 @@ pub fn load_fmu(fmu: &Path, scratch: &Path) -> Result<Loaded, String> {
     // SAFETY: an FMI 2.0 library of this project (signatures checked by
     // tests/abi_signatures.rs).
     let api = unsafe { Api::from_library(&lib) }.map_err(|e| e.to_string())?;
+    let nz = match attr("numberOfEventIndicators") {
+        Ok(n) => n
+            .parse()
+            .map_err(|_| format!("numberOfEventIndicators = {n}"))?,
+        Err(_) => 0,
+    };
     Ok(Loaded {
         api,
         guid: CString::new(guid).map_err(|e| e.to_string())?,
         id,
         n_real: xml.matches("<Real").count() as u32,
+        reals: variables(&xml, "<Real"),
+        integers: variables(&xml, "<Integer"),
+        // Each state's derivative names it (2_2: `derivative="..."`).
+        nx: xml.matches(" derivative=\"").count(),
+        nz,
         _dir: dir,
         _lib: lib,
     })
@@ -253,6 +354,29 @@ impl<'a> Inst<'a> {
         name: &str,
         logging: bool,
     ) -> Result<Inst<'a>, String> {
+        Inst::of_type(api, guid, name, logging, fmi2CoSimulation)
+    }
+
+    /// fmi2Instantiate as a Model Exchange instance.
+    pub fn new_me(
+        api: &'a Api,
+        guid: &CString,
+        name: &str,
+        logging: bool,
+    ) -> Result<Inst<'a>, String> {
+        if api.me.is_none() {
+            return Err("the library exports no Model Exchange functions".into());
+        }
+        Inst::of_type(api, guid, name, logging, fmi2ModelExchange)
+    }
+
+    fn of_type(
+        api: &'a Api,
+        guid: &CString,
+        name: &str,
+        logging: bool,
+        kind: fmi2Type,
+    ) -> Result<Inst<'a>, String> {
         let mut cap = Capture::new();
         let cb = Box::new(callbacks(&mut cap));
         let name = CString::new(name).map_err(|e| e.to_string())?;
@@ -261,7 +385,7 @@ impl<'a> Inst<'a> {
         let c = unsafe {
             (api.instantiate)(
                 name.as_ptr(),
-                fmi2CoSimulation,
+                kind,
                 guid.as_ptr(),
                 std::ptr::null(),
                 &*cb,
@@ -280,7 +404,7 @@ impl<'a> Inst<'a> {
         })
     }
 
-    fn ok(&self, what: &str, s: fmi2Status) -> Result<(), String> {
+    pub fn ok(&self, what: &str, s: fmi2Status) -> Result<(), String> {
         if s == fmi2OK {
             Ok(())
         } else {
@@ -598,3 +722,5 @@ pub fn instantiate_free(
     rss.push((cycles, rss_bytes()));
     Ok(rss)
 }
+
+pub mod me;

@@ -14,9 +14,18 @@
 //! 5. loads each `build/fmi3/<Id>.fmu`'s binary of this platform (its own
 //!    minimal FMI 3.0 binding, src/fmi3.rs), checks a wrong token, a wrong
 //!    nValues and doStep in Terminated are refused and a serialized state
-//!    continues bit for bit, and runs each FMU alone for 2 s at 1 ms.
+//!    continues bit for bit, and runs each FMU alone for 2 s at 1 ms;
+//! 6. runs each FMU that declares Model Exchange (the plant) as Model
+//!    Exchange through both versions' libraries with the host's own
+//!    fixed-step Runge-Kutta solver (tests/fmi_host/me.rs: 2 s at 1 ms, a
+//!    stepped voltage, time and state events, an FMU state round trip in
+//!    Continuous-Time Mode), recording states, derivatives, event
+//!    indicators, nominals and Jacobian columns every 100 steps (tags
+//!    `me-<Id>`, `me3-<Id>`; the test wants the two versions' records
+//!    equal, bit for bit) and the counts of events and right-hand sides
+//!    (`me-<Id>-events`, `me3-<Id>-events`).
 //!
-//! The numbers of 2 to 5 are written as the bit patterns of the doubles
+//! The numbers of 2 to 6 are written as the bit patterns of the doubles
 //! (one record a line), so that the test compares platforms bit for bit.
 //!
 //! ```text
@@ -92,12 +101,52 @@ fn run(out_path: &Path, build: &Path) -> Result<(), String> {
         hex(&mut out, "loop3", k, rec);
     }
     fmi3::run(&mut out, build, IDS)?;
+    for f in loaded.iter().filter(|f| f.api.me.is_some()) {
+        model_exchange(&mut out, f, build, &scratch)
+            .map_err(|e| format!("{}: Model Exchange: {e}", f.id))?;
+    }
     std::fs::write(out_path, out).map_err(|e| format!("{}: {e}", out_path.display()))?;
     println!(
         "afsmc-xhost {}: life cycles OK, {} closed-loop steps, max |e| = {:?}",
         fmi_host::PLATFORM.0,
         soak.steps,
         soak.max_abs_e
+    );
+    Ok(())
+}
+
+/// Part 6 for one FMU: both versions' Model Exchange runs, recorded.
+fn model_exchange(
+    out: &mut String,
+    f: &fmi_host::Loaded,
+    build: &Path,
+    scratch: &Path,
+) -> Result<(), String> {
+    use fmi_host::me::{drive, Me2, CROSS_PLATFORM};
+    let plan = CROSS_PLATFORM;
+    let started = std::time::Instant::now();
+    let me2 = Me2::new(f, "me", false, &plan)?;
+    let tag = format!("me-{}", f.id);
+    let counts =
+        drive(&me2, &plan, |k, v| hex(out, &tag, k, v)).map_err(|e| format!("FMI 2.0: {e}"))?;
+    hex(out, &format!("{tag}-events"), 0, &counts.as_record());
+    me2.inst.terminate()?;
+    // Its own folder: the FMI 3.0 loop's copy of this library is still
+    // loaded, and a mapped library must not be written over.
+    let scratch = scratch.join("me");
+    std::fs::create_dir_all(&scratch).map_err(|e| e.to_string())?;
+    let f3 = fmi3_host::load_fmu3(&build.join("fmi3").join(format!("{}.fmu", f.id)), &scratch)?;
+    let me3 = fmi3_host::Me3::new(&f3, "me3", &plan)?;
+    let tag = format!("me3-{}", f.id);
+    let counts3 =
+        drive(&me3, &plan, |k, v| hex(out, &tag, k, v)).map_err(|e| format!("FMI 3.0: {e}"))?;
+    hex(out, &format!("{tag}-events"), 0, &counts3.as_record());
+    me3.inst.terminate()?;
+    println!(
+        "afsmc-xhost {}: {} Model Exchange in both versions, {counts:?}, {:.2} s",
+        fmi_host::PLATFORM.0,
+        f.id,
+        started.elapsed().as_secs_f64()
     );
     Ok(())
 }

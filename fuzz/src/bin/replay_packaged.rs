@@ -67,6 +67,7 @@ fn main() {
             guid: l.guid.clone(),
             n_real: l.n_real,
             n_int: 0,
+            me: Default::default(),
         })
         .collect();
     // Integer counts from the compiled-in description of the same models.
@@ -79,7 +80,13 @@ fn main() {
                 t.guid, c.guid,
                 "build/*.fmu are stale: rebuild with scripts/package.sh"
             );
+            assert_eq!(
+                t.api.me.is_some(),
+                c.api.me.is_some(),
+                "build/*.fmu: Model Exchange functions differ from the compiled-in model's"
+            );
             t.n_int = c.n_int;
+            t.me = c.me.clone();
             t
         })
         .collect();
