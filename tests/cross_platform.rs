@@ -619,7 +619,7 @@ fn hosts_on_every_platform_pass_and_get_the_linux64_bits() {
                 assert_eq!(t2, t3, "{} {id}: ME record order", p.dir);
                 assert!(
                     same_bits(v2, v3),
-                    "{} {id}: FMI 3.0 Model Exchange record `{t3}` differs from FMI 2.0's",
+                    "{} {id}: FMI 3.0 Model Exchange record `me3-{id}{t3}` differs from FMI 2.0's",
                     p.dir
                 );
             }
