@@ -43,6 +43,21 @@ pub const ME_CAPABILITIES: [(&str, &str); 7] = [
     ("providesDirectionalDerivative", "true"),
 ];
 
+/// An interface element (`<ModelExchange>`, `<CoSimulation>`): the model
+/// identifier and the capability flags. Both versions' writers use it.
+pub fn interface_element<'a>(
+    name: &'a str,
+    model_identifier: &'a str,
+    capabilities: &[(&'a str, &'a str)],
+) -> BytesStart<'a> {
+    let mut e = BytesStart::new(name);
+    e.push_attribute(("modelIdentifier", model_identifier));
+    for &a in capabilities {
+        e.push_attribute(a);
+    }
+    e
+}
+
 fn num(v: f64) -> String {
     // Display of f64 is the shortest string that reads back to the same bits.
     format!("{v}")
@@ -82,19 +97,17 @@ fn write(info: &ModelInfo, table: &Table, guid: &str) -> String {
         ]),
     ));
     if info.model_exchange.is_some() {
-        let mut me = BytesStart::new("ModelExchange");
-        me.push_attribute(("modelIdentifier", info.model_identifier));
-        for a in ME_CAPABILITIES {
-            me.push_attribute(a);
-        }
-        ev(Event::Empty(me));
+        ev(Event::Empty(interface_element(
+            "ModelExchange",
+            info.model_identifier,
+            &ME_CAPABILITIES,
+        )));
     }
-    let mut cs = BytesStart::new("CoSimulation");
-    cs.push_attribute(("modelIdentifier", info.model_identifier));
-    for a in CAPABILITIES {
-        cs.push_attribute(a);
-    }
-    ev(Event::Empty(cs));
+    ev(Event::Empty(interface_element(
+        "CoSimulation",
+        info.model_identifier,
+        &CAPABILITIES,
+    )));
 
     write_units_categories_experiment(&mut ev, info, table);
 

@@ -77,19 +77,17 @@ fn write(info: &ModelInfo, table: &Table, layout: &Layout, token: &str) -> Strin
         ]),
     ));
     if info.model_exchange.is_some() {
-        let mut me = BytesStart::new("ModelExchange");
-        me.push_attribute(("modelIdentifier", info.model_identifier));
-        for a in ME_CAPABILITIES {
-            me.push_attribute(a);
-        }
-        ev(Event::Empty(me));
+        ev(Event::Empty(xml::interface_element(
+            "ModelExchange",
+            info.model_identifier,
+            &ME_CAPABILITIES,
+        )));
     }
-    let mut cs = BytesStart::new("CoSimulation");
-    cs.push_attribute(("modelIdentifier", info.model_identifier));
-    for a in CAPABILITIES {
-        cs.push_attribute(a);
-    }
-    ev(Event::Empty(cs));
+    ev(Event::Empty(xml::interface_element(
+        "CoSimulation",
+        info.model_identifier,
+        &CAPABILITIES,
+    )));
 
     // As in the FMI 2.0 XML, from the same code.
     xml::write_units_categories_experiment(&mut ev, info, table);

@@ -312,40 +312,43 @@ fn inputs_of(v: &Values) -> PlantInputs {
     }
 }
 
-/// The 12 continuous states (q, qd, I, xi) as the values hold them.
-fn continuous_state_of(v: &Values) -> DriveStateVector {
-    let mut x = DriveStateVector::zeros();
-    for (k, row) in [JOINT_POSITION, JOINT_VELOCITY, CURRENT, DRIVE_INTEGRAL]
-        .into_iter()
-        .enumerate()
-    {
-        x.fixed_rows_mut::<3>(3 * k).copy_from(&v.vec3(row));
-    }
-    x
-}
+type Row = afsmc_fmi2::declare::Handle<Real3>;
 
-/// The same rows of a per-value-reference array (a directional
-/// derivative's seed).
-fn continuous_seed_of(seed: &[f64]) -> DriveStateVector {
-    let mut x = DriveStateVector::zeros();
-    for (k, row) in [JOINT_POSITION, JOINT_VELOCITY, CURRENT, DRIVE_INTEGRAL]
-        .into_iter()
-        .enumerate()
-    {
-        for i in 0..3 {
-            x[3 * k + i] = seed[row.vr() + i];
-        }
-    }
-    x
-}
+/// The continuous states' rows, in state-vector order (q, qd, I, xi), and
+/// their derivatives' rows in the same order.
+const STATE_ROWS: [Row; 4] = [JOINT_POSITION, JOINT_VELOCITY, CURRENT, DRIVE_INTEGRAL];
+const DERIVATIVE_ROWS: [Row; 4] = [
+    POSITION_RATE,
+    VELOCITY_RATE,
+    CURRENT_RATE,
+    DRIVE_INTEGRAL_RATE,
+];
 
 /// The event indicators' rows, in the order of the model's indicators.
-const INDICATORS: [afsmc_fmi2::declare::Handle<Real3>; 4] = [
+const INDICATORS: [Row; 4] = [
     FRICTION_KINK_ABOVE,
     FRICTION_KINK_BELOW,
     SUPPLY_MARGIN_ABOVE,
     SUPPLY_MARGIN_BELOW,
 ];
+
+/// The 12 values of four rows of a per-value-reference array (the values'
+/// Reals, or a directional derivative's seed).
+fn gather(real: &[f64], rows: [Row; 4]) -> DriveStateVector {
+    DriveStateVector::from_fn(|k, _| real[rows[k / 3].vr() + k % 3])
+}
+
+/// Writes 12 values into four rows of a per-value-reference array.
+fn scatter(real: &mut [f64], rows: [Row; 4], x: &[f64]) {
+    for (k, &v) in x.iter().enumerate() {
+        real[rows[k / 3].vr() + k % 3] = v;
+    }
+}
+
+/// The 12 continuous states (q, qd, I, xi) as the values hold them.
+fn continuous_state_of(v: &Values) -> DriveStateVector {
+    gather(&v.real, STATE_ROWS)
+}
 
 /// Writes the event indicators at `t` (all 1 where the plant has no
 /// continuous form: the ideal torque drive).
@@ -355,23 +358,11 @@ fn write_indicators(v: &mut Values, plant: &Plant, t: f64) {
     } else {
         [1.0; EVENT_INDICATORS]
     };
-    for (k, row) in INDICATORS.into_iter().enumerate() {
-        v.set_vec3(row, &Vector3::new(z[3 * k], z[3 * k + 1], z[3 * k + 2]));
-    }
+    scatter(&mut v.real, INDICATORS, &z);
 }
 
 fn write_derivative(v: &mut Values, dx: &DriveStateVector) {
-    for (k, row) in [
-        POSITION_RATE,
-        VELOCITY_RATE,
-        CURRENT_RATE,
-        DRIVE_INTEGRAL_RATE,
-    ]
-    .into_iter()
-    .enumerate()
-    {
-        v.set_vec3(row, &dx.fixed_rows::<3>(3 * k).into_owned());
-    }
+    scatter(&mut v.real, DERIVATIVE_ROWS, dx.as_slice());
 }
 
 impl FmuModel for ArmPlant {
@@ -532,9 +523,7 @@ impl ContinuousModel for ArmPlant {
 
     /// The indicators as `evaluate` wrote them (the layer evaluates first).
     fn event_indicators(&self, v: &Values, _t: f64, out: &mut [f64]) {
-        for (k, row) in INDICATORS.into_iter().enumerate() {
-            out[3 * k..3 * k + 3].copy_from_slice(&v[row]);
-        }
+        out.copy_from_slice(gather(&v.real, INDICATORS).as_slice());
     }
 
     fn next_time_event(&self, _: &Values, t: f64) -> Option<f64> {
@@ -557,10 +546,8 @@ impl ContinuousModel for ArmPlant {
         out: &mut [f64],
     ) -> Result<(), ModelError> {
         let x = continuous_state_of(v);
-        let dx = continuous_seed_of(seed);
-        let d = |row: afsmc_fmi2::declare::Handle<Real3>| {
-            Vector3::new(seed[row.vr()], seed[row.vr() + 1], seed[row.vr() + 2])
-        };
+        let dx = gather(seed, STATE_ROWS);
+        let d = |row: Row| Vector3::new(seed[row.vr()], seed[row.vr() + 1], seed[row.vr() + 2]);
         let dinputs = PlantInputs {
             u: d(VOLTAGE),
             tau: d(TORQUE),
@@ -570,20 +557,10 @@ impl ContinuousModel for ArmPlant {
         let tan = self
             .plant
             .continuous_tangent(t, &x, &inputs_of(v), &dx, &dinputs);
-        let put = |out: &mut [f64], row: afsmc_fmi2::declare::Handle<Real3>, w: &Vector3<f64>| {
+        scatter(out, DERIVATIVE_ROWS, tan.df.as_slice());
+        let put = |out: &mut [f64], row: Row, w: &Vector3<f64>| {
             out[row.vr()..row.vr() + 3].copy_from_slice(w.as_slice());
         };
-        for (k, row) in [
-            POSITION_RATE,
-            VELOCITY_RATE,
-            CURRENT_RATE,
-            DRIVE_INTEGRAL_RATE,
-        ]
-        .into_iter()
-        .enumerate()
-        {
-            put(out, row, &tan.df.fixed_rows::<3>(3 * k).into_owned());
-        }
         let q = v.vec3(JOINT_POSITION);
         let geometry = self.plant.config().geometry();
         put(out, POSITION, &(geometry.jacobian(&q) * d(JOINT_POSITION)));

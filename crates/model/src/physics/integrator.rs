@@ -234,67 +234,33 @@ pub fn advance_system<const N: usize, S: OdeSystem<N>>(
         return Err(IntegrationError::InvalidStepSize { t: t0, h });
     }
     let f = |t: f64, x: &SVector<f64, N>| system.rhs(t, x);
-    let dim = system.dimension().clamp(1, N);
+    let span = Span {
+        settings,
+        t0,
+        h,
+        x0: *x,
+        dimension: system.dimension().clamp(1, N),
+    };
     let (x_new, stats) = match settings.method {
         Method::Rk4 { substeps } => rk4(system, t0, h, *x, substeps.max(1)),
         Method::Dopri45 { rtol, atol } => {
             let mut pair = Fsal::new(system, &f, dopri45_attempt, t0, x);
-            let result = drive(
-                &mut pair,
-                5.0,
-                settings,
-                (rtol, atol),
-                t0,
-                h,
-                *x,
-                h_next,
-                dim,
-            );
+            let result = drive(&mut pair, 5.0, &span, (rtol, atol), h_next);
             pair.report_end(result)
         }
         Method::Tsit5 { rtol, atol } => {
             let mut pair = Fsal::new(system, &f, tsit5_attempt, t0, x);
-            let result = drive(
-                &mut pair,
-                5.0,
-                settings,
-                (rtol, atol),
-                t0,
-                h,
-                *x,
-                h_next,
-                dim,
-            );
+            let result = drive(&mut pair, 5.0, &span, (rtol, atol), h_next);
             pair.report_end(result)
         }
         Method::Bs23 { rtol, atol } => {
             let mut pair = Fsal::new(system, &f, bs23_attempt, t0, x);
-            let result = drive(
-                &mut pair,
-                3.0,
-                settings,
-                (rtol, atol),
-                t0,
-                h,
-                *x,
-                h_next,
-                dim,
-            );
+            let result = drive(&mut pair, 3.0, &span, (rtol, atol), h_next);
             pair.report_end(result)
         }
         Method::RosenbrockW { rtol, atol } => {
             let mut pair = RosW::new(system, t0, x);
-            drive(
-                &mut pair,
-                3.0,
-                settings,
-                (rtol, atol),
-                t0,
-                h,
-                *x,
-                h_next,
-                dim,
-            )
+            drive(&mut pair, 3.0, &span, (rtol, atol), h_next)
         }
     }?;
     if !x_new.iter().all(|v| v.is_finite()) {
@@ -696,22 +662,35 @@ impl<S: OdeSystem<N>, const N: usize> Stepper<N> for RosW<'_, S, N> {
 /// more add rejections and, from 1.3, error.
 const STRETCH: f64 = 1.1;
 
+/// What one call of [`advance_system`] integrates: from `(t0, x0)` over
+/// `h`, with the settings and the system's [`OdeSystem::dimension`].
+#[derive(Clone, Copy)]
+struct Span<'a, const N: usize> {
+    settings: &'a IntegratorSettings,
+    t0: f64,
+    h: f64,
+    x0: SVector<f64, N>,
+    dimension: usize,
+}
+
 /// The error-controlled driver shared by every embedded pair: RMS error
 /// norm, the standard controller `err^(-1/order)`, where `order` is the
 /// order of the error estimate plus one (5 for DOPRI45, 3 for BS23 and
 /// ROS34PW2).
-#[allow(clippy::too_many_arguments)]
 fn drive<const N: usize>(
     stepper: &mut impl Stepper<N>,
     order: f64,
-    settings: &IntegratorSettings,
+    span: &Span<'_, N>,
     (rtol, atol): (f64, f64),
-    t0: f64,
-    h_total: f64,
-    mut x: SVector<f64, N>,
     h_next: &mut f64,
-    dimension: usize,
 ) -> Result<(SVector<f64, N>, StepStats), IntegrationError> {
+    let Span {
+        settings,
+        t0,
+        h: h_total,
+        x0: mut x,
+        dimension,
+    } = *span;
     let t_end = t0 + h_total;
     let mut t = t0;
     let mut stats = StepStats::default();
