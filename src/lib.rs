@@ -26,6 +26,8 @@
 //!   experiment, with its verdict (docs/claims.md).
 //! - `sweep` (feature `master`): studies (parameter sweeps, Monte Carlo)
 //!   from a TOML spec, on every core (`afsmc sweep`) or on Dask.
+//! - `tune` (feature `master`): controller gains tuned through the FMUs by
+//!   CMA-ES, with a budget of loop runs and a held-out set (`afsmc tune`).
 
 pub use afsmc_fmi2 as fmi;
 pub use afsmc_fmi2::export_fmu;
@@ -49,3 +51,5 @@ pub mod reproduce;
 pub mod ssp;
 #[cfg(feature = "master")]
 pub mod sweep;
+#[cfg(feature = "master")]
+pub mod tune;

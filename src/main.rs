@@ -94,6 +94,8 @@ enum Cmd {
     },
     /// Run a study (parameter sweep, Monte Carlo) from a TOML spec, on every core.
     Sweep(SweepArgs),
+    /// Tune controller gains through the FMUs (CMA-ES, a budget of loop runs, a held-out set).
+    Tune(TuneArgs),
     /// Reproduce the paper's experiment through the FMUs in the Rust master.
     Reproduce {
         /// Output folder for the CSVs, plots and table.md.
@@ -314,6 +316,52 @@ struct SweepArgs {
     quiet: bool,
     #[command(flatten)]
     log: LogArgs,
+}
+
+#[derive(clap::Args)]
+struct TuneArgs {
+    /// The tuning spec (TOML; docs/tuning.md).
+    spec: PathBuf,
+    /// Output folder: history.csv, best.toml, heldout.md, convergence.png.
+    #[arg(long, short = 'o', default_value = "out/tune")]
+    out: PathBuf,
+    /// Loop runs at a time (threads); default: every core.
+    #[arg(long, short = 'j')]
+    jobs: Option<usize>,
+    /// Skip the PNG plot.
+    #[arg(long)]
+    no_plots: bool,
+    /// No progress bar.
+    #[arg(long, short = 'q')]
+    quiet: bool,
+}
+
+fn tune(a: TuneArgs) -> Result<(), String> {
+    use afsmc::tune::{report, TuneSpec, Tuner};
+    let shown = a.spec.display().to_string();
+    let at = |e: afsmc::sweep::SpecError| {
+        if e.line == 0 {
+            e.message
+        } else {
+            format!("{shown}:{}: {}", e.line, e.message)
+        }
+    };
+    let mut tuner = Tuner::new(TuneSpec::read(&a.spec).map_err(at)?).map_err(at)?;
+    writable_dir(&a.out)?;
+    let jobs = a.jobs.unwrap_or_else(afsmc::sweep::default_jobs).max(1);
+    let wall = std::time::Instant::now();
+    tuner.run(jobs, !a.quiet)?;
+    let secs = wall.elapsed().as_secs_f64();
+    let md = report::write_all(&tuner, &a.out, a.no_plots)?;
+    print!("{md}");
+    let runs = tuner.history.len() * tuner.training().len() + 2 * tuner.heldout().len();
+    println!(
+        "\n{} evaluations, {runs} loop runs on {jobs} threads in {secs:.2} s: {:.2} evaluations/s -> {}/best.toml",
+        tuner.history.len(),
+        tuner.history.len() as f64 / secs,
+        a.out.display()
+    );
+    Ok(())
 }
 
 fn sweep(a: SweepArgs) -> Result<(), String> {
@@ -654,6 +702,7 @@ fn main() -> ExitCode {
             format_messages,
         } => firmware_cmd(&root, cost, format_messages),
         Cmd::Sweep(a) => sweep(a),
+        Cmd::Tune(a) => tune(a),
         Cmd::Reproduce {
             out,
             order,

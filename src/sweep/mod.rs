@@ -44,6 +44,16 @@ pub const METRICS: [&str; 8] = [
     "e_max_x", "e_max_y", "e_max_z", "e_rms_x", "e_rms_y", "e_rms_z", "u_max", "sat_frac",
 ];
 
+/// What one run measured: [`METRICS`], and the command's roughness.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measures {
+    /// [`METRICS`], in their order.
+    pub metrics: [f64; 8],
+    /// The largest command component's total variation per second over
+    /// t >= t_from (V/s for a voltage loop, N m/s for a torque loop).
+    pub u_tv: f64,
+}
+
 /// One run's row of runs.csv.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunRow {
@@ -191,25 +201,8 @@ impl Runner {
     pub fn run_with(&self, r: usize, imports: &mut Imports) -> RunRow {
         let wall = std::time::Instant::now();
         let values = self.values(r);
-        let out = std::panic::catch_unwind(AssertUnwindSafe(|| {
-            let res = master::simulate_with(
-                &self.system(r),
-                &self.options(r, Some(self.metric_columns())),
-                imports,
-            )
-            .map_err(|e| e.to_string())?;
-            Ok::<_, String>(self.metrics(&res))
-        }))
-        .unwrap_or_else(|p| {
-            let msg = p
-                .downcast_ref::<String>()
-                .cloned()
-                .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
-                .unwrap_or_default();
-            Err(format!("panic: {msg}"))
-        });
-        let (status, metrics) = match out {
-            Ok(m) => ("ok".to_owned(), Some(m)),
+        let (status, metrics) = match self.measure_with(r, &[], imports) {
+            Ok(m) => ("ok".to_owned(), Some(m.metrics)),
             Err(e) => (e, None),
         };
         RunRow {
@@ -219,6 +212,38 @@ impl Runner {
             metrics,
             wall_s: wall.elapsed().as_secs_f64(),
         }
+    }
+
+    /// Runs run `r` with `extra` bindings over its own (a tuner's
+    /// candidate gains) and measures it. Never panics: a failed call or a
+    /// panic is the error, with the FMU's message.
+    pub fn measure_with(
+        &self,
+        r: usize,
+        extra: &[Parameter],
+        imports: &mut Imports,
+    ) -> Result<Measures, String> {
+        let mut system = self.system(r);
+        for p in extra {
+            system.set_parameter(p.clone());
+        }
+        std::panic::catch_unwind(AssertUnwindSafe(|| {
+            let res = master::simulate_with(
+                &system,
+                &self.options(r, Some(self.metric_columns())),
+                imports,
+            )
+            .map_err(|e| e.to_string())?;
+            Ok::<_, String>(self.measures(&res))
+        }))
+        .unwrap_or_else(|p| {
+            let msg = p
+                .downcast_ref::<String>()
+                .cloned()
+                .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
+                .unwrap_or_default();
+            Err(format!("panic: {msg}"))
+        })
     }
 
     /// Run `r` with every Real output recorded (`--only RUN`).
@@ -232,7 +257,7 @@ impl Runner {
     /// sampled-data: the outputs read after the step from t_k (row k+1)
     /// are their command and reference for t_k, paired with the plant's
     /// position at t_k (row k), as `afsmc reproduce` does.
-    fn metrics(&self, r: &Results) -> [f64; 8] {
+    fn measures(&self, r: &Results) -> Measures {
         let torque = self.loaded.torque;
         let n = r.time.len().saturating_sub(1);
         let at = |row: &[f64], j: usize| Vector3::new(row[j], row[j + 1], row[j + 2]);
@@ -254,16 +279,31 @@ impl Runner {
             }
         });
         let m = experiment::metrics_of(self.spec.t_from, samples);
-        [
-            m.max_abs_error[0],
-            m.max_abs_error[1],
-            m.max_abs_error[2],
-            m.rms_error[0],
-            m.rms_error[1],
-            m.rms_error[2],
-            m.max_command,
-            m.saturated_fraction,
-        ]
+        // Total variation of each command component over t >= t_from, per
+        // second: how much the command moves, so chattering is a cost.
+        let mut tv = Vector3::zeros();
+        let (mut first, mut last) = (None, 0.0);
+        for k in (0..n).filter(|&k| r.time[k] >= self.spec.t_from) {
+            first.get_or_insert(r.time[k]);
+            last = r.time[k];
+            if k + 2 <= n && r.time[k + 1] >= self.spec.t_from {
+                tv += (at(r.row(k + 2), 6) - at(r.row(k + 1), 6)).abs();
+            }
+        }
+        let span = first.map_or(0.0, |t0| last - t0);
+        Measures {
+            metrics: [
+                m.max_abs_error[0],
+                m.max_abs_error[1],
+                m.max_abs_error[2],
+                m.rms_error[0],
+                m.rms_error[1],
+                m.rms_error[2],
+                m.max_command,
+                m.saturated_fraction,
+            ],
+            u_tv: if span > 0.0 { tv.max() / span } else { 0.0 },
+        }
     }
 
     /// Column names of the varied values: grid keys, then random keys.
@@ -338,14 +378,36 @@ pub fn execute_pooled(
     } else {
         ProgressBar::hidden()
     };
-    let next = AtomicUsize::new(0);
     let failed = AtomicUsize::new(0);
-    let rows = Mutex::new(Vec::with_capacity(runs.len()));
+    let mut rows = parallel_map(runs, jobs, pool, |&r, imports| {
+        let row = runner.run_with(r, imports);
+        if row.metrics.is_none() {
+            let f = failed.fetch_add(1, Ordering::Relaxed) + 1;
+            bar.set_message(format!("{f} failed"));
+        }
+        bar.inc(1);
+        row
+    });
+    bar.finish_and_clear();
+    rows.sort_by_key(|r| r.run);
+    rows
+}
+
+/// `work` on each of `items` on `jobs` threads; the results come back in
+/// the items' order. Each thread takes an [`Imports`] from `pool` (or a
+/// fresh one), keeps it for all its items, so it imports the FMUs once,
+/// and gives it back at the end; no library is shared between threads.
+pub fn parallel_map<I: Sync, T: Send>(
+    items: &[I],
+    jobs: usize,
+    pool: &Mutex<Vec<Imports>>,
+    work: impl Fn(&I, &mut Imports) -> T + Sync,
+) -> Vec<T> {
+    let next = AtomicUsize::new(0);
+    let done = Mutex::new(Vec::with_capacity(items.len()));
     std::thread::scope(|s| {
-        for _ in 0..jobs.max(1).min(runs.len().max(1)) {
+        for _ in 0..jobs.max(1).min(items.len().max(1)) {
             s.spawn(|| {
-                // Each thread imports the FMUs once for its runs; no
-                // library is shared between threads.
                 let mut imports = pool
                     .lock()
                     .unwrap_or_else(|e| e.into_inner())
@@ -353,23 +415,19 @@ pub fn execute_pooled(
                     .unwrap_or_default();
                 loop {
                     let i = next.fetch_add(1, Ordering::Relaxed);
-                    let Some(&r) = runs.get(i) else { break };
-                    let row = runner.run_with(r, &mut imports);
-                    if row.metrics.is_none() {
-                        let f = failed.fetch_add(1, Ordering::Relaxed) + 1;
-                        bar.set_message(format!("{f} failed"));
-                    }
-                    rows.lock().unwrap_or_else(|e| e.into_inner()).push(row);
-                    bar.inc(1);
+                    let Some(item) = items.get(i) else { break };
+                    let out = work(item, &mut imports);
+                    done.lock()
+                        .unwrap_or_else(|e| e.into_inner())
+                        .push((i, out));
                 }
                 pool.lock().unwrap_or_else(|e| e.into_inner()).push(imports);
             });
         }
     });
-    bar.finish_and_clear();
-    let mut rows = rows.into_inner().unwrap_or_else(|e| e.into_inner());
-    rows.sort_by_key(|r| r.run);
-    rows
+    let mut done = done.into_inner().unwrap_or_else(|e| e.into_inner());
+    done.sort_by_key(|(i, _)| *i);
+    done.into_iter().map(|(_, t)| t).collect()
 }
 
 /// Every core, as the default of `-j`.

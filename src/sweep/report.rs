@@ -10,7 +10,7 @@ use super::{RunRow, Runner, Scalar, METRICS};
 use crate::reproduce::plot::{self, Small};
 
 /// A CSV field: quoted when it holds a comma, a quote or a line break.
-fn field(s: &str) -> String {
+pub(crate) fn field(s: &str) -> String {
     if s.contains([',', '"', '\n', '\r']) {
         format!("\"{}\"", s.replace('"', "\"\""))
     } else {
@@ -19,7 +19,7 @@ fn field(s: &str) -> String {
 }
 
 /// The shortest decimal that reads back to the same f64.
-fn num(x: f64) -> String {
+pub(crate) fn num(x: f64) -> String {
     format!("{x:?}")
 }
 

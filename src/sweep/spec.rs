@@ -140,7 +140,7 @@ impl std::fmt::Display for SpecError {
 
 impl std::error::Error for SpecError {}
 
-fn line_of(text: &str, offset: usize) -> usize {
+pub(crate) fn line_of(text: &str, offset: usize) -> usize {
     text[..offset.min(text.len())]
         .bytes()
         .filter(|&b| b == b'\n')
@@ -148,24 +148,36 @@ fn line_of(text: &str, offset: usize) -> usize {
         + 1
 }
 
-struct Ctx<'a> {
-    text: &'a str,
+/// A top-level key's handler for [`Spec::parse_with`].
+pub(crate) type Hook<'h> = dyn FnMut(
+        &Ctx,
+        &Spanned<std::borrow::Cow<'_, str>>,
+        &Spanned<DeValue<'_>>,
+    ) -> Result<bool, SpecError>
+    + 'h;
+
+pub(crate) struct Ctx<'a> {
+    pub(crate) text: &'a str,
 }
 
 impl Ctx<'_> {
-    fn err<T>(&self, span: std::ops::Range<usize>, msg: impl Into<String>) -> Result<T, SpecError> {
+    pub(crate) fn err<T>(
+        &self,
+        span: std::ops::Range<usize>,
+        msg: impl Into<String>,
+    ) -> Result<T, SpecError> {
         Err(SpecError {
             line: line_of(self.text, span.start),
             message: msg.into(),
         })
     }
 
-    fn line(&self, span: std::ops::Range<usize>) -> usize {
+    pub(crate) fn line(&self, span: std::ops::Range<usize>) -> usize {
         line_of(self.text, span.start)
     }
 }
 
-fn type_name(v: &DeValue) -> &'static str {
+pub(crate) fn type_name(v: &DeValue) -> &'static str {
     match v {
         DeValue::String(_) => "a string",
         DeValue::Integer(_) => "an integer",
@@ -177,7 +189,7 @@ fn type_name(v: &DeValue) -> &'static str {
     }
 }
 
-fn scalar(v: &DeValue) -> Option<Scalar> {
+pub(crate) fn scalar(v: &DeValue) -> Option<Scalar> {
     match v {
         DeValue::Integer(i) => i64::from_str_radix(i.as_str(), i.radix())
             .ok()
@@ -188,14 +200,14 @@ fn scalar(v: &DeValue) -> Option<Scalar> {
     }
 }
 
-fn number(v: &DeValue) -> Option<f64> {
+pub(crate) fn number(v: &DeValue) -> Option<f64> {
     match scalar(v)? {
         Scalar::Bool(_) => None,
         s => Some(s.as_f64()),
     }
 }
 
-fn table<'t, 'i>(
+pub(crate) fn table<'t, 'i>(
     ctx: &Ctx,
     key: &Spanned<std::borrow::Cow<'i, str>>,
     v: &'t Spanned<DeValue<'i>>,
@@ -320,7 +332,10 @@ fn parse_model_exchange(
     })
 }
 
-fn parse_key(ctx: &Ctx, key: &Spanned<std::borrow::Cow<'_, str>>) -> Result<Key, SpecError> {
+pub(crate) fn parse_key(
+    ctx: &Ctx,
+    key: &Spanned<std::borrow::Cow<'_, str>>,
+) -> Result<Key, SpecError> {
     let name = key.get_ref().to_string();
     match name.split_once('.') {
         Some((c, v)) if !c.is_empty() && !v.is_empty() => Ok(Key {
@@ -336,7 +351,12 @@ fn parse_key(ctx: &Ctx, key: &Spanned<std::borrow::Cow<'_, str>>) -> Result<Key,
     }
 }
 
-fn finite(ctx: &Ctx, span: std::ops::Range<usize>, what: &str, x: f64) -> Result<f64, SpecError> {
+pub(crate) fn finite(
+    ctx: &Ctx,
+    span: std::ops::Range<usize>,
+    what: &str,
+    x: f64,
+) -> Result<f64, SpecError> {
     if x.is_finite() {
         Ok(x)
     } else {
@@ -344,7 +364,12 @@ fn finite(ctx: &Ctx, span: std::ops::Range<usize>, what: &str, x: f64) -> Result
     }
 }
 
-fn pair(ctx: &Ctx, key: &str, kind: &str, v: &Spanned<DeValue>) -> Result<(f64, f64), SpecError> {
+pub(crate) fn pair(
+    ctx: &Ctx,
+    key: &str,
+    kind: &str,
+    v: &Spanned<DeValue>,
+) -> Result<(f64, f64), SpecError> {
     if let DeValue::Array(a) = v.get_ref() {
         if a.len() == 2 {
             if let (Some(x), Some(y)) = (number(a[0].get_ref()), number(a[1].get_ref())) {
@@ -360,6 +385,138 @@ fn pair(ctx: &Ctx, key: &str, kind: &str, v: &Spanned<DeValue>) -> Result<(f64, 
         v.span(),
         format!("`{key}`: {kind} takes two numbers, [a, b]"),
     )
+}
+
+/// `[fixed]` (or a set's `fixed` table): its entries in the spec's order.
+pub(crate) fn parse_fixed(
+    ctx: &Ctx,
+    key: &Spanned<std::borrow::Cow<'_, str>>,
+    v: &Spanned<DeValue<'_>>,
+) -> Result<Vec<(Key, Scalar)>, SpecError> {
+    let mut out = Vec::new();
+    for (k, x) in table(ctx, key, v)?.iter() {
+        let key = parse_key(ctx, k)?;
+        let s = match scalar(x.get_ref()) {
+            Some(s) => s,
+            None => {
+                return ctx.err(
+                    k.span(),
+                    format!(
+                        "`{}`: a fixed value is a number or a boolean, not {}",
+                        key.name,
+                        type_name(x.get_ref())
+                    ),
+                )
+            }
+        };
+        out.push((key, s));
+    }
+    Ok(out)
+}
+
+/// `[grid]` (or a set's `grid` table): its entries in the spec's order.
+pub(crate) fn parse_grid(
+    ctx: &Ctx,
+    key: &Spanned<std::borrow::Cow<'_, str>>,
+    v: &Spanned<DeValue<'_>>,
+) -> Result<Vec<(Key, Vec<Scalar>)>, SpecError> {
+    let mut out = Vec::new();
+    for (k, x) in table(ctx, key, v)?.iter() {
+        let key = parse_key(ctx, k)?;
+        let values = match x.get_ref() {
+            DeValue::Array(a) if !a.is_empty() => a
+                .iter()
+                .map(|e| scalar(e.get_ref()))
+                .collect::<Option<Vec<_>>>(),
+            _ => None,
+        };
+        let Some(values) = values else {
+            return ctx.err(
+                k.span(),
+                format!(
+                    "`{}`: a grid is a non-empty array of numbers or booleans, not {}",
+                    key.name,
+                    type_name(x.get_ref())
+                ),
+            );
+        };
+        for s in &values {
+            if let Scalar::Float(f) = s {
+                finite(ctx, k.span(), &format!("`{}`", key.name), *f)?;
+            }
+        }
+        out.push((key, values));
+    }
+    Ok(out)
+}
+
+/// `[random]` (or a set's `random` table): its entries in the spec's order.
+pub(crate) fn parse_random(
+    ctx: &Ctx,
+    key: &Spanned<std::borrow::Cow<'_, str>>,
+    v: &Spanned<DeValue<'_>>,
+) -> Result<Vec<(Key, Dist)>, SpecError> {
+    let mut out = Vec::new();
+    for (k, x) in table(ctx, key, v)?.iter() {
+        let key = parse_key(ctx, k)?;
+        let dist = match x.get_ref() {
+            DeValue::Table(t) if t.len() == 1 => {
+                let (kind, args) = t.iter().next().expect("one entry");
+                match kind.get_ref().as_ref() {
+                    "uniform" => {
+                        let (lo, hi) = pair(ctx, &key.name, "uniform", args)?;
+                        if lo > hi {
+                            return ctx.err(
+                                k.span(),
+                                format!(
+                                    "`{}`: uniform = [{lo}, {hi}] is empty (the lower bound is above the upper)",
+                                    key.name
+                                ),
+                            );
+                        }
+                        Dist::Uniform(lo, hi)
+                    }
+                    "normal" => {
+                        let (m, sd) = pair(ctx, &key.name, "normal", args)?;
+                        if sd < 0.0 {
+                            return ctx.err(
+                                k.span(),
+                                format!(
+                                    "`{}`: normal = [{m}, {sd}]: the standard deviation must be >= 0",
+                                    key.name
+                                ),
+                            );
+                        }
+                        Dist::Normal(m, sd)
+                    }
+                    other => {
+                        return ctx.err(
+                            kind.span(),
+                            format!(
+                                "`{}`: unknown distribution `{other}` (uniform = [lo, hi] or normal = [mean, sd])",
+                                key.name
+                            ),
+                        )
+                    }
+                }
+            }
+            other => {
+                return ctx.err(
+                    k.span(),
+                    format!(
+                        "`{}`: a draw is one of {{ uniform = [lo, hi] }} or {{ normal = [mean, sd] }}, not {}",
+                        key.name,
+                        match other {
+                            DeValue::Table(_) => "a table of another shape",
+                            o => type_name(o),
+                        }
+                    ),
+                )
+            }
+        };
+        out.push((key, dist));
+    }
+    Ok(out)
 }
 
 impl Spec {
@@ -383,6 +540,13 @@ impl Spec {
 
     /// Parses `text`; relative paths are resolved against `base`.
     pub fn parse(text: &str, base: &Path) -> Result<Self, SpecError> {
+        Self::parse_with(text, base, &mut |_, _, _| Ok(false))
+    }
+
+    /// [`Spec::parse`] with `hook` offered every top-level key first: a
+    /// spec that extends this one (the tuner's) takes its own keys there
+    /// (returning `true`) and refuses the ones it does not take.
+    pub(crate) fn parse_with(text: &str, base: &Path, hook: &mut Hook) -> Result<Self, SpecError> {
         let ctx = Ctx { text };
         let doc = DeTable::parse(text).map_err(|e| SpecError {
             line: e.span().map(|s| line_of(text, s.start)).unwrap_or(0),
@@ -428,6 +592,9 @@ impl Spec {
             Ok(())
         };
         for (key, v) in doc.iter() {
+            if hook(&ctx, key, v)? {
+                continue;
+            }
             let name = key.get_ref().as_ref();
             let num = |what: &str| -> Result<f64, SpecError> {
                 match number(v.get_ref()) {
@@ -498,114 +665,21 @@ impl Spec {
                     spec.runs = n as usize;
                 }
                 "fixed" => {
-                    for (k, x) in table(&ctx, key, v)?.iter() {
-                        let key = parse_key(&ctx, k)?;
-                        let s = match scalar(x.get_ref()) {
-                            Some(s) => s,
-                            None => {
-                                return ctx.err(
-                                    k.span(),
-                                    format!(
-                                        "`{}`: a fixed value is a number or a boolean, not {}",
-                                        key.name,
-                                        type_name(x.get_ref())
-                                    ),
-                                )
-                            }
-                        };
-                        enrol(&key)?;
-                        spec.fixed.push((key, s));
+                    for (k, x) in parse_fixed(&ctx, key, v)? {
+                        enrol(&k)?;
+                        spec.fixed.push((k, x));
                     }
                 }
                 "grid" => {
-                    for (k, x) in table(&ctx, key, v)?.iter() {
-                        let key = parse_key(&ctx, k)?;
-                        let values = match x.get_ref() {
-                            DeValue::Array(a) if !a.is_empty() => a
-                                .iter()
-                                .map(|e| scalar(e.get_ref()))
-                                .collect::<Option<Vec<_>>>(),
-                            _ => None,
-                        };
-                        let Some(values) = values else {
-                            return ctx.err(
-                                k.span(),
-                                format!(
-                                    "`{}`: a grid is a non-empty array of numbers or booleans, not {}",
-                                    key.name,
-                                    type_name(x.get_ref())
-                                ),
-                            );
-                        };
-                        for s in &values {
-                            if let Scalar::Float(f) = s {
-                                finite(&ctx, k.span(), &format!("`{}`", key.name), *f)?;
-                            }
-                        }
-                        enrol(&key)?;
-                        spec.grid.push((key, values));
+                    for (k, x) in parse_grid(&ctx, key, v)? {
+                        enrol(&k)?;
+                        spec.grid.push((k, x));
                     }
                 }
                 "random" => {
-                    for (k, x) in table(&ctx, key, v)?.iter() {
-                        let key = parse_key(&ctx, k)?;
-                        let dist = match x.get_ref() {
-                            DeValue::Table(t) if t.len() == 1 => {
-                                let (kind, args) = t.iter().next().expect("one entry");
-                                match kind.get_ref().as_ref() {
-                                    "uniform" => {
-                                        let (lo, hi) = pair(&ctx, &key.name, "uniform", args)?;
-                                        if lo > hi {
-                                            return ctx.err(
-                                                k.span(),
-                                                format!(
-                                                    "`{}`: uniform = [{lo}, {hi}] is empty (the lower bound is above the upper)",
-                                                    key.name
-                                                ),
-                                            );
-                                        }
-                                        Dist::Uniform(lo, hi)
-                                    }
-                                    "normal" => {
-                                        let (m, sd) = pair(&ctx, &key.name, "normal", args)?;
-                                        if sd < 0.0 {
-                                            return ctx.err(
-                                                k.span(),
-                                                format!(
-                                                    "`{}`: normal = [{m}, {sd}]: the standard deviation must be >= 0",
-                                                    key.name
-                                                ),
-                                            );
-                                        }
-                                        Dist::Normal(m, sd)
-                                    }
-                                    other => {
-                                        return ctx.err(
-                                            kind.span(),
-                                            format!(
-                                                "`{}`: unknown distribution `{other}` (uniform = [lo, hi] or normal = [mean, sd])",
-                                                key.name
-                                            ),
-                                        )
-                                    }
-                                }
-                            }
-                            other => {
-                                return ctx.err(
-                                    k.span(),
-                                    format!(
-                                        "`{}`: a draw is one of {{ uniform = [lo, hi] }} or {{ normal = [mean, sd] }}, not {}",
-                                        key.name,
-                                        match other {
-                                            DeValue::Table(_) => "a table of another shape",
-                                            o => type_name(o),
-                                        }
-                                    ),
-                                )
-                            }
-                        };
-                        enrol(&key)?;
-                        spec.random.push((key, dist));
+                    for (k, x) in parse_random(&ctx, key, v)? {
+                        enrol(&k)?;
+                        spec.random.push((k, x));
                     }
                 }
                 "metrics" => {
@@ -849,6 +923,9 @@ pub struct Declared {
     pub ty: String,
     pub min: Option<f64>,
     pub max: Option<f64>,
+    /// The start value, where it is a number (an element's, for an FMI
+    /// 3.0 array).
+    pub start: Option<f64>,
 }
 
 /// The master's type name of an FMI 3.0 variable element (`Float64` ->
@@ -891,15 +968,20 @@ pub fn declared_variables(fmu: &Path) -> Result<HashMap<String, Declared>, Strin
     // ScalarVariable or a SimpleType).
     let mut is3 = false;
     // An FMI 3.0 variable being read, with its dimensions so far.
-    let mut fmi3: Option<(String, Declared, Vec<usize>, Vec<u8>)> = None;
-    let finish3 = |out: &mut HashMap<String, Declared>,
-                   (name, d, dims, _): (String, Declared, Vec<usize>, Vec<u8>)| {
+    // (name, what is declared, dimensions, element tag, start attribute).
+    type Reading = (String, Declared, Vec<usize>, Vec<u8>, String);
+    let mut fmi3: Option<Reading> = None;
+    let finish3 = |out: &mut HashMap<String, Declared>, (name, mut d, dims, _, start): Reading| {
+        // An array's start lists its elements in row-major order.
+        let starts: Vec<Option<f64>> = start.split_whitespace().map(|t| t.parse().ok()).collect();
         if dims.is_empty() {
+            d.start = starts.first().copied().flatten();
             out.insert(name, d);
             return;
         }
         let n: usize = dims.iter().product();
         for flat in 0..n {
+            d.start = starts.get(flat).copied().flatten();
             let mut rest = flat;
             let mut ks = vec![0; dims.len()];
             for (k, m) in ks.iter_mut().zip(&dims).rev() {
@@ -943,16 +1025,18 @@ pub fn declared_variables(fmu: &Path) -> Result<HashMap<String, Declared>, Strin
                         ty: ty.into(),
                         min: attr(&e, "min").and_then(|s| s.parse().ok()),
                         max: attr(&e, "max").and_then(|s| s.parse().ok()),
+                        start: None,
                     };
+                    let start = attr(&e, "start").unwrap_or_default();
                     if empty {
-                        finish3(&mut out, (name, d, Vec::new(), tag));
+                        finish3(&mut out, (name, d, Vec::new(), tag, start));
                     } else {
-                        fmi3 = Some((name, d, Vec::new(), tag));
+                        fmi3 = Some((name, d, Vec::new(), tag, start));
                     }
                     continue;
                 }
                 if tag == b"Dimension" {
-                    if let Some((name, d, dims, _)) = fmi3.as_mut() {
+                    if let Some((name, d, dims, _, _)) = fmi3.as_mut() {
                         match attr(&e, "start").and_then(|s| s.parse().ok()) {
                             Some(n) => dims.push(n),
                             // Sized by a structural parameter: the master
@@ -975,6 +1059,7 @@ pub fn declared_variables(fmu: &Path) -> Result<HashMap<String, Declared>, Strin
                             ty: String::new(),
                             min: None,
                             max: None,
+                            start: None,
                         },
                     ));
                 } else if let Some((_, d)) = current.as_mut() {
@@ -987,6 +1072,7 @@ pub fn declared_variables(fmu: &Path) -> Result<HashMap<String, Declared>, Strin
                         d.ty = String::from_utf8_lossy(&tag).into_owned();
                         d.min = attr(&e, "min").and_then(|s| s.parse().ok());
                         d.max = attr(&e, "max").and_then(|s| s.parse().ok());
+                        d.start = attr(&e, "start").and_then(|s| s.parse().ok());
                     }
                 }
             }
