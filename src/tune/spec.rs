@@ -534,6 +534,19 @@ impl TuneSpec {
         Ok(spec)
     }
 
+    /// The files the loop needs (an SSP, or the two FMUs).
+    pub fn files(&self) -> Vec<std::path::PathBuf> {
+        self.training.files()
+    }
+
+    /// The same spec with its files at other places (a Dask worker's copies).
+    pub fn with_files(&self, files: &[std::path::PathBuf]) -> Result<Self, String> {
+        let mut s = self.clone();
+        s.training = self.training.with_files(files)?;
+        s.heldout = self.heldout.with_files(files)?;
+        Ok(s)
+    }
+
     /// CMA-ES lambda.
     pub fn population(&self) -> usize {
         self.population
