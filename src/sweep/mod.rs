@@ -49,8 +49,12 @@ pub const METRICS: [&str; 8] = [
 pub struct Measures {
     /// [`METRICS`], in their order.
     pub metrics: [f64; 8],
-    /// The largest command component's total variation per second over
-    /// t >= t_from (V/s for a voltage loop, N m/s for a torque loop).
+    /// The command's roughness: the largest component's total variation
+    /// over t >= t_from per second, relative to that component's limit
+    /// (`controller.u_max` or `tau_max[i]`), in 1/s. Relative, so that a
+    /// voltage loop and a torque loop are measured alike: a smooth command
+    /// is well below 1/s; one switching between its limits every step at
+    /// 1 kHz is 2000/s.
     pub u_tv: f64,
 }
 
@@ -279,15 +283,21 @@ impl Runner {
             }
         });
         let m = experiment::metrics_of(self.spec.t_from, samples);
-        // Total variation of each command component over t >= t_from, per
-        // second: how much the command moves, so chattering is a cost.
+        // Total variation of each command component over t >= t_from,
+        // relative to its limit, per second: chattering is a cost.
         let mut tv = Vector3::zeros();
         let (mut first, mut last) = (None, 0.0);
         for k in (0..n).filter(|&k| r.time[k] >= self.spec.t_from) {
             first.get_or_insert(r.time[k]);
             last = r.time[k];
             if k + 2 <= n && r.time[k + 1] >= self.spec.t_from {
-                tv += (at(r.row(k + 2), 6) - at(r.row(k + 1), 6)).abs();
+                let (a, b) = (r.row(k + 1), r.row(k + 2));
+                let limit = if torque {
+                    at(b, 9)
+                } else {
+                    Vector3::repeat(b[9])
+                };
+                tv += (at(b, 6) - at(a, 6)).abs().component_div(&limit);
             }
         }
         let span = first.map_or(0.0, |t0| last - t0);

@@ -10,6 +10,8 @@
 //! budget = 600                           # loop runs the search may spend on the training set
 //! population = 8                         # CMA-ES lambda (default 4 + floor(3 ln n))
 //! sigma = 0.3                            # initial step, in the unit box of the bounds
+//! include = "scenarios.toml"             # optional: [objective], [training], [heldout] from a file
+//!                                        #   that several specs share (each table given once)
 //!
 //! [tune]                                 # what to tune: bounds, scale, start (default: the FMU's start)
 //! "controller.alpha[1]" = { bounds = [1.0, 100.0], scale = "log" }
@@ -19,7 +21,7 @@
 //! error = "e_max"                        # e_max or e_rms: the worst axis's, per run
 //! over = "worst"                         # worst or mean over the set's runs
 //! saturation = 0.0                       # m per unit of the fraction of saturated steps
-//! roughness = 0.0                        # m per V/s (or N m/s) of command total variation
+//! roughness = 0.0                        # m per 1/s of command total variation relative to its limit
 //! failure = 1.0                          # J of an evaluation with a failed run, m
 //!
 //! [training]                             # a study's variation: grid x runs draws
@@ -157,7 +159,7 @@ const SHARED: [&str; 11] = [
 ];
 
 const KNOWN: &str = "system, plant, controller, torque, start, stop, step, order, seed, budget, \
-                     population, sigma, [fixed], [metrics], [model_exchange], [tune], \
+                     population, sigma, include, [fixed], [metrics], [model_exchange], [tune], \
                      [objective], [training], [heldout]";
 
 /// A set's variation: `[training]` or `[heldout]`.
@@ -370,6 +372,42 @@ fn parse_objective(ctx: &Ctx, key: KeyRef, v: ValueRef) -> Result<Objective, Spe
     Ok(o)
 }
 
+/// `[objective]`, `[training]` or `[heldout]`, each given once (in the
+/// spec or in the file it includes).
+fn shared_tables(
+    ctx: &Ctx,
+    key: KeyRef,
+    v: ValueRef,
+    objective: &mut Option<Objective>,
+    training: &mut Option<Variation>,
+    heldout: &mut Option<Variation>,
+) -> Result<(), SpecError> {
+    let name = key.get_ref().as_ref();
+    let twice = || {
+        ctx.err(
+            key.span(),
+            format!("`[{name}]` is given twice (in the spec and in its include)"),
+        )
+    };
+    match name {
+        "objective" if objective.is_some() => twice(),
+        "training" if training.is_some() => twice(),
+        "heldout" if heldout.is_some() => twice(),
+        "objective" => {
+            *objective = Some(parse_objective(ctx, key, v)?);
+            Ok(())
+        }
+        "training" => {
+            *training = Some(parse_variation(ctx, key, v)?);
+            Ok(())
+        }
+        _ => {
+            *heldout = Some(parse_variation(ctx, key, v)?);
+            Ok(())
+        }
+    }
+}
+
 impl TuneSpec {
     /// Reads and parses a spec file; relative paths are taken from its folder.
     pub fn read(path: &Path) -> Result<Self, SpecError> {
@@ -414,9 +452,53 @@ impl TuneSpec {
                     }
                 }
                 "tune" => params = Some(parse_tuned(ctx, key, v)?),
-                "objective" => objective = Some(parse_objective(ctx, key, v)?),
-                "training" => training = Some(parse_variation(ctx, key, v)?),
-                "heldout" => heldout = Some(parse_variation(ctx, key, v)?),
+                "objective" | "training" | "heldout" => {
+                    shared_tables(ctx, key, v, &mut objective, &mut training, &mut heldout)?
+                }
+                "include" => {
+                    let DeValue::String(file) = v.get_ref() else {
+                        return ctx.err(key.span(), "`include` is a path (a string)");
+                    };
+                    let path = base.join(file.as_ref());
+                    let shown = path.display().to_string();
+                    let text = std::fs::read_to_string(&path).map_err(|e| SpecError {
+                        line: ctx.line(key.span()),
+                        message: format!("`include`: cannot read {shown}: {e}"),
+                    })?;
+                    // The included file's errors name its own lines.
+                    let mut inner = || -> Result<(), SpecError> {
+                        let ictx = Ctx { text: &text };
+                        let doc = toml::de::DeTable::parse(&text).map_err(|e| SpecError {
+                            line: e.span().map(|s| study::line_of(&text, s.start)).unwrap_or(0),
+                            message: format!("not TOML: {}", e.message()),
+                        })?;
+                        for (k, x) in doc.get_ref().iter() {
+                            match k.get_ref().as_ref() {
+                                "objective" | "training" | "heldout" => shared_tables(
+                                    &ictx,
+                                    k,
+                                    x,
+                                    &mut objective,
+                                    &mut training,
+                                    &mut heldout,
+                                )?,
+                                other => {
+                                    return ictx.err(
+                                        k.span(),
+                                        format!(
+                                            "unknown key `{other}` (an included file holds [objective], [training], [heldout])"
+                                        ),
+                                    )
+                                }
+                            }
+                        }
+                        Ok(())
+                    };
+                    inner().map_err(|e| SpecError {
+                        line: 0,
+                        message: format!("{shown}:{}: {}", e.line, e.message),
+                    })?;
+                }
                 "runs" | "grid" | "random" => {
                     return ctx.err(
                         key.span(),
