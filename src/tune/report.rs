@@ -128,7 +128,7 @@ pub fn heldout_md(tuner: &Tuner) -> String {
     };
     let _ = writeln!(
         t,
-        "\n| set | gains | objective | {over} {err}, mm | saturated, % | u_tv | failed runs |\n| --- | --- | --- | --- | --- | --- | --- |"
+        "\n| set | gains | objective | {over} {err}, mm | saturated, % | roughness, 1/s | failed runs |\n| --- | --- | --- | --- | --- | --- | --- |"
     );
     let row = |t: &mut String, set: &str, who: &str, e: &Evaluation| {
         let _ = writeln!(
@@ -139,7 +139,7 @@ pub fn heldout_md(tuner: &Tuner) -> String {
             e.sat_frac
                 .map(|s| format!("{:.2}", s * 100.0))
                 .unwrap_or("-".into()),
-            e.u_tv.map(|v| format!("{v:.1}")).unwrap_or("-".into()),
+            e.u_tv.map(|v| format!("{v:.2}")).unwrap_or("-".into()),
             e.failed
         );
     };
@@ -172,17 +172,18 @@ fn fmt_value(v: f64) -> String {
     }
 }
 
+/// The held-out runs one by one: their grid values and draw (the drawn
+/// values are the study's: `afsmc sweep --only` prints them).
 fn per_run(t: &mut String, tuner: &Tuner, h: &Heldout) {
     let runner = tuner.heldout();
-    let cols = runner.value_columns();
+    let spec = &runner.spec;
+    let grid: Vec<String> = spec.grid.iter().map(|(k, _)| k.name.clone()).collect();
     let mut head = String::from("\n| held-out run |");
-    for c in &cols {
+    for c in &grid {
         let _ = write!(head, " `{c}` |");
     }
-    head.push_str(
-        " defaults: max \\|e\\| worst axis, mm | tuned | defaults: RMS worst axis, mm | tuned |\n|",
-    );
-    for _ in 0..cols.len() + 5 {
+    head.push_str(" draw | defaults: max \\|e\\| worst axis, mm | tuned | defaults: RMS worst axis, mm | tuned |\n|");
+    for _ in 0..grid.len() + 6 {
         head.push_str(" --- |");
     }
     t.push_str(&head);
@@ -195,12 +196,13 @@ fn per_run(t: &mut String, tuner: &Tuner, h: &Heldout) {
     };
     for (d, b) in &h.runs {
         let _ = write!(t, "| {} |", d.run);
-        for v in runner.values(d.run) {
-            let _ = write!(t, " {} |", fmt_value(v));
+        for v in runner.values(d.run).iter().take(grid.len()) {
+            let _ = write!(t, " {} |", fmt_value(*v));
         }
         let _ = writeln!(
             t,
-            " {} | {} | {} | {} |",
+            " {} | {} | {} | {} | {} |",
+            d.run % spec.runs,
             mm(worst(d, 0..3)),
             mm(worst(b, 0..3)),
             mm(worst(d, 3..6)),

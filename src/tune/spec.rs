@@ -30,9 +30,9 @@
 //! grid = { "plant.dist_profile" = [1, 2] }
 //! random = { "plant.m[3]" = { uniform = [1.6, 2.4] } }
 //!
-//! [heldout]                              # the same form; never seen by the search
-//! seed = 12
-//! ...
+//! [heldout]                              # the same form; never seen by the search. A grid
+//! seed = 12                              #   or random it does not give is [training]'s:
+//! runs = 4                               #   here, 4 new draws per disturbance
 //! ```
 //!
 //! [`TuneSpec::parse`] refuses, naming the line and the key, whatever the
@@ -168,8 +168,8 @@ struct Variation {
     line: usize,
     seed: u64,
     runs: usize,
-    grid: Vec<(Key, Vec<study::Scalar>)>,
-    random: Vec<(Key, study::Dist)>,
+    grid: Option<Vec<(Key, Vec<study::Scalar>)>>,
+    random: Option<Vec<(Key, study::Dist)>>,
 }
 
 type KeyRef<'a, 'i> = &'a Spanned<Cow<'i, str>>;
@@ -225,8 +225,8 @@ fn parse_variation(ctx: &Ctx, key: KeyRef, v: ValueRef) -> Result<Variation, Spe
         match k.get_ref().as_ref() {
             "seed" => out.seed = whole_number(ctx, k, x, &what, 0)? as u64,
             "runs" => out.runs = whole_number(ctx, k, x, &what, 1)? as usize,
-            "grid" => out.grid = study::parse_grid(ctx, k, x)?,
-            "random" => out.random = study::parse_random(ctx, k, x)?,
+            "grid" => out.grid = Some(study::parse_grid(ctx, k, x)?),
+            "random" => out.random = Some(study::parse_random(ctx, k, x)?),
             other => {
                 return ctx.err(
                     k.span(),
@@ -523,12 +523,21 @@ impl TuneSpec {
             heldout.ok_or_else(|| whole("no `[heldout]`: the scenarios to judge the result on"))?;
         let budget =
             budget.ok_or_else(|| whole("no `budget`: the loop runs the search may spend"))?;
+        // What [heldout] does not give is [training]'s: by default the
+        // held-out runs are new draws of the same scenarios.
+        let mut heldout = heldout;
+        if heldout.grid.is_none() {
+            heldout.grid = training.grid.clone();
+        }
+        if heldout.random.is_none() {
+            heldout.random = training.random.clone();
+        }
         let set = |v: Variation| {
             let mut s = base_spec.clone();
             s.seed = v.seed;
             s.runs = v.runs;
-            s.grid = v.grid;
-            s.random = v.random;
+            s.grid = v.grid.unwrap_or_default();
+            s.random = v.random.unwrap_or_default();
             s
         };
         let (training_line, heldout_line) = (training.line, heldout.line);
@@ -705,16 +714,24 @@ impl TuneSpec {
                     )));
                 }
             }
-            let start = match (t.start, d.start) {
-                (Some(s), _) => s,
-                (None, Some(s)) => s,
-                (None, None) => {
+            // The loop's default: the system's binding (an SSP's parameter
+            // set; [fixed] cannot bind a tuned key), else the FMU's start.
+            let bound = system
+                .parameters
+                .iter()
+                .find(|p| p.component == k.component && p.variable == k.variable)
+                .and_then(|p| p.value.parse::<f64>().ok());
+            let (start, whose) = match (t.start, bound, d.start) {
+                (Some(s), _, _) => (s, "the spec's start"),
+                (None, Some(s), _) => (s, "the system's binding"),
+                (None, None, Some(s)) => (s, "the FMU's start value"),
+                (None, None, None) => {
                     return Err(err("the FMU declares no start value: give `start`".into()))
                 }
             };
             if !(t.lo..=t.hi).contains(&start) {
                 return Err(err(format!(
-                    "the start value {start} (the FMU's default) is outside the bounds [{}, {}]: \
+                    "the default {start} ({whose}) is outside the bounds [{}, {}]: \
                      widen them or give `start`",
                     t.lo, t.hi
                 )));
