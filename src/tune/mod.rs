@@ -224,14 +224,7 @@ impl Tuner {
             }
             Phase::Heldout => {
                 let best = self.best().expect("the defaults were evaluated");
-                let mut j = batch(0, vec![self.defaults()], Set::Heldout, self.heldout.len());
-                j.extend(batch(
-                    best.eval,
-                    vec![best.values.clone()],
-                    Set::Heldout,
-                    self.heldout.len(),
-                ));
-                j
+                self.heldout_batch(&best.values.clone())
             }
             Phase::Done => Vec::new(),
         };
@@ -317,34 +310,11 @@ impl Tuner {
                 (j, o)
             })
             .collect();
-        let mut evaluations: Vec<Evaluation> = Vec::new();
         let generation = match self.phase {
             Phase::Search(g) => g + 1,
             _ => 0,
         };
-        for (j, o) in &ordered {
-            match evaluations.last_mut() {
-                Some(e) if e.eval == j.eval && e.values == j.values => e.add(o),
-                _ => {
-                    let mut e = Evaluation::empty(j.eval, generation, j.values.clone());
-                    e.add(o);
-                    evaluations.push(e);
-                }
-            }
-        }
-        let n = |set: Set| match set {
-            Set::Training => self.training.len(),
-            Set::Heldout => self.heldout.len(),
-        };
-        let outcomes: Vec<&Outcome> = ordered.iter().map(|(_, o)| o).collect();
-        for e in &mut evaluations {
-            let runs: Vec<&Outcome> = outcomes
-                .iter()
-                .copied()
-                .filter(|o| o.eval == e.eval)
-                .collect();
-            e.finish(&self.spec.objective, &runs, n(runs[0].set));
-        }
+        let evaluations = self.evaluations_of(&ordered, generation);
         match self.phase {
             Phase::Defaults => {
                 self.history.extend(evaluations);
@@ -357,25 +327,91 @@ impl Tuner {
                 self.phase = self.after(g + 1);
             }
             Phase::Heldout => {
-                let mut it = evaluations.into_iter();
-                let defaults = it.next().expect("the defaults' held-out runs");
-                let tuned = it.next().unwrap_or_else(|| defaults.clone());
-                let split = outcomes.len() / 2;
-                let runs = outcomes[..split]
-                    .iter()
-                    .zip(&outcomes[split..])
-                    .map(|(a, b)| ((*a).clone(), (*b).clone()))
-                    .collect();
-                self.result = Some(Heldout {
-                    defaults,
-                    tuned,
-                    runs,
-                });
+                self.result = Some(self.heldout_of(&ordered, evaluations));
                 self.phase = Phase::Done;
             }
             Phase::Done => unreachable!("no batch is pending when done"),
         }
         Ok(())
+    }
+
+    /// The evaluations of a batch's outcomes in job order: one per
+    /// candidate, its runs in run order.
+    fn evaluations_of(&self, ordered: &[(Job, Outcome)], generation: usize) -> Vec<Evaluation> {
+        let mut evaluations: Vec<Evaluation> = Vec::new();
+        for (j, o) in ordered {
+            match evaluations.last_mut() {
+                Some(e) if e.eval == j.eval => e.add(o),
+                _ => {
+                    let mut e = Evaluation::empty(j.eval, generation, j.values.clone());
+                    e.add(o);
+                    evaluations.push(e);
+                }
+            }
+        }
+        for e in &mut evaluations {
+            let runs: Vec<&Outcome> = ordered
+                .iter()
+                .map(|(_, o)| o)
+                .filter(|o| o.eval == e.eval)
+                .collect();
+            e.finish(&self.spec.objective, &runs);
+        }
+        evaluations
+    }
+
+    /// The held-out jobs of the defaults, then of `values`. Their
+    /// evaluation numbers follow the history's, so that the two are told
+    /// apart even when the defaults are the best.
+    fn heldout_batch(&self, values: &[f64]) -> Vec<Job> {
+        let first = self.history.len();
+        [self.defaults(), values.to_vec()]
+            .into_iter()
+            .enumerate()
+            .flat_map(|(i, v)| {
+                (0..self.heldout.len()).map(move |run| Job {
+                    eval: first + i,
+                    set: Set::Heldout,
+                    run,
+                    values: v.clone(),
+                })
+            })
+            .collect()
+    }
+
+    fn heldout_of(&self, ordered: &[(Job, Outcome)], evaluations: Vec<Evaluation>) -> Heldout {
+        let mut it = evaluations.into_iter();
+        let defaults = it.next().expect("the defaults' held-out runs");
+        let tuned = it.next().expect("the tuned values' held-out runs");
+        let n = self.heldout.len();
+        let runs = ordered[..n]
+            .iter()
+            .zip(&ordered[n..])
+            .map(|((_, a), (_, b))| (a.clone(), b.clone()))
+            .collect();
+        Heldout {
+            defaults,
+            tuned,
+            runs,
+        }
+    }
+
+    /// The defaults and `values` on every held-out run, on `jobs` threads,
+    /// without touching the search: how given values (committed tuned
+    /// gains) do on the held-out set.
+    pub fn judge(&self, values: &[f64], jobs: usize) -> Result<Heldout, String> {
+        if values.len() != self.spec.params.len() {
+            return Err(format!(
+                "{} values for {} tuned parameters",
+                values.len(),
+                self.spec.params.len()
+            ));
+        }
+        let batch = self.heldout_batch(values);
+        let outcomes = self.run_jobs(&batch, jobs, &Mutex::new(Vec::new()), &|_| {});
+        let ordered: Vec<(Job, Outcome)> = batch.into_iter().zip(outcomes).collect();
+        let evaluations = self.evaluations_of(&ordered, 0);
+        Ok(self.heldout_of(&ordered, evaluations))
     }
 
     fn after(&self, generations_done: usize) -> Phase {
@@ -482,8 +518,7 @@ impl Evaluation {
     }
 
     /// The objective of these runs (in run order).
-    fn finish(&mut self, objective: &Objective, runs: &[&Outcome], n: usize) {
-        debug_assert_eq!(runs.len(), n);
+    fn finish(&mut self, objective: &Objective, runs: &[&Outcome]) {
         let ok: Vec<&Measures> = runs.iter().filter_map(|o| o.result.as_ref().ok()).collect();
         self.failed = runs.len() - ok.len();
         if let Some(first) = runs
