@@ -3,13 +3,14 @@
 ``simulate(...)`` runs a closed loop in the project's Rust master (the one of
 ``afsmc simulate``) and returns numpy arrays; ``Study`` is the study runner
 of ``afsmc sweep`` (the same Rust code); ``python -m afsmc.sweep`` runs a
-study on a Dask cluster.
+study on a Dask cluster. ``Tuner`` is the gain search of ``afsmc tune``;
+``python -m afsmc.tune`` runs its loop runs on a Dask cluster.
 """
 
-from ._native import Study
+from ._native import Study, Tuner
 from ._native import simulate as _simulate
 
-__all__ = ["Study", "simulate"]
+__all__ = ["Study", "Tuner", "simulate"]
 
 
 def _text(v):
