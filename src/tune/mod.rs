@@ -173,14 +173,22 @@ impl Tuner {
         &self.heldout
     }
 
-    /// The best evaluation so far: the lowest objective, the earliest on a tie.
+    /// The best evaluation so far: the lowest objective among those with
+    /// no failed run (the earliest on a tie); only if every evaluation
+    /// had a failure, the lowest of all. A failure's cost ranks candidates
+    /// inside the search, but a failing candidate is never the result,
+    /// however low `objective.failure` is set.
     pub fn best(&self) -> Option<&Evaluation> {
-        self.history
-            .iter()
-            .fold(None, |b: Option<&Evaluation>, e| match b {
-                Some(b) if b.objective <= e.objective => Some(b),
-                _ => Some(e),
-            })
+        let lowest = |ok_only: bool| {
+            self.history
+                .iter()
+                .filter(|e| !ok_only || e.failed == 0)
+                .fold(None, |b: Option<&Evaluation>, e| match b {
+                    Some(b) if b.objective <= e.objective => Some(b),
+                    _ => Some(e),
+                })
+        };
+        lowest(true).or_else(|| lowest(false))
     }
 
     /// The next batch of loop runs, or none when the search and the

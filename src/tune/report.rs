@@ -155,7 +155,12 @@ pub fn heldout_md(tuner: &Tuner) -> String {
 /// Whether the tuned values are better than the defaults on the held-out set.
 pub fn verdict(h: &Heldout) -> String {
     let (d, b) = (h.defaults.objective, h.tuned.objective);
-    if b < d {
+    if h.tuned.failed > h.defaults.failed {
+        format!(
+            "On the held-out set the tuned values are worse: {} of their runs failed ({} of the defaults'); keep the defaults.",
+            h.tuned.failed, h.defaults.failed
+        )
+    } else if b < d {
         format!("On the held-out set the tuned values are better: objective {b:.4e} against {d:.4e} ({:.2} times the defaults').", b / d)
     } else if b == d {
         format!("On the held-out set the tuned values are no better than the defaults (objective {b:.4e} both).")
@@ -214,14 +219,24 @@ fn per_run(t: &mut String, tuner: &Tuner, h: &Heldout) {
 /// convergence.png: each evaluation's objective and the best so far.
 pub fn convergence_png(tuner: &Tuner, path: &Path) -> Result<(), String> {
     let x: Vec<f64> = tuner.history.iter().map(|e| e.eval as f64).collect();
-    let each: Vec<f64> = tuner.history.iter().map(|e| e.objective.log10()).collect();
+    // An objective of exactly 0 (a loop that tracks to the bit) is drawn
+    // at a tenth of the smallest positive one, not at log10(0).
+    let floor = tuner
+        .history
+        .iter()
+        .map(|e| e.objective)
+        .filter(|&j| j > 0.0)
+        .fold(f64::INFINITY, f64::min)
+        / 10.0;
+    let log = |j: f64| j.max(floor).log10();
+    let each: Vec<f64> = tuner.history.iter().map(|e| log(e.objective)).collect();
     let mut best = f64::INFINITY;
     let so_far: Vec<f64> = tuner
         .history
         .iter()
         .map(|e| {
             best = best.min(e.objective);
-            best.log10()
+            log(best)
         })
         .collect();
     let defaults = vec![each.first().copied().unwrap_or(f64::NAN); x.len()];
