@@ -457,8 +457,8 @@ impl Tuner {
         self.tuner.history.iter().map(eval_to_py).collect()
     }
 
-    /// The best evaluation so far (the lowest objective, the earliest on a
-    /// tie), as a line of `history()`, or None before any.
+    /// The best evaluation so far, as the Rust tuner picks it (the one
+    /// best.toml gives), as a line of `history()`; None before any.
     fn best(&self) -> Option<EvalTuple> {
         self.tuner.best().map(eval_to_py)
     }
