@@ -10,7 +10,10 @@
 //! equal bit for bit (`tests/cosim.rs`). The instruction counts come from
 //! callgrind on `examples/kernel_counts` (the command is in the report),
 //! and on the microcontrollers from the firmware under QEMU
-//! ([`embedded::cost_of`], docs/embedded.md).
+//! ([`embedded::cost_of`], docs/embedded.md). The row "both sides tuned
+//! alike" runs each loop's committed tuned gains and its defaults on the
+//! tuning study's held-out set through the packaged FMUs
+//! ([`tuned_alike`], docs/tuning.md).
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -22,6 +25,7 @@ use crate::firmware::Core;
 use crate::physics::ArmParams;
 use crate::reproduce::{self, loop_label, native_run_with, Tweak};
 use crate::ssp::loops::LoopKind;
+use crate::tune::{Heldout, TuneSpec, Tuner};
 
 /// Where the generated text goes in docs/claims.md and the README.
 pub const BEGIN: &str =
@@ -787,6 +791,171 @@ fn embedded_suitability(t: &CostTable) -> Result<Finding, String> {
     })
 }
 
+/// The tuning study's spec of each loop (examples/studies/tuning/NAME.toml,
+/// its tuned gains in tuned/NAME.toml).
+pub const TUNING_STUDY: [(LoopKind, &str); 7] = [
+    (LoopKind::Voltage, "afsmc"),
+    (LoopKind::VoltageFeedForward, "afsmc_feed_forward"),
+    (LoopKind::Torque, "torque"),
+    (LoopKind::TorqueCurrentDrive, "torque_current_drive"),
+    (LoopKind::TorqueVoltageDrive, "torque_voltage_drive"),
+    (LoopKind::JointPid, "joint_pid"),
+    (LoopKind::ComputedTorque, "computed_torque"),
+];
+
+/// Each loop's defaults and committed tuned gains on its held-out set.
+pub struct TunedTable {
+    pub loops: Vec<(LoopKind, Heldout)>,
+    /// Loop runs each search spent (the same for every loop).
+    pub budget: usize,
+}
+
+/// The values of `[fixed]` in a best.toml written by `afsmc tune`, in the
+/// order of `spec`'s tuned keys.
+pub fn tuned_values(path: &Path, spec: &TuneSpec) -> Result<Vec<f64>, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let doc = toml::de::DeTable::parse(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    let fixed = doc
+        .get_ref()
+        .get("fixed")
+        .and_then(|v| match v.get_ref() {
+            toml::de::DeValue::Table(t) => Some(t),
+            _ => None,
+        })
+        .ok_or_else(|| format!("{}: no [fixed] table", path.display()))?;
+    let number = |v: &toml::de::DeValue| match v {
+        toml::de::DeValue::Float(x) => x.as_str().parse::<f64>().ok(),
+        toml::de::DeValue::Integer(i) => i.as_str().parse::<f64>().ok(),
+        _ => None,
+    };
+    if fixed.len() != spec.params.len() {
+        return Err(format!(
+            "{}: {} values for the spec's {} tuned keys",
+            path.display(),
+            fixed.len(),
+            spec.params.len()
+        ));
+    }
+    spec.params
+        .iter()
+        .map(|t| {
+            fixed
+                .iter()
+                .find(|(k, _)| k.get_ref().as_ref() == t.key.name)
+                .and_then(|(_, v)| number(v.get_ref()))
+                .ok_or_else(|| format!("{}: no number for `{}`", path.display(), t.key.name))
+        })
+        .collect()
+}
+
+/// Runs every loop's defaults and committed tuned gains on the tuning
+/// study's held-out set (`root`'s examples/studies/tuning, the FMUs
+/// packaged in build/), on `jobs` threads.
+pub fn tuned_alike(root: &Path, jobs: usize) -> Result<TunedTable, String> {
+    let dir = root.join("examples/studies/tuning");
+    let mut loops = Vec::new();
+    let mut budget = 0;
+    for (kind, name) in TUNING_STUDY {
+        let path = dir.join(format!("{name}.toml"));
+        let shown = path.display().to_string();
+        let at = |e: crate::sweep::SpecError| format!("{shown}:{}: {}", e.line, e.message);
+        let spec = TuneSpec::read(&path).map_err(at)?;
+        if budget != 0 && spec.budget != budget {
+            return Err(format!(
+                "{shown}: budget {} differs from the others' {budget}",
+                spec.budget
+            ));
+        }
+        budget = spec.budget;
+        let tuner = Tuner::new(spec).map_err(at)?;
+        let values = tuned_values(&dir.join("tuned").join(format!("{name}.toml")), &tuner.spec)?;
+        loops.push((kind, tuner.judge(&values, jobs)?));
+    }
+    Ok(TunedTable { loops, budget })
+}
+
+/// Claim 1 again, with every controller tuned by the same search with the
+/// same budget on the same training set, judged on runs none was tuned on.
+fn tracking_tuned(t: &TunedTable) -> Result<Finding, String> {
+    let mm = |h: &crate::tune::Evaluation| {
+        h.error
+            .filter(|_| h.failed == 0)
+            .map_or(f64::INFINITY, |e| e * 1e3)
+    };
+    let paper = t
+        .loops
+        .iter()
+        .find(|(k, _)| *k == LoopKind::Voltage)
+        .map(|(_, h)| (mm(&h.defaults), mm(&h.tuned)))
+        .ok_or("the tuning study has no paper's law")?;
+    let mut rows = Vec::new();
+    let mut ratios = Vec::new();
+    for (kind, h) in &t.loops {
+        let (d, b) = (mm(&h.defaults), mm(&h.tuned));
+        let r = b / paper.1;
+        if torque_based(*kind) {
+            ratios.push(r);
+        }
+        let rough = |e: &crate::tune::Evaluation| e.u_tv.map_or("-".into(), |v| format!("{v:.2}"));
+        rows.push(vec![
+            loop_label(*kind).to_owned(),
+            fmt_mm(d),
+            fmt_mm(b),
+            format!("{:.2}", b / d),
+            format!("{r:.2}"),
+            format!("{} / {}", rough(&h.defaults), rough(&h.tuned)),
+        ]);
+    }
+    let head = [
+        "loop",
+        "defaults: worst held-out run (mm)",
+        "tuned (mm)",
+        "tuned / defaults",
+        "tuned / paper's law tuned",
+        "roughness, defaults / tuned (1/s, mean of the held-out runs)",
+    ]
+    .map(String::from);
+    let (lo, hi) = ratios
+        .iter()
+        .copied()
+        .fold((f64::INFINITY, 0.0f64), |(a, b), r| (a.min(r), b.max(r)));
+    let verdict = if lo >= 20.0 {
+        format!("holds: tuned alike, every torque-based loop is {lo:.0}-{hi:.0} times worse")
+    } else if lo > 1.0 {
+        format!("partly: tuned alike, every torque-based loop is worse, but only {lo:.2}-{hi:.2} times, not 20-40")
+    } else {
+        format!(
+            "does not hold: tuned alike, the torque-based loops reach {lo:.2}-{hi:.2} times the paper's law's error; the best of them is more accurate"
+        )
+    };
+    let section = format!(
+        "### Tracking against torque-based control, both sides tuned alike\n\n\
+         The first row compares every loop at its defaults, each tuned by hand in its own way. \
+         Here every controller's gains (nine per loop) are tuned by `afsmc tune` (CMA-ES) \
+         with the same budget of {} loop runs on the same eight training runs, against the same \
+         objective (examples/studies/tuning/, docs/tuning.md), and then judged on sixteen \
+         held-out runs none was tuned on: both disturbances on plants drawn within +-20 %. \
+         The figure is the worst held-out run's worst axis of max |e| for t >= 2 s, through the \
+         packaged FMUs; the tuned gains are the committed `examples/studies/tuning/tuned/*.toml`. \
+         The roughness is the command's total variation per second relative to its limit \
+         (docs/tuning.md): about 1/s is smooth, tens of 1/s is a command that chatters on some \
+         runs.\n\n{}",
+        t.budget,
+        markdown_table(&head, &rows)
+    );
+    Ok(Finding {
+        claim: "tracking 20-40 times better than torque-based control, both sides tuned alike",
+        experiment: format!("every loop's gains tuned by CMA-ES with the same {} runs; 16 held-out runs", t.budget),
+        numbers: format!(
+            "paper's law tuned {} mm (defaults {} mm); torque-based tuned {lo:.2}-{hi:.2} times that",
+            fmt_mm(paper.1),
+            fmt_mm(paper.0)
+        ),
+        verdict,
+        section,
+    })
+}
+
 /// The targets' costs the report needs: the firmware of both cores must be
 /// built (`afsmc firmware`) and the loops packaged in `root`'s build/.
 pub fn target_costs(root: &Path) -> Result<CostTable, String> {
@@ -801,11 +970,17 @@ pub struct Report {
 }
 
 /// Runs every experiment; `targets` is [`embedded::cost_of`] of
-/// [`EMBEDDED_LOOPS`] for [`EMBEDDED_SECONDS`] ([`target_costs`]).
-pub fn report(counts: &InstructionCounts, targets: &CostTable) -> Result<Report, String> {
+/// [`EMBEDDED_LOOPS`] for [`EMBEDDED_SECONDS`] ([`target_costs`]),
+/// `tuned` the tuning study's held-out runs ([`tuned_alike`]).
+pub fn report(
+    counts: &InstructionCounts,
+    targets: &CostTable,
+    tuned: &TunedTable,
+) -> Result<Report, String> {
     let defaults = Defaults::run();
     let findings = [
         tracking(&defaults)?,
+        tracking_tuned(tuned)?,
         robustness()?,
         kinematics(&defaults)?,
         sensors(),

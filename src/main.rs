@@ -136,7 +136,8 @@ fn claims_cmd(root: &Path, write: bool, kernel_counts: Option<PathBuf>) -> Resul
     use afsmc::claims;
     let exe = kernel_counts.unwrap_or_else(|| root.join("target/release/examples/kernel_counts"));
     let counts = claims::InstructionCounts::measure(&exe)?;
-    let report = claims::report(&counts, &claims::target_costs(root)?)?;
+    let tuned = claims::tuned_alike(root, afsmc::sweep::default_jobs())?;
+    let report = claims::report(&counts, &claims::target_costs(root)?, &tuned)?;
     if !write {
         print!("{}\n{}", report.summary, report.details);
         return Ok(());

@@ -37,7 +37,9 @@ fn the_committed_claims_are_the_measured_ones() {
     let exe = root().join("target/release/examples/kernel_counts");
     let counts = claims::InstructionCounts::measure(&exe).unwrap();
     let targets = claims::target_costs(&root()).unwrap_or_else(|e| panic!("{e}"));
-    let report = claims::report(&counts, &targets).unwrap();
+    let tuned = claims::tuned_alike(&root(), afsmc::sweep::default_jobs())
+        .unwrap_or_else(|e| panic!("{e}"));
+    let report = claims::report(&counts, &targets, &tuned).unwrap();
     let doc = read("docs/claims.md");
     let readme = read("README.md");
     let parts = [
@@ -76,7 +78,7 @@ fn every_claim_has_a_verdict() {
     let doc = read("docs/claims.md");
     let summary = claims::generated(&doc, claims::SUMMARY_BEGIN, claims::SUMMARY_END).unwrap();
     let rows: Vec<&str> = summary.lines().skip(2).collect();
-    assert_eq!(rows.len(), 7, "{summary}");
+    assert_eq!(rows.len(), 8, "{summary}");
     for row in rows {
         let verdict = row.rsplit('|').nth(1).unwrap().trim();
         assert!(
