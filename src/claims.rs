@@ -243,17 +243,7 @@ fn tracking(defaults: &Defaults) -> Result<Finding, String> {
         .iter()
         .copied()
         .fold((f64::INFINITY, 0.0f64), |(a, b), r| (a.min(r), b.max(r)));
-    let verdict = if lo >= 20.0 {
-        format!("holds: every torque-based loop is {lo:.0}-{hi:.0} times worse")
-    } else if lo > 1.0 {
-        format!(
-            "partly: every torque-based loop is worse, but only {lo:.2}-{hi:.2} times, not 20-40"
-        )
-    } else {
-        format!(
-            "does not hold: the torque-based loops reach {lo:.2}-{hi:.2} times the paper's law's error; the best of them is more accurate"
-        )
-    };
+    let verdict = tracking_verdict(lo, hi, "");
     let section = format!(
         "### Tracking against torque-based control\n\n\
          The paper: the voltage AFSMC's error is 0.82 / 1.4 / 2.1 mm against 58 / 45 / 49 mm \
@@ -275,6 +265,22 @@ fn tracking(defaults: &Defaults) -> Result<Finding, String> {
         verdict,
         section,
     })
+}
+
+/// The tracking claim's verdict from the range of the torque-based loops'
+/// error ratios to the paper's law's (20-40 times worse is the claim).
+fn tracking_verdict(lo: f64, hi: f64, how: &str) -> String {
+    if lo >= 20.0 {
+        format!("holds: {how}every torque-based loop is {lo:.0}-{hi:.0} times worse")
+    } else if lo > 1.0 {
+        format!(
+            "partly: {how}every torque-based loop is worse, but only {lo:.2}-{hi:.2} times, not 20-40"
+        )
+    } else {
+        format!(
+            "does not hold: {how}the torque-based loops reach {lo:.2}-{hi:.2} times the paper's law's error; the best of them is more accurate"
+        )
+    }
 }
 
 /// A change of the plant.
@@ -858,7 +864,7 @@ pub fn tuned_alike(root: &Path, jobs: usize) -> Result<TunedTable, String> {
     for (kind, name) in TUNING_STUDY {
         let path = dir.join(format!("{name}.toml"));
         let shown = path.display().to_string();
-        let at = |e: crate::sweep::SpecError| format!("{shown}:{}: {}", e.line, e.message);
+        let at = |e: crate::sweep::SpecError| e.at(&shown);
         let spec = TuneSpec::read(&path).map_err(at)?;
         if budget != 0 && spec.budget != budget {
             return Err(format!(
@@ -919,15 +925,7 @@ fn tracking_tuned(t: &TunedTable) -> Result<Finding, String> {
         .iter()
         .copied()
         .fold((f64::INFINITY, 0.0f64), |(a, b), r| (a.min(r), b.max(r)));
-    let verdict = if lo >= 20.0 {
-        format!("holds: tuned alike, every torque-based loop is {lo:.0}-{hi:.0} times worse")
-    } else if lo > 1.0 {
-        format!("partly: tuned alike, every torque-based loop is worse, but only {lo:.2}-{hi:.2} times, not 20-40")
-    } else {
-        format!(
-            "does not hold: tuned alike, the torque-based loops reach {lo:.2}-{hi:.2} times the paper's law's error; the best of them is more accurate"
-        )
-    };
+    let verdict = tracking_verdict(lo, hi, "tuned alike, ");
     let section = format!(
         "### Tracking against torque-based control, both sides tuned alike\n\n\
          The first row compares every loop at its defaults, each tuned by hand in its own way. \

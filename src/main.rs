@@ -340,13 +340,7 @@ struct TuneArgs {
 fn tune(a: TuneArgs) -> Result<(), String> {
     use afsmc::tune::{report, TuneSpec, Tuner};
     let shown = a.spec.display().to_string();
-    let at = |e: afsmc::sweep::SpecError| {
-        if e.line == 0 {
-            e.message
-        } else {
-            format!("{shown}:{}: {}", e.line, e.message)
-        }
-    };
+    let at = |e: afsmc::sweep::SpecError| e.at(&shown);
     let mut tuner = Tuner::new(TuneSpec::read(&a.spec).map_err(at)?).map_err(at)?;
     writable_dir(&a.out)?;
     let jobs = a.jobs.unwrap_or_else(afsmc::sweep::default_jobs).max(1);
@@ -368,13 +362,7 @@ fn tune(a: TuneArgs) -> Result<(), String> {
 fn sweep(a: SweepArgs) -> Result<(), String> {
     use afsmc::sweep::{self, report, Runner, Spec};
     let shown = a.spec.display().to_string();
-    let at = |e: afsmc::sweep::SpecError| {
-        if e.line == 0 {
-            e.message
-        } else {
-            format!("{shown}:{}: {}", e.line, e.message)
-        }
-    };
+    let at = |e: afsmc::sweep::SpecError| e.at(&shown);
     let spec = Spec::read(&a.spec).map_err(at)?;
     let runner = Runner::new(spec)
         .map_err(at)?

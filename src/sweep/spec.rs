@@ -140,6 +140,18 @@ impl std::fmt::Display for SpecError {
 
 impl std::error::Error for SpecError {}
 
+impl SpecError {
+    /// The refusal as a command line prints it: `file:line: message`, or
+    /// the message alone when it is about the whole file.
+    pub fn at(&self, file: &str) -> String {
+        if self.line == 0 {
+            self.message.clone()
+        } else {
+            format!("{file}:{}: {}", self.line, self.message)
+        }
+    }
+}
+
 pub(crate) fn line_of(text: &str, offset: usize) -> usize {
     text[..offset.min(text.len())]
         .bytes()
@@ -519,23 +531,32 @@ pub(crate) fn parse_random(
     Ok(out)
 }
 
+/// Reads the spec file at `path` and parses it with `parse`, relative
+/// paths taken from its folder; a refusal of the whole file names it.
+pub(crate) fn read_file<T>(
+    path: &Path,
+    parse: impl FnOnce(&str, &Path) -> Result<T, SpecError>,
+) -> Result<T, SpecError> {
+    let text = std::fs::read_to_string(path).map_err(|e| SpecError {
+        line: 0,
+        message: format!("cannot read {}: {e}", path.display()),
+    })?;
+    let base = path.parent().unwrap_or(Path::new(""));
+    parse(&text, base).map_err(|e| SpecError {
+        line: e.line,
+        message: if e.line == 0 {
+            format!("{}: {}", path.display(), e.message)
+        } else {
+            e.message
+        },
+    })
+}
+
 impl Spec {
     /// Reads and parses a spec file; relative paths are taken from the
     /// spec's folder.
     pub fn read(path: &Path) -> Result<Self, SpecError> {
-        let text = std::fs::read_to_string(path).map_err(|e| SpecError {
-            line: 0,
-            message: format!("cannot read {}: {e}", path.display()),
-        })?;
-        let base = path.parent().unwrap_or(Path::new(""));
-        Self::parse(&text, base).map_err(|e| SpecError {
-            line: e.line,
-            message: if e.line == 0 {
-                format!("{}: {}", path.display(), e.message)
-            } else {
-                e.message
-            },
-        })
+        read_file(path, Self::parse)
     }
 
     /// Parses `text`; relative paths are resolved against `base`.

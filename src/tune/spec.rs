@@ -411,19 +411,7 @@ fn shared_tables(
 impl TuneSpec {
     /// Reads and parses a spec file; relative paths are taken from its folder.
     pub fn read(path: &Path) -> Result<Self, SpecError> {
-        let text = std::fs::read_to_string(path).map_err(|e| SpecError {
-            line: 0,
-            message: format!("cannot read {}: {e}", path.display()),
-        })?;
-        let base = path.parent().unwrap_or(Path::new(""));
-        Self::parse(&text, base).map_err(|e| SpecError {
-            line: e.line,
-            message: if e.line == 0 {
-                format!("{}: {}", path.display(), e.message)
-            } else {
-                e.message
-            },
-        })
+        study::read_file(path, Self::parse)
     }
 
     /// Parses `text`; relative paths are resolved against `base`.
