@@ -142,6 +142,8 @@ pub struct TuneSpec {
     pub training: Spec,
     /// The held-out scenarios, the same way.
     pub heldout: Spec,
+    /// The file `include` named, as it was read.
+    pub include: Option<std::path::PathBuf>,
 }
 
 const SHARED: [&str; 11] = [
@@ -416,6 +418,36 @@ impl TuneSpec {
 
     /// Parses `text`; relative paths are resolved against `base`.
     pub fn parse(text: &str, base: &Path) -> Result<Self, SpecError> {
+        Self::parse_from(text, base, None)
+    }
+
+    /// [`TuneSpec::parse`] where the files of [`TuneSpec::files`] are
+    /// `copies` (in that order: a Dask worker's copies), the included file
+    /// among them: what the spec's paths name is taken from there.
+    pub fn parse_with_copies(
+        text: &str,
+        base: &Path,
+        copies: &[std::path::PathBuf],
+    ) -> Result<Self, SpecError> {
+        let spec = Self::parse_from(text, base, Some(copies))?;
+        let system = spec.training.files().len();
+        let whole = |message: String| SpecError { line: 0, message };
+        if copies.len() != system + usize::from(spec.include.is_some()) {
+            return Err(whole(format!(
+                "{} copies for the spec's {} files",
+                copies.len(),
+                system + usize::from(spec.include.is_some())
+            )));
+        }
+        spec.with_files(&copies[..system]).map_err(whole)
+    }
+
+    fn parse_from(
+        text: &str,
+        base: &Path,
+        copies: Option<&[std::path::PathBuf]>,
+    ) -> Result<Self, SpecError> {
+        let mut include_path = None;
         let (mut seed, mut budget, mut population, mut sigma) = (0u64, None, None, 0.3);
         let (mut params, mut objective) = (None, None);
         let (mut training, mut heldout) = (None, None);
@@ -447,8 +479,13 @@ impl TuneSpec {
                     let DeValue::String(file) = v.get_ref() else {
                         return ctx.err(key.span(), "`include` is a path (a string)");
                     };
-                    let path = base.join(file.as_ref());
+                    // The include is the last of the files (TuneSpec::files).
+                    let path = match copies.and_then(|c| c.last()) {
+                        Some(copy) => copy.clone(),
+                        None => base.join(file.as_ref()),
+                    };
                     let shown = path.display().to_string();
+                    include_path = Some(path.clone());
                     let text = std::fs::read_to_string(&path).map_err(|e| SpecError {
                         line: ctx.line(key.span()),
                         message: format!("`include`: cannot read {shown}: {e}"),
@@ -544,6 +581,7 @@ impl TuneSpec {
             }),
             training: set(training),
             heldout: set(heldout),
+            include: include_path,
         };
         // A key is bound once: tuned, fixed, or varied by a set (the two
         // sets may vary the same key: that is their point).
@@ -614,11 +652,15 @@ impl TuneSpec {
     }
 
     /// The files the loop needs (an SSP, or the two FMUs).
+    /// The files the spec reads: the loop's (an SSP, or the two FMUs), then
+    /// the included file if there is one.
     pub fn files(&self) -> Vec<std::path::PathBuf> {
-        self.training.files()
+        let mut f = self.training.files();
+        f.extend(self.include.clone());
+        f
     }
 
-    /// The same spec with its files at other places (a Dask worker's copies).
+    /// The same spec with the loop's files at other places.
     pub fn with_files(&self, files: &[std::path::PathBuf]) -> Result<Self, String> {
         let mut s = self.clone();
         s.training = self.training.with_files(files)?;

@@ -369,20 +369,22 @@ impl Tuner {
         Self::of(spec, &shown)
     }
 
-    /// A spec from its text; relative paths from `base`; `files` replaces
-    /// the system's files (the copies a worker received), in the order of
-    /// `files()`.
+    /// A spec from its text; relative paths from `base`; `files` are the
+    /// copies a worker received of the files of `files()`, in that order
+    /// (the loop's, then the included file's), read in their place.
     #[staticmethod]
     #[pyo3(signature = (text, base, files=None))]
     fn from_text(text: &str, base: PathBuf, files: Option<Vec<PathBuf>>) -> PyResult<Self> {
-        let mut spec = TuneSpec::parse(text, &base).map_err(|e| spec_err("spec", e))?;
-        if let Some(f) = files {
-            spec = spec.with_files(&f).map_err(PyValueError::new_err)?;
+        let spec = match files {
+            Some(f) => TuneSpec::parse_with_copies(text, &base, &f),
+            None => TuneSpec::parse(text, &base),
         }
+        .map_err(|e| spec_err("spec", e))?;
         Self::of(spec, "spec")
     }
 
-    /// The files the loop needs (an SSP, or the plant and controller FMUs).
+    /// The files the spec reads: the loop's (an SSP, or the plant and
+    /// controller FMUs), then the included file if there is one.
     fn files(&self) -> Vec<PathBuf> {
         self.tuner.spec.files()
     }

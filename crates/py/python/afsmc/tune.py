@@ -20,12 +20,10 @@ the ``afsmc`` package but no shared file system.
 import argparse
 import hashlib
 import importlib
-import json
 import math
 import os
 import sys
 import time
-import tomllib
 
 from ._native import Tuner
 from .sweep import Files, _materialise, local_cluster
@@ -33,70 +31,35 @@ from .sweep import Files, _materialise, local_cluster
 _CACHE = {}
 
 
-def _include(spec, text):
-    """Splits off the spec's ``include``: the included file is read on the
-    client, where its path resolves, and travels with the system's files.
-
-    Returns (the spec's lines without the include line, that line's index,
-    the file as (name, sha256, bytes)), or (None, None, None) without one."""
-    doc = tomllib.loads(text)
-    inc = doc.get("include")
-    if not isinstance(inc, str):
-        return None, None, None
-    want = {k: v for k, v in doc.items() if k != "include"}
-    lines = text.splitlines(keepends=True)
-    for i, line in enumerate(lines):
-        if "include" not in line:
-            continue
-        rest = lines[:i] + lines[i + 1:]
-        try:
-            if tomllib.loads("".join(rest)) == want:
-                break
-        except tomllib.TOMLDecodeError:
-            pass
-    else:
-        raise ValueError(f"{spec}: cannot find the line of `include` to send it to the workers")
-    with open(os.path.join(os.path.dirname(spec), inc), "rb") as f:
-        data = f.read()
-    return rest, i, (os.path.basename(inc), hashlib.sha256(data).hexdigest(), data)
-
-
 class Spec:
-    """What a worker needs to build its Tuner: the spec's text (without its
-    ``include`` line, if any, and where it was) and the files as
-    (name, sha256, bytes): the system's, then the included file's."""
+    """What a worker needs to build its Tuner: the spec's text and the
+    files it reads as (name, sha256, bytes), in the order of
+    ``Tuner.files()``: the loop's, then the included file's."""
 
-    def __init__(self, lines, at, files):
-        self.lines, self.at, self.files = lines, at, files
+    def __init__(self, text, files):
+        self.text, self.files = text, files
 
     def key(self):
-        return ("".join(self.lines), self.at, tuple(d for _, d, _ in self.files))
+        return (self.text, tuple(d for _, d, _ in self.files))
 
 
 def _tuner(spec):
-    """This worker process's Tuner for ``spec`` (a Spec), built once."""
+    """This worker process's Tuner for ``spec`` (a Spec), built once from
+    its copies of the files."""
     key = spec.key()
     tuner = _CACHE.get(key)
     if tuner is None:
-        lines = list(spec.lines)
-        system = spec.files
-        if spec.at is not None:
-            *system, inc = spec.files
-            [path] = _materialise([inc])
-            # The worker's copy of the included file, by its absolute path
-            # (a JSON string is a TOML basic string).
-            lines.insert(spec.at, f"include = {json.dumps(path)}\n")
-        tuner = Tuner.from_text("".join(lines), ".", _materialise(system))
+        tuner = Tuner.from_text(spec.text, ".", _materialise(spec.files))
         _CACHE[key] = tuner
     return tuner
 
 
-def run_chunk(jobs, lines, at, files):
+def run_chunk(jobs, text, files):
     """The task: runs ``jobs`` ((eval, set, run, values) tuples) on this
     worker and returns their outcomes; ``files`` is the Files scattered
     once. The worker's Tuner only reads its spec, so it runs any batch of
     the client's search."""
-    return _tuner(Spec(lines, at, files.items)).run(list(jobs))
+    return _tuner(Spec(text, files.items)).run(list(jobs))
 
 
 def read_spec(spec):
@@ -110,12 +73,7 @@ def read_spec(spec):
         with open(p, "rb") as f:
             data = f.read()
         files.append((os.path.basename(p), hashlib.sha256(data).hexdigest(), data))
-    lines, at, inc = _include(str(spec), text)
-    if inc is None:
-        lines = text.splitlines(keepends=True)
-    else:
-        files.append(inc)
-    return tuner, Spec(lines, at, files)
+    return tuner, Spec(text, files)
 
 
 def run_tuning(spec, out, client, chunk=None, no_plots=False, progress=True):
@@ -150,8 +108,7 @@ def run_tuning(spec, out, client, chunk=None, no_plots=False, progress=True):
             message = "held-out runs"
         size = chunk or max(1, math.ceil(len(batch) / (4 * workers)))
         parts = [batch[a:a + size] for a in range(0, len(batch), size)]
-        futures = client.map(run_chunk, parts, lines=shipped_spec.lines, at=shipped_spec.at,
-                             files=shipped, pure=False)
+        futures = client.map(run_chunk, parts, text=shipped_spec.text, files=shipped, pure=False)
         outcomes, per_eval = [], {}
         for fut in as_completed(futures):
             part = fut.result()
