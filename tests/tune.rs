@@ -888,3 +888,60 @@ fn a_cheap_failure_is_never_the_tuned_result() {
         .unwrap_or_else(|| panic!("{md}"));
     assert!(tuned.ends_with("| 0 |"), "{tuned}");
 }
+
+/// A spec's `include`: a refusal inside the included file names that file
+/// and its own line; a key of an included set that the model descriptions
+/// refuse is named by the spec's include line (the spec's own lines say
+/// something else there); and the included sets are the ones run.
+#[test]
+fn an_included_file_is_named_where_its_refusals_are() {
+    let sets = |random_key: &str| {
+        format!(
+            "[training]\ngrid = {{ \"plant.dist_profile\" = [1, 2] }}\n\n[training.random]\n\"{random_key}\" = {{ uniform = [1.6, 2.4] }}\n\n[heldout]\nseed = 3\n"
+        )
+    };
+    let spec = |include: &str| {
+        format!(
+            "system = \"{}\"\nstop = 3.0\nbudget = 100\ninclude = \"{include}\"\n[tune]\n\"controller.alpha[1]\" = {{ bounds = [1.0, 100.0], scale = \"log\" }}\n",
+            ssp("AfsmcLoop.ssp")
+        )
+    };
+    let err = |s: &Path| match TuneSpec::read(s).and_then(Tuner::new) {
+        Ok(_) => panic!("{} was accepted", s.display()),
+        Err(e) => (e.line, e.message),
+    };
+
+    // Not a variable of the plant: the model descriptions' check names the
+    // spec's line 4, the include.
+    write_spec("inc_bad_key.toml", &sets("plant.mass[3]"));
+    let s = write_spec("spec_bad_key.toml", &spec("inc_bad_key.toml"));
+    let (line, message) = err(&s);
+    assert_eq!(line, 4, "{message}");
+    assert!(
+        message.contains("`plant` declares no variable `mass[3]`"),
+        "{message}"
+    );
+
+    // Refused by the parser inside the included file: the spec's include
+    // line, then the included file's path and its line 5.
+    write_spec(
+        "inc_bad_draw.toml",
+        &sets("plant.m[3]").replace("uniform = [1.6, 2.4]", "uniform = [2.4, 1.6]"),
+    );
+    let s = write_spec("spec_bad_draw.toml", &spec("inc_bad_draw.toml"));
+    let (line, message) = err(&s);
+    assert_eq!(line, 4, "{message}");
+    let inc = tmp("inc_bad_draw.toml").display().to_string();
+    assert!(message.starts_with(&format!("in {inc}:5: ")), "{message}");
+    assert!(message.contains("is empty"), "{message}");
+
+    // A good include: its sets are the spec's, and the include is one of
+    // the files the spec reads (what a Dask client ships).
+    write_spec("inc_good.toml", &sets("plant.m[3]"));
+    let s = write_spec("spec_good.toml", &spec("inc_good.toml"));
+    let t = Tuner::new(TuneSpec::read(&s).unwrap()).unwrap();
+    assert_eq!(t.training().len(), 2);
+    assert_eq!(t.heldout().len(), 2);
+    assert_eq!(t.heldout().spec.seed, 3);
+    assert_eq!(t.spec.files().last(), Some(&tmp("inc_good.toml")));
+}

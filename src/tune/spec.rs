@@ -174,6 +174,19 @@ struct Variation {
     random: Option<Vec<(Key, study::Dist)>>,
 }
 
+impl Variation {
+    /// Every line of the set (its keys') becomes `line`.
+    fn relocate(&mut self, line: usize) {
+        self.line = line;
+        for k in self.grid.iter_mut().flatten().map(|(k, _)| k) {
+            k.line = line;
+        }
+        for k in self.random.iter_mut().flatten().map(|(k, _)| k) {
+            k.line = line;
+        }
+    }
+}
+
 type KeyRef<'a, 'i> = &'a Spanned<Cow<'i, str>>;
 type ValueRef<'a, 'i> = &'a Spanned<DeValue<'i>>;
 
@@ -490,6 +503,7 @@ impl TuneSpec {
                         line: ctx.line(key.span()),
                         message: format!("`include`: cannot read {shown}: {e}"),
                     })?;
+                    let before = (training.is_some(), heldout.is_some());
                     // The included file's errors name its own lines.
                     let mut inner = || -> Result<(), SpecError> {
                         let ictx = Ctx { text: &text };
@@ -519,10 +533,21 @@ impl TuneSpec {
                         }
                         Ok(())
                     };
+                    // Named by the include line, then the included file's own.
                     inner().map_err(|e| SpecError {
-                        line: 0,
-                        message: format!("{shown}:{}: {}", e.line, e.message),
+                        line: ctx.line(key.span()),
+                        message: format!("in {shown}:{}: {}", e.line, e.message),
                     })?;
+                    // The model descriptions are checked later, against keys
+                    // whose lines are the included file's: they are named by
+                    // the spec's include line instead, not by a line of the
+                    // spec that says something else.
+                    let here = ctx.line(key.span());
+                    for (set, had) in [(&mut training, before.0), (&mut heldout, before.1)] {
+                        if let (Some(v), false) = (set.as_mut(), had) {
+                            v.relocate(here);
+                        }
+                    }
                 }
                 "runs" | "grid" | "random" => {
                     return ctx.err(
