@@ -36,11 +36,7 @@ use afsmc::sweep::{self, report, Measures, RunRow, Runner, Spec, SpecError};
 use afsmc::tune::{self, Evaluation, Job, Outcome, Set, TuneSpec};
 
 fn spec_err(shown: &str, e: SpecError) -> PyErr {
-    if e.line == 0 {
-        PyValueError::new_err(e.message)
-    } else {
-        PyValueError::new_err(format!("{shown}:{}: {}", e.line, e.message))
-    }
+    PyValueError::new_err(e.at(shown))
 }
 
 /// Runs a closed loop in the Rust master and returns `{"time": array,
